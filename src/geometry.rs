@@ -1,0 +1,336 @@
+//! Geometry of segments and grid cells, with the exact conventions of
+//! MODEL.md section 4: closed cells, an open interior 1e-9 away from every
+//! edge, Liang-Barsky clipping, and clearance as the least Euclidean distance
+//! between a segment and a closed square.
+
+use nalgebra::{Point2, Vector2};
+
+/// A point in world coordinates (origin bottom-left, x right, y up).
+pub type Point = Point2<f64>;
+
+/// How far from every edge a point must be to lie in a cell's open interior.
+pub const INTERIOR_EPS: f64 = 1e-9;
+
+/// The closed square of a cell: [col, col+1] x [row, row+1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Square {
+    pub min: Point,
+    pub max: Point,
+}
+
+impl Square {
+    /// The closed square of cell (col, row).
+    pub fn cell(col: usize, row: usize) -> Self {
+        let (x, y) = (col as f64, row as f64);
+        Square {
+            min: Point::new(x, y),
+            max: Point::new(x + 1.0, y + 1.0),
+        }
+    }
+
+    /// True if `p` is in the open interior, farther than [`INTERIOR_EPS`] from
+    /// every edge.
+    pub fn interior_contains(&self, p: &Point) -> bool {
+        p.x > self.min.x + INTERIOR_EPS
+            && p.x < self.max.x - INTERIOR_EPS
+            && p.y > self.min.y + INTERIOR_EPS
+            && p.y < self.max.y - INTERIOR_EPS
+    }
+
+    /// Euclidean distance from `p` to the closed square (0 inside or on it).
+    pub fn distance_to_point(&self, p: &Point) -> f64 {
+        let dx = (self.min.x - p.x).max(0.0).max(p.x - self.max.x);
+        let dy = (self.min.y - p.y).max(0.0).max(p.y - self.max.y);
+        dx.hypot(dy)
+    }
+
+    /// The four corners, counter-clockwise from the bottom-left.
+    pub fn corners(&self) -> [Point; 4] {
+        [
+            self.min,
+            Point::new(self.max.x, self.min.y),
+            self.max,
+            Point::new(self.min.x, self.max.y),
+        ]
+    }
+}
+
+/// Liang-Barsky clipping of the segment a-b to the closed square: the
+/// parameter interval [t0, t1] within [0, 1] that lies in the square, or None
+/// if the segment misses it. A segment that only touches the square gives
+/// t0 == t1.
+pub fn clip(a: &Point, b: &Point, sq: &Square) -> Option<(f64, f64)> {
+    let d: Vector2<f64> = b - a;
+    let mut t0 = 0.0_f64;
+    let mut t1 = 1.0_f64;
+    // Each pair is (p, q) of the inequality p * t <= q.
+    let checks = [
+        (-d.x, a.x - sq.min.x),
+        (d.x, sq.max.x - a.x),
+        (-d.y, a.y - sq.min.y),
+        (d.y, sq.max.y - a.y),
+    ];
+    for (p, q) in checks {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                if r > t1 {
+                    return None;
+                }
+                if r > t0 {
+                    t0 = r;
+                }
+            } else {
+                if r < t0 {
+                    return None;
+                }
+                if r < t1 {
+                    t1 = r;
+                }
+            }
+        }
+    }
+    Some((t0, t1))
+}
+
+/// If the segment a-b crosses the square (meets its open interior), the
+/// length of the piece of the segment inside the closed square; None if it
+/// does not cross. Running along an edge or touching a corner is no crossing.
+pub fn crossing_length(a: &Point, b: &Point, sq: &Square) -> Option<f64> {
+    let (t0, t1) = clip(a, b, sq)?;
+    let d = b - a;
+    let mid = a + d * (0.5 * (t0 + t1));
+    if sq.interior_contains(&mid) {
+        Some((t1 - t0) * d.norm())
+    } else {
+        None
+    }
+}
+
+/// Distance from point `p` to the segment a-b.
+pub fn point_segment_distance(p: &Point, a: &Point, b: &Point) -> f64 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    if len2 == 0.0 {
+        return (p - a).norm();
+    }
+    let t = ((p - a).dot(&d) / len2).clamp(0.0, 1.0);
+    (p - (a + d * t)).norm()
+}
+
+/// Least Euclidean distance between the segment a-b and the closed square:
+/// 0 if they touch, otherwise the least of each segment end to the square and
+/// each square corner to the segment (MODEL.md section 4).
+pub fn segment_square_distance(a: &Point, b: &Point, sq: &Square) -> f64 {
+    if clip(a, b, sq).is_some() {
+        return 0.0;
+    }
+    let mut best = sq.distance_to_point(a).min(sq.distance_to_point(b));
+    for c in sq.corners() {
+        best = best.min(point_segment_distance(&c, a, b));
+    }
+    best
+}
+
+/// The paper's heading term |theta| of eq. 5 for one segment:
+/// |atan(dy / dx)|, pi/2 when dx = 0 and dy != 0, 0 for a zero-length
+/// segment. Written as atan2(|dy|, |dx|), which is the same angle.
+pub fn heading(a: &Point, b: &Point) -> f64 {
+    let dx = (b.x - a.x).abs();
+    let dy = (b.y - a.y).abs();
+    if dx == 0.0 && dy == 0.0 {
+        0.0
+    } else {
+        dy.atan2(dx)
+    }
+}
+
+/// The absolute turning angle in [0, pi] between direction u and then v.
+pub fn turn_angle(u: &Vector2<f64>, v: &Vector2<f64>) -> f64 {
+    let cross = u.x * v.y - u.y * v.x;
+    let dot = u.dot(v);
+    cross.atan2(dot).abs()
+}
+
+/// The cells (col, row) whose closed squares may lie within `margin` of the
+/// segment a-b, clamped to a `width` x `height` grid: every cell within
+/// distance `margin` is visited, and a few more may be. Calls `visit` for each
+/// until it returns false.
+pub fn cells_near_segment(
+    a: &Point,
+    b: &Point,
+    margin: f64,
+    width: usize,
+    height: usize,
+    mut visit: impl FnMut(usize, usize) -> bool,
+) {
+    // A little slack so that cells touching the band exactly are included.
+    let r = margin.max(0.0) + 1e-7;
+    let ylo = a.y.min(b.y) - r;
+    let yhi = a.y.max(b.y) + r;
+    let row_lo = clamp_index(ylo.ceil() - 1.0, height);
+    let row_hi = clamp_index(yhi.floor(), height);
+    let (Some(row_lo), Some(row_hi)) = (row_lo, row_hi) else {
+        return;
+    };
+    let dy = b.y - a.y;
+    for row in row_lo..=row_hi {
+        // The part of the segment whose y is within r of this row's band.
+        let band_lo = row as f64 - r;
+        let band_hi = row as f64 + 1.0 + r;
+        let (t0, t1) = if dy == 0.0 {
+            if a.y < band_lo || a.y > band_hi {
+                continue;
+            }
+            (0.0, 1.0)
+        } else {
+            let ta = (band_lo - a.y) / dy;
+            let tb = (band_hi - a.y) / dy;
+            let (lo, hi) = if ta < tb { (ta, tb) } else { (tb, ta) };
+            let (lo, hi) = (lo.max(0.0), hi.min(1.0));
+            if lo > hi {
+                continue;
+            }
+            (lo, hi)
+        };
+        let xa = a.x + (b.x - a.x) * t0;
+        let xb = a.x + (b.x - a.x) * t1;
+        let xlo = xa.min(xb) - r;
+        let xhi = xa.max(xb) + r;
+        let (Some(col_lo), Some(col_hi)) = (
+            clamp_index(xlo.ceil() - 1.0, width),
+            clamp_index(xhi.floor(), width),
+        ) else {
+            continue;
+        };
+        for col in col_lo..=col_hi {
+            if !visit(col, row) {
+                return;
+            }
+        }
+    }
+}
+
+/// Clamp a (possibly negative or huge) index to 0..n, or None if n == 0.
+fn clamp_index(v: f64, n: usize) -> Option<usize> {
+    if n == 0 || v.is_nan() {
+        return None;
+    }
+    Some(v.clamp(0.0, (n - 1) as f64) as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: f64, y: f64) -> Point {
+        Point::new(x, y)
+    }
+
+    #[test]
+    fn segment_along_an_edge_does_not_cross_but_touches() {
+        let sq = Square::cell(1, 1);
+        assert_eq!(crossing_length(&p(1.0, 0.0), &p(1.0, 3.0), &sq), None);
+        assert_eq!(segment_square_distance(&p(1.0, 0.0), &p(1.0, 3.0), &sq), 0.0);
+        assert_eq!(crossing_length(&p(0.0, 2.0), &p(3.0, 2.0), &sq), None);
+    }
+
+    #[test]
+    fn segment_through_a_shared_corner_of_diagonal_cells_does_not_cross() {
+        // Obstacles (1,0) and (0,1) meet at (1,1); the diagonal passes there.
+        for sq in [Square::cell(1, 0), Square::cell(0, 1)] {
+            assert_eq!(crossing_length(&p(0.5, 0.5), &p(1.5, 1.5), &sq), None);
+            assert_eq!(segment_square_distance(&p(0.5, 0.5), &p(1.5, 1.5), &sq), 0.0);
+        }
+        // The same diagonal does cross the cell it enters.
+        let len = crossing_length(&p(0.5, 0.5), &p(1.5, 1.5), &Square::cell(1, 1)).unwrap();
+        assert!((len - 0.5 * 2f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn vertical_and_horizontal_segments_cross_and_measure() {
+        let sq = Square::cell(2, 2);
+        let len = crossing_length(&p(2.5, 0.5), &p(2.5, 5.5), &sq).unwrap();
+        assert!((len - 1.0).abs() < 1e-12);
+        let len = crossing_length(&p(0.5, 2.25), &p(9.5, 2.25), &sq).unwrap();
+        assert!((len - 1.0).abs() < 1e-12);
+        // Missing by a little: distance is the gap.
+        let d = segment_square_distance(&p(0.5, 3.25), &p(9.5, 3.25), &sq);
+        assert!((d - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zero_length_segments() {
+        let sq = Square::cell(0, 0);
+        // Inside: crosses with zero length.
+        assert_eq!(crossing_length(&p(0.5, 0.5), &p(0.5, 0.5), &sq), Some(0.0));
+        // On an edge: not inside, distance 0.
+        assert_eq!(crossing_length(&p(1.0, 0.5), &p(1.0, 0.5), &sq), None);
+        assert_eq!(segment_square_distance(&p(1.0, 0.5), &p(1.0, 0.5), &sq), 0.0);
+        // Outside: distance to the square.
+        let d = segment_square_distance(&p(2.0, 2.0), &p(2.0, 2.0), &sq);
+        assert!((d - 2f64.sqrt()).abs() < 1e-12);
+        assert_eq!(heading(&p(3.0, 3.0), &p(3.0, 3.0)), 0.0);
+    }
+
+    #[test]
+    fn point_on_an_edge_or_near_it_is_not_inside() {
+        let sq = Square::cell(3, 4);
+        assert!(!sq.interior_contains(&p(3.0, 4.5)));
+        assert!(!sq.interior_contains(&p(3.5, 5.0)));
+        assert!(!sq.interior_contains(&p(3.0 + 1e-10, 4.5)));
+        assert!(sq.interior_contains(&p(3.0 + 1e-8, 4.5)));
+        assert!(sq.interior_contains(&p(3.5, 4.5)));
+    }
+
+    #[test]
+    fn clearance_from_a_corner() {
+        // Segment passing diagonally near the corner (2,2) of cell (2,2).
+        let sq = Square::cell(2, 2);
+        let d = segment_square_distance(&p(0.0, 3.0), &p(3.0, 0.0), &sq);
+        // The line x + y = 3 is at distance 1/sqrt(2) from (2,2).
+        assert!((d - 0.5f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn heading_follows_eq_5() {
+        assert!((heading(&p(0.0, 0.0), &p(0.0, 2.0)) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(heading(&p(0.0, 0.0), &p(2.0, 0.0)), 0.0);
+        assert!((heading(&p(1.0, 1.0), &p(0.0, 2.0)) - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+        assert!((heading(&p(0.0, 0.0), &p(2.0, 1.0)) - 0.5f64.atan()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn near_cells_include_every_cell_within_margin() {
+        let (w, h) = (10, 10);
+        let segs = [
+            (p(0.5, 0.5), p(9.5, 9.5)),
+            (p(0.5, 9.5), p(9.5, 0.5)),
+            (p(3.5, 0.5), p(3.5, 8.5)),
+            (p(0.5, 4.5), p(8.5, 4.5)),
+            (p(2.5, 2.5), p(2.5, 2.5)),
+            (p(1.0, 1.0), p(7.3, 2.2)),
+        ];
+        for (a, b) in segs {
+            for margin in [0.0, 0.5, 1.3] {
+                let mut seen = vec![false; w * h];
+                cells_near_segment(&a, &b, margin, w, h, |c, r| {
+                    seen[r * w + c] = true;
+                    true
+                });
+                for row in 0..h {
+                    for col in 0..w {
+                        let d = segment_square_distance(&a, &b, &Square::cell(col, row));
+                        if d <= margin {
+                            assert!(seen[row * w + col], "{a:?}-{b:?} m={margin}: missed ({col},{row}) at {d}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

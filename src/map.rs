@@ -1,0 +1,532 @@
+//! Grid maps with the paper's numbered cells (MODEL.md sections 1, 2, 7):
+//! obstacles, start, target, objective weights, planner settings and the
+//! events of a dynamic environment; loaded from and saved to TOML.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::Point;
+use crate::objective::Ranking;
+use crate::solver::{GaSettings, PsSettings, PsoSettings};
+
+mod file;
+
+pub use file::{MapError, MapErrorKind};
+
+/// Smallest and largest width or height of a map.
+pub const MIN_SIDE: usize = 2;
+pub const MAX_SIDE: usize = 1024;
+/// Largest number of intermediate waypoints m.
+pub const MAX_WAYPOINTS: usize = 16;
+
+/// A grid square: column from the left, row from the bottom. Its paper
+/// number is `row * width + col + 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Cell {
+    pub col: usize,
+    pub row: usize,
+}
+
+impl Cell {
+    pub fn new(col: usize, row: usize) -> Self {
+        Cell { col, row }
+    }
+}
+
+/// Which smoothness term the objective uses (MODEL.md section 5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Smoothness {
+    /// Sum of |atan(dy/dx)| per segment: what eq. 5 says.
+    #[default]
+    Heading,
+    /// Sum of absolute turning angles: the usual meaning.
+    Turn,
+}
+
+/// How a decision vector decodes into waypoints (MODEL.md section 3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Waypoints snap to cell centres.
+    #[default]
+    Cell,
+    /// Waypoints are the coordinates themselves.
+    Continuous,
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Mode::Cell => "cell",
+            Mode::Continuous => "continuous",
+        })
+    }
+}
+
+impl fmt::Display for Smoothness {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Smoothness::Heading => "heading",
+            Smoothness::Turn => "turn",
+        })
+    }
+}
+
+/// The weights and constants of eq. 1-3 (the `[objective]` table).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Weights {
+    /// Weight of path length.
+    pub alpha: f64,
+    /// Weight of smoothness.
+    pub beta: f64,
+    /// Weight of the safety term.
+    pub gamma: f64,
+    /// The constant C of eq. 2.
+    pub c: f64,
+    /// Safety margin: a clearance below k triggers C.
+    pub k: f64,
+    /// Added to infeasible paths (eq. 3).
+    pub penalty: f64,
+    pub smoothness: Smoothness,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights {
+            alpha: 1.0,
+            beta: 1.0,
+            gamma: 10.0,
+            c: 1.0,
+            k: 0.5,
+            penalty: 1000.0,
+            smoothness: Smoothness::Heading,
+        }
+    }
+}
+
+impl Weights {
+    /// The numeric weights with their names, for validation and display.
+    pub fn named(&self) -> [(&'static str, f64); 6] {
+        [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("gamma", self.gamma),
+            ("c", self.c),
+            ("k", self.k),
+            ("penalty", self.penalty),
+        ]
+    }
+
+    /// The first weight that is negative or not finite.
+    pub fn invalid(&self) -> Option<(&'static str, f64)> {
+        self.named()
+            .into_iter()
+            .find(|(_, v)| !v.is_finite() || *v < 0.0)
+    }
+}
+
+/// The planner settings (the `[planner]` table).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Planner {
+    /// Intermediate waypoints m (the paper's n = m + 2).
+    pub waypoints: usize,
+    pub mode: Mode,
+    /// How solvers rank candidates (MODEL.md section 8).
+    pub ranking: Ranking,
+    /// Pattern search settings (`[planner.ps]`).
+    pub ps: PsSettings,
+    /// Genetic algorithm settings (`[planner.ga]`).
+    pub ga: GaSettings,
+    /// Particle swarm settings (`[planner.pso]`).
+    pub pso: PsoSettings,
+}
+
+impl Default for Planner {
+    fn default() -> Self {
+        Planner {
+            waypoints: 3,
+            mode: Mode::Cell,
+            ranking: Ranking::Guided,
+            ps: PsSettings::default(),
+            ga: GaSettings::default(),
+            pso: PsoSettings::default(),
+        }
+    }
+}
+
+/// One change of a dynamic environment.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Change {
+    /// Obstacle cells `from[i]` move to `to[i]`.
+    Move { from: Vec<Cell>, to: Vec<Cell> },
+    Add(Vec<Cell>),
+    Remove(Vec<Cell>),
+}
+
+/// A change that happens at a replanning step (1, 2, ...).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Event {
+    pub step: u32,
+    pub change: Change,
+}
+
+/// A grid map: cells, obstacles, start, target, and the settings to plan on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Map {
+    pub name: String,
+    pub description: String,
+    width: usize,
+    height: usize,
+    obstacles: Vec<bool>,
+    pub start: Cell,
+    pub target: Cell,
+    pub objective: Weights,
+    pub planner: Planner,
+    pub events: Vec<Event>,
+}
+
+/// The built-in maps, by name: the paper's environments (MODEL.md section 7).
+pub const BUILTIN: [(&str, &str); 3] = [
+    ("initial", include_str!("../maps/initial.toml")),
+    ("modified", include_str!("../maps/modified.toml")),
+    ("ztype", include_str!("../maps/ztype.toml")),
+];
+
+impl Map {
+    /// An empty map with default settings, start bottom-left and target
+    /// top-right. Fails if a side is outside 2..=1024.
+    pub fn new(width: usize, height: usize) -> Result<Self, MapErrorKind> {
+        for side in [width, height] {
+            if !(MIN_SIDE..=MAX_SIDE).contains(&side) {
+                return Err(MapErrorKind::Size { width, height });
+            }
+        }
+        Ok(Map {
+            name: format!("{width} x {height}"),
+            description: String::new(),
+            width,
+            height,
+            obstacles: vec![false; width * height],
+            start: Cell::new(0, 0),
+            target: Cell::new(width - 1, height - 1),
+            objective: Weights::default(),
+            planner: Planner::default(),
+            events: Vec::new(),
+        })
+    }
+
+    /// The built-in map of that name (`initial`, `modified`, `ztype`).
+    pub fn builtin(name: &str) -> Option<Map> {
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name)?;
+        // The built-in files are tested to parse.
+        Map::from_toml(text, Some(Path::new(&format!("{name}.toml")))).ok()
+    }
+
+    /// The paper's initial environment, the default map.
+    pub fn initial() -> Map {
+        Map::builtin("initial").expect("the built-in initial map parses")
+    }
+
+    /// A built-in name or a path to a TOML file.
+    pub fn load_or_builtin(spec: &str) -> Result<Map, MapError> {
+        if let Some(map) = Map::builtin(spec) {
+            return Ok(map);
+        }
+        Map::load(Path::new(spec))
+    }
+
+    /// Parse a map from TOML text; `path` only names the file in errors.
+    pub fn from_toml(text: &str, path: Option<&Path>) -> Result<Map, MapError> {
+        file::parse(text).map_err(|(kind, span)| MapError::new(path, text, span, kind))
+    }
+
+    /// Load a map from a TOML file.
+    pub fn load(path: &Path) -> Result<Map, MapError> {
+        let text = std::fs::read_to_string(path).map_err(|e| MapError {
+            file: Some(path.to_path_buf()),
+            position: None,
+            kind: MapErrorKind::Io(e.to_string()),
+        })?;
+        Map::from_toml(&text, Some(path))
+    }
+
+    /// The map as TOML in the picture form, with all its settings.
+    pub fn to_toml(&self) -> String {
+        file::write(self)
+    }
+
+    /// Save atomically: write a temporary file in the same folder, then
+    /// rename it over `path`. On failure nothing at `path` changes.
+    pub fn save(&self, path: &Path) -> Result<(), MapError> {
+        file::save_atomic(path, &self.to_toml()).map_err(|e| MapError {
+            file: Some(path.to_path_buf()),
+            position: None,
+            kind: MapErrorKind::Io(e.to_string()),
+        })
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.width * self.height
+    }
+
+    /// The paper's cell number: `row * width + col + 1`.
+    pub fn number(&self, cell: Cell) -> usize {
+        cell.row * self.width + cell.col + 1
+    }
+
+    /// The cell with that number, if it is on the map.
+    pub fn cell(&self, number: usize) -> Option<Cell> {
+        (1..=self.cells())
+            .contains(&number)
+            .then(|| self.cell_at(number - 1))
+    }
+
+    /// The cell of index `row * width + col`.
+    pub fn cell_at(&self, index: usize) -> Cell {
+        Cell::new(index % self.width, index / self.width)
+    }
+
+    pub fn contains(&self, cell: Cell) -> bool {
+        cell.col < self.width && cell.row < self.height
+    }
+
+    /// Centre of a cell in world coordinates.
+    pub fn center(&self, cell: Cell) -> Point {
+        Point::new(cell.col as f64 + 0.5, cell.row as f64 + 0.5)
+    }
+
+    /// The cell that contains world point `p` (clamped to the map).
+    pub fn cell_of_point(&self, p: &Point) -> Cell {
+        let col = p.x.floor().clamp(0.0, self.width as f64 - 1.0) as usize;
+        let row = p.y.floor().clamp(0.0, self.height as f64 - 1.0) as usize;
+        Cell::new(col, row)
+    }
+
+    pub fn is_obstacle(&self, cell: Cell) -> bool {
+        self.contains(cell) && self.obstacles[cell.row * self.width + cell.col]
+    }
+
+    /// Free: on the map and not an obstacle.
+    pub fn is_free(&self, cell: Cell) -> bool {
+        self.contains(cell) && !self.obstacles[cell.row * self.width + cell.col]
+    }
+
+    /// Make `cell` an obstacle or free it. Refuses (returns false) to put an
+    /// obstacle on start or target, or off the map.
+    pub fn set_obstacle(&mut self, cell: Cell, obstacle: bool) -> bool {
+        if !self.contains(cell) || (obstacle && (cell == self.start || cell == self.target)) {
+            return false;
+        }
+        self.obstacles[cell.row * self.width + cell.col] = obstacle;
+        true
+    }
+
+    /// Free every cell.
+    pub fn clear_obstacles(&mut self) {
+        self.obstacles.iter_mut().for_each(|o| *o = false);
+    }
+
+    /// The obstacle cells, in cell-number order.
+    pub fn obstacles(&self) -> impl Iterator<Item = Cell> + '_ {
+        self.obstacles
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| **o)
+            .map(|(i, _)| self.cell_at(i))
+    }
+
+    /// The obstacle cell numbers, ascending.
+    pub fn obstacle_numbers(&self) -> Vec<usize> {
+        self.obstacles().map(|c| self.number(c)).collect()
+    }
+
+    /// Move the start to a free cell other than the target.
+    pub fn set_start(&mut self, cell: Cell) -> bool {
+        if !self.is_free(cell) || cell == self.target {
+            return false;
+        }
+        self.start = cell;
+        true
+    }
+
+    /// Move the target to a free cell other than the start.
+    pub fn set_target(&mut self, cell: Cell) -> bool {
+        if !self.is_free(cell) || cell == self.start {
+            return false;
+        }
+        self.target = cell;
+        true
+    }
+
+    /// Apply one change. Fails, leaving the map as it was, if a moved or
+    /// removed cell is not an obstacle, or an obstacle would land off the map
+    /// or on start or target.
+    pub fn apply(&mut self, change: &Change) -> Result<(), MapErrorKind> {
+        let mut next = self.obstacles.clone();
+        let idx = |c: &Cell| c.row * self.width + c.col;
+        let check_free_target = |c: &Cell| -> Result<(), MapErrorKind> {
+            if !self.contains(*c) {
+                return Err(MapErrorKind::EventCell {
+                    cell: None,
+                    what: "lies off the map",
+                });
+            }
+            if *c == self.start || *c == self.target {
+                return Err(MapErrorKind::EventCell {
+                    cell: Some(self.number(*c)),
+                    what: "is the start or the target",
+                });
+            }
+            Ok(())
+        };
+        let check_obstacle = |c: &Cell| -> Result<(), MapErrorKind> {
+            if !self.is_obstacle(*c) {
+                return Err(MapErrorKind::EventCell {
+                    cell: self.contains(*c).then(|| self.number(*c)),
+                    what: "is not an obstacle",
+                });
+            }
+            Ok(())
+        };
+        match change {
+            Change::Move { from, to } => {
+                if from.len() != to.len() {
+                    return Err(MapErrorKind::MoveLengths {
+                        from: from.len(),
+                        to: to.len(),
+                    });
+                }
+                for c in from {
+                    check_obstacle(c)?;
+                    next[idx(c)] = false;
+                }
+                for c in to {
+                    check_free_target(c)?;
+                    next[idx(c)] = true;
+                }
+            }
+            Change::Add(cells) => {
+                for c in cells {
+                    check_free_target(c)?;
+                    next[idx(c)] = true;
+                }
+            }
+            Change::Remove(cells) => {
+                for c in cells {
+                    check_obstacle(c)?;
+                    next[idx(c)] = false;
+                }
+            }
+        }
+        self.obstacles = next;
+        Ok(())
+    }
+
+    /// The last event step (0 when the map is static).
+    pub fn last_step(&self) -> u32 {
+        self.events.iter().map(|e| e.step).max().unwrap_or(0)
+    }
+
+    /// Apply every event of `step`, in order.
+    pub fn apply_step(&mut self, step: u32) -> Result<(), MapErrorKind> {
+        let changes: Vec<Change> = self
+            .events
+            .iter()
+            .filter(|e| e.step == step)
+            .map(|e| e.change.clone())
+            .collect();
+        let before = self.obstacles.clone();
+        for c in &changes {
+            if let Err(e) = self.apply(c) {
+                self.obstacles = before;
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// The map as a picture, top row first: `.` free, `#` obstacle, `S`, `T`,
+    /// one space between cells.
+    pub fn picture(&self) -> String {
+        let mut out = String::with_capacity(self.cells() * 2 + self.height);
+        for row in (0..self.height).rev() {
+            for col in 0..self.width {
+                if col > 0 {
+                    out.push(' ');
+                }
+                out.push(self.glyph(Cell::new(col, row)));
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The picture with each cell's number instead of `.`, right-aligned.
+    pub fn numbered_picture(&self) -> String {
+        let w = self.cells().to_string().len();
+        let mut out = String::new();
+        for row in (0..self.height).rev() {
+            for col in 0..self.width {
+                if col > 0 {
+                    out.push(' ');
+                }
+                let cell = Cell::new(col, row);
+                let text = match self.glyph(cell) {
+                    '.' => self.number(cell).to_string(),
+                    g => g.to_string().repeat(w),
+                };
+                out.push_str(&format!("{text:>w$}"));
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    fn glyph(&self, cell: Cell) -> char {
+        if cell == self.start {
+            'S'
+        } else if cell == self.target {
+            'T'
+        } else if self.is_obstacle(cell) {
+            '#'
+        } else {
+            '.'
+        }
+    }
+
+    /// A file name stem for this map: its name in lower case, letters and
+    /// digits only, words joined by '-'.
+    pub fn file_stem(&self) -> String {
+        let mut s = String::new();
+        for ch in self.name.chars() {
+            if ch.is_ascii_alphanumeric() {
+                s.push(ch.to_ascii_lowercase());
+            } else if !s.ends_with('-') && !s.is_empty() {
+                s.push('-');
+            }
+        }
+        let s = s.trim_end_matches('-').to_string();
+        if s.is_empty() { "map".into() } else { s }
+    }
+}
+
+/// Where a map came from, for titles and saving.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Source {
+    Builtin(String),
+    File(PathBuf),
+}

@@ -1,0 +1,547 @@
+//! The TOML map format (MODEL.md section 2): parsing with positions for
+//! every error, validation, writing in the picture form, atomic saving.
+
+use std::fmt;
+use std::io::Write;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::de::{self, Deserializer, Visitor};
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+use super::{Cell, Change, Event, MAX_SIDE, MAX_WAYPOINTS, MIN_SIDE, Map, Mode, Planner, Weights};
+use crate::objective::Ranking;
+use crate::solver::{GaSettings, PsSettings, PsoSettings};
+
+/// What is wrong with a map, without where.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MapErrorKind {
+    #[error("cannot read or write: {0}")]
+    Io(String),
+    #[error("{0}")]
+    Syntax(String),
+    #[error("width and height must be {MIN_SIDE}..={MAX_SIDE}, got {width} x {height}")]
+    Size { width: usize, height: usize },
+    #[error("cell {number} is off the map (cells are 1..={cells})")]
+    CellOutOfRange { number: i64, cells: usize },
+    #[error("start cell {0} is an obstacle")]
+    StartOnObstacle(usize),
+    #[error("target cell {0} is an obstacle")]
+    TargetOnObstacle(usize),
+    #[error("start and target are the same cell {0}")]
+    StartIsTarget(usize),
+    #[error("both obstacle forms given: use either `obstacles` (with `start` and `target`) or `grid`")]
+    BothObstacleForms,
+    #[error("no obstacles given: add `obstacles = [...]` with `start` and `target`, or a `grid` picture")]
+    NoObstacleForm,
+    #[error("`{0}` is missing (the `obstacles` form needs `start` and `target`)")]
+    Missing(&'static str),
+    #[error("`{0}` cannot be given with `grid`: mark it in the picture with S or T")]
+    StartTargetWithGrid(&'static str),
+    #[error("grid has {found} rows, expected height {expected}")]
+    GridRows { found: usize, expected: usize },
+    #[error("grid row {row} has {found} cells, expected width {expected} (ragged picture)")]
+    RaggedGrid {
+        row: usize,
+        found: usize,
+        expected: usize,
+    },
+    #[error("grid row {row}: unknown character {ch:?} (use . # S T)")]
+    GridChar { row: usize, ch: char },
+    #[error("grid must mark exactly one {ch}, found {count}")]
+    GridMarker { ch: char, count: usize },
+    #[error("weight {name} must be finite and non-negative, got {value}")]
+    Weight { name: &'static str, value: f64 },
+    #[error("waypoints must be 1..={MAX_WAYPOINTS}, got {0}")]
+    Waypoints(i64),
+    #[error("event step must be 1 or more, and steps must not decrease: got {0}")]
+    EventStep(i64),
+    #[error("an event needs exactly one of `move`, `add`, `remove`")]
+    EventChange,
+    #[error("move lists differ in length: {from} from, {to} to")]
+    MoveLengths { from: usize, to: usize },
+    #[error("event cell {} {what}", cell.map_or("?".to_string(), |c| c.to_string()))]
+    EventCell {
+        cell: Option<usize>,
+        what: &'static str,
+    },
+    #[error("planner setting: {0}")]
+    Setting(String),
+}
+
+/// A map error with the file and, where TOML gives one, line and column.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub struct MapError {
+    pub file: Option<PathBuf>,
+    /// 1-based line and column.
+    pub position: Option<(usize, usize)>,
+    pub kind: MapErrorKind,
+}
+
+impl fmt::Display for MapError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(file) = &self.file {
+            write!(f, "{}:", file.display())?;
+            if let Some((line, col)) = self.position {
+                write!(f, "{line}:{col}:")?;
+            }
+            f.write_str(" ")?;
+        } else if let Some((line, col)) = self.position {
+            write!(f, "line {line}, column {col}: ")?;
+        }
+        write!(f, "{}", self.kind)
+    }
+}
+
+impl MapError {
+    pub(super) fn new(
+        file: Option<&Path>,
+        text: &str,
+        span: Option<Range<usize>>,
+        kind: MapErrorKind,
+    ) -> Self {
+        MapError {
+            file: file.map(Path::to_path_buf),
+            position: span.map(|s| line_col(text, s.start)),
+            kind,
+        }
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    let col = before[start..].chars().count() + 1;
+    (line, col)
+}
+
+/// A number that TOML may write as an integer or a float.
+#[derive(Clone, Copy, Debug)]
+struct Number(f64);
+
+impl<'de> Deserialize<'de> for Number {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Number;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Number, E> {
+                Ok(Number(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Number, E> {
+                Ok(Number(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Number, E> {
+                Ok(Number(v as f64))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+type SNum = Option<Spanned<Number>>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMap {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: Option<String>,
+    width: Spanned<i64>,
+    height: Spanned<i64>,
+    obstacles: Option<Spanned<Vec<Spanned<i64>>>>,
+    start: Option<Spanned<i64>>,
+    target: Option<Spanned<i64>>,
+    grid: Option<Spanned<String>>,
+    objective: Option<RawWeights>,
+    planner: Option<RawPlanner>,
+    #[serde(default)]
+    events: Vec<Spanned<RawEvent>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWeights {
+    alpha: SNum,
+    beta: SNum,
+    gamma: SNum,
+    c: SNum,
+    k: SNum,
+    penalty: SNum,
+    smoothness: Option<crate::map::Smoothness>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPlanner {
+    waypoints: Option<Spanned<i64>>,
+    mode: Option<Mode>,
+    ranking: Option<Ranking>,
+    ps: Option<Spanned<PsSettings>>,
+    ga: Option<Spanned<GaSettings>>,
+    pso: Option<Spanned<PsoSettings>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEvent {
+    step: Spanned<i64>,
+    #[serde(rename = "move")]
+    mv: Option<Spanned<RawMove>>,
+    add: Option<Vec<Spanned<i64>>>,
+    remove: Option<Vec<Spanned<i64>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMove {
+    from: Vec<Spanned<i64>>,
+    to: Vec<Spanned<i64>>,
+}
+
+type Failure = (MapErrorKind, Option<Range<usize>>);
+
+fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
+    Some(s.span())
+}
+
+/// Parse and validate map text. On error, the kind and the byte span.
+pub(super) fn parse(text: &str) -> Result<Map, Failure> {
+    let raw: RawMap = toml::from_str(text)
+        .map_err(|e| (MapErrorKind::Syntax(e.message().trim().to_string()), e.span()))?;
+
+    let (w, h) = (*raw.width.get_ref(), *raw.height.get_ref());
+    let side_ok = |v: i64| (MIN_SIDE as i64..=MAX_SIDE as i64).contains(&v);
+    if !side_ok(w) || !side_ok(h) {
+        let span = if side_ok(w) { at(&raw.height) } else { at(&raw.width) };
+        let clamp = |v: i64| v.max(0) as usize;
+        return Err((
+            MapErrorKind::Size {
+                width: clamp(w),
+                height: clamp(h),
+            },
+            span,
+        ));
+    }
+    let mut map = Map::new(w as usize, h as usize).map_err(|k| (k, at(&raw.width)))?;
+    map.name = raw.name.into_inner();
+    map.description = raw.description.unwrap_or_default();
+
+    let cell_of = |map: &Map, n: &Spanned<i64>| -> Result<Cell, Failure> {
+        let v = *n.get_ref();
+        usize::try_from(v)
+            .ok()
+            .and_then(|u| map.cell(u))
+            .ok_or((
+                MapErrorKind::CellOutOfRange {
+                    number: v,
+                    cells: map.cells(),
+                },
+                at(n),
+            ))
+    };
+
+    match (&raw.obstacles, &raw.grid) {
+        (Some(_), Some(g)) => return Err((MapErrorKind::BothObstacleForms, at(g))),
+        (None, None) => return Err((MapErrorKind::NoObstacleForm, None)),
+        (Some(list), None) => {
+            let start = raw.start.as_ref().ok_or((MapErrorKind::Missing("start"), None))?;
+            let target = raw.target.as_ref().ok_or((MapErrorKind::Missing("target"), None))?;
+            for n in list.get_ref() {
+                let c = cell_of(&map, n)?;
+                map.obstacles[c.row * map.width + c.col] = true;
+            }
+            let (s, t) = (cell_of(&map, start)?, cell_of(&map, target)?);
+            if map.is_obstacle(s) {
+                return Err((MapErrorKind::StartOnObstacle(map.number(s)), at(start)));
+            }
+            if map.is_obstacle(t) {
+                return Err((MapErrorKind::TargetOnObstacle(map.number(t)), at(target)));
+            }
+            if s == t {
+                return Err((MapErrorKind::StartIsTarget(map.number(s)), at(target)));
+            }
+            map.start = s;
+            map.target = t;
+        }
+        (None, Some(grid)) => {
+            if let Some(s) = &raw.start {
+                return Err((MapErrorKind::StartTargetWithGrid("start"), at(s)));
+            }
+            if let Some(t) = &raw.target {
+                return Err((MapErrorKind::StartTargetWithGrid("target"), at(t)));
+            }
+            parse_grid(text, grid, &mut map)?;
+        }
+    }
+
+    if let Some(o) = raw.objective {
+        let w = &mut map.objective;
+        let fields: [(&'static str, &SNum, &mut f64); 6] = [
+            ("alpha", &o.alpha, &mut w.alpha),
+            ("beta", &o.beta, &mut w.beta),
+            ("gamma", &o.gamma, &mut w.gamma),
+            ("c", &o.c, &mut w.c),
+            ("k", &o.k, &mut w.k),
+            ("penalty", &o.penalty, &mut w.penalty),
+        ];
+        for (name, raw_value, slot) in fields {
+            if let Some(v) = raw_value {
+                let value = v.get_ref().0;
+                if !value.is_finite() || value < 0.0 {
+                    return Err((MapErrorKind::Weight { name, value }, at(v)));
+                }
+                *slot = value;
+            }
+        }
+        if let Some(s) = o.smoothness {
+            w.smoothness = s;
+        }
+    }
+
+    if let Some(p) = raw.planner {
+        let pl = &mut map.planner;
+        if let Some(m) = &p.waypoints {
+            let v = *m.get_ref();
+            if !(1..=MAX_WAYPOINTS as i64).contains(&v) {
+                return Err((MapErrorKind::Waypoints(v), at(m)));
+            }
+            pl.waypoints = v as usize;
+        }
+        if let Some(mode) = p.mode {
+            pl.mode = mode;
+        }
+        if let Some(r) = p.ranking {
+            pl.ranking = r;
+        }
+        if let Some(s) = p.ps {
+            s.get_ref()
+                .validate()
+                .map_err(|e| (MapErrorKind::Setting(format!("ps: {e}")), at(&s)))?;
+            pl.ps = s.into_inner();
+        }
+        if let Some(s) = p.ga {
+            s.get_ref()
+                .validate()
+                .map_err(|e| (MapErrorKind::Setting(format!("ga: {e}")), at(&s)))?;
+            pl.ga = s.into_inner();
+        }
+        if let Some(s) = p.pso {
+            s.get_ref()
+                .validate()
+                .map_err(|e| (MapErrorKind::Setting(format!("pso: {e}")), at(&s)))?;
+            pl.pso = s.into_inner();
+        }
+    }
+
+    // Events: checked by applying them in order to a copy of the map.
+    let mut sim = map.clone();
+    let mut last_step = 1;
+    for ev in &raw.events {
+        let e = ev.get_ref();
+        let step = *e.step.get_ref();
+        if step < last_step || step > u32::MAX as i64 {
+            return Err((MapErrorKind::EventStep(step), at(&e.step)));
+        }
+        last_step = step;
+        let cells = |list: &[Spanned<i64>]| -> Result<Vec<Cell>, Failure> {
+            list.iter().map(|n| cell_of(&map, n)).collect()
+        };
+        let change = match (&e.mv, &e.add, &e.remove) {
+            (Some(m), None, None) => Change::Move {
+                from: cells(&m.get_ref().from)?,
+                to: cells(&m.get_ref().to)?,
+            },
+            (None, Some(a), None) => Change::Add(cells(a)?),
+            (None, None, Some(r)) => Change::Remove(cells(r)?),
+            _ => return Err((MapErrorKind::EventChange, at(ev))),
+        };
+        sim.apply(&change).map_err(|k| (k, at(ev)))?;
+        map.events.push(Event {
+            step: step as u32,
+            change,
+        });
+    }
+    Ok(map)
+}
+
+/// Read the picture: top row first, `.` `#` `S` `T`, spaces optional.
+fn parse_grid(text: &str, grid: &Spanned<String>, map: &mut Map) -> Result<(), Failure> {
+    let rows: Vec<Vec<char>> = grid
+        .get_ref()
+        .lines()
+        .map(|l| l.chars().filter(|c| !c.is_whitespace()).collect::<Vec<_>>())
+        .filter(|r| !r.is_empty())
+        .collect();
+    let row_span = |i: usize| grid_row_span(text, grid.span(), i).or(Some(grid.span()));
+    if rows.len() != map.height {
+        return Err((
+            MapErrorKind::GridRows {
+                found: rows.len(),
+                expected: map.height,
+            },
+            Some(grid.span()),
+        ));
+    }
+    let (mut starts, mut targets) = (Vec::new(), Vec::new());
+    for (i, r) in rows.iter().enumerate() {
+        if r.len() != map.width {
+            return Err((
+                MapErrorKind::RaggedGrid {
+                    row: i + 1,
+                    found: r.len(),
+                    expected: map.width,
+                },
+                row_span(i),
+            ));
+        }
+        let row = map.height - 1 - i;
+        for (col, ch) in r.iter().enumerate() {
+            let cell = Cell::new(col, row);
+            match ch {
+                '.' => {}
+                '#' => map.obstacles[row * map.width + col] = true,
+                'S' => starts.push(cell),
+                'T' => targets.push(cell),
+                other => {
+                    return Err((MapErrorKind::GridChar { row: i + 1, ch: *other }, row_span(i)));
+                }
+            }
+        }
+    }
+    for (ch, found) in [('S', &starts), ('T', &targets)] {
+        if found.len() != 1 {
+            return Err((
+                MapErrorKind::GridMarker {
+                    ch,
+                    count: found.len(),
+                },
+                Some(grid.span()),
+            ));
+        }
+    }
+    map.start = starts[0];
+    map.target = targets[0];
+    Ok(())
+}
+
+/// The byte span of the i-th non-empty picture row inside the grid value.
+fn grid_row_span(text: &str, span: Range<usize>, i: usize) -> Option<Range<usize>> {
+    let raw = text.get(span.clone())?;
+    let mut offset = span.start;
+    let mut seen = 0;
+    for line in raw.split_inclusive('\n') {
+        let content = line.trim().trim_matches(|c| c == '"' || c == '\'').trim();
+        if !content.is_empty() {
+            if seen == i {
+                let lead = line.len() - line.trim_start().len();
+                return Some(offset + lead..offset + line.len());
+            }
+            seen += 1;
+        }
+        offset += line.len();
+    }
+    None
+}
+
+#[derive(Serialize)]
+struct Tables<'a> {
+    objective: &'a Weights,
+    planner: &'a Planner,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    events: Vec<EventOut>,
+}
+
+#[derive(Serialize)]
+struct EventOut {
+    step: u32,
+    #[serde(rename = "move", skip_serializing_if = "Option::is_none")]
+    mv: Option<MoveOut>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    add: Option<Vec<usize>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    remove: Option<Vec<usize>>,
+}
+
+#[derive(Serialize)]
+struct MoveOut {
+    from: Vec<usize>,
+    to: Vec<usize>,
+}
+
+/// The map as TOML, picture form, every setting written out.
+pub(super) fn write(map: &Map) -> String {
+    let quote = |s: &str| toml::Value::String(s.to_string()).to_string();
+    let mut out = String::new();
+    out.push_str(&format!("name = {}\n", quote(&map.name)));
+    if !map.description.is_empty() {
+        out.push_str(&format!("description = {}\n", quote(&map.description)));
+    }
+    out.push_str(&format!("width = {}\nheight = {}\n", map.width, map.height));
+    out.push_str("grid = \"\"\"\n");
+    out.push_str(&map.picture());
+    out.push_str("\"\"\"\n\n");
+    let numbers = |cells: &[Cell]| cells.iter().map(|c| map.number(*c)).collect::<Vec<_>>();
+    let events = map
+        .events
+        .iter()
+        .map(|e| {
+            let mut out = EventOut {
+                step: e.step,
+                mv: None,
+                add: None,
+                remove: None,
+            };
+            match &e.change {
+                Change::Move { from, to } => {
+                    out.mv = Some(MoveOut {
+                        from: numbers(from),
+                        to: numbers(to),
+                    })
+                }
+                Change::Add(c) => out.add = Some(numbers(c)),
+                Change::Remove(c) => out.remove = Some(numbers(c)),
+            }
+            out
+        })
+        .collect();
+    let tables = Tables {
+        objective: &map.objective,
+        planner: &map.planner,
+        events,
+    };
+    // Serializing plain structs of numbers, strings and lists cannot fail.
+    out.push_str(&toml::to_string(&tables).unwrap_or_default());
+    out
+}
+
+/// Write `contents` to a temporary file beside `path`, flush it to disk,
+/// then rename it over `path`. The temporary file is removed on failure.
+pub(super) fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::other("the path names no file"))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(contents.as_bytes())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}

@@ -1,0 +1,467 @@
+//! The paper's objective (section II.B, eq. 1-5) as fixed by MODEL.md
+//! sections 3-5: decoding of decision vectors, the path's length, smoothness
+//! and safety, the penalty for infeasible paths, and the breakdown that every
+//! report prints.
+
+use std::cmp::Ordering;
+
+use serde::{Deserialize, Serialize, Serializer};
+
+use crate::geometry::{self, Point, Square};
+use crate::map::{Cell, Map, Mode, Smoothness, Weights};
+
+/// How solvers rank candidates (MODEL.md section 8).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Ranking {
+    /// Feasible before infeasible; infeasible ones by how badly they violate,
+    /// then by objective. Never changes which feasible path is best.
+    #[default]
+    Guided,
+    /// The plain objective, as the paper prints it.
+    Literal,
+}
+
+/// What a solver sees of a candidate: the section 5 objective and a measure
+/// of violation, 0 exactly when the path is feasible.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cost {
+    pub objective: f64,
+    /// Length of path inside obstacle cells plus the number of waypoints
+    /// inside obstacles; 0 if and only if the path is feasible.
+    pub violation: f64,
+}
+
+impl Cost {
+    /// A cost with no violation (for problems without constraints).
+    pub fn unconstrained(objective: f64) -> Self {
+        Cost {
+            objective,
+            violation: 0.0,
+        }
+    }
+
+    pub fn feasible(&self) -> bool {
+        self.violation == 0.0
+    }
+
+    /// Total order of candidates under `ranking`; NaN sorts last.
+    pub fn compare(&self, other: &Cost, ranking: Ranking) -> Ordering {
+        match ranking {
+            Ranking::Literal => self.objective.total_cmp(&other.objective),
+            Ranking::Guided => self
+                .violation
+                .total_cmp(&other.violation)
+                .then(self.objective.total_cmp(&other.objective)),
+        }
+    }
+
+    /// True if `self` ranks strictly before `other`.
+    pub fn better(&self, other: &Cost, ranking: Ranking) -> bool {
+        self.compare(other, ranking) == Ordering::Less
+    }
+}
+
+/// A path and every term of its objective (MODEL.md section 5).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Breakdown {
+    pub objective: f64,
+    pub length: f64,
+    pub smoothness: f64,
+    pub safety: f64,
+    /// Least distance from any segment to any obstacle cell; infinite with no
+    /// obstacles (printed as null in JSON).
+    #[serde(serialize_with = "finite_or_null")]
+    pub clearance: f64,
+    pub feasible: bool,
+    /// Every point from start to target.
+    #[serde(serialize_with = "points_as_pairs")]
+    pub points: Vec<Point>,
+    /// Their cell numbers, in cell mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cells: Option<Vec<usize>>,
+}
+
+fn finite_or_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else {
+        s.serialize_none()
+    }
+}
+
+fn points_as_pairs<S: Serializer>(pts: &[Point], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(pts.iter().map(|p| [p.x, p.y]))
+}
+
+/// What one segment contributes, before weighting.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SegmentInfo {
+    pub length: f64,
+    /// |theta| of eq. 5.
+    pub heading: f64,
+    /// Some obstacle cell is closer than k (eq. 2).
+    pub close: bool,
+    /// The segment meets the open interior of an obstacle cell.
+    pub crosses: bool,
+    /// Length of the segment inside the obstacle cells it crosses.
+    pub inside_length: f64,
+}
+
+/// Evaluates paths on one map. Owns a copy of what it needs, so it can move
+/// to another thread, and reuses its buffers so that [`Evaluator::cost`]
+/// does not allocate.
+#[derive(Clone, Debug)]
+pub struct Evaluator {
+    width: usize,
+    height: usize,
+    obstacle: Vec<bool>,
+    any_obstacle: bool,
+    weights: Weights,
+    mode: Mode,
+    waypoints: usize,
+    start: Point,
+    target: Point,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    points: Vec<Point>,
+    /// Cell mode, small maps: segment info between cell centres, filled on
+    /// first use. Index a * cells + b.
+    cache: Vec<Option<SegmentInfo>>,
+}
+
+/// Above this many cells the pair cache (cells^2 entries) is not used.
+const CACHE_MAX_CELLS: usize = 1024;
+
+impl Evaluator {
+    /// An evaluator for `map` with its own weights, mode and waypoint count.
+    pub fn new(map: &Map) -> Self {
+        let (w, h) = (map.width(), map.height());
+        let m = map.planner.waypoints;
+        let mut lower = Vec::with_capacity(2 * m);
+        let mut upper = Vec::with_capacity(2 * m);
+        for _ in 0..m {
+            lower.extend([0.0, 0.0]);
+            upper.extend([w as f64, h as f64]);
+        }
+        let cells = w * h;
+        let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
+            vec![None; cells * cells]
+        } else {
+            Vec::new()
+        };
+        let obstacle: Vec<bool> = (0..cells).map(|i| map.is_obstacle(map.cell_at(i))).collect();
+        Evaluator {
+            width: w,
+            height: h,
+            any_obstacle: obstacle.iter().any(|&o| o),
+            obstacle,
+            weights: map.objective,
+            mode: map.planner.mode,
+            waypoints: m,
+            start: map.center(map.start),
+            target: map.center(map.target),
+            lower,
+            upper,
+            points: Vec::with_capacity(m + 2),
+            cache,
+        }
+    }
+
+    pub fn waypoints(&self) -> usize {
+        self.waypoints
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    pub fn weights(&self) -> &Weights {
+        &self.weights
+    }
+
+    /// Lower bounds of the decision vector (0 for every coordinate).
+    pub fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+
+    /// Upper bounds: width for x, height for y.
+    pub fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// Decode one coordinate pair into a waypoint (MODEL.md section 3).
+    pub fn decode(&self, x: f64, y: f64) -> Point {
+        let (w, h) = (self.width as f64, self.height as f64);
+        // NaN decodes to 0 so that a broken candidate is still a path.
+        let x = if x.is_nan() { 0.0 } else { x };
+        let y = if y.is_nan() { 0.0 } else { y };
+        match self.mode {
+            Mode::Continuous => Point::new(x.clamp(0.0, w), y.clamp(0.0, h)),
+            Mode::Cell => {
+                let col = x.floor().clamp(0.0, w - 1.0);
+                let row = y.floor().clamp(0.0, h - 1.0);
+                Point::new(col + 0.5, row + 0.5)
+            }
+        }
+    }
+
+    /// The cell index (row * width + col) of a cell-mode point.
+    fn index_of(&self, p: &Point) -> usize {
+        let col = (p.x.floor().max(0.0) as usize).min(self.width - 1);
+        let row = (p.y.floor().max(0.0) as usize).min(self.height - 1);
+        row * self.width + col
+    }
+
+    /// Fill the point buffer with start, decoded waypoints, target.
+    fn decode_into_buffer(&mut self, z: &[f64]) {
+        let mut pts = std::mem::take(&mut self.points);
+        pts.clear();
+        pts.push(self.start);
+        for pair in z.chunks_exact(2).take(self.waypoints) {
+            pts.push(self.decode(pair[0], pair[1]));
+        }
+        pts.push(self.target);
+        self.points = pts;
+    }
+
+    /// The path of a decision vector: start, m decoded waypoints, target.
+    pub fn path(&self, z: &[f64]) -> Vec<Point> {
+        let mut pts = Vec::with_capacity(self.waypoints + 2);
+        pts.push(self.start);
+        for pair in z.chunks_exact(2).take(self.waypoints) {
+            pts.push(self.decode(pair[0], pair[1]));
+        }
+        pts.push(self.target);
+        pts
+    }
+
+    /// True if `p` lies in the open interior of an obstacle cell.
+    pub fn inside_obstacle(&self, p: &Point) -> bool {
+        let (w, h) = (self.width as f64, self.height as f64);
+        if !(p.x > 0.0 && p.x < w && p.y > 0.0 && p.y < h) {
+            return false;
+        }
+        let (col, row) = (p.x.floor() as usize, p.y.floor() as usize);
+        self.obstacle[row * self.width + col] && Square::cell(col, row).interior_contains(p)
+    }
+
+    /// Length, heading, safety and crossing of one segment, from the obstacle
+    /// cells near it.
+    pub fn segment_info(&self, a: &Point, b: &Point) -> SegmentInfo {
+        let mut info = SegmentInfo {
+            length: (b - a).norm(),
+            heading: geometry::heading(a, b),
+            ..SegmentInfo::default()
+        };
+        if !self.any_obstacle {
+            return info;
+        }
+        let k = self.weights.k;
+        geometry::cells_near_segment(a, b, k, self.width, self.height, |col, row| {
+            if !self.obstacle[row * self.width + col] {
+                return true;
+            }
+            let sq = Square::cell(col, row);
+            match geometry::clip(a, b, &sq) {
+                Some((t0, t1)) => {
+                    // Touching: distance 0.
+                    if k > 0.0 {
+                        info.close = true;
+                    }
+                    let d = b - a;
+                    let mid = a + d * (0.5 * (t0 + t1));
+                    if sq.interior_contains(&mid) {
+                        info.crosses = true;
+                        info.inside_length += (t1 - t0) * d.norm();
+                    }
+                }
+                None => {
+                    if !info.close && geometry::segment_square_distance(a, b, &sq) < k {
+                        info.close = true;
+                    }
+                }
+            }
+            true
+        });
+        info
+    }
+
+    /// Segment info between the centres of cells with indices `a` and `b`
+    /// (row * width + col), cached in cell mode on small maps.
+    pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
+        let cells = self.width * self.height;
+        if !self.cache.is_empty() {
+            if let Some(info) = self.cache[a * cells + b] {
+                return info;
+            }
+        }
+        let pa = self.index_center(a);
+        let pb = self.index_center(b);
+        let info = self.segment_info(&pa, &pb);
+        if !self.cache.is_empty() {
+            self.cache[a * cells + b] = Some(info);
+        }
+        info
+    }
+
+    fn index_center(&self, i: usize) -> Point {
+        Point::new(
+            (i % self.width) as f64 + 0.5,
+            (i / self.width) as f64 + 0.5,
+        )
+    }
+
+    /// The cost of a decision vector: the section 5 objective and the
+    /// violation used for guided ranking. Does not allocate.
+    pub fn cost(&mut self, z: &[f64]) -> Cost {
+        self.decode_into_buffer(z);
+        let pts = std::mem::take(&mut self.points);
+        let totals = self.totals(&pts);
+        self.points = pts;
+        Cost {
+            objective: self.combine(&totals),
+            violation: totals.violation,
+        }
+    }
+
+    /// The full breakdown of a decision vector.
+    pub fn breakdown(&mut self, z: &[f64]) -> Breakdown {
+        let pts = self.path(z);
+        self.breakdown_of_points(pts)
+    }
+
+    /// The full breakdown of a path given by all its points, start and target
+    /// included (they are taken as given, not decoded).
+    pub fn breakdown_of_points(&mut self, pts: Vec<Point>) -> Breakdown {
+        let totals = self.totals(&pts);
+        let objective = self.combine(&totals);
+        let mut clearance = f64::INFINITY;
+        for seg in pts.windows(2) {
+            for (i, _) in self.obstacle.iter().enumerate().filter(|(_, o)| **o) {
+                let sq = Square::cell(i % self.width, i / self.width);
+                clearance = clearance.min(geometry::segment_square_distance(&seg[0], &seg[1], &sq));
+            }
+        }
+        let cells = (self.mode == Mode::Cell).then(|| {
+            pts.iter()
+                .map(|p| self.index_of(p) + 1)
+                .collect::<Vec<_>>()
+        });
+        Breakdown {
+            objective,
+            length: totals.length,
+            smoothness: totals.smoothness,
+            safety: totals.safety(&self.weights),
+            clearance,
+            feasible: totals.feasible(),
+            points: pts,
+            cells,
+        }
+    }
+
+    fn totals(&mut self, pts: &[Point]) -> Totals {
+        let mut t = Totals::default();
+        for p in &pts[1..pts.len() - 1] {
+            if self.inside_obstacle(p) {
+                t.inside_points += 1;
+            }
+        }
+        let cached = self.mode == Mode::Cell && !self.cache.is_empty();
+        for seg in pts.windows(2) {
+            let info = if cached {
+                let (a, b) = (self.index_of(&seg[0]), self.index_of(&seg[1]));
+                self.cell_segment(a, b)
+            } else {
+                self.segment_info(&seg[0], &seg[1])
+            };
+            t.length += info.length;
+            t.heading += info.heading;
+            t.close |= info.close;
+            t.crosses |= info.crosses;
+            t.inside_length += info.inside_length;
+        }
+        t.smoothness = match self.weights.smoothness {
+            Smoothness::Heading => t.heading,
+            Smoothness::Turn => turn_smoothness(pts),
+        };
+        t.violation = t.inside_length + t.inside_points as f64;
+        if !t.feasible() && t.violation == 0.0 {
+            t.violation = f64::MIN_POSITIVE;
+        }
+        t
+    }
+
+    fn combine(&self, t: &Totals) -> f64 {
+        let w = &self.weights;
+        let mut f = w.alpha * t.length + w.beta * t.smoothness + t.safety(w);
+        if !t.feasible() {
+            f += w.penalty;
+        }
+        f
+    }
+}
+
+/// The "turn" smoothness: sum of absolute turning angles between consecutive
+/// non-zero-length segments.
+pub fn turn_smoothness(pts: &[Point]) -> f64 {
+    let mut total = 0.0;
+    let mut prev: Option<nalgebra::Vector2<f64>> = None;
+    for seg in pts.windows(2) {
+        let d = seg[1] - seg[0];
+        if d.x == 0.0 && d.y == 0.0 {
+            continue;
+        }
+        if let Some(u) = prev {
+            total += geometry::turn_angle(&u, &d);
+        }
+        prev = Some(d);
+    }
+    total
+}
+
+#[derive(Default)]
+struct Totals {
+    length: f64,
+    heading: f64,
+    smoothness: f64,
+    close: bool,
+    crosses: bool,
+    inside_points: usize,
+    inside_length: f64,
+    violation: f64,
+}
+
+impl Totals {
+    fn feasible(&self) -> bool {
+        !self.crosses && self.inside_points == 0
+    }
+
+    fn safety(&self, w: &Weights) -> f64 {
+        if self.close { w.gamma * w.c } else { 0.0 }
+    }
+}
+
+/// A [`crate::solver::Problem`] over a map: the 2m waypoint coordinates.
+impl crate::solver::Problem for Evaluator {
+    fn lower(&self) -> &[f64] {
+        Evaluator::lower(self)
+    }
+    fn upper(&self) -> &[f64] {
+        Evaluator::upper(self)
+    }
+    fn cost(&mut self, z: &[f64]) -> Cost {
+        Evaluator::cost(self, z)
+    }
+}
+
+/// Cell numbers of a cell-mode decision vector's waypoints (for messages).
+pub fn waypoint_cells(map: &Map, z: &[f64]) -> Vec<Cell> {
+    z.chunks_exact(2)
+        .map(|p| {
+            let col = p[0].floor().clamp(0.0, map.width() as f64 - 1.0) as usize;
+            let row = p[1].floor().clamp(0.0, map.height() as f64 - 1.0) as usize;
+            Cell { col, row }
+        })
+        .collect()
+}
