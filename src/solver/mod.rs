@@ -1,9 +1,26 @@
 //! The three solvers of the paper (section III) and the driver that runs them.
 //!
 //! A solver only knows how to take one step over a [`Problem`]; the driver owns
-//! the loop, the budget, the cancel flag and the observer.
+//! the loop, the budget, the cancel flag and the observer (STYLE.md, argmin).
 
-use crate::objective::Cost;
+use std::fmt;
+use std::str::FromStr;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::map::Map;
+use crate::objective::{Breakdown, Cost, Evaluator};
+
+pub mod genetic;
+pub mod pattern_search;
+pub mod swarm;
+
+pub use genetic::GaSettings;
+pub use pattern_search::PsSettings;
+pub use swarm::PsoSettings;
 
 /// What a solver minimizes: a box-bounded decision vector and its [`Cost`].
 ///
@@ -22,10 +39,222 @@ pub trait Problem {
     }
 }
 
-pub mod genetic;
-pub mod pattern_search;
-pub mod swarm;
+/// The paper's three methods.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Algorithm {
+    /// Pattern search (section III.A).
+    Ps,
+    /// Genetic algorithm (section III.B).
+    Ga,
+    /// Particle swarm optimization (section III.C).
+    Pso,
+}
 
-pub use genetic::GaSettings;
-pub use pattern_search::PsSettings;
-pub use swarm::PsoSettings;
+impl Algorithm {
+    pub const ALL: [Algorithm; 3] = [Algorithm::Ps, Algorithm::Ga, Algorithm::Pso];
+
+    /// Short name, as on the command line: `ps`, `ga`, `pso`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Ps => "ps",
+            Algorithm::Ga => "ga",
+            Algorithm::Pso => "pso",
+        }
+    }
+
+    /// Name as in the paper's tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Algorithm::Ps => "Pattern Search",
+            Algorithm::Ga => "Genetic Algorithm",
+            Algorithm::Pso => "Particle Swarm Optimization",
+        }
+    }
+}
+
+impl fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Algorithm::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| format!("unknown algorithm {s:?} (use ps, ga or pso)"))
+    }
+}
+
+/// Why a run stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stop {
+    MaxIterations,
+    MaxEvaluations,
+    MeshTolerance,
+    StepTolerance,
+    FunctionTolerance,
+    Stall,
+    TimeLimit,
+    Cancelled,
+}
+
+impl Stop {
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::MaxIterations => "max-iterations",
+            Stop::MaxEvaluations => "max-evaluations",
+            Stop::MeshTolerance => "mesh-tolerance",
+            Stop::StepTolerance => "step-tolerance",
+            Stop::FunctionTolerance => "function-tolerance",
+            Stop::Stall => "stall",
+            Stop::TimeLimit => "time-limit",
+            Stop::Cancelled => "cancelled",
+        }
+    }
+}
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Limits on one run; `None` leaves the solver's own default.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Budget {
+    pub max_iterations: Option<usize>,
+    pub max_evaluations: Option<usize>,
+    pub time_limit: Option<Duration>,
+}
+
+/// The best objective after one iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TracePoint {
+    pub iteration: usize,
+    pub evaluations: usize,
+    pub best: f64,
+}
+
+/// What a solver is looking at in the current iteration, for animation.
+#[derive(Clone, Copy, Debug)]
+pub enum Candidates<'a> {
+    /// Pattern search: the current point, its poll points and the mesh size.
+    Poll {
+        center: &'a [f64],
+        points: &'a [Vec<f64>],
+        mesh: f64,
+    },
+    /// Genetic algorithm: the decoded population.
+    Population(&'a [Vec<f64>]),
+    /// Particle swarm: positions and velocities.
+    Swarm {
+        positions: &'a [Vec<f64>],
+        velocities: &'a [Vec<f64>],
+    },
+}
+
+/// One iteration as an observer sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Iteration<'a> {
+    pub iteration: usize,
+    pub evaluations: usize,
+    pub best: &'a [f64],
+    pub best_cost: Cost,
+    pub candidates: Candidates<'a>,
+}
+
+/// Sees every iteration of a run, without the solver knowing who watches.
+pub trait Observer {
+    fn observe(&mut self, iteration: &Iteration<'_>);
+}
+
+impl<F: FnMut(&Iteration<'_>)> Observer for F {
+    fn observe(&mut self, iteration: &Iteration<'_>) {
+        self(iteration)
+    }
+}
+
+/// An observer that ignores everything.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn observe(&mut self, _: &Iteration<'_>) {}
+}
+
+/// How to run one solver on a map.
+#[derive(Clone, Debug, Default)]
+pub struct PlanOptions {
+    pub seed: u64,
+    /// A decision vector to start from (replanning after a map change).
+    pub warm_start: Option<Vec<f64>>,
+    /// Overrides of the solver's default limits.
+    pub budget: Budget,
+    /// Set to true from another thread to stop the run within an iteration.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// The result of one run on a map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    pub algorithm: Algorithm,
+    /// Best decision vector found.
+    pub best: Vec<f64>,
+    /// Its section 5 breakdown.
+    pub breakdown: Breakdown,
+    pub iterations: usize,
+    pub evaluations: usize,
+    /// The solver's own run time, measured by the engine.
+    pub elapsed: Duration,
+    pub stop: Stop,
+    /// Best objective after each iteration.
+    pub trace: Vec<TracePoint>,
+}
+
+/// Run `algorithm` on `map` with the map's planner settings.
+///
+/// PLACEHOLDER until the solvers land: evaluates the evenly spaced path on
+/// the start-target segment (or the warm start) and stops.
+pub fn plan(
+    map: &Map,
+    algorithm: Algorithm,
+    options: &PlanOptions,
+    _observer: &mut dyn Observer,
+) -> Run {
+    let mut ev = Evaluator::new(map);
+    let z = options
+        .warm_start
+        .clone()
+        .unwrap_or_else(|| straight_line(map));
+    let breakdown = ev.breakdown(&z);
+    Run {
+        algorithm,
+        trace: vec![TracePoint {
+            iteration: 0,
+            evaluations: 1,
+            best: breakdown.objective,
+        }],
+        best: z,
+        breakdown,
+        iterations: 0,
+        evaluations: 1,
+        elapsed: Duration::ZERO,
+        stop: Stop::MaxIterations,
+    }
+}
+
+/// The m waypoints evenly spaced on the segment from start to target centre.
+pub fn straight_line(map: &Map) -> Vec<f64> {
+    let (a, b) = (map.center(map.start), map.center(map.target));
+    let m = map.planner.waypoints;
+    (1..=m)
+        .flat_map(|i| {
+            let t = i as f64 / (m + 1) as f64;
+            [a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t]
+        })
+        .collect()
+}
