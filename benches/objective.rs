@@ -1,1 +1,56 @@
-fn main(){}
+//! Nanoseconds per objective evaluation on the three paper maps, in cell mode
+//! (with the pair cache warm) and in continuous mode.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use evopath::map::{Map, Mode};
+use evopath::objective::Evaluator;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn vectors(map: &Map, n: usize) -> Vec<Vec<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let (w, h) = (map.width() as f64, map.height() as f64);
+    (0..n)
+        .map(|_| {
+            (0..map.planner.waypoints)
+                .flat_map(|_| [rng.random::<f64>() * w, rng.random::<f64>() * h])
+                .collect()
+        })
+        .collect()
+}
+
+fn objective(c: &mut Criterion) {
+    for name in ["initial", "modified", "ztype"] {
+        for mode in [Mode::Cell, Mode::Continuous] {
+            let mut map = Map::builtin(name).expect("built-in map");
+            map.planner.mode = mode;
+            let zs = vectors(&map, 1024);
+            let mut ev = Evaluator::new(&map);
+            for z in &zs {
+                ev.cost(z);
+            }
+            let mut i = 0;
+            c.bench_function(&format!("cost/{name}/{mode}"), |b| {
+                b.iter(|| {
+                    i = (i + 1) % zs.len();
+                    black_box(ev.cost(black_box(&zs[i])))
+                })
+            });
+        }
+        let map = Map::builtin(name).expect("built-in map");
+        let zs = vectors(&map, 64);
+        let mut ev = Evaluator::new(&map);
+        let mut i = 0;
+        c.bench_function(&format!("breakdown/{name}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % zs.len();
+                black_box(ev.breakdown(black_box(&zs[i])))
+            })
+        });
+    }
+}
+
+criterion_group!(benches, objective);
+criterion_main!(benches);

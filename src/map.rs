@@ -163,7 +163,10 @@ impl Default for Planner {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Change {
     /// Obstacle cells `from[i]` move to `to[i]`.
-    Move { from: Vec<Cell>, to: Vec<Cell> },
+    Move {
+        from: Vec<Cell>,
+        to: Vec<Cell>,
+    },
     Add(Vec<Cell>),
     Remove(Vec<Cell>),
 }
@@ -485,11 +488,11 @@ impl Map {
                     out.push(' ');
                 }
                 let cell = Cell::new(col, row);
-                let text = match self.glyph(cell) {
-                    '.' => self.number(cell).to_string(),
-                    g => g.to_string().repeat(w),
-                };
-                out.push_str(&format!("{text:>w$}"));
+                match self.glyph(cell) {
+                    '.' => out.push_str(&format!("{:>w$}", self.number(cell))),
+                    '#' => out.push_str(&"#".repeat(w)),
+                    g => out.push_str(&format!("{g:>w$}")),
+                }
             }
             out.push('\n');
         }

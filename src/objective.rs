@@ -150,7 +150,9 @@ impl Evaluator {
         } else {
             Vec::new()
         };
-        let obstacle: Vec<bool> = (0..cells).map(|i| map.is_obstacle(map.cell_at(i))).collect();
+        let obstacle: Vec<bool> = (0..cells)
+            .map(|i| map.is_obstacle(map.cell_at(i)))
+            .collect();
         Evaluator {
             width: w,
             height: h,
@@ -291,10 +293,8 @@ impl Evaluator {
     /// (row * width + col), cached in cell mode on small maps.
     pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
         let cells = self.width * self.height;
-        if !self.cache.is_empty() {
-            if let Some(info) = self.cache[a * cells + b] {
-                return info;
-            }
+        if let Some(Some(info)) = self.cache.get(a * cells + b) {
+            return *info;
         }
         let pa = self.index_center(a);
         let pb = self.index_center(b);
@@ -306,10 +306,7 @@ impl Evaluator {
     }
 
     fn index_center(&self, i: usize) -> Point {
-        Point::new(
-            (i % self.width) as f64 + 0.5,
-            (i / self.width) as f64 + 0.5,
-        )
+        Point::new((i % self.width) as f64 + 0.5, (i / self.width) as f64 + 0.5)
     }
 
     /// The cost of a decision vector: the section 5 objective and the
@@ -343,11 +340,8 @@ impl Evaluator {
                 clearance = clearance.min(geometry::segment_square_distance(&seg[0], &seg[1], &sq));
             }
         }
-        let cells = (self.mode == Mode::Cell).then(|| {
-            pts.iter()
-                .map(|p| self.index_of(p) + 1)
-                .collect::<Vec<_>>()
-        });
+        let cells = (self.mode == Mode::Cell)
+            .then(|| pts.iter().map(|p| self.index_of(p) + 1).collect::<Vec<_>>());
         Breakdown {
             objective,
             length: totals.length,

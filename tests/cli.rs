@@ -1,0 +1,189 @@
+//! The command line as a script sees it: JSON shapes, exit codes, messages.
+
+use std::process::{Command, Output};
+
+use evopath::map::Map;
+
+fn evopath(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_evopath"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "failed: {}", stderr(o));
+    serde_json::from_str(&stdout(o)).expect("valid JSON")
+}
+
+/// A bad input: exit 2, one line on stderr that contains `needle`, nothing
+/// on stdout.
+fn assert_refused(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
+    let err = stderr(o);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
+    assert!(o.stdout.is_empty(), "stdout: {}", stdout(o));
+}
+
+#[test]
+fn eval_prints_the_path_keys() {
+    let v = json(&evopath(&[
+        "eval",
+        "--map",
+        "ztype",
+        "--points",
+        "3.5,0.5 7.5,3.5 3.5,6.5 7.5,9.5",
+        "--json",
+    ]));
+    for key in [
+        "objective",
+        "length",
+        "smoothness",
+        "safety",
+        "clearance",
+        "feasible",
+        "points",
+        "cells",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["feasible"], true);
+    assert_eq!(v["points"].as_array().unwrap().len(), 6);
+    assert_eq!(v["points"][0], serde_json::json!([0.5, 0.5]));
+    assert_eq!(v["cells"], serde_json::json!([1, 4, 38, 64, 98, 100]));
+    assert!((v["length"].as_f64().unwrap() - 20.0).abs() < 1e-12);
+}
+
+#[test]
+fn eval_in_continuous_mode_has_no_cells_and_keeps_points() {
+    let v = json(&evopath(&[
+        "eval",
+        "--map",
+        "initial",
+        "--points",
+        "2.25,0.75",
+        "--mode",
+        "continuous",
+        "--json",
+    ]));
+    assert!(v.get("cells").is_none());
+    assert_eq!(v["points"][1], serde_json::json!([2.25, 0.75]));
+}
+
+#[test]
+fn optimum_matches_the_engine() {
+    for name in ["initial", "modified", "ztype"] {
+        let v = json(&evopath(&["optimum", "--map", name, "--json"]));
+        let map = Map::builtin(name).unwrap();
+        let opt = evopath::optimum::exact(&map).unwrap().unwrap();
+        assert_eq!(v["objective"].as_f64().unwrap(), opt.breakdown.objective);
+        assert_eq!(v["feasible"], true);
+        assert_eq!(
+            v["cells"].as_array().unwrap().len(),
+            map.planner.waypoints + 2
+        );
+    }
+    let v = json(&evopath(&[
+        "optimum",
+        "--map",
+        "initial",
+        "--waypoints",
+        "1",
+        "--json",
+    ]));
+    assert_eq!(v["cells"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn optimum_says_when_no_feasible_path_exists() {
+    let dir = std::env::temp_dir().join(format!("evopath-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("walled.toml");
+    std::fs::write(
+        &path,
+        "name = \"walled\"\nwidth = 3\nheight = 3\ngrid = \"\"\"\n. . T\n# # #\nS . .\n\"\"\"\n",
+    )
+    .unwrap();
+    let v = json(&evopath(&[
+        "optimum",
+        "--map",
+        path.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(v["feasible"], false);
+    assert!(v["message"].as_str().unwrap().contains("no feasible path"));
+    let o = evopath(&["optimum", "--map", path.to_str().unwrap()]);
+    assert!(stdout(&o).contains("no feasible path"));
+}
+
+#[test]
+fn show_prints_the_picture_and_numbers() {
+    let o = evopath(&["show", "--map", "initial"]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    assert!(text.contains(&Map::initial().picture()));
+    let o = evopath(&["show", "--map", "initial", "--numbers"]);
+    let text = stdout(&o);
+    assert!(text.lines().nth(1).unwrap().trim_start().starts_with("91"));
+    assert!(text.contains("###"));
+}
+
+#[test]
+fn bad_input_is_refused_with_one_line_and_exit_2() {
+    let dir = std::env::temp_dir().join(format!("evopath-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let broken = dir.join("broken.toml");
+    std::fs::write(
+        &broken,
+        "name = \"b\"\nwidth = 3\nheight = 3\nobstacles = [5]\nstart = 5\ntarget = 9\n",
+    )
+    .unwrap();
+    let b = broken.to_str().unwrap();
+    assert_refused(
+        &evopath(&["show", "--map", b]),
+        "broken.toml:5:9: start cell 5 is an obstacle",
+    );
+    assert_refused(
+        &evopath(&["optimum", "--map", b]),
+        "start cell 5 is an obstacle",
+    );
+    assert_refused(
+        &evopath(&["show", "--map", "nosuch"]),
+        "built-in maps: initial, modified, ztype",
+    );
+    assert_refused(
+        &evopath(&["eval", "--points", "1,nan"]),
+        "not a finite point",
+    );
+    assert_refused(&evopath(&["eval", "--points", "1;2"]), "item 1");
+    assert_refused(&evopath(&["eval", "--points", "11,2"]), "off the map");
+    assert_refused(&evopath(&["eval", "--points", ""]), "give 1..=16 waypoints");
+    assert_refused(
+        &evopath(&["optimum", "--waypoints", "0"]),
+        "--waypoints must be 1..=16",
+    );
+    assert_refused(
+        &evopath(&["optimum", "--map", "initial", "--waypoints", "17"]),
+        "--waypoints",
+    );
+    let cont = dir.join("cont.toml");
+    std::fs::write(
+        &cont,
+        "name = \"c\"\nwidth = 3\nheight = 3\nobstacles = []\nstart = 1\ntarget = 9\n[planner]\nmode = \"continuous\"\n",
+    )
+    .unwrap();
+    assert_refused(
+        &evopath(&["optimum", "--map", cont.to_str().unwrap()]),
+        "cell mode only",
+    );
+}

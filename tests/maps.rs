@@ -1,0 +1,366 @@
+//! Map files: the built-in environments, round trips, events, atomic saving,
+//! and every bad-input class of MODEL.md section 2.
+
+use std::path::Path;
+
+use evopath::map::{Cell, Change, Map, MapErrorKind, Mode, Smoothness};
+
+fn parse(text: &str) -> Result<Map, evopath::map::MapError> {
+    Map::from_toml(text, Some(Path::new("bad.toml")))
+}
+
+#[test]
+fn builtin_maps_match_model_section_7() {
+    let initial = Map::builtin("initial").unwrap();
+    assert_eq!((initial.width(), initial.height()), (10, 10));
+    assert_eq!(initial.number(initial.start), 1);
+    assert_eq!(initial.number(initial.target), 100);
+    assert_eq!(
+        initial.obstacle_numbers(),
+        vec![12, 13, 19, 29, 34, 35, 44, 45, 62, 66, 67, 72, 76, 77]
+    );
+    assert_eq!(
+        initial.events,
+        vec![evopath::map::Event {
+            step: 1,
+            change: Change::Move {
+                from: vec![Cell::new(1, 6), Cell::new(1, 7)],
+                to: vec![Cell::new(7, 5), Cell::new(7, 6)],
+            },
+        }]
+    );
+    let z = Map::builtin("ztype").unwrap();
+    assert_eq!(z.planner.waypoints, 4);
+    assert_eq!(
+        z.obstacle_numbers(),
+        vec![31, 32, 33, 34, 35, 36, 66, 67, 68, 69, 70]
+    );
+    assert_eq!(Map::builtin("nope"), None);
+}
+
+#[test]
+fn applying_initial_events_gives_modified_obstacles() {
+    let mut map = Map::builtin("initial").unwrap();
+    let modified = Map::builtin("modified").unwrap();
+    assert_ne!(map.obstacle_numbers(), modified.obstacle_numbers());
+    for step in 1..=map.last_step() {
+        map.apply_step(step).unwrap();
+    }
+    assert_eq!(map.obstacle_numbers(), modified.obstacle_numbers());
+    assert_eq!(map.start, modified.start);
+    assert_eq!(map.target, modified.target);
+}
+
+#[test]
+fn built_in_files_on_disk_are_the_embedded_ones() {
+    for (name, text) in evopath::map::BUILTIN {
+        let on_disk = std::fs::read_to_string(format!("maps/{name}.toml")).unwrap();
+        assert_eq!(on_disk, text, "maps/{name}.toml");
+    }
+}
+
+#[test]
+fn save_then_load_gives_the_same_map() {
+    let dir = tempdir("roundtrip");
+    for (name, _) in evopath::map::BUILTIN {
+        let mut map = Map::builtin(name).unwrap();
+        map.objective.gamma = 12.5;
+        map.objective.smoothness = Smoothness::Turn;
+        map.planner.mode = Mode::Continuous;
+        map.description = "a \"quoted\" description\nwith a newline".into();
+        let path = dir.join(format!("{name}.toml"));
+        map.save(&path).unwrap();
+        let back = Map::load(&path).unwrap();
+        assert_eq!(back, map, "{name}");
+    }
+    // The obstacles-list form loads to the same map as its picture.
+    let list =
+        parse("name = \"l\"\nwidth = 3\nheight = 3\nobstacles = [5]\nstart = 1\ntarget = 9\n")
+            .unwrap();
+    let pic =
+        parse("name = \"l\"\nwidth = 3\nheight = 3\ngrid = \"\"\"\n. . T\n. # .\nS . .\n\"\"\"\n")
+            .unwrap();
+    assert_eq!(list, pic);
+    // No temporary files are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn a_failed_save_keeps_the_old_file_and_leaves_no_temporary() {
+    let dir = tempdir("failsave");
+    let map = Map::initial();
+    // Saving onto a path that is a directory fails at the rename.
+    let target = dir.join("occupied.toml");
+    std::fs::create_dir(&target).unwrap();
+    std::fs::write(target.join("keep"), "x").unwrap();
+    let err = map.save(&target).unwrap_err();
+    assert!(err.to_string().contains("occupied.toml"), "{err}");
+    assert!(target.join("keep").exists());
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["occupied.toml".to_string()]);
+    // Saving into a folder that does not exist fails cleanly.
+    assert!(map.save(&dir.join("missing/x.toml")).is_err());
+}
+
+fn tempdir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("evopath-test-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const HEAD: &str = "name = \"m\"\nwidth = 3\nheight = 3\n";
+
+/// Each bad file, the error kind expected, and the line:column it names.
+#[test]
+fn every_bad_input_class_is_refused_with_its_position() {
+    let grid = "grid = \"\"\"\n. . T\n. # .\nS . .\n\"\"\"\n";
+    type Case = (String, fn(&MapErrorKind) -> bool, Option<(usize, usize)>);
+    let cases: Vec<Case> = vec![
+        (
+            format!("{HEAD}{grid}colour = 3\n"),
+            |k| matches!(k, MapErrorKind::Syntax(m) if m.contains("unknown field `colour`")),
+            Some((9, 1)),
+        ),
+        (
+            format!("{HEAD}{grid}[objective]\nalhpa = 1.0\n"),
+            |k| matches!(k, MapErrorKind::Syntax(m) if m.contains("alhpa")),
+            Some((10, 1)),
+        ),
+        (
+            format!("{HEAD}obstacles = [5, 10]\nstart = 1\ntarget = 9\n"),
+            |k| {
+                matches!(
+                    k,
+                    MapErrorKind::CellOutOfRange {
+                        number: 10,
+                        cells: 9
+                    }
+                )
+            },
+            Some((4, 17)),
+        ),
+        (
+            format!("{HEAD}obstacles = [5]\nstart = 0\ntarget = 9\n"),
+            |k| matches!(k, MapErrorKind::CellOutOfRange { number: 0, .. }),
+            Some((5, 9)),
+        ),
+        (
+            format!("{HEAD}obstacles = [5]\nstart = 5\ntarget = 9\n"),
+            |k| matches!(k, MapErrorKind::StartOnObstacle(5)),
+            Some((5, 9)),
+        ),
+        (
+            format!("{HEAD}obstacles = [9]\nstart = 1\ntarget = 9\n"),
+            |k| matches!(k, MapErrorKind::TargetOnObstacle(9)),
+            Some((6, 10)),
+        ),
+        (
+            format!("{HEAD}obstacles = [5]\nstart = 1\ntarget = 1\n"),
+            |k| matches!(k, MapErrorKind::StartIsTarget(1)),
+            Some((6, 10)),
+        ),
+        (
+            format!("{HEAD}obstacles = [5]\n{grid}"),
+            |k| matches!(k, MapErrorKind::BothObstacleForms),
+            Some((5, 8)),
+        ),
+        (
+            HEAD.to_string(),
+            |k| matches!(k, MapErrorKind::NoObstacleForm),
+            None,
+        ),
+        (
+            format!("{HEAD}grid = \"\"\"\n. . T\n. # . .\nS . .\n\"\"\"\n"),
+            |k| {
+                matches!(
+                    k,
+                    MapErrorKind::RaggedGrid {
+                        row: 2,
+                        found: 4,
+                        expected: 3
+                    }
+                )
+            },
+            Some((6, 1)),
+        ),
+        (
+            format!("{HEAD}grid = \"\"\"\n. . T\nS . .\n\"\"\"\n"),
+            |k| {
+                matches!(
+                    k,
+                    MapErrorKind::GridRows {
+                        found: 2,
+                        expected: 3
+                    }
+                )
+            },
+            Some((4, 8)),
+        ),
+        (
+            format!("{HEAD}grid = \"\"\"\n. . T\n. x .\nS . .\n\"\"\"\n"),
+            |k| matches!(k, MapErrorKind::GridChar { row: 2, ch: 'x' }),
+            Some((6, 1)),
+        ),
+        (
+            format!("{HEAD}grid = \"\"\"\n. . T\n. # .\n. . .\n\"\"\"\n"),
+            |k| matches!(k, MapErrorKind::GridMarker { ch: 'S', count: 0 }),
+            Some((4, 8)),
+        ),
+        (
+            format!("{HEAD}{grid}[[events]]\nstep = 1\nmove = {{ from = [4], to = [6] }}\n"),
+            |k| {
+                matches!(
+                    k,
+                    MapErrorKind::EventCell {
+                        cell: Some(4),
+                        what: "is not an obstacle"
+                    }
+                )
+            },
+            Some((9, 1)),
+        ),
+        (
+            format!("{HEAD}{grid}[[events]]\nstep = 1\nmove = {{ from = [5], to = [6, 4] }}\n"),
+            |k| matches!(k, MapErrorKind::MoveLengths { from: 1, to: 2 }),
+            Some((9, 1)),
+        ),
+        (
+            format!("{HEAD}{grid}[[events]]\nstep = 1\nmove = {{ from = [5], to = [1] }}\n"),
+            |k| matches!(k, MapErrorKind::EventCell { cell: Some(1), .. }),
+            Some((9, 1)),
+        ),
+        (
+            format!("{HEAD}{grid}[[events]]\nstep = 0\nadd = [4]\n"),
+            |k| matches!(k, MapErrorKind::EventStep(0)),
+            Some((10, 8)),
+        ),
+        (
+            format!("{HEAD}{grid}[[events]]\nstep = 1\n"),
+            |k| matches!(k, MapErrorKind::EventChange),
+            Some((9, 1)),
+        ),
+        (
+            format!("{HEAD}{grid}[objective]\ngamma = -1.0\n"),
+            |k| matches!(k, MapErrorKind::Weight { name: "gamma", .. }),
+            Some((10, 9)),
+        ),
+        (
+            format!("{HEAD}{grid}[objective]\nalpha = nan\n"),
+            |k| matches!(k, MapErrorKind::Weight { name: "alpha", value } if value.is_nan()),
+            Some((10, 9)),
+        ),
+        (
+            format!("{HEAD}{grid}[objective]\nk = inf\n"),
+            |k| matches!(k, MapErrorKind::Weight { name: "k", .. }),
+            Some((10, 5)),
+        ),
+        (
+            format!("{HEAD}{grid}[planner]\nwaypoints = 0\n"),
+            |k| matches!(k, MapErrorKind::Waypoints(0)),
+            Some((10, 13)),
+        ),
+        (
+            "name = \"m\"\nwidth = 1\nheight = 3\ngrid = \"\"\"\nS\n.\nT\n\"\"\"\n".to_string(),
+            |k| {
+                matches!(
+                    k,
+                    MapErrorKind::Size {
+                        width: 1,
+                        height: 3
+                    }
+                )
+            },
+            Some((2, 9)),
+        ),
+        (
+            format!("{HEAD}grid = \"\"\"\n. . T\n"),
+            |k| matches!(k, MapErrorKind::Syntax(_)),
+            Some((6, 1)),
+        ),
+        (
+            "width = 3\nheight = 3\n".to_string(),
+            |k| matches!(k, MapErrorKind::Syntax(m) if m.contains("missing field `name`")),
+            Some((1, 1)),
+        ),
+    ];
+    for (text, expect, position) in cases {
+        let err = match parse(&text) {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(e) => e,
+        };
+        assert!(expect(&err.kind), "wrong kind {:?} for:\n{text}", err.kind);
+        if let Some(pos) = position {
+            assert_eq!(err.position, Some(pos), "{err} for:\n{text}");
+            assert!(
+                err.to_string()
+                    .starts_with(&format!("bad.toml:{}:{}: ", pos.0, pos.1)),
+                "{err}"
+            );
+        } else {
+            assert!(err.to_string().starts_with("bad.toml: "), "{err}");
+        }
+        assert!(
+            !err.to_string().contains('\n'),
+            "message is one line: {err}"
+        );
+    }
+}
+
+#[test]
+fn missing_file_names_the_file() {
+    let err = Map::load(Path::new("no/such/map.toml")).unwrap_err();
+    assert!(matches!(err.kind, MapErrorKind::Io(_)));
+    assert!(
+        err.to_string().starts_with("no/such/map.toml: cannot read"),
+        "{err}"
+    );
+}
+
+#[test]
+fn integer_weights_are_accepted() {
+    let text = format!(
+        "{HEAD}grid = \"\"\"\n. . T\n. # .\nS . .\n\"\"\"\n[objective]\ngamma = 20\npenalty = 500\n"
+    );
+    let map = parse(&text).unwrap();
+    assert_eq!(map.objective.gamma, 20.0);
+    assert_eq!(map.objective.penalty, 500.0);
+}
+
+#[test]
+fn cell_numbers_follow_the_paper() {
+    let map = Map::new(10, 10).unwrap();
+    assert_eq!(map.number(Cell::new(0, 0)), 1);
+    assert_eq!(map.number(Cell::new(9, 0)), 10);
+    assert_eq!(map.number(Cell::new(9, 9)), 100);
+    assert_eq!(map.cell(62), Some(Cell::new(1, 6)));
+    assert_eq!(map.cell(0), None);
+    assert_eq!(map.cell(101), None);
+}
+
+#[test]
+fn edits_refuse_to_cover_start_or_target() {
+    let mut map = Map::new(4, 4).unwrap();
+    assert!(!map.set_obstacle(map.start, true));
+    assert!(!map.set_obstacle(Cell::new(9, 9), true));
+    assert!(map.set_obstacle(Cell::new(1, 1), true));
+    assert!(!map.set_start(Cell::new(1, 1)));
+    assert!(!map.set_target(map.start));
+    assert!(map.set_target(Cell::new(2, 2)));
+    // A failed event leaves the map as it was.
+    let before = map.clone();
+    let err = map.apply(&Change::Move {
+        from: vec![Cell::new(1, 1), Cell::new(3, 3)],
+        to: vec![Cell::new(0, 1), Cell::new(0, 2)],
+    });
+    assert!(err.is_err());
+    assert_eq!(map, before);
+}

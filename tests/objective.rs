@@ -1,0 +1,243 @@
+//! The objective (MODEL.md sections 3-5): hand-checked values, geometry edge
+//! cases through the whole objective, and properties over random maps.
+
+use evopath::geometry::{Point, Square};
+use evopath::map::{Cell, Map, Mode, Smoothness};
+use evopath::objective::Evaluator;
+use proptest::prelude::*;
+
+fn eval(map: &Map, points: &[(f64, f64)]) -> evopath::objective::Breakdown {
+    let mut map = map.clone();
+    map.planner.waypoints = points.len();
+    let z: Vec<f64> = points.iter().flat_map(|&(x, y)| [x, y]).collect();
+    Evaluator::new(&map).breakdown(&z)
+}
+
+#[test]
+fn ztype_optimum_by_hand() {
+    let map = Map::builtin("ztype").unwrap();
+    let b = eval(&map, &[(3.5, 0.5), (7.5, 3.5), (3.5, 6.5), (7.5, 9.5)]);
+    // Segments of length 3, 5, 5, 5, 2; three of slope 3/4; clearance 0.5 = k.
+    assert!((b.length - 20.0).abs() < 1e-12);
+    assert!((b.smoothness - 3.0 * 0.75f64.atan()).abs() < 1e-12);
+    assert!((b.clearance - 0.5).abs() < 1e-12);
+    assert_eq!(b.safety, 0.0);
+    assert!(b.feasible);
+    assert!((b.objective - (20.0 + 3.0 * 0.75f64.atan())).abs() < 1e-12);
+    assert_eq!(b.cells, Some(vec![1, 4, 38, 64, 98, 100]));
+}
+
+#[test]
+fn infeasible_path_pays_the_penalty_and_safety() {
+    let map = Map::initial();
+    // Straight diagonal: crosses obstacles 34/45 and 67/78 region.
+    let b = eval(&map, &[(5.5, 5.5)]);
+    assert!(!b.feasible);
+    assert_eq!(b.clearance, 0.0);
+    assert_eq!(b.safety, 10.0);
+    let expected = 9.0 * 2f64.sqrt() + 2.0 * std::f64::consts::FRAC_PI_4 + 10.0 + 1000.0;
+    assert!((b.objective - expected).abs() < 1e-9, "{}", b.objective);
+}
+
+#[test]
+fn waypoint_inside_an_obstacle_is_infeasible() {
+    let map = Map::initial();
+    // Cell 45 (col 4, row 4) is an obstacle; its centre is inside it.
+    let b = eval(&map, &[(4.5, 4.5)]);
+    assert!(!b.feasible);
+    // In continuous mode a waypoint on the obstacle's edge is not inside.
+    let mut cont = map.clone();
+    cont.planner.mode = Mode::Continuous;
+    let mut ev = Evaluator::new(&cont);
+    assert!(ev.inside_obstacle(&Point::new(4.5, 4.5)));
+    assert!(!ev.inside_obstacle(&Point::new(5.0, 4.5)));
+    assert!(!ev.inside_obstacle(&Point::new(3.0, 3.0)));
+    let _ = ev.cost(&[4.5, 4.5]);
+}
+
+#[test]
+fn path_along_an_obstacle_edge_is_feasible_but_unsafe() {
+    let mut map = Map::new(4, 3).unwrap();
+    map.set_obstacle(Cell::new(1, 1), true);
+    map.set_obstacle(Cell::new(2, 1), true);
+    map.planner.mode = Mode::Continuous;
+    map.start = Cell::new(0, 0);
+    map.target = Cell::new(3, 0);
+    // Waypoints on the bottom edge of the obstacle row, y = 1.
+    let b = eval(&map, &[(1.0, 1.0), (3.0, 1.0)]);
+    assert!(b.feasible, "running along an edge is no crossing");
+    assert_eq!(b.clearance, 0.0);
+    assert_eq!(b.safety, 10.0);
+}
+
+#[test]
+fn diagonal_through_a_corner_between_two_obstacles_is_feasible() {
+    let mut map = Map::new(3, 3).unwrap();
+    map.set_obstacle(Cell::new(1, 0), true);
+    map.set_obstacle(Cell::new(0, 1), true);
+    map.planner.mode = Mode::Continuous;
+    let b = eval(&map, &[(1.0, 1.0)]);
+    assert!(b.feasible);
+    assert_eq!(b.clearance, 0.0);
+}
+
+#[test]
+fn repeated_waypoints_make_zero_length_segments() {
+    let map = Map::initial();
+    let b = eval(&map, &[(0.5, 0.5), (0.5, 0.5), (3.5, 0.5)]);
+    assert_eq!(b.points[0], b.points[1]);
+    // Two zero-length segments add nothing; the rest is 0.5->3.5 then to target.
+    let direct = eval(&map, &[(3.5, 0.5)]);
+    assert!((b.length - direct.length).abs() < 1e-12);
+    assert!((b.smoothness - direct.smoothness).abs() < 1e-12);
+}
+
+#[test]
+fn turn_smoothness_counts_changes_of_direction() {
+    let mut map = Map::new(10, 10).unwrap();
+    map.objective.smoothness = Smoothness::Turn;
+    // Right along the bottom, then straight up: one right angle.
+    let b = eval(&map, &[(9.5, 0.5)]);
+    assert!((b.smoothness - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    // A straight diagonal through collinear waypoints: no turn at all.
+    let b = eval(&map, &[(3.5, 3.5), (3.5, 3.5), (6.5, 6.5)]);
+    assert!(b.smoothness.abs() < 1e-12);
+    // Heading sums |slope angle|: pi/4 per diagonal segment.
+    map.objective.smoothness = Smoothness::Heading;
+    let b = eval(&map, &[(3.5, 3.5), (6.5, 6.5)]);
+    assert!((b.smoothness - 3.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+}
+
+#[test]
+fn no_obstacles_means_infinite_clearance_and_no_safety_term() {
+    let map = Map::new(5, 5).unwrap();
+    let b = eval(&map, &[(2.5, 2.5)]);
+    assert_eq!(b.clearance, f64::INFINITY);
+    assert_eq!(b.safety, 0.0);
+    let json = serde_json::to_value(&b).unwrap();
+    assert!(json["clearance"].is_null());
+}
+
+/// A random map: sides 2..8, obstacles from a bit pattern, start and target
+/// distinct free cells.
+fn arb_map() -> impl Strategy<Value = Map> {
+    (
+        2usize..8,
+        2usize..8,
+        any::<u64>(),
+        any::<u64>(),
+        0.0f64..1.5,
+        any::<bool>(),
+        any::<bool>(),
+        1usize..4,
+    )
+        .prop_map(|(w, h, bits, pick, k, cont, turn, m)| {
+            let mut map = Map::new(w, h).unwrap();
+            map.start = Cell::new(0, 0);
+            map.target = Cell::new(w - 1, h - 1);
+            for i in 0..map.cells() {
+                if bits >> (i % 64) & 1 == 1 && (i * 7 + 3) % 3 == 0 {
+                    map.set_obstacle(map.cell_at(i), true);
+                }
+            }
+            // Move start somewhere else now and then.
+            let s = map.cell_at((pick as usize) % map.cells());
+            map.set_start(s);
+            map.objective.k = k;
+            map.planner.mode = if cont { Mode::Continuous } else { Mode::Cell };
+            map.objective.smoothness = if turn {
+                Smoothness::Turn
+            } else {
+                Smoothness::Heading
+            };
+            map.planner.waypoints = m;
+            map
+        })
+}
+
+fn arb_case() -> impl Strategy<Value = (Map, Vec<f64>)> {
+    arb_map().prop_flat_map(|map| {
+        let (w, h) = (map.width() as f64, map.height() as f64);
+        let m = map.planner.waypoints;
+        let coords = proptest::collection::vec((0.0..=w, 0.0..=h), m)
+            .prop_map(|v| v.into_iter().flat_map(|(x, y)| [x, y]).collect::<Vec<_>>());
+        (Just(map), coords)
+    })
+}
+
+/// Independent touch test: the segment meets the closed square if their
+/// bounding boxes overlap and the square's corners are not all strictly on
+/// one side of the segment's line.
+fn touches(a: &Point, b: &Point, sq: &Square) -> bool {
+    if a.x.max(b.x) < sq.min.x
+        || a.x.min(b.x) > sq.max.x
+        || a.y.max(b.y) < sq.min.y
+        || a.y.min(b.y) > sq.max.y
+    {
+        return false;
+    }
+    let side = |c: &Point| (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    let s: Vec<f64> = sq.corners().iter().map(side).collect();
+    !(s.iter().all(|v| *v > 0.0) || s.iter().all(|v| *v < 0.0))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, .. ProptestConfig::default() })]
+
+    #[test]
+    fn objective_is_finite_and_non_negative((map, z) in arb_case()) {
+        let mut ev = Evaluator::new(&map);
+        let cost = ev.cost(&z);
+        let b = ev.breakdown(&z);
+        prop_assert!(cost.objective.is_finite() && cost.objective >= 0.0);
+        prop_assert_eq!(cost.objective, b.objective);
+        prop_assert_eq!(cost.feasible(), b.feasible);
+        prop_assert!(cost.violation >= 0.0);
+        for v in [b.length, b.smoothness, b.safety] {
+            prop_assert!(v.is_finite() && v >= 0.0);
+        }
+    }
+
+    #[test]
+    fn reversing_the_path_changes_no_term((map, z) in arb_case()) {
+        let mut rev = map.clone();
+        std::mem::swap(&mut rev.start, &mut rev.target);
+        let zr: Vec<f64> = z.chunks(2).rev().flat_map(|p| [p[0], p[1]]).collect();
+        let a = Evaluator::new(&map).breakdown(&z);
+        let b = Evaluator::new(&rev).breakdown(&zr);
+        prop_assert!((a.objective - b.objective).abs() < 1e-9);
+        prop_assert!((a.length - b.length).abs() < 1e-9);
+        prop_assert!((a.smoothness - b.smoothness).abs() < 1e-9);
+        prop_assert_eq!(a.safety, b.safety);
+        prop_assert_eq!(a.feasible, b.feasible);
+        prop_assert!(a.clearance == b.clearance || (a.clearance - b.clearance).abs() < 1e-9);
+    }
+
+    #[test]
+    fn clearance_is_zero_exactly_when_a_segment_touches_an_obstacle((map, z) in arb_case()) {
+        let b = Evaluator::new(&map).breakdown(&z);
+        let touch = b.points.windows(2).any(|s| {
+            map.obstacles().any(|c| touches(&s[0], &s[1], &Square::cell(c.col, c.row)))
+        });
+        prop_assert_eq!(b.clearance == 0.0, touch, "clearance {}", b.clearance);
+    }
+
+    #[test]
+    fn cached_cell_mode_agrees_with_continuous_at_cell_centres((map, z) in arb_case()) {
+        let mut cell = map.clone();
+        cell.planner.mode = Mode::Cell;
+        let centres: Vec<f64> = z.iter().enumerate().map(|(i, v)| {
+            let n = if i % 2 == 0 { map.width() } else { map.height() } as f64;
+            v.floor().clamp(0.0, n - 1.0) + 0.5
+        }).collect();
+        let mut cont = map.clone();
+        cont.planner.mode = Mode::Continuous;
+        let mut ev = Evaluator::new(&cell);
+        // Evaluate twice so the second comes from the pair cache.
+        let first = ev.cost(&z);
+        let second = ev.cost(&z);
+        let direct = Evaluator::new(&cont).cost(&centres);
+        prop_assert_eq!(first, second);
+        prop_assert_eq!(first, direct);
+    }
+}
