@@ -312,6 +312,9 @@ impl Evaluator {
     /// The cost of a decision vector: the section 5 objective and the
     /// violation used for guided ranking. Does not allocate.
     pub fn cost(&mut self, z: &[f64]) -> Cost {
+        if !self.cache.is_empty() && self.weights.smoothness == Smoothness::Heading {
+            return self.cost_cached(z);
+        }
         self.decode_into_buffer(z);
         let pts = std::mem::take(&mut self.points);
         let totals = self.totals(&pts);
@@ -319,6 +322,46 @@ impl Evaluator {
         Cost {
             objective: self.combine(&totals),
             violation: totals.violation,
+        }
+    }
+
+    /// Cell mode with the pair cache and heading smoothness: the same sums
+    /// as [`Evaluator::totals`], in the same order, from cell indices alone.
+    fn cost_cached(&mut self, z: &[f64]) -> Cost {
+        let (w, h) = (self.width as f64, self.height as f64);
+        let cell = |v: f64, n: f64| -> usize {
+            let v = if v.is_nan() { 0.0 } else { v };
+            v.floor().clamp(0.0, n - 1.0) as usize
+        };
+        let mut t = Totals::default();
+        let mut prev = self.index_of(&self.start);
+        let target = self.index_of(&self.target);
+        let mut add = |ev: &mut Self, a: usize, b: usize| {
+            let info = ev.cell_segment(a, b);
+            t.length += info.length;
+            t.heading += info.heading;
+            t.close |= info.close;
+            t.crosses |= info.crosses;
+            t.inside_length += info.inside_length;
+        };
+        for pair in z.chunks_exact(2).take(self.waypoints) {
+            let idx = cell(pair[1], h) * self.width + cell(pair[0], w);
+            if self.obstacle[idx] {
+                // A cell centre is always in its cell's open interior.
+                t.inside_points += 1;
+            }
+            add(self, prev, idx);
+            prev = idx;
+        }
+        add(self, prev, target);
+        t.smoothness = t.heading;
+        t.violation = t.inside_length + t.inside_points as f64;
+        if !t.feasible() && t.violation == 0.0 {
+            t.violation = f64::MIN_POSITIVE;
+        }
+        Cost {
+            objective: self.combine(&t),
+            violation: t.violation,
         }
     }
 
