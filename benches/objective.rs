@@ -52,5 +52,32 @@ fn objective(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, objective);
+/// A large map from the shared benchmark data, where it is present.
+fn large_map(c: &mut Criterion) {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/movingai/Berlin_0_256.map"
+    );
+    let Ok(text) = std::fs::read_to_string(path) else {
+        eprintln!("{path} not found: skipping the large-map benchmark");
+        return;
+    };
+    let Ok(mut map) = evopath::map::movingai::parse_map(&text, "Berlin_0_256") else {
+        return;
+    };
+    for mode in [Mode::Cell, Mode::Continuous] {
+        map.planner.mode = mode;
+        let zs = vectors(&map, 256);
+        let mut ev = Evaluator::new(&map);
+        let mut i = 0;
+        c.bench_function(&format!("cost/berlin-256/{mode}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % zs.len();
+                black_box(ev.cost(black_box(&zs[i])))
+            })
+        });
+    }
+}
+
+criterion_group!(benches, objective, large_map);
 criterion_main!(benches);

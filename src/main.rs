@@ -12,6 +12,7 @@ fn main() {
         Some(Command::Eval(a)) => cli::inspect::eval(a),
         Some(Command::Optimum(a)) => cli::inspect::optimum(a),
         Some(Command::Show(a)) => cli::inspect::show(a),
+        Some(Command::Import(a)) => cli::import::import(a),
         None => default_view(args.map.as_deref().unwrap_or("initial")),
     };
     if let Err(Failure { message, code }) = result {

@@ -12,6 +12,7 @@ use crate::objective::Ranking;
 use crate::solver::{GaSettings, PsSettings, PsoSettings};
 
 mod file;
+pub mod movingai;
 
 pub use file::{MapError, MapErrorKind};
 

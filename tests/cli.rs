@@ -187,3 +187,59 @@ fn bad_input_is_refused_with_one_line_and_exit_2() {
         "cell mode only",
     );
 }
+
+#[test]
+fn import_writes_a_map_that_loads() {
+    let dir = std::env::temp_dir().join(format!("evopath-cli-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = dir.join("tiny.map");
+    std::fs::write(
+        &src,
+        "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n",
+    )
+    .unwrap();
+    let scen = dir.join("tiny.map.scen");
+    std::fs::write(&scen, "version 1\n0\ttiny.map\t4\t3\t0\t2\t3\t0\t3.8\n").unwrap();
+    let out = dir.join("tiny.toml");
+    let o = evopath(&[
+        "import",
+        src.to_str().unwrap(),
+        "--scen",
+        scen.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let map = Map::load(&out).unwrap();
+    assert_eq!(map.obstacle_numbers(), vec![6, 7]);
+    assert_eq!(map.number(map.start), 1);
+    assert_eq!(map.number(map.target), 12);
+    // A broken file names the line; nothing is written.
+    std::fs::write(
+        &src,
+        "type octile\nheight 3\nwidth 4\nmap\n....\n.@@\n....\n",
+    )
+    .unwrap();
+    let out2 = dir.join("never.toml");
+    assert_refused(
+        &evopath(&[
+            "import",
+            src.to_str().unwrap(),
+            "--out",
+            out2.to_str().unwrap(),
+        ]),
+        "tiny.map:6: row has 3 cells",
+    );
+    assert!(!out2.exists());
+    assert_refused(
+        &evopath(&[
+            "import",
+            src.to_str().unwrap(),
+            "--scen",
+            scen.to_str().unwrap(),
+            "--problem",
+            "0",
+        ]),
+        "tiny.map:6",
+    );
+}

@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use evopath::map::{Map, Mode, Smoothness};
 use evopath::objective::Ranking;
 
+pub mod import;
 pub mod inspect;
 
 /// Mobile robot path planning with pattern search, a genetic algorithm and
@@ -32,6 +33,8 @@ pub enum Command {
     Optimum(inspect::OptimumArgs),
     /// Print the map as a picture.
     Show(inspect::ShowArgs),
+    /// Convert a Moving AI benchmark map (.map, optionally a .scen problem) to TOML.
+    Import(import::ImportArgs),
 }
 
 /// The map argument shared by every subcommand.
