@@ -127,7 +127,51 @@ pub struct Evaluator {
     points: Vec<Point>,
     /// Cell mode, small maps: segment info between cell centres, filled on
     /// first use. Index a * cells + b.
-    cache: Vec<Option<SegmentInfo>>,
+    cache: PairCache,
+}
+
+/// Segment info between cell centres, in flat arrays so that a new cache is
+/// a zeroed allocation (pages the search never touches cost nothing).
+#[derive(Clone, Debug, Default)]
+struct PairCache {
+    /// Bit 0: filled; bit 1: close; bit 2: crosses.
+    flags: Vec<u8>,
+    length: Vec<f64>,
+    heading: Vec<f64>,
+    inside_length: Vec<f64>,
+}
+
+impl PairCache {
+    fn new(pairs: usize) -> Self {
+        PairCache {
+            flags: vec![0; pairs],
+            length: vec![0.0; pairs],
+            heading: vec![0.0; pairs],
+            inside_length: vec![0.0; pairs],
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.flags.is_empty()
+    }
+
+    fn get(&self, i: usize) -> Option<SegmentInfo> {
+        let f = *self.flags.get(i)?;
+        (f & 1 == 1).then(|| SegmentInfo {
+            length: self.length[i],
+            heading: self.heading[i],
+            close: f & 2 != 0,
+            crosses: f & 4 != 0,
+            inside_length: self.inside_length[i],
+        })
+    }
+
+    fn set(&mut self, i: usize, info: &SegmentInfo) {
+        self.flags[i] = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
+        self.length[i] = info.length;
+        self.heading[i] = info.heading;
+        self.inside_length[i] = info.inside_length;
+    }
 }
 
 /// Above this many cells the pair cache (cells^2 entries) is not used.
@@ -146,9 +190,9 @@ impl Evaluator {
         }
         let cells = w * h;
         let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
-            vec![None; cells * cells]
+            PairCache::new(cells * cells)
         } else {
-            Vec::new()
+            PairCache::default()
         };
         let obstacle: Vec<bool> = (0..cells)
             .map(|i| map.is_obstacle(map.cell_at(i)))
@@ -293,14 +337,14 @@ impl Evaluator {
     /// (row * width + col), cached in cell mode on small maps.
     pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
         let cells = self.width * self.height;
-        if let Some(Some(info)) = self.cache.get(a * cells + b) {
-            return *info;
+        if let Some(info) = self.cache.get(a * cells + b) {
+            return info;
         }
         let pa = self.index_center(a);
         let pb = self.index_center(b);
         let info = self.segment_info(&pa, &pb);
         if !self.cache.is_empty() {
-            self.cache[a * cells + b] = Some(info);
+            self.cache.set(a * cells + b, &info);
         }
         info
     }

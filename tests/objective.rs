@@ -196,6 +196,10 @@ proptest! {
         for v in [b.length, b.smoothness, b.safety] {
             prop_assert!(v.is_finite() && v >= 0.0);
         }
+        // eq. 2: the safety term is there exactly when clearance < k.
+        let w = map.objective;
+        let expected = if b.clearance < w.k { w.gamma * w.c } else { 0.0 };
+        prop_assert_eq!(b.safety, expected, "clearance {} k {}", b.clearance, w.k);
     }
 
     #[test]
