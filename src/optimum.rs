@@ -5,13 +5,16 @@
 //! and safety (eq. 2) only asks whether *some* segment comes closer than k.
 //! So a layered shortest-path search over states (cell, "some segment so far
 //! is closer than k") finds the exact minimum over all m-tuples of free cells
-//! in O(m * cells^2).
+//! in O(m * cells^2). The turn smoothness (an extension) needs the previous
+//! point too: states (previous cell, cell, flag), O(m * cells^3), small maps.
 
 use crate::map::{Cell, Map, Mode, Smoothness};
 use crate::objective::{Breakdown, Evaluator};
 
 /// Largest map (in cells) the exact search takes: it visits cells^2 segments.
 pub const MAX_CELLS: usize = 1024;
+/// Largest map for the turn smoothness, whose search visits cells^3 steps.
+pub const MAX_CELLS_TURN: usize = 256;
 
 /// The best feasible path in cell mode.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,10 +30,12 @@ pub struct Optimum {
 pub enum OptimumError {
     #[error("the exact optimum is defined in cell mode only (the map's mode is {0})")]
     NotCellMode(Mode),
-    #[error("the exact optimum needs the heading smoothness (eq. 5); this map uses turn")]
-    TurnSmoothness,
     #[error("the exact optimum takes maps of at most {MAX_CELLS} cells; this one has {0}")]
     TooLarge(usize),
+    #[error(
+        "with the turn smoothness the exact optimum takes maps of at most {MAX_CELLS_TURN} cells; this one has {0}"
+    )]
+    TooLargeForTurn(usize),
 }
 
 /// The minimum of the objective over every m-tuple of free cells, among the
@@ -39,11 +44,14 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
     if map.planner.mode != Mode::Cell {
         return Err(OptimumError::NotCellMode(map.planner.mode));
     }
-    if map.objective.smoothness != Smoothness::Heading {
-        return Err(OptimumError::TurnSmoothness);
-    }
     if map.cells() > MAX_CELLS {
         return Err(OptimumError::TooLarge(map.cells()));
+    }
+    if map.objective.smoothness == Smoothness::Turn {
+        if map.cells() > MAX_CELLS_TURN {
+            return Err(OptimumError::TooLargeForTurn(map.cells()));
+        }
+        return Ok(exact_turn(map));
     }
     let mut ev = Evaluator::new(map);
     let w = map.objective;
@@ -119,6 +127,97 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
         z,
         breakdown,
     }))
+}
+
+/// The exact optimum with the turn smoothness: the turn at a point depends
+/// on the previous distinct point too, so the states are (previous distinct
+/// cell, cell, close flag) and the search is O(m * cells^3). A zero-length
+/// segment keeps the state (it turns nothing) but may still be close.
+fn exact_turn(map: &Map) -> Option<Optimum> {
+    let mut ev = Evaluator::new(map);
+    let w = map.objective;
+    let n = map.cells();
+    let m = map.planner.waypoints;
+    let free: Vec<usize> = (0..n).filter(|&i| map.is_free(map.cell_at(i))).collect();
+    let index = |c: Cell| c.row * map.width() + c.col;
+    let (start, target) = (index(map.start), index(map.target));
+    let center = |i: usize| map.center(map.cell_at(i));
+    // State index: (prev * n + cur) * 2 + flag, with prev == n for "none".
+    let states = (n + 1) * n * 2;
+    let key = |prev: usize, cur: usize, flag: usize| (prev * n + cur) * 2 + flag;
+    const NONE: usize = usize::MAX;
+    let mut cost = vec![f64::INFINITY; states];
+    cost[key(n, start, 0)] = 0.0;
+    let mut live = vec![key(n, start, 0)];
+    let mut parents: Vec<Vec<usize>> = Vec::with_capacity(m);
+    // The cost of stepping from state (prev, cur) to cell `next`: the new
+    // state and the added length and turn, or None if the segment crosses.
+    let mut step = |prev: usize, cur: usize, next: usize, flag: usize| {
+        let seg = ev.cell_segment(cur, next);
+        if seg.crosses {
+            return None;
+        }
+        let f = flag | usize::from(seg.close);
+        if next == cur {
+            return Some((key(prev, cur, f), 0.0));
+        }
+        let turn = if prev == n {
+            0.0
+        } else {
+            let u = center(cur) - center(prev);
+            let v = center(next) - center(cur);
+            crate::geometry::turn_angle(&u, &v)
+        };
+        Some((key(cur, next, f), w.alpha * seg.length + w.beta * turn))
+    };
+    for _ in 0..m {
+        let mut next_cost = vec![f64::INFINITY; states];
+        let mut parent = vec![NONE; states];
+        for &s in &live {
+            let (flag, pc) = (s % 2, s / 2);
+            let (prev, cur) = (pc / n, pc % n);
+            for &b in &free {
+                if let Some((t, add)) = step(prev, cur, b, flag) {
+                    let c = cost[s] + add;
+                    if c < next_cost[t] {
+                        next_cost[t] = c;
+                        parent[t] = s;
+                    }
+                }
+            }
+        }
+        live = (0..states).filter(|&t| next_cost[t].is_finite()).collect();
+        cost = next_cost;
+        parents.push(parent);
+    }
+    let mut best: Option<(f64, usize)> = None;
+    for &s in &live {
+        let (flag, pc) = (s % 2, s / 2);
+        let (prev, cur) = (pc / n, pc % n);
+        if let Some((t, add)) = step(prev, cur, target, flag) {
+            let total = cost[s] + add + if t % 2 == 1 { w.gamma * w.c } else { 0.0 };
+            if best.is_none_or(|(b, _)| total < b) {
+                best = Some((total, s));
+            }
+        }
+    }
+    let (_, mut s) = best?;
+    let mut waypoints = vec![Cell::new(0, 0); m];
+    for layer in (0..m).rev() {
+        waypoints[layer] = map.cell_at((s / 2) % n);
+        s = parents[layer][s];
+    }
+    let z: Vec<f64> = waypoints
+        .iter()
+        .flat_map(|c| [c.col as f64 + 0.5, c.row as f64 + 0.5])
+        .collect();
+    let mut ev = Evaluator::new(map);
+    let breakdown = ev.breakdown(&z);
+    Some(Optimum {
+        waypoints,
+        z,
+        breakdown,
+    })
 }
 
 #[cfg(test)]
@@ -218,15 +317,44 @@ mod tests {
     }
 
     #[test]
-    fn refuses_continuous_mode_and_turn() {
+    fn turn_search_agrees_with_brute_force() {
+        let mut compared = 0;
+        for seed in 1..=10 {
+            for m in [1, 2] {
+                let mut map = random_map(100 + seed, 4 + (seed as usize % 2), 4, 0.25);
+                map.planner.waypoints = m;
+                map.objective.smoothness = Smoothness::Turn;
+                map.objective.k = [0.0, 0.5, 0.8][seed as usize % 3];
+                let (bf, bf_feasible) = brute_force(&map);
+                match exact(&map).unwrap() {
+                    Some(opt) => {
+                        assert!(bf_feasible);
+                        assert!(
+                            (opt.breakdown.objective - bf).abs() < 1e-9,
+                            "seed {seed} m {m}: turn search {} vs brute {bf}",
+                            opt.breakdown.objective
+                        );
+                        compared += 1;
+                    }
+                    None => assert!(!bf_feasible),
+                }
+            }
+        }
+        assert!(compared >= 10, "only {compared} maps had a feasible path");
+    }
+
+    #[test]
+    fn refuses_continuous_mode_and_large_maps() {
         let mut map = Map::new(4, 4).unwrap();
         map.planner.mode = Mode::Continuous;
         assert_eq!(
             exact(&map),
             Err(OptimumError::NotCellMode(Mode::Continuous))
         );
-        map.planner.mode = Mode::Cell;
-        map.objective.smoothness = Smoothness::Turn;
-        assert_eq!(exact(&map), Err(OptimumError::TurnSmoothness));
+        let mut big = Map::new(20, 20).unwrap();
+        big.objective.smoothness = Smoothness::Turn;
+        assert_eq!(exact(&big), Err(OptimumError::TooLargeForTurn(400)));
+        let big = Map::new(40, 30).unwrap();
+        assert_eq!(exact(&big), Err(OptimumError::TooLarge(1200)));
     }
 }

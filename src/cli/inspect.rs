@@ -34,6 +34,9 @@ pub struct OptimumArgs {
     /// Number of intermediate waypoints m (default: the map's).
     #[arg(long)]
     pub waypoints: Option<usize>,
+    /// Smoothness term (default: the map's); turn works on maps up to 256 cells.
+    #[arg(long, value_enum)]
+    pub smoothness: Option<SmoothnessArg>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -114,6 +117,9 @@ pub fn optimum(args: &OptimumArgs) -> CliResult {
             )));
         }
         map.planner.waypoints = m;
+    }
+    if let Some(s) = args.smoothness {
+        map.objective.smoothness = s.into();
     }
     let found = optimum::exact(&map).map_err(|e| Failure::input(e.to_string()))?;
     match (found, args.json) {
