@@ -364,3 +364,47 @@ fn edits_refuse_to_cover_start_or_target() {
     assert!(err.is_err());
     assert_eq!(map, before);
 }
+
+mod never_panics {
+    use super::*;
+    use proptest::prelude::*;
+
+    const INITIAL: &str = include_str!("../maps/initial.toml");
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 500, .. ProptestConfig::default() })]
+
+        /// Any text: a map or an error, never a panic; an error is one line.
+        #[test]
+        fn arbitrary_text(text in "\\PC{0,200}") {
+            if let Err(e) = Map::from_toml(&text, Some(Path::new("x.toml"))) {
+                prop_assert!(!e.to_string().contains('\n'));
+            }
+        }
+
+        /// The initial map with a few characters replaced, inserted or deleted.
+        #[test]
+        fn mutated_map(edits in proptest::collection::vec((0usize..2000, 0u8..3, "[ -~\\n#.ST]"), 1..6)) {
+            let mut text: Vec<char> = INITIAL.chars().collect();
+            for (pos, op, s) in edits {
+                let pos = pos % (text.len() + 1);
+                let ch = s.chars().next().unwrap_or('x');
+                match op {
+                    0 if pos < text.len() => text[pos] = ch,
+                    1 => text.insert(pos, ch),
+                    _ if pos < text.len() => { text.remove(pos); }
+                    _ => {}
+                }
+            }
+            let text: String = text.into_iter().collect();
+            match Map::from_toml(&text, Some(Path::new("x.toml"))) {
+                Ok(map) => {
+                    // Whatever loads also saves and loads back the same.
+                    let back = Map::from_toml(&map.to_toml(), None);
+                    prop_assert_eq!(back.as_ref(), Ok(&map));
+                }
+                Err(e) => prop_assert!(!e.to_string().contains('\n')),
+            }
+        }
+    }
+}
