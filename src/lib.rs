@@ -13,3 +13,5 @@ pub mod map;
 pub mod objective;
 pub mod optimum;
 pub mod solver;
+#[cfg(feature = "tui")]
+pub mod tui;

@@ -12,7 +12,8 @@ fn main() {
         Some(Command::Eval(a)) => cli::inspect::eval(a),
         Some(Command::Optimum(a)) => cli::inspect::optimum(a),
         Some(Command::Show(a)) => cli::inspect::show(a),
-        None => default_view(args.map.as_deref().unwrap_or("initial")),
+        Some(Command::Tui(a)) => open(&a.map.map, a.ascii || args.ascii),
+        None => open(args.map.as_deref().unwrap_or("initial"), args.ascii),
     };
     if let Err(Failure { message, code }) = result {
         eprintln!("error: {message}");
@@ -20,14 +21,38 @@ fn main() {
     }
 }
 
-/// Until the TUI lands: show the map and its exact optimum.
-fn default_view(spec: &str) -> cli::CliResult {
+/// The interactive view on a terminal; the printed map and its optimum
+/// when stdout is not a terminal or the TUI is not built in.
+fn open(spec: &str, ascii: bool) -> cli::CliResult {
     let map = cli::load_map(spec)?;
+    #[cfg(feature = "tui")]
+    {
+        use std::io::IsTerminal;
+        if std::io::stdout().is_terminal() {
+            let source = match evopath::map::Map::builtin(spec) {
+                Some(_) => evopath::map::Source::Builtin(spec.to_string()),
+                None => evopath::map::Source::File(spec.into()),
+            };
+            let options = evopath::tui::Options {
+                ascii,
+                color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
+                ..Default::default()
+            };
+            return evopath::tui::run(map, source, options)
+                .map_err(|e| Failure::input(format!("terminal: {e}")));
+        }
+    }
+    let _ = ascii;
+    print_view(&map)
+}
+
+/// The map and its exact optimum, as text.
+fn print_view(map: &evopath::map::Map) -> cli::CliResult {
     print!("{}", map.picture());
-    match evopath::optimum::exact(&map) {
+    match evopath::optimum::exact(map) {
         Ok(Some(opt)) => {
             println!("exact optimum with m = {}:", map.planner.waypoints);
-            print!("{}", cli::inspect::describe(&map, &opt.breakdown));
+            print!("{}", cli::inspect::describe(map, &opt.breakdown));
         }
         Ok(None) => println!("no feasible path"),
         Err(e) => println!("{e}"),

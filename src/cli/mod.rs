@@ -22,6 +22,9 @@ pub struct Cli {
     /// Map to open: a TOML file or a built-in name (initial, modified, ztype).
     #[arg(long, global = false)]
     pub map: Option<String>,
+    /// Draw paths with ASCII characters, for fonts without Braille.
+    #[arg(long)]
+    pub ascii: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -32,6 +35,18 @@ pub enum Command {
     Optimum(inspect::OptimumArgs),
     /// Print the map as a picture.
     Show(inspect::ShowArgs),
+    /// Open the interactive view (the default with no subcommand).
+    Tui(TuiArgs),
+}
+
+/// Arguments of `evopath tui`.
+#[derive(Args, Debug, Clone)]
+pub struct TuiArgs {
+    #[command(flatten)]
+    pub map: MapArg,
+    /// Draw paths with ASCII characters, for fonts without Braille.
+    #[arg(long)]
+    pub ascii: bool,
 }
 
 /// The map argument shared by every subcommand.

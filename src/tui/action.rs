@@ -1,0 +1,65 @@
+//! What the user asked for: the vocabulary between input and app.
+
+use crate::map::Cell;
+
+/// A mouse button that edits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Button {
+    Left,
+    Right,
+}
+
+/// A grid cell under the pointer, and which pane's grid it is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Hit {
+    pub pane: usize,
+    pub cell: Cell,
+}
+
+/// A pointer event on (or off, `at == None`) a grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pointer {
+    Down(Button, Option<Hit>),
+    Drag(Button, Option<Hit>),
+    Up(Button, Option<Hit>),
+}
+
+/// One thing to do, from a key, a click or a drag.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    Nothing,
+    Quit,
+    Help,
+    ToggleOverlay,
+    ToggleNumbers,
+    Animate,
+    PlayEvents,
+    Params,
+    Open,
+    Save,
+    Undo,
+    Redo,
+    Clear,
+    Rerun,
+    SeedDown,
+    SeedUp,
+    Cursor(i8, i8),
+    ToggleObstacle,
+    Carry,
+    PutStart,
+    PutTarget,
+    Pointer(Pointer),
+    /// In a menu or panel: previous / next item, smaller / larger value,
+    /// choose, close.
+    Up,
+    Down,
+    Left,
+    Right,
+    Select,
+    Close,
+    /// In a yes/no question.
+    Answer(bool),
+    /// In a text field.
+    Type(char),
+    Backspace,
+}

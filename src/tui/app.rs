@@ -1,0 +1,664 @@
+//! The TUI's state and `update(Action)`: everything the screen shows, and
+//! every change to it, without a terminal.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc::Sender;
+use std::time::Duration;
+
+use crate::map::{BUILTIN, Cell, Map, Source};
+use crate::objective::Breakdown;
+use crate::solver::{Algorithm, Budget, Run};
+
+mod gesture;
+
+use super::LoopEvent;
+use super::action::Action;
+use super::edit::{self, History, Snapshot};
+use super::input::Focus;
+use super::params::PARAMS;
+use super::theme::Theme;
+use super::ui::layout::Screen;
+use super::worker::{self, Frame, Job, Lane, Outcome, Planned, Worker};
+
+/// How the TUI runs.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Draw lines with ASCII characters instead of Braille.
+    pub ascii: bool,
+    /// Colours (off with NO_COLOR).
+    pub color: bool,
+    /// Plan in threads, or synchronously (tests).
+    pub planner: worker::Mode,
+    /// Show this run time instead of the measured one (reproducible frames).
+    pub fixed_elapsed: Option<Duration>,
+    /// Limits for every run.
+    pub budget: Budget,
+    pub seed: u64,
+    /// Where the map picker looks for `*.toml` and built-in maps are saved.
+    pub maps_dir: PathBuf,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            ascii: false,
+            color: true,
+            planner: worker::Mode::Threads,
+            fixed_elapsed: None,
+            budget: Budget::default(),
+            seed: 1,
+            maps_dir: PathBuf::from("maps"),
+        }
+    }
+}
+
+/// Three panes side by side, or all paths on one grid (the paper's Fig. 10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    Panes,
+    Overlay,
+}
+
+/// A question that waits for `y`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Question {
+    Quit,
+    Open(Source),
+}
+
+/// What is open over the main screen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Modal {
+    None,
+    Help { scroll: u16 },
+    Params { selected: usize },
+    Picker { entries: Vec<Source>, selected: usize },
+    Question(Question),
+    Name { text: String },
+}
+
+/// A pointer gesture in progress.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Drag {
+    /// Painting (or erasing) obstacles; `last` is the previous cell on the grid.
+    Paint {
+        pane: usize,
+        erase: bool,
+        last: Option<Cell>,
+        before: Box<Snapshot>,
+    },
+    /// Moving a connected block, picked up at `anchor`, now over `at`.
+    Block {
+        pane: usize,
+        block: Vec<Cell>,
+        anchor: Cell,
+        at: Option<Cell>,
+    },
+    Start { pane: usize, at: Option<Cell> },
+    Target { pane: usize, at: Option<Cell> },
+}
+
+/// A block picked up with `m`, following the cursor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Carry {
+    pub block: Vec<Cell>,
+    pub anchor: Cell,
+}
+
+/// One solver's latest answer.
+#[derive(Clone, Debug, Default)]
+pub struct Slot {
+    pub run: Option<Run>,
+    pub frames: Vec<Frame>,
+    pub planning: bool,
+    pub error: Option<String>,
+}
+
+/// The exact optimum of the current map.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Optimum {
+    Pending,
+    /// `None`: no feasible path.
+    Ready(Option<Box<Breakdown>>),
+    /// Why it is not defined (continuous mode, turn smoothness, size).
+    NotDefined(String),
+}
+
+pub struct App {
+    pub map: Map,
+    pub source: Source,
+    saved: Map,
+    history: History,
+    /// Event steps applied so far.
+    pub step: u32,
+    pub seed: u64,
+    pub slots: [Slot; 3],
+    pub optimum: Optimum,
+    generation: u64,
+    optimum_generation: u64,
+    optimum_map: Option<Arc<Map>>,
+    worker: Worker,
+    pub view: View,
+    pub numbers: bool,
+    pub cursor: Cell,
+    pub carry: Option<Carry>,
+    pub drag: Option<Drag>,
+    pub modal: Modal,
+    pub status: Option<String>,
+    /// The animation's frame index, while it plays.
+    pub animation: Option<usize>,
+    pub theme: Theme,
+    pub options: Options,
+    /// The layout of the last frame, for input.
+    pub screen: Screen,
+    quit: bool,
+}
+
+/// Pause between animation frames.
+pub const ANIMATION_TICK: Duration = Duration::from_millis(80);
+
+impl App {
+    pub fn new(map: Map, source: Source, options: Options, tx: Sender<LoopEvent>) -> Self {
+        let mut app = App {
+            saved: map.clone(),
+            map,
+            source,
+            history: History::default(),
+            step: 0,
+            seed: options.seed,
+            slots: Default::default(),
+            optimum: Optimum::Pending,
+            generation: 0,
+            optimum_generation: 0,
+            optimum_map: None,
+            worker: Worker::new(options.planner, tx),
+            view: View::Panes,
+            numbers: false,
+            cursor: Cell::new(0, 0),
+            carry: None,
+            drag: None,
+            modal: Modal::None,
+            status: None,
+            animation: None,
+            theme: Theme::new(options.color, options.ascii),
+            options,
+            screen: Screen::default(),
+            quit: false,
+        };
+        app.replan(false);
+        app
+    }
+
+    pub fn should_quit(&self) -> bool {
+        self.quit
+    }
+
+    /// Unsaved changes.
+    pub fn dirty(&self) -> bool {
+        self.map != self.saved
+    }
+
+    pub fn focus(&self) -> Focus {
+        match self.modal {
+            Modal::None => Focus::Main,
+            Modal::Help { .. } => Focus::Help,
+            Modal::Params { .. } => Focus::Params,
+            Modal::Picker { .. } => Focus::Picker,
+            Modal::Question(_) => Focus::Question,
+            Modal::Name { .. } => Focus::Text,
+        }
+    }
+
+    /// The run time to show: the engine's, or the fixed one of the options.
+    pub fn elapsed(&self, run: &Run) -> Duration {
+        self.options.fixed_elapsed.unwrap_or(run.elapsed)
+    }
+
+    /// How long the loop may wait for input before a tick.
+    pub fn tick(&self) -> Option<Duration> {
+        self.animation.map(|_| ANIMATION_TICK)
+    }
+
+    /// Longest recording among the solvers.
+    pub fn frames(&self) -> usize {
+        self.slots.iter().map(|s| s.frames.len()).max().unwrap_or(0)
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            map: self.map.clone(),
+            step: self.step,
+        }
+    }
+
+    fn restore(&mut self, s: Snapshot) {
+        self.map = s.map;
+        self.step = s.step;
+        self.clamp_cursor();
+        self.replan(false);
+    }
+
+    fn clamp_cursor(&mut self) {
+        self.cursor.col = self.cursor.col.min(self.map.width() - 1);
+        self.cursor.row = self.cursor.row.min(self.map.height() - 1);
+    }
+
+    /// Apply an undoable edit; rerun if it changed the map.
+    pub fn edit(&mut self, f: impl FnOnce(&mut Map) -> bool) -> bool {
+        let before = self.snapshot();
+        if f(&mut self.map) && self.map != before.map {
+            self.history.push(before);
+            self.replan(false);
+            true
+        } else {
+            self.map = before.map;
+            false
+        }
+    }
+
+    /// Rerun all solvers on the current map (and the optimum if the map
+    /// changed); `warm` starts each from its previous best.
+    pub fn replan(&mut self, warm: bool) {
+        self.generation += 1;
+        self.animation = None;
+        let map = Arc::new(self.map.clone());
+        let dim = 2 * self.map.planner.waypoints;
+        for (slot, algorithm) in self.slots.iter_mut().zip(Algorithm::ALL) {
+            let warm_start = warm
+                .then(|| slot.run.as_ref().map(|r| r.best.clone()))
+                .flatten()
+                .filter(|b| b.len() == dim);
+            slot.planning = true;
+            self.worker.request(Job {
+                generation: self.generation,
+                lane: Lane::Solver(algorithm),
+                map: map.clone(),
+                seed: self.seed,
+                warm_start,
+                budget: self.options.budget,
+            });
+        }
+        if self.optimum_map.as_deref() != Some(&*map) {
+            self.optimum_generation += 1;
+            self.optimum = Optimum::Pending;
+            self.optimum_map = Some(map.clone());
+            self.worker.request(Job {
+                generation: self.optimum_generation,
+                lane: Lane::Optimum,
+                map,
+                seed: 0,
+                warm_start: None,
+                budget: Budget::default(),
+            });
+        }
+    }
+
+    /// A worker's answer; stale generations are dropped.
+    pub fn planned(&mut self, p: Planned) {
+        match p.lane {
+            Lane::Solver(a) if p.generation == self.generation => {
+                let slot = &mut self.slots[a as usize];
+                slot.planning = false;
+                match p.outcome {
+                    Outcome::Run { run, frames } => {
+                        slot.run = Some(*run);
+                        slot.frames = frames;
+                        slot.error = None;
+                    }
+                    Outcome::Failed(e) => slot.error = Some(e),
+                    Outcome::Optimum(_) => {}
+                }
+            }
+            Lane::Optimum if p.generation == self.optimum_generation => {
+                self.optimum = match p.outcome {
+                    Outcome::Optimum(Ok(o)) => Optimum::Ready(o),
+                    Outcome::Optimum(Err(e)) | Outcome::Failed(e) => Optimum::NotDefined(e),
+                    Outcome::Run { .. } => Optimum::Pending,
+                };
+            }
+            _ => {}
+        }
+    }
+
+    /// Advance the animation; true if the screen changed.
+    pub fn on_tick(&mut self) -> bool {
+        let Some(i) = self.animation else {
+            return false;
+        };
+        if i + 1 >= self.frames() {
+            self.animation = None;
+            self.status = Some("animation done".into());
+        } else {
+            self.animation = Some(i + 1);
+        }
+        true
+    }
+
+    pub fn update(&mut self, action: Action) {
+        if action == Action::Nothing {
+            return;
+        }
+        match self.modal.clone() {
+            Modal::None => self.update_main(action),
+            Modal::Help { scroll } => match action {
+                Action::Up => self.modal = Modal::Help { scroll: scroll.saturating_sub(1) },
+                Action::Down => {
+                    self.modal = Modal::Help {
+                        scroll: scroll.saturating_add(1).min(200),
+                    }
+                }
+                _ => self.modal = Modal::None,
+            },
+            Modal::Params { selected } => self.update_params(action, selected),
+            Modal::Picker { entries, selected } => self.update_picker(action, entries, selected),
+            Modal::Question(q) => {
+                self.modal = Modal::None;
+                match (action, q) {
+                    (Action::Answer(true), Question::Quit) => self.quit = true,
+                    (Action::Answer(true), Question::Open(source)) => self.open(source),
+                    _ => self.status = Some("cancelled".into()),
+                }
+            }
+            Modal::Name { mut text } => match action {
+                Action::Type(c) => {
+                    text.push(c);
+                    self.modal = Modal::Name { text };
+                }
+                Action::Backspace => {
+                    text.pop();
+                    self.modal = Modal::Name { text };
+                }
+                Action::Select => {
+                    self.modal = Modal::None;
+                    let mut path = PathBuf::from(text.trim());
+                    if path.extension().is_none_or(|e| e != "toml") {
+                        path.as_mut_os_string().push(".toml");
+                    }
+                    self.save_to(&path);
+                }
+                Action::Close => {
+                    self.modal = Modal::None;
+                    self.status = Some("not saved".into());
+                }
+                _ => {}
+            },
+        }
+    }
+
+    fn update_main(&mut self, action: Action) {
+        if !matches!(action, Action::Pointer(_)) {
+            self.status = None;
+        }
+        match action {
+            Action::Quit => {
+                if self.carry.take().is_some() {
+                    self.status = Some("block put back".into());
+                } else if self.dirty() {
+                    self.modal = Modal::Question(Question::Quit);
+                } else {
+                    self.quit = true;
+                }
+            }
+            Action::Help => self.modal = Modal::Help { scroll: 0 },
+            Action::ToggleOverlay => {
+                self.view = match self.view {
+                    View::Panes => View::Overlay,
+                    View::Overlay => View::Panes,
+                };
+                self.drag = None;
+            }
+            Action::ToggleNumbers => {
+                self.numbers = !self.numbers;
+                let digits = self.map.cells().to_string().len();
+                let narrow = self.screen.grids.first().is_some_and(|g| usize::from(g.cw) < digits);
+                if self.numbers && narrow {
+                    self.status = Some(format!(
+                        "cell numbers need cells {digits} columns wide: widen the terminal or press v"
+                    ));
+                }
+            }
+            Action::Animate => {
+                if self.animation.take().is_some() {
+                    self.status = Some("animation stopped".into());
+                } else if self.frames() == 0 {
+                    self.status = Some("nothing to animate: no iterations were recorded".into());
+                } else {
+                    self.animation = Some(0);
+                }
+            }
+            Action::PlayEvents => self.play_events(),
+            Action::Params => self.modal = Modal::Params { selected: 0 },
+            Action::Open => {
+                self.modal = Modal::Picker {
+                    entries: picker_entries(&self.options.maps_dir),
+                    selected: 0,
+                }
+            }
+            Action::Save => match &self.source {
+                Source::File(path) => {
+                    let path = path.clone();
+                    self.save_to(&path);
+                }
+                Source::Builtin(_) => {
+                    let dir = self.options.maps_dir.display().to_string();
+                    self.modal = Modal::Name {
+                        text: format!("{dir}/{}.toml", self.map.file_stem()),
+                    };
+                }
+            },
+            Action::Undo => match self.history.undo(self.snapshot()) {
+                Some(s) => self.restore(s),
+                None => self.status = Some("nothing to undo".into()),
+            },
+            Action::Redo => match self.history.redo(self.snapshot()) {
+                Some(s) => self.restore(s),
+                None => self.status = Some("nothing to redo".into()),
+            },
+            Action::Clear => {
+                self.edit(|m| {
+                    m.clear_obstacles();
+                    true
+                });
+            }
+            Action::Rerun => {
+                self.seed = splitmix(self.seed) % 100_000;
+                self.replan(false);
+            }
+            Action::SeedDown => {
+                self.seed = self.seed.saturating_sub(1);
+                self.replan(false);
+            }
+            Action::SeedUp => {
+                self.seed = self.seed.saturating_add(1);
+                self.replan(false);
+            }
+            Action::Cursor(dc, dr) => {
+                if let Some(c) = edit::offset(&self.map, self.cursor, dc.into(), dr.into()) {
+                    self.cursor = c;
+                }
+            }
+            Action::ToggleObstacle => {
+                let c = self.cursor;
+                let wall = !self.map.is_obstacle(c);
+                if !self.edit(|m| m.set_obstacle(c, wall)) {
+                    self.status = Some("start and target stay free".into());
+                }
+            }
+            Action::Carry => self.carry_or_drop(),
+            Action::PutStart => {
+                let c = self.cursor;
+                if !self.edit(|m| m.set_start(c)) && self.map.start != c {
+                    self.status = Some("the start goes on a free cell other than the target".into());
+                }
+            }
+            Action::PutTarget => {
+                let c = self.cursor;
+                if !self.edit(|m| m.set_target(c)) && self.map.target != c {
+                    self.status = Some("the target goes on a free cell other than the start".into());
+                }
+            }
+            Action::Pointer(p) => self.pointer(p),
+            _ => {}
+        }
+    }
+
+    fn carry_or_drop(&mut self) {
+        match self.carry.take() {
+            Some(carry) => {
+                let shift = edit::shift(carry.anchor, self.cursor);
+                match edit::landing(&self.map, &carry.block, shift) {
+                    Some(to) => {
+                        self.edit(|m| {
+                            edit::move_block(m, &carry.block, &to);
+                            true
+                        });
+                    }
+                    None => {
+                        self.status = Some("the block does not fit here".into());
+                        self.carry = Some(carry);
+                    }
+                }
+            }
+            None => {
+                let block = edit::block_at(&self.map, self.cursor);
+                if block.is_empty() {
+                    self.status = Some("no obstacle at the cursor to pick up".into());
+                } else {
+                    self.carry = Some(Carry {
+                        block,
+                        anchor: self.cursor,
+                    });
+                    self.status = Some("carrying: move, then m to drop (Esc puts back)".into());
+                }
+            }
+        }
+    }
+
+    fn play_events(&mut self) {
+        let next = self.step + 1;
+        let last = self.map.last_step();
+        if next > last {
+            self.status = Some(if last == 0 {
+                "this map has no events".into()
+            } else {
+                format!("all {last} event steps played (u undoes)")
+            });
+            return;
+        }
+        let before = self.snapshot();
+        match self.map.apply_step(next) {
+            Ok(()) => {
+                self.step = next;
+                self.history.push(before);
+                self.replan(true);
+                self.status = Some(format!("event step {next} of {last}: replanning from the last paths"));
+            }
+            Err(e) => self.status = Some(format!("event step {next} cannot apply: {e}")),
+        }
+    }
+
+    fn update_params(&mut self, action: Action, selected: usize) {
+        let n = PARAMS.len();
+        let selected = selected.min(n.saturating_sub(1));
+        let mut step = |dir: i32| {
+            if let Some(p) = PARAMS.get(selected) {
+                self.edit(|m| (p.step)(m, dir));
+            }
+        };
+        match action {
+            Action::Up => self.modal = Modal::Params { selected: (selected + n - 1) % n },
+            Action::Down => self.modal = Modal::Params { selected: (selected + 1) % n },
+            Action::Left => step(-1),
+            Action::Right | Action::Select => step(1),
+            Action::Close => self.modal = Modal::None,
+            _ => {}
+        }
+    }
+
+    fn update_picker(&mut self, action: Action, entries: Vec<Source>, selected: usize) {
+        let n = entries.len().max(1);
+        match action {
+            Action::Up => self.modal = Modal::Picker { selected: (selected + n - 1) % n, entries },
+            Action::Down => self.modal = Modal::Picker { selected: (selected + 1) % n, entries },
+            Action::Select => {
+                self.modal = Modal::None;
+                if let Some(source) = entries.get(selected).cloned() {
+                    if self.dirty() {
+                        self.modal = Modal::Question(Question::Open(source));
+                    } else {
+                        self.open(source);
+                    }
+                }
+            }
+            Action::Close => self.modal = Modal::None,
+            _ => {}
+        }
+    }
+
+    /// Open another map, discarding the current one and its history.
+    pub fn open(&mut self, source: Source) {
+        let loaded = match &source {
+            Source::Builtin(name) => {
+                Map::builtin(name).ok_or_else(|| format!("no built-in map {name:?}"))
+            }
+            Source::File(path) => Map::load(path).map_err(|e| e.to_string()),
+        };
+        match loaded {
+            Ok(map) => {
+                self.saved = map.clone();
+                self.map = map;
+                self.source = source;
+                self.history.clear();
+                self.step = 0;
+                self.carry = None;
+                self.drag = None;
+                self.slots = Default::default();
+                self.clamp_cursor();
+                self.replan(false);
+                self.status = Some(format!("opened {}", self.map.name));
+            }
+            Err(e) => self.status = Some(format!("cannot open: {e}")),
+        }
+    }
+
+    fn save_to(&mut self, path: &Path) {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            // A missing folder is created; any other problem is reported by save.
+            let _ = std::fs::create_dir_all(dir);
+        }
+        match self.map.save(path) {
+            Ok(()) => {
+                self.saved = self.map.clone();
+                self.source = Source::File(path.to_path_buf());
+                self.status = Some(format!("saved to {}", path.display()));
+            }
+            Err(e) => self.status = Some(format!("save failed, edits kept: {e}")),
+        }
+    }
+}
+
+/// The built-in maps, then `dir/*.toml` sorted by name.
+pub fn picker_entries(dir: &Path) -> Vec<Source> {
+    let mut entries: Vec<Source> = BUILTIN
+        .iter()
+        .map(|(n, _)| Source::Builtin((*n).to_string()))
+        .collect();
+    if let Ok(read) = std::fs::read_dir(dir) {
+        let mut files: Vec<PathBuf> = read
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        files.sort();
+        entries.extend(files.into_iter().map(Source::File));
+    }
+    entries
+}
+
+/// A well-mixed next seed (SplitMix64), so `r` jumps far.
+fn splitmix(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}

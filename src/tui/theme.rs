@@ -1,0 +1,203 @@
+//! Every colour and glyph of the TUI, in one place (STYLE.md: theme.rs).
+//!
+//! Without colour (NO_COLOR) each element still reads: solvers by glyph,
+//! obstacles by a shade character, the cursor by reversed video.
+
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols::Marker;
+
+use crate::solver::Algorithm;
+
+/// Colours on or off, Braille or ASCII lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Theme {
+    pub color: bool,
+    pub ascii: bool,
+}
+
+impl Theme {
+    pub fn new(color: bool, ascii: bool) -> Self {
+        Theme { color, ascii }
+    }
+
+    fn fg(&self, c: Color) -> Style {
+        if self.color {
+            Style::default().fg(c)
+        } else {
+            Style::default()
+        }
+    }
+
+    /// Each solver's own colour.
+    pub fn solver_color(&self, a: Algorithm) -> Color {
+        if !self.color {
+            return Color::Reset;
+        }
+        match a {
+            Algorithm::Ps => Color::Cyan,
+            Algorithm::Ga => Color::Yellow,
+            Algorithm::Pso => Color::LightMagenta,
+        }
+    }
+
+    pub fn solver(&self, a: Algorithm) -> Style {
+        self.fg(self.solver_color(a))
+    }
+
+    /// Each solver's own glyph, for waypoints (and for lines in ASCII mode).
+    pub fn glyph(&self, a: Algorithm) -> char {
+        match a {
+            Algorithm::Ps => 'o',
+            Algorithm::Ga => 'x',
+            Algorithm::Pso => '+',
+        }
+    }
+
+    /// The canvas marker that draws a solver's path.
+    pub fn marker(&self, a: Algorithm) -> Marker {
+        if self.ascii {
+            Marker::Custom(self.glyph(a))
+        } else {
+            Marker::Braille
+        }
+    }
+
+    /// The marker for animated candidates.
+    pub fn candidate_marker(&self) -> Marker {
+        if self.ascii {
+            Marker::Custom('.')
+        } else {
+            Marker::Dot
+        }
+    }
+
+    /// The character that fills an obstacle cell.
+    pub fn obstacle_fill(&self) -> char {
+        if self.ascii {
+            '#'
+        } else if self.color {
+            ' '
+        } else {
+            '▒'
+        }
+    }
+
+    pub fn obstacle(&self) -> Style {
+        if self.color {
+            Style::default().bg(Color::DarkGray).fg(Color::Gray)
+        } else {
+            Style::default()
+        }
+    }
+
+    /// A block being dragged, where it would land.
+    pub fn ghost(&self) -> Style {
+        if self.color {
+            Style::default().bg(Color::Blue).fg(Color::White)
+        } else {
+            Style::default().add_modifier(Modifier::REVERSED)
+        }
+    }
+
+    pub fn ghost_fill(&self) -> char {
+        if self.ascii { '%' } else { '░' }
+    }
+
+    pub fn free(&self) -> Style {
+        self.fg(Color::DarkGray)
+    }
+
+    pub fn free_fill(&self) -> char {
+        if self.ascii { '.' } else { '·' }
+    }
+
+    pub fn start(&self) -> Style {
+        self.fg(Color::LightGreen).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn target(&self) -> Style {
+        self.fg(Color::LightRed).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn cursor(&self) -> Style {
+        Style::default().add_modifier(Modifier::REVERSED)
+    }
+
+    pub fn number(&self) -> Style {
+        self.fg(Color::DarkGray)
+    }
+
+    pub fn border(&self) -> Style {
+        self.fg(Color::Gray)
+    }
+
+    pub fn title(&self) -> Style {
+        self.fg(Color::White).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn title_bar(&self) -> Style {
+        if self.color {
+            Style::default().bg(Color::Blue).fg(Color::White)
+        } else {
+            Style::default().add_modifier(Modifier::REVERSED)
+        }
+    }
+
+    pub fn status(&self) -> Style {
+        self.fg(Color::LightYellow).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn key(&self) -> Style {
+        self.fg(Color::LightCyan).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn key_text(&self) -> Style {
+        self.fg(Color::Gray)
+    }
+
+    pub fn header(&self) -> Style {
+        self.fg(Color::White).add_modifier(Modifier::BOLD | Modifier::UNDERLINED)
+    }
+
+    /// The best objective and the fastest time.
+    pub fn best(&self) -> Style {
+        self.fg(Color::LightGreen).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn infeasible(&self) -> Style {
+        self.fg(Color::LightRed)
+    }
+
+    pub fn planning(&self) -> Style {
+        self.fg(Color::LightYellow).add_modifier(Modifier::ITALIC)
+    }
+
+    pub fn optimum(&self) -> Style {
+        self.fg(Color::Gray)
+    }
+
+    pub fn selected(&self) -> Style {
+        if self.color {
+            Style::default().bg(Color::Blue).fg(Color::White)
+        } else {
+            Style::default().add_modifier(Modifier::REVERSED)
+        }
+    }
+
+    pub fn dialog(&self) -> Style {
+        self.fg(Color::White)
+    }
+
+    pub fn warning(&self) -> Style {
+        self.fg(Color::LightRed).add_modifier(Modifier::BOLD)
+    }
+
+    /// "planning" mark: an ellipsis, or three dots in ASCII mode.
+    pub fn ellipsis(&self) -> &'static str {
+        if self.ascii { "..." } else { "…" }
+    }
+
+    pub fn best_mark(&self) -> &'static str {
+        "*"
+    }
+}

@@ -1,0 +1,64 @@
+//! The help page: every key and mouse action, from the key table.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
+
+use super::super::keys::{KEYS, MOUSE, PANEL_KEYS};
+use super::super::theme::Theme;
+
+pub struct Help {
+    pub theme: Theme,
+    pub scroll: u16,
+    /// The minimum terminal size for the current map.
+    pub min_size: (u16, u16),
+}
+
+/// The help page's lines.
+pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
+    let row = |k: &str, h: &str| {
+        Line::from(vec![
+            Span::styled(format!("  {k:<12}"), theme.key()),
+            Span::raw(h.to_string()),
+        ])
+    };
+    let mut out = vec![Line::styled("Keys", theme.header())];
+    out.extend(KEYS.iter().map(|b| row(b.keys, b.help)));
+    out.push(Line::raw(""));
+    out.push(Line::styled("In panels and questions", theme.header()));
+    out.extend(PANEL_KEYS.iter().map(|(k, h)| row(k, h)));
+    out.push(Line::raw(""));
+    out.push(Line::styled("Mouse", theme.header()));
+    out.extend(MOUSE.iter().map(|(k, h)| {
+        Line::from(vec![
+            Span::styled(format!("  {k:<22}"), theme.key()),
+            Span::raw(h.to_string()),
+        ])
+    }));
+    out.push(Line::raw(""));
+    out.push(Line::raw(format!(
+        "Minimum terminal: {} x {} for this map. Every edit reruns PS, GA and PSO.",
+        min_size.0, min_size.1
+    )));
+    out
+}
+
+impl Widget for &Help {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        Clear.render(area, buf);
+        let lines = lines(&self.theme, self.min_size);
+        let visible = area.height.saturating_sub(2);
+        let total = u16::try_from(lines.len()).unwrap_or(u16::MAX);
+        let scroll = self.scroll.min(total.saturating_sub(visible));
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .scroll((scroll, 0))
+            .block(
+                Block::bordered()
+                    .border_style(self.theme.border())
+                    .title(" help (↑↓ scroll, any other key closes) "),
+            )
+            .render(area, buf);
+    }
+}

@@ -1,0 +1,143 @@
+//! Drawing: the layout, then one widget a file (STYLE.md).
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+
+use crate::solver::Algorithm;
+
+use super::app::{App, Modal, Question, View};
+
+pub mod chart;
+pub mod dialog;
+pub mod grid;
+pub mod help;
+pub mod keybar;
+pub mod layout;
+pub mod pane;
+pub mod params;
+pub mod picker;
+pub mod readout;
+pub mod title;
+pub mod too_small;
+
+use layout::Screen;
+
+/// A box of at most `w` x `h` centred in `area`.
+fn centred(area: Rect, w: u16, h: u16) -> Rect {
+    let w = w.min(area.width);
+    let h = h.min(area.height);
+    Rect::new(
+        area.x + (area.width - w) / 2,
+        area.y + (area.height - h) / 2,
+        w,
+        h,
+    )
+}
+
+/// Draw the whole screen as laid out in `screen`.
+pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
+    let area = frame.area();
+    if let Some(need) = screen.too_small {
+        frame.render_widget(
+            &too_small::TooSmall {
+                need,
+                theme: app.theme,
+            },
+            area,
+        );
+        return;
+    }
+    frame.render_widget(&title::TitleBar { app }, screen.title);
+    match app.view {
+        View::Panes => {
+            for ((pane, grid), a) in screen.panes.iter().zip(&screen.grids).zip(&Algorithm::ALL) {
+                let algorithms = std::slice::from_ref(a);
+                frame.render_widget(
+                    &pane::Pane {
+                        app,
+                        grid: *grid,
+                        algorithms,
+                    },
+                    *pane,
+                );
+            }
+        }
+        View::Overlay => {
+            if let (Some(pane), Some(grid)) = (screen.panes.first(), screen.grids.first()) {
+                frame.render_widget(
+                    &pane::Pane {
+                        app,
+                        grid: *grid,
+                        algorithms: &Algorithm::ALL,
+                    },
+                    *pane,
+                );
+            }
+        }
+    }
+    frame.render_widget(&readout::Readout { app }, screen.readout);
+    if let Some(chart) = screen.chart {
+        frame.render_widget(&chart::Convergence { app }, chart);
+    }
+    frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
+    let body = Rect::new(
+        area.x,
+        area.y + 1,
+        area.width,
+        area.height.saturating_sub(2),
+    );
+    let theme = app.theme;
+    match &app.modal {
+        Modal::None => {}
+        Modal::Help { scroll } => frame.render_widget(
+            &help::Help {
+                theme,
+                scroll: *scroll,
+                min_size: layout::min_size(&app.map),
+            },
+            centred(body, 100, 60),
+        ),
+        Modal::Params { selected } => frame.render_widget(
+            &params::ParamsPanel {
+                map: &app.map,
+                selected: *selected,
+                theme,
+            },
+            centred(body, 90, u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2),
+        ),
+        Modal::Picker { entries, selected } => frame.render_widget(
+            &picker::Picker {
+                entries,
+                selected: *selected,
+                theme,
+            },
+            centred(body, 60, u16::try_from(entries.len()).unwrap_or(20).saturating_add(2)),
+        ),
+        Modal::Question(q) => {
+            let (title, line) = match q {
+                Question::Quit => ("quit?", "There are unsaved changes. Quit anyway?"),
+                Question::Open(_) => ("open?", "There are unsaved changes. Open the other map anyway?"),
+            };
+            frame.render_widget(
+                &dialog::Dialog {
+                    title,
+                    lines: vec![line.into(), String::new(), "y: yes    any other key: no".into()],
+                    theme,
+                },
+                centred(body, 60, 6),
+            );
+        }
+        Modal::Name { text } => frame.render_widget(
+            &dialog::Dialog {
+                title: "save as",
+                lines: vec![
+                    format!("{text}_"),
+                    String::new(),
+                    "Enter saves (atomically), Esc cancels".into(),
+                ],
+                theme,
+            },
+            centred(body, 60, 6),
+        ),
+    }
+}

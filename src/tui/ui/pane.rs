@@ -1,0 +1,63 @@
+//! A bordered pane around one map: one solver's path, or all three.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Widget};
+
+use crate::solver::Algorithm;
+
+use super::super::app::App;
+use super::grid::MapView;
+use super::layout::Grid;
+
+pub struct Pane<'a> {
+    pub app: &'a App,
+    pub grid: Grid,
+    pub algorithms: &'a [Algorithm],
+}
+
+impl Widget for &Pane<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let app = self.app;
+        let theme = &app.theme;
+        let mut title = vec![Span::raw(" ")];
+        for a in self.algorithms {
+            title.push(Span::styled(
+                format!("{} {} ", theme.glyph(*a), a.name().to_uppercase()),
+                theme.solver(*a),
+            ));
+        }
+        if self.algorithms.len() > 1 {
+            title.push(Span::styled("overlay ", theme.title()));
+        }
+        let planning = self
+            .algorithms
+            .iter()
+            .any(|a| app.slots[*a as usize].planning);
+        let failed = self
+            .algorithms
+            .iter()
+            .find_map(|a| app.slots[*a as usize].error.as_deref());
+        let right = if let Some(e) = failed {
+            Span::styled(format!(" {e} "), theme.warning())
+        } else if planning {
+            Span::styled(format!(" planning{} ", theme.ellipsis()), theme.planning())
+        } else if app.animation.is_some() {
+            Span::styled(" animating ", theme.planning())
+        } else {
+            Span::raw("")
+        };
+        Block::bordered()
+            .border_style(theme.border())
+            .title(Line::from(title))
+            .title_top(Line::from(right).right_aligned())
+            .render(area, buf);
+        let view = MapView {
+            app,
+            grid: self.grid,
+            algorithms: self.algorithms,
+        };
+        (&view).render(self.grid.area, buf);
+    }
+}

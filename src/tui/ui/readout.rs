@@ -1,0 +1,179 @@
+//! The readout table: one row a solver and one for the exact optimum, with
+//! the best objective and the fastest time marked.
+
+use std::time::Duration;
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Rect};
+use ratatui::style::Style;
+use ratatui::text::Text;
+use ratatui::widgets::{Block, Cell, Row, Table, Widget};
+
+use crate::objective::Breakdown;
+use crate::solver::Algorithm;
+
+use super::super::app::{App, Optimum};
+
+pub struct Readout<'a> {
+    pub app: &'a App,
+}
+
+/// Columns: header, width, and the priority to keep it on a narrow screen
+/// (higher stays longer).
+const COLUMNS: [(&str, u16, u8); 11] = [
+    ("solver", 6, 9),
+    ("objective", 10, 9),
+    ("length", 7, 4),
+    ("smooth", 7, 3),
+    ("safety", 6, 2),
+    ("feasible", 8, 8),
+    ("time", 9, 8),
+    ("evals", 7, 6),
+    ("iters", 6, 1),
+    ("stop", 18, 0),
+    ("gap", 8, 7),
+];
+
+/// A run time for people: µs, ms or s.
+pub fn duration(d: Duration, ascii: bool) -> String {
+    let us = d.as_secs_f64() * 1e6;
+    if us < 1000.0 {
+        format!("{us:.0} {}", if ascii { "us" } else { "µs" })
+    } else if us < 1e6 {
+        format!("{:.1} ms", us / 1000.0)
+    } else {
+        format!("{:.2} s", us / 1e6)
+    }
+}
+
+fn terms(b: &Breakdown) -> [String; 5] {
+    [
+        format!("{:.3}", b.objective),
+        format!("{:.3}", b.length),
+        format!("{:.3}", b.smoothness),
+        format!("{:.1}", b.safety),
+        if b.feasible { "yes" } else { "no" }.to_string(),
+    ]
+}
+
+/// The relative gap of an objective to the optimum, in percent.
+pub fn gap(objective: f64, optimum: &Optimum, pending: &str) -> String {
+    match optimum {
+        Optimum::Ready(Some(o)) if o.objective > 0.0 => {
+            format!("{:+.2}%", (objective - o.objective) / o.objective * 100.0)
+        }
+        Optimum::Ready(Some(o)) => format!("{:+.3}", objective - o.objective),
+        Optimum::Ready(None) => "-".into(),
+        Optimum::NotDefined(_) => "n/a".into(),
+        Optimum::Pending => pending.into(),
+    }
+}
+
+impl Widget for &Readout<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let app = self.app;
+        let theme = &app.theme;
+        let wait = theme.ellipsis();
+        // Drop low-priority columns until the table fits.
+        let mut keep: Vec<usize> = (0..COLUMNS.len()).collect();
+        let width = |keep: &[usize]| -> u16 {
+            keep.iter().map(|i| COLUMNS[*i].1 + 1).sum::<u16>() + 1
+        };
+        while width(&keep) > area.width.saturating_sub(2) && keep.len() > 2 {
+            if let Some((pos, _)) = keep.iter().enumerate().min_by_key(|(_, i)| COLUMNS[**i].2) {
+                keep.remove(pos);
+            }
+        }
+        let runs: Vec<_> = app.slots.iter().map(|s| s.run.as_ref()).collect();
+        let best = runs
+            .iter()
+            .flatten()
+            .map(|r| r.breakdown.objective)
+            .fold(f64::INFINITY, f64::min);
+        let fastest = runs.iter().flatten().map(|r| app.elapsed(r)).min();
+        let mut rows = Vec::new();
+        for (a, slot) in Algorithm::ALL.iter().zip(&app.slots) {
+            let name = format!("{} {}", theme.glyph(*a), a.name().to_uppercase());
+            let mut cells: Vec<(String, Style)> = vec![(name, theme.solver(*a))];
+            match &slot.run {
+                Some(run) => {
+                    let b = &run.breakdown;
+                    let mark = |on: bool| if on { theme.best_mark() } else { "" };
+                    let [obj, len, smooth, safety, feas] = terms(b);
+                    let is_best = b.objective == best;
+                    let t = app.elapsed(run);
+                    let is_fast = Some(t) == fastest;
+                    let plain = Style::default();
+                    cells.push((format!("{obj}{}", mark(is_best)), if is_best { theme.best() } else { plain }));
+                    cells.push((len, plain));
+                    cells.push((smooth, plain));
+                    cells.push((safety, plain));
+                    cells.push((feas, if b.feasible { plain } else { theme.infeasible() }));
+                    cells.push((
+                        format!("{}{}", duration(t, theme.ascii), mark(is_fast)),
+                        if is_fast { theme.best() } else { plain },
+                    ));
+                    cells.push((run.evaluations.to_string(), plain));
+                    cells.push((run.iterations.to_string(), plain));
+                    let stop = if slot.planning {
+                        (format!("planning{wait}"), theme.planning())
+                    } else if let Some(e) = &slot.error {
+                        (e.clone(), theme.warning())
+                    } else {
+                        (run.stop.name().to_string(), plain)
+                    };
+                    cells.push(stop);
+                    cells.push((gap(b.objective, &app.optimum, wait), plain));
+                }
+                None => {
+                    let text = match &slot.error {
+                        Some(e) => (e.clone(), theme.warning()),
+                        None => (wait.to_string(), theme.planning()),
+                    };
+                    cells.extend(std::iter::repeat_n((wait.to_string(), theme.planning()), 8));
+                    cells.push(text);
+                    cells.push((wait.to_string(), theme.planning()));
+                }
+            }
+            rows.push(cells);
+        }
+        let style = theme.optimum();
+        let mut opt: Vec<(String, Style)> = vec![("exact".into(), style)];
+        match &app.optimum {
+            Optimum::Ready(Some(b)) => {
+                opt.extend(terms(b).into_iter().map(|t| (t, style)));
+                opt.extend(["-", "-", "-", "optimum (sec. 6)", "0"].map(|t| (t.to_string(), style)));
+            }
+            Optimum::Ready(None) => {
+                opt.extend(std::iter::repeat_n(("-".to_string(), style), 8));
+                opt.push(("no feasible path".into(), style));
+                opt.push(("-".into(), style));
+            }
+            Optimum::NotDefined(why) => {
+                opt.extend(std::iter::repeat_n(("n/a".to_string(), style), 8));
+                opt.push((why.clone(), style));
+                opt.push(("n/a".into(), style));
+            }
+            Optimum::Pending => opt.extend(std::iter::repeat_n((wait.to_string(), theme.planning()), 10)),
+        }
+        rows.push(opt);
+        let pick = |cells: Vec<(String, Style)>| {
+            Row::new(
+                keep.iter()
+                    .filter_map(|i| cells.get(*i).cloned())
+                    .map(|(t, s)| Cell::from(Text::from(t)).style(s)),
+            )
+        };
+        let header = Row::new(keep.iter().map(|i| Cell::from(COLUMNS[*i].0))).style(theme.header());
+        let widths: Vec<Constraint> = keep.iter().map(|i| Constraint::Length(COLUMNS[*i].1)).collect();
+        let table = Table::new(rows.into_iter().map(pick), widths)
+            .header(header)
+            .column_spacing(1)
+            .block(
+                Block::bordered()
+                    .border_style(theme.border())
+                    .title(" results (* best objective, fastest time; gap to the exact optimum) "),
+            );
+        Widget::render(table, area, buf);
+    }
+}

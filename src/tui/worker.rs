@@ -1,0 +1,313 @@
+//! Planning off the UI thread: one lane per solver plus one for the exact
+//! optimum. Each lane is a single-slot job (gitui's `AsyncSingleJob`): a new
+//! request replaces the waiting one and cancels the running one through the
+//! engine's cancel flag, so during a drag the newest map wins. Results carry
+//! the generation of their request; the app drops stale ones.
+//!
+//! `Mode::Sync` plans inside `request` instead, for reproducible tests.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Sender;
+use std::sync::{Arc, Condvar, Mutex, PoisonError};
+use std::thread;
+
+use crate::map::Map;
+use crate::objective::Breakdown;
+use crate::optimum;
+use crate::solver::{self, Algorithm, Budget, Candidates, Iteration, PlanOptions, Run};
+
+use super::LoopEvent;
+
+/// Threads, or plan synchronously in the caller (tests).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Threads,
+    Sync,
+}
+
+/// Which computation a lane runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lane {
+    Solver(Algorithm),
+    Optimum,
+}
+
+impl Lane {
+    pub const ALL: [Lane; 4] = [
+        Lane::Solver(Algorithm::Ps),
+        Lane::Solver(Algorithm::Ga),
+        Lane::Solver(Algorithm::Pso),
+        Lane::Optimum,
+    ];
+
+    fn index(self) -> usize {
+        match self {
+            Lane::Solver(Algorithm::Ps) => 0,
+            Lane::Solver(Algorithm::Ga) => 1,
+            Lane::Solver(Algorithm::Pso) => 2,
+            Lane::Optimum => 3,
+        }
+    }
+}
+
+/// One request for one lane.
+#[derive(Clone, Debug)]
+pub struct Job {
+    pub generation: u64,
+    pub lane: Lane,
+    pub map: Arc<Map>,
+    pub seed: u64,
+    pub warm_start: Option<Vec<f64>>,
+    pub budget: Budget,
+}
+
+/// One iteration of a recorded run, for the animation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub iteration: usize,
+    pub evaluations: usize,
+    /// The best decision vector so far.
+    pub best: Vec<f64>,
+    /// The candidates the solver looked at (poll points with their centre,
+    /// the population, or the swarm's positions).
+    pub candidates: Vec<Vec<f64>>,
+}
+
+/// What a lane computed.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    Run { run: Box<Run>, frames: Vec<Frame> },
+    /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
+    /// reason it is not defined (continuous mode, turn smoothness, size).
+    Optimum(Result<Option<Box<Breakdown>>, String>),
+    /// The computation panicked; the message says so.
+    Failed(String),
+}
+
+/// A finished job.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    pub generation: u64,
+    pub lane: Lane,
+    pub outcome: Outcome,
+}
+
+/// Frames kept per run; longer runs keep every second frame, then every
+/// fourth, and so on.
+const MAX_FRAMES: usize = 400;
+
+struct Recorder {
+    frames: Vec<Frame>,
+    stride: usize,
+    seen: usize,
+}
+
+impl Recorder {
+    fn observe(&mut self, it: &Iteration<'_>) {
+        self.seen += 1;
+        if (self.seen - 1) % self.stride != 0 {
+            return;
+        }
+        let candidates = match it.candidates {
+            Candidates::Poll { center, points, .. } => std::iter::once(center.to_vec())
+                .chain(points.iter().cloned())
+                .collect(),
+            Candidates::Population(p) => p.to_vec(),
+            Candidates::Swarm { positions, .. } => positions.to_vec(),
+        };
+        self.frames.push(Frame {
+            iteration: it.iteration,
+            evaluations: it.evaluations,
+            best: it.best.to_vec(),
+            candidates,
+        });
+        if self.frames.len() >= MAX_FRAMES {
+            let kept = self.frames.drain(..).step_by(2).collect();
+            self.frames = kept;
+            self.stride *= 2;
+        }
+    }
+}
+
+/// Run one job to its outcome.
+pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>) -> Outcome {
+    let work = || match job.lane {
+        Lane::Solver(algorithm) => {
+            let mut rec = Recorder {
+                frames: Vec::new(),
+                stride: 1,
+                seen: 0,
+            };
+            let options = PlanOptions {
+                seed: job.seed,
+                warm_start: job.warm_start.clone(),
+                budget: job.budget,
+                cancel,
+            };
+            let mut observer = |it: &Iteration<'_>| rec.observe(it);
+            let run = solver::plan(&job.map, algorithm, &options, &mut observer);
+            Outcome::Run {
+                run: Box::new(run),
+                frames: rec.frames,
+            }
+        }
+        Lane::Optimum => Outcome::Optimum(
+            optimum::exact(&job.map)
+                .map(|o| o.map(|o| Box::new(o.breakdown)))
+                .map_err(|e| e.to_string()),
+        ),
+    };
+    catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|_| {
+        let what = match job.lane {
+            Lane::Solver(a) => a.name(),
+            Lane::Optimum => "the optimum",
+        };
+        Outcome::Failed(format!("{what} failed (panicked)"))
+    })
+}
+
+#[derive(Default)]
+struct Slot {
+    next: Option<Job>,
+    running: Option<Arc<AtomicBool>>,
+    shutdown: bool,
+}
+
+type Shared = Arc<(Mutex<Slot>, Condvar)>;
+
+/// The planner: four single-slot lanes.
+pub struct Worker {
+    mode: Mode,
+    tx: Sender<LoopEvent>,
+    lanes: Vec<Shared>,
+}
+
+impl Worker {
+    pub fn new(mode: Mode, tx: Sender<LoopEvent>) -> Self {
+        let mut lanes = Vec::new();
+        if mode == Mode::Threads {
+            for lane in Lane::ALL {
+                let shared: Shared = Arc::default();
+                let (s, lane_tx) = (shared.clone(), tx.clone());
+                let spawned = thread::Builder::new()
+                    .name(format!("plan-{}", lane.index()))
+                    .spawn(move || lane_loop(&s, &lane_tx));
+                if spawned.is_err() {
+                    // No threads: fall back to planning in the caller.
+                    return Worker {
+                        mode: Mode::Sync,
+                        tx,
+                        lanes: Vec::new(),
+                    };
+                }
+                lanes.push(shared);
+            }
+        }
+        Worker { mode, tx, lanes }
+    }
+
+    /// Ask for a job; it replaces whatever its lane was waiting to do and
+    /// cancels what the lane is running.
+    pub fn request(&mut self, job: Job) {
+        match (self.mode, self.lanes.get(job.lane.index())) {
+            (Mode::Threads, Some(shared)) => {
+                let (lock, cv) = &**shared;
+                let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
+                if let Some(c) = &slot.running {
+                    c.store(true, Ordering::Relaxed);
+                }
+                slot.next = Some(job);
+                cv.notify_one();
+            }
+            _ => {
+                let outcome = compute(&job, None);
+                // The receiver is gone only when the loop has ended.
+                let _ = self.tx.send(LoopEvent::Planned(Box::new(Planned {
+                    generation: job.generation,
+                    lane: job.lane,
+                    outcome,
+                })));
+            }
+        }
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        for shared in &self.lanes {
+            let (lock, cv) = &**shared;
+            let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
+            slot.shutdown = true;
+            slot.next = None;
+            if let Some(c) = &slot.running {
+                c.store(true, Ordering::Relaxed);
+            }
+            cv.notify_one();
+        }
+    }
+}
+
+fn lane_loop(shared: &Shared, tx: &Sender<LoopEvent>) {
+    let (lock, cv) = &**shared;
+    loop {
+        let (job, cancel) = {
+            let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
+            loop {
+                if slot.shutdown {
+                    return;
+                }
+                if let Some(job) = slot.next.take() {
+                    let cancel = Arc::new(AtomicBool::new(false));
+                    slot.running = Some(cancel.clone());
+                    break (job, cancel);
+                }
+                slot = cv.wait(slot).unwrap_or_else(PoisonError::into_inner);
+            }
+        };
+        let outcome = compute(&job, Some(cancel));
+        lock.lock().unwrap_or_else(PoisonError::into_inner).running = None;
+        let planned = Planned {
+            generation: job.generation,
+            lane: job.lane,
+            outcome,
+        };
+        if tx.send(LoopEvent::Planned(Box::new(planned))).is_err() {
+            return;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::mpsc;
+    use std::time::Duration;
+
+    #[test]
+    fn threads_answer_every_lane_with_the_newest_generation() {
+        let (tx, rx) = mpsc::channel();
+        let mut w = Worker::new(Mode::Threads, tx);
+        let map = Arc::new(Map::initial());
+        for generation in 1..=5 {
+            for lane in Lane::ALL {
+                w.request(Job {
+                    generation,
+                    lane,
+                    map: map.clone(),
+                    seed: 1,
+                    warm_start: None,
+                    budget: Budget::default(),
+                });
+            }
+        }
+        let mut newest = [0u64; 4];
+        while newest.iter().any(|g| *g < 5) {
+            match rx.recv_timeout(Duration::from_secs(60)) {
+                Ok(LoopEvent::Planned(p)) => newest[p.lane.index()] = p.generation,
+                Ok(_) => {}
+                Err(e) => panic!("no answer: {e}"),
+            }
+        }
+    }
+}
