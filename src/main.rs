@@ -38,8 +38,10 @@ fn open(spec: &str, ascii: bool) -> cli::CliResult {
                 color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
                 ..Default::default()
             };
-            return evopath::tui::run(map, source, options)
-                .map_err(|e| Failure::input(format!("terminal: {e}")));
+            return evopath::tui::run(map, source, options).map_err(|e| Failure {
+                message: format!("terminal: {e}"),
+                code: 1,
+            });
         }
     }
     let _ = ascii;

@@ -126,7 +126,9 @@ pub type CliResult = Result<(), Failure>;
 /// Load `--map` (a built-in name or a file).
 pub fn load_map(spec: &str) -> Result<Map, Failure> {
     Map::load_or_builtin(spec).map_err(|e| {
-        let hint = if !spec.contains(['/', '.']) && e.file.as_deref() == Some(std::path::Path::new(spec)) {
+        let hint = if !spec.contains(['/', '.'])
+            && e.file.as_deref() == Some(std::path::Path::new(spec))
+        {
             " (built-in maps: initial, modified, ztype)"
         } else {
             ""

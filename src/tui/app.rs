@@ -71,11 +71,20 @@ pub enum Question {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Modal {
     None,
-    Help { scroll: u16 },
-    Params { selected: usize },
-    Picker { entries: Vec<Source>, selected: usize },
+    Help {
+        scroll: u16,
+    },
+    Params {
+        selected: usize,
+    },
+    Picker {
+        entries: Vec<Source>,
+        selected: usize,
+    },
     Question(Question),
-    Name { text: String },
+    Name {
+        text: String,
+    },
 }
 
 /// A pointer gesture in progress.
@@ -95,8 +104,14 @@ pub enum Drag {
         anchor: Cell,
         at: Option<Cell>,
     },
-    Start { pane: usize, at: Option<Cell> },
-    Target { pane: usize, at: Option<Cell> },
+    Start {
+        pane: usize,
+        at: Option<Cell>,
+    },
+    Target {
+        pane: usize,
+        at: Option<Cell>,
+    },
 }
 
 /// A block picked up with `m`, following the cursor.
@@ -342,7 +357,11 @@ impl App {
         match self.modal.clone() {
             Modal::None => self.update_main(action),
             Modal::Help { scroll } => match action {
-                Action::Up => self.modal = Modal::Help { scroll: scroll.saturating_sub(1) },
+                Action::Up => {
+                    self.modal = Modal::Help {
+                        scroll: scroll.saturating_sub(1),
+                    }
+                }
                 Action::Down => {
                     self.modal = Modal::Help {
                         scroll: scroll.saturating_add(1).min(200),
@@ -411,7 +430,11 @@ impl App {
             Action::ToggleNumbers => {
                 self.numbers = !self.numbers;
                 let digits = self.map.cells().to_string().len();
-                let narrow = self.screen.grids.first().is_some_and(|g| usize::from(g.cw) < digits);
+                let narrow = self
+                    .screen
+                    .grids
+                    .first()
+                    .is_some_and(|g| usize::from(g.cw) < digits);
                 if self.numbers && narrow {
                     self.status = Some(format!(
                         "cell numbers need cells {digits} columns wide: widen the terminal or press v"
@@ -489,13 +512,15 @@ impl App {
             Action::PutStart => {
                 let c = self.cursor;
                 if !self.edit(|m| m.set_start(c)) && self.map.start != c {
-                    self.status = Some("the start goes on a free cell other than the target".into());
+                    self.status =
+                        Some("the start goes on a free cell other than the target".into());
                 }
             }
             Action::PutTarget => {
                 let c = self.cursor;
                 if !self.edit(|m| m.set_target(c)) && self.map.target != c {
-                    self.status = Some("the target goes on a free cell other than the start".into());
+                    self.status =
+                        Some("the target goes on a free cell other than the start".into());
                 }
             }
             Action::Pointer(p) => self.pointer(p),
@@ -552,7 +577,9 @@ impl App {
                 self.step = next;
                 self.history.push(before);
                 self.replan(true);
-                self.status = Some(format!("event step {next} of {last}: replanning from the last paths"));
+                self.status = Some(format!(
+                    "event step {next} of {last}: replanning from the last paths"
+                ));
             }
             Err(e) => self.status = Some(format!("event step {next} cannot apply: {e}")),
         }
@@ -567,8 +594,16 @@ impl App {
             }
         };
         match action {
-            Action::Up => self.modal = Modal::Params { selected: (selected + n - 1) % n },
-            Action::Down => self.modal = Modal::Params { selected: (selected + 1) % n },
+            Action::Up => {
+                self.modal = Modal::Params {
+                    selected: (selected + n - 1) % n,
+                }
+            }
+            Action::Down => {
+                self.modal = Modal::Params {
+                    selected: (selected + 1) % n,
+                }
+            }
             Action::Left => step(-1),
             Action::Right | Action::Select => step(1),
             Action::Close => self.modal = Modal::None,
@@ -579,8 +614,18 @@ impl App {
     fn update_picker(&mut self, action: Action, entries: Vec<Source>, selected: usize) {
         let n = entries.len().max(1);
         match action {
-            Action::Up => self.modal = Modal::Picker { selected: (selected + n - 1) % n, entries },
-            Action::Down => self.modal = Modal::Picker { selected: (selected + 1) % n, entries },
+            Action::Up => {
+                self.modal = Modal::Picker {
+                    selected: (selected + n - 1) % n,
+                    entries,
+                }
+            }
+            Action::Down => {
+                self.modal = Modal::Picker {
+                    selected: (selected + 1) % n,
+                    entries,
+                }
+            }
             Action::Select => {
                 self.modal = Modal::None;
                 if let Some(source) = entries.get(selected).cloned() {
@@ -627,11 +672,24 @@ impl App {
             // A missing folder is created; any other problem is reported by save.
             let _ = std::fs::create_dir_all(dir);
         }
-        match self.map.save(path) {
+        // Events that no longer fit the edited obstacles would make the file
+        // unreadable: save without them, and say so.
+        let mut map = self.map.clone();
+        let mut note = "";
+        if !map.events.is_empty() && Map::from_toml(&map.to_toml(), None).is_err() {
+            map.events.clear();
+            note = " (without its events: they no longer fit the edited map)";
+        }
+        match map.save(path) {
             Ok(()) => {
+                if !note.is_empty() {
+                    self.history.push(self.snapshot());
+                    self.map = map;
+                    self.step = 0;
+                }
                 self.saved = self.map.clone();
                 self.source = Source::File(path.to_path_buf());
-                self.status = Some(format!("saved to {}", path.display()));
+                self.status = Some(format!("saved to {}{note}", path.display()));
             }
             Err(e) => self.status = Some(format!("save failed, edits kept: {e}")),
         }

@@ -52,9 +52,7 @@ pub fn landing(map: &Map, block: &[Cell], (dc, dr): (i64, i64)) -> Option<Vec<Ce
         .iter()
         .map(|c| {
             let n = offset(map, *c, dc, dr)?;
-            let fits = n != map.start
-                && n != map.target
-                && (map.is_free(n) || block.contains(&n));
+            let fits = n != map.start && n != map.target && (map.is_free(n) || block.contains(&n));
             fits.then_some(n)
         })
         .collect()

@@ -93,7 +93,9 @@ fn mouse_action(mouse: &MouseEvent, screen: &Screen) -> Action {
 
 /// The grid cell at a screen position, if any.
 pub fn hit(screen: &Screen, x: u16, y: u16) -> Option<Hit> {
-    screen.grids.iter().enumerate().find_map(|(pane, g)| {
-        g.cell_at(x, y).map(|cell| Hit { pane, cell })
-    })
+    screen
+        .grids
+        .iter()
+        .enumerate()
+        .find_map(|(pane, g)| g.cell_at(x, y).map(|cell| Hit { pane, cell }))
 }

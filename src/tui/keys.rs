@@ -112,8 +112,20 @@ pub const KEYS: &[Binding] = &[
         "pick up the obstacle block at the cursor / drop it",
         "move",
     ),
-    bind(&[ch('s')], "s", Action::PutStart, "put the start at the cursor", ""),
-    bind(&[ch('t')], "t", Action::PutTarget, "put the target at the cursor", ""),
+    bind(
+        &[ch('s')],
+        "s",
+        Action::PutStart,
+        "put the start at the cursor",
+        "",
+    ),
+    bind(
+        &[ch('t')],
+        "t",
+        Action::PutTarget,
+        "put the target at the cursor",
+        "",
+    ),
     bind(&[ch('u')], "u", Action::Undo, "undo the last edit", "undo"),
     bind(&[ctrl('r')], "Ctrl-r", Action::Redo, "redo", ""),
     bind(&[ch('c')], "c", Action::Clear, "clear all obstacles", ""),
@@ -223,7 +235,11 @@ pub fn bar() -> impl Iterator<Item = (&'static str, &'static str)> {
 pub fn markdown() -> String {
     let mut s = String::from("| Key | Action |\n|---|---|\n");
     for b in KEYS {
-        s.push_str(&format!("| `{}` | {} |\n", b.keys.replace(' ', "` `"), b.help));
+        s.push_str(&format!(
+            "| `{}` | {} |\n",
+            b.keys.replace(' ', "` `"),
+            b.help
+        ));
     }
     for (k, h) in PANEL_KEYS {
         s.push_str(&format!("| `{}` | {} |\n", k.replace(' ', "` `"), h));

@@ -168,7 +168,10 @@ fn spawn_input(tx: Sender<LoopEvent>, stop: Arc<AtomicBool>) -> io::Result<()> {
 fn install_panic_hook() {
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        if thread::current().name().is_some_and(|n| n.starts_with("plan-")) {
+        if thread::current()
+            .name()
+            .is_some_and(|n| n.starts_with("plan-"))
+        {
             return;
         }
         let _ = execute!(stdout(), DisableMouseCapture);

@@ -156,7 +156,8 @@ impl Theme {
     }
 
     pub fn header(&self) -> Style {
-        self.fg(Color::White).add_modifier(Modifier::BOLD | Modifier::UNDERLINED)
+        self.fg(Color::White)
+            .add_modifier(Modifier::BOLD | Modifier::UNDERLINED)
     }
 
     /// The best objective and the fastest time.

@@ -77,7 +77,10 @@ pub struct Frame {
 /// What a lane computed.
 #[derive(Clone, Debug)]
 pub enum Outcome {
-    Run { run: Box<Run>, frames: Vec<Frame> },
+    Run {
+        run: Box<Run>,
+        frames: Vec<Frame>,
+    },
     /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
     /// reason it is not defined (continuous mode, turn smoothness, size).
     Optimum(Result<Option<Box<Breakdown>>, String>),

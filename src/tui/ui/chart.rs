@@ -35,7 +35,11 @@ impl Scale {
             };
         }
         let log = lo > 0.0 && hi / lo > 10f64.powf(decades);
-        let (lo, hi) = if log { (lo.log10(), hi.log10()) } else { (lo, hi) };
+        let (lo, hi) = if log {
+            (lo.log10(), hi.log10())
+        } else {
+            (lo, hi)
+        };
         let (lo, hi) = if hi - lo < 1e-9 {
             (lo - 0.5, hi + 0.5)
         } else {
@@ -45,7 +49,11 @@ impl Scale {
     }
 
     fn map(&self, v: f64) -> f64 {
-        if self.log { v.max(f64::MIN_POSITIVE).log10() } else { v }
+        if self.log {
+            v.max(f64::MIN_POSITIVE).log10()
+        } else {
+            v
+        }
     }
 
     fn label(&self, t: f64) -> String {
@@ -90,7 +98,12 @@ impl Widget for &Convergence<'_> {
         let ys = Scale::of(all().map(|p| p.1).chain(optimum), 1.0);
         let mapped: Vec<(Algorithm, Vec<(f64, f64)>)> = traces
             .iter()
-            .map(|(a, pts)| (*a, pts.iter().map(|(x, y)| (xs.map(*x), ys.map(*y))).collect()))
+            .map(|(a, pts)| {
+                (
+                    *a,
+                    pts.iter().map(|(x, y)| (xs.map(*x), ys.map(*y))).collect(),
+                )
+            })
             .collect();
         let opt_line: Vec<(f64, f64)> = optimum
             .map(|o| vec![(xs.lo, ys.map(o)), (xs.hi, ys.map(o))])
@@ -100,8 +113,16 @@ impl Widget for &Convergence<'_> {
             .map(|(a, pts)| {
                 Dataset::default()
                     .name(format!("{} {}", theme.glyph(*a), a.name().to_uppercase()))
-                    .marker(if theme.ascii { Marker::Custom(theme.glyph(*a)) } else { Marker::Braille })
-                    .graph_type(if pts.len() > 1 { GraphType::Line } else { GraphType::Scatter })
+                    .marker(if theme.ascii {
+                        Marker::Custom(theme.glyph(*a))
+                    } else {
+                        Marker::Braille
+                    })
+                    .graph_type(if pts.len() > 1 {
+                        GraphType::Line
+                    } else {
+                        GraphType::Scatter
+                    })
                     .style(theme.solver(*a))
                     .data(pts)
             })
@@ -110,7 +131,11 @@ impl Widget for &Convergence<'_> {
             datasets.push(
                 Dataset::default()
                     .name("optimum")
-                    .marker(if theme.ascii { Marker::Custom('-') } else { Marker::Braille })
+                    .marker(if theme.ascii {
+                        Marker::Custom('-')
+                    } else {
+                        Marker::Braille
+                    })
                     .graph_type(GraphType::Line)
                     .style(theme.optimum())
                     .data(&opt_line),

@@ -58,7 +58,10 @@ impl MapView<'_> {
     fn path(&self, a: Algorithm) -> Option<Vec<Point>> {
         let slot = &self.app.slots[a as usize];
         if let (Some(i), Some(last)) = (self.app.animation, slot.frames.len().checked_sub(1)) {
-            return slot.frames.get(i.min(last)).map(|f| decode(&self.app.map, &f.best));
+            return slot
+                .frames
+                .get(i.min(last))
+                .map(|f| decode(&self.app.map, &f.best));
         }
         slot.run.as_ref().map(|r| r.breakdown.points.clone())
     }
@@ -75,7 +78,12 @@ impl MapView<'_> {
                 buf.set_style(r, theme.obstacle());
                 for y in r.top()..r.bottom() {
                     for x in r.left()..r.right() {
-                        put(buf, Position::new(x, y), theme.obstacle_fill(), theme.obstacle());
+                        put(
+                            buf,
+                            Position::new(x, y),
+                            theme.obstacle_fill(),
+                            theme.obstacle(),
+                        );
                     }
                 }
             } else if !numbers {
@@ -178,7 +186,10 @@ impl MapView<'_> {
                     let k = u16::try_from(k).unwrap_or(0);
                     pos.x = r.x + (k * r.width / 3).min(r.width.saturating_sub(1));
                 }
-                let style = app.theme.solver(*a).add_modifier(ratatui::style::Modifier::BOLD);
+                let style = app
+                    .theme
+                    .solver(*a)
+                    .add_modifier(ratatui::style::Modifier::BOLD);
                 put(buf, pos, app.theme.glyph(*a), style);
             }
         }

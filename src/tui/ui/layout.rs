@@ -145,10 +145,19 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
     match view {
         View::Panes => {
             let columns: [Rect; 3] = body.layout(&Layout::horizontal([Constraint::Fill(1); 3]));
-            let inner_w = columns.iter().map(|c| c.width).min().unwrap_or(0).saturating_sub(2);
+            let inner_w = columns
+                .iter()
+                .map(|c| c.width)
+                .min()
+                .unwrap_or(0)
+                .saturating_sub(2);
             // Leave the chart room when that still gives one row a cell.
             let with_chart = spare_h.saturating_sub(CHART_MIN_HEIGHT + 2);
-            let h = if u32::from(with_chart) >= rows { with_chart } else { spare_h };
+            let h = if u32::from(with_chart) >= rows {
+                with_chart
+            } else {
+                spare_h
+            };
             let (cw, ch) = cell_size(inner_w, h, map.width(), map.height());
             let pane_h = clamp16(rows * u32::from(ch) + 2);
             let [panes_row, readout, chart] = body.layout(&Layout::vertical([
@@ -160,7 +169,10 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 .iter()
                 .map(|c| Rect::new(c.x, panes_row.y, c.width, panes_row.height))
                 .collect();
-            let grids = panes.iter().map(|p| grid_in(inner(*p), cw, ch, map)).collect();
+            let grids = panes
+                .iter()
+                .map(|p| grid_in(inner(*p), cw, ch, map))
+                .collect();
             Screen {
                 area,
                 too_small: None,
@@ -223,10 +235,10 @@ mod tests {
                 assert!(s.too_small.is_none());
                 for g in &s.grids {
                     assert!(g.cw >= 2 && g.ch >= 1);
-                    assert!(s.area.contains(Position::new(
-                        g.area.right() - 1,
-                        g.area.bottom() - 1
-                    )));
+                    assert!(
+                        s.area
+                            .contains(Position::new(g.area.right() - 1, g.area.bottom() - 1))
+                    );
                     for i in 0..map.cells() {
                         let c = map.cell_at(i);
                         let r = g.rect(c);

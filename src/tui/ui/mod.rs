@@ -103,7 +103,11 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                 selected: *selected,
                 theme,
             },
-            centred(body, 90, u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2),
+            centred(
+                body,
+                90,
+                u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,
+            ),
         ),
         Modal::Picker { entries, selected } => frame.render_widget(
             &picker::Picker {
@@ -111,17 +115,28 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                 selected: *selected,
                 theme,
             },
-            centred(body, 60, u16::try_from(entries.len()).unwrap_or(20).saturating_add(2)),
+            centred(
+                body,
+                60,
+                u16::try_from(entries.len()).unwrap_or(20).saturating_add(2),
+            ),
         ),
         Modal::Question(q) => {
             let (title, line) = match q {
                 Question::Quit => ("quit?", "There are unsaved changes. Quit anyway?"),
-                Question::Open(_) => ("open?", "There are unsaved changes. Open the other map anyway?"),
+                Question::Open(_) => (
+                    "open?",
+                    "There are unsaved changes. Open the other map anyway?",
+                ),
             };
             frame.render_widget(
                 &dialog::Dialog {
                     title,
-                    lines: vec![line.into(), String::new(), "y: yes    any other key: no".into()],
+                    lines: vec![
+                        line.into(),
+                        String::new(),
+                        "y: yes    any other key: no".into(),
+                    ],
                     theme,
                 },
                 centred(body, 60, 6),

@@ -31,7 +31,7 @@ const COLUMNS: [(&str, u16, u8); 11] = [
     ("evals", 7, 6),
     ("iters", 6, 1),
     ("stop", 18, 0),
-    ("gap", 8, 7),
+    ("gap", 10, 7),
 ];
 
 /// A run time for people: µs, ms or s.
@@ -76,9 +76,8 @@ impl Widget for &Readout<'_> {
         let wait = theme.ellipsis();
         // Drop low-priority columns until the table fits.
         let mut keep: Vec<usize> = (0..COLUMNS.len()).collect();
-        let width = |keep: &[usize]| -> u16 {
-            keep.iter().map(|i| COLUMNS[*i].1 + 1).sum::<u16>() + 1
-        };
+        let width =
+            |keep: &[usize]| -> u16 { keep.iter().map(|i| COLUMNS[*i].1 + 1).sum::<u16>() + 1 };
         while width(&keep) > area.width.saturating_sub(2) && keep.len() > 2 {
             if let Some((pos, _)) = keep.iter().enumerate().min_by_key(|(_, i)| COLUMNS[**i].2) {
                 keep.remove(pos);
@@ -104,11 +103,21 @@ impl Widget for &Readout<'_> {
                     let t = app.elapsed(run);
                     let is_fast = Some(t) == fastest;
                     let plain = Style::default();
-                    cells.push((format!("{obj}{}", mark(is_best)), if is_best { theme.best() } else { plain }));
+                    cells.push((
+                        format!("{obj}{}", mark(is_best)),
+                        if is_best { theme.best() } else { plain },
+                    ));
                     cells.push((len, plain));
                     cells.push((smooth, plain));
                     cells.push((safety, plain));
-                    cells.push((feas, if b.feasible { plain } else { theme.infeasible() }));
+                    cells.push((
+                        feas,
+                        if b.feasible {
+                            plain
+                        } else {
+                            theme.infeasible()
+                        },
+                    ));
                     cells.push((
                         format!("{}{}", duration(t, theme.ascii), mark(is_fast)),
                         if is_fast { theme.best() } else { plain },
@@ -142,7 +151,9 @@ impl Widget for &Readout<'_> {
         match &app.optimum {
             Optimum::Ready(Some(b)) => {
                 opt.extend(terms(b).into_iter().map(|t| (t, style)));
-                opt.extend(["-", "-", "-", "optimum (sec. 6)", "0"].map(|t| (t.to_string(), style)));
+                opt.extend(
+                    ["-", "-", "-", "optimum (sec. 6)", "0"].map(|t| (t.to_string(), style)),
+                );
             }
             Optimum::Ready(None) => {
                 opt.extend(std::iter::repeat_n(("-".to_string(), style), 8));
@@ -154,7 +165,10 @@ impl Widget for &Readout<'_> {
                 opt.push((why.clone(), style));
                 opt.push(("n/a".into(), style));
             }
-            Optimum::Pending => opt.extend(std::iter::repeat_n((wait.to_string(), theme.planning()), 10)),
+            Optimum::Pending => opt.extend(std::iter::repeat_n(
+                (wait.to_string(), theme.planning()),
+                10,
+            )),
         }
         rows.push(opt);
         let pick = |cells: Vec<(String, Style)>| {
@@ -165,7 +179,10 @@ impl Widget for &Readout<'_> {
             )
         };
         let header = Row::new(keep.iter().map(|i| Cell::from(COLUMNS[*i].0))).style(theme.header());
-        let widths: Vec<Constraint> = keep.iter().map(|i| Constraint::Length(COLUMNS[*i].1)).collect();
+        let widths: Vec<Constraint> = keep
+            .iter()
+            .map(|i| Constraint::Length(COLUMNS[*i].1))
+            .collect();
         let table = Table::new(rows.into_iter().map(pick), widths)
             .header(header)
             .column_spacing(1)

@@ -24,7 +24,7 @@ impl Widget for &TitleBar<'_> {
             last => format!(" | step {}/{last}", app.step),
         };
         let left = format!(
-            " evopath | {}{dirty} | seed {} | m {} | {} | {} {}",
+            " evopath | {}{dirty} | seed {} | m {} | {} | {}{}",
             map.name,
             app.seed,
             map.planner.waypoints,
@@ -40,7 +40,13 @@ impl Widget for &TitleBar<'_> {
             let w = u16::try_from(text.chars().count()).unwrap_or(u16::MAX);
             let w = w.min(area.width / 2).max(1);
             let r = Rect::new(area.right().saturating_sub(w), area.y, w, 1).intersection(area);
-            buf.set_stringn(r.x, r.y, text, usize::from(r.width), theme.title_bar().patch(theme.status()));
+            buf.set_stringn(
+                r.x,
+                r.y,
+                text,
+                usize::from(r.width),
+                theme.title_bar().patch(theme.status()),
+            );
         }
     }
 }

@@ -1,0 +1,388 @@
+//! Editing through the real loop: mouse gestures and keys, checked against
+//! the resulting map, and undo/redo back to the start.
+
+use std::time::Duration;
+
+use evopath::map::{Cell, Map, Source};
+use evopath::tui::{self, App, Options, Script, worker};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyEventKind, KeyEventState, KeyModifiers, MouseButton, MouseEvent,
+    MouseEventKind,
+};
+
+struct Session {
+    app: App,
+    script: Script,
+    terminal: Terminal<TestBackend>,
+}
+
+fn session(map: Map) -> Session {
+    let options = Options {
+        color: false,
+        planner: worker::Mode::Sync,
+        fixed_elapsed: Some(Duration::from_millis(1)),
+        ..Options::default()
+    };
+    let (app, script) = tui::scripted(map, Source::Builtin("initial".into()), options);
+    let terminal = match Terminal::new(TestBackend::new(120, 40)) {
+        Ok(t) => t,
+        Err(e) => match e {},
+    };
+    let mut s = Session {
+        app,
+        script,
+        terminal,
+    };
+    s.run();
+    s
+}
+
+impl Session {
+    fn run(&mut self) {
+        if let Err(e) = tui::run_loop(&mut self.terminal, &mut self.app, &mut self.script) {
+            match e {}
+        }
+    }
+
+    fn cell(&self, col: usize, row: usize) -> (u16, u16) {
+        let g = self.app.screen.grids[0];
+        let r = g.rect(Cell::new(col, row));
+        (r.x, r.y)
+    }
+
+    fn mouse(&mut self, kind: MouseEventKind, (column, row): (u16, u16)) -> &mut Self {
+        self.script.push(Event::Mouse(MouseEvent {
+            kind,
+            column,
+            row,
+            modifiers: KeyModifiers::NONE,
+        }));
+        self
+    }
+
+    fn down(&mut self, at: (u16, u16)) -> &mut Self {
+        self.mouse(MouseEventKind::Down(MouseButton::Left), at)
+    }
+    fn drag(&mut self, at: (u16, u16)) -> &mut Self {
+        self.mouse(MouseEventKind::Drag(MouseButton::Left), at)
+    }
+    fn up(&mut self, at: (u16, u16)) -> &mut Self {
+        self.mouse(MouseEventKind::Up(MouseButton::Left), at)
+    }
+
+    fn key(&mut self, code: KeyCode, modifiers: KeyModifiers) -> &mut Self {
+        self.script.push(Event::Key(KeyEvent::new(code, modifiers)));
+        self
+    }
+
+    fn ch(&mut self, c: char) -> &mut Self {
+        self.key(KeyCode::Char(c), KeyModifiers::NONE)
+    }
+
+    fn numbers(&self) -> Vec<usize> {
+        self.app.map.obstacle_numbers()
+    }
+
+    fn undo_all(&mut self) {
+        for _ in 0..50 {
+            self.ch('u');
+        }
+        self.run();
+    }
+
+    fn screen(&self) -> String {
+        self.terminal.backend().to_string()
+    }
+}
+
+fn initial() -> Vec<usize> {
+    Map::initial().obstacle_numbers()
+}
+
+#[test]
+fn click_places_and_removes_an_obstacle() {
+    let mut s = session(Map::initial());
+    let at = s.cell(4, 5); // cell 55, free
+    s.down(at).up(at);
+    s.run();
+    assert!(s.numbers().contains(&55));
+    assert!(s.app.dirty());
+    s.down(at).up(at);
+    s.run();
+    assert_eq!(s.numbers(), initial());
+}
+
+#[test]
+fn a_fast_drag_paints_every_cell_between_and_undo_reverts_it() {
+    let mut s = session(Map::initial());
+    // Row 4 (cells 41..=50) from column 0 to 9 in two events.
+    let (a, b, c) = (s.cell(0, 4), s.cell(5, 4), s.cell(9, 4));
+    s.down(a).drag(b).drag(c).up(c);
+    s.run();
+    for n in 41..=50 {
+        assert!(s.numbers().contains(&n), "cell {n} not painted");
+    }
+    // One gesture, one undo.
+    s.ch('u');
+    s.run();
+    assert_eq!(s.numbers(), initial());
+    s.key(KeyCode::Char('r'), KeyModifiers::CONTROL);
+    s.run();
+    assert!(s.numbers().contains(&47));
+}
+
+#[test]
+fn right_drag_erases() {
+    let mut s = session(Map::initial());
+    // Column 1, rows 5..=7: 52 is free, 62 and 72 are obstacles.
+    let (a, b) = (s.cell(1, 5), s.cell(1, 7));
+    s.mouse(MouseEventKind::Down(MouseButton::Right), a)
+        .mouse(MouseEventKind::Drag(MouseButton::Right), b)
+        .mouse(MouseEventKind::Up(MouseButton::Right), b);
+    s.run();
+    assert!(!s.numbers().contains(&62) && !s.numbers().contains(&72));
+    assert!(!s.numbers().contains(&52), "erasing never adds");
+    s.undo_all();
+    assert_eq!(s.numbers(), initial());
+}
+
+#[test]
+fn dragging_a_block_moves_it_as_the_papers_event() {
+    let mut s = session(Map::initial());
+    // Pick 62 (col 1, row 6) and drop it on 58 (col 7, row 5): 72 follows to 68.
+    let (from, mid, to) = (s.cell(1, 6), s.cell(4, 6), s.cell(7, 5));
+    s.down(from).drag(mid).drag(to);
+    s.run();
+    assert!(s.screen().contains('░'), "the ghost shows while dragging");
+    s.up(to);
+    s.run();
+    let modified = Map::builtin("modified").map(|m| m.obstacle_numbers());
+    assert_eq!(Some(s.numbers()), modified);
+    s.undo_all();
+    assert_eq!(s.numbers(), initial());
+}
+
+#[test]
+fn a_block_that_does_not_fit_snaps_back() {
+    let mut s = session(Map::initial());
+    // Drop 62,72 onto 66 (col 5, row 6): 76 is an obstacle of another block,
+    // and 66 too.
+    let (from, to) = (s.cell(1, 6), s.cell(5, 6));
+    s.down(from).drag(to).up(to);
+    s.run();
+    assert_eq!(s.numbers(), initial());
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("snapped back"))
+    );
+}
+
+#[test]
+fn releasing_off_the_grid_ends_the_drag_cleanly() {
+    let mut s = session(Map::initial());
+    let from = s.cell(1, 6);
+    let mid = s.cell(3, 3);
+    s.down(from).drag(mid).drag((119, 39)).up((119, 39));
+    s.run();
+    assert_eq!(s.numbers(), initial());
+    assert!(s.app.drag.is_none());
+    // Painting that leaves the grid keeps what it painted.
+    let a = s.cell(4, 5);
+    let b = s.cell(6, 5);
+    s.down(a).drag(b).drag((0, 39)).up((0, 39));
+    s.run();
+    assert!(s.numbers().contains(&55) && s.numbers().contains(&57));
+    assert!(s.app.drag.is_none());
+}
+
+#[test]
+fn dragging_start_and_target_moves_them() {
+    let mut s = session(Map::initial());
+    let (start, to) = (s.cell(0, 0), s.cell(2, 0));
+    s.down(start).drag(to).up(to);
+    s.run();
+    assert_eq!(s.app.map.start, Cell::new(2, 0));
+    // Onto an obstacle (12 = col 1, row 1): snapped back.
+    let (start, wall) = (s.cell(2, 0), s.cell(1, 1));
+    s.down(start).drag(wall).up(wall);
+    s.run();
+    assert_eq!(s.app.map.start, Cell::new(2, 0));
+    let (target, to) = (s.cell(9, 9), s.cell(9, 8));
+    s.down(target).drag(to).up(to);
+    s.run();
+    assert_eq!(s.app.map.target, Cell::new(9, 8));
+    s.undo_all();
+    assert_eq!(s.app.map, Map::initial());
+    assert!(!s.app.dirty());
+}
+
+#[test]
+fn keys_edit_and_undo_back_to_the_start() {
+    let mut s = session(Map::initial());
+    // Cursor starts at cell 1 (bottom-left). Up 5, right 4: cell 55.
+    for _ in 0..4 {
+        s.key(KeyCode::Up, KeyModifiers::NONE).ch('l');
+    }
+    s.ch('k').ch(' ');
+    s.run();
+    assert!(s.numbers().contains(&55));
+    // Carry the block 62,72 with m to 58,68: cursor to 62 (col 1, row 6).
+    s.ch('h').ch('h').ch('h').ch('k').ch('m');
+    for _ in 0..6 {
+        s.ch('l');
+    }
+    s.ch('j').ch('m');
+    s.run();
+    assert!(s.numbers().contains(&58) && s.numbers().contains(&68));
+    assert!(!s.numbers().contains(&62));
+    // Start and target at the cursor (cell 58 is now an obstacle: refused).
+    s.ch('s');
+    s.run();
+    assert_eq!(s.app.map.start, Cell::new(0, 0));
+    s.ch('h').ch('s').ch('k').ch('k').ch('k').ch('t');
+    s.run();
+    assert_eq!(s.app.map.start, Cell::new(6, 5));
+    assert_eq!(s.app.map.target, Cell::new(6, 8));
+    s.ch('c');
+    s.run();
+    assert!(s.numbers().is_empty());
+    s.undo_all();
+    assert_eq!(s.app.map, Map::initial());
+    // Redo replays every edit.
+    for _ in 0..10 {
+        s.key(KeyCode::Char('r'), KeyModifiers::CONTROL);
+    }
+    s.run();
+    assert!(s.numbers().is_empty());
+    assert_eq!(s.app.map.target, Cell::new(6, 8));
+}
+
+#[test]
+fn key_releases_do_not_count() {
+    let mut s = session(Map::initial());
+    s.script.push(Event::Key(KeyEvent {
+        code: KeyCode::Char(' '),
+        modifiers: KeyModifiers::NONE,
+        kind: KeyEventKind::Release,
+        state: KeyEventState::NONE,
+    }));
+    s.run();
+    assert_eq!(s.numbers(), initial());
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks() {
+    let mut s = session(Map::initial());
+    s.ch('c').ch('q');
+    s.run();
+    assert!(s.screen().contains("unsaved changes"));
+    s.ch('n');
+    s.run();
+    assert!(!s.app.should_quit());
+    s.ch('q').ch('y');
+    s.run();
+    assert!(s.app.should_quit());
+}
+
+#[test]
+fn quitting_a_clean_map_needs_no_answer() {
+    let mut s = session(Map::initial());
+    s.key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    assert!(s.app.should_quit());
+}
+
+#[test]
+fn the_event_step_gives_the_modified_map() {
+    let mut s = session(Map::initial());
+    s.ch('e');
+    s.run();
+    let modified = Map::builtin("modified").map(|m| m.obstacle_numbers());
+    assert_eq!(Some(s.numbers()), modified);
+    assert_eq!(s.app.step, 1);
+    s.ch('e');
+    s.run();
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("played"))
+    );
+    s.ch('u');
+    s.run();
+    assert_eq!(s.numbers(), initial());
+    assert_eq!(s.app.step, 0);
+}
+
+#[test]
+fn parameters_change_the_map_and_undo() {
+    let mut s = session(Map::initial());
+    s.ch('p');
+    // Down to "waypoints m" (row 7) and raise it.
+    for _ in 0..7 {
+        s.key(KeyCode::Down, KeyModifiers::NONE);
+    }
+    s.key(KeyCode::Right, KeyModifiers::NONE)
+        .key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    assert_eq!(s.app.map.planner.waypoints, 4);
+    assert!(s.screen().contains("m 4"));
+    s.ch('u');
+    s.run();
+    assert_eq!(s.app.map.planner.waypoints, 3);
+}
+
+#[test]
+fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
+    let dir = std::env::temp_dir().join(format!("evopath-tui-{}", std::process::id()));
+    let mut s = session(Map::initial());
+    s.ch('c').ch('w');
+    s.run();
+    assert!(s.screen().contains("save as"));
+    // Replace the proposed name with a path that cannot be written.
+    for _ in 0..200 {
+        s.key(KeyCode::Backspace, KeyModifiers::NONE);
+    }
+    for c in "/proc/evopath/x".chars() {
+        s.ch(c);
+    }
+    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("save failed"))
+    );
+    assert!(s.app.dirty() && s.numbers().is_empty());
+    // Now a good one.
+    s.ch('w');
+    for _ in 0..200 {
+        s.key(KeyCode::Backspace, KeyModifiers::NONE);
+    }
+    let path = dir.join("cleared");
+    for c in path.display().to_string().chars() {
+        s.ch(c);
+    }
+    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+    assert!(!s.app.dirty(), "{:?}", s.app.status);
+    let saved = Map::load(&dir.join("cleared.toml")).map(|m| m.obstacle_numbers());
+    assert_eq!(saved.map_err(|e| e.to_string()), Ok(Vec::new()));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_picker_opens_a_builtin_map() {
+    let mut s = session(Map::initial());
+    s.ch('o')
+        .key(KeyCode::Down, KeyModifiers::NONE)
+        .key(KeyCode::Down, KeyModifiers::NONE)
+        .key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+    assert_eq!(Some(s.app.map.clone()), Map::builtin("ztype"));
+}

@@ -1,0 +1,123 @@
+//! Thousands of random events (keys, clicks, drags, resizes down to 1 x 1)
+//! through the real loop on a `TestBackend`: nothing panics.
+
+use std::time::Duration;
+
+use evopath::map::{Map, Source};
+use evopath::solver::Budget;
+use evopath::tui::{self, Options, worker};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
+
+/// xorshift64*: seeded, deterministic.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+}
+
+/// Every key but the ones that quit or write files.
+const KEYS: &[char] = &[
+    '?', 'h', 'j', 'k', 'l', ' ', 'm', 's', 't', 'u', 'c', 'r', '[', ']', 'v', 'n', 'a', 'e', 'p',
+    'o', 'x', '1', '+', '-', 'y',
+];
+
+fn random_event(rng: &mut Rng, size: (u16, u16)) -> Event {
+    let (w, h) = (u64::from(size.0.max(1)), u64::from(size.1.max(1)));
+    let (column, row) = (rng.below(w + 2) as u16, rng.below(h + 2) as u16);
+    let mouse = |kind| {
+        Event::Mouse(MouseEvent {
+            kind,
+            column,
+            row,
+            modifiers: KeyModifiers::NONE,
+        })
+    };
+    let button = if rng.below(4) == 0 {
+        MouseButton::Right
+    } else {
+        MouseButton::Left
+    };
+    match rng.below(20) {
+        0..=6 => Event::Key(KeyEvent::new(
+            KeyCode::Char(KEYS[rng.below(KEYS.len() as u64) as usize]),
+            KeyModifiers::NONE,
+        )),
+        7 => Event::Key(KeyEvent::new(
+            [
+                KeyCode::Up,
+                KeyCode::Down,
+                KeyCode::Left,
+                KeyCode::Right,
+                KeyCode::Enter,
+                KeyCode::Backspace,
+            ][rng.below(6) as usize],
+            KeyModifiers::NONE,
+        )),
+        8 => Event::Key(KeyEvent::new(KeyCode::Char('r'), KeyModifiers::CONTROL)),
+        9..=10 => mouse(MouseEventKind::Down(button)),
+        11..=14 => mouse(MouseEventKind::Drag(button)),
+        15..=16 => mouse(MouseEventKind::Up(button)),
+        17 => mouse(MouseEventKind::Moved),
+        _ => {
+            let w = 1 + rng.below(140) as u16;
+            let h = 1 + rng.below(50) as u16;
+            Event::Resize(w, h)
+        }
+    }
+}
+
+#[test]
+fn random_events_never_panic() {
+    let options = Options {
+        color: true,
+        planner: worker::Mode::Sync,
+        fixed_elapsed: Some(Duration::from_millis(1)),
+        budget: Budget {
+            max_evaluations: Some(200),
+            ..Budget::default()
+        },
+        maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
+        ..Options::default()
+    };
+    for seed in [1u64, 2] {
+        let mut rng = Rng(0x9E37_79B9 ^ seed.wrapping_mul(0x1234_5678_9ABC));
+        let (mut app, mut script) = tui::scripted(
+            Map::initial(),
+            Source::Builtin("initial".into()),
+            options.clone(),
+        );
+        let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
+            Ok(t) => t,
+            Err(e) => match e {},
+        };
+        let mut size = (120u16, 40u16);
+        for _ in 0..1500 {
+            let e = random_event(&mut rng, size);
+            if let Event::Resize(w, h) = e {
+                size = (w, h);
+            }
+            script.push(e);
+            if rng.below(10) == 0 {
+                script.tick();
+            }
+            // Run the loop a little at a time so every event is drawn.
+            if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
+                match e {}
+            }
+            assert!(!app.should_quit(), "no quitting key is in the mix");
+        }
+        assert!(app.map.width() >= 2);
+    }
+}
