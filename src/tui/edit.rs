@@ -17,11 +17,12 @@ pub fn block_at(map: &Map, cell: Cell) -> Vec<Cell> {
     while let Some(c) = stack.pop() {
         block.push(c);
         for (dc, dr) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
-            if let Some(n) = offset(map, c, dc, dr) {
-                if map.is_obstacle(n) && !seen[idx(n)] {
-                    seen[idx(n)] = true;
-                    stack.push(n);
-                }
+            if let Some(n) = offset(map, c, dc, dr)
+                && map.is_obstacle(n)
+                && !seen[idx(n)]
+            {
+                seen[idx(n)] = true;
+                stack.push(n);
             }
         }
     }

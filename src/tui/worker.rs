@@ -109,7 +109,7 @@ struct Recorder {
 impl Recorder {
     fn observe(&mut self, it: &Iteration<'_>) {
         self.seen += 1;
-        if (self.seen - 1) % self.stride != 0 {
+        if !(self.seen - 1).is_multiple_of(self.stride) {
             return;
         }
         let candidates = match it.candidates {

@@ -142,17 +142,17 @@ impl App {
                 None => self.status = Some("dropped off the grid: snapped back".into()),
             },
             Drag::Start { .. } => {
-                if let Some(c) = cell.filter(|c| *c != self.map.start) {
-                    if !self.edit(|m| m.set_start(c)) {
-                        self.status = Some("the start goes on a free cell: snapped back".into());
-                    }
+                if let Some(c) = cell.filter(|c| *c != self.map.start)
+                    && !self.edit(|m| m.set_start(c))
+                {
+                    self.status = Some("the start goes on a free cell: snapped back".into());
                 }
             }
             Drag::Target { .. } => {
-                if let Some(c) = cell.filter(|c| *c != self.map.target) {
-                    if !self.edit(|m| m.set_target(c)) {
-                        self.status = Some("the target goes on a free cell: snapped back".into());
-                    }
+                if let Some(c) = cell.filter(|c| *c != self.map.target)
+                    && !self.edit(|m| m.set_target(c))
+                {
+                    self.status = Some("the target goes on a free cell: snapped back".into());
                 }
             }
         }
