@@ -205,6 +205,12 @@ impl App {
         app
     }
 
+    /// The generation of the newest planning request (answers with another
+    /// one are dropped).
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
     pub fn should_quit(&self) -> bool {
         self.quit
     }
