@@ -6,10 +6,14 @@
 //! The engine has no terminal dependency: `map` (grid, cells, TOML files),
 //! `geometry` (inside / crosses / clearance), `objective` (eq. 1-5),
 //! `optimum` (the exact minimum in cell mode), `solver` (PS, GA, PSO and
-//! the driver that runs them).
+//! the driver that runs them), `experiment` (many seeds, the paper's Table 2)
+//! and `scenario` (replanning through a map's events, the paper's Table 1).
 
 pub mod geometry;
+pub mod experiment;
 pub mod map;
+pub(crate) mod number;
 pub mod objective;
 pub mod optimum;
+pub mod scenario;
 pub mod solver;

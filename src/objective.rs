@@ -453,6 +453,9 @@ impl crate::solver::Problem for Evaluator {
     fn cost(&mut self, z: &[f64]) -> Cost {
         Evaluator::cost(self, z)
     }
+    fn cell_constant(&self) -> bool {
+        self.mode == Mode::Cell
+    }
 }
 
 /// Cell numbers of a cell-mode decision vector's waypoints (for messages).

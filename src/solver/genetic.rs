@@ -1,15 +1,282 @@
-//! Genetic algorithm (paper section III.B).
+//! Genetic algorithm (paper section III.B): binary chromosomes decoded to
+//! real coordinates, selection, single-point crossover, bit-flip mutation and
+//! elites, in the shape of MATLAB's `ga`.
 
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// Settings (the `[planner.ga]` table). Placeholder until the solver lands.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+use super::driver::{Counted, Incumbent, Solver, clamp_into};
+use super::operators::{self, Coding};
+use super::{Candidates, Problem, Stop};
+use crate::number::{any_f64, check_count, check_range};
+use crate::objective::{Cost, Ranking};
+
+/// How a chromosome encodes the decision vector.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Encoding {
+    /// `bits` plain binary bits per coordinate (the paper).
+    #[default]
+    Binary,
+    /// `bits` Gray-coded bits per coordinate: neighbouring values differ in
+    /// one bit.
+    Gray,
+    /// Real-coded genes with SBX crossover and polynomial mutation (Deb and
+    /// Agrawal). An extension: not in the paper.
+    Real,
+}
+
+/// How parents are chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Selection {
+    /// MATLAB's default: rank scaling (expectation proportional to
+    /// 1/sqrt(rank)) and evenly spaced pointers on the roulette.
+    #[default]
+    StochasticUniform,
+    /// The best of `tournament` individuals drawn at random.
+    Tournament,
+}
+
+/// Settings (the `[planner.ga]` table).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct GaSettings {}
+pub struct GaSettings {
+    /// Individuals per generation.
+    pub population: usize,
+    /// Maximum generations.
+    pub generations: usize,
+    /// Stop after this many generations without a better best.
+    pub stall: usize,
+    pub encoding: Encoding,
+    /// Bits per coordinate (binary and Gray), 1..=52.
+    pub bits: u32,
+    pub selection: Selection,
+    /// Tournament size, with `selection = "tournament"`.
+    pub tournament: usize,
+    /// Share of the non-elite children made by crossover (MATLAB: 0.8); the
+    /// rest are mutated copies of one parent.
+    #[serde(deserialize_with = "any_f64")]
+    pub crossover_fraction: f64,
+    /// Share of the population kept unchanged (MATLAB: 5%, at least one).
+    #[serde(deserialize_with = "any_f64")]
+    pub elite_fraction: f64,
+    /// Probability to flip each bit (binary, Gray) or to mutate each gene
+    /// (real) of a mutation child; 0 means one over the chromosome length.
+    #[serde(deserialize_with = "any_f64")]
+    pub mutation_rate: f64,
+    /// Distribution index of SBX crossover (real coding).
+    #[serde(deserialize_with = "any_f64")]
+    pub sbx_eta: f64,
+    /// Distribution index of polynomial mutation (real coding).
+    #[serde(deserialize_with = "any_f64")]
+    pub mutation_eta: f64,
+}
+
+impl Default for GaSettings {
+    fn default() -> Self {
+        GaSettings {
+            population: 50,
+            generations: 100,
+            stall: 30,
+            encoding: Encoding::Binary,
+            bits: 8,
+            selection: Selection::StochasticUniform,
+            tournament: 4,
+            crossover_fraction: 0.8,
+            elite_fraction: 0.05,
+            mutation_rate: 0.0,
+            sbx_eta: 15.0,
+            mutation_eta: 20.0,
+        }
+    }
+}
 
 impl GaSettings {
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
+        check_count("population", self.population, 2, 100_000)?;
+        check_count("generations", self.generations, 1, 10_000_000)?;
+        check_count("stall", self.stall, 1, 10_000_000)?;
+        check_count("bits", self.bits as usize, 1, 52)?;
+        check_count("tournament", self.tournament, 1, self.population)?;
+        check_range("crossover_fraction", self.crossover_fraction, 0.0, 1.0)?;
+        check_range("elite_fraction", self.elite_fraction, 0.0, 1.0)?;
+        check_range("mutation_rate", self.mutation_rate, 0.0, 1.0)?;
+        check_range("sbx_eta", self.sbx_eta, 0.0, 1e6)?;
+        check_range("mutation_eta", self.mutation_eta, 0.0, 1e6)?;
         Ok(())
+    }
+
+    /// Elites per generation: ceil(elite_fraction x population), at most
+    /// population - 1 so that something new is always tried.
+    pub fn elites(&self) -> usize {
+        let e = (self.elite_fraction * self.population as f64).ceil() as usize;
+        e.min(self.population.saturating_sub(1))
+    }
+}
+
+/// The genetic algorithm of section III.B.
+///
+/// A generation keeps the elites, fills `crossover_fraction` of the rest with
+/// single-point crossover children of two selected parents and the remainder
+/// with bit-flip mutants of one selected parent (MATLAB's scheme), then
+/// evaluates the new individuals.
+pub struct Genetic {
+    settings: GaSettings,
+    ranking: Ranking,
+    warm: Option<Vec<f64>>,
+    coding: Coding,
+    /// Chromosomes: one word of `bits` bits per coordinate (binary, Gray).
+    genes: Vec<Vec<u64>>,
+    /// The decoded population (the genes themselves with real coding).
+    decoded: Vec<Vec<f64>>,
+    costs: Vec<Cost>,
+    next_costs: Vec<Cost>,
+    next_genes: Vec<Vec<u64>>,
+    next_decoded: Vec<Vec<f64>>,
+    order: Vec<usize>,
+    parents: Vec<usize>,
+    best: Incumbent,
+    stall: usize,
+}
+
+impl Genetic {
+    /// A GA over `dim` variables; a warm start becomes individual 0.
+    pub fn new(settings: &GaSettings, ranking: Ranking, dim: usize, warm: Option<Vec<f64>>) -> Self {
+        let p = settings.population;
+        Genetic {
+            settings: settings.clone(),
+            ranking,
+            warm,
+            coding: Coding::new(settings.encoding, settings.bits),
+            genes: vec![vec![0; dim]; p],
+            decoded: vec![vec![0.0; dim]; p],
+            costs: vec![super::driver::REFUSED; p],
+            next_costs: vec![super::driver::REFUSED; p],
+            next_genes: vec![vec![0; dim]; p],
+            next_decoded: vec![vec![0.0; dim]; p],
+            order: (0..p).collect(),
+            parents: Vec::with_capacity(2 * p),
+            best: Incumbent::new(dim, ranking),
+            stall: 0,
+        }
+    }
+
+    fn mutation_rate(&self, dim: usize) -> f64 {
+        if self.settings.mutation_rate > 0.0 {
+            self.settings.mutation_rate
+        } else {
+            1.0 / (dim as f64 * self.coding.genes_per_coordinate() as f64)
+        }
+    }
+}
+
+impl Solver for Genetic {
+    fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
+        let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
+        if let Some(w) = self.warm.take() {
+            let mut w = w;
+            clamp_into(&mut w, &lo, &hi);
+            // The warm start as given, so a GA never returns worse than it.
+            let c = problem.cost(&w);
+            self.best.offer(&w, c);
+            self.coding.encode(&w, &lo, &hi, &mut self.genes[0], &mut self.decoded[0]);
+            for i in 1..self.genes.len() {
+                self.coding.random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+            }
+        } else {
+            for i in 0..self.genes.len() {
+                self.coding.random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+            }
+        }
+        for i in 0..self.decoded.len() {
+            self.costs[i] = problem.cost(&self.decoded[i]);
+            self.best.offer(&self.decoded[i], self.costs[i]);
+        }
+    }
+
+    fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
+        let s = &self.settings;
+        let (p, dim) = (s.population, self.best.z.len());
+        let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
+        let costs = &self.costs;
+        let ranking = self.ranking;
+        self.order.sort_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
+        let elites = s.elites();
+        let rest = p - elites;
+        let crossovers = ((s.crossover_fraction * rest as f64).round() as usize).min(rest);
+        let mutants = rest - crossovers;
+        let wanted = 2 * crossovers + mutants;
+        match s.selection {
+            Selection::StochasticUniform => {
+                operators::stochastic_uniform(&self.order, wanted, rng, &mut self.parents)
+            }
+            Selection::Tournament => operators::tournament(
+                &self.costs,
+                ranking,
+                s.tournament,
+                wanted,
+                rng,
+                &mut self.parents,
+            ),
+        }
+        let rate = self.mutation_rate(dim);
+        let (eta_c, eta_m) = (s.sbx_eta, s.mutation_eta);
+        for k in 0..elites {
+            let src = self.order[k];
+            self.next_genes[k].copy_from_slice(&self.genes[src]);
+            self.next_decoded[k].copy_from_slice(&self.decoded[src]);
+            self.next_costs[k] = self.costs[src];
+        }
+        for k in 0..crossovers {
+            let (a, b) = (self.parents[2 * k], self.parents[2 * k + 1]);
+            let child = elites + k;
+            self.coding.crossover(
+                rng,
+                (&self.genes[a], &self.decoded[a]),
+                (&self.genes[b], &self.decoded[b]),
+                (&mut self.next_genes[child], &mut self.next_decoded[child]),
+                (&lo, &hi, eta_c),
+            );
+        }
+        for k in 0..mutants {
+            let a = self.parents[2 * crossovers + k];
+            let child = elites + crossovers + k;
+            self.next_genes[child].copy_from_slice(&self.genes[a]);
+            self.next_decoded[child].copy_from_slice(&self.decoded[a]);
+            self.coding.mutate(
+                rng,
+                rate,
+                (&mut self.next_genes[child], &mut self.next_decoded[child]),
+                (&lo, &hi, eta_m),
+            );
+        }
+        std::mem::swap(&mut self.genes, &mut self.next_genes);
+        std::mem::swap(&mut self.decoded, &mut self.next_decoded);
+        std::mem::swap(&mut self.costs, &mut self.next_costs);
+        let mut improved = false;
+        for i in elites..p {
+            self.costs[i] = problem.cost(&self.decoded[i]);
+            improved |= self.best.offer(&self.decoded[i], self.costs[i]);
+        }
+        self.stall = if improved { 0 } else { self.stall + 1 };
+        (self.stall >= self.settings.stall).then_some(Stop::Stall)
+    }
+
+    fn best(&self) -> (&[f64], Cost) {
+        (&self.best.z, self.best.cost)
+    }
+
+    fn candidates(&self) -> Candidates<'_> {
+        Candidates::Population(&self.decoded)
+    }
+
+    fn default_limits(&self, _dim: usize) -> (usize, usize) {
+        let s = &self.settings;
+        (
+            s.generations,
+            s.population.saturating_mul(s.generations.saturating_add(1)).saturating_add(1),
+        )
     }
 }

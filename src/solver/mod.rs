@@ -9,18 +9,23 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::map::Map;
 use crate::objective::{Breakdown, Cost, Evaluator};
 
+pub mod driver;
 pub mod genetic;
+mod operators;
 pub mod pattern_search;
 pub mod swarm;
 
-pub use genetic::GaSettings;
-pub use pattern_search::PsSettings;
-pub use swarm::PsoSettings;
+pub use driver::{Outcome, Solver, drive};
+pub use genetic::{Encoding, GaSettings, Genetic, Selection};
+pub use pattern_search::{PatternSearch, PsSettings};
+pub use swarm::{PsoSettings, Swarm};
 
 /// What a solver minimizes: a box-bounded decision vector and its [`Cost`].
 ///
@@ -36,6 +41,12 @@ pub trait Problem {
     /// Number of decision variables.
     fn dim(&self) -> usize {
         self.lower().len()
+    }
+    /// True if the cost is constant on every unit cell [k, k+1) of each
+    /// coordinate, the last one closed (cell mode, MODEL.md section 3).
+    /// Solvers may then search cell centres only.
+    fn cell_constant(&self) -> bool {
+        false
     }
 }
 
@@ -215,35 +226,50 @@ pub struct Run {
     pub trace: Vec<TracePoint>,
 }
 
-/// Run `algorithm` on `map` with the map's planner settings.
+/// Run `algorithm` on `map` with the map's planner settings
+/// (`planner.ps`, `planner.ga`, `planner.pso`, `planner.ranking`).
 ///
-/// PLACEHOLDER until the solvers land: evaluates the evenly spaced path on
-/// the start-target segment (or the warm start) and stops.
-pub fn plan(
-    map: &Map,
-    algorithm: Algorithm,
-    options: &PlanOptions,
-    _observer: &mut dyn Observer,
-) -> Run {
+/// Randomness comes only from a `ChaCha8Rng` seeded with `options.seed`: the
+/// same map, settings and seed give the same `Run` except `elapsed`. A warm
+/// start of the wrong length (another waypoint count) is ignored; a right
+/// one becomes PS's initial point, GA's first individual or PSO's first
+/// particle, and the run never returns anything ranked worse than it.
+pub fn plan(map: &Map, algorithm: Algorithm, options: &PlanOptions, observer: &mut dyn Observer) -> Run {
     let mut ev = Evaluator::new(map);
-    let z = options
+    let dim = ev.dim();
+    let ranking = map.planner.ranking;
+    let warm = options
         .warm_start
         .clone()
-        .unwrap_or_else(|| straight_line(map));
-    let breakdown = ev.breakdown(&z);
+        .filter(|z| z.len() == dim && z.iter().all(|v| v.is_finite()));
+    let mut solver: Box<dyn Solver> = match algorithm {
+        Algorithm::Ps => Box::new(PatternSearch::new(
+            &map.planner.ps,
+            ranking,
+            warm.unwrap_or_else(|| straight_line(map)),
+        )),
+        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, warm)),
+        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, warm)),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+    let out = drive(
+        solver.as_mut(),
+        &mut ev,
+        &options.budget,
+        options.cancel.as_deref(),
+        observer,
+        &mut rng,
+    );
+    let breakdown = ev.breakdown(&out.best);
     Run {
         algorithm,
-        trace: vec![TracePoint {
-            iteration: 0,
-            evaluations: 1,
-            best: breakdown.objective,
-        }],
-        best: z,
+        best: out.best,
         breakdown,
-        iterations: 0,
-        evaluations: 1,
-        elapsed: Duration::ZERO,
-        stop: Stop::MaxIterations,
+        iterations: out.iterations,
+        evaluations: out.evaluations,
+        elapsed: out.elapsed,
+        stop: out.stop,
+        trace: out.trace,
     }
 }
 

@@ -1,15 +1,268 @@
-//! Pattern search (paper section III.A).
+//! Pattern search (paper section III.A): generalized pattern search with the
+//! positive basis 2N, as MATLAB's `patternsearch` runs it by default.
 
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// Settings (the `[planner.ps]` table). Placeholder until the solver lands.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+use super::driver::{Counted, Incumbent, Solver, clamp_into, snap_to_cells};
+use super::{Candidates, Problem, Stop};
+use crate::number::{any_f64, check_count, check_range};
+use crate::objective::{Cost, Ranking};
+
+/// Settings (the `[planner.ps]` table).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct PsSettings {}
+pub struct PsSettings {
+    /// Extra local searches from random initial points after the first one
+    /// (PS is local; the best of all searches is returned).
+    pub restarts: usize,
+    /// Evaluate every poll point and move to the best (MATLAB
+    /// `UseCompletePoll`); by default the poll is opportunistic and moves to
+    /// the first improving point.
+    pub complete_poll: bool,
+    /// Mesh size of the first poll (step 2: "a scalar = 1").
+    #[serde(deserialize_with = "any_f64")]
+    pub initial_mesh: f64,
+    /// Mesh factor after a successful poll (step 6).
+    #[serde(deserialize_with = "any_f64")]
+    pub expansion: f64,
+    /// Mesh factor after an unsuccessful poll (step 7).
+    #[serde(deserialize_with = "any_f64")]
+    pub contraction: f64,
+    /// Step 8: stop when the mesh is below this.
+    #[serde(deserialize_with = "any_f64")]
+    pub mesh_tolerance: f64,
+    /// Step 8: stop when a successful poll moved less than this.
+    #[serde(deserialize_with = "any_f64")]
+    pub step_tolerance: f64,
+    /// Step 8: stop when a successful poll changed the objective by less.
+    #[serde(deserialize_with = "any_f64")]
+    pub function_tolerance: f64,
+    /// Iterations of one local search, per variable (MATLAB: 100).
+    pub iterations_per_variable: usize,
+    /// Evaluations of one local search, per variable (MATLAB: 2000).
+    pub evaluations_per_variable: usize,
+}
+
+impl Default for PsSettings {
+    fn default() -> Self {
+        PsSettings {
+            restarts: 15,
+            complete_poll: false,
+            initial_mesh: 1.0,
+            expansion: 2.0,
+            contraction: 0.5,
+            mesh_tolerance: 1e-6,
+            step_tolerance: 1e-6,
+            function_tolerance: 1e-6,
+            iterations_per_variable: 100,
+            evaluations_per_variable: 2000,
+        }
+    }
+}
 
 impl PsSettings {
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
+        check_count("restarts", self.restarts, 0, 100_000)?;
+        check_range("initial_mesh", self.initial_mesh, 1e-12, 1e12)?;
+        check_range("expansion", self.expansion, 1.0, 1e3)?;
+        if !(self.contraction > 0.0 && self.contraction < 1.0) {
+            return Err(format!(
+                "contraction must be a number strictly between 0 and 1, got {}",
+                self.contraction
+            ));
+        }
+        check_range("mesh_tolerance", self.mesh_tolerance, 0.0, 1e12)?;
+        check_range("step_tolerance", self.step_tolerance, 0.0, 1e12)?;
+        check_range("function_tolerance", self.function_tolerance, 0.0, 1e12)?;
+        check_count("iterations_per_variable", self.iterations_per_variable, 1, 1_000_000)?;
+        check_count("evaluations_per_variable", self.evaluations_per_variable, 1, 1_000_000)?;
         Ok(())
+    }
+}
+
+/// Generalized pattern search (section III.A, steps 1-8) with seeded
+/// restarts.
+///
+/// Each iteration is one poll of the 2N points x ± mesh·e_i, in the order
+/// +e1..+eN, -e1..-eN (step 3); points outside the bounds are skipped, as
+/// MATLAB does. A successful poll moves there and doubles the mesh (step 6),
+/// an unsuccessful one halves it (step 7). When the cost is constant on unit
+/// cells (cell mode), the search starts at cell centres and a mesh below one
+/// cell ends it: every neighbouring cell has been polled and a finer mesh
+/// cannot change the cost.
+pub struct PatternSearch {
+    settings: PsSettings,
+    ranking: Ranking,
+    initial: Vec<f64>,
+    cells: bool,
+    x: Vec<f64>,
+    fx: Cost,
+    mesh: f64,
+    poll: Vec<Vec<f64>>,
+    polled: usize,
+    best: Incumbent,
+    restarts_done: usize,
+    local_iterations: usize,
+    local_start_evaluations: usize,
+    /// The last local search ended; the next step starts a new one.
+    pending_restart: bool,
+}
+
+impl PatternSearch {
+    /// A search starting at `initial` (step 1: the straight line or a warm
+    /// start), then at random points for the restarts.
+    pub fn new(settings: &PsSettings, ranking: Ranking, initial: Vec<f64>) -> Self {
+        let n = initial.len();
+        PatternSearch {
+            settings: settings.clone(),
+            ranking,
+            x: initial.clone(),
+            initial,
+            cells: false,
+            fx: super::driver::REFUSED,
+            mesh: settings.initial_mesh,
+            poll: vec![vec![0.0; n]; 2 * n],
+            polled: 0,
+            best: Incumbent::new(n, ranking),
+            restarts_done: 0,
+            local_iterations: 0,
+            local_start_evaluations: 0,
+            pending_restart: false,
+        }
+    }
+
+    fn begin_local(&mut self, problem: &mut Counted<'_>) {
+        clamp_into(&mut self.x, problem.lower(), problem.upper());
+        if self.cells {
+            snap_to_cells(&mut self.x, problem.lower(), problem.upper());
+        }
+        self.fx = problem.cost(&self.x);
+        self.best.offer(&self.x, self.fx);
+        self.mesh = self.settings.initial_mesh;
+        self.polled = 0;
+        self.local_iterations = 0;
+        self.local_start_evaluations = problem.evaluations();
+    }
+
+    /// One poll; returns whether it was successful.
+    fn poll(&mut self, problem: &mut Counted<'_>) -> Option<(usize, Cost)> {
+        let n = self.x.len();
+        self.polled = 0;
+        let mut chosen: Option<(usize, Cost)> = None;
+        for k in 0..2 * n {
+            let (i, sign) = if k < n { (k, 1.0) } else { (k - n, -1.0) };
+            let v = self.x[i] + sign * self.mesh;
+            if v < problem.lower()[i] || v > problem.upper()[i] {
+                continue;
+            }
+            let slot = self.polled;
+            self.poll[slot].copy_from_slice(&self.x);
+            self.poll[slot][i] = v;
+            self.polled += 1;
+            let c = problem.cost(&self.poll[slot]);
+            self.best.offer(&self.poll[slot], c);
+            let reference = chosen.map_or(self.fx, |(_, c)| c);
+            if c.better(&reference, self.ranking) {
+                chosen = Some((slot, c));
+                if !self.settings.complete_poll {
+                    break;
+                }
+            }
+        }
+        chosen
+    }
+
+    /// Why the current local search is over, if it is.
+    fn local_stop(&mut self, problem: &Counted<'_>, success: Option<(f64, Cost, Cost)>) -> Option<Stop> {
+        let s = &self.settings;
+        let n = self.x.len();
+        if let Some((step, before, after)) = success {
+            if step < s.step_tolerance {
+                return Some(Stop::StepTolerance);
+            }
+            if before.violation == after.violation
+                && (before.objective - after.objective).abs() < s.function_tolerance
+            {
+                return Some(Stop::FunctionTolerance);
+            }
+        } else {
+            let floor = if self.cells { 1.0 } else { s.mesh_tolerance };
+            if self.mesh < floor {
+                return Some(Stop::MeshTolerance);
+            }
+        }
+        if self.local_iterations >= s.iterations_per_variable.saturating_mul(n) {
+            return Some(Stop::MaxIterations);
+        }
+        let used = problem.evaluations() - self.local_start_evaluations;
+        if used >= s.evaluations_per_variable.saturating_mul(n) {
+            return Some(Stop::MaxEvaluations);
+        }
+        None
+    }
+}
+
+impl Solver for PatternSearch {
+    fn start(&mut self, problem: &mut Counted<'_>, _rng: &mut ChaCha8Rng) {
+        self.cells = problem.cell_constant();
+        self.x = self.initial.clone();
+        self.begin_local(problem);
+    }
+
+    fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
+        if self.pending_restart {
+            self.pending_restart = false;
+            self.restarts_done += 1;
+            for (i, x) in self.x.iter_mut().enumerate() {
+                let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
+                *x = lo + (hi - lo) * rng.random::<f64>();
+            }
+            self.begin_local(problem);
+        }
+        self.local_iterations += 1;
+        let before = self.fx;
+        let success = self.poll(problem).map(|(slot, c)| {
+            self.x.copy_from_slice(&self.poll[slot]);
+            self.fx = c;
+            let step = self.mesh;
+            self.mesh *= self.settings.expansion;
+            (step, before, c)
+        });
+        if success.is_none() {
+            self.mesh *= self.settings.contraction;
+        }
+        let stop = self.local_stop(problem, success)?;
+        if self.restarts_done < self.settings.restarts {
+            self.pending_restart = true;
+            None
+        } else {
+            Some(stop)
+        }
+    }
+
+    fn best(&self) -> (&[f64], Cost) {
+        (&self.best.z, self.best.cost)
+    }
+
+    fn candidates(&self) -> Candidates<'_> {
+        Candidates::Poll {
+            center: &self.x,
+            points: &self.poll[..self.polled],
+            mesh: self.mesh,
+        }
+    }
+
+    /// MATLAB's 100 x nvars iterations and 2000 x nvars evaluations, for
+    /// each local search.
+    fn default_limits(&self, dim: usize) -> (usize, usize) {
+        let searches = self.settings.restarts.saturating_add(1);
+        let s = &self.settings;
+        (
+            s.iterations_per_variable.saturating_mul(dim).saturating_mul(searches),
+            s.evaluations_per_variable.saturating_mul(dim).saturating_mul(searches),
+        )
     }
 }

@@ -1,15 +1,186 @@
 //! Particle swarm optimization (paper section III.C, eq. 6-7).
 
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// Settings (the `[planner.pso]` table). Placeholder until the solver lands.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+use super::driver::{Counted, Incumbent, Solver, clamp_into};
+use super::{Candidates, Problem, Stop};
+use crate::number::{any_f64, check_count, check_range};
+use crate::objective::{Cost, Ranking};
+
+/// Settings (the `[planner.pso]` table).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct PsoSettings {}
+pub struct PsoSettings {
+    /// Particles in the swarm.
+    pub swarm: usize,
+    /// Maximum iterations.
+    pub iterations: usize,
+    /// Stop after this many iterations without a better global best.
+    pub stall: usize,
+    /// Inertia weight w (the paper's w1).
+    #[serde(deserialize_with = "any_f64")]
+    pub inertia: f64,
+    /// Cognitive weight c1 (towards the particle's own best).
+    #[serde(deserialize_with = "any_f64")]
+    pub c1: f64,
+    /// Social weight c2 (towards the swarm's best).
+    #[serde(deserialize_with = "any_f64")]
+    pub c2: f64,
+    /// Largest speed per coordinate, as a fraction of its range.
+    #[serde(deserialize_with = "any_f64")]
+    pub velocity_clamp: f64,
+}
+
+impl Default for PsoSettings {
+    fn default() -> Self {
+        PsoSettings {
+            swarm: 40,
+            iterations: 100,
+            stall: 30,
+            inertia: 0.7298,
+            c1: 1.49618,
+            c2: 1.49618,
+            velocity_clamp: 0.2,
+        }
+    }
+}
 
 impl PsoSettings {
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
+        check_count("swarm", self.swarm, 1, 100_000)?;
+        check_count("iterations", self.iterations, 1, 10_000_000)?;
+        check_count("stall", self.stall, 1, 10_000_000)?;
+        check_range("inertia", self.inertia, 0.0, 2.0)?;
+        check_range("c1", self.c1, 0.0, 10.0)?;
+        check_range("c2", self.c2, 0.0, 10.0)?;
+        if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
+            return Err(format!(
+                "velocity_clamp must be a number in (0, 1], got {}",
+                self.velocity_clamp
+            ));
+        }
         Ok(())
+    }
+}
+
+/// Global-best particle swarm (section III.C).
+///
+/// Each iteration moves every particle by eq. 6-7 in their standard form
+/// (Kennedy and Eberhart 1995; Clerc and Kennedy 2002):
+///
+/// v = w v + c1 r1 (pbest - x) + c2 r2 (gbest - x),   x = x + v,
+///
+/// with r1, r2 drawn uniformly from [0, 1] for every particle and every
+/// coordinate. The paper's printed eq. 6 omits r1 and r2; without them the
+/// swarm is a deterministic linear system that collapses onto gbest, so we
+/// follow the standard form. Speeds are clamped to `velocity_clamp` of each
+/// coordinate's range; a particle leaving the box is put back on its edge and
+/// that speed component is zeroed. Personal and global bests are updated
+/// after the whole swarm has moved (synchronous update).
+pub struct Swarm {
+    settings: PsoSettings,
+    ranking: Ranking,
+    warm: Option<Vec<f64>>,
+    x: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    pbest: Vec<Vec<f64>>,
+    pcost: Vec<Cost>,
+    best: Incumbent,
+    stall: usize,
+}
+
+impl Swarm {
+    /// A swarm over `dim` variables; a warm start becomes particle 0.
+    pub fn new(settings: &PsoSettings, ranking: Ranking, dim: usize, warm: Option<Vec<f64>>) -> Self {
+        let n = settings.swarm;
+        Swarm {
+            settings: settings.clone(),
+            ranking,
+            warm,
+            x: vec![vec![0.0; dim]; n],
+            v: vec![vec![0.0; dim]; n],
+            pbest: vec![vec![0.0; dim]; n],
+            pcost: vec![super::driver::REFUSED; n],
+            best: Incumbent::new(dim, ranking),
+            stall: 0,
+        }
+    }
+}
+
+impl Solver for Swarm {
+    fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
+        let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
+        let clamp = self.settings.velocity_clamp;
+        for i in 0..self.x.len() {
+            for d in 0..lo.len() {
+                let span = hi[d] - lo[d];
+                self.x[i][d] = lo[d] + span * rng.random::<f64>();
+                self.v[i][d] = clamp * span * (2.0 * rng.random::<f64>() - 1.0);
+            }
+        }
+        if let Some(mut w) = self.warm.take() {
+            clamp_into(&mut w, &lo, &hi);
+            self.x[0].copy_from_slice(&w);
+        }
+        for i in 0..self.x.len() {
+            let c = problem.cost(&self.x[i]);
+            self.pbest[i].copy_from_slice(&self.x[i]);
+            self.pcost[i] = c;
+            self.best.offer(&self.x[i], c);
+        }
+    }
+
+    fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
+        let s = &self.settings;
+        let (lo, hi) = (problem.lower(), problem.upper());
+        let g = &self.best.z;
+        for i in 0..self.x.len() {
+            let (x, v, p) = (&mut self.x[i], &mut self.v[i], &self.pbest[i]);
+            for d in 0..x.len() {
+                let vmax = s.velocity_clamp * (hi[d] - lo[d]);
+                let (r1, r2): (f64, f64) = (rng.random(), rng.random());
+                // Eq. 6 with the standard r1, r2; eq. 7.
+                let vd = s.inertia * v[d] + s.c1 * r1 * (p[d] - x[d]) + s.c2 * r2 * (g[d] - x[d]);
+                v[d] = if vd.is_nan() { 0.0 } else { vd.clamp(-vmax, vmax) };
+                x[d] += v[d];
+                if x[d] < lo[d] || x[d] > hi[d] {
+                    x[d] = x[d].clamp(lo[d], hi[d]);
+                    v[d] = 0.0;
+                }
+            }
+        }
+        let mut improved = false;
+        for i in 0..self.x.len() {
+            let c = problem.cost(&self.x[i]);
+            if c.better(&self.pcost[i], self.ranking) {
+                self.pcost[i] = c;
+                self.pbest[i].copy_from_slice(&self.x[i]);
+            }
+            improved |= self.best.offer(&self.x[i], c);
+        }
+        self.stall = if improved { 0 } else { self.stall + 1 };
+        (self.stall >= self.settings.stall).then_some(Stop::Stall)
+    }
+
+    fn best(&self) -> (&[f64], Cost) {
+        (&self.best.z, self.best.cost)
+    }
+
+    fn candidates(&self) -> Candidates<'_> {
+        Candidates::Swarm {
+            positions: &self.x,
+            velocities: &self.v,
+        }
+    }
+
+    fn default_limits(&self, _dim: usize) -> (usize, usize) {
+        let s = &self.settings;
+        (
+            s.iterations,
+            s.swarm.saturating_mul(s.iterations.saturating_add(1)),
+        )
     }
 }

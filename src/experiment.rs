@@ -1,0 +1,224 @@
+//! Experiments: every solver over seeds 1..=N on one map, summarized against
+//! the exact optimum, and rendered in the layout of the paper's Table 2.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::map::{Map, Mode};
+use crate::optimum;
+use crate::solver::{self, Algorithm, NoObserver, PlanOptions, Run};
+
+/// A run succeeds when its objective is within this of the exact optimum.
+pub const SUCCESS_TOLERANCE: f64 = 1e-9;
+
+/// Order statistics of a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Stats {
+    pub best: f64,
+    pub median: f64,
+    pub mean: f64,
+    /// Sample standard deviation (n - 1); 0 for one value.
+    pub std: f64,
+    pub worst: f64,
+}
+
+impl Stats {
+    /// Statistics of a non-empty sample (NaN everywhere when empty).
+    pub fn of(values: &[f64]) -> Stats {
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        if n == 0 {
+            return Stats {
+                best: f64::NAN,
+                median: f64::NAN,
+                mean: f64::NAN,
+                std: f64::NAN,
+                worst: f64::NAN,
+            };
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let var = if n > 1 {
+            v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        } else {
+            0.0
+        };
+        Stats {
+            best: v[0],
+            median: quantile(&v, 0.5),
+            mean,
+            std: var.sqrt(),
+            worst: v[n - 1],
+        }
+    }
+}
+
+/// The q-quantile of sorted values, by linear interpolation.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let pos = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let (i, frac) = (pos.floor() as usize, pos.fract());
+    let j = (i + 1).min(sorted.len() - 1);
+    sorted[i] + (sorted[j] - sorted[i]) * frac
+}
+
+/// One solver over many seeds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub algorithm: Algorithm,
+    pub runs: usize,
+    /// Section 5 objective of the returned paths.
+    pub objective: Stats,
+    /// Runs that returned a feasible path.
+    pub feasible: usize,
+    /// Runs within [`SUCCESS_TOLERANCE`] of the exact optimum (cell mode).
+    pub successes: Option<usize>,
+    /// successes / runs.
+    pub success_rate: Option<f64>,
+    /// Wall-clock time per run, microseconds.
+    pub time_median_us: f64,
+    pub time_p10_us: f64,
+    pub time_p90_us: f64,
+    pub evaluations_median: f64,
+    pub iterations_median: f64,
+}
+
+/// Summarize runs of one algorithm against an optional exact optimum.
+pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Summary {
+    let objectives: Vec<f64> = runs.iter().map(|r| r.breakdown.objective).collect();
+    let mut times: Vec<f64> = runs.iter().map(|r| r.elapsed.as_secs_f64() * 1e6).collect();
+    times.sort_by(f64::total_cmp);
+    let mut evals: Vec<f64> = runs.iter().map(|r| r.evaluations as f64).collect();
+    evals.sort_by(f64::total_cmp);
+    let mut iters: Vec<f64> = runs.iter().map(|r| r.iterations as f64).collect();
+    iters.sort_by(f64::total_cmp);
+    let successes = optimum.map(|opt| {
+        objectives
+            .iter()
+            .filter(|&&f| (f - opt).abs() <= SUCCESS_TOLERANCE)
+            .count()
+    });
+    Summary {
+        algorithm,
+        runs: runs.len(),
+        objective: Stats::of(&objectives),
+        feasible: runs.iter().filter(|r| r.breakdown.feasible).count(),
+        successes,
+        success_rate: successes.map(|s| s as f64 / runs.len().max(1) as f64),
+        time_median_us: quantile(&times, 0.5),
+        time_p10_us: quantile(&times, 0.1),
+        time_p90_us: quantile(&times, 0.9),
+        evaluations_median: quantile(&evals, 0.5),
+        iterations_median: quantile(&iters, 0.5),
+    }
+}
+
+/// Every requested solver over seeds 1..=seeds on one map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Experiment {
+    pub map: String,
+    pub seeds: u64,
+    /// The exact optimum's objective (cell mode, heading smoothness).
+    pub optimum: Option<f64>,
+    pub summaries: Vec<Summary>,
+}
+
+/// The exact optimum's objective, when it is defined for this map.
+pub fn exact_objective(map: &Map) -> Option<f64> {
+    if map.planner.mode != Mode::Cell {
+        return None;
+    }
+    optimum::exact(map).ok().flatten().map(|o| o.breakdown.objective)
+}
+
+/// Run `algorithms` on `map` for seeds 1..=seeds with default options.
+pub fn compare(map: &Map, algorithms: &[Algorithm], seeds: u64) -> Experiment {
+    let optimum = exact_objective(map);
+    let summaries = algorithms
+        .iter()
+        .map(|&a| {
+            let runs: Vec<Run> = (1..=seeds)
+                .map(|seed| {
+                    let options = PlanOptions {
+                        seed,
+                        ..PlanOptions::default()
+                    };
+                    solver::plan(map, a, &options, &mut NoObserver)
+                })
+                .collect();
+            summarize(a, &runs, optimum)
+        })
+        .collect();
+    Experiment {
+        map: map.name.clone(),
+        seeds,
+        optimum,
+        summaries,
+    }
+}
+
+impl Experiment {
+    /// The paper's Table 2 layout (Algorithms | Objective function | Time
+    /// (sec)), with our columns after it. Objective = median over seeds.
+    pub fn markdown(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "| Algorithms | Objective function | Time (sec) | Best | Mean | Std | Worst | Success | Time p10-p90 (sec) | Evaluations |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        for m in &self.summaries {
+            let success = match (m.successes, m.success_rate) {
+                (Some(k), Some(r)) => format!("{k}/{} ({:.0}%)", m.runs, r * 100.0),
+                _ => "n/a".to_string(),
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {:.4} | {:.6} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {:.6}-{:.6} | {:.0} |",
+                m.algorithm.label(),
+                m.objective.median,
+                m.time_median_us / 1e6,
+                m.objective.best,
+                m.objective.mean,
+                m.objective.std,
+                m.objective.worst,
+                success,
+                m.time_p10_us / 1e6,
+                m.time_p90_us / 1e6,
+                m.evaluations_median,
+            );
+        }
+        let _ = writeln!(s);
+        let opt = self
+            .optimum
+            .map_or("not defined (continuous mode)".to_string(), |o| format!("{o:.6}"));
+        let _ = writeln!(
+            s,
+            "Map: {}; seeds 1..={}; objective and time are medians; exact optimum: {opt}.",
+            self.map, self.seeds
+        );
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stats_of_a_small_sample() {
+        let s = Stats::of(&[3.0, 1.0, 2.0, 4.0]);
+        assert_eq!((s.best, s.median, s.worst, s.mean), (1.0, 2.5, 4.0, 2.5));
+        assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn quantiles_interpolate() {
+        let v = [0.0, 10.0, 20.0];
+        assert_eq!(quantile(&v, 0.25), 5.0);
+        assert_eq!(quantile(&v, 0.9), 18.0);
+    }
+}

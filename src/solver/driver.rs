@@ -1,0 +1,233 @@
+//! The loop that runs any solver one iteration at a time (STYLE.md, argmin):
+//! the budget, the cancel flag, the observer, the stop reason and the trace
+//! live here, so that a solver only knows how to take one step.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use rand_chacha::ChaCha8Rng;
+
+use super::{Candidates, Iteration, Observer, Problem, Stop, TracePoint};
+use crate::objective::{Cost, Ranking};
+
+/// One of the paper's solvers, as the driver sees it.
+///
+/// `start` evaluates the initial point(s) (iteration 0); each `step` is one
+/// iteration (a poll, a generation, a swarm move) and returns the solver's
+/// own reason to stop, if it has one.
+pub trait Solver {
+    fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng);
+    fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop>;
+    /// Best decision vector so far and its cost.
+    fn best(&self) -> (&[f64], Cost);
+    /// What the solver looks at now, for observers.
+    fn candidates(&self) -> Candidates<'_>;
+    /// Iteration and evaluation limits when the budget leaves them open.
+    fn default_limits(&self, dim: usize) -> (usize, usize);
+}
+
+/// A problem that counts its evaluations and refuses any beyond a limit.
+///
+/// A refused evaluation costs infinitely much (it never becomes a best) and
+/// marks the problem exhausted, so the driver stops after that iteration:
+/// a run never evaluates more than `max_evaluations` vectors.
+pub struct Counted<'a> {
+    inner: &'a mut dyn Problem,
+    evaluations: usize,
+    limit: usize,
+    exhausted: bool,
+}
+
+impl<'a> Counted<'a> {
+    pub fn new(inner: &'a mut dyn Problem, limit: usize) -> Self {
+        Counted {
+            inner,
+            evaluations: 0,
+            limit,
+            exhausted: false,
+        }
+    }
+
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// True once an evaluation was refused or the limit is reached.
+    pub fn exhausted(&self) -> bool {
+        self.exhausted || self.evaluations >= self.limit
+    }
+
+    /// Evaluations still allowed.
+    pub fn remaining(&self) -> usize {
+        self.limit.saturating_sub(self.evaluations)
+    }
+}
+
+/// The cost given to an evaluation beyond the budget.
+pub const REFUSED: Cost = Cost {
+    objective: f64::INFINITY,
+    violation: f64::INFINITY,
+};
+
+impl Problem for Counted<'_> {
+    fn lower(&self) -> &[f64] {
+        self.inner.lower()
+    }
+    fn upper(&self) -> &[f64] {
+        self.inner.upper()
+    }
+    fn cost(&mut self, z: &[f64]) -> Cost {
+        if self.evaluations >= self.limit {
+            self.exhausted = true;
+            return REFUSED;
+        }
+        self.evaluations += 1;
+        self.inner.cost(z)
+    }
+    fn cell_constant(&self) -> bool {
+        self.inner.cell_constant()
+    }
+}
+
+/// Limits of one run, after the solver's defaults are filled in.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    pub max_iterations: usize,
+    pub max_evaluations: usize,
+    pub time_limit: Option<Duration>,
+}
+
+/// What the driver returns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    pub best: Vec<f64>,
+    pub cost: Cost,
+    pub iterations: usize,
+    pub evaluations: usize,
+    pub elapsed: Duration,
+    pub stop: Stop,
+    pub trace: Vec<TracePoint>,
+}
+
+/// Run `solver` on `problem` until it stops, a limit is reached or `cancel`
+/// is set (checked before every iteration). The observer sees iteration 0
+/// (the initial candidates) and every iteration after it.
+pub fn drive(
+    solver: &mut dyn Solver,
+    problem: &mut dyn Problem,
+    budget: &super::Budget,
+    cancel: Option<&AtomicBool>,
+    observer: &mut dyn Observer,
+    rng: &mut ChaCha8Rng,
+) -> Outcome {
+    let clock = Instant::now();
+    let (def_iter, def_eval) = solver.default_limits(problem.dim());
+    let limits = Limits {
+        max_iterations: budget.max_iterations.unwrap_or(def_iter),
+        max_evaluations: budget.max_evaluations.unwrap_or(def_eval),
+        time_limit: budget.time_limit,
+    };
+    let mut counted = Counted::new(problem, limits.max_evaluations);
+    let mut trace = Vec::new();
+    let mut iteration = 0;
+    solver.start(&mut counted, rng);
+    report(solver, &counted, iteration, observer, &mut trace);
+    let stop = loop {
+        if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            break Stop::Cancelled;
+        }
+        if counted.exhausted() {
+            break Stop::MaxEvaluations;
+        }
+        if iteration >= limits.max_iterations {
+            break Stop::MaxIterations;
+        }
+        if limits.time_limit.is_some_and(|t| clock.elapsed() >= t) {
+            break Stop::TimeLimit;
+        }
+        let own = solver.step(&mut counted, rng);
+        iteration += 1;
+        report(solver, &counted, iteration, observer, &mut trace);
+        if let Some(stop) = own {
+            break stop;
+        }
+    };
+    let (best, cost) = solver.best();
+    Outcome {
+        best: best.to_vec(),
+        cost,
+        iterations: iteration,
+        evaluations: counted.evaluations(),
+        elapsed: clock.elapsed(),
+        stop,
+        trace,
+    }
+}
+
+fn report(
+    solver: &dyn Solver,
+    counted: &Counted<'_>,
+    iteration: usize,
+    observer: &mut dyn Observer,
+    trace: &mut Vec<TracePoint>,
+) {
+    let (best, best_cost) = solver.best();
+    trace.push(TracePoint {
+        iteration,
+        evaluations: counted.evaluations(),
+        best: best_cost.objective,
+    });
+    observer.observe(&Iteration {
+        iteration,
+        evaluations: counted.evaluations(),
+        best,
+        best_cost,
+        candidates: solver.candidates(),
+    });
+}
+
+/// The best of what a solver has evaluated, under a ranking.
+#[derive(Clone, Debug)]
+pub struct Incumbent {
+    pub z: Vec<f64>,
+    pub cost: Cost,
+    ranking: Ranking,
+}
+
+impl Incumbent {
+    pub fn new(dim: usize, ranking: Ranking) -> Self {
+        Incumbent {
+            z: vec![0.0; dim],
+            cost: super::driver::REFUSED,
+            ranking,
+        }
+    }
+
+    /// Keep `z` if it ranks strictly before the incumbent; true if kept.
+    pub fn offer(&mut self, z: &[f64], cost: Cost) -> bool {
+        if cost.better(&self.cost, self.ranking) {
+            self.z.copy_from_slice(z);
+            self.cost = cost;
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// Snap a vector to the centres of the unit cells of its coordinates (for
+/// problems whose cost is constant on each cell, MODEL.md section 3).
+pub fn snap_to_cells(z: &mut [f64], lower: &[f64], upper: &[f64]) {
+    for ((x, lo), hi) in z.iter_mut().zip(lower).zip(upper) {
+        let top = (hi - 1.0).max(*lo);
+        let v = if x.is_finite() { *x } else { *lo };
+        *x = v.floor().clamp(lo.floor(), top.floor()) + 0.5;
+    }
+}
+
+/// Clamp a vector into the box, mapping NaN to the lower bound.
+pub fn clamp_into(z: &mut [f64], lower: &[f64], upper: &[f64]) {
+    for ((x, lo), hi) in z.iter_mut().zip(lower).zip(upper) {
+        *x = if x.is_nan() { *lo } else { x.clamp(*lo, *hi) };
+    }
+}
