@@ -131,7 +131,10 @@ pub fn exact_objective(map: &Map) -> Option<f64> {
     if map.planner.mode != Mode::Cell {
         return None;
     }
-    optimum::exact(map).ok().flatten().map(|o| o.breakdown.objective)
+    optimum::exact(map)
+        .ok()
+        .flatten()
+        .map(|o| o.breakdown.objective)
 }
 
 /// Run `algorithms` on `map` for seeds 1..=seeds with default options.
@@ -194,7 +197,9 @@ impl Experiment {
         let _ = writeln!(s);
         let opt = self
             .optimum
-            .map_or("not defined (continuous mode)".to_string(), |o| format!("{o:.6}"));
+            .map_or("not defined (continuous mode)".to_string(), |o| {
+                format!("{o:.6}")
+            });
         let _ = writeln!(
             s,
             "Map: {}; seeds 1..={}; objective and time are medians; exact optimum: {opt}.",

@@ -235,7 +235,10 @@ mod tests {
     fn segment_along_an_edge_does_not_cross_but_touches() {
         let sq = Square::cell(1, 1);
         assert_eq!(crossing_length(&p(1.0, 0.0), &p(1.0, 3.0), &sq), None);
-        assert_eq!(segment_square_distance(&p(1.0, 0.0), &p(1.0, 3.0), &sq), 0.0);
+        assert_eq!(
+            segment_square_distance(&p(1.0, 0.0), &p(1.0, 3.0), &sq),
+            0.0
+        );
         assert_eq!(crossing_length(&p(0.0, 2.0), &p(3.0, 2.0), &sq), None);
     }
 
@@ -244,7 +247,10 @@ mod tests {
         // Obstacles (1,0) and (0,1) meet at (1,1); the diagonal passes there.
         for sq in [Square::cell(1, 0), Square::cell(0, 1)] {
             assert_eq!(crossing_length(&p(0.5, 0.5), &p(1.5, 1.5), &sq), None);
-            assert_eq!(segment_square_distance(&p(0.5, 0.5), &p(1.5, 1.5), &sq), 0.0);
+            assert_eq!(
+                segment_square_distance(&p(0.5, 0.5), &p(1.5, 1.5), &sq),
+                0.0
+            );
         }
         // The same diagonal does cross the cell it enters.
         let len = crossing_length(&p(0.5, 0.5), &p(1.5, 1.5), &Square::cell(1, 1)).unwrap();
@@ -270,7 +276,10 @@ mod tests {
         assert_eq!(crossing_length(&p(0.5, 0.5), &p(0.5, 0.5), &sq), Some(0.0));
         // On an edge: not inside, distance 0.
         assert_eq!(crossing_length(&p(1.0, 0.5), &p(1.0, 0.5), &sq), None);
-        assert_eq!(segment_square_distance(&p(1.0, 0.5), &p(1.0, 0.5), &sq), 0.0);
+        assert_eq!(
+            segment_square_distance(&p(1.0, 0.5), &p(1.0, 0.5), &sq),
+            0.0
+        );
         // Outside: distance to the square.
         let d = segment_square_distance(&p(2.0, 2.0), &p(2.0, 2.0), &sq);
         assert!((d - 2f64.sqrt()).abs() < 1e-12);
@@ -326,7 +335,10 @@ mod tests {
                     for col in 0..w {
                         let d = segment_square_distance(&a, &b, &Square::cell(col, row));
                         if d <= margin {
-                            assert!(seen[row * w + col], "{a:?}-{b:?} m={margin}: missed ({col},{row}) at {d}");
+                            assert!(
+                                seen[row * w + col],
+                                "{a:?}-{b:?} m={margin}: missed ({col},{row}) at {d}"
+                            );
                         }
                     }
                 }

@@ -9,8 +9,8 @@
 //! the driver that runs them), `experiment` (many seeds, the paper's Table 2)
 //! and `scenario` (replanning through a map's events, the paper's Table 1).
 
-pub mod geometry;
 pub mod experiment;
+pub mod geometry;
 pub mod map;
 pub(crate) mod number;
 pub mod objective;

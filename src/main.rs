@@ -12,6 +12,9 @@ fn main() {
         Some(Command::Eval(a)) => cli::inspect::eval(a),
         Some(Command::Optimum(a)) => cli::inspect::optimum(a),
         Some(Command::Show(a)) => cli::inspect::show(a),
+        Some(Command::Run(a)) => cli::experiments::run(a),
+        Some(Command::Compare(a)) => cli::experiments::compare(a),
+        Some(Command::Scenario(a)) => cli::experiments::scenario(a),
         None => default_view(args.map.as_deref().unwrap_or("initial")),
     };
     if let Err(Failure { message, code }) = result {

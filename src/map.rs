@@ -163,7 +163,10 @@ impl Default for Planner {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Change {
     /// Obstacle cells `from[i]` move to `to[i]`.
-    Move { from: Vec<Cell>, to: Vec<Cell> },
+    Move {
+        from: Vec<Cell>,
+        to: Vec<Cell>,
+    },
     Add(Vec<Cell>),
     Remove(Vec<Cell>),
 }

@@ -150,7 +150,9 @@ impl Evaluator {
         } else {
             Vec::new()
         };
-        let obstacle: Vec<bool> = (0..cells).map(|i| map.is_obstacle(map.cell_at(i))).collect();
+        let obstacle: Vec<bool> = (0..cells)
+            .map(|i| map.is_obstacle(map.cell_at(i)))
+            .collect();
         Evaluator {
             width: w,
             height: h,
@@ -306,10 +308,7 @@ impl Evaluator {
     }
 
     fn index_center(&self, i: usize) -> Point {
-        Point::new(
-            (i % self.width) as f64 + 0.5,
-            (i / self.width) as f64 + 0.5,
-        )
+        Point::new((i % self.width) as f64 + 0.5, (i / self.width) as f64 + 0.5)
     }
 
     /// The cost of a decision vector: the section 5 objective and the
@@ -343,11 +342,8 @@ impl Evaluator {
                 clearance = clearance.min(geometry::segment_square_distance(&seg[0], &seg[1], &sq));
             }
         }
-        let cells = (self.mode == Mode::Cell).then(|| {
-            pts.iter()
-                .map(|p| self.index_of(p) + 1)
-                .collect::<Vec<_>>()
-        });
+        let cells = (self.mode == Mode::Cell)
+            .then(|| pts.iter().map(|p| self.index_of(p) + 1).collect::<Vec<_>>());
         Breakdown {
             objective,
             length: totals.length,

@@ -188,7 +188,10 @@ mod tests {
                 let (bf, bf_feasible) = brute_force(&map);
                 match exact(&map).unwrap() {
                     Some(opt) => {
-                        assert!(bf_feasible, "seed {seed} m {m}: brute force found no feasible path");
+                        assert!(
+                            bf_feasible,
+                            "seed {seed} m {m}: brute force found no feasible path"
+                        );
                         assert!(
                             (opt.breakdown.objective - bf).abs() < 1e-9,
                             "seed {seed} m {m}: layered {} vs brute {bf}",
@@ -218,7 +221,10 @@ mod tests {
     fn refuses_continuous_mode_and_turn() {
         let mut map = Map::new(4, 4).unwrap();
         map.planner.mode = Mode::Continuous;
-        assert_eq!(exact(&map), Err(OptimumError::NotCellMode(Mode::Continuous)));
+        assert_eq!(
+            exact(&map),
+            Err(OptimumError::NotCellMode(Mode::Continuous))
+        );
         map.planner.mode = Mode::Cell;
         map.objective.smoothness = Smoothness::Turn;
         assert_eq!(exact(&map), Err(OptimumError::TurnSmoothness));

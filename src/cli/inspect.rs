@@ -181,7 +181,11 @@ pub fn describe(map: &Map, b: &Breakdown) -> String {
     out.push_str(&format!("  clearance   {clearance}\n"));
     out.push_str(&format!(
         "  feasible    {}\n",
-        if b.feasible { "yes" } else { "no (penalty added)" }
+        if b.feasible {
+            "yes"
+        } else {
+            "no (penalty added)"
+        }
     ));
     out.push_str(&format!("  points      {}\n", pts.join(" ")));
     if let (Some(cells), Mode::Cell) = (&b.cells, map.planner.mode) {

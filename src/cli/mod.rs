@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use evopath::map::{Map, Mode, Smoothness};
 use evopath::objective::Ranking;
 
+pub mod experiments;
 pub mod inspect;
 
 /// Mobile robot path planning with pattern search, a genetic algorithm and
@@ -32,6 +33,12 @@ pub enum Command {
     Optimum(inspect::OptimumArgs),
     /// Print the map as a picture.
     Show(inspect::ShowArgs),
+    /// Plan a path with one solver or all three.
+    Run(experiments::RunArgs),
+    /// Every solver over many seeds against the exact optimum (Table 2).
+    Compare(experiments::CompareArgs),
+    /// Replan through the map's events, warm-started (Table 1).
+    Scenario(experiments::ScenarioArgs),
 }
 
 /// The map argument shared by every subcommand.
@@ -111,7 +118,9 @@ pub type CliResult = Result<(), Failure>;
 /// Load `--map` (a built-in name or a file).
 pub fn load_map(spec: &str) -> Result<Map, Failure> {
     Map::load_or_builtin(spec).map_err(|e| {
-        let hint = if !spec.contains(['/', '.']) && e.file.as_deref() == Some(std::path::Path::new(spec)) {
+        let hint = if !spec.contains(['/', '.'])
+            && e.file.as_deref() == Some(std::path::Path::new(spec))
+        {
             " (built-in maps: initial, modified, ztype)"
         } else {
             ""

@@ -31,9 +31,13 @@ pub enum MapErrorKind {
     TargetOnObstacle(usize),
     #[error("start and target are the same cell {0}")]
     StartIsTarget(usize),
-    #[error("both obstacle forms given: use either `obstacles` (with `start` and `target`) or `grid`")]
+    #[error(
+        "both obstacle forms given: use either `obstacles` (with `start` and `target`) or `grid`"
+    )]
     BothObstacleForms,
-    #[error("no obstacles given: add `obstacles = [...]` with `start` and `target`, or a `grid` picture")]
+    #[error(
+        "no obstacles given: add `obstacles = [...]` with `start` and `target`, or a `grid` picture"
+    )]
     NoObstacleForm,
     #[error("`{0}` is missing (the `obstacles` form needs `start` and `target`)")]
     Missing(&'static str),
@@ -213,13 +217,21 @@ fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
 
 /// Parse and validate map text. On error, the kind and the byte span.
 pub(super) fn parse(text: &str) -> Result<Map, Failure> {
-    let raw: RawMap = toml::from_str(text)
-        .map_err(|e| (MapErrorKind::Syntax(e.message().trim().to_string()), e.span()))?;
+    let raw: RawMap = toml::from_str(text).map_err(|e| {
+        (
+            MapErrorKind::Syntax(e.message().trim().to_string()),
+            e.span(),
+        )
+    })?;
 
     let (w, h) = (*raw.width.get_ref(), *raw.height.get_ref());
     let side_ok = |v: i64| (MIN_SIDE as i64..=MAX_SIDE as i64).contains(&v);
     if !side_ok(w) || !side_ok(h) {
-        let span = if side_ok(w) { at(&raw.height) } else { at(&raw.width) };
+        let span = if side_ok(w) {
+            at(&raw.height)
+        } else {
+            at(&raw.width)
+        };
         let clamp = |v: i64| v.max(0) as usize;
         return Err((
             MapErrorKind::Size {
@@ -235,24 +247,27 @@ pub(super) fn parse(text: &str) -> Result<Map, Failure> {
 
     let cell_of = |map: &Map, n: &Spanned<i64>| -> Result<Cell, Failure> {
         let v = *n.get_ref();
-        usize::try_from(v)
-            .ok()
-            .and_then(|u| map.cell(u))
-            .ok_or((
-                MapErrorKind::CellOutOfRange {
-                    number: v,
-                    cells: map.cells(),
-                },
-                at(n),
-            ))
+        usize::try_from(v).ok().and_then(|u| map.cell(u)).ok_or((
+            MapErrorKind::CellOutOfRange {
+                number: v,
+                cells: map.cells(),
+            },
+            at(n),
+        ))
     };
 
     match (&raw.obstacles, &raw.grid) {
         (Some(_), Some(g)) => return Err((MapErrorKind::BothObstacleForms, at(g))),
         (None, None) => return Err((MapErrorKind::NoObstacleForm, None)),
         (Some(list), None) => {
-            let start = raw.start.as_ref().ok_or((MapErrorKind::Missing("start"), None))?;
-            let target = raw.target.as_ref().ok_or((MapErrorKind::Missing("target"), None))?;
+            let start = raw
+                .start
+                .as_ref()
+                .ok_or((MapErrorKind::Missing("start"), None))?;
+            let target = raw
+                .target
+                .as_ref()
+                .ok_or((MapErrorKind::Missing("target"), None))?;
             for n in list.get_ref() {
                 let c = cell_of(&map, n)?;
                 map.obstacles[c.row * map.width + c.col] = true;
@@ -410,7 +425,13 @@ fn parse_grid(text: &str, grid: &Spanned<String>, map: &mut Map) -> Result<(), F
                 'S' => starts.push(cell),
                 'T' => targets.push(cell),
                 other => {
-                    return Err((MapErrorKind::GridChar { row: i + 1, ch: *other }, row_span(i)));
+                    return Err((
+                        MapErrorKind::GridChar {
+                            row: i + 1,
+                            ch: *other,
+                        },
+                        row_span(i),
+                    ));
                 }
             }
         }

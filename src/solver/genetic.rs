@@ -143,7 +143,12 @@ pub struct Genetic {
 
 impl Genetic {
     /// A GA over `dim` variables; a warm start becomes individual 0.
-    pub fn new(settings: &GaSettings, ranking: Ranking, dim: usize, warm: Option<Vec<f64>>) -> Self {
+    pub fn new(
+        settings: &GaSettings,
+        ranking: Ranking,
+        dim: usize,
+        warm: Option<Vec<f64>>,
+    ) -> Self {
         let p = settings.population;
         Genetic {
             settings: settings.clone(),
@@ -181,13 +186,16 @@ impl Solver for Genetic {
             // The warm start as given, so a GA never returns worse than it.
             let c = problem.cost(&w);
             self.best.offer(&w, c);
-            self.coding.encode(&w, &lo, &hi, &mut self.genes[0], &mut self.decoded[0]);
+            self.coding
+                .encode(&w, &lo, &hi, &mut self.genes[0], &mut self.decoded[0]);
             for i in 1..self.genes.len() {
-                self.coding.random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+                self.coding
+                    .random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
             }
         } else {
             for i in 0..self.genes.len() {
-                self.coding.random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+                self.coding
+                    .random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
             }
         }
         for i in 0..self.decoded.len() {
@@ -202,7 +210,8 @@ impl Solver for Genetic {
         let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
         let costs = &self.costs;
         let ranking = self.ranking;
-        self.order.sort_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
+        self.order
+            .sort_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
         let elites = s.elites();
         let rest = p - elites;
         let crossovers = ((s.crossover_fraction * rest as f64).round() as usize).min(rest);
@@ -276,7 +285,9 @@ impl Solver for Genetic {
         let s = &self.settings;
         (
             s.generations,
-            s.population.saturating_mul(s.generations.saturating_add(1)).saturating_add(1),
+            s.population
+                .saturating_mul(s.generations.saturating_add(1))
+                .saturating_add(1),
         )
     }
 }

@@ -234,7 +234,12 @@ pub struct Run {
 /// start of the wrong length (another waypoint count) is ignored; a right
 /// one becomes PS's initial point, GA's first individual or PSO's first
 /// particle, and the run never returns anything ranked worse than it.
-pub fn plan(map: &Map, algorithm: Algorithm, options: &PlanOptions, observer: &mut dyn Observer) -> Run {
+pub fn plan(
+    map: &Map,
+    algorithm: Algorithm,
+    options: &PlanOptions,
+    observer: &mut dyn Observer,
+) -> Run {
     let mut ev = Evaluator::new(map);
     let dim = ev.dim();
     let ranking = map.planner.ranking;

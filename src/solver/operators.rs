@@ -61,7 +61,11 @@ impl Coding {
         }
         for j in 0..z.len() {
             let span = hi[j] - lo[j];
-            let t = if span > 0.0 { (z[j] - lo[j]) / span } else { 0.0 };
+            let t = if span > 0.0 {
+                (z[j] - lo[j]) / span
+            } else {
+                0.0
+            };
             let k = (t * self.mask as f64).round().clamp(0.0, self.mask as f64) as u64;
             genes[j] = match self.encoding {
                 Encoding::Gray => k ^ (k >> 1),
@@ -72,7 +76,14 @@ impl Coding {
     }
 
     /// A uniformly random chromosome.
-    pub fn random(&self, rng: &mut ChaCha8Rng, lo: &[f64], hi: &[f64], genes: &mut [u64], out: &mut [f64]) {
+    pub fn random(
+        &self,
+        rng: &mut ChaCha8Rng,
+        lo: &[f64],
+        hi: &[f64],
+        genes: &mut [u64],
+        out: &mut [f64],
+    ) {
         if self.encoding == Encoding::Real {
             for j in 0..out.len() {
                 out[j] = lo[j] + (hi[j] - lo[j]) * rng.random::<f64>();
@@ -108,7 +119,11 @@ impl Coding {
         }
         let bits = self.bits as usize;
         let total = bits * genes.len();
-        let cut = if total > 1 { rng.random_range(1..total) } else { total };
+        let cut = if total > 1 {
+            rng.random_range(1..total)
+        } else {
+            total
+        };
         for j in 0..genes.len() {
             let first = j * bits;
             genes[j] = if first + bits <= cut {
@@ -192,7 +207,12 @@ fn polynomial(rng: &mut ChaCha8Rng, x: f64, lo: f64, hi: f64, eta: f64) -> f64 {
 /// defaults): the individual of rank r (1 = best) expects 1/sqrt(r) shares;
 /// `wanted` evenly spaced pointers with one random offset pick the parents,
 /// which are then shuffled so that crossover pairs are random.
-pub fn stochastic_uniform(order: &[usize], wanted: usize, rng: &mut ChaCha8Rng, out: &mut Vec<usize>) {
+pub fn stochastic_uniform(
+    order: &[usize],
+    wanted: usize,
+    rng: &mut ChaCha8Rng,
+    out: &mut Vec<usize>,
+) {
     out.clear();
     if wanted == 0 || order.is_empty() {
         return;
@@ -274,7 +294,13 @@ mod tests {
         let (lo, hi) = ([0.0; 3], [15.0; 3]);
         for _ in 0..50 {
             let (mut g, mut out) = ([0u64; 3], [0.0; 3]);
-            c.crossover(&mut rng, (&[0; 3], &[0.0; 3]), (&[15; 3], &[15.0; 3]), (&mut g, &mut out), (&lo, &hi, 0.0));
+            c.crossover(
+                &mut rng,
+                (&[0; 3], &[0.0; 3]),
+                (&[15; 3], &[15.0; 3]),
+                (&mut g, &mut out),
+                (&lo, &hi, 0.0),
+            );
             // Bits from a (zeros) below the cut, from b (ones) above it.
             let joined = g[0] | g[1] << 4 | g[2] << 8;
             let ones = joined.count_ones();

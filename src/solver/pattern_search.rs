@@ -10,6 +10,19 @@ use super::{Candidates, Problem, Stop};
 use crate::number::{any_f64, check_count, check_range};
 use crate::objective::{Cost, Ranking};
 
+/// Where the restarts of pattern search begin.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RestartFrom {
+    /// Uniformly random points in the bounds.
+    #[default]
+    Random,
+    /// The best point so far with some coordinates redrawn.
+    Best,
+    /// Random and best in turn.
+    Alternate,
+}
+
 /// Settings (the `[planner.ps]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -39,6 +52,12 @@ pub struct PsSettings {
     /// Step 8: stop when a successful poll changed the objective by less.
     #[serde(deserialize_with = "any_f64")]
     pub function_tolerance: f64,
+    /// Where restarts begin: uniformly random points, or the best point so
+    /// far with `perturb` of its coordinates redrawn at random (iterated
+    /// local search; an extension).
+    pub restart_from: RestartFrom,
+    /// Coordinates redrawn per restart with `restart_from = "best"`.
+    pub perturb: usize,
     /// Iterations of one local search, per variable (MATLAB: 100).
     pub iterations_per_variable: usize,
     /// Evaluations of one local search, per variable (MATLAB: 2000).
@@ -56,6 +75,8 @@ impl Default for PsSettings {
             mesh_tolerance: 1e-6,
             step_tolerance: 1e-6,
             function_tolerance: 1e-6,
+            restart_from: RestartFrom::Random,
+            perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
         }
@@ -77,8 +98,18 @@ impl PsSettings {
         check_range("mesh_tolerance", self.mesh_tolerance, 0.0, 1e12)?;
         check_range("step_tolerance", self.step_tolerance, 0.0, 1e12)?;
         check_range("function_tolerance", self.function_tolerance, 0.0, 1e12)?;
-        check_count("iterations_per_variable", self.iterations_per_variable, 1, 1_000_000)?;
-        check_count("evaluations_per_variable", self.evaluations_per_variable, 1, 1_000_000)?;
+        check_count(
+            "iterations_per_variable",
+            self.iterations_per_variable,
+            1,
+            1_000_000,
+        )?;
+        check_count(
+            "evaluations_per_variable",
+            self.evaluations_per_variable,
+            1,
+            1_000_000,
+        )?;
         Ok(())
     }
 }
@@ -176,7 +207,11 @@ impl PatternSearch {
     }
 
     /// Why the current local search is over, if it is.
-    fn local_stop(&mut self, problem: &Counted<'_>, success: Option<(f64, Cost, Cost)>) -> Option<Stop> {
+    fn local_stop(
+        &mut self,
+        problem: &Counted<'_>,
+        success: Option<(f64, Cost, Cost)>,
+    ) -> Option<Stop> {
         let s = &self.settings;
         let n = self.x.len();
         if let Some((step, before, after)) = success {
@@ -216,9 +251,27 @@ impl Solver for PatternSearch {
         if self.pending_restart {
             self.pending_restart = false;
             self.restarts_done += 1;
-            for (i, x) in self.x.iter_mut().enumerate() {
-                let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
-                *x = lo + (hi - lo) * rng.random::<f64>();
+            let n = self.x.len();
+            let from_best = match self.settings.restart_from {
+                RestartFrom::Random => false,
+                RestartFrom::Best => true,
+                RestartFrom::Alternate => self.restarts_done % 2 == 0,
+            };
+            match from_best {
+                false => {
+                    for (i, x) in self.x.iter_mut().enumerate() {
+                        let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
+                        *x = lo + (hi - lo) * rng.random::<f64>();
+                    }
+                }
+                true => {
+                    self.x.copy_from_slice(&self.best.z);
+                    for _ in 0..self.settings.perturb.min(n) {
+                        let i = rng.random_range(0..n);
+                        let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
+                        self.x[i] = lo + (hi - lo) * rng.random::<f64>();
+                    }
+                }
             }
             self.begin_local(problem);
         }
@@ -261,8 +314,12 @@ impl Solver for PatternSearch {
         let searches = self.settings.restarts.saturating_add(1);
         let s = &self.settings;
         (
-            s.iterations_per_variable.saturating_mul(dim).saturating_mul(searches),
-            s.evaluations_per_variable.saturating_mul(dim).saturating_mul(searches),
+            s.iterations_per_variable
+                .saturating_mul(dim)
+                .saturating_mul(searches),
+            s.evaluations_per_variable
+                .saturating_mul(dim)
+                .saturating_mul(searches),
         )
     }
 }

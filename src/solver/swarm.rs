@@ -94,7 +94,12 @@ pub struct Swarm {
 
 impl Swarm {
     /// A swarm over `dim` variables; a warm start becomes particle 0.
-    pub fn new(settings: &PsoSettings, ranking: Ranking, dim: usize, warm: Option<Vec<f64>>) -> Self {
+    pub fn new(
+        settings: &PsoSettings,
+        ranking: Ranking,
+        dim: usize,
+        warm: Option<Vec<f64>>,
+    ) -> Self {
         let n = settings.swarm;
         Swarm {
             settings: settings.clone(),
@@ -144,7 +149,11 @@ impl Solver for Swarm {
                 let (r1, r2): (f64, f64) = (rng.random(), rng.random());
                 // Eq. 6 with the standard r1, r2; eq. 7.
                 let vd = s.inertia * v[d] + s.c1 * r1 * (p[d] - x[d]) + s.c2 * r2 * (g[d] - x[d]);
-                v[d] = if vd.is_nan() { 0.0 } else { vd.clamp(-vmax, vmax) };
+                v[d] = if vd.is_nan() {
+                    0.0
+                } else {
+                    vd.clamp(-vmax, vmax)
+                };
                 x[d] += v[d];
                 if x[d] < lo[d] || x[d] > hi[d] {
                     x[d] = x[d].clamp(lo[d], hi[d]);

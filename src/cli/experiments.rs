@@ -1,0 +1,382 @@
+//! `run`, `compare` and `scenario`: plan with the solvers and reproduce the
+//! paper's tables.
+
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+
+use evopath::experiment;
+use evopath::map::Map;
+use evopath::objective::Breakdown;
+use evopath::scenario;
+use evopath::solver::{self, Algorithm, Encoding, NoObserver, PlanOptions, Selection};
+
+use super::{CliResult, Failure, MapArg, Overrides, load_map_with, map_label, print_json};
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AlgoArg {
+    Ps,
+    Ga,
+    Pso,
+    All,
+}
+
+impl AlgoArg {
+    fn algorithms(self) -> Vec<Algorithm> {
+        match self {
+            AlgoArg::Ps => vec![Algorithm::Ps],
+            AlgoArg::Ga => vec![Algorithm::Ga],
+            AlgoArg::Pso => vec![Algorithm::Pso],
+            AlgoArg::All => Algorithm::ALL.to_vec(),
+        }
+    }
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EncodingArg {
+    Binary,
+    Gray,
+    Real,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SelectionArg {
+    StochasticUniform,
+    Tournament,
+}
+
+/// Solver settings that override the map's `[planner.ps/ga/pso]` tables.
+#[derive(Args, Debug, Clone, Default)]
+pub struct SolverArgs {
+    /// Pattern search: extra local searches from random points.
+    #[arg(long)]
+    pub ps_restarts: Option<usize>,
+    /// Pattern search: evaluate every poll point (default: opportunistic).
+    #[arg(long)]
+    pub ps_complete_poll: bool,
+    /// GA: individuals per generation.
+    #[arg(long)]
+    pub ga_population: Option<usize>,
+    /// GA: maximum generations.
+    #[arg(long)]
+    pub ga_generations: Option<usize>,
+    /// GA: bits per coordinate (1..=52).
+    #[arg(long)]
+    pub ga_bits: Option<u32>,
+    /// GA: chromosome encoding.
+    #[arg(long, value_enum)]
+    pub ga_encoding: Option<EncodingArg>,
+    /// GA: parent selection.
+    #[arg(long, value_enum)]
+    pub ga_selection: Option<SelectionArg>,
+    /// GA: mutation probability per bit (0 = one over the chromosome length).
+    #[arg(long)]
+    pub ga_mutation_rate: Option<f64>,
+    /// PSO: particles in the swarm.
+    #[arg(long)]
+    pub pso_swarm: Option<usize>,
+    /// PSO: maximum iterations.
+    #[arg(long)]
+    pub pso_iterations: Option<usize>,
+    /// PSO: inertia weight w.
+    #[arg(long)]
+    pub pso_inertia: Option<f64>,
+    /// PSO: cognitive weight c1.
+    #[arg(long)]
+    pub pso_c1: Option<f64>,
+    /// PSO: social weight c2.
+    #[arg(long)]
+    pub pso_c2: Option<f64>,
+}
+
+impl SolverArgs {
+    /// Apply to the map's planner settings and check them.
+    fn apply(&self, map: &mut Map) -> CliResult {
+        let p = &mut map.planner;
+        if let Some(v) = self.ps_restarts {
+            p.ps.restarts = v;
+        }
+        if self.ps_complete_poll {
+            p.ps.complete_poll = true;
+        }
+        let ga = &mut p.ga;
+        if let Some(v) = self.ga_population {
+            ga.population = v;
+        }
+        if let Some(v) = self.ga_generations {
+            ga.generations = v;
+        }
+        if let Some(v) = self.ga_bits {
+            ga.bits = v;
+        }
+        if let Some(v) = self.ga_encoding {
+            ga.encoding = match v {
+                EncodingArg::Binary => Encoding::Binary,
+                EncodingArg::Gray => Encoding::Gray,
+                EncodingArg::Real => Encoding::Real,
+            };
+        }
+        if let Some(v) = self.ga_selection {
+            ga.selection = match v {
+                SelectionArg::StochasticUniform => Selection::StochasticUniform,
+                SelectionArg::Tournament => Selection::Tournament,
+            };
+        }
+        if let Some(v) = self.ga_mutation_rate {
+            ga.mutation_rate = v;
+        }
+        let pso = &mut p.pso;
+        if let Some(v) = self.pso_swarm {
+            pso.swarm = v;
+        }
+        if let Some(v) = self.pso_iterations {
+            pso.iterations = v;
+        }
+        if let Some(v) = self.pso_inertia {
+            pso.inertia = v;
+        }
+        if let Some(v) = self.pso_c1 {
+            pso.c1 = v;
+        }
+        if let Some(v) = self.pso_c2 {
+            pso.c2 = v;
+        }
+        let fail = |solver: &str, e: String| Failure::input(format!("{solver} setting: {e}"));
+        p.ps.validate().map_err(|e| fail("ps", e))?;
+        p.ga.validate().map_err(|e| fail("ga", e))?;
+        p.pso.validate().map_err(|e| fail("pso", e))?;
+        Ok(())
+    }
+}
+
+/// Load the map with the planner and solver overrides applied.
+fn load(map: &MapArg, overrides: &Overrides, solvers: &SolverArgs) -> Result<Map, Failure> {
+    let mut m = load_map_with(&map.map, overrides)?;
+    solvers.apply(&mut m)?;
+    Ok(m)
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub map: MapArg,
+    /// Which solver to run.
+    #[arg(long, value_enum, default_value = "all")]
+    pub algo: AlgoArg,
+    /// Random seed (same seed, same result).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    #[command(flatten)]
+    pub solvers: SolverArgs,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub map: MapArg,
+    /// Which solvers to compare.
+    #[arg(long, value_enum, default_value = "all")]
+    pub algo: AlgoArg,
+    /// Run seeds 1..=N.
+    #[arg(long, default_value_t = 30)]
+    pub seeds: u64,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    #[command(flatten)]
+    pub solvers: SolverArgs,
+    /// Print JSON.
+    #[arg(long, conflicts_with = "markdown")]
+    pub json: bool,
+    /// Print a markdown table in the layout of the paper's Table 2.
+    #[arg(long)]
+    pub markdown: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ScenarioArgs {
+    #[command(flatten)]
+    pub map: MapArg,
+    /// Which solvers to run.
+    #[arg(long, value_enum, default_value = "all")]
+    pub algo: AlgoArg,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Replan every step from scratch instead of from the previous best.
+    #[arg(long)]
+    pub cold: bool,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    #[command(flatten)]
+    pub solvers: SolverArgs,
+    /// Print JSON.
+    #[arg(long, conflicts_with = "markdown")]
+    pub json: bool,
+    /// Print a markdown table in the layout of the paper's Table 1.
+    #[arg(long)]
+    pub markdown: bool,
+}
+
+#[derive(Serialize)]
+struct RunJson<'a> {
+    map: String,
+    seed: u64,
+    results: Vec<RunResult<'a>>,
+}
+
+#[derive(Serialize)]
+struct RunResult<'a> {
+    algorithm: Algorithm,
+    #[serde(flatten)]
+    breakdown: &'a Breakdown,
+    iterations: usize,
+    evaluations: usize,
+    time_ms: f64,
+    stop: solver::Stop,
+}
+
+pub fn run(args: &RunArgs) -> CliResult {
+    let map = load(&args.map, &args.overrides, &args.solvers)?;
+    let runs: Vec<solver::Run> = args
+        .algo
+        .algorithms()
+        .into_iter()
+        .map(|a| {
+            let options = PlanOptions {
+                seed: args.seed,
+                ..PlanOptions::default()
+            };
+            solver::plan(&map, a, &options, &mut NoObserver)
+        })
+        .collect();
+    if args.json {
+        let results = runs
+            .iter()
+            .map(|r| RunResult {
+                algorithm: r.algorithm,
+                breakdown: &r.breakdown,
+                iterations: r.iterations,
+                evaluations: r.evaluations,
+                time_ms: r.elapsed.as_secs_f64() * 1e3,
+                stop: r.stop,
+            })
+            .collect();
+        return print_json(&RunJson {
+            map: map_label(&args.map.map),
+            seed: args.seed,
+            results,
+        });
+    }
+    println!("{} (seed {})", map.name, args.seed);
+    println!(
+        "{:<5} {:>11} {:>8} {:>10} {:>11} {:>9}  {:<18} cells",
+        "algo", "objective", "feasible", "iterations", "evaluations", "time ms", "stop"
+    );
+    for r in &runs {
+        let cells = r.breakdown.cells.as_ref().map_or_else(String::new, |c| {
+            c.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
+        });
+        println!(
+            "{:<5} {:>11.6} {:>8} {:>10} {:>11} {:>9.3}  {:<18} {}",
+            r.algorithm.name(),
+            r.breakdown.objective,
+            if r.breakdown.feasible { "yes" } else { "no" },
+            r.iterations,
+            r.evaluations,
+            r.elapsed.as_secs_f64() * 1e3,
+            r.stop.name(),
+            cells
+        );
+    }
+    Ok(())
+}
+
+pub fn compare(args: &CompareArgs) -> CliResult {
+    if args.seeds == 0 {
+        return Err(Failure::input("--seeds must be at least 1"));
+    }
+    let map = load(&args.map, &args.overrides, &args.solvers)?;
+    let e = experiment::compare(&map, &args.algo.algorithms(), args.seeds);
+    if args.json {
+        return print_json(&e);
+    }
+    if args.markdown {
+        print!("{}", e.markdown());
+        return Ok(());
+    }
+    let opt = e
+        .optimum
+        .map_or("n/a (continuous mode)".to_string(), |o| format!("{o:.6}"));
+    println!(
+        "{}: seeds 1..={}, exact optimum {opt}",
+        map.name, args.seeds
+    );
+    println!(
+        "{:<5} {:>10} {:>10} {:>10} {:>8} {:>10} {:>9} {:>10} {:>19} {:>7}",
+        "algo",
+        "best",
+        "median",
+        "mean",
+        "std",
+        "worst",
+        "success",
+        "time us",
+        "p10-p90 us",
+        "evals"
+    );
+    for s in &e.summaries {
+        let success = s
+            .successes
+            .map_or("n/a".to_string(), |k| format!("{k}/{}", s.runs));
+        println!(
+            "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.1} {:>9.1}-{:<9.1} {:>7.0}",
+            s.algorithm.name(),
+            s.objective.best,
+            s.objective.median,
+            s.objective.mean,
+            s.objective.std,
+            s.objective.worst,
+            success,
+            s.time_median_us,
+            s.time_p10_us,
+            s.time_p90_us,
+            s.evaluations_median
+        );
+    }
+    Ok(())
+}
+
+pub fn scenario(args: &ScenarioArgs) -> CliResult {
+    let map = load(&args.map, &args.overrides, &args.solvers)?;
+    let sc = scenario::run(&map, &args.algo.algorithms(), args.seed, args.cold)
+        .map_err(|e| Failure::input(format!("cannot apply the map's events: {e}")))?;
+    if args.json {
+        return print_json(&sc);
+    }
+    if args.markdown {
+        print!("{}", sc.markdown());
+        return Ok(());
+    }
+    println!(
+        "{} (seed {}{})",
+        map.name,
+        args.seed,
+        if args.cold { ", cold" } else { "" }
+    );
+    for r in &sc.results {
+        println!(
+            "step {:<2} {:<4} objective {:>11.6} feasible {:<3} time {:>9.1} us  evaluations {}",
+            r.step,
+            r.algorithm.name(),
+            r.objective,
+            if r.breakdown.feasible { "yes" } else { "no" },
+            r.time_us,
+            r.evaluations
+        );
+    }
+    Ok(())
+}
