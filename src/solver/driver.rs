@@ -2,6 +2,8 @@
 //! the budget, the cancel flag, the observer, the stop reason and the trace
 //! live here, so that a solver only knows how to take one step.
 
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -31,21 +33,69 @@ pub trait Solver {
 /// A refused evaluation costs infinitely much (it never becomes a best) and
 /// marks the problem exhausted, so the driver stops after that iteration:
 /// a run never evaluates more than `max_evaluations` vectors.
+///
+/// When the cost is constant on unit cells (cell mode) it remembers the cost
+/// of every cell tuple it has seen: a vector in an already evaluated tuple
+/// of cells is answered from memory and is not counted as an evaluation.
 pub struct Counted<'a> {
     inner: &'a mut dyn Problem,
     evaluations: usize,
     limit: usize,
     exhausted: bool,
+    memo: Option<Memo>,
+}
+
+/// Costs by cell tuple.
+struct Memo {
+    seen: HashMap<Vec<u32>, Cost, BuildHasherDefault<TupleHasher>>,
+    key: Vec<u32>,
+    hits: usize,
+}
+
+/// A fast multiplicative hasher for short integer tuples (no DoS concern:
+/// the keys come from the solver itself).
+#[derive(Default)]
+struct TupleHasher(u64);
+
+impl Hasher for TupleHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
 }
 
 impl<'a> Counted<'a> {
     pub fn new(inner: &'a mut dyn Problem, limit: usize) -> Self {
+        let memo = inner.cell_constant().then(|| Memo {
+            seen: HashMap::default(),
+            key: Vec::with_capacity(inner.dim()),
+            hits: 0,
+        });
         Counted {
             inner,
             evaluations: 0,
             limit,
             exhausted: false,
+            memo,
         }
+    }
+
+    /// Vectors answered from memory (cell mode).
+    pub fn memo_hits(&self) -> usize {
+        self.memo.as_ref().map_or(0, |m| m.hits)
     }
 
     pub fn evaluations(&self) -> usize {
@@ -77,12 +127,29 @@ impl Problem for Counted<'_> {
         self.inner.upper()
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
+        if let Some(memo) = &mut self.memo {
+            memo.key.clear();
+            let (lo, hi) = (self.inner.lower(), self.inner.upper());
+            for ((x, l), h) in z.iter().zip(lo).zip(hi) {
+                let (l, top) = (floor(*l), floor((h - 1.0).max(*l)));
+                let v = if x.is_nan() { l } else { floor(*x) };
+                memo.key.push((v.clamp(l, top) - l) as u32);
+            }
+            if let Some(c) = memo.seen.get(memo.key.as_slice()) {
+                memo.hits += 1;
+                return *c;
+            }
+        }
         if self.evaluations >= self.limit {
             self.exhausted = true;
             return REFUSED;
         }
         self.evaluations += 1;
-        self.inner.cost(z)
+        let c = self.inner.cost(z);
+        if let Some(memo) = &mut self.memo {
+            memo.seen.insert(memo.key.clone(), c);
+        }
+        c
     }
     fn cell_constant(&self) -> bool {
         self.inner.cell_constant()
@@ -187,6 +254,18 @@ fn report(
 }
 
 /// The best of what a solver has evaluated, under a ranking.
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_floor_matches_floor() {
+        for x in [-2.5, -1.0, -0.5, -0.0, 0.0, 0.3, 1.0, 9.999, 10.0, 1e17, -1e17] {
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Incumbent {
     pub z: Vec<f64>,
@@ -213,6 +292,16 @@ impl Incumbent {
             false
         }
     }
+}
+
+/// floor() without a libm call (exact for |x| < 2^52, and on the bounds
+/// the solvers use).
+fn floor(x: f64) -> f64 {
+    if x.abs() >= 4_503_599_627_370_496.0 {
+        return x.floor();
+    }
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
 }
 
 /// Snap a vector to the centres of the unit cells of its coordinates (for
