@@ -1,74 +1,93 @@
-//! Measure every solver on the built-in maps: `measure SEEDS [algo] [key=value ...]`
-//! with keys like ps.restarts=20, ga.population=80, pso.swarm=60.
-use evopath::experiment::compare;
-use evopath::map::Map;
-use evopath::solver::Algorithm;
+//! Measure solvers on the built-in maps, for choosing defaults:
+//!
+//! `cargo run --release --example measure -- SEEDS [ps|ga|pso|all] [key=value ...]`
+//!
+//! Keys override settings, e.g. `ps.restarts=20`, `ps.complete=1`,
+//! `ps.alternate=2`, `ga.population=80`, `ga.encoding=gray`, `pso.swarm=40`.
+//! Each seed runs `REPS` times (environment, default 3) and keeps the least
+//! elapsed time, which filters out preemption on a shared machine.
 
-fn set(map: &mut Map, kv: &str) {
-    let (k, v) = kv.split_once('=').unwrap();
+use evopath::experiment::{exact_objective, summarize};
+use evopath::map::Map;
+use evopath::solver::pattern_search::RestartFrom;
+use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection, plan};
+
+fn set(map: &mut Map, kv: &str) -> Result<(), String> {
+    let (k, v) = kv.split_once('=').ok_or(format!("{kv}: not key=value"))?;
     let f: f64 = v.parse().unwrap_or(0.0);
+    let n = f as usize;
     let (ps, ga, pso) = (
         &mut map.planner.ps,
         &mut map.planner.ga,
         &mut map.planner.pso,
     );
     match k {
-        "ps.restarts" => ps.restarts = f as usize,
-        "ps.complete" => ps.complete_poll = f != 0.0,
-        "ps.alt" => {
-            ps.restart_from = evopath::solver::pattern_search::RestartFrom::Alternate;
-            ps.perturb = f as usize
-        }
-        "ps.mesh" => ps.initial_mesh = f,
-        "ps.best" => {
-            ps.restart_from = evopath::solver::pattern_search::RestartFrom::Best;
-            ps.perturb = f as usize
-        }
-        "ga.population" => ga.population = f as usize,
-        "ga.generations" => ga.generations = f as usize,
-        "ga.stall" => ga.stall = f as usize,
-        "ga.bits" => ga.bits = f as u32,
+        "ps.restarts" => ps.restarts = n,
+        "ps.complete" => ps.complete_poll = n != 0,
+        "ps.best" => (ps.restart_from, ps.perturb) = (RestartFrom::Best, n),
+        "ps.alternate" => (ps.restart_from, ps.perturb) = (RestartFrom::Alternate, n),
+        "ga.population" => ga.population = n,
+        "ga.generations" => ga.generations = n,
+        "ga.stall" => ga.stall = n,
+        "ga.bits" => ga.bits = n as u32,
         "ga.mutation" => ga.mutation_rate = f,
         "ga.crossover" => ga.crossover_fraction = f,
         "ga.elite" => ga.elite_fraction = f,
-        "ga.tournament" => {
-            ga.selection = evopath::solver::Selection::Tournament;
-            ga.tournament = f as usize
-        }
+        "ga.tournament" => (ga.selection, ga.tournament) = (Selection::Tournament, n),
         "ga.encoding" => {
             ga.encoding = match v {
-                "gray" => evopath::solver::Encoding::Gray,
-                "real" => evopath::solver::Encoding::Real,
-                _ => evopath::solver::Encoding::Binary,
+                "gray" => Encoding::Gray,
+                "real" => Encoding::Real,
+                _ => Encoding::Binary,
             }
         }
-        "pso.swarm" => pso.swarm = f as usize,
-        "pso.iterations" => pso.iterations = f as usize,
-        "pso.stall" => pso.stall = f as usize,
+        "pso.swarm" => pso.swarm = n,
+        "pso.iterations" => pso.iterations = n,
+        "pso.stall" => pso.stall = n,
+        "pso.restarts" => pso.restarts = n,
         "pso.w" => pso.inertia = f,
         "pso.c1" => pso.c1 = f,
         "pso.c2" => pso.c2 = f,
         "pso.vclamp" => pso.velocity_clamp = f,
-        _ => panic!("unknown {k}"),
+        _ => return Err(format!("unknown key {k}")),
     }
+    Ok(())
 }
 
-fn main() {
+fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
     let seeds: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(30);
     let algos: Vec<Algorithm> = match args.get(2).map(String::as_str) {
         Some("all") | None => Algorithm::ALL.to_vec(),
-        Some(a) => vec![a.parse().unwrap()],
+        Some(a) => vec![a.parse()?],
     };
+    let reps: usize = std::env::var("REPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3);
     for name in ["initial", "modified", "ztype"] {
         let Some(mut map) = Map::builtin(name) else {
             continue;
         };
         for kv in args.iter().skip(3) {
-            set(&mut map, kv);
+            set(&mut map, kv)?;
         }
-        let e = compare(&map, &algos, seeds);
-        for s in &e.summaries {
+        let opt = exact_objective(&map);
+        for &a in &algos {
+            let runs: Vec<_> = (1..=seeds)
+                .map(|seed| {
+                    let o = PlanOptions {
+                        seed,
+                        ..Default::default()
+                    };
+                    let mut r = plan(&map, a, &o, &mut NoObserver);
+                    for _ in 1..reps {
+                        r.elapsed = r.elapsed.min(plan(&map, a, &o, &mut NoObserver).elapsed);
+                    }
+                    r
+                })
+                .collect();
+            let s = summarize(a, &runs, opt);
             println!(
                 "{name:8} {:4} success {:>2}/{} feasible {:>2} median {:.4} worst {:.4} time {:>7.1}us p10 {:>7.1} p90 {:>7.1} evals {:>6.0} iters {:>5.0}",
                 s.algorithm.name(),
@@ -85,4 +104,5 @@ fn main() {
             );
         }
     }
+    Ok(())
 }

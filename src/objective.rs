@@ -293,10 +293,8 @@ impl Evaluator {
     /// (row * width + col), cached in cell mode on small maps.
     pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
         let cells = self.width * self.height;
-        if !self.cache.is_empty() {
-            if let Some(info) = self.cache[a * cells + b] {
-                return info;
-            }
+        if let Some(Some(info)) = self.cache.get(a * cells + b) {
+            return *info;
         }
         let pa = self.index_center(a);
         let pb = self.index_center(b);

@@ -45,45 +45,65 @@ pub struct Counted<'a> {
     memo: Option<Memo>,
 }
 
-/// Costs by cell tuple.
+/// Costs by cell tuple, the tuple packed into one integer in mixed radix.
 struct Memo {
-    seen: HashMap<Vec<u32>, Cost, BuildHasherDefault<TupleHasher>>,
-    key: Vec<u32>,
+    seen: HashMap<u128, Cost, BuildHasherDefault<TupleHasher>>,
+    /// Cells along each coordinate.
+    radix: Vec<u128>,
+    key: u128,
     hits: usize,
 }
 
-/// A fast multiplicative hasher for short integer tuples (no DoS concern:
-/// the keys come from the solver itself).
+/// A fast multiplicative hasher for packed tuples (no DoS concern: the keys
+/// come from the solver itself).
 #[derive(Default)]
 struct TupleHasher(u64);
 
 impl Hasher for TupleHasher {
     fn finish(&self) -> u64 {
-        self.0
+        let h = self.0;
+        h ^ (h >> 29)
     }
     fn write(&mut self, bytes: &[u8]) {
         for &b in bytes {
-            self.write_u64(b as u64);
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
         }
     }
-    fn write_u32(&mut self, v: u32) {
-        self.write_u64(v as u64);
+    fn write_u128(&mut self, v: u128) {
+        let (lo, hi) = (v as u64, (v >> 64) as u64);
+        self.0 = (lo ^ hi.rotate_left(32) ^ self.0).wrapping_mul(0x9e37_79b9_7f4a_7c15);
     }
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+}
+
+impl Memo {
+    /// A memo for a cell-constant problem whose tuples fit in 128 bits.
+    fn new(lower: &[f64], upper: &[f64]) -> Option<Memo> {
+        let mut radix = Vec::with_capacity(lower.len());
+        let mut product: u128 = 1;
+        for (l, h) in lower.iter().zip(upper) {
+            let cells = (floor((h - 1.0).max(*l)) - floor(*l) + 1.0).max(1.0);
+            if !cells.is_finite() || cells > 1e9 {
+                return None;
+            }
+            product = product.checked_mul(cells as u128)?;
+            radix.push(cells as u128);
+        }
+        Some(Memo {
+            seen: HashMap::default(),
+            radix,
+            key: 0,
+            hits: 0,
+        })
     }
 }
 
 impl<'a> Counted<'a> {
     pub fn new(inner: &'a mut dyn Problem, limit: usize) -> Self {
-        let memo = inner.cell_constant().then(|| Memo {
-            seen: HashMap::default(),
-            key: Vec::with_capacity(inner.dim()),
-            hits: 0,
-        });
+        let memo = if inner.cell_constant() {
+            Memo::new(inner.lower(), inner.upper())
+        } else {
+            None
+        };
         Counted {
             inner,
             evaluations: 0,
@@ -128,14 +148,15 @@ impl Problem for Counted<'_> {
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
         if let Some(memo) = &mut self.memo {
-            memo.key.clear();
             let (lo, hi) = (self.inner.lower(), self.inner.upper());
-            for ((x, l), h) in z.iter().zip(lo).zip(hi) {
+            let mut key: u128 = 0;
+            for (((x, l), h), r) in z.iter().zip(lo).zip(hi).zip(&memo.radix) {
                 let (l, top) = (floor(*l), floor((h - 1.0).max(*l)));
                 let v = if x.is_nan() { l } else { floor(*x) };
-                memo.key.push((v.clamp(l, top) - l) as u32);
+                key = key * r + (v.clamp(l, top) - l) as u64 as u128;
             }
-            if let Some(c) = memo.seen.get(memo.key.as_slice()) {
+            memo.key = key;
+            if let Some(c) = memo.seen.get(&key) {
                 memo.hits += 1;
                 return *c;
             }
@@ -147,7 +168,7 @@ impl Problem for Counted<'_> {
         self.evaluations += 1;
         let c = self.inner.cost(z);
         if let Some(memo) = &mut self.memo {
-            memo.seen.insert(memo.key.clone(), c);
+            memo.seen.insert(memo.key, c);
         }
         c
     }
@@ -260,7 +281,9 @@ mod tests {
 
     #[test]
     fn fast_floor_matches_floor() {
-        for x in [-2.5, -1.0, -0.5, -0.0, 0.0, 0.3, 1.0, 9.999, 10.0, 1e17, -1e17] {
+        for x in [
+            -2.5, -1.0, -0.5, -0.0, 0.0, 0.3, 1.0, 9.999, 10.0, 1e17, -1e17,
+        ] {
             assert_eq!(floor(x), x.floor(), "{x}");
         }
     }

@@ -1,6 +1,9 @@
 //! The genetic operators of section III.B: chromosome coding (binary, Gray,
 //! real), selection, crossover and mutation.
 
+// Genes, bounds and decoded values are parallel arrays: index loops read best.
+#![allow(clippy::needless_range_loop)]
+
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 

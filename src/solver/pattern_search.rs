@@ -67,7 +67,7 @@ pub struct PsSettings {
 impl Default for PsSettings {
     fn default() -> Self {
         PsSettings {
-            restarts: 15,
+            restarts: 20,
             complete_poll: false,
             initial_mesh: 1.0,
             expansion: 2.0,
@@ -255,7 +255,7 @@ impl Solver for PatternSearch {
             let from_best = match self.settings.restart_from {
                 RestartFrom::Random => false,
                 RestartFrom::Best => true,
-                RestartFrom::Alternate => self.restarts_done % 2 == 0,
+                RestartFrom::Alternate => self.restarts_done.is_multiple_of(2),
             };
             match from_best {
                 false => {

@@ -19,6 +19,11 @@ pub struct PsoSettings {
     pub iterations: usize,
     /// Stop after this many iterations without a better global best.
     pub stall: usize,
+    /// When the swarm stalls, scatter it again this many times (keeping the
+    /// global best) before stopping, and always while the best is still
+    /// infeasible: an extension against premature convergence, not in the
+    /// paper.
+    pub restarts: usize,
     /// Inertia weight w (the paper's w1).
     #[serde(deserialize_with = "any_f64")]
     pub inertia: f64,
@@ -36,9 +41,10 @@ pub struct PsoSettings {
 impl Default for PsoSettings {
     fn default() -> Self {
         PsoSettings {
-            swarm: 40,
-            iterations: 100,
-            stall: 30,
+            swarm: 30,
+            iterations: 200,
+            stall: 20,
+            restarts: 3,
             inertia: 0.7298,
             c1: 1.49618,
             c2: 1.49618,
@@ -90,6 +96,7 @@ pub struct Swarm {
     pcost: Vec<Cost>,
     best: Incumbent,
     stall: usize,
+    restarts_done: usize,
 }
 
 impl Swarm {
@@ -111,12 +118,13 @@ impl Swarm {
             pcost: vec![super::driver::REFUSED; n],
             best: Incumbent::new(dim, ranking),
             stall: 0,
+            restarts_done: 0,
         }
     }
-}
 
-impl Solver for Swarm {
-    fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
+    /// Random positions and velocities for every particle; their personal
+    /// bests start there.
+    fn scatter(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng, warm: Option<Vec<f64>>) {
         let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
         let clamp = self.settings.velocity_clamp;
         for i in 0..self.x.len() {
@@ -126,7 +134,7 @@ impl Solver for Swarm {
                 self.v[i][d] = clamp * span * (2.0 * rng.random::<f64>() - 1.0);
             }
         }
-        if let Some(mut w) = self.warm.take() {
+        if let Some(mut w) = warm {
             clamp_into(&mut w, &lo, &hi);
             self.x[0].copy_from_slice(&w);
         }
@@ -136,6 +144,13 @@ impl Solver for Swarm {
             self.pcost[i] = c;
             self.best.offer(&self.x[i], c);
         }
+    }
+}
+
+impl Solver for Swarm {
+    fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
+        let warm = self.warm.take();
+        self.scatter(problem, rng, warm);
     }
 
     fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
@@ -171,7 +186,18 @@ impl Solver for Swarm {
             improved |= self.best.offer(&self.x[i], c);
         }
         self.stall = if improved { 0 } else { self.stall + 1 };
-        (self.stall >= self.settings.stall).then_some(Stop::Stall)
+        if self.stall < self.settings.stall {
+            return None;
+        }
+        // An infeasible best is never a result worth stopping on while the
+        // iteration budget lasts.
+        if self.restarts_done < self.settings.restarts || !self.best.cost.feasible() {
+            self.restarts_done += 1;
+            self.stall = 0;
+            self.scatter(problem, rng, None);
+            return None;
+        }
+        Some(Stop::Stall)
     }
 
     fn best(&self) -> (&[f64], Cost) {
@@ -189,7 +215,9 @@ impl Solver for Swarm {
         let s = &self.settings;
         (
             s.iterations,
-            s.swarm.saturating_mul(s.iterations.saturating_add(1)),
+            s.swarm
+                .saturating_mul(s.iterations.saturating_add(1))
+                .saturating_mul(s.restarts.saturating_add(1)),
         )
     }
 }

@@ -1,0 +1,31 @@
+//! Each solver's full default run on each built-in map.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+use evopath::map::Map;
+use evopath::solver::{self, Algorithm, NoObserver, PlanOptions};
+
+fn solvers(c: &mut Criterion) {
+    for name in ["initial", "modified", "ztype"] {
+        let Some(map) = Map::builtin(name) else {
+            continue;
+        };
+        for a in Algorithm::ALL {
+            let mut seed = 0;
+            c.bench_function(&format!("{}/{name}", a.name()), |b| {
+                b.iter(|| {
+                    seed += 1;
+                    let options = PlanOptions {
+                        seed,
+                        ..PlanOptions::default()
+                    };
+                    black_box(solver::plan(black_box(&map), a, &options, &mut NoObserver))
+                })
+            });
+        }
+    }
+}
+
+criterion_group!(benches, solvers);
+criterion_main!(benches);
