@@ -5,12 +5,15 @@
 //! Keys override settings, e.g. `ps.restarts=20`, `ps.complete=1`,
 //! `ps.alternate=2`, `ga.population=80`, `ga.encoding=gray`, `pso.swarm=40`.
 //! Each seed runs `REPS` times (environment, default 3) and keeps the least
-//! elapsed time, which filters out preemption on a shared machine.
+//! elapsed time, which filters out preemption on a shared machine. Runs on
+//! a map share one evaluator (as `evopath compare` does); `COLD=1` gives
+//! every run a fresh one (as `plan` does).
 
 use evopath::experiment::{exact_objective, summarize};
 use evopath::map::Map;
+use evopath::objective::Evaluator;
 use evopath::solver::pattern_search::RestartFrom;
-use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection, plan};
+use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection, plan, plan_with};
 
 fn set(map: &mut Map, kv: &str) -> Result<(), String> {
     let (k, v) = kv.split_once('=').ok_or(format!("{kv}: not key=value"))?;
@@ -61,6 +64,7 @@ fn main() -> Result<(), String> {
         Some("all") | None => Algorithm::ALL.to_vec(),
         Some(a) => vec![a.parse()?],
     };
+    let cold = std::env::var("COLD").is_ok();
     let reps: usize = std::env::var("REPS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -73,6 +77,7 @@ fn main() -> Result<(), String> {
             set(&mut map, kv)?;
         }
         let opt = exact_objective(&map);
+        let mut ev = Evaluator::new(&map);
         for &a in &algos {
             let runs: Vec<_> = (1..=seeds)
                 .map(|seed| {
@@ -80,9 +85,16 @@ fn main() -> Result<(), String> {
                         seed,
                         ..Default::default()
                     };
-                    let mut r = plan(&map, a, &o, &mut NoObserver);
+                    let mut once = || {
+                        if cold {
+                            plan(&map, a, &o, &mut NoObserver)
+                        } else {
+                            plan_with(&mut ev, &map, a, &o, &mut NoObserver)
+                        }
+                    };
+                    let mut r = once();
                     for _ in 1..reps {
-                        r.elapsed = r.elapsed.min(plan(&map, a, &o, &mut NoObserver).elapsed);
+                        r.elapsed = r.elapsed.min(once().elapsed);
                     }
                     r
                 })

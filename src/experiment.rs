@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::map::{Map, Mode};
+use crate::objective::Evaluator;
 use crate::optimum;
 use crate::solver::{self, Algorithm, NoObserver, PlanOptions, Run};
 
@@ -138,8 +139,12 @@ pub fn exact_objective(map: &Map) -> Option<f64> {
 }
 
 /// Run `algorithms` on `map` for seeds 1..=seeds with default options.
+///
+/// The runs share one evaluator, so only the first pays for computing the
+/// segment geometry of the cells it visits (see [`solver::plan_with`]).
 pub fn compare(map: &Map, algorithms: &[Algorithm], seeds: u64) -> Experiment {
     let optimum = exact_objective(map);
+    let mut ev = Evaluator::new(map);
     let summaries = algorithms
         .iter()
         .map(|&a| {
@@ -149,7 +154,7 @@ pub fn compare(map: &Map, algorithms: &[Algorithm], seeds: u64) -> Experiment {
                         seed,
                         ..PlanOptions::default()
                     };
-                    solver::plan(map, a, &options, &mut NoObserver)
+                    solver::plan_with(&mut ev, map, a, &options, &mut NoObserver)
                 })
                 .collect();
             summarize(a, &runs, optimum)

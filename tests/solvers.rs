@@ -77,6 +77,8 @@ fn solve(kind: Algorithm, problem: &mut Function, seed: u64) -> Outcome {
         Algorithm::Ga => {
             let settings = GaSettings {
                 encoding: Encoding::Real,
+                // MATLAB's scheme: only the mutation children mutate.
+                mutate_crossover_children: false,
                 population: 60,
                 generations: 300,
                 stall: 60,
@@ -236,7 +238,7 @@ fn solvers_on_the_ztype_environment() {
 }
 
 const FLOOR_PS: [usize; 3] = [1, 1, 0];
-const FLOOR_GA: [usize; 3] = [1, 0, 0];
+const FLOOR_GA: [usize; 3] = [2, 2, 0];
 const FLOOR_PSO: [usize; 3] = [3, 3, 0];
 
 fn without_time(mut r: Run) -> Run {

@@ -65,6 +65,9 @@ pub struct GaSettings {
     /// (real) of a mutation child; 0 means one over the chromosome length.
     #[serde(deserialize_with = "any_f64")]
     pub mutation_rate: f64,
+    /// Also apply mutation to the crossover children (the classic GA: cross,
+    /// then mutate); MATLAB mutates only the mutation children.
+    pub mutate_crossover_children: bool,
     /// Distribution index of SBX crossover (real coding).
     #[serde(deserialize_with = "any_f64")]
     pub sbx_eta: f64,
@@ -86,6 +89,7 @@ impl Default for GaSettings {
             crossover_fraction: 0.8,
             elite_fraction: 0.05,
             mutation_rate: 0.0,
+            mutate_crossover_children: true,
             sbx_eta: 15.0,
             mutation_eta: 20.0,
         }
@@ -248,6 +252,14 @@ impl Solver for Genetic {
                 (&mut self.next_genes[child], &mut self.next_decoded[child]),
                 (&lo, &hi, eta_c),
             );
+            if s.mutate_crossover_children {
+                self.coding.mutate(
+                    rng,
+                    rate,
+                    (&mut self.next_genes[child], &mut self.next_decoded[child]),
+                    (&lo, &hi, eta_m),
+                );
+            }
         }
         for k in 0..mutants {
             let a = self.parents[2 * crossovers + k];

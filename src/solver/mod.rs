@@ -23,6 +23,7 @@ pub mod pattern_search;
 pub mod swarm;
 
 pub use driver::{Outcome, Solver, drive};
+
 pub use genetic::{Encoding, GaSettings, Genetic, Selection};
 pub use pattern_search::{PatternSearch, PsSettings};
 pub use swarm::{PsoSettings, Swarm};
@@ -240,7 +241,20 @@ pub fn plan(
     options: &PlanOptions,
     observer: &mut dyn Observer,
 ) -> Run {
-    let mut ev = Evaluator::new(map);
+    plan_with(&mut Evaluator::new(map), map, algorithm, options, observer)
+}
+
+/// [`plan`] with an evaluator made by `Evaluator::new(map)` and kept between
+/// runs: in cell mode it caches the geometry of every segment between cell
+/// centres it has seen, so later runs on the same map skip that work (the
+/// results are the same as with a fresh evaluator).
+pub fn plan_with(
+    ev: &mut Evaluator,
+    map: &Map,
+    algorithm: Algorithm,
+    options: &PlanOptions,
+    observer: &mut dyn Observer,
+) -> Run {
     let dim = ev.dim();
     let ranking = map.planner.ranking;
     let warm = options
@@ -259,7 +273,7 @@ pub fn plan(
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     let out = drive(
         solver.as_mut(),
-        &mut ev,
+        ev,
         &options.budget,
         options.cancel.as_deref(),
         observer,

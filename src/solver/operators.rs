@@ -159,10 +159,28 @@ impl Coding {
             }
             return;
         }
-        for g in genes.iter_mut() {
-            for bit in 0..self.bits {
-                if rng.random::<f64>() < rate {
-                    *g ^= 1 << bit;
+        // Flip each of the bits with probability `rate`: jump from flip to
+        // flip with geometric gaps, one random number per flip.
+        let bits = self.bits as usize;
+        let total = bits * genes.len();
+        if rate >= 1.0 {
+            for g in genes.iter_mut() {
+                *g ^= self.mask;
+            }
+        } else if rate > 0.0 {
+            let scale = 1.0 / (1.0 - rate).ln();
+            let mut pos = 0usize;
+            loop {
+                let u: f64 = rng.random();
+                let gap = ((1.0 - u).ln() * scale).floor();
+                if !(gap < (total - pos) as f64) {
+                    break;
+                }
+                pos += gap as usize;
+                genes[pos / bits] ^= 1 << (pos % bits);
+                pos += 1;
+                if pos >= total {
+                    break;
                 }
             }
         }
@@ -310,6 +328,24 @@ mod tests {
             assert!((1..12).contains(&ones), "{joined:b}");
             assert_eq!(joined >> (12 - ones), (1 << ones) - 1, "{joined:b}");
         }
+    }
+
+    #[test]
+    fn bit_flip_rate_is_per_bit() {
+        let c = Coding::new(Encoding::Binary, 10);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (lo, hi) = ([0.0; 10], [1.0; 10]);
+        let mut flips = 0;
+        for _ in 0..1000 {
+            let (mut g, mut out) = ([0u64; 10], [0.0; 10]);
+            c.mutate(&mut rng, 0.02, (&mut g, &mut out), (&lo, &hi, 0.0));
+            flips += g.iter().map(|w| w.count_ones()).sum::<u32>();
+        }
+        // 1000 x 100 bits x 0.02 = 2000 expected flips.
+        assert!((1800..2200).contains(&flips), "{flips}");
+        let (mut g, mut out) = ([0u64; 10], [0.0; 10]);
+        c.mutate(&mut rng, 1.0, (&mut g, &mut out), (&lo, &hi, 0.0));
+        assert!(g.iter().all(|&w| w == 1023));
     }
 
     #[test]
