@@ -173,7 +173,9 @@ impl Coding {
             loop {
                 let u: f64 = rng.random();
                 let gap = ((1.0 - u).ln() * scale).floor();
-                if !(gap < (total - pos) as f64) {
+                // NaN (u = 1 exactly gives ln 0 = -inf, times a negative
+                // scale = +inf) and gaps past the end both stop.
+                if gap.is_nan() || gap >= (total - pos) as f64 {
                     break;
                 }
                 pos += gap as usize;
