@@ -1,9 +1,13 @@
-//! Each solver's full default run on each built-in map.
+//! Each solver's full default run on each built-in map: `cold` as `plan`
+//! runs it (a fresh evaluator, so the run also computes the geometry of every
+//! segment it visits), `warm` with an evaluator kept between runs
+//! (`plan_with`, as `compare` does).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 use evopath::map::Map;
+use evopath::objective::Evaluator;
 use evopath::solver::{self, Algorithm, NoObserver, PlanOptions};
 
 fn solvers(c: &mut Criterion) {
@@ -13,7 +17,7 @@ fn solvers(c: &mut Criterion) {
         };
         for a in Algorithm::ALL {
             let mut seed = 0;
-            c.bench_function(&format!("{}/{name}", a.name()), |b| {
+            c.bench_function(&format!("cold/{}/{name}", a.name()), |b| {
                 b.iter(|| {
                     seed += 1;
                     let options = PlanOptions {
@@ -21,6 +25,23 @@ fn solvers(c: &mut Criterion) {
                         ..PlanOptions::default()
                     };
                     black_box(solver::plan(black_box(&map), a, &options, &mut NoObserver))
+                })
+            });
+            let mut ev = Evaluator::new(&map);
+            c.bench_function(&format!("warm/{}/{name}", a.name()), |b| {
+                b.iter(|| {
+                    seed += 1;
+                    let options = PlanOptions {
+                        seed,
+                        ..PlanOptions::default()
+                    };
+                    black_box(solver::plan_with(
+                        &mut ev,
+                        black_box(&map),
+                        a,
+                        &options,
+                        &mut NoObserver,
+                    ))
                 })
             });
         }

@@ -173,8 +173,8 @@ impl Coding {
             loop {
                 let u: f64 = rng.random();
                 let gap = ((1.0 - u).ln() * scale).floor();
-                // NaN (u = 1 exactly gives ln 0 = -inf, times a negative
-                // scale = +inf) and gaps past the end both stop.
+                // ln(1 - u) is in (-inf, 0], so gap is in [0, +inf]; a gap
+                // past the end (or a NaN from a degenerate rate) stops.
                 if gap.is_nan() || gap >= (total - pos) as f64 {
                     break;
                 }
