@@ -243,7 +243,15 @@ impl PatternSearch {
 impl Solver for PatternSearch {
     fn start(&mut self, problem: &mut Counted<'_>, _rng: &mut ChaCha8Rng) {
         self.cells = problem.cell_constant();
-        self.x = self.initial.clone();
+        // An initial point of the wrong length is cut or padded with the
+        // middle of the box, so that every buffer matches the problem.
+        let n = problem.dim();
+        let (lo, hi) = (problem.lower(), problem.upper());
+        self.x = (0..n)
+            .map(|i| self.initial.get(i).copied().unwrap_or(0.5 * (lo[i] + hi[i])))
+            .collect();
+        self.poll = vec![vec![0.0; n]; 2 * n];
+        self.best = Incumbent::new(n, self.ranking);
         self.begin_local(problem);
     }
 
