@@ -48,8 +48,8 @@ pub struct Counted<'a> {
 /// Costs by cell tuple, the tuple packed into one integer in mixed radix.
 struct Memo {
     seen: HashMap<u128, Cost, BuildHasherDefault<TupleHasher>>,
-    /// Cells along each coordinate.
-    radix: Vec<u128>,
+    /// Per coordinate: the first cell, the last cell and the number of cells.
+    axes: Vec<(f64, f64, u128)>,
     key: u128,
     hits: usize,
 }
@@ -78,19 +78,22 @@ impl Hasher for TupleHasher {
 impl Memo {
     /// A memo for a cell-constant problem whose tuples fit in 128 bits.
     fn new(lower: &[f64], upper: &[f64]) -> Option<Memo> {
-        let mut radix = Vec::with_capacity(lower.len());
+        let mut axes = Vec::with_capacity(lower.len());
         let mut product: u128 = 1;
         for (l, h) in lower.iter().zip(upper) {
-            let cells = (floor((h - 1.0).max(*l)) - floor(*l) + 1.0).max(1.0);
-            if !cells.is_finite() || cells > 1e9 {
+            let (first, last) = (floor(*l), floor((h - 1.0).max(*l)));
+            let cells = last - first + 1.0;
+            if !(1.0..=1e9).contains(&cells) {
                 return None;
             }
             product = product.checked_mul(cells as u128)?;
-            radix.push(cells as u128);
+            axes.push((first, last, cells as u128));
         }
+        let mut seen = HashMap::default();
+        seen.reserve(4096);
         Some(Memo {
-            seen: HashMap::default(),
-            radix,
+            seen,
+            axes,
             key: 0,
             hits: 0,
         })
@@ -148,12 +151,10 @@ impl Problem for Counted<'_> {
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
         if let Some(memo) = &mut self.memo {
-            let (lo, hi) = (self.inner.lower(), self.inner.upper());
             let mut key: u128 = 0;
-            for (((x, l), h), r) in z.iter().zip(lo).zip(hi).zip(&memo.radix) {
-                let (l, top) = (floor(*l), floor((h - 1.0).max(*l)));
-                let v = if x.is_nan() { l } else { floor(*x) };
-                key = key * r + (v.clamp(l, top) - l) as u64 as u128;
+            for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+                let v = if x.is_nan() { first } else { floor(*x) };
+                key = key * cells + (v.clamp(first, last) - first) as u64 as u128;
             }
             memo.key = key;
             if let Some(c) = memo.seen.get(&key) {

@@ -248,7 +248,12 @@ impl Solver for PatternSearch {
         let n = problem.dim();
         let (lo, hi) = (problem.lower(), problem.upper());
         self.x = (0..n)
-            .map(|i| self.initial.get(i).copied().unwrap_or(0.5 * (lo[i] + hi[i])))
+            .map(|i| {
+                self.initial
+                    .get(i)
+                    .copied()
+                    .unwrap_or(0.5 * (lo[i] + hi[i]))
+            })
             .collect();
         self.poll = vec![vec![0.0; n]; 2 * n];
         self.best = Incumbent::new(n, self.ranking);
