@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use evopath::map::{Map, Mode, Smoothness};
 use evopath::objective::Ranking;
 
+pub mod experiments;
 pub mod import;
 pub mod inspect;
 
@@ -36,6 +37,12 @@ pub enum Command {
     Optimum(inspect::OptimumArgs),
     /// Print the map as a picture.
     Show(inspect::ShowArgs),
+    /// Plan a path with one solver or all three.
+    Run(experiments::RunArgs),
+    /// Every solver over many seeds against the exact optimum (Table 2).
+    Compare(experiments::CompareArgs),
+    /// Replan through the map's events, warm-started (Table 1).
+    Scenario(experiments::ScenarioArgs),
     /// Convert a Moving AI benchmark map (.map, optionally a .scen problem) to TOML.
     Import(import::ImportArgs),
     /// Open the interactive view (the default with no subcommand).
@@ -141,14 +148,12 @@ pub fn load_map(spec: &str) -> Result<Map, Failure> {
 }
 
 /// Load `--map` and apply the overrides, checking them.
-#[allow(dead_code)] // used by the planning commands
 pub fn load_map_with(spec: &str, o: &Overrides) -> Result<Map, Failure> {
     let mut map = load_map(spec)?;
     apply_overrides(&mut map, o)?;
     Ok(map)
 }
 
-#[allow(dead_code)]
 pub fn apply_overrides(map: &mut Map, o: &Overrides) -> CliResult {
     if let Some(m) = o.waypoints {
         if !(1..=evopath::map::MAX_WAYPOINTS).contains(&m) {
@@ -180,7 +185,6 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult {
 }
 
 /// Where a map came from, for output.
-#[allow(dead_code)]
 pub fn map_label(spec: &str) -> String {
     if Map::builtin(spec).is_some() {
         spec.to_string()

@@ -1,0 +1,120 @@
+//! Measure solvers on the built-in maps, for choosing defaults:
+//!
+//! `cargo run --release --example measure -- SEEDS [ps|ga|pso|all] [key=value ...]`
+//!
+//! Keys override settings, e.g. `ps.restarts=20`, `ps.complete=1`,
+//! `ps.alternate=2`, `ga.population=80`, `ga.encoding=gray`, `pso.swarm=40`.
+//! Each seed runs `REPS` times (environment, default 3) and keeps the least
+//! elapsed time, which filters out preemption on a shared machine. Runs on
+//! a map share one evaluator (as `evopath compare` does); `COLD=1` gives
+//! every run a fresh one (as `plan` does).
+
+use evopath::experiment::{exact_objective, summarize};
+use evopath::map::Map;
+use evopath::objective::Evaluator;
+use evopath::solver::pattern_search::RestartFrom;
+use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection, plan, plan_with};
+
+fn set(map: &mut Map, kv: &str) -> Result<(), String> {
+    let (k, v) = kv.split_once('=').ok_or(format!("{kv}: not key=value"))?;
+    let f: f64 = v.parse().unwrap_or(0.0);
+    let n = f as usize;
+    let (ps, ga, pso) = (
+        &mut map.planner.ps,
+        &mut map.planner.ga,
+        &mut map.planner.pso,
+    );
+    match k {
+        "ps.restarts" => ps.restarts = n,
+        "ps.complete" => ps.complete_poll = n != 0,
+        "ps.best" => (ps.restart_from, ps.perturb) = (RestartFrom::Best, n),
+        "ps.alternate" => (ps.restart_from, ps.perturb) = (RestartFrom::Alternate, n),
+        "ga.population" => ga.population = n,
+        "ga.generations" => ga.generations = n,
+        "ga.stall" => ga.stall = n,
+        "ga.bits" => ga.bits = n as u32,
+        "ga.mutation" => ga.mutation_rate = f,
+        "ga.crossover" => ga.crossover_fraction = f,
+        "ga.elite" => ga.elite_fraction = f,
+        "ga.tournament" => (ga.selection, ga.tournament) = (Selection::Tournament, n),
+        "ga.encoding" => {
+            ga.encoding = match v {
+                "gray" => Encoding::Gray,
+                "real" => Encoding::Real,
+                _ => Encoding::Binary,
+            }
+        }
+        "pso.swarm" => pso.swarm = n,
+        "pso.iterations" => pso.iterations = n,
+        "pso.stall" => pso.stall = n,
+        "pso.restarts" => pso.restarts = n,
+        "pso.w" => pso.inertia = f,
+        "pso.c1" => pso.c1 = f,
+        "pso.c2" => pso.c2 = f,
+        "pso.vclamp" => pso.velocity_clamp = f,
+        _ => return Err(format!("unknown key {k}")),
+    }
+    Ok(())
+}
+
+fn main() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().collect();
+    let seeds: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(30);
+    let algos: Vec<Algorithm> = match args.get(2).map(String::as_str) {
+        Some("all") | None => Algorithm::ALL.to_vec(),
+        Some(a) => vec![a.parse()?],
+    };
+    let cold = std::env::var("COLD").is_ok();
+    let reps: usize = std::env::var("REPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3);
+    for name in ["initial", "modified", "ztype"] {
+        let Some(mut map) = Map::builtin(name) else {
+            continue;
+        };
+        for kv in args.iter().skip(3) {
+            set(&mut map, kv)?;
+        }
+        let opt = exact_objective(&map);
+        let mut ev = Evaluator::new(&map);
+        for &a in &algos {
+            let runs: Vec<_> = (1..=seeds)
+                .map(|seed| {
+                    let o = PlanOptions {
+                        seed,
+                        ..Default::default()
+                    };
+                    let mut once = || {
+                        if cold {
+                            plan(&map, a, &o, &mut NoObserver)
+                        } else {
+                            plan_with(&mut ev, &map, a, &o, &mut NoObserver)
+                        }
+                    };
+                    let mut r = once();
+                    for _ in 1..reps {
+                        r.elapsed = r.elapsed.min(once().elapsed);
+                    }
+                    r
+                })
+                .collect();
+            let s = summarize(a, &runs, opt);
+            println!(
+                "{name:8} {:4} success {:>2}/{} feasible {:>2} median {:.4} worst {:.4} time {:>7.1}us p10 {:>7.1} p90 {:>7.1} evals {:>6.0} iters {:>5.0}",
+                s.algorithm.name(),
+                s.successes.unwrap_or(0),
+                s.runs,
+                s.feasible,
+                s.objective.median,
+                s.objective.worst,
+                s.time_median_us,
+                s.time_p10_us,
+                s.time_p90_us,
+                s.evaluations_median,
+                s.iterations_median
+            );
+        }
+    }
+    Ok(())
+}
