@@ -243,3 +243,13 @@ fn import_writes_a_map_that_loads() {
         "tiny.map:6",
     );
 }
+
+#[test]
+fn without_a_terminal_the_default_view_prints_the_map_and_its_optimum() {
+    let o = evopath(&["--map", "ztype"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.starts_with(&Map::builtin("ztype").unwrap().picture()));
+    assert!(text.contains("exact optimum with m = 4"));
+    assert_refused(&evopath(&["--map", "nosuch.toml"]), "nosuch.toml");
+}
