@@ -337,6 +337,52 @@ fn parameters_change_the_map_and_undo() {
 }
 
 #[test]
+fn a_solver_setting_changes_the_map_and_reruns() {
+    let mut s = session(Map::initial());
+    let Some(row) = tui::params::PARAMS
+        .iter()
+        .position(|p| p.label == "GA population")
+    else {
+        panic!("no GA population row");
+    };
+    let population = s.app.map.planner.ga.population;
+    let generation = s.app.generation();
+    s.ch('p');
+    for _ in 0..row {
+        s.key(KeyCode::Down, KeyModifiers::NONE);
+    }
+    s.key(KeyCode::Right, KeyModifiers::NONE);
+    s.run();
+    assert_eq!(s.app.map.planner.ga.population, population + 10);
+    assert_eq!(s.app.generation(), generation + 1, "one rerun");
+    assert!(s.app.slots.iter().all(|slot| !slot.planning));
+    // Down past the smallest population: refused by GaSettings::validate,
+    // with a status line, and the last good value stays.
+    for _ in 0..(population / 10 + 3) {
+        s.key(KeyCode::Left, KeyModifiers::NONE);
+    }
+    s.run();
+    let last = s.app.map.planner.ga.population;
+    assert!(
+        last < 20 && s.app.map.planner.ga.validate().is_ok(),
+        "{last}"
+    );
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("population must be")),
+        "{:?}",
+        s.app.status
+    );
+    assert!(s.screen().contains("population must be"));
+    // Each accepted step is one undo.
+    s.key(KeyCode::Esc, KeyModifiers::NONE).ch('u');
+    s.run();
+    assert_eq!(s.app.map.planner.ga.population, last + 10);
+}
+
+#[test]
 fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
     let dir = std::env::temp_dir().join(format!("evopath-tui-{}", std::process::id()));
     let mut s = session(Map::initial());

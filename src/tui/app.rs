@@ -595,8 +595,25 @@ impl App {
         let n = PARAMS.len();
         let selected = selected.min(n.saturating_sub(1));
         let mut step = |dir: i32| {
-            if let Some(p) = PARAMS.get(selected) {
-                self.edit(|m| (p.step)(m, dir));
+            let Some(p) = PARAMS.get(selected) else {
+                return;
+            };
+            self.status = None;
+            let mut refused = None;
+            self.edit(|m| {
+                if !(p.step)(m, dir) {
+                    return false;
+                }
+                match (p.check)(m) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        refused = Some(e);
+                        false
+                    }
+                }
+            });
+            if let Some(e) = refused {
+                self.status = Some(format!("{}: {e}", p.label));
             }
         };
         match action {

@@ -1,8 +1,11 @@
-//! The parameters panel's table: one row a setting, with how to show it and
-//! how to step it. Solver settings are rows like any other: add a line here.
+//! The parameters panel's table: one row a setting, with how to show it,
+//! how to step it and how to check the result. Solver settings are rows like
+//! any other: add a line here.
 
 use crate::map::{MAX_WAYPOINTS, Map, Mode, Smoothness};
 use crate::objective::Ranking;
+use crate::solver::pattern_search::RestartFrom;
+use crate::solver::{Encoding, Selection};
 
 /// One adjustable setting of the map.
 pub struct Param {
@@ -11,11 +14,20 @@ pub struct Param {
     pub show: fn(&Map) -> String,
     /// Step the value by `dir` (-1 or +1); false if nothing changed.
     pub step: fn(&mut Map, i32) -> bool,
+    /// Whether the stepped map is acceptable: the solver settings' own
+    /// `validate()`, so the panel refuses what a map file would refuse.
+    pub check: fn(&Map) -> Result<(), String>,
 }
 
+/// Drop the float noise of repeated steps (0.1 + 0.2), so values print as
+/// typed and stepping back returns exactly.
+fn clean(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}
+
+/// A weight: snapped to multiples of `step`, never below zero.
 fn weight(v: &mut f64, dir: i32, step: f64) -> bool {
-    let next = ((*v + f64::from(dir) * step) / step).round() * step;
-    let next = next.max(0.0);
+    let next = clean(((*v + f64::from(dir) * step) / step).round() * step).max(0.0);
     if next == *v || !next.is_finite() {
         return false;
     }
@@ -23,9 +35,82 @@ fn weight(v: &mut f64, dir: i32, step: f64) -> bool {
     true
 }
 
+/// A solver's real setting: plus or minus `step`; its range is `check`'s.
+fn real(v: &mut f64, dir: i32, step: f64) -> bool {
+    let next = clean(*v + f64::from(dir) * step);
+    if next == *v || !next.is_finite() {
+        return false;
+    }
+    *v = next;
+    true
+}
+
+/// A count: plus or minus `step`, stopping at zero; its range is `check`'s.
+fn count(v: &mut usize, dir: i32, step: usize) -> bool {
+    let next = if dir < 0 {
+        v.saturating_sub(step)
+    } else {
+        v.saturating_add(step)
+    };
+    let changed = next != *v;
+    *v = next;
+    changed
+}
+
+/// The next (or previous) of `all`, wrapping around.
+fn cycle<T: Copy + PartialEq>(v: &mut T, all: &[T], dir: i32) -> bool {
+    let n = all.len();
+    let Some(i) = all.iter().position(|a| a == v) else {
+        return false;
+    };
+    let next = if dir < 0 {
+        (i + n - 1) % n
+    } else {
+        (i + 1) % n
+    };
+    let changed = next != i;
+    if let Some(a) = all.get(next) {
+        *v = *a;
+    }
+    changed
+}
+
+fn toggle(v: &mut bool) -> bool {
+    *v = !*v;
+    true
+}
+
 fn number(v: f64) -> String {
     format!("{v}")
 }
+
+fn on_off(v: bool) -> String {
+    if v { "on" } else { "off" }.to_string()
+}
+
+fn fine(_: &Map) -> Result<(), String> {
+    Ok(())
+}
+
+fn ps_ok(m: &Map) -> Result<(), String> {
+    m.planner.ps.validate()
+}
+
+fn ga_ok(m: &Map) -> Result<(), String> {
+    m.planner.ga.validate()
+}
+
+fn pso_ok(m: &Map) -> Result<(), String> {
+    m.planner.pso.validate()
+}
+
+const RESTART_FROM: [RestartFrom; 3] = [
+    RestartFrom::Random,
+    RestartFrom::Best,
+    RestartFrom::Alternate,
+];
+const ENCODINGS: [Encoding; 3] = [Encoding::Binary, Encoding::Gray, Encoding::Real];
+const SELECTIONS: [Selection; 2] = [Selection::StochasticUniform, Selection::Tournament];
 
 /// The rows, in panel order.
 pub const PARAMS: &[Param] = &[
@@ -34,36 +119,42 @@ pub const PARAMS: &[Param] = &[
         help: "weight of path length (eq. 1)",
         show: |m| number(m.objective.alpha),
         step: |m, d| weight(&mut m.objective.alpha, d, 0.1),
+        check: fine,
     },
     Param {
         label: "beta",
         help: "weight of smoothness (eq. 1)",
         show: |m| number(m.objective.beta),
         step: |m, d| weight(&mut m.objective.beta, d, 0.1),
+        check: fine,
     },
     Param {
         label: "gamma",
         help: "weight of the safety term (eq. 2)",
         show: |m| number(m.objective.gamma),
         step: |m, d| weight(&mut m.objective.gamma, d, 1.0),
+        check: fine,
     },
     Param {
         label: "C",
         help: "the constant C of eq. 2",
         show: |m| number(m.objective.c),
         step: |m, d| weight(&mut m.objective.c, d, 0.1),
+        check: fine,
     },
     Param {
         label: "k",
         help: "safety margin: clearance below k adds gamma*C",
         show: |m| number(m.objective.k),
         step: |m, d| weight(&mut m.objective.k, d, 0.05),
+        check: fine,
     },
     Param {
         label: "penalty",
         help: "added to infeasible paths (eq. 3)",
         show: |m| number(m.objective.penalty),
         step: |m, d| weight(&mut m.objective.penalty, d, 100.0),
+        check: fine,
     },
     Param {
         label: "smoothness",
@@ -76,6 +167,7 @@ pub const PARAMS: &[Param] = &[
             };
             true
         },
+        check: fine,
     },
     Param {
         label: "waypoints m",
@@ -91,6 +183,7 @@ pub const PARAMS: &[Param] = &[
             m.planner.waypoints = next;
             changed
         },
+        check: fine,
     },
     Param {
         label: "mode",
@@ -103,6 +196,7 @@ pub const PARAMS: &[Param] = &[
             };
             true
         },
+        check: fine,
     },
     Param {
         label: "ranking",
@@ -121,8 +215,201 @@ pub const PARAMS: &[Param] = &[
             };
             true
         },
+        check: fine,
     },
-    // Solver settings (`m.planner.ps`, `.ga`, `.pso`) go here, one row each.
+    Param {
+        label: "PS restarts",
+        help: "extra local searches after the first; the best is kept",
+        show: |m| m.planner.ps.restarts.to_string(),
+        step: |m, d| count(&mut m.planner.ps.restarts, d, 1),
+        check: ps_ok,
+    },
+    Param {
+        label: "PS complete poll",
+        help: "poll every point and take the best, else the first better",
+        show: |m| on_off(m.planner.ps.complete_poll),
+        step: |m, _| toggle(&mut m.planner.ps.complete_poll),
+        check: ps_ok,
+    },
+    Param {
+        label: "PS restart from",
+        help: "random points, the best perturbed, or alternate",
+        show: |m| {
+            match m.planner.ps.restart_from {
+                RestartFrom::Random => "random",
+                RestartFrom::Best => "best",
+                RestartFrom::Alternate => "alternate",
+            }
+            .to_string()
+        },
+        step: |m, d| cycle(&mut m.planner.ps.restart_from, &RESTART_FROM, d),
+        check: ps_ok,
+    },
+    Param {
+        label: "PS perturb",
+        help: "coordinates redrawn per restart from the best",
+        show: |m| m.planner.ps.perturb.to_string(),
+        step: |m, d| count(&mut m.planner.ps.perturb, d, 1),
+        check: ps_ok,
+    },
+    Param {
+        label: "GA population",
+        help: "individuals per generation",
+        show: |m| m.planner.ga.population.to_string(),
+        step: |m, d| count(&mut m.planner.ga.population, d, 10),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA generations",
+        help: "most generations",
+        show: |m| m.planner.ga.generations.to_string(),
+        step: |m, d| count(&mut m.planner.ga.generations, d, 10),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA stall",
+        help: "stop after this many generations without a better best",
+        show: |m| m.planner.ga.stall.to_string(),
+        step: |m, d| count(&mut m.planner.ga.stall, d, 5),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA encoding",
+        help: "binary (the paper), gray, or real (SBX, an extension)",
+        show: |m| {
+            match m.planner.ga.encoding {
+                Encoding::Binary => "binary",
+                Encoding::Gray => "gray",
+                Encoding::Real => "real",
+            }
+            .to_string()
+        },
+        step: |m, d| cycle(&mut m.planner.ga.encoding, &ENCODINGS, d),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA bits",
+        help: "bits per coordinate (binary and gray)",
+        show: |m| m.planner.ga.bits.to_string(),
+        step: |m, d| {
+            let next = m.planner.ga.bits.saturating_add_signed(d);
+            let changed = next != m.planner.ga.bits;
+            m.planner.ga.bits = next;
+            changed
+        },
+        check: ga_ok,
+    },
+    Param {
+        label: "GA selection",
+        help: "stochastic uniform (MATLAB's) or tournament",
+        show: |m| {
+            match m.planner.ga.selection {
+                Selection::StochasticUniform => "stoch-unif",
+                Selection::Tournament => "tournament",
+            }
+            .to_string()
+        },
+        step: |m, d| cycle(&mut m.planner.ga.selection, &SELECTIONS, d),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA tournament",
+        help: "tournament size (selection = tournament)",
+        show: |m| m.planner.ga.tournament.to_string(),
+        step: |m, d| count(&mut m.planner.ga.tournament, d, 1),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA crossover",
+        help: "share of the non-elite children made by crossover",
+        show: |m| number(m.planner.ga.crossover_fraction),
+        step: |m, d| real(&mut m.planner.ga.crossover_fraction, d, 0.05),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA elite",
+        help: "share of the population kept unchanged",
+        show: |m| number(m.planner.ga.elite_fraction),
+        step: |m, d| real(&mut m.planner.ga.elite_fraction, d, 0.05),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA mutation",
+        help: "chance to flip a bit (mutate a gene); auto = 1/length",
+        show: |m| {
+            let v = m.planner.ga.mutation_rate;
+            if v == 0.0 {
+                "auto".to_string()
+            } else {
+                number(v)
+            }
+        },
+        step: |m, d| real(&mut m.planner.ga.mutation_rate, d, 0.01),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA mutate cross",
+        help: "also mutate crossover children (classic GA; MATLAB: off)",
+        show: |m| on_off(m.planner.ga.mutate_crossover_children),
+        step: |m, _| toggle(&mut m.planner.ga.mutate_crossover_children),
+        check: ga_ok,
+    },
+    Param {
+        label: "PSO swarm",
+        help: "particles",
+        show: |m| m.planner.pso.swarm.to_string(),
+        step: |m, d| count(&mut m.planner.pso.swarm, d, 5),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO iterations",
+        help: "most iterations",
+        show: |m| m.planner.pso.iterations.to_string(),
+        step: |m, d| count(&mut m.planner.pso.iterations, d, 10),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO stall",
+        help: "stop after this many iterations without a better best",
+        show: |m| m.planner.pso.stall.to_string(),
+        step: |m, d| count(&mut m.planner.pso.stall, d, 5),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO restarts",
+        help: "scatter a stalled swarm again this often (an extension)",
+        show: |m| m.planner.pso.restarts.to_string(),
+        step: |m, d| count(&mut m.planner.pso.restarts, d, 1),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO inertia w",
+        help: "inertia weight (eq. 6)",
+        show: |m| number(m.planner.pso.inertia),
+        step: |m, d| real(&mut m.planner.pso.inertia, d, 0.05),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO c1",
+        help: "cognitive weight: towards the particle's own best (eq. 6)",
+        show: |m| number(m.planner.pso.c1),
+        step: |m, d| real(&mut m.planner.pso.c1, d, 0.1),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO c2",
+        help: "social weight: towards the swarm's best (eq. 6)",
+        show: |m| number(m.planner.pso.c2),
+        step: |m, d| real(&mut m.planner.pso.c2, d, 0.1),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO speed clamp",
+        help: "largest speed per coordinate, as a share of its range",
+        show: |m| number(m.planner.pso.velocity_clamp),
+        step: |m, d| real(&mut m.planner.pso.velocity_clamp, d, 0.05),
+        check: pso_ok,
+    },
 ];
 
 #[cfg(test)]
@@ -140,6 +427,56 @@ mod tests {
             (p.step)(&mut m, -1);
             assert_eq!((p.show)(&m), before, "{}", p.label);
         }
+    }
+
+    #[test]
+    fn every_row_accepts_the_builtin_maps() {
+        for (name, _) in crate::map::BUILTIN {
+            let Some(m) = Map::builtin(name) else {
+                panic!("no built-in map {name}");
+            };
+            for p in PARAMS {
+                assert_eq!((p.check)(&m), Ok(()), "{name}: {}", p.label);
+            }
+        }
+    }
+
+    fn row(label: &str) -> &'static Param {
+        match PARAMS.iter().find(|p| p.label == label) {
+            Some(p) => p,
+            None => panic!("no row {label}"),
+        }
+    }
+
+    #[test]
+    fn solver_rows_are_checked_by_the_settings_validate() {
+        let p = row("GA population");
+        let mut m = Map::initial();
+        while m.planner.ga.population > 0 {
+            (p.step)(&mut m, -1);
+        }
+        let refused = (p.check)(&m);
+        assert!(
+            refused.as_ref().is_err_and(|e| e.contains("population")),
+            "{refused:?}"
+        );
+        let p = row("PSO inertia w");
+        let mut m = Map::initial();
+        for _ in 0..100 {
+            (p.step)(&mut m, 1);
+        }
+        assert!((p.check)(&m).is_err());
+    }
+
+    #[test]
+    fn steps_print_as_typed() {
+        let mut m = Map::initial();
+        m.objective.alpha = 1.0;
+        (row("alpha").step)(&mut m, 1);
+        assert_eq!((row("alpha").show)(&m), "1.1");
+        m.planner.pso.c1 = 0.2;
+        (row("PSO c1").step)(&mut m, 1);
+        assert_eq!((row("PSO c1").show)(&m), "0.3");
     }
 
     #[test]

@@ -4,6 +4,10 @@
 //! engine's cancel flag, so during a drag the newest map wins. Results carry
 //! the generation of their request; the app drops stale ones.
 //!
+//! Each solver lane keeps its [`Evaluator`] while the map stays the same
+//! (obstacles, weights and planner settings alike), so reruns with another
+//! seed, or a warm start, reuse the segment geometry it has cached.
+//!
 //! `Mode::Sync` plans inside `request` instead, for reproducible tests.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -13,7 +17,7 @@ use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread;
 
 use crate::map::Map;
-use crate::objective::Breakdown;
+use crate::objective::{Breakdown, Evaluator};
 use crate::optimum;
 use crate::solver::{self, Algorithm, Budget, Candidates, Iteration, PlanOptions, Run};
 
@@ -133,8 +137,26 @@ impl Recorder {
     }
 }
 
-/// Run one job to its outcome.
-pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>) -> Outcome {
+/// A lane's evaluator and the map it was made for.
+#[derive(Default)]
+pub struct Kept(Option<(Arc<Map>, Evaluator)>);
+
+impl Kept {
+    /// The kept evaluator if it was made for `map`, else a new one.
+    fn evaluator(&mut self, map: &Arc<Map>) -> &mut Evaluator {
+        let kept = self
+            .0
+            .take()
+            .filter(|(m, _)| Arc::ptr_eq(m, map) || **m == **map);
+        let (_, ev) = self
+            .0
+            .insert(kept.unwrap_or_else(|| (map.clone(), Evaluator::new(map))));
+        ev
+    }
+}
+
+/// Run one job to its outcome, with the lane's kept evaluator.
+pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Outcome {
     let work = || match job.lane {
         Lane::Solver(algorithm) => {
             let mut rec = Recorder {
@@ -149,7 +171,8 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>) -> Outcome {
                 cancel,
             };
             let mut observer = |it: &Iteration<'_>| rec.observe(it);
-            let run = solver::plan(&job.map, algorithm, &options, &mut observer);
+            let ev = kept.evaluator(&job.map);
+            let run = solver::plan_with(ev, &job.map, algorithm, &options, &mut observer);
             Outcome::Run {
                 run: Box::new(run),
                 frames: rec.frames,
@@ -162,6 +185,8 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>) -> Outcome {
         ),
     };
     catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|_| {
+        // An evaluator caught in a panic may hold half-written state.
+        kept.0 = None;
         let what = match job.lane {
             Lane::Solver(a) => a.name(),
             Lane::Optimum => "the optimum",
@@ -184,6 +209,8 @@ pub struct Worker {
     mode: Mode,
     tx: Sender<LoopEvent>,
     lanes: Vec<Shared>,
+    /// The evaluators of synchronous planning, one a lane.
+    kept: [Kept; 4],
 }
 
 impl Worker {
@@ -202,12 +229,18 @@ impl Worker {
                         mode: Mode::Sync,
                         tx,
                         lanes: Vec::new(),
+                        kept: Default::default(),
                     };
                 }
                 lanes.push(shared);
             }
         }
-        Worker { mode, tx, lanes }
+        Worker {
+            mode,
+            tx,
+            lanes,
+            kept: Default::default(),
+        }
     }
 
     /// Ask for a job; it replaces whatever its lane was waiting to do and
@@ -224,7 +257,7 @@ impl Worker {
                 cv.notify_one();
             }
             _ => {
-                let outcome = compute(&job, None);
+                let outcome = compute(&job, None, &mut self.kept[job.lane.index()]);
                 // The receiver is gone only when the loop has ended.
                 let _ = self.tx.send(LoopEvent::Planned(Box::new(Planned {
                     generation: job.generation,
@@ -253,6 +286,7 @@ impl Drop for Worker {
 
 fn lane_loop(shared: &Shared, tx: &Sender<LoopEvent>) {
     let (lock, cv) = &**shared;
+    let mut kept = Kept::default();
     loop {
         let (job, cancel) = {
             let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
@@ -268,7 +302,7 @@ fn lane_loop(shared: &Shared, tx: &Sender<LoopEvent>) {
                 slot = cv.wait(slot).unwrap_or_else(PoisonError::into_inner);
             }
         };
-        let outcome = compute(&job, Some(cancel));
+        let outcome = compute(&job, Some(cancel), &mut kept);
         lock.lock().unwrap_or_else(PoisonError::into_inner).running = None;
         let planned = Planned {
             generation: job.generation,
@@ -286,6 +320,47 @@ mod tests {
     use super::*;
     use std::sync::mpsc;
     use std::time::Duration;
+
+    #[test]
+    fn a_kept_evaluator_gives_fresh_results_and_follows_the_map() {
+        let initial = Arc::new(Map::initial());
+        let Some(modified) = Map::builtin("modified") else {
+            panic!("no built-in map modified");
+        };
+        let mut heavier = Map::initial();
+        heavier.objective.alpha += 1.0;
+        let mut kept = Kept::default();
+        let maps = [
+            initial.clone(),
+            Arc::new(Map::initial()),
+            Arc::new(modified),
+            Arc::new(heavier),
+            initial,
+        ];
+        for (i, map) in maps.into_iter().enumerate() {
+            let job = Job {
+                generation: 1,
+                lane: Lane::Solver(Algorithm::Ps),
+                map: map.clone(),
+                seed: 7,
+                warm_start: None,
+                budget: Budget::default(),
+            };
+            let Outcome::Run { run, .. } = compute(&job, None, &mut kept) else {
+                panic!("no run");
+            };
+            let options = PlanOptions {
+                seed: 7,
+                ..PlanOptions::default()
+            };
+            let fresh = solver::plan(&map, Algorithm::Ps, &options, &mut solver::NoObserver);
+            assert_eq!(
+                (&run.best, &run.breakdown, run.evaluations),
+                (&fresh.best, &fresh.breakdown, fresh.evaluations),
+                "map {i}"
+            );
+        }
+    }
 
     #[test]
     fn threads_answer_every_lane_with_the_newest_generation() {

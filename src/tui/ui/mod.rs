@@ -101,6 +101,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             &params::ParamsPanel {
                 map: &app.map,
                 selected: *selected,
+                status: app.status.as_deref(),
                 theme,
             },
             centred(

@@ -13,6 +13,8 @@ use super::super::theme::Theme;
 pub struct ParamsPanel<'a> {
     pub map: &'a Map,
     pub selected: usize,
+    /// The last message (a refused value), shown in the bottom border.
+    pub status: Option<&'a str>,
     pub theme: Theme,
 }
 
@@ -30,7 +32,7 @@ impl Widget for &ParamsPanel<'_> {
                     t.dialog()
                 };
                 Line::from(vec![
-                    Span::styled(format!(" {:<12}", p.label), style),
+                    Span::styled(format!(" {:<16}", p.label), style),
                     Span::styled(format!("{:>10} ", (p.show)(self.map)), style),
                     Span::styled(format!(" {}", p.help), t.key_text()),
                 ])
@@ -38,13 +40,15 @@ impl Widget for &ParamsPanel<'_> {
             .collect();
         let visible = usize::from(area.height.saturating_sub(2));
         let scroll = self.selected.saturating_sub(visible.saturating_sub(1));
+        let mut block = Block::bordered()
+            .border_style(t.border())
+            .title(" parameters (←→ change, any change reruns) ");
+        if let Some(s) = self.status {
+            block = block.title_bottom(Line::styled(format!(" {s} "), t.warning()));
+        }
         Paragraph::new(lines)
             .scroll((u16::try_from(scroll).unwrap_or(0), 0))
-            .block(
-                Block::bordered()
-                    .border_style(t.border())
-                    .title(" parameters (←→ change, any change reruns) "),
-            )
+            .block(block)
             .render(area, buf);
     }
 }
