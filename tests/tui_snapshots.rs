@@ -146,72 +146,28 @@ fn dynamic_step_applied() {
 
 #[test]
 fn animation_frame() {
-    use evopath::objective::Evaluator;
-    use evopath::solver::{Algorithm, Run, Stop, TracePoint};
-    use evopath::tui::worker::{Frame, Lane, Outcome, Planned};
-    // A recorded run of two iterations for PS, given to the app as the
-    // worker would: the animation draws its candidates and best path.
+    // The real runs' recorded frames, a few ticks into the animation: each
+    // pane shows its solver's best path so far and its candidates (PS poll
+    // points, GA population, PSO swarm) at that iteration.
     let map = Map::initial();
-    let (mut app, mut script) =
-        tui::scripted(map.clone(), Source::Builtin("initial".into()), options());
+    let (mut app, mut script) = tui::scripted(map, Source::Builtin("initial".into()), options());
     let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
         Ok(t) => t,
         Err(e) => match e {},
     };
-    if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-        match e {}
-    }
-    let best = vec![2.5, 4.5, 4.5, 5.5, 7.5, 8.5];
-    let frames = vec![
-        Frame {
-            iteration: 1,
-            evaluations: 10,
-            best: vec![1.5, 1.5, 5.5, 5.5, 8.5, 8.5],
-            candidates: vec![
-                vec![0.5, 3.5, 3.5, 8.5, 6.5, 2.5],
-                vec![9.5, 0.5, 2.5, 2.5, 4.5, 9.5],
-            ],
-        },
-        Frame {
-            iteration: 2,
-            evaluations: 20,
-            best: best.clone(),
-            candidates: vec![vec![2.5, 5.5, 4.5, 6.5, 7.5, 9.5]],
-        },
-    ];
-    let run = Run {
-        algorithm: Algorithm::Ps,
-        breakdown: Evaluator::new(&map).breakdown(&best),
-        best,
-        iterations: 2,
-        evaluations: 20,
-        elapsed: Duration::ZERO,
-        stop: Stop::MaxIterations,
-        trace: vec![
-            TracePoint {
-                iteration: 1,
-                evaluations: 10,
-                best: 1030.0,
-            },
-            TracePoint {
-                iteration: 2,
-                evaluations: 20,
-                best: 17.0,
-            },
-        ],
-    };
-    app.planned(Planned {
-        generation: app.generation(),
-        lane: Lane::Solver(Algorithm::Ps),
-        outcome: Outcome::Run {
-            run: Box::new(run),
-            frames,
-        },
-    });
     script.push(key('a'));
+    for _ in 0..3 {
+        script.tick();
+    }
     if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
         match e {}
     }
-    assert_eq!(app.animation, Some(0));
-    insta::assert_snapshot!(terminal.backend().to_string());
+    assert_eq!(app.animation, Some(3));
+    for slot in &app.slots {
+        assert!(slot.frames.len() > 3, "{} frames", slot.frames.len());
+        assert!(slot.frames.iter().all(|f| !f.candidates.is_empty()));
+    }
+    let screen = terminal.backend().to_string();
+    assert!(screen.contains('•'), "candidates are drawn");
+    insta::assert_snapshot!(screen);
 }

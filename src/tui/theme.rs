@@ -62,13 +62,9 @@ impl Theme {
         }
     }
 
-    /// The marker for animated candidates.
-    pub fn candidate_marker(&self) -> Marker {
-        if self.ascii {
-            Marker::Custom('.')
-        } else {
-            Marker::Dot
-        }
+    /// The character of an animated candidate.
+    pub fn candidate(&self) -> char {
+        if self.ascii { '.' } else { '•' }
     }
 
     /// The character that fills an obstacle cell.

@@ -73,9 +73,11 @@ pub struct Frame {
     pub evaluations: usize,
     /// The best decision vector so far.
     pub best: Vec<f64>,
-    /// The candidates the solver looked at (poll points with their centre,
-    /// the population, or the swarm's positions).
-    pub candidates: Vec<Vec<f64>>,
+    /// The coordinates of the candidates the solver looked at (poll points
+    /// with their centre, the population, or the swarm's positions), one
+    /// candidate after another: x, y pairs, as in a decision vector. Flat,
+    /// so that recording a frame is one allocation, not one a candidate.
+    pub candidates: Vec<f64>,
 }
 
 /// What a lane computed.
@@ -100,9 +102,10 @@ pub struct Planned {
     pub outcome: Outcome,
 }
 
-/// Frames kept per run; longer runs keep every second frame, then every
-/// fourth, and so on.
-const MAX_FRAMES: usize = 400;
+/// Frames kept per run (at 80 ms a frame, 16 s of animation at most);
+/// longer runs keep every second frame, then every fourth, and so on. Every
+/// rerun records, so this also bounds what recording costs a live replan.
+const MAX_FRAMES: usize = 200;
 
 struct Recorder {
     frames: Vec<Frame>,
@@ -111,17 +114,27 @@ struct Recorder {
 }
 
 impl Recorder {
+    fn new() -> Self {
+        Recorder {
+            frames: Vec::with_capacity(MAX_FRAMES),
+            stride: 1,
+            seen: 0,
+        }
+    }
+
     fn observe(&mut self, it: &Iteration<'_>) {
         self.seen += 1;
         if !(self.seen - 1).is_multiple_of(self.stride) {
             return;
         }
         let candidates = match it.candidates {
-            Candidates::Poll { center, points, .. } => std::iter::once(center.to_vec())
-                .chain(points.iter().cloned())
-                .collect(),
-            Candidates::Population(p) => p.to_vec(),
-            Candidates::Swarm { positions, .. } => positions.to_vec(),
+            Candidates::Poll { center, points, .. } => {
+                let mut all = Vec::with_capacity(center.len() * (points.len() + 1));
+                all.extend_from_slice(center);
+                points.iter().for_each(|p| all.extend_from_slice(p));
+                all
+            }
+            Candidates::Population(p) | Candidates::Swarm { positions: p, .. } => p.concat(),
         };
         self.frames.push(Frame {
             iteration: it.iteration,
@@ -130,8 +143,11 @@ impl Recorder {
             candidates,
         });
         if self.frames.len() >= MAX_FRAMES {
-            let kept = self.frames.drain(..).step_by(2).collect();
-            self.frames = kept;
+            let mut i = 0;
+            self.frames.retain(|_| {
+                i += 1;
+                i % 2 == 1
+            });
             self.stride *= 2;
         }
     }
@@ -159,11 +175,7 @@ impl Kept {
 pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Outcome {
     let work = || match job.lane {
         Lane::Solver(algorithm) => {
-            let mut rec = Recorder {
-                frames: Vec::new(),
-                stride: 1,
-                seen: 0,
-            };
+            let mut rec = Recorder::new();
             let options = PlanOptions {
                 seed: job.seed,
                 warm_start: job.warm_start.clone(),

@@ -1,10 +1,13 @@
 //! The convergence chart: best objective against evaluations for the three
 //! solvers, on log axes where the data spans more than a decade.
+//!
+//! The legend sits in the bottom border: ratatui's own legend box covers the
+//! top right of the plot, where the curves of a slow solver still run.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
-use ratatui::text::Span;
+use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Widget};
 
 use crate::solver::Algorithm;
@@ -112,7 +115,6 @@ impl Widget for &Convergence<'_> {
             .iter()
             .map(|(a, pts)| {
                 Dataset::default()
-                    .name(format!("{} {}", theme.glyph(*a), a.name().to_uppercase()))
                     .marker(if theme.ascii {
                         Marker::Custom(theme.glyph(*a))
                     } else {
@@ -130,7 +132,6 @@ impl Widget for &Convergence<'_> {
         if !opt_line.is_empty() {
             datasets.push(
                 Dataset::default()
-                    .name("optimum")
                     .marker(if theme.ascii {
                         Marker::Custom('-')
                     } else {
@@ -146,8 +147,25 @@ impl Widget for &Convergence<'_> {
             if ys.log { " (log)" } else { "" },
             if xs.log { " (log)" } else { "" },
         );
+        let mut legend: Vec<Span> = mapped
+            .iter()
+            .map(|(a, _)| {
+                Span::styled(
+                    format!(" {} {} ", theme.glyph(*a), a.name().to_uppercase()),
+                    theme.solver(*a),
+                )
+            })
+            .collect();
+        if !opt_line.is_empty() {
+            legend.push(Span::styled(" optimum ", theme.optimum()));
+        }
+        let block = Block::bordered()
+            .border_style(theme.border())
+            .title(title)
+            .title_bottom(Line::from(legend).right_aligned());
         let chart = Chart::new(datasets)
-            .block(Block::bordered().border_style(theme.border()).title(title))
+            .legend_position(None)
+            .block(block)
             .x_axis(
                 Axis::default()
                     .bounds([xs.lo, xs.hi])

@@ -151,7 +151,7 @@ impl MapView<'_> {
     fn candidates(&self, buf: &mut Buffer) {
         let (app, g) = (self.app, &self.grid);
         let Some(i) = app.animation else { return };
-        let dot = if app.theme.ascii { '.' } else { '•' };
+        let dot = app.theme.candidate();
         for a in self.algorithms {
             let slot = &app.slots[*a as usize];
             let Some(last) = slot.frames.len().checked_sub(1) else {
@@ -160,12 +160,10 @@ impl MapView<'_> {
             let Some(frame) = slot.frames.get(i.min(last)) else {
                 continue;
             };
-            for z in &frame.candidates {
-                for xy in z.chunks_exact(2) {
-                    let p = waypoint(&app.map, xy[0], xy[1]);
-                    if let Some(pos) = g.position(p.x, p.y) {
-                        put(buf, pos, dot, app.theme.solver(*a));
-                    }
+            for xy in frame.candidates.chunks_exact(2) {
+                let p = waypoint(&app.map, xy[0], xy[1]);
+                if let Some(pos) = g.position(p.x, p.y) {
+                    put(buf, pos, dot, app.theme.solver(*a));
                 }
             }
         }

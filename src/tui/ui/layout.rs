@@ -72,6 +72,8 @@ pub struct Screen {
     pub grids: Vec<Grid>,
     pub readout: Rect,
     pub chart: Option<Rect>,
+    /// Rows left over where the chart did not fit (a hint goes there).
+    pub spare: Option<Rect>,
     pub keybar: Rect,
 }
 
@@ -181,6 +183,7 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 grids,
                 readout,
                 chart: (chart.height >= CHART_MIN_HEIGHT).then_some(chart),
+                spare: (chart.height > 0 && chart.height < CHART_MIN_HEIGHT).then_some(chart),
                 keybar,
             }
         }
@@ -211,6 +214,7 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 grids: vec![grid_in(inner(pane), cw, ch, map)],
                 readout,
                 chart: (chart.width >= 24 && chart.height >= CHART_MIN_HEIGHT).then_some(chart),
+                spare: None,
                 keybar,
             }
         }

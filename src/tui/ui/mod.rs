@@ -78,6 +78,16 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
     frame.render_widget(&readout::Readout { app }, screen.readout);
     if let Some(chart) = screen.chart {
         frame.render_widget(&chart::Convergence { app }, chart);
+    } else if let Some(spare) = screen.spare {
+        frame.render_widget(
+            ratatui::widgets::Paragraph::new(
+                "the convergence chart needs a taller terminal, or press v for the overlay view",
+            )
+            .style(app.theme.key_text())
+            .centered()
+            .wrap(ratatui::widgets::Wrap { trim: true }),
+            Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
+        );
     }
     frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
     let body = Rect::new(

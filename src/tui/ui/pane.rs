@@ -43,8 +43,20 @@ impl Widget for &Pane<'_> {
             Span::styled(format!(" {e} "), theme.warning())
         } else if planning {
             Span::styled(format!(" planning{} ", theme.ellipsis()), theme.planning())
-        } else if app.animation.is_some() {
-            Span::styled(" animating ", theme.planning())
+        } else if let Some(i) = app.animation {
+            // One solver: which of its iterations is on screen.
+            let frame = match self.algorithms {
+                [a] => {
+                    let frames = &app.slots[*a as usize].frames;
+                    frames.get(i.min(frames.len().saturating_sub(1)))
+                }
+                _ => None,
+            };
+            let text = match frame {
+                Some(f) => format!(" iteration {} ", f.iteration),
+                None => " animating ".to_string(),
+            };
+            Span::styled(text, theme.planning())
         } else {
             Span::raw("")
         };

@@ -2,6 +2,7 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
+use ratatui::text::Line;
 use ratatui::widgets::{Paragraph, Widget, Wrap};
 
 use super::super::theme::Theme;
@@ -14,10 +15,14 @@ pub struct TooSmall {
 impl Widget for &TooSmall {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let (w, h) = self.need;
-        let text = format!(
-            "enlarge the terminal to at least {w} x {h} (now {} x {}); q quits",
-            area.width, area.height
-        );
+        let text = vec![
+            Line::from(format!(
+                "terminal too small: {} x {}",
+                area.width, area.height
+            )),
+            Line::from(format!("this map needs at least {w} x {h}")),
+            Line::from("enlarge it, or press q to quit"),
+        ];
         Paragraph::new(text)
             .style(self.theme.warning())
             .wrap(Wrap { trim: true })
