@@ -701,7 +701,7 @@ impl App {
         let mut note = "";
         if !map.events.is_empty() && Map::from_toml(&map.to_toml(), None).is_err() {
             map.events.clear();
-            note = " (without its events: they no longer fit the edited map)";
+            note = " (events dropped: they no longer fit the edited map)";
         }
         match map.save(path) {
             Ok(()) => {

@@ -34,6 +34,13 @@ fn centred(area: Rect, w: u16, h: u16) -> Rect {
     )
 }
 
+/// A box of at most `w` x `h` at the right edge of `area`, centred
+/// vertically.
+fn right(area: Rect, w: u16, h: u16) -> Rect {
+    let c = centred(area, w, h);
+    Rect::new(area.right() - c.width, c.y, c.width, c.height)
+}
+
 /// Draw the whole screen as laid out in `screen`.
 pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
     let area = frame.area();
@@ -114,7 +121,9 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                 status: app.status.as_deref(),
                 theme,
             },
-            centred(
+            // On the right, so the readout's objective column stays in
+            // view while a change reruns.
+            right(
                 body,
                 90,
                 u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,

@@ -38,7 +38,8 @@ impl Widget for &TitleBar<'_> {
         if let Some(status) = &app.status {
             let text = format!(" {status} ");
             let w = u16::try_from(text.chars().count()).unwrap_or(u16::MAX);
-            let w = w.min(area.width / 2).max(1);
+            // Up to three quarters of the bar: the map name stays readable.
+            let w = w.min(area.width - area.width / 4).max(1);
             let r = Rect::new(area.right().saturating_sub(w), area.y, w, 1).intersection(area);
             buf.set_stringn(
                 r.x,
