@@ -595,8 +595,25 @@ impl App {
         let n = PARAMS.len();
         let selected = selected.min(n.saturating_sub(1));
         let mut step = |dir: i32| {
-            if let Some(p) = PARAMS.get(selected) {
-                self.edit(|m| (p.step)(m, dir));
+            let Some(p) = PARAMS.get(selected) else {
+                return;
+            };
+            self.status = None;
+            let mut refused = None;
+            self.edit(|m| {
+                if !(p.step)(m, dir) {
+                    return false;
+                }
+                match (p.check)(m) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        refused = Some(e);
+                        false
+                    }
+                }
+            });
+            if let Some(e) = refused {
+                self.status = Some(format!("{}: {e}", p.label));
             }
         };
         match action {
@@ -684,7 +701,7 @@ impl App {
         let mut note = "";
         if !map.events.is_empty() && Map::from_toml(&map.to_toml(), None).is_err() {
             map.events.clear();
-            note = " (without its events: they no longer fit the edited map)";
+            note = " (events dropped: they no longer fit the edited map)";
         }
         match map.save(path) {
             Ok(()) => {

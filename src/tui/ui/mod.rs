@@ -34,6 +34,13 @@ fn centred(area: Rect, w: u16, h: u16) -> Rect {
     )
 }
 
+/// A box of at most `w` x `h` at the right edge of `area`, centred
+/// vertically.
+fn right(area: Rect, w: u16, h: u16) -> Rect {
+    let c = centred(area, w, h);
+    Rect::new(area.right() - c.width, c.y, c.width, c.height)
+}
+
 /// Draw the whole screen as laid out in `screen`.
 pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
     let area = frame.area();
@@ -78,6 +85,16 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
     frame.render_widget(&readout::Readout { app }, screen.readout);
     if let Some(chart) = screen.chart {
         frame.render_widget(&chart::Convergence { app }, chart);
+    } else if let Some(spare) = screen.spare {
+        frame.render_widget(
+            ratatui::widgets::Paragraph::new(
+                "the convergence chart needs a taller terminal, or press v for the overlay view",
+            )
+            .style(app.theme.key_text())
+            .centered()
+            .wrap(ratatui::widgets::Wrap { trim: true }),
+            Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
+        );
     }
     frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
     let body = Rect::new(
@@ -101,9 +118,12 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             &params::ParamsPanel {
                 map: &app.map,
                 selected: *selected,
+                status: app.status.as_deref(),
                 theme,
             },
-            centred(
+            // On the right, so the readout's objective column stays in
+            // view while a change reruns.
+            right(
                 body,
                 90,
                 u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,
