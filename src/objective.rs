@@ -4,6 +4,7 @@
 //! report prints.
 
 use std::cmp::Ordering;
+use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize, Serializer};
 
@@ -177,6 +178,52 @@ impl PairCache {
 /// Above this many cells the pair cache (cells^2 entries) is not used.
 const CACHE_MAX_CELLS: usize = 1024;
 
+/// What the segment geometry between cell centres depends on: an evaluator
+/// may reuse another one's pair cache exactly when these agree.
+#[derive(Clone, Debug, PartialEq)]
+struct GeometryKey {
+    width: usize,
+    height: usize,
+    k: u64,
+    obstacle: Vec<bool>,
+}
+
+/// Pair caches of evaluators that were dropped, most recent last, so that a
+/// new evaluator on the same geometry (every [`crate::solver::plan`] on an
+/// unchanged map) starts with the segments computed before. Only speed
+/// depends on it: a cached entry equals what would be computed.
+static SPARE_CACHES: Mutex<Vec<(GeometryKey, PairCache)>> = Mutex::new(Vec::new());
+
+/// Pair caches kept in [`SPARE_CACHES`] (each up to 32 MB of mostly untouched
+/// zero pages on the largest maps).
+const SPARE_CACHES_KEPT: usize = 4;
+
+fn take_spare_cache(key: &GeometryKey) -> Option<PairCache> {
+    let mut spare = SPARE_CACHES.lock().ok()?;
+    let i = spare.iter().rposition(|(k, _)| k == key)?;
+    Some(spare.remove(i).1)
+}
+
+fn return_spare_cache(key: GeometryKey, cache: PairCache) {
+    if let Ok(mut spare) = SPARE_CACHES.lock() {
+        spare.retain(|(k, _)| *k != key);
+        if spare.len() >= SPARE_CACHES_KEPT {
+            spare.remove(0);
+        }
+        spare.push((key, cache));
+    }
+}
+
+impl Drop for Evaluator {
+    fn drop(&mut self) {
+        if self.cache.is_empty() {
+            return;
+        }
+        let cache = std::mem::take(&mut self.cache);
+        return_spare_cache(self.geometry_key(), cache);
+    }
+}
+
 impl Evaluator {
     /// An evaluator for `map` with its own weights, mode and waypoint count.
     pub fn new(map: &Map) -> Self {
@@ -189,14 +236,20 @@ impl Evaluator {
             upper.extend([w as f64, h as f64]);
         }
         let cells = w * h;
-        let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
-            PairCache::new(cells * cells)
-        } else {
-            PairCache::default()
-        };
         let obstacle: Vec<bool> = (0..cells)
             .map(|i| map.is_obstacle(map.cell_at(i)))
             .collect();
+        let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
+            let key = GeometryKey {
+                width: w,
+                height: h,
+                k: map.objective.k.to_bits(),
+                obstacle: obstacle.clone(),
+            };
+            take_spare_cache(&key).unwrap_or_else(|| PairCache::new(cells * cells))
+        } else {
+            PairCache::default()
+        };
         Evaluator {
             width: w,
             height: h,
@@ -211,6 +264,15 @@ impl Evaluator {
             upper,
             points: Vec::with_capacity(m + 2),
             cache,
+        }
+    }
+
+    fn geometry_key(&self) -> GeometryKey {
+        GeometryKey {
+            width: self.width,
+            height: self.height,
+            k: self.weights.k.to_bits(),
+            obstacle: self.obstacle.clone(),
         }
     }
 
