@@ -44,6 +44,9 @@ fn set(map: &mut Map, kv: &str) -> Result<(), String> {
                 _ => Encoding::Binary,
             }
         }
+        "ga.hybrid" => ga.hybrid = n != 0,
+        "pso.hybrid" => pso.hybrid = n != 0,
+        "ps.evals" => ps.evaluations_per_variable = n,
         "pso.swarm" => pso.swarm = n,
         "pso.iterations" => pso.iterations = n,
         "pso.stall" => pso.stall = n,

@@ -131,47 +131,43 @@ pub struct Evaluator {
     cache: PairCache,
 }
 
-/// Segment info between cell centres, in flat arrays so that a new cache is
-/// a zeroed allocation (pages the search never touches cost nothing).
+/// Segment info between cell centres, one entry of four words per pair
+/// (length, heading, inside length, flags) so that a lookup touches one
+/// cache line, and a new cache is a zeroed allocation (pages the search
+/// never touches cost nothing).
 #[derive(Clone, Debug, Default)]
 struct PairCache {
-    /// Bit 0: filled; bit 1: close; bit 2: crosses.
-    flags: Vec<u8>,
-    length: Vec<f64>,
-    heading: Vec<f64>,
-    inside_length: Vec<f64>,
+    /// Flags as f64: bit 0 filled, bit 1 close, bit 2 crosses.
+    entries: Vec<[f64; 4]>,
 }
 
 impl PairCache {
     fn new(pairs: usize) -> Self {
         PairCache {
-            flags: vec![0; pairs],
-            length: vec![0.0; pairs],
-            heading: vec![0.0; pairs],
-            inside_length: vec![0.0; pairs],
+            entries: vec![[0.0; 4]; pairs],
         }
     }
 
     fn is_empty(&self) -> bool {
-        self.flags.is_empty()
+        self.entries.is_empty()
     }
 
+    #[inline]
     fn get(&self, i: usize) -> Option<SegmentInfo> {
-        let f = *self.flags.get(i)?;
+        let e = self.entries.get(i)?;
+        let f = e[3] as u8;
         (f & 1 == 1).then(|| SegmentInfo {
-            length: self.length[i],
-            heading: self.heading[i],
+            length: e[0],
+            heading: e[1],
             close: f & 2 != 0,
             crosses: f & 4 != 0,
-            inside_length: self.inside_length[i],
+            inside_length: e[2],
         })
     }
 
     fn set(&mut self, i: usize, info: &SegmentInfo) {
-        self.flags[i] = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
-        self.length[i] = info.length;
-        self.heading[i] = info.heading;
-        self.inside_length[i] = info.inside_length;
+        let f = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
+        self.entries[i] = [info.length, info.heading, info.inside_length, f64::from(f)];
     }
 }
 
@@ -316,8 +312,10 @@ impl Evaluator {
 
     /// The cell index (row * width + col) of a cell-mode point.
     fn index_of(&self, p: &Point) -> usize {
-        let col = (p.x.floor().max(0.0) as usize).min(self.width - 1);
-        let row = (p.y.floor().max(0.0) as usize).min(self.height - 1);
+        // `as usize` truncates (floor for v >= 0) and saturates negatives
+        // and NaN to 0: floor().max(0) without a libm call.
+        let col = (p.x as usize).min(self.width - 1);
+        let row = (p.y as usize).min(self.height - 1);
         row * self.width + col
     }
 
@@ -397,6 +395,7 @@ impl Evaluator {
 
     /// Segment info between the centres of cells with indices `a` and `b`
     /// (row * width + col), cached in cell mode on small maps.
+    #[inline]
     pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
         let cells = self.width * self.height;
         if let Some(info) = self.cache.get(a * cells + b) {
@@ -434,11 +433,11 @@ impl Evaluator {
     /// Cell mode with the pair cache and heading smoothness: the same sums
     /// as [`Evaluator::totals`], in the same order, from cell indices alone.
     fn cost_cached(&mut self, z: &[f64]) -> Cost {
-        let (w, h) = (self.width as f64, self.height as f64);
-        let cell = |v: f64, n: f64| -> usize {
-            let v = if v.is_nan() { 0.0 } else { v };
-            v.floor().clamp(0.0, n - 1.0) as usize
-        };
+        let (w, h) = (self.width, self.height);
+        // Same as floor().clamp(0, n - 1) with NaN as 0, without a libm call:
+        // `as usize` truncates (floor for v >= 0) and saturates negatives and
+        // NaN to 0.
+        let cell = |v: f64, n: usize| -> usize { (v as usize).min(n - 1) };
         let mut t = Totals::default();
         let mut prev = self.index_of(&self.start);
         let target = self.index_of(&self.target);

@@ -320,6 +320,7 @@ impl Incumbent {
 
 /// floor() without a libm call (exact for |x| < 2^52, and on the bounds
 /// the solvers use).
+#[inline]
 fn floor(x: f64) -> f64 {
     if x.abs() >= 4_503_599_627_370_496.0 {
         return x.floor();

@@ -74,6 +74,10 @@ pub struct GaSettings {
     /// Distribution index of polynomial mutation (real coding).
     #[serde(deserialize_with = "any_f64")]
     pub mutation_eta: f64,
+    /// When the global search ends, run one pattern search (the map's
+    /// `[planner.ps]` settings without restarts) from its best point:
+    /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
+    pub hybrid: bool,
 }
 
 impl Default for GaSettings {
@@ -92,6 +96,7 @@ impl Default for GaSettings {
             mutate_crossover_children: true,
             sbx_eta: 15.0,
             mutation_eta: 20.0,
+            hybrid: false,
         }
     }
 }

@@ -18,6 +18,7 @@ use crate::objective::{Breakdown, Cost, Evaluator};
 
 pub mod driver;
 pub mod genetic;
+pub mod hybrid;
 mod operators;
 pub mod pattern_search;
 pub mod swarm;
@@ -270,6 +271,14 @@ pub fn plan_with(
         Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, warm)),
         Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, warm)),
     };
+    let hybrid = match algorithm {
+        Algorithm::Ps => false,
+        Algorithm::Ga => map.planner.ga.hybrid,
+        Algorithm::Pso => map.planner.pso.hybrid,
+    };
+    if hybrid {
+        solver = Box::new(hybrid::Hybrid::new(solver, &map.planner.ps, ranking));
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     let out = drive(
         solver.as_mut(),

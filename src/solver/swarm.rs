@@ -36,6 +36,10 @@ pub struct PsoSettings {
     /// Largest speed per coordinate, as a fraction of its range.
     #[serde(deserialize_with = "any_f64")]
     pub velocity_clamp: f64,
+    /// When the global search ends, run one pattern search (the map's
+    /// `[planner.ps]` settings without restarts) from its best point:
+    /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
+    pub hybrid: bool,
 }
 
 impl Default for PsoSettings {
@@ -49,6 +53,7 @@ impl Default for PsoSettings {
             c1: 1.49618,
             c2: 1.49618,
             velocity_clamp: 0.2,
+            hybrid: false,
         }
     }
 }
