@@ -52,6 +52,8 @@ struct Memo {
     axes: Vec<(f64, f64, u128)>,
     key: u128,
     hits: usize,
+    /// Every key fits in 64 bits.
+    narrow: bool,
 }
 
 /// A fast multiplicative hasher for packed tuples (no DoS concern: the keys
@@ -96,6 +98,7 @@ impl Memo {
             axes,
             key: 0,
             hits: 0,
+            narrow: product <= u64::MAX as u128,
         })
     }
 }
@@ -151,11 +154,24 @@ impl Problem for Counted<'_> {
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
         if let Some(memo) = &mut self.memo {
-            let mut key: u128 = 0;
-            for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+            let cell = |x: &f64, first: f64, last: f64| {
                 let v = if x.is_nan() { first } else { floor(*x) };
-                key = key * cells + (v.clamp(first, last) - first) as u64 as u128;
-            }
+                (v.clamp(first, last) - first) as u64
+            };
+            let key = if memo.narrow {
+                // The same number in 64-bit arithmetic (cheaper).
+                let mut key: u64 = 0;
+                for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+                    key = key * cells as u64 + cell(x, first, last);
+                }
+                key as u128
+            } else {
+                let mut key: u128 = 0;
+                for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+                    key = key * cells + cell(x, first, last) as u128;
+                }
+                key
+            };
             memo.key = key;
             if let Some(c) = memo.seen.get(&key) {
                 memo.hits += 1;
