@@ -46,6 +46,8 @@ fn set(map: &mut Map, kv: &str) -> Result<(), String> {
         }
         "ga.hybrid" => ga.hybrid = n != 0,
         "pso.hybrid" => pso.hybrid = n != 0,
+        "ps.diagonals" => ps.diagonals = n != 0,
+        "ps.expansion" => ps.expansion = f,
         "ps.evals" => ps.evaluations_per_variable = n,
         "pso.swarm" => pso.swarm = n,
         "pso.iterations" => pso.iterations = n,

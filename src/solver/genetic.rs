@@ -220,7 +220,9 @@ impl Solver for Genetic {
         let costs = &self.costs;
         let ranking = self.ranking;
         self.order
-            .sort_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
+            // A total order (ties broken by index), so the unstable sort
+            // gives the one sorted order.
+            .sort_unstable_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
         let elites = s.elites();
         let rest = p - elites;
         let crossovers = ((s.crossover_fraction * rest as f64).round() as usize).min(rest);
@@ -256,6 +258,7 @@ impl Solver for Genetic {
                 (&self.genes[b], &self.decoded[b]),
                 (&mut self.next_genes[child], &mut self.next_decoded[child]),
                 (&lo, &hi, eta_c),
+                !s.mutate_crossover_children,
             );
             if s.mutate_crossover_children {
                 self.coding.mutate(

@@ -100,7 +100,9 @@ impl Coding {
     }
 
     /// One child of two parents: single-point crossover of the whole bit
-    /// string (binary, Gray), or SBX per variable (real).
+    /// string (binary, Gray), or SBX per variable (real). With `decode`
+    /// false a binary or Gray child's decoded values are left stale (for a
+    /// child that [`Coding::mutate`] decodes next).
     pub fn crossover(
         &self,
         rng: &mut ChaCha8Rng,
@@ -108,6 +110,7 @@ impl Coding {
         b: (&[u64], &[f64]),
         child: (&mut [u64], &mut [f64]),
         (lo, hi, eta): Box3<'_>,
+        decode: bool,
     ) {
         let (genes, out) = child;
         if self.encoding == Encoding::Real {
@@ -138,7 +141,9 @@ impl Coding {
                 (a.0[j] & low) | (b.0[j] & !low & self.mask)
             };
         }
-        self.decode(genes, lo, hi, out);
+        if decode {
+            self.decode(genes, lo, hi, out);
+        }
     }
 
     /// Bit-flip mutation with probability `rate` per bit (binary, Gray), or
@@ -323,6 +328,7 @@ mod tests {
                 (&[15; 3], &[15.0; 3]),
                 (&mut g, &mut out),
                 (&lo, &hi, 0.0),
+                true,
             );
             // Bits from a (zeros) below the cut, from b (ones) above it.
             let joined = g[0] | g[1] << 4 | g[2] << 8;

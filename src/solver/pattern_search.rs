@@ -34,6 +34,11 @@ pub struct PsSettings {
     /// `UseCompletePoll`); by default the poll is opportunistic and moves to
     /// the first improving point.
     pub complete_poll: bool,
+    /// Also poll the four diagonal moves of each consecutive coordinate pair
+    /// (x, y of one waypoint): x ± mesh·(e_2j ± e_2j+1), after the 2N
+    /// coordinate moves. Still a positive spanning set, so still GPS; an
+    /// extension (MATLAB polls 2N only).
+    pub diagonals: bool,
     /// Mesh size of the first poll (step 2: "a scalar = 1").
     #[serde(deserialize_with = "any_f64")]
     pub initial_mesh: f64,
@@ -69,6 +74,7 @@ impl Default for PsSettings {
         PsSettings {
             restarts: 20,
             complete_poll: false,
+            diagonals: false,
             initial_mesh: 1.0,
             expansion: 2.0,
             contraction: 0.5,
@@ -155,7 +161,7 @@ impl PatternSearch {
             cells: false,
             fx: super::driver::REFUSED,
             mesh: settings.initial_mesh,
-            poll: vec![vec![0.0; n]; 2 * n],
+            poll: vec![vec![0.0; n]; poll_size(n, settings.diagonals)],
             polled: 0,
             best: Incumbent::new(n, ranking),
             restarts_done: 0,
@@ -183,15 +189,36 @@ impl PatternSearch {
         let n = self.x.len();
         self.polled = 0;
         let mut chosen: Option<(usize, Cost)> = None;
-        for k in 0..2 * n {
-            let (i, sign) = if k < n { (k, 1.0) } else { (k - n, -1.0) };
-            let v = self.x[i] + sign * self.mesh;
-            if v < problem.lower()[i] || v > problem.upper()[i] {
-                continue;
-            }
+        let directions = poll_size(n, self.settings.diagonals);
+        for k in 0..directions {
+            // Coordinate i moves by si·mesh, and coordinate j by sj·mesh if
+            // this is a diagonal move.
+            let ((i, si), second) = if k < 2 * n {
+                (if k < n { (k, 1.0) } else { (k - n, -1.0) }, None)
+            } else {
+                let (pair, signs) = ((k - 2 * n) / 4, (k - 2 * n) % 4);
+                let si = if signs < 2 { 1.0 } else { -1.0 };
+                let sj = if signs % 2 == 0 { 1.0 } else { -1.0 };
+                ((2 * pair, si), Some((2 * pair + 1, sj)))
+            };
+            let inside = |i: usize, s: f64| {
+                let v = self.x[i] + s * self.mesh;
+                (v >= problem.lower()[i] && v <= problem.upper()[i]).then_some(v)
+            };
+            let Some(v) = inside(i, si) else { continue };
+            let w = match second {
+                Some((j, sj)) => match inside(j, sj) {
+                    Some(w) => Some((j, w)),
+                    None => continue,
+                },
+                None => None,
+            };
             let slot = self.polled;
             self.poll[slot].copy_from_slice(&self.x);
             self.poll[slot][i] = v;
+            if let Some((j, w)) = w {
+                self.poll[slot][j] = w;
+            }
             self.polled += 1;
             let c = problem.cost(&self.poll[slot]);
             self.best.offer(&self.poll[slot], c);
@@ -240,6 +267,11 @@ impl PatternSearch {
     }
 }
 
+/// Poll directions over n variables: 2n, plus 4 per coordinate pair.
+fn poll_size(n: usize, diagonals: bool) -> usize {
+    if diagonals { 2 * n + 4 * (n / 2) } else { 2 * n }
+}
+
 impl Solver for PatternSearch {
     fn start(&mut self, problem: &mut Counted<'_>, _rng: &mut ChaCha8Rng) {
         self.cells = problem.cell_constant();
@@ -255,7 +287,7 @@ impl Solver for PatternSearch {
                     .unwrap_or(0.5 * (lo[i] + hi[i]))
             })
             .collect();
-        self.poll = vec![vec![0.0; n]; 2 * n];
+        self.poll = vec![vec![0.0; n]; poll_size(n, self.settings.diagonals)];
         self.best = Incumbent::new(n, self.ranking);
         self.begin_local(problem);
     }
