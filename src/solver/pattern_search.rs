@@ -61,7 +61,7 @@ pub struct PsSettings {
     /// far with `perturb` of its coordinates redrawn at random (iterated
     /// local search; an extension).
     pub restart_from: RestartFrom,
-    /// Coordinates redrawn per restart with `restart_from = "best"`.
+    /// Coordinates redrawn per restart from the best point.
     pub perturb: usize,
     /// Iterations of one local search, per variable (MATLAB: 100).
     pub iterations_per_variable: usize,
@@ -72,16 +72,16 @@ pub struct PsSettings {
 impl Default for PsSettings {
     fn default() -> Self {
         PsSettings {
-            restarts: 20,
+            restarts: 30,
             complete_poll: false,
-            diagonals: false,
+            diagonals: true,
             initial_mesh: 1.0,
             expansion: 2.0,
             contraction: 0.5,
             mesh_tolerance: 1e-6,
             step_tolerance: 1e-6,
             function_tolerance: 1e-6,
-            restart_from: RestartFrom::Random,
+            restart_from: RestartFrom::Alternate,
             perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
