@@ -54,6 +54,8 @@ struct Memo {
     hits: usize,
     /// Every key fits in 64 bits.
     narrow: bool,
+    /// Every axis starts at 0 (its first cell is [0, 1)).
+    zero_based: bool,
 }
 
 /// A fast multiplicative hasher for packed tuples (no DoS concern: the keys
@@ -95,10 +97,11 @@ impl Memo {
         seen.reserve(4096);
         Some(Memo {
             seen,
-            axes,
             key: 0,
             hits: 0,
             narrow: product <= u64::MAX as u128,
+            zero_based: axes.iter().all(|a| a.0 == 0.0),
+            axes,
         })
     }
 }
@@ -158,7 +161,16 @@ impl Problem for Counted<'_> {
                 let v = if x.is_nan() { first } else { floor(*x) };
                 (v.clamp(first, last) - first) as u64
             };
-            let key = if memo.narrow {
+            let key = if memo.narrow && memo.zero_based {
+                // Every axis starts at cell 0: `as u64` truncates (floor for
+                // x >= 0) and saturates negatives and NaN to 0, as above.
+                let mut key: u64 = 0;
+                for (x, &(_, _, cells)) in z.iter().zip(&memo.axes) {
+                    let cells = cells as u64;
+                    key = key * cells + (*x as u64).min(cells - 1);
+                }
+                key as u128
+            } else if memo.narrow {
                 // The same number in 64-bit arithmetic (cheaper).
                 let mut key: u64 = 0;
                 for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
