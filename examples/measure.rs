@@ -48,6 +48,13 @@ fn set(map: &mut Map, kv: &str) -> Result<(), String> {
         "pso.hybrid" => pso.hybrid = n != 0,
         "ps.diagonals" => ps.diagonals = n != 0,
         "ps.expansion" => ps.expansion = f,
+        "ps.order" => {
+            ps.poll_order = match v {
+                "success" => evopath::solver::PollOrder::Success,
+                "random" => evopath::solver::PollOrder::Random,
+                _ => evopath::solver::PollOrder::Consecutive,
+            }
+        }
         "ps.evals" => ps.evaluations_per_variable = n,
         "pso.swarm" => pso.swarm = n,
         "pso.iterations" => pso.iterations = n,

@@ -26,7 +26,7 @@ pub mod swarm;
 pub use driver::{Outcome, Solver, drive};
 
 pub use genetic::{Encoding, GaSettings, Genetic, Selection};
-pub use pattern_search::{PatternSearch, PsSettings};
+pub use pattern_search::{PatternSearch, PollOrder, PsSettings};
 pub use swarm::{PsoSettings, Swarm};
 
 /// What a solver minimizes: a box-bounded decision vector and its [`Cost`].

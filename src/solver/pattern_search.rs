@@ -23,6 +23,20 @@ pub enum RestartFrom {
     Alternate,
 }
 
+/// The order of the poll directions in each iteration (MATLAB
+/// `PollOrderAlgorithm`); only matters for an opportunistic poll.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PollOrder {
+    /// +e1..+eN, -e1..-eN, then the diagonals.
+    #[default]
+    Consecutive,
+    /// The last successful direction first, then the others consecutively.
+    Success,
+    /// A new random order every poll.
+    Random,
+}
+
 /// Settings (the `[planner.ps]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -39,6 +53,8 @@ pub struct PsSettings {
     /// coordinate moves. Still a positive spanning set, so still GPS; an
     /// extension (MATLAB polls 2N only).
     pub diagonals: bool,
+    /// Order of the poll directions.
+    pub poll_order: PollOrder,
     /// Mesh size of the first poll (step 2: "a scalar = 1").
     #[serde(deserialize_with = "any_f64")]
     pub initial_mesh: f64,
@@ -72,9 +88,10 @@ pub struct PsSettings {
 impl Default for PsSettings {
     fn default() -> Self {
         PsSettings {
-            restarts: 30,
+            restarts: 35,
             complete_poll: false,
             diagonals: true,
+            poll_order: PollOrder::Random,
             initial_mesh: 1.0,
             expansion: 2.0,
             contraction: 0.5,
@@ -140,6 +157,10 @@ pub struct PatternSearch {
     mesh: f64,
     poll: Vec<Vec<f64>>,
     polled: usize,
+    /// Direction of each poll slot, and the order of the next poll.
+    slot_direction: Vec<usize>,
+    order: Vec<usize>,
+    last_success: Option<usize>,
     best: Incumbent,
     restarts_done: usize,
     local_iterations: usize,
@@ -163,6 +184,9 @@ impl PatternSearch {
             mesh: settings.initial_mesh,
             poll: vec![vec![0.0; n]; poll_size(n, settings.diagonals)],
             polled: 0,
+            slot_direction: Vec::new(),
+            order: Vec::new(),
+            last_success: None,
             best: Incumbent::new(n, ranking),
             restarts_done: 0,
             local_iterations: 0,
@@ -172,6 +196,7 @@ impl PatternSearch {
     }
 
     fn begin_local(&mut self, problem: &mut Counted<'_>) {
+        self.last_success = None;
         clamp_into(&mut self.x, problem.lower(), problem.upper());
         if self.cells {
             snap_to_cells(&mut self.x, problem.lower(), problem.upper());
@@ -185,12 +210,34 @@ impl PatternSearch {
     }
 
     /// One poll; returns whether it was successful.
-    fn poll(&mut self, problem: &mut Counted<'_>) -> Option<(usize, Cost)> {
+    fn poll(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<(usize, Cost)> {
         let n = self.x.len();
         self.polled = 0;
         let mut chosen: Option<(usize, Cost)> = None;
         let directions = poll_size(n, self.settings.diagonals);
-        for k in 0..directions {
+        if self.order.len() != directions {
+            self.order = (0..directions).collect();
+            self.slot_direction = vec![0; directions];
+        }
+        match self.settings.poll_order {
+            PollOrder::Consecutive => {}
+            PollOrder::Success => {
+                for (i, o) in self.order.iter_mut().enumerate() {
+                    *o = i;
+                }
+                if let Some(d) = self.last_success.filter(|&d| d < directions) {
+                    self.order[..=d].rotate_right(1);
+                }
+            }
+            PollOrder::Random => {
+                for i in (1..directions).rev() {
+                    let j = rng.random_range(0..=i);
+                    self.order.swap(i, j);
+                }
+            }
+        }
+        for step in 0..directions {
+            let k = self.order[step];
             // Coordinate i moves by si·mesh, and coordinate j by sj·mesh if
             // this is a diagonal move.
             let ((i, si), second) = if k < 2 * n {
@@ -219,6 +266,7 @@ impl PatternSearch {
             if let Some((j, w)) = w {
                 self.poll[slot][j] = w;
             }
+            self.slot_direction[slot] = k;
             self.polled += 1;
             let c = problem.cost(&self.poll[slot]);
             self.best.offer(&self.poll[slot], c);
@@ -322,7 +370,8 @@ impl Solver for PatternSearch {
         }
         self.local_iterations += 1;
         let before = self.fx;
-        let success = self.poll(problem).map(|(slot, c)| {
+        let success = self.poll(problem, rng).map(|(slot, c)| {
+            self.last_success = Some(self.slot_direction[slot]);
             self.x.copy_from_slice(&self.poll[slot]);
             self.fx = c;
             let step = self.mesh;
