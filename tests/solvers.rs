@@ -218,7 +218,8 @@ fn map_successes(name: &str, a: Algorithm) -> usize {
 
 // Floors: the counts measured with the default settings over seeds 1..=10
 // (deterministic, so any change to a solver that loses a success shows).
-// They are far below the 90% we aim for; see the solver report for why.
+// GA and PSO are far below the 90% we aim for, and PS on the Z map; see
+// docs/solvers.md for why.
 #[test]
 fn solvers_on_the_initial_environment() {
     assert!(map_successes("initial", Algorithm::Ps) >= FLOOR_PS[0]);
@@ -240,7 +241,7 @@ fn solvers_on_the_ztype_environment() {
     assert!(map_successes("ztype", Algorithm::Pso) >= FLOOR_PSO[2]);
 }
 
-const FLOOR_PS: [usize; 3] = [1, 1, 0];
+const FLOOR_PS: [usize; 3] = [9, 9, 0];
 const FLOOR_GA: [usize; 3] = [2, 2, 0];
 const FLOOR_PSO: [usize; 3] = [3, 3, 0];
 

@@ -43,7 +43,8 @@ impl Hybrid {
     }
 
     fn begin_local(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
-        let mut ps = PatternSearch::new(&self.settings, self.ranking, self.global.best().0.to_vec());
+        let mut ps =
+            PatternSearch::new(&self.settings, self.ranking, self.global.best().0.to_vec());
         ps.start(problem, rng);
         self.local = Some(ps);
     }

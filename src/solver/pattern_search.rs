@@ -317,7 +317,11 @@ impl PatternSearch {
 
 /// Poll directions over n variables: 2n, plus 4 per coordinate pair.
 fn poll_size(n: usize, diagonals: bool) -> usize {
-    if diagonals { 2 * n + 4 * (n / 2) } else { 2 * n }
+    if diagonals {
+        2 * n + 4 * (n / 2)
+    } else {
+        2 * n
+    }
 }
 
 impl Solver for PatternSearch {
