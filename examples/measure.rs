@@ -3,7 +3,9 @@
 //! `cargo run --release --example measure -- SEEDS [ps|ga|pso|all] [key=value ...]`
 //!
 //! Keys override settings, e.g. `ps.restarts=20`, `ps.complete=1`,
-//! `ps.alternate=2`, `ga.population=80`, `ga.encoding=gray`, `pso.swarm=40`.
+//! `ps.alternate=2`, `ps.diagonals=0`, `ps.order=consecutive|success|random`,
+//! `ps.expansion=2`, `ps.evals=2000`, `ga.population=80`, `ga.encoding=gray`,
+//! `ga.hybrid=1`, `pso.swarm=40`, `pso.hybrid=1`.
 //! Each seed runs `REPS` times (environment, default 3) and keeps the least
 //! elapsed time, which filters out preemption on a shared machine. Runs on
 //! a map share one evaluator (as `evopath compare` does); `COLD=1` gives
