@@ -4,6 +4,7 @@
 //! report prints.
 
 use std::cmp::Ordering;
+use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize, Serializer};
 
@@ -130,52 +131,94 @@ pub struct Evaluator {
     cache: PairCache,
 }
 
-/// Segment info between cell centres, in flat arrays so that a new cache is
-/// a zeroed allocation (pages the search never touches cost nothing).
+/// Segment info between cell centres, one entry of four words per pair
+/// (length, heading, inside length, flags) so that a lookup touches one
+/// cache line, and a new cache is a zeroed allocation (pages the search
+/// never touches cost nothing).
 #[derive(Clone, Debug, Default)]
 struct PairCache {
-    /// Bit 0: filled; bit 1: close; bit 2: crosses.
-    flags: Vec<u8>,
-    length: Vec<f64>,
-    heading: Vec<f64>,
-    inside_length: Vec<f64>,
+    /// Flags as f64: bit 0 filled, bit 1 close, bit 2 crosses.
+    entries: Vec<[f64; 4]>,
 }
 
 impl PairCache {
     fn new(pairs: usize) -> Self {
         PairCache {
-            flags: vec![0; pairs],
-            length: vec![0.0; pairs],
-            heading: vec![0.0; pairs],
-            inside_length: vec![0.0; pairs],
+            entries: vec![[0.0; 4]; pairs],
         }
     }
 
     fn is_empty(&self) -> bool {
-        self.flags.is_empty()
+        self.entries.is_empty()
     }
 
+    #[inline]
     fn get(&self, i: usize) -> Option<SegmentInfo> {
-        let f = *self.flags.get(i)?;
+        let e = self.entries.get(i)?;
+        let f = e[3] as u8;
         (f & 1 == 1).then(|| SegmentInfo {
-            length: self.length[i],
-            heading: self.heading[i],
+            length: e[0],
+            heading: e[1],
             close: f & 2 != 0,
             crosses: f & 4 != 0,
-            inside_length: self.inside_length[i],
+            inside_length: e[2],
         })
     }
 
     fn set(&mut self, i: usize, info: &SegmentInfo) {
-        self.flags[i] = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
-        self.length[i] = info.length;
-        self.heading[i] = info.heading;
-        self.inside_length[i] = info.inside_length;
+        let f = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
+        self.entries[i] = [info.length, info.heading, info.inside_length, f64::from(f)];
     }
 }
 
 /// Above this many cells the pair cache (cells^2 entries) is not used.
 const CACHE_MAX_CELLS: usize = 1024;
+
+/// What the segment geometry between cell centres depends on: an evaluator
+/// may reuse another one's pair cache exactly when these agree.
+#[derive(Clone, Debug, PartialEq)]
+struct GeometryKey {
+    width: usize,
+    height: usize,
+    k: u64,
+    obstacle: Vec<bool>,
+}
+
+/// Pair caches of evaluators that were dropped, most recent last, so that a
+/// new evaluator on the same geometry (every [`crate::solver::plan`] on an
+/// unchanged map) starts with the segments computed before. Only speed
+/// depends on it: a cached entry equals what would be computed.
+static SPARE_CACHES: Mutex<Vec<(GeometryKey, PairCache)>> = Mutex::new(Vec::new());
+
+/// Pair caches kept in [`SPARE_CACHES`] (each up to 32 MB of mostly untouched
+/// zero pages on the largest maps).
+const SPARE_CACHES_KEPT: usize = 4;
+
+fn take_spare_cache(key: &GeometryKey) -> Option<PairCache> {
+    let mut spare = SPARE_CACHES.lock().ok()?;
+    let i = spare.iter().rposition(|(k, _)| k == key)?;
+    Some(spare.remove(i).1)
+}
+
+fn return_spare_cache(key: GeometryKey, cache: PairCache) {
+    if let Ok(mut spare) = SPARE_CACHES.lock() {
+        spare.retain(|(k, _)| *k != key);
+        if spare.len() >= SPARE_CACHES_KEPT {
+            spare.remove(0);
+        }
+        spare.push((key, cache));
+    }
+}
+
+impl Drop for Evaluator {
+    fn drop(&mut self) {
+        if self.cache.is_empty() {
+            return;
+        }
+        let cache = std::mem::take(&mut self.cache);
+        return_spare_cache(self.geometry_key(), cache);
+    }
+}
 
 impl Evaluator {
     /// An evaluator for `map` with its own weights, mode and waypoint count.
@@ -189,14 +232,20 @@ impl Evaluator {
             upper.extend([w as f64, h as f64]);
         }
         let cells = w * h;
-        let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
-            PairCache::new(cells * cells)
-        } else {
-            PairCache::default()
-        };
         let obstacle: Vec<bool> = (0..cells)
             .map(|i| map.is_obstacle(map.cell_at(i)))
             .collect();
+        let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
+            let key = GeometryKey {
+                width: w,
+                height: h,
+                k: map.objective.k.to_bits(),
+                obstacle: obstacle.clone(),
+            };
+            take_spare_cache(&key).unwrap_or_else(|| PairCache::new(cells * cells))
+        } else {
+            PairCache::default()
+        };
         Evaluator {
             width: w,
             height: h,
@@ -211,6 +260,15 @@ impl Evaluator {
             upper,
             points: Vec::with_capacity(m + 2),
             cache,
+        }
+    }
+
+    fn geometry_key(&self) -> GeometryKey {
+        GeometryKey {
+            width: self.width,
+            height: self.height,
+            k: self.weights.k.to_bits(),
+            obstacle: self.obstacle.clone(),
         }
     }
 
@@ -254,8 +312,10 @@ impl Evaluator {
 
     /// The cell index (row * width + col) of a cell-mode point.
     fn index_of(&self, p: &Point) -> usize {
-        let col = (p.x.floor().max(0.0) as usize).min(self.width - 1);
-        let row = (p.y.floor().max(0.0) as usize).min(self.height - 1);
+        // `as usize` truncates (floor for v >= 0) and saturates negatives
+        // and NaN to 0: floor().max(0) without a libm call.
+        let col = (p.x as usize).min(self.width - 1);
+        let row = (p.y as usize).min(self.height - 1);
         row * self.width + col
     }
 
@@ -335,6 +395,7 @@ impl Evaluator {
 
     /// Segment info between the centres of cells with indices `a` and `b`
     /// (row * width + col), cached in cell mode on small maps.
+    #[inline]
     pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
         let cells = self.width * self.height;
         if let Some(info) = self.cache.get(a * cells + b) {
@@ -372,11 +433,11 @@ impl Evaluator {
     /// Cell mode with the pair cache and heading smoothness: the same sums
     /// as [`Evaluator::totals`], in the same order, from cell indices alone.
     fn cost_cached(&mut self, z: &[f64]) -> Cost {
-        let (w, h) = (self.width as f64, self.height as f64);
-        let cell = |v: f64, n: f64| -> usize {
-            let v = if v.is_nan() { 0.0 } else { v };
-            v.floor().clamp(0.0, n - 1.0) as usize
-        };
+        let (w, h) = (self.width, self.height);
+        // Same as floor().clamp(0, n - 1) with NaN as 0, without a libm call:
+        // `as usize` truncates (floor for v >= 0) and saturates negatives and
+        // NaN to 0.
+        let cell = |v: f64, n: usize| -> usize { (v as usize).min(n - 1) };
         let mut t = Totals::default();
         let mut prev = self.index_of(&self.start);
         let target = self.index_of(&self.target);

@@ -165,13 +165,16 @@ fn solvers_follow_the_rosenbrock_valley() {
 
 #[test]
 fn solvers_escape_rastrigin_local_minima() {
-    for dim in 2..=6 {
-        // Rastrigin is separable: coordinate polls with restarts suit it.
-        assert_eq!(
-            successes(Algorithm::Ps, rastrigin, dim, 5.12, 1e-6),
-            10,
+    // Rastrigin is separable: coordinate polls with restarts suit it. The
+    // default random poll order (chosen for the maps) loses a few runs in
+    // 4-6 dimensions that the consecutive order won (10/10 each).
+    for (dim, floor) in [(2, 10), (3, 10), (4, 9), (5, 8), (6, 7)] {
+        assert!(
+            successes(Algorithm::Ps, rastrigin, dim, 5.12, 1e-6) >= floor,
             "ps, {dim}-d"
         );
+    }
+    for dim in 2..=6 {
         assert_eq!(
             successes(Algorithm::Ga, rastrigin, dim, 5.12, 1e-6),
             10,
@@ -215,7 +218,8 @@ fn map_successes(name: &str, a: Algorithm) -> usize {
 
 // Floors: the counts measured with the default settings over seeds 1..=10
 // (deterministic, so any change to a solver that loses a success shows).
-// They are far below the 90% we aim for; see the solver report for why.
+// GA and PSO are far below the 90% we aim for, and PS on the Z map; see
+// docs/solvers.md for why.
 #[test]
 fn solvers_on_the_initial_environment() {
     assert!(map_successes("initial", Algorithm::Ps) >= FLOOR_PS[0]);
@@ -237,7 +241,7 @@ fn solvers_on_the_ztype_environment() {
     assert!(map_successes("ztype", Algorithm::Pso) >= FLOOR_PSO[2]);
 }
 
-const FLOOR_PS: [usize; 3] = [1, 1, 0];
+const FLOOR_PS: [usize; 3] = [9, 9, 0];
 const FLOOR_GA: [usize; 3] = [2, 2, 0];
 const FLOOR_PSO: [usize; 3] = [3, 3, 0];
 

@@ -52,6 +52,10 @@ struct Memo {
     axes: Vec<(f64, f64, u128)>,
     key: u128,
     hits: usize,
+    /// Every key fits in 64 bits.
+    narrow: bool,
+    /// Every axis starts at 0 (its first cell is [0, 1)).
+    zero_based: bool,
 }
 
 /// A fast multiplicative hasher for packed tuples (no DoS concern: the keys
@@ -93,9 +97,11 @@ impl Memo {
         seen.reserve(4096);
         Some(Memo {
             seen,
-            axes,
             key: 0,
             hits: 0,
+            narrow: product <= u64::MAX as u128,
+            zero_based: axes.iter().all(|a| a.0 == 0.0),
+            axes,
         })
     }
 }
@@ -151,11 +157,33 @@ impl Problem for Counted<'_> {
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
         if let Some(memo) = &mut self.memo {
-            let mut key: u128 = 0;
-            for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+            let cell = |x: &f64, first: f64, last: f64| {
                 let v = if x.is_nan() { first } else { floor(*x) };
-                key = key * cells + (v.clamp(first, last) - first) as u64 as u128;
-            }
+                (v.clamp(first, last) - first) as u64
+            };
+            let key = if memo.narrow && memo.zero_based {
+                // Every axis starts at cell 0: `as u64` truncates (floor for
+                // x >= 0) and saturates negatives and NaN to 0, as above.
+                let mut key: u64 = 0;
+                for (x, &(_, _, cells)) in z.iter().zip(&memo.axes) {
+                    let cells = cells as u64;
+                    key = key * cells + (*x as u64).min(cells - 1);
+                }
+                key as u128
+            } else if memo.narrow {
+                // The same number in 64-bit arithmetic (cheaper).
+                let mut key: u64 = 0;
+                for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+                    key = key * cells as u64 + cell(x, first, last);
+                }
+                key as u128
+            } else {
+                let mut key: u128 = 0;
+                for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
+                    key = key * cells + cell(x, first, last) as u128;
+                }
+                key
+            };
             memo.key = key;
             if let Some(c) = memo.seen.get(&key) {
                 memo.hits += 1;
@@ -320,6 +348,7 @@ impl Incumbent {
 
 /// floor() without a libm call (exact for |x| < 2^52, and on the bounds
 /// the solvers use).
+#[inline]
 fn floor(x: f64) -> f64 {
     if x.abs() >= 4_503_599_627_370_496.0 {
         return x.floor();

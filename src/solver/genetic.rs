@@ -74,6 +74,10 @@ pub struct GaSettings {
     /// Distribution index of polynomial mutation (real coding).
     #[serde(deserialize_with = "any_f64")]
     pub mutation_eta: f64,
+    /// When the global search ends, run one pattern search (the map's
+    /// `[planner.ps]` settings without restarts) from its best point:
+    /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
+    pub hybrid: bool,
 }
 
 impl Default for GaSettings {
@@ -92,6 +96,7 @@ impl Default for GaSettings {
             mutate_crossover_children: true,
             sbx_eta: 15.0,
             mutation_eta: 20.0,
+            hybrid: false,
         }
     }
 }
@@ -215,7 +220,9 @@ impl Solver for Genetic {
         let costs = &self.costs;
         let ranking = self.ranking;
         self.order
-            .sort_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
+            // A total order (ties broken by index), so the unstable sort
+            // gives the one sorted order.
+            .sort_unstable_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
         let elites = s.elites();
         let rest = p - elites;
         let crossovers = ((s.crossover_fraction * rest as f64).round() as usize).min(rest);
@@ -251,6 +258,7 @@ impl Solver for Genetic {
                 (&self.genes[b], &self.decoded[b]),
                 (&mut self.next_genes[child], &mut self.next_decoded[child]),
                 (&lo, &hi, eta_c),
+                !s.mutate_crossover_children,
             );
             if s.mutate_crossover_children {
                 self.coding.mutate(

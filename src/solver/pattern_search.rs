@@ -23,6 +23,20 @@ pub enum RestartFrom {
     Alternate,
 }
 
+/// The order of the poll directions in each iteration (MATLAB
+/// `PollOrderAlgorithm`); only matters for an opportunistic poll.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PollOrder {
+    /// +e1..+eN, -e1..-eN, then the diagonals.
+    #[default]
+    Consecutive,
+    /// The last successful direction first, then the others consecutively.
+    Success,
+    /// A new random order every poll.
+    Random,
+}
+
 /// Settings (the `[planner.ps]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -34,6 +48,13 @@ pub struct PsSettings {
     /// `UseCompletePoll`); by default the poll is opportunistic and moves to
     /// the first improving point.
     pub complete_poll: bool,
+    /// Also poll the four diagonal moves of each consecutive coordinate pair
+    /// (x, y of one waypoint): x ± mesh·(e_2j ± e_2j+1), after the 2N
+    /// coordinate moves. Still a positive spanning set, so still GPS; an
+    /// extension (MATLAB polls 2N only).
+    pub diagonals: bool,
+    /// Order of the poll directions.
+    pub poll_order: PollOrder,
     /// Mesh size of the first poll (step 2: "a scalar = 1").
     #[serde(deserialize_with = "any_f64")]
     pub initial_mesh: f64,
@@ -56,7 +77,7 @@ pub struct PsSettings {
     /// far with `perturb` of its coordinates redrawn at random (iterated
     /// local search; an extension).
     pub restart_from: RestartFrom,
-    /// Coordinates redrawn per restart with `restart_from = "best"`.
+    /// Coordinates redrawn per restart from the best point.
     pub perturb: usize,
     /// Iterations of one local search, per variable (MATLAB: 100).
     pub iterations_per_variable: usize,
@@ -67,15 +88,17 @@ pub struct PsSettings {
 impl Default for PsSettings {
     fn default() -> Self {
         PsSettings {
-            restarts: 20,
+            restarts: 35,
             complete_poll: false,
+            diagonals: true,
+            poll_order: PollOrder::Random,
             initial_mesh: 1.0,
             expansion: 2.0,
             contraction: 0.5,
             mesh_tolerance: 1e-6,
             step_tolerance: 1e-6,
             function_tolerance: 1e-6,
-            restart_from: RestartFrom::Random,
+            restart_from: RestartFrom::Alternate,
             perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
@@ -134,6 +157,10 @@ pub struct PatternSearch {
     mesh: f64,
     poll: Vec<Vec<f64>>,
     polled: usize,
+    /// Direction of each poll slot, and the order of the next poll.
+    slot_direction: Vec<usize>,
+    order: Vec<usize>,
+    last_success: Option<usize>,
     best: Incumbent,
     restarts_done: usize,
     local_iterations: usize,
@@ -155,8 +182,11 @@ impl PatternSearch {
             cells: false,
             fx: super::driver::REFUSED,
             mesh: settings.initial_mesh,
-            poll: vec![vec![0.0; n]; 2 * n],
+            poll: vec![vec![0.0; n]; poll_size(n, settings.diagonals)],
             polled: 0,
+            slot_direction: Vec::new(),
+            order: Vec::new(),
+            last_success: None,
             best: Incumbent::new(n, ranking),
             restarts_done: 0,
             local_iterations: 0,
@@ -166,6 +196,7 @@ impl PatternSearch {
     }
 
     fn begin_local(&mut self, problem: &mut Counted<'_>) {
+        self.last_success = None;
         clamp_into(&mut self.x, problem.lower(), problem.upper());
         if self.cells {
             snap_to_cells(&mut self.x, problem.lower(), problem.upper());
@@ -179,19 +210,63 @@ impl PatternSearch {
     }
 
     /// One poll; returns whether it was successful.
-    fn poll(&mut self, problem: &mut Counted<'_>) -> Option<(usize, Cost)> {
+    fn poll(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<(usize, Cost)> {
         let n = self.x.len();
         self.polled = 0;
         let mut chosen: Option<(usize, Cost)> = None;
-        for k in 0..2 * n {
-            let (i, sign) = if k < n { (k, 1.0) } else { (k - n, -1.0) };
-            let v = self.x[i] + sign * self.mesh;
-            if v < problem.lower()[i] || v > problem.upper()[i] {
-                continue;
+        let directions = poll_size(n, self.settings.diagonals);
+        if self.order.len() != directions {
+            self.order = (0..directions).collect();
+            self.slot_direction = vec![0; directions];
+        }
+        match self.settings.poll_order {
+            PollOrder::Consecutive => {}
+            PollOrder::Success => {
+                for (i, o) in self.order.iter_mut().enumerate() {
+                    *o = i;
+                }
+                if let Some(d) = self.last_success.filter(|&d| d < directions) {
+                    self.order[..=d].rotate_right(1);
+                }
             }
+            PollOrder::Random => {
+                for i in (1..directions).rev() {
+                    let j = rng.random_range(0..=i);
+                    self.order.swap(i, j);
+                }
+            }
+        }
+        for step in 0..directions {
+            let k = self.order[step];
+            // Coordinate i moves by si·mesh, and coordinate j by sj·mesh if
+            // this is a diagonal move.
+            let ((i, si), second) = if k < 2 * n {
+                (if k < n { (k, 1.0) } else { (k - n, -1.0) }, None)
+            } else {
+                let (pair, signs) = ((k - 2 * n) / 4, (k - 2 * n) % 4);
+                let si = if signs < 2 { 1.0 } else { -1.0 };
+                let sj = if signs % 2 == 0 { 1.0 } else { -1.0 };
+                ((2 * pair, si), Some((2 * pair + 1, sj)))
+            };
+            let inside = |i: usize, s: f64| {
+                let v = self.x[i] + s * self.mesh;
+                (v >= problem.lower()[i] && v <= problem.upper()[i]).then_some(v)
+            };
+            let Some(v) = inside(i, si) else { continue };
+            let w = match second {
+                Some((j, sj)) => match inside(j, sj) {
+                    Some(w) => Some((j, w)),
+                    None => continue,
+                },
+                None => None,
+            };
             let slot = self.polled;
             self.poll[slot].copy_from_slice(&self.x);
             self.poll[slot][i] = v;
+            if let Some((j, w)) = w {
+                self.poll[slot][j] = w;
+            }
+            self.slot_direction[slot] = k;
             self.polled += 1;
             let c = problem.cost(&self.poll[slot]);
             self.best.offer(&self.poll[slot], c);
@@ -240,6 +315,15 @@ impl PatternSearch {
     }
 }
 
+/// Poll directions over n variables: 2n, plus 4 per coordinate pair.
+fn poll_size(n: usize, diagonals: bool) -> usize {
+    if diagonals {
+        2 * n + 4 * (n / 2)
+    } else {
+        2 * n
+    }
+}
+
 impl Solver for PatternSearch {
     fn start(&mut self, problem: &mut Counted<'_>, _rng: &mut ChaCha8Rng) {
         self.cells = problem.cell_constant();
@@ -255,7 +339,7 @@ impl Solver for PatternSearch {
                     .unwrap_or(0.5 * (lo[i] + hi[i]))
             })
             .collect();
-        self.poll = vec![vec![0.0; n]; 2 * n];
+        self.poll = vec![vec![0.0; n]; poll_size(n, self.settings.diagonals)];
         self.best = Incumbent::new(n, self.ranking);
         self.begin_local(problem);
     }
@@ -290,7 +374,8 @@ impl Solver for PatternSearch {
         }
         self.local_iterations += 1;
         let before = self.fx;
-        let success = self.poll(problem).map(|(slot, c)| {
+        let success = self.poll(problem, rng).map(|(slot, c)| {
+            self.last_success = Some(self.slot_direction[slot]);
             self.x.copy_from_slice(&self.poll[slot]);
             self.fx = c;
             let step = self.mesh;
