@@ -253,3 +253,62 @@ fn without_a_terminal_the_default_view_prints_the_map_and_its_optimum() {
     assert!(text.contains("exact optimum with m = 4"));
     assert_refused(&evopath(&["--map", "nosuch.toml"]), "nosuch.toml");
 }
+
+/// Every `cargo run --release -- ...` command in the README runs and exits 0
+/// (the README must stay true). `\` continuations are joined; "..." quotes
+/// group words.
+#[test]
+fn readme_commands_work_as_shown() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let mut joined = Vec::new();
+    let mut pending = String::new();
+    for line in readme.lines() {
+        let line = line.trim();
+        if let Some(head) = line.strip_suffix('\\') {
+            pending.push_str(head);
+            pending.push(' ');
+            continue;
+        }
+        pending.push_str(line);
+        joined.push(std::mem::take(&mut pending));
+    }
+    let mut ran = 0;
+    for line in joined {
+        let Some(rest) = line.strip_prefix("cargo run --release -- ") else {
+            continue;
+        };
+        let rest = rest.split(" #").next().unwrap_or(rest);
+        let mut args = Vec::new();
+        let mut quoted = false;
+        let mut word = String::new();
+        for ch in rest.chars() {
+            match ch {
+                '"' => quoted = !quoted,
+                c if c.is_whitespace() && !quoted => {
+                    if !word.is_empty() {
+                        args.push(std::mem::take(&mut word));
+                    }
+                }
+                c => word.push(c),
+            }
+        }
+        if !word.is_empty() {
+            args.push(word);
+        }
+        let uses_shared = args.iter().any(|a| a.contains("../shared/"));
+        if uses_shared && !std::path::Path::new("../shared/data/movingai").is_dir() {
+            eprintln!("not run (../shared/data/movingai absent): {line}");
+            continue;
+        }
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = evopath(&refs);
+        assert!(
+            o.status.success(),
+            "README command failed: {line}\n{}",
+            stderr(&o)
+        );
+        ran += 1;
+    }
+    assert!(ran >= 12, "only {ran} README commands found");
+}
