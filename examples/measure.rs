@@ -47,6 +47,11 @@ fn set(map: &mut Map, kv: &str) -> Result<(), String> {
             }
         }
         "ga.hybrid" => ga.hybrid = n != 0,
+        "ga.waypoint" => ga.waypoint_mutation = f,
+        "ga.restarts" => ga.restarts = n,
+        "ga.perturb" => ga.restart_perturb = n,
+        "ga.crossmut" => ga.mutate_crossover_children = n != 0,
+        "pso.perturb" => pso.restart_perturb = n,
         "pso.hybrid" => pso.hybrid = n != 0,
         "ps.diagonals" => ps.diagonals = n != 0,
         "ps.expansion" => ps.expansion = f,

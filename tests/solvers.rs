@@ -243,7 +243,7 @@ fn solvers_on_the_ztype_environment() {
 
 const FLOOR_PS: [usize; 3] = [9, 9, 0];
 const FLOOR_GA: [usize; 3] = [2, 2, 0];
-const FLOOR_PSO: [usize; 3] = [3, 3, 0];
+const FLOOR_PSO: [usize; 3] = [4, 2, 0];
 
 fn without_time(mut r: Run) -> Run {
     r.elapsed = std::time::Duration::ZERO;

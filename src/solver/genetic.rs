@@ -2,6 +2,7 @@
 //! real coordinates, selection, single-point crossover, bit-flip mutation and
 //! elites, in the shape of MATLAB's `ga`.
 
+use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -78,6 +79,19 @@ pub struct GaSettings {
     /// `[planner.ps]` settings without restarts) from its best point:
     /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
     pub hybrid: bool,
+    /// Probability that a child (crossover or mutation) also gets one
+    /// waypoint redrawn: the coordinate pair (2j, 2j+1) of a random j set to
+    /// uniformly random bits. An extension, not in the paper: a move bit
+    /// flips rarely make, since a waypoint moves as an (x, y) pair.
+    #[serde(deserialize_with = "any_f64")]
+    pub waypoint_mutation: f64,
+    /// When the population stalls, re-seed it this many times (keeping the
+    /// elites) before stopping: every second new individual is uniformly
+    /// random, the others are the best with `restart_perturb` coordinates
+    /// redrawn. An extension against premature convergence, not in the paper.
+    pub restarts: usize,
+    /// Coordinates redrawn in the re-seeded individuals made from the best.
+    pub restart_perturb: usize,
 }
 
 impl Default for GaSettings {
@@ -97,6 +111,9 @@ impl Default for GaSettings {
             sbx_eta: 15.0,
             mutation_eta: 20.0,
             hybrid: false,
+            waypoint_mutation: 0.0,
+            restarts: 0,
+            restart_perturb: 2,
         }
     }
 }
@@ -114,6 +131,9 @@ impl GaSettings {
         check_range("mutation_rate", self.mutation_rate, 0.0, 1.0)?;
         check_range("sbx_eta", self.sbx_eta, 0.0, 1e6)?;
         check_range("mutation_eta", self.mutation_eta, 0.0, 1e6)?;
+        check_range("waypoint_mutation", self.waypoint_mutation, 0.0, 1.0)?;
+        check_count("restarts", self.restarts, 0, 1_000_000)?;
+        check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
         Ok(())
     }
 
@@ -148,6 +168,7 @@ pub struct Genetic {
     parents: Vec<usize>,
     best: Incumbent,
     stall: usize,
+    restarts_done: usize,
 }
 
 impl Genetic {
@@ -174,6 +195,7 @@ impl Genetic {
             parents: Vec::with_capacity(2 * p),
             best: Incumbent::new(dim, ranking),
             stall: 0,
+            restarts_done: 0,
         }
     }
 
@@ -182,6 +204,38 @@ impl Genetic {
             self.settings.mutation_rate
         } else {
             1.0 / (dim as f64 * self.coding.genes_per_coordinate() as f64)
+        }
+    }
+}
+
+impl Genetic {
+    /// Replaces every individual but the elites (the first `elites` after a
+    /// step) by a random one (even slots) or the best with
+    /// `restart_perturb` coordinates redrawn (odd slots), and evaluates them.
+    fn reseed(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng, elites: usize) {
+        let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
+        let dim = lo.len();
+        for i in elites.max(1)..self.genes.len() {
+            if i % 2 == 0 || dim == 0 {
+                self.coding
+                    .random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+            } else {
+                let best = self.best.z.clone();
+                self.coding
+                    .encode(&best, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+                for _ in 0..self.settings.restart_perturb.min(dim) {
+                    let c = rng.random_range(0..dim);
+                    self.coding.redraw(
+                        rng,
+                        c,
+                        (&lo, &hi),
+                        &mut self.genes[i],
+                        &mut self.decoded[i],
+                    );
+                }
+            }
+            self.costs[i] = problem.cost(&self.decoded[i]);
+            self.best.offer(&self.decoded[i], self.costs[i]);
         }
     }
 }
@@ -281,6 +335,22 @@ impl Solver for Genetic {
                 (&lo, &hi, eta_m),
             );
         }
+        if s.waypoint_mutation > 0.0 {
+            for child in elites..p {
+                if rng.random::<f64>() < s.waypoint_mutation {
+                    let j = 2 * rng.random_range(0..dim.div_ceil(2));
+                    for c in j..(j + 2).min(dim) {
+                        self.coding.redraw(
+                            rng,
+                            c,
+                            (&lo, &hi),
+                            &mut self.next_genes[child],
+                            &mut self.next_decoded[child],
+                        );
+                    }
+                }
+            }
+        }
         std::mem::swap(&mut self.genes, &mut self.next_genes);
         std::mem::swap(&mut self.decoded, &mut self.next_decoded);
         std::mem::swap(&mut self.costs, &mut self.next_costs);
@@ -290,7 +360,16 @@ impl Solver for Genetic {
             improved |= self.best.offer(&self.decoded[i], self.costs[i]);
         }
         self.stall = if improved { 0 } else { self.stall + 1 };
-        (self.stall >= self.settings.stall).then_some(Stop::Stall)
+        if self.stall < self.settings.stall {
+            return None;
+        }
+        if self.restarts_done < self.settings.restarts {
+            self.restarts_done += 1;
+            self.stall = 0;
+            self.reseed(problem, rng, elites);
+            return None;
+        }
+        Some(Stop::Stall)
     }
 
     fn best(&self) -> (&[f64], Cost) {
@@ -307,6 +386,7 @@ impl Solver for Genetic {
             s.generations,
             s.population
                 .saturating_mul(s.generations.saturating_add(1))
+                .saturating_mul(s.restarts.saturating_add(1))
                 .saturating_add(1),
         )
     }

@@ -99,6 +99,24 @@ impl Coding {
         self.decode(genes, lo, hi, out);
     }
 
+    /// Redraws coordinate `j` uniformly at random (all of its bits, or the
+    /// real gene) and decodes it; the other coordinates are left as they are.
+    pub fn redraw(
+        &self,
+        rng: &mut ChaCha8Rng,
+        j: usize,
+        (lo, hi): (&[f64], &[f64]),
+        genes: &mut [u64],
+        out: &mut [f64],
+    ) {
+        if self.encoding == Encoding::Real {
+            out[j] = lo[j] + (hi[j] - lo[j]) * rng.random::<f64>();
+            return;
+        }
+        genes[j] = rng.random::<u64>() & self.mask;
+        out[j] = self.decode_word(genes[j], lo[j], hi[j]);
+    }
+
     /// One child of two parents: single-point crossover of the whole bit
     /// string (binary, Gray), or SBX per variable (real). With `decode`
     /// false a binary or Gray child's decoded values are left stale (for a

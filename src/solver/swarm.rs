@@ -40,6 +40,11 @@ pub struct PsoSettings {
     /// `[planner.ps]` settings without restarts) from its best point:
     /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
     pub hybrid: bool,
+    /// On a re-scattering, every second particle starts at the global best
+    /// with this many coordinates redrawn uniformly and zero speed, the
+    /// others uniformly at random; 0 scatters all at random. An extension,
+    /// not in the paper (like the pattern search's restarts from the best).
+    pub restart_perturb: usize,
 }
 
 impl Default for PsoSettings {
@@ -47,13 +52,14 @@ impl Default for PsoSettings {
         PsoSettings {
             swarm: 30,
             iterations: 200,
-            stall: 20,
-            restarts: 3,
+            stall: 10,
+            restarts: 10,
             inertia: 0.7298,
             c1: 1.49618,
             c2: 1.49618,
             velocity_clamp: 0.2,
             hybrid: false,
+            restart_perturb: 0,
         }
     }
 }
@@ -67,6 +73,8 @@ impl PsoSettings {
         check_range("inertia", self.inertia, 0.0, 2.0)?;
         check_range("c1", self.c1, 0.0, 10.0)?;
         check_range("c2", self.c2, 0.0, 10.0)?;
+        check_count("restarts", self.restarts, 0, 1_000_000)?;
+        check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
             return Err(format!(
                 "velocity_clamp must be a number in (0, 1], got {}",
@@ -142,6 +150,17 @@ impl Swarm {
         if let Some(mut w) = warm {
             clamp_into(&mut w, &lo, &hi);
             self.x[0].copy_from_slice(&w);
+        }
+        let perturb = self.settings.restart_perturb.min(lo.len());
+        if self.restarts_done > 0 && perturb > 0 {
+            for i in (1..self.x.len()).step_by(2) {
+                self.x[i].copy_from_slice(&self.best.z);
+                self.v[i].fill(0.0);
+                for _ in 0..perturb {
+                    let d = rng.random_range(0..lo.len());
+                    self.x[i][d] = lo[d] + (hi[d] - lo[d]) * rng.random::<f64>();
+                }
+            }
         }
         for i in 0..self.x.len() {
             let c = problem.cost(&self.x[i]);
