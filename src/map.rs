@@ -254,7 +254,10 @@ impl Map {
         let text = std::fs::read_to_string(path).map_err(|e| MapError {
             file: Some(path.to_path_buf()),
             position: None,
-            kind: MapErrorKind::Io(e.to_string()),
+            kind: MapErrorKind::Io {
+                action: "read",
+                message: e.to_string(),
+            },
         })?;
         Map::from_toml(&text, Some(path))
     }
@@ -270,7 +273,10 @@ impl Map {
         file::save_atomic(path, &self.to_toml()).map_err(|e| MapError {
             file: Some(path.to_path_buf()),
             position: None,
-            kind: MapErrorKind::Io(e.to_string()),
+            kind: MapErrorKind::Io {
+                action: "save",
+                message: e.to_string(),
+            },
         })
     }
 

@@ -318,7 +318,7 @@ fn every_bad_input_class_is_refused_with_its_position() {
 #[test]
 fn missing_file_names_the_file() {
     let err = Map::load(Path::new("no/such/map.toml")).unwrap_err();
-    assert!(matches!(err.kind, MapErrorKind::Io(_)));
+    assert!(matches!(err.kind, MapErrorKind::Io { action: "read", .. }));
     assert!(
         err.to_string().starts_with("no/such/map.toml: cannot read"),
         "{err}"

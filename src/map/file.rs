@@ -17,8 +17,11 @@ use crate::solver::{GaSettings, PsSettings, PsoSettings};
 /// What is wrong with a map, without where.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MapErrorKind {
-    #[error("cannot read or write: {0}")]
-    Io(String),
+    #[error("cannot {action}: {message}")]
+    Io {
+        action: &'static str,
+        message: String,
+    },
     #[error("{0}")]
     Syntax(String),
     #[error("width and height must be {MIN_SIDE}..={MAX_SIDE}, got {width} x {height}")]
