@@ -171,6 +171,9 @@ impl PairCache {
     }
 }
 
+/// Largest map whose free-cell pairs [`Evaluator::prepare_cell_pairs`] fills.
+pub const PREPARE_MAX_CELLS: usize = 256;
+
 /// Above this many cells the pair cache (cells^2 entries) is not used.
 const CACHE_MAX_CELLS: usize = 1024;
 
@@ -391,6 +394,23 @@ impl Evaluator {
             true
         });
         info
+    }
+
+    /// Fill the pair cache for every pair of free cells, so that the
+    /// solvers' timed runs do not include the map's one-off segment geometry.
+    /// Does nothing without a cache or on maps of more than
+    /// [`PREPARE_MAX_CELLS`] cells, where it would take too long.
+    pub fn prepare_cell_pairs(&mut self) {
+        let cells = self.width * self.height;
+        if self.cache.is_empty() || cells > PREPARE_MAX_CELLS {
+            return;
+        }
+        let free: Vec<usize> = (0..cells).filter(|&i| !self.obstacle[i]).collect();
+        for &a in &free {
+            for &b in &free {
+                self.cell_segment(a, b);
+            }
+        }
     }
 
     /// Segment info between the centres of cells with indices `a` and `b`

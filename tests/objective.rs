@@ -245,3 +245,21 @@ proptest! {
         prop_assert_eq!(first, direct);
     }
 }
+
+#[test]
+fn prepared_pairs_change_no_cost() {
+    use rand::{RngExt, SeedableRng};
+    for name in ["initial", "modified", "ztype"] {
+        let map = Map::builtin(name).unwrap();
+        let mut lazy = Evaluator::new(&map);
+        let mut prepared = Evaluator::new(&map);
+        prepared.prepare_cell_pairs();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..500 {
+            let z: Vec<f64> = (0..2 * map.planner.waypoints)
+                .map(|_| rng.random::<f64>() * 10.0)
+                .collect();
+            assert_eq!(lazy.cost(&z), prepared.cost(&z), "{name} {z:?}");
+        }
+    }
+}

@@ -164,9 +164,13 @@ impl Kept {
             .0
             .take()
             .filter(|(m, _)| Arc::ptr_eq(m, map) || **m == **map);
-        let (_, ev) = self
-            .0
-            .insert(kept.unwrap_or_else(|| (map.clone(), Evaluator::new(map))));
+        let (_, ev) = self.0.insert(kept.unwrap_or_else(|| {
+            // The map's segment geometry is computed here, once, so that
+            // the time shown is the solver's own search.
+            let mut ev = Evaluator::new(map);
+            ev.prepare_cell_pairs();
+            (map.clone(), ev)
+        }));
         ev
     }
 }
