@@ -38,6 +38,50 @@ pub enum OptimumError {
     TooLargeForTurn(usize),
 }
 
+/// What both searches start from: an evaluator, the weights, the cell count,
+/// m, the free cells and the indices (row * width + col) of start and target.
+struct Setup {
+    ev: Evaluator,
+    w: crate::map::Weights,
+    n: usize,
+    m: usize,
+    free: Vec<usize>,
+    start: usize,
+    target: usize,
+}
+
+impl Setup {
+    fn new(map: &Map) -> Self {
+        let n = map.cells();
+        let index = |c: Cell| c.row * map.width() + c.col;
+        Setup {
+            ev: Evaluator::new(map),
+            w: map.objective,
+            n,
+            m: map.planner.waypoints,
+            free: (0..n).filter(|&i| map.is_free(map.cell_at(i))).collect(),
+            start: index(map.start),
+            target: index(map.target),
+        }
+    }
+}
+
+impl Optimum {
+    /// The optimum through these waypoint cells, with its breakdown.
+    fn of(ev: &mut Evaluator, waypoints: Vec<Cell>) -> Self {
+        let z: Vec<f64> = waypoints
+            .iter()
+            .flat_map(|c| [c.col as f64 + 0.5, c.row as f64 + 0.5])
+            .collect();
+        let breakdown = ev.breakdown(&z);
+        Optimum {
+            waypoints,
+            z,
+            breakdown,
+        }
+    }
+}
+
 /// The minimum of the objective over every m-tuple of free cells, among the
 /// feasible paths; `Ok(None)` when no feasible path exists.
 pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
@@ -53,13 +97,15 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
         }
         return Ok(exact_turn(map));
     }
-    let mut ev = Evaluator::new(map);
-    let w = map.objective;
-    let n = map.cells();
-    let m = map.planner.waypoints;
-    let free: Vec<usize> = (0..n).filter(|&i| map.is_free(map.cell_at(i))).collect();
-    let index = |c: Cell| c.row * map.width() + c.col;
-    let (start, target) = (index(map.start), index(map.target));
+    let Setup {
+        mut ev,
+        w,
+        n,
+        m,
+        free,
+        start,
+        target,
+    } = Setup::new(map);
 
     // cost[flag][cell] of the best partial path ending at `cell` after the
     // current layer; parent[layer][flag][cell] = (previous cell, its flag).
@@ -117,16 +163,7 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
         waypoints[layer] = map.cell_at(cell);
         (cell, flag) = parents[layer][flag][cell];
     }
-    let z: Vec<f64> = waypoints
-        .iter()
-        .flat_map(|c| [c.col as f64 + 0.5, c.row as f64 + 0.5])
-        .collect();
-    let breakdown = ev.breakdown(&z);
-    Ok(Some(Optimum {
-        waypoints,
-        z,
-        breakdown,
-    }))
+    Ok(Some(Optimum::of(&mut ev, waypoints)))
 }
 
 /// The exact optimum with the turn smoothness: the turn at a point depends
@@ -134,13 +171,15 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
 /// cell, cell, close flag) and the search is O(m * cells^3). A zero-length
 /// segment keeps the state (it turns nothing) but may still be close.
 fn exact_turn(map: &Map) -> Option<Optimum> {
-    let mut ev = Evaluator::new(map);
-    let w = map.objective;
-    let n = map.cells();
-    let m = map.planner.waypoints;
-    let free: Vec<usize> = (0..n).filter(|&i| map.is_free(map.cell_at(i))).collect();
-    let index = |c: Cell| c.row * map.width() + c.col;
-    let (start, target) = (index(map.start), index(map.target));
+    let Setup {
+        mut ev,
+        w,
+        n,
+        m,
+        free,
+        start,
+        target,
+    } = Setup::new(map);
     let center = |i: usize| map.center(map.cell_at(i));
     // State index: (prev * n + cur) * 2 + flag, with prev == n for "none".
     let states = (n + 1) * n * 2;
@@ -207,17 +246,7 @@ fn exact_turn(map: &Map) -> Option<Optimum> {
         waypoints[layer] = map.cell_at((s / 2) % n);
         s = parents[layer][s];
     }
-    let z: Vec<f64> = waypoints
-        .iter()
-        .flat_map(|c| [c.col as f64 + 0.5, c.row as f64 + 0.5])
-        .collect();
-    let mut ev = Evaluator::new(map);
-    let breakdown = ev.breakdown(&z);
-    Some(Optimum {
-        waypoints,
-        z,
-        breakdown,
-    })
+    Some(Optimum::of(&mut ev, waypoints))
 }
 
 #[cfg(test)]
