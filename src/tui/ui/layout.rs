@@ -89,8 +89,18 @@ fn clamp16(v: u32) -> u16 {
 /// character cells with borders, a title, the readout table and the key
 /// bar. For the paper's 10 x 10 maps: 66 x 21.
 pub fn min_size(map: &Map) -> (u16, u16) {
+    min_size_in(map, View::Panes)
+}
+
+/// The smallest terminal for `view`: the overlay view needs one grid where
+/// the panes need three, so it shows larger maps.
+pub fn min_size_in(map: &Map, view: View) -> (u16, u16) {
     let (w, h) = (side(map.width()), side(map.height()));
-    let width = (3 * (2 * w + 2)).max(60);
+    let grids = match view {
+        View::Panes => 3,
+        View::Overlay => 1,
+    };
+    let width = (grids * (2 * w + 2)).max(60);
     let height = h + 2 + 1 + 1 + u32::from(READOUT_HEIGHT);
     (clamp16(width), clamp16(height))
 }
@@ -129,7 +139,7 @@ fn inner(r: Rect) -> Rect {
 
 /// Lay out the screen for `map` in `view`.
 pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
-    let (min_w, min_h) = min_size(map);
+    let (min_w, min_h) = min_size_in(map, view);
     if area.width < min_w || area.height < min_h {
         return Screen {
             area,
@@ -228,6 +238,9 @@ mod tests {
     #[test]
     fn the_paper_maps_need_66_by_21() {
         assert_eq!(min_size(&Map::initial()), (66, 21));
+        let big = Map::new(32, 32).unwrap();
+        assert_eq!(min_size_in(&big, View::Panes), (198, 43));
+        assert_eq!(min_size_in(&big, View::Overlay), (66, 43));
     }
 
     #[test]

@@ -9,6 +9,8 @@ use super::super::theme::Theme;
 
 pub struct TooSmall {
     pub need: (u16, u16),
+    /// The overlay view's smaller need, when it would fit this terminal.
+    pub overlay_fits: bool,
     pub theme: Theme,
 }
 
@@ -21,7 +23,11 @@ impl Widget for &TooSmall {
                 area.width, area.height
             )),
             Line::from(format!("this map needs at least {w} x {h}")),
-            Line::from("enlarge it, or press q to quit"),
+            Line::from(if self.overlay_fits {
+                "enlarge it, press v for the overlay view (one grid), or q to quit"
+            } else {
+                "enlarge it, or press q to quit"
+            }),
         ];
         Paragraph::new(text)
             .style(self.theme.warning())
