@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize, Serializer};
 
 use crate::geometry::{self, Point, Square};
-use crate::map::{Cell, Map, Mode, Smoothness, Weights};
+use crate::map::{Map, Mode, Smoothness, Weights};
 
 /// How solvers rank candidates (MODEL.md section 8).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -299,18 +299,7 @@ impl Evaluator {
 
     /// Decode one coordinate pair into a waypoint (MODEL.md section 3).
     pub fn decode(&self, x: f64, y: f64) -> Point {
-        let (w, h) = (self.width as f64, self.height as f64);
-        // NaN decodes to 0 so that a broken candidate is still a path.
-        let x = if x.is_nan() { 0.0 } else { x };
-        let y = if y.is_nan() { 0.0 } else { y };
-        match self.mode {
-            Mode::Continuous => Point::new(x.clamp(0.0, w), y.clamp(0.0, h)),
-            Mode::Cell => {
-                let col = x.floor().clamp(0.0, w - 1.0);
-                let row = y.floor().clamp(0.0, h - 1.0);
-                Point::new(col + 0.5, row + 0.5)
-            }
-        }
+        decode_waypoint(self.mode, self.width, self.height, x, y)
     }
 
     /// The cell index (row * width + col) of a cell-mode point.
@@ -325,24 +314,24 @@ impl Evaluator {
     /// Fill the point buffer with start, decoded waypoints, target.
     fn decode_into_buffer(&mut self, z: &[f64]) {
         let mut pts = std::mem::take(&mut self.points);
-        pts.clear();
-        pts.push(self.start);
-        for pair in z.chunks_exact(2).take(self.waypoints) {
-            pts.push(self.decode(pair[0], pair[1]));
-        }
-        pts.push(self.target);
+        self.fill_path(z, &mut pts);
         self.points = pts;
     }
 
     /// The path of a decision vector: start, m decoded waypoints, target.
     pub fn path(&self, z: &[f64]) -> Vec<Point> {
         let mut pts = Vec::with_capacity(self.waypoints + 2);
+        self.fill_path(z, &mut pts);
+        pts
+    }
+
+    fn fill_path(&self, z: &[f64], pts: &mut Vec<Point>) {
+        pts.clear();
         pts.push(self.start);
         for pair in z.chunks_exact(2).take(self.waypoints) {
             pts.push(self.decode(pair[0], pair[1]));
         }
         pts.push(self.target);
-        pts
     }
 
     /// True if `p` lies in the open interior of an obstacle cell.
@@ -620,13 +609,32 @@ impl crate::solver::Problem for Evaluator {
     }
 }
 
-/// Cell numbers of a cell-mode decision vector's waypoints (for messages).
-pub fn waypoint_cells(map: &Map, z: &[f64]) -> Vec<Cell> {
-    z.chunks_exact(2)
-        .map(|p| {
-            let col = p[0].floor().clamp(0.0, map.width() as f64 - 1.0) as usize;
-            let row = p[1].floor().clamp(0.0, map.height() as f64 - 1.0) as usize;
-            Cell { col, row }
-        })
-        .collect()
+/// Decode one coordinate pair into a waypoint on a `width` x `height` map
+/// (MODEL.md section 3): clamped in continuous mode, the centre of the cell
+/// in cell mode. NaN decodes to 0 so that a broken candidate is still a path.
+pub fn decode_waypoint(mode: Mode, width: usize, height: usize, x: f64, y: f64) -> Point {
+    let (w, h) = (width as f64, height as f64);
+    let x = if x.is_nan() { 0.0 } else { x };
+    let y = if y.is_nan() { 0.0 } else { y };
+    match mode {
+        Mode::Continuous => Point::new(x.clamp(0.0, w), y.clamp(0.0, h)),
+        Mode::Cell => {
+            let col = x.floor().clamp(0.0, w - 1.0);
+            let row = y.floor().clamp(0.0, h - 1.0);
+            Point::new(col + 0.5, row + 0.5)
+        }
+    }
+}
+
+/// The path of a decision vector on `map`, decoded by the map's mode: start,
+/// the waypoints, target (for drawing; no evaluator needed).
+pub fn decode_path(map: &Map, z: &[f64]) -> Vec<Point> {
+    let (mode, w, h) = (map.planner.mode, map.width(), map.height());
+    let mut pts = vec![map.center(map.start)];
+    pts.extend(
+        z.chunks_exact(2)
+            .map(|xy| decode_waypoint(mode, w, h, xy[0], xy[1])),
+    );
+    pts.push(map.center(map.target));
+    pts
 }

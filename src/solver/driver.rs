@@ -51,7 +51,6 @@ struct Memo {
     /// Per coordinate: the first cell, the last cell and the number of cells.
     axes: Vec<(f64, f64, u128)>,
     key: u128,
-    hits: usize,
     /// Every key fits in 64 bits.
     narrow: bool,
     /// Every axis starts at 0 (its first cell is [0, 1)).
@@ -98,7 +97,6 @@ impl Memo {
         Some(Memo {
             seen,
             key: 0,
-            hits: 0,
             narrow: product <= u64::MAX as u128,
             zero_based: axes.iter().all(|a| a.0 == 0.0),
             axes,
@@ -120,11 +118,6 @@ impl<'a> Counted<'a> {
             exhausted: false,
             memo,
         }
-    }
-
-    /// Vectors answered from memory (cell mode).
-    pub fn memo_hits(&self) -> usize {
-        self.memo.as_ref().map_or(0, |m| m.hits)
     }
 
     pub fn evaluations(&self) -> usize {
@@ -186,7 +179,6 @@ impl Problem for Counted<'_> {
             };
             memo.key = key;
             if let Some(c) = memo.seen.get(&key) {
-                memo.hits += 1;
                 return *c;
             }
         }

@@ -1,7 +1,7 @@
 //! Map edits the TUI offers: connected obstacle blocks, moving them, cells
 //! along a drag, and the undo history.
 
-use crate::map::{Cell, Map};
+use crate::map::{Cell, Change, Map};
 
 /// The 4-connected block of obstacle cells that contains `cell` (empty if
 /// `cell` is not an obstacle), in cell-number order.
@@ -67,14 +67,14 @@ pub fn ghost(map: &Map, block: &[Cell], (dc, dr): (i64, i64)) -> Vec<Cell> {
         .collect()
 }
 
-/// Move `block` to `to` (as found by [`landing`]).
+/// Move `block` to `to` (as found by [`landing`]) with the engine's own
+/// event change, the same as a map file's `move`. A move that does not fit
+/// leaves the map as it was.
 pub fn move_block(map: &mut Map, block: &[Cell], to: &[Cell]) {
-    for c in block {
-        map.set_obstacle(*c, false);
-    }
-    for c in to {
-        map.set_obstacle(*c, true);
-    }
+    let _ = map.apply(&Change::Move {
+        from: block.to_vec(),
+        to: to.to_vec(),
+    });
 }
 
 /// The cells on the straight line from `a` to `b`, both included

@@ -10,6 +10,7 @@ use ratatui::widgets::canvas::{Canvas, Line};
 
 use crate::geometry::Point;
 use crate::map::{Cell, Map, Mode};
+use crate::objective::{decode_path, decode_waypoint};
 use crate::solver::Algorithm;
 
 use super::super::app::App;
@@ -20,24 +21,6 @@ pub struct MapView<'a> {
     pub app: &'a App,
     pub grid: Grid,
     pub algorithms: &'a [Algorithm],
-}
-
-/// Decode a decision vector into a path from start to target (MODEL.md
-/// section 3).
-pub fn decode(map: &Map, z: &[f64]) -> Vec<Point> {
-    let mut pts = vec![map.center(map.start)];
-    pts.extend(z.chunks_exact(2).map(|xy| waypoint(map, xy[0], xy[1])));
-    pts.push(map.center(map.target));
-    pts
-}
-
-fn waypoint(map: &Map, x: f64, y: f64) -> Point {
-    let (w, h) = (map.width() as f64, map.height() as f64);
-    let (x, y) = (x.clamp(0.0, w), y.clamp(0.0, h));
-    match map.planner.mode {
-        Mode::Cell => map.center(map.cell_of_point(&Point::new(x, y))),
-        Mode::Continuous => Point::new(x, y),
-    }
 }
 
 fn put(buf: &mut Buffer, pos: Position, ch: char, style: Style) {
@@ -61,7 +44,7 @@ impl MapView<'_> {
             return slot
                 .frames
                 .get(i.min(last))
-                .map(|f| decode(&self.app.map, &f.best));
+                .map(|f| decode_path(&self.app.map, &f.best));
         }
         slot.run.as_ref().map(|r| r.breakdown.points.clone())
     }
@@ -160,8 +143,9 @@ impl MapView<'_> {
             let Some(frame) = slot.frames.get(i.min(last)) else {
                 continue;
             };
+            let map = &app.map;
             for xy in frame.candidates.chunks_exact(2) {
-                let p = waypoint(&app.map, xy[0], xy[1]);
+                let p = decode_waypoint(map.planner.mode, map.width(), map.height(), xy[0], xy[1]);
                 if let Some(pos) = g.position(p.x, p.y) {
                     put(buf, pos, dot, app.theme.solver(*a));
                 }
