@@ -88,26 +88,25 @@ pub struct SolverArgs {
     pub pso_c2: Option<f64>,
 }
 
+/// Overwrite `slot` with a given option's value.
+fn set<T>(slot: &mut T, value: Option<T>) {
+    if let Some(v) = value {
+        *slot = v;
+    }
+}
+
 impl SolverArgs {
     /// Apply to the map's planner settings and check them.
     fn apply(&self, map: &mut Map) -> CliResult {
         let p = &mut map.planner;
-        if let Some(v) = self.ps_restarts {
-            p.ps.restarts = v;
-        }
+        set(&mut p.ps.restarts, self.ps_restarts);
         if self.ps_complete_poll {
             p.ps.complete_poll = true;
         }
         let ga = &mut p.ga;
-        if let Some(v) = self.ga_population {
-            ga.population = v;
-        }
-        if let Some(v) = self.ga_generations {
-            ga.generations = v;
-        }
-        if let Some(v) = self.ga_bits {
-            ga.bits = v;
-        }
+        set(&mut ga.population, self.ga_population);
+        set(&mut ga.generations, self.ga_generations);
+        set(&mut ga.bits, self.ga_bits);
         if let Some(v) = self.ga_encoding {
             ga.encoding = match v {
                 EncodingArg::Binary => Encoding::Binary,
@@ -121,25 +120,13 @@ impl SolverArgs {
                 SelectionArg::Tournament => Selection::Tournament,
             };
         }
-        if let Some(v) = self.ga_mutation_rate {
-            ga.mutation_rate = v;
-        }
+        set(&mut ga.mutation_rate, self.ga_mutation_rate);
         let pso = &mut p.pso;
-        if let Some(v) = self.pso_swarm {
-            pso.swarm = v;
-        }
-        if let Some(v) = self.pso_iterations {
-            pso.iterations = v;
-        }
-        if let Some(v) = self.pso_inertia {
-            pso.inertia = v;
-        }
-        if let Some(v) = self.pso_c1 {
-            pso.c1 = v;
-        }
-        if let Some(v) = self.pso_c2 {
-            pso.c2 = v;
-        }
+        set(&mut pso.swarm, self.pso_swarm);
+        set(&mut pso.iterations, self.pso_iterations);
+        set(&mut pso.inertia, self.pso_inertia);
+        set(&mut pso.c1, self.pso_c1);
+        set(&mut pso.c2, self.pso_c2);
         let fail = |solver: &str, e: String| Failure::input(format!("{solver} setting: {e}"));
         p.ps.validate().map_err(|e| fail("ps", e))?;
         p.ga.validate().map_err(|e| fail("ga", e))?;
