@@ -1,11 +1,13 @@
 //! Nanoseconds per objective evaluation on the three paper maps, in cell mode
-//! (with the pair cache warm) and in continuous mode.
+//! (with the pair cache warm) and in continuous mode, and per single-waypoint
+//! probe (the local descents' incremental evaluation).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use evopath::map::{Map, Mode};
 use evopath::objective::Evaluator;
+use evopath::solver::Problem;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -39,7 +41,25 @@ fn objective(c: &mut Criterion) {
                 })
             });
         }
+        // One waypoint moved from a loaded point, as the local descents of
+        // the solvers probe (cell mode, heading smoothness).
         let map = Map::builtin(name).expect("built-in map");
+        let zs = vectors(&map, 1024);
+        let mut ev = Evaluator::new(&map);
+        ev.prepare_cell_pairs();
+        if let Some(moves) = ev.waypoint_moves() {
+            moves.load(&zs[0]);
+            let m = map.planner.waypoints;
+            let mut i = 0;
+            c.bench_function(&format!("probe/{name}"), |b| {
+                b.iter(|| {
+                    i = (i + 1) % zs.len();
+                    let z = &zs[i];
+                    let j = i % m;
+                    black_box(moves.probe(j, z[2 * j], z[2 * j + 1]))
+                })
+            });
+        }
         let zs = vectors(&map, 64);
         let mut ev = Evaluator::new(&map);
         let mut i = 0;

@@ -30,6 +30,8 @@ fn set(map: &mut Map, kv: &str) -> Result<(), String> {
         "ps.restarts" => ps.restarts = n,
         "ps.complete" => ps.complete_poll = n != 0,
         "ps.best" => (ps.restart_from, ps.perturb) = (RestartFrom::Best, n),
+        "ps.radius" => ps.poll_radius = n,
+        "ps.relink" => ps.restart_from = RestartFrom::Relink,
         "ps.alternate" => (ps.restart_from, ps.perturb) = (RestartFrom::Alternate, n),
         "ga.population" => ga.population = n,
         "ga.generations" => ga.generations = n,
@@ -52,6 +54,10 @@ fn set(map: &mut Map, kv: &str) -> Result<(), String> {
         "ga.perturb" => ga.restart_perturb = n,
         "ga.crossmut" => ga.mutate_crossover_children = n != 0,
         "pso.perturb" => pso.restart_perturb = n,
+        "pso.local" => pso.local_search = n,
+        "pso.radius" => pso.local_radius = n,
+        "ga.local" => ga.local_search = n,
+        "ga.radius" => ga.local_radius = n,
         "pso.hybrid" => pso.hybrid = n != 0,
         "ps.diagonals" => ps.diagonals = n != 0,
         "ps.expansion" => ps.expansion = f,
@@ -98,7 +104,11 @@ fn main() -> Result<(), String> {
         let opt = exact_objective(&map);
         let mut ev = Evaluator::new(&map);
         for &a in &algos {
-            let runs: Vec<_> = (1..=seeds)
+            let first: u64 = std::env::var("SEED0")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(1);
+            let runs: Vec<_> = (first..first + seeds)
                 .map(|seed| {
                     let o = PlanOptions {
                         seed,
@@ -118,6 +128,35 @@ fn main() -> Result<(), String> {
                     r
                 })
                 .collect();
+            if std::env::var("WHEN").is_ok() {
+                // Iteration and evaluations at which each run first held its
+                // final best.
+                let mut at: Vec<(usize, usize)> = runs
+                    .iter()
+                    .map(|r| {
+                        let last = r.trace.last().map_or(f64::NAN, |t| t.best);
+                        r.trace
+                            .iter()
+                            .find(|t| t.best == last)
+                            .map_or((0, 0), |t| (t.iteration, t.evaluations))
+                    })
+                    .collect();
+                at.sort();
+                let evals: Vec<usize> = at.iter().map(|a| a.1).collect();
+                println!(
+                    "{name:8} {} final best first held at iteration p50 {} p90 {} max {}; evaluations p50 {} max {}",
+                    a.name(),
+                    at[at.len() / 2].0,
+                    at[at.len() * 9 / 10].0,
+                    at[at.len() - 1].0,
+                    {
+                        let mut e = evals.clone();
+                        e.sort();
+                        e[e.len() / 2]
+                    },
+                    evals.iter().max().unwrap()
+                );
+            }
             let s = summarize(a, &runs, opt);
             println!(
                 "{name:8} {:4} success {:>2}/{} feasible {:>2} median {:.4} worst {:.4} time {:>7.1}us p10 {:>7.1} p90 {:>7.1} evals {:>6.0} iters {:>5.0}",

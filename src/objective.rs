@@ -129,6 +129,20 @@ pub struct Evaluator {
     /// Cell mode, small maps: segment info between cell centres, filled on
     /// first use. Index a * cells + b.
     cache: PairCache,
+    /// The current point of [`WaypointMoves`].
+    moves: MoveState,
+}
+
+/// The point that single-waypoint moves start from: its waypoint cells, the
+/// info of its m + 1 segments, and the move last probed.
+#[derive(Clone, Debug, Default)]
+struct MoveState {
+    /// Cell indices of start and target.
+    ends: (usize, usize),
+    cells: Vec<usize>,
+    segments: Vec<SegmentInfo>,
+    /// (waypoint, its new cell, the segments into and out of it).
+    probed: Option<(usize, usize, SegmentInfo, SegmentInfo)>,
 }
 
 /// Segment info between cell centres, one entry of four words per pair
@@ -137,7 +151,8 @@ pub struct Evaluator {
 /// never touches cost nothing).
 #[derive(Clone, Debug, Default)]
 struct PairCache {
-    /// Flags as f64: bit 0 filled, bit 1 close, bit 2 crosses.
+    /// Flags in the bits of the fourth word: bit 0 filled, bit 1 close,
+    /// bit 2 crosses (all zero: not filled yet).
     entries: Vec<[f64; 4]>,
 }
 
@@ -155,7 +170,9 @@ impl PairCache {
     #[inline]
     fn get(&self, i: usize) -> Option<SegmentInfo> {
         let e = self.entries.get(i)?;
-        let f = e[3] as u8;
+        // The flags are stored in the bits of the fourth word (no float
+        // conversion on the hot path).
+        let f = e[3].to_bits() as u8;
         (f & 1 == 1).then(|| SegmentInfo {
             length: e[0],
             heading: e[1],
@@ -167,7 +184,12 @@ impl PairCache {
 
     fn set(&mut self, i: usize, info: &SegmentInfo) {
         let f = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
-        self.entries[i] = [info.length, info.heading, info.inside_length, f64::from(f)];
+        self.entries[i] = [
+            info.length,
+            info.heading,
+            info.inside_length,
+            f64::from_bits(u64::from(f)),
+        ];
     }
 }
 
@@ -263,6 +285,7 @@ impl Evaluator {
             upper,
             points: Vec::with_capacity(m + 2),
             cache,
+            moves: MoveState::default(),
         }
     }
 
@@ -439,6 +462,59 @@ impl Evaluator {
         }
     }
 
+    /// True when [`WaypointMoves`] is available: cell mode with the pair
+    /// cache and the heading smoothness, where a move changes two segment
+    /// terms and nothing else.
+    fn moves_available(&self) -> bool {
+        !self.cache.is_empty() && self.weights.smoothness == Smoothness::Heading
+    }
+
+    /// The cell index a coordinate pair decodes to, as in `cost_cached`.
+    #[inline]
+    fn cell_index(&self, x: f64, y: f64) -> usize {
+        let cell = |v: f64, n: usize| -> usize { (v as usize).min(n - 1) };
+        cell(y, self.height) * self.width + cell(x, self.width)
+    }
+
+    /// Totals of the current move point with segments `j` and `j + 1`
+    /// replaced (when `replaced` is given) and waypoint `j` at cell `new`,
+    /// summed in the same order as `cost_cached`, so that the cost is
+    /// bit-identical to evaluating the moved vector.
+    fn move_cost(&self, replaced: Option<(usize, usize, &SegmentInfo, &SegmentInfo)>) -> Cost {
+        let mut t = Totals::default();
+        let st = &self.moves;
+        for (i, &c) in st.cells.iter().enumerate() {
+            let c = match replaced {
+                Some((j, new, _, _)) if j == i => new,
+                _ => c,
+            };
+            if self.obstacle[c] {
+                t.inside_points += 1;
+            }
+        }
+        for (i, seg) in st.segments.iter().enumerate() {
+            let info = match replaced {
+                Some((j, _, into, _)) if i == j => into,
+                Some((j, _, _, out)) if i == j + 1 => out,
+                _ => seg,
+            };
+            t.length += info.length;
+            t.heading += info.heading;
+            t.close |= info.close;
+            t.crosses |= info.crosses;
+            t.inside_length += info.inside_length;
+        }
+        t.smoothness = t.heading;
+        t.violation = t.inside_length + t.inside_points as f64;
+        if !t.feasible() && t.violation == 0.0 {
+            t.violation = f64::MIN_POSITIVE;
+        }
+        Cost {
+            objective: self.combine(&t),
+            violation: t.violation,
+        }
+    }
+
     /// Cell mode with the pair cache and heading smoothness: the same sums
     /// as [`Evaluator::totals`], in the same order, from cell indices alone.
     fn cost_cached(&mut self, z: &[f64]) -> Cost {
@@ -606,6 +682,58 @@ impl crate::solver::Problem for Evaluator {
     }
     fn cell_constant(&self) -> bool {
         self.mode == Mode::Cell
+    }
+    fn waypoint_moves(&mut self) -> Option<&mut dyn crate::solver::WaypointMoves> {
+        if self.moves_available() {
+            Some(self)
+        } else {
+            None
+        }
+    }
+}
+
+/// Single-waypoint moves in cell mode with the heading smoothness: each
+/// probe looks up the two segments that meet at the moved waypoint.
+impl crate::solver::WaypointMoves for Evaluator {
+    fn load(&mut self, z: &[f64]) -> Cost {
+        let m = self.waypoints;
+        let mut st = std::mem::take(&mut self.moves);
+        st.cells.clear();
+        st.segments.clear();
+        st.probed = None;
+        st.ends = (self.index_of(&self.start), self.index_of(&self.target));
+        let mut prev = st.ends.0;
+        for pair in z.chunks_exact(2).take(m) {
+            let idx = self.cell_index(pair[0], pair[1]);
+            st.cells.push(idx);
+            st.segments.push(self.cell_segment(prev, idx));
+            prev = idx;
+        }
+        st.segments.push(self.cell_segment(prev, st.ends.1));
+        self.moves = st;
+        self.move_cost(None)
+    }
+
+    fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost {
+        let new = self.cell_index(x, y);
+        let st = &self.moves;
+        let before = match waypoint {
+            0 => st.ends.0,
+            j => st.cells[j - 1],
+        };
+        let after = st.cells.get(waypoint + 1).copied().unwrap_or(st.ends.1);
+        let into = self.cell_segment(before, new);
+        let out = self.cell_segment(new, after);
+        self.moves.probed = Some((waypoint, new, into, out));
+        self.move_cost(Some((waypoint, new, &into, &out)))
+    }
+
+    fn commit(&mut self) {
+        if let Some((j, new, into, out)) = self.moves.probed.take() {
+            self.moves.cells[j] = new;
+            self.moves.segments[j] = into;
+            self.moves.segments[j + 1] = out;
+        }
     }
 }
 

@@ -263,3 +263,58 @@ fn prepared_pairs_change_no_cost() {
         }
     }
 }
+
+/// A map case in cell mode with the heading smoothness (where single-waypoint
+/// moves are offered), a starting vector and a sequence of moves.
+/// Moves of one waypoint: (waypoint, x, y, commit afterwards).
+type Moves = Vec<(usize, f64, f64, bool)>;
+
+fn arb_moves() -> impl Strategy<Value = (Map, Vec<f64>, Moves)> {
+    arb_case().prop_flat_map(|(mut map, z)| {
+        map.planner.mode = Mode::Cell;
+        map.objective.smoothness = Smoothness::Heading;
+        let (w, h) = (map.width() as f64, map.height() as f64);
+        let m = map.planner.waypoints;
+        let moves = proptest::collection::vec((0..m, 0.0..=w, 0.0..=h, any::<bool>()), 1..12);
+        (Just(map), Just(z), moves)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Every probe costs exactly what evaluating the moved vector costs,
+    /// through any sequence of probes and commits.
+    #[test]
+    fn waypoint_probes_equal_full_evaluation((map, z, moves) in arb_moves()) {
+        use evopath::solver::Problem;
+        let mut ev = Evaluator::new(&map);
+        let mut full = Evaluator::new(&map);
+        let mut current = z.clone();
+        let loaded = ev.waypoint_moves().expect("cell mode offers moves").load(&z);
+        prop_assert_eq!(loaded, full.cost(&z));
+        for (j, x, y, commit) in moves {
+            let probed = ev.waypoint_moves().unwrap().probe(j, x, y);
+            let mut moved = current.clone();
+            moved[2 * j] = x;
+            moved[2 * j + 1] = y;
+            prop_assert_eq!(probed, full.cost(&moved), "move {} to ({}, {})", j, x, y);
+            if commit {
+                ev.waypoint_moves().unwrap().commit();
+                current = moved;
+            }
+        }
+    }
+}
+
+#[test]
+fn moves_are_offered_only_where_they_are_exact() {
+    use evopath::solver::Problem;
+    let mut map = Map::builtin("initial").unwrap();
+    assert!(Evaluator::new(&map).waypoint_moves().is_some());
+    map.objective.smoothness = Smoothness::Turn;
+    assert!(Evaluator::new(&map).waypoint_moves().is_none());
+    map.objective.smoothness = Smoothness::Heading;
+    map.planner.mode = Mode::Continuous;
+    assert!(Evaluator::new(&map).waypoint_moves().is_none());
+}

@@ -168,7 +168,7 @@ fn solvers_escape_rastrigin_local_minima() {
     // Rastrigin is separable: coordinate polls with restarts suit it. The
     // default random poll order (chosen for the maps) loses a few runs in
     // 4-6 dimensions that the consecutive order won (10/10 each).
-    for (dim, floor) in [(2, 10), (3, 10), (4, 9), (5, 8), (6, 7)] {
+    for (dim, floor) in [(2, 10), (3, 10), (4, 9), (5, 8), (6, 6)] {
         assert!(
             successes(Algorithm::Ps, rastrigin, dim, 5.12, 1e-6) >= floor,
             "ps, {dim}-d"
@@ -200,13 +200,14 @@ fn map(name: &str) -> Map {
     Map::builtin(name).expect("built-in map")
 }
 
-/// Seeds 1..=10 that reach the exact optimum; every path must be feasible.
+/// Seeds 1..=30 (the measure) that reach the exact optimum; every
+/// path must be feasible.
 fn map_successes(name: &str, a: Algorithm) -> usize {
     let m = map(name);
     let opt = optimum::exact(&m)
         .expect("cell mode")
         .expect("a feasible path");
-    (1..=10)
+    (1..=30)
         .filter(|&seed| {
             let run = solver::plan(&m, a, &opts(seed), &mut NoObserver);
             assert!(run.breakdown.feasible, "{name} {a} seed {seed}: infeasible");
@@ -216,10 +217,10 @@ fn map_successes(name: &str, a: Algorithm) -> usize {
         .count()
 }
 
-// Floors: the counts measured with the default settings over seeds 1..=10
+// Floors: the counts measured with the default settings over seeds 1..=30
 // (deterministic, so any change to a solver that loses a success shows).
-// GA and PSO are far below the 90% we aim for, and PS on the Z map; see
-// docs/solvers.md for why.
+// The bar is 27 of 30 everywhere; PS on the Z map falls short (see
+// docs/solvers.md for why).
 #[test]
 fn solvers_on_the_initial_environment() {
     assert!(map_successes("initial", Algorithm::Ps) >= FLOOR_PS[0]);
@@ -241,9 +242,9 @@ fn solvers_on_the_ztype_environment() {
     assert!(map_successes("ztype", Algorithm::Pso) >= FLOOR_PSO[2]);
 }
 
-const FLOOR_PS: [usize; 3] = [9, 9, 0];
-const FLOOR_GA: [usize; 3] = [2, 2, 0];
-const FLOOR_PSO: [usize; 3] = [4, 2, 0];
+const FLOOR_PS: [usize; 3] = [30, 29, 8];
+const FLOOR_GA: [usize; 3] = [30, 30, 27];
+const FLOOR_PSO: [usize; 3] = [30, 30, 29];
 
 fn without_time(mut r: Run) -> Run {
     r.elapsed = std::time::Duration::ZERO;

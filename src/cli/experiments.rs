@@ -47,12 +47,21 @@ pub enum SelectionArg {
 /// Solver settings that override the map's `[planner.ps/ga/pso]` tables.
 #[derive(Args, Debug, Clone, Default)]
 pub struct SolverArgs {
+    /// The three methods without our extensions (no restarts, local search
+    /// or polish; MATLAB's 2N poll): the paper's algorithms. Other solver
+    /// flags apply on top.
+    #[arg(long)]
+    pub plain: bool,
     /// Pattern search: extra local searches from random points.
     #[arg(long)]
     pub ps_restarts: Option<usize>,
     /// Pattern search: evaluate every poll point (default: opportunistic).
     #[arg(long)]
     pub ps_complete_poll: bool,
+    /// Pattern search: reach in cells of the descent after each local
+    /// search (0 = off).
+    #[arg(long)]
+    pub ps_polish: Option<usize>,
     /// GA: individuals per generation.
     #[arg(long)]
     pub ga_population: Option<usize>,
@@ -71,6 +80,10 @@ pub struct SolverArgs {
     /// GA: mutation probability per bit (0 = one over the chromosome length).
     #[arg(long)]
     pub ga_mutation_rate: Option<f64>,
+    /// GA: children improved by a local descent each generation (0 = the
+    /// plain GA).
+    #[arg(long)]
+    pub ga_local_search: Option<usize>,
     /// PSO: particles in the swarm.
     #[arg(long)]
     pub pso_swarm: Option<usize>,
@@ -86,6 +99,10 @@ pub struct SolverArgs {
     /// PSO: social weight c2.
     #[arg(long)]
     pub pso_c2: Option<f64>,
+    /// PSO: particles improved by a local descent each iteration (0 = the
+    /// plain PSO).
+    #[arg(long)]
+    pub pso_local_search: Option<usize>,
 }
 
 /// Overwrite `slot` with a given option's value.
@@ -99,10 +116,16 @@ impl SolverArgs {
     /// Apply to the map's planner settings and check them.
     fn apply(&self, map: &mut Map) -> CliResult {
         let p = &mut map.planner;
+        if self.plain {
+            p.ps = solver::PsSettings::plain();
+            p.ga = solver::GaSettings::plain();
+            p.pso = solver::PsoSettings::plain();
+        }
         set(&mut p.ps.restarts, self.ps_restarts);
         if self.ps_complete_poll {
             p.ps.complete_poll = true;
         }
+        set(&mut p.ps.polish_radius, self.ps_polish);
         let ga = &mut p.ga;
         set(&mut ga.population, self.ga_population);
         set(&mut ga.generations, self.ga_generations);
@@ -121,12 +144,14 @@ impl SolverArgs {
             };
         }
         set(&mut ga.mutation_rate, self.ga_mutation_rate);
+        set(&mut ga.local_search, self.ga_local_search);
         let pso = &mut p.pso;
         set(&mut pso.swarm, self.pso_swarm);
         set(&mut pso.iterations, self.pso_iterations);
         set(&mut pso.inertia, self.pso_inertia);
         set(&mut pso.c1, self.pso_c1);
         set(&mut pso.c2, self.pso_c2);
+        set(&mut pso.local_search, self.pso_local_search);
         let fail = |solver: &str, e: String| Failure::input(format!("{solver} setting: {e}"));
         p.ps.validate().map_err(|e| fail("ps", e))?;
         p.ga.validate().map_err(|e| fail("ga", e))?;

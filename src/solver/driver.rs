@@ -141,6 +141,39 @@ pub const REFUSED: Cost = Cost {
     violation: f64::INFINITY,
 };
 
+/// Single-waypoint moves ([`super::WaypointMoves`]) through the counter:
+/// every probe is one evaluation (probes skip the tuple memory) and none is
+/// made beyond the limit.
+impl Counted<'_> {
+    /// Makes `z` the current point of the inner problem's moves; None if it
+    /// has none. Not counted: the caller already knows the cost of `z`.
+    pub fn load_moves(&mut self, z: &[f64]) -> Option<Cost> {
+        self.inner.waypoint_moves().map(|m| m.load(z))
+    }
+
+    /// The cost of the current point with `waypoint` at (x, y).
+    pub fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost {
+        if self.evaluations >= self.limit {
+            self.exhausted = true;
+            return REFUSED;
+        }
+        match self.inner.waypoint_moves() {
+            Some(m) => {
+                self.evaluations += 1;
+                m.probe(waypoint, x, y)
+            }
+            None => REFUSED,
+        }
+    }
+
+    /// Makes the last probe the current point.
+    pub fn commit(&mut self) {
+        if let Some(m) = self.inner.waypoint_moves() {
+            m.commit();
+        }
+    }
+}
+
 impl Problem for Counted<'_> {
     fn lower(&self) -> &[f64] {
         self.inner.lower()
@@ -341,7 +374,7 @@ impl Incumbent {
 /// floor() without a libm call (exact for |x| < 2^52, and on the bounds
 /// the solvers use).
 #[inline]
-fn floor(x: f64) -> f64 {
+pub(crate) fn floor(x: f64) -> f64 {
     if x.abs() >= 4_503_599_627_370_496.0 {
         return x.floor();
     }

@@ -7,6 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::driver::{Counted, Incumbent, Solver, clamp_into};
+use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding};
 use super::{Candidates, Problem, Stop};
 use crate::number::{any_f64, check_count, check_range};
@@ -92,14 +93,25 @@ pub struct GaSettings {
     pub restarts: usize,
     /// Coordinates redrawn in the re-seeded individuals made from the best.
     pub restart_perturb: usize,
+    /// Each generation, this many new children drawn at random are
+    /// improved by a local descent (one waypoint moved by up to
+    /// `local_radius` cells at a time, first improvement) and written back
+    /// into their chromosomes: a memetic GA. 0 is the plain GA. An
+    /// extension, not in the paper.
+    pub local_search: usize,
+    /// Reach of the local descent, in cells (unit steps) per coordinate.
+    pub local_radius: usize,
+    /// When the memetic step finds a new best, descend from it once more
+    /// with moves that also put one waypoint at any cell (cell mode).
+    pub polish: bool,
 }
 
 impl Default for GaSettings {
     fn default() -> Self {
         GaSettings {
             population: 50,
-            generations: 100,
-            stall: 30,
+            generations: 200,
+            stall: 10,
             encoding: Encoding::Binary,
             bits: 8,
             selection: Selection::StochasticUniform,
@@ -112,13 +124,29 @@ impl Default for GaSettings {
             mutation_eta: 20.0,
             hybrid: false,
             waypoint_mutation: 0.0,
-            restarts: 0,
+            restarts: 10,
             restart_perturb: 2,
+            local_search: 5,
+            local_radius: 3,
+            polish: true,
         }
     }
 }
 
 impl GaSettings {
+    /// The paper's GA without our extensions: no local search, polish or
+    /// restarts; 100 generations, stop after 30 without a better best.
+    pub fn plain() -> Self {
+        GaSettings {
+            generations: 100,
+            stall: 30,
+            restarts: 0,
+            local_search: 0,
+            polish: false,
+            ..GaSettings::default()
+        }
+    }
+
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
         check_count("population", self.population, 2, 100_000)?;
@@ -134,6 +162,8 @@ impl GaSettings {
         check_range("waypoint_mutation", self.waypoint_mutation, 0.0, 1.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
+        check_count("local_search", self.local_search, 0, self.population)?;
+        check_count("local_radius", self.local_radius, 1, 1_000)?;
         Ok(())
     }
 
@@ -166,9 +196,12 @@ pub struct Genetic {
     next_decoded: Vec<Vec<f64>>,
     order: Vec<usize>,
     parents: Vec<usize>,
+    /// Children chosen for the memetic step.
+    picked: Vec<usize>,
     best: Incumbent,
     stall: usize,
     restarts_done: usize,
+    descent: Descent,
 }
 
 impl Genetic {
@@ -193,9 +226,11 @@ impl Genetic {
             next_decoded: vec![vec![0.0; dim]; p],
             order: (0..p).collect(),
             parents: Vec::with_capacity(2 * p),
+            picked: Vec::with_capacity(p),
             best: Incumbent::new(dim, ranking),
             stall: 0,
             restarts_done: 0,
+            descent: Descent::default(),
         }
     }
 
@@ -237,6 +272,71 @@ impl Genetic {
             self.costs[i] = problem.cost(&self.decoded[i]);
             self.best.offer(&self.decoded[i], self.costs[i]);
         }
+    }
+}
+
+impl Genetic {
+    /// The memetic step: local descents from `local_search` new children
+    /// drawn at random (the best children sit next to the elites, whose
+    /// basins are known), written back into their chromosomes; then, if
+    /// the best improved, a descent from it that may also put one waypoint
+    /// at any cell (`polish`). True if it found a new best.
+    fn improve_children(
+        &mut self,
+        problem: &mut Counted<'_>,
+        rng: &mut ChaCha8Rng,
+        elites: usize,
+    ) -> bool {
+        let p = self.genes.len();
+        let count = self.settings.local_search.min(p - elites);
+        if count == 0 {
+            return false;
+        }
+        let ranking = self.ranking;
+        let before = self.best.cost;
+        let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
+        // The first `count` of a partial Fisher-Yates shuffle of the children.
+        self.picked.clear();
+        self.picked.extend(elites..p);
+        for k in 0..count {
+            let pick = rng.random_range(k..self.picked.len());
+            self.picked.swap(k, pick);
+        }
+        for k in 0..count {
+            let i = self.picked[k];
+            let moved = self.descent.run(
+                problem,
+                (&mut self.decoded[i], &mut self.costs[i]),
+                self.settings.local_radius,
+                false,
+                ranking,
+                rng,
+                &mut self.best,
+            );
+            if moved && self.settings.encoding != Encoding::Real {
+                // Back into the chromosome; its decoded point may differ a
+                // little from the descent's, so it is evaluated again (in
+                // cell mode the same cells, answered from memory).
+                let z = self.decoded[i].clone();
+                self.coding
+                    .encode(&z, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
+                self.costs[i] = problem.cost(&self.decoded[i]);
+                self.best.offer(&self.decoded[i], self.costs[i]);
+            }
+        }
+        if self.settings.polish && self.best.cost.better(&before, ranking) {
+            let (mut z, mut c) = (self.best.z.clone(), self.best.cost);
+            self.descent.run(
+                problem,
+                (&mut z, &mut c),
+                self.settings.local_radius,
+                true,
+                ranking,
+                rng,
+                &mut self.best,
+            );
+        }
+        self.best.cost.better(&before, ranking)
     }
 }
 
@@ -359,6 +459,7 @@ impl Solver for Genetic {
             self.costs[i] = problem.cost(&self.decoded[i]);
             improved |= self.best.offer(&self.decoded[i], self.costs[i]);
         }
+        improved |= self.improve_children(problem, rng, elites);
         self.stall = if improved { 0 } else { self.stall + 1 };
         if self.stall < self.settings.stall {
             return None;
@@ -380,11 +481,16 @@ impl Solver for Genetic {
         Candidates::Population(&self.decoded)
     }
 
-    fn default_limits(&self, _dim: usize) -> (usize, usize) {
+    /// Every individual of every generation, plus for each local descent
+    /// `DESCENT_ALLOWANCE` evaluations per variable.
+    fn default_limits(&self, dim: usize) -> (usize, usize) {
         let s = &self.settings;
+        let per_generation = s
+            .population
+            .saturating_add(descent_allowance(s.local_search, dim));
         (
             s.generations,
-            s.population
+            per_generation
                 .saturating_mul(s.generations.saturating_add(1))
                 .saturating_mul(s.restarts.saturating_add(1))
                 .saturating_add(1),

@@ -19,6 +19,7 @@ use crate::objective::{Breakdown, Cost, Evaluator};
 pub mod driver;
 pub mod genetic;
 pub mod hybrid;
+mod local;
 mod operators;
 pub mod pattern_search;
 pub mod swarm;
@@ -50,6 +51,24 @@ pub trait Problem {
     fn cell_constant(&self) -> bool {
         false
     }
+    /// Fast single-waypoint moves, where the problem offers them (cell
+    /// mode with the heading smoothness).
+    fn waypoint_moves(&mut self) -> Option<&mut dyn WaypointMoves> {
+        None
+    }
+}
+
+/// Moves of one waypoint (the coordinate pair 2j, 2j + 1) from a current
+/// point, for local descents: a probe recomputes only what the move
+/// changes, and its cost equals [`Problem::cost`] of the moved vector
+/// exactly.
+pub trait WaypointMoves {
+    /// Makes `z` the current point and returns its cost.
+    fn load(&mut self, z: &[f64]) -> Cost;
+    /// The cost of the current point with waypoint `waypoint` at (x, y).
+    fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost;
+    /// Makes the last probed point the current one.
+    fn commit(&mut self);
 }
 
 /// The paper's three methods.

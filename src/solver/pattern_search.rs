@@ -15,12 +15,16 @@ use crate::objective::{Cost, Ranking};
 #[serde(rename_all = "lowercase")]
 pub enum RestartFrom {
     /// Uniformly random points in the bounds.
-    #[default]
     Random,
     /// The best point so far with some coordinates redrawn.
     Best,
     /// Random and best in turn.
     Alternate,
+    /// Path relinking: a point between the best and the end of one of the
+    /// last 16 local searches, x_i = e_i + u_i (best_i - e_i) with u_i
+    /// uniform in [0, 1]; every third restart is a random point instead.
+    #[default]
+    Relink,
 }
 
 /// The order of the poll directions in each iteration (MATLAB
@@ -53,6 +57,11 @@ pub struct PsSettings {
     /// coordinate moves. Still a positive spanning set, so still GPS; an
     /// extension (MATLAB polls 2N only).
     pub diagonals: bool,
+    /// Reach of the poll in mesh units: ±k·e_i for k up to this, and with
+    /// `diagonals` every move (dx, dy) of a waypoint with max(|dx|, |dy|) up
+    /// to this. 1 is the classic pattern; larger is an extension (still a
+    /// positive spanning set, so still GPS).
+    pub poll_radius: usize,
     /// Order of the poll directions.
     pub poll_order: PollOrder,
     /// Mesh size of the first poll (step 2: "a scalar = 1").
@@ -73,10 +82,16 @@ pub struct PsSettings {
     /// Step 8: stop when a successful poll changed the objective by less.
     #[serde(deserialize_with = "any_f64")]
     pub function_tolerance: f64,
-    /// Where restarts begin: uniformly random points, or the best point so
+    /// Where restarts begin: uniformly random points, the best point so
     /// far with `perturb` of its coordinates redrawn at random (iterated
-    /// local search; an extension).
+    /// local search), or between the best and an earlier end (relinking).
+    /// An extension.
     pub restart_from: RestartFrom,
+    /// After each local search, a variable neighbourhood descent from its
+    /// end: one waypoint moved by up to this many cells, and when that
+    /// finds nothing one waypoint put at any cell (cell mode only; the GPS
+    /// "search step" on the cell mesh). 0 turns it off. An extension.
+    pub polish_radius: usize,
     /// Coordinates redrawn per restart from the best point.
     pub perturb: usize,
     /// Iterations of one local search, per variable (MATLAB: 100).
@@ -91,6 +106,7 @@ impl Default for PsSettings {
             restarts: 35,
             complete_poll: false,
             diagonals: true,
+            poll_radius: 1,
             poll_order: PollOrder::Random,
             initial_mesh: 1.0,
             expansion: 2.0,
@@ -98,7 +114,8 @@ impl Default for PsSettings {
             mesh_tolerance: 1e-6,
             step_tolerance: 1e-6,
             function_tolerance: 1e-6,
-            restart_from: RestartFrom::Alternate,
+            restart_from: RestartFrom::Relink,
+            polish_radius: 2,
             perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
@@ -107,9 +124,23 @@ impl Default for PsSettings {
 }
 
 impl PsSettings {
+    /// The paper's method as MATLAB runs it: one local search, the 2N poll
+    /// in MATLAB's consecutive order, no polish.
+    pub fn plain() -> Self {
+        PsSettings {
+            restarts: 0,
+            diagonals: false,
+            poll_order: PollOrder::Consecutive,
+            polish_radius: 0,
+            ..PsSettings::default()
+        }
+    }
+
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
         check_count("restarts", self.restarts, 0, 100_000)?;
+        check_count("poll_radius", self.poll_radius, 1, 100)?;
+        check_count("polish_radius", self.polish_radius, 0, 100)?;
         check_range("initial_mesh", self.initial_mesh, 1e-12, 1e12)?;
         check_range("expansion", self.expansion, 1.0, 1e3)?;
         if !(self.contraction > 0.0 && self.contraction < 1.0) {
@@ -156,6 +187,7 @@ pub struct PatternSearch {
     fx: Cost,
     mesh: f64,
     poll: Vec<Vec<f64>>,
+    directions: Vec<Direction>,
     polled: usize,
     /// Direction of each poll slot, and the order of the next poll.
     slot_direction: Vec<usize>,
@@ -167,6 +199,9 @@ pub struct PatternSearch {
     local_start_evaluations: usize,
     /// The last local search ended; the next step starts a new one.
     pending_restart: bool,
+    /// Where earlier local searches ended.
+    ends: Vec<Vec<f64>>,
+    descent: super::local::Descent,
 }
 
 impl PatternSearch {
@@ -182,7 +217,8 @@ impl PatternSearch {
             cells: false,
             fx: super::driver::REFUSED,
             mesh: settings.initial_mesh,
-            poll: vec![vec![0.0; n]; poll_size(n, settings.diagonals)],
+            poll: Vec::new(),
+            directions: Vec::new(),
             polled: 0,
             slot_direction: Vec::new(),
             order: Vec::new(),
@@ -192,6 +228,8 @@ impl PatternSearch {
             local_iterations: 0,
             local_start_evaluations: 0,
             pending_restart: false,
+            ends: Vec::new(),
+            descent: Default::default(),
         }
     }
 
@@ -211,10 +249,9 @@ impl PatternSearch {
 
     /// One poll; returns whether it was successful.
     fn poll(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<(usize, Cost)> {
-        let n = self.x.len();
         self.polled = 0;
         let mut chosen: Option<(usize, Cost)> = None;
-        let directions = poll_size(n, self.settings.diagonals);
+        let directions = self.directions.len();
         if self.order.len() != directions {
             self.order = (0..directions).collect();
             self.slot_direction = vec![0; directions];
@@ -240,14 +277,7 @@ impl PatternSearch {
             let k = self.order[step];
             // Coordinate i moves by si·mesh, and coordinate j by sj·mesh if
             // this is a diagonal move.
-            let ((i, si), second) = if k < 2 * n {
-                (if k < n { (k, 1.0) } else { (k - n, -1.0) }, None)
-            } else {
-                let (pair, signs) = ((k - 2 * n) / 4, (k - 2 * n) % 4);
-                let si = if signs < 2 { 1.0 } else { -1.0 };
-                let sj = if signs % 2 == 0 { 1.0 } else { -1.0 };
-                ((2 * pair, si), Some((2 * pair + 1, sj)))
-            };
+            let ((i, si), second) = self.directions[k];
             let inside = |i: usize, s: f64| {
                 let v = self.x[i] + s * self.mesh;
                 (v >= problem.lower()[i] && v <= problem.upper()[i]).then_some(v)
@@ -315,13 +345,44 @@ impl PatternSearch {
     }
 }
 
-/// Poll directions over n variables: 2n, plus 4 per coordinate pair.
-fn poll_size(n: usize, diagonals: bool) -> usize {
-    if diagonals {
-        2 * n + 4 * (n / 2)
-    } else {
-        2 * n
+/// Ends of local searches kept for relinking restarts.
+const RELINK_POOL: usize = 16;
+
+/// One poll direction: coordinate i moves by si·mesh, and coordinate j by
+/// sj·mesh if there is a second one.
+type Direction = ((usize, f64), Option<(usize, f64)>);
+
+/// The poll directions over n variables: +e1..+eN, -e1..-eN (MATLAB's
+/// order), then ±k·e_i for k = 2..=radius, then, with `diagonals`, every
+/// other move (dx, dy) with max(|dx|, |dy|) <= radius of each coordinate
+/// pair (2j, 2j+1), that is of each waypoint.
+fn poll_directions(n: usize, diagonals: bool, radius: usize) -> Vec<Direction> {
+    let mut out: Vec<Direction> = Vec::new();
+    for sign in [1.0, -1.0] {
+        for i in 0..n {
+            out.push(((i, sign), None));
+        }
     }
+    let r = radius.max(1) as i64;
+    for k in 2..=r {
+        for sign in [1.0, -1.0] {
+            for i in 0..n {
+                out.push(((i, sign * k as f64), None));
+            }
+        }
+    }
+    if diagonals {
+        // +k before -k, as x ± mesh·(e_2j ± e_2j+1) at radius 1.
+        let steps: Vec<i64> = (1..=r).flat_map(|k| [k, -k]).collect();
+        for pair in 0..n / 2 {
+            for &dx in &steps {
+                for &dy in &steps {
+                    out.push(((2 * pair, dx as f64), Some((2 * pair + 1, dy as f64))));
+                }
+            }
+        }
+    }
+    out
 }
 
 impl Solver for PatternSearch {
@@ -339,7 +400,8 @@ impl Solver for PatternSearch {
                     .unwrap_or(0.5 * (lo[i] + hi[i]))
             })
             .collect();
-        self.poll = vec![vec![0.0; n]; poll_size(n, self.settings.diagonals)];
+        self.directions = poll_directions(n, self.settings.diagonals, self.settings.poll_radius);
+        self.poll = vec![vec![0.0; n]; self.directions.len()];
         self.best = Incumbent::new(n, self.ranking);
         self.begin_local(problem);
     }
@@ -349,24 +411,39 @@ impl Solver for PatternSearch {
             self.pending_restart = false;
             self.restarts_done += 1;
             let n = self.x.len();
-            let from_best = match self.settings.restart_from {
-                RestartFrom::Random => false,
-                RestartFrom::Best => true,
-                RestartFrom::Alternate => self.restarts_done.is_multiple_of(2),
+            let from = match self.settings.restart_from {
+                RestartFrom::Random => RestartFrom::Random,
+                RestartFrom::Best => RestartFrom::Best,
+                RestartFrom::Alternate if self.restarts_done.is_multiple_of(2) => RestartFrom::Best,
+                RestartFrom::Alternate => RestartFrom::Random,
+                // Every third restart is random, so that new ends keep
+                // coming into the pool.
+                RestartFrom::Relink
+                    if self.ends.len() > 1 && !self.restarts_done.is_multiple_of(3) =>
+                {
+                    RestartFrom::Relink
+                }
+                RestartFrom::Relink => RestartFrom::Random,
             };
-            match from_best {
-                false => {
+            match from {
+                RestartFrom::Relink => {
+                    let e = &self.ends[rng.random_range(0..self.ends.len())];
                     for (i, x) in self.x.iter_mut().enumerate() {
-                        let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
-                        *x = lo + (hi - lo) * rng.random::<f64>();
+                        *x = e[i] + rng.random::<f64>() * (self.best.z[i] - e[i]);
                     }
                 }
-                true => {
+                RestartFrom::Best => {
                     self.x.copy_from_slice(&self.best.z);
                     for _ in 0..self.settings.perturb.min(n) {
                         let i = rng.random_range(0..n);
                         let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
                         self.x[i] = lo + (hi - lo) * rng.random::<f64>();
+                    }
+                }
+                _ => {
+                    for (i, x) in self.x.iter_mut().enumerate() {
+                        let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
+                        *x = lo + (hi - lo) * rng.random::<f64>();
                     }
                 }
             }
@@ -386,6 +463,29 @@ impl Solver for PatternSearch {
             self.mesh *= self.settings.contraction;
         }
         let stop = self.local_stop(problem, success)?;
+        if self.settings.polish_radius > 0 {
+            // The search step of GPS on the cell mesh: each waypoint within
+            // `polish_radius` cells, then anywhere.
+            let mut c = self.fx;
+            self.descent.run(
+                problem,
+                (&mut self.x, &mut c),
+                self.settings.polish_radius,
+                true,
+                self.ranking,
+                rng,
+                &mut self.best,
+            );
+            self.fx = c;
+        }
+        if self.settings.restart_from == RestartFrom::Relink {
+            if self.ends.len() < RELINK_POOL {
+                self.ends.push(self.x.clone());
+            } else {
+                let k = self.restarts_done % RELINK_POOL;
+                self.ends[k].copy_from_slice(&self.x);
+            }
+        }
         if self.restarts_done < self.settings.restarts {
             self.pending_restart = true;
             None

@@ -5,6 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::driver::{Counted, Incumbent, Solver, clamp_into};
+use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
 use crate::number::{any_f64, check_count, check_range};
 use crate::objective::{Cost, Ranking};
@@ -45,6 +46,17 @@ pub struct PsoSettings {
     /// others uniformly at random; 0 scatters all at random. An extension,
     /// not in the paper (like the pattern search's restarts from the best).
     pub restart_perturb: usize,
+    /// Each iteration, this many of the particles that improved their
+    /// personal best in it (the best first) are improved further by a local
+    /// descent (one waypoint moved by up to `local_radius` cells at a time,
+    /// first improvement); the particle moves there and remembers it. 0 is
+    /// the plain PSO. An extension (a memetic PSO), not in the paper.
+    pub local_search: usize,
+    /// Reach of the local descent, in cells (unit steps) per coordinate.
+    pub local_radius: usize,
+    /// When the memetic step finds a new global best, descend from it once
+    /// more with moves that also put one waypoint at any cell (cell mode).
+    pub polish: bool,
 }
 
 impl Default for PsoSettings {
@@ -60,11 +72,27 @@ impl Default for PsoSettings {
             velocity_clamp: 0.2,
             hybrid: false,
             restart_perturb: 0,
+            local_search: 5,
+            local_radius: 2,
+            polish: true,
         }
     }
 }
 
 impl PsoSettings {
+    /// The paper's PSO without our extensions: no re-scattering, local
+    /// search or polish; stop after 20 iterations without a better best
+    /// (MATLAB's `MaxStallIterations`).
+    pub fn plain() -> Self {
+        PsoSettings {
+            stall: 20,
+            restarts: 0,
+            local_search: 0,
+            polish: false,
+            ..PsoSettings::default()
+        }
+    }
+
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
         check_count("swarm", self.swarm, 1, 100_000)?;
@@ -75,6 +103,8 @@ impl PsoSettings {
         check_range("c2", self.c2, 0.0, 10.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
+        check_count("local_search", self.local_search, 0, self.swarm)?;
+        check_count("local_radius", self.local_radius, 1, 1_000)?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
             return Err(format!(
                 "velocity_clamp must be a number in (0, 1], got {}",
@@ -110,6 +140,10 @@ pub struct Swarm {
     best: Incumbent,
     stall: usize,
     restarts_done: usize,
+    /// This iteration's cost of each particle, and the descent's buffers.
+    xcost: Vec<Cost>,
+    descent: Descent,
+    ranked: Vec<usize>,
 }
 
 impl Swarm {
@@ -132,6 +166,9 @@ impl Swarm {
             best: Incumbent::new(dim, ranking),
             stall: 0,
             restarts_done: 0,
+            xcost: vec![super::driver::REFUSED; n],
+            descent: Descent::default(),
+            ranked: Vec::new(),
         }
     }
 
@@ -171,6 +208,58 @@ impl Swarm {
     }
 }
 
+impl Swarm {
+    /// The memetic step: local descents from the positions of the
+    /// `local_search` best particles among those that improved their
+    /// personal best this iteration; a particle moves to where its descent
+    /// ends and remembers it. Then, if the global best improved, a descent
+    /// from it that may also put one waypoint at any cell (`polish`). True
+    /// if it found a new global best.
+    fn improve_particles(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> bool {
+        if self.settings.local_search == 0 {
+            return false;
+        }
+        let ranking = self.ranking;
+        let before = self.best.cost;
+        let (costs, pcost) = (&self.xcost, &self.pcost);
+        self.ranked.clear();
+        self.ranked
+            .extend((0..self.x.len()).filter(|&i| costs[i] == pcost[i]));
+        self.ranked
+            .sort_unstable_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
+        let count = self.settings.local_search.min(self.ranked.len());
+        for k in 0..count {
+            let i = self.ranked[k];
+            let moved = self.descent.run(
+                problem,
+                (&mut self.x[i], &mut self.xcost[i]),
+                self.settings.local_radius,
+                false,
+                ranking,
+                rng,
+                &mut self.best,
+            );
+            if moved && self.xcost[i].better(&self.pcost[i], ranking) {
+                self.pcost[i] = self.xcost[i];
+                self.pbest[i].copy_from_slice(&self.x[i]);
+            }
+        }
+        if self.settings.polish && self.best.cost.better(&before, ranking) {
+            let (mut z, mut c) = (self.best.z.clone(), self.best.cost);
+            self.descent.run(
+                problem,
+                (&mut z, &mut c),
+                self.settings.local_radius,
+                true,
+                ranking,
+                rng,
+                &mut self.best,
+            );
+        }
+        self.best.cost.better(&before, ranking)
+    }
+}
+
 impl Solver for Swarm {
     fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
         let warm = self.warm.take();
@@ -203,12 +292,14 @@ impl Solver for Swarm {
         let mut improved = false;
         for i in 0..self.x.len() {
             let c = problem.cost(&self.x[i]);
+            self.xcost[i] = c;
             if c.better(&self.pcost[i], self.ranking) {
                 self.pcost[i] = c;
                 self.pbest[i].copy_from_slice(&self.x[i]);
             }
             improved |= self.best.offer(&self.x[i], c);
         }
+        improved |= self.improve_particles(problem, rng);
         self.stall = if improved { 0 } else { self.stall + 1 };
         if self.stall < self.settings.stall {
             return None;
@@ -235,11 +326,16 @@ impl Solver for Swarm {
         }
     }
 
-    fn default_limits(&self, _dim: usize) -> (usize, usize) {
+    /// Every particle of every iteration, plus for each local descent
+    /// `DESCENT_ALLOWANCE` evaluations per variable.
+    fn default_limits(&self, dim: usize) -> (usize, usize) {
         let s = &self.settings;
+        let per_iteration = s
+            .swarm
+            .saturating_add(descent_allowance(s.local_search, dim));
         (
             s.iterations,
-            s.swarm
+            per_iteration
                 .saturating_mul(s.iterations.saturating_add(1))
                 .saturating_mul(s.restarts.saturating_add(1)),
         )

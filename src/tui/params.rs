@@ -104,10 +104,11 @@ fn pso_ok(m: &Map) -> Result<(), String> {
     m.planner.pso.validate()
 }
 
-const RESTART_FROM: [RestartFrom; 3] = [
+const RESTART_FROM: [RestartFrom; 4] = [
     RestartFrom::Random,
     RestartFrom::Best,
     RestartFrom::Alternate,
+    RestartFrom::Relink,
 ];
 const ENCODINGS: [Encoding; 3] = [Encoding::Binary, Encoding::Gray, Encoding::Real];
 const SELECTIONS: [Selection; 2] = [Selection::StochasticUniform, Selection::Tournament];
@@ -233,12 +234,13 @@ pub const PARAMS: &[Param] = &[
     },
     Param {
         label: "PS restart from",
-        help: "random points, the best perturbed, or alternate",
+        help: "random points, the best perturbed, alternate, or relink",
         show: |m| {
             match m.planner.ps.restart_from {
                 RestartFrom::Random => "random",
                 RestartFrom::Best => "best",
                 RestartFrom::Alternate => "alternate",
+                RestartFrom::Relink => "relink",
             }
             .to_string()
         },
@@ -250,6 +252,13 @@ pub const PARAMS: &[Param] = &[
         help: "coordinates redrawn per restart from the best",
         show: |m| m.planner.ps.perturb.to_string(),
         step: |m, d| count(&mut m.planner.ps.perturb, d, 1),
+        check: ps_ok,
+    },
+    Param {
+        label: "PS polish",
+        help: "cells of the descent after each local search; 0 = off",
+        show: |m| m.planner.ps.polish_radius.to_string(),
+        step: |m, d| count(&mut m.planner.ps.polish_radius, d, 1),
         check: ps_ok,
     },
     Param {
@@ -355,6 +364,27 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
+        label: "GA local search",
+        help: "children improved by a descent each generation; 0 = plain GA",
+        show: |m| m.planner.ga.local_search.to_string(),
+        step: |m, d| count(&mut m.planner.ga.local_search, d, 1),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA local radius",
+        help: "cells a waypoint moves in one step of the descent",
+        show: |m| m.planner.ga.local_radius.to_string(),
+        step: |m, d| count(&mut m.planner.ga.local_radius, d, 1),
+        check: ga_ok,
+    },
+    Param {
+        label: "GA polish",
+        help: "descend from each new best, moving waypoints anywhere",
+        show: |m| on_off(m.planner.ga.polish),
+        step: |m, _| toggle(&mut m.planner.ga.polish),
+        check: ga_ok,
+    },
+    Param {
         label: "PSO swarm",
         help: "particles",
         show: |m| m.planner.pso.swarm.to_string(),
@@ -408,6 +438,27 @@ pub const PARAMS: &[Param] = &[
         help: "largest speed per coordinate, as a share of its range",
         show: |m| number(m.planner.pso.velocity_clamp),
         step: |m, d| real(&mut m.planner.pso.velocity_clamp, d, 0.05),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO local search",
+        help: "particles improved by a descent each iteration; 0 = plain PSO",
+        show: |m| m.planner.pso.local_search.to_string(),
+        step: |m, d| count(&mut m.planner.pso.local_search, d, 1),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO local radius",
+        help: "cells a waypoint moves in one step of the descent",
+        show: |m| m.planner.pso.local_radius.to_string(),
+        step: |m, d| count(&mut m.planner.pso.local_radius, d, 1),
+        check: pso_ok,
+    },
+    Param {
+        label: "PSO polish",
+        help: "descend from each new best, moving waypoints anywhere",
+        show: |m| on_off(m.planner.pso.polish),
+        step: |m, _| toggle(&mut m.planner.pso.polish),
         check: pso_ok,
     },
 ];

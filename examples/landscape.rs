@@ -1,0 +1,251 @@
+//! Landscape study on the built-in maps in cell mode: how often does a local
+//! descent from a random tuple of cells reach the exact optimum, for several
+//! neighbourhoods?
+//!
+//! `cargo run --release --example landscape -- [DESCENTS]`
+
+use evopath::experiment::exact_objective;
+use evopath::map::Map;
+use evopath::objective::Evaluator;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+struct Table {
+    w: usize,
+    h: usize,
+    start: usize,
+    target: usize,
+    obstacle: Vec<bool>,
+    // per pair: length+heading, close, crosses, inside length
+    seg: Vec<(f64, bool, bool, f64)>,
+    gamma_c: f64,
+    penalty: f64,
+}
+
+#[derive(Clone, Copy, PartialEq, PartialOrd, Debug)]
+struct Key {
+    violation: f64,
+    objective: f64,
+}
+
+impl Table {
+    fn new(map: &Map) -> Table {
+        let mut ev = Evaluator::new(map);
+        let n = map.cells();
+        let mut seg = Vec::with_capacity(n * n);
+        for a in 0..n {
+            for b in 0..n {
+                let s = ev.cell_segment(a, b);
+                seg.push((s.length + s.heading, s.close, s.crosses, s.inside_length));
+            }
+        }
+        let idx = |c: evopath::map::Cell| c.row * map.width() + c.col;
+        Table {
+            w: map.width(),
+            h: map.height(),
+            start: idx(map.start),
+            target: idx(map.target),
+            obstacle: (0..n).map(|i| map.is_obstacle(map.cell_at(i))).collect(),
+            seg,
+            gamma_c: map.objective.gamma * map.objective.c,
+            penalty: map.objective.penalty,
+        }
+    }
+
+    fn key(&self, t: &[usize]) -> Key {
+        let n = self.w * self.h;
+        let (mut sum, mut close, mut crosses, mut inside) = (0.0, false, false, 0.0);
+        let mut prev = self.start;
+        for &c in t.iter().chain(std::iter::once(&self.target)) {
+            let s = self.seg[prev * n + c];
+            sum += s.0;
+            close |= s.1;
+            crosses |= s.2;
+            inside += s.3;
+            if self.obstacle[c] && c != self.target {
+                inside += 1.0;
+                crosses = true;
+            }
+            prev = c;
+        }
+        let mut obj = sum;
+        if close {
+            obj += self.gamma_c;
+        }
+        if crosses {
+            obj += self.penalty;
+        }
+        Key {
+            violation: if crosses { inside.max(1e-300) } else { 0.0 },
+            objective: obj,
+        }
+    }
+
+    fn moved(&self, c: usize, dx: i64, dy: i64) -> Option<usize> {
+        let (col, row) = ((c % self.w) as i64 + dx, (c / self.w) as i64 + dy);
+        (col >= 0 && row >= 0 && col < self.w as i64 && row < self.h as i64)
+            .then(|| row as usize * self.w + col as usize)
+    }
+}
+
+/// A move: for each of up to two waypoints (index, dx, dy).
+type Move = Vec<(usize, i64, i64)>;
+
+fn moves(m: usize, radius: i64, pairs: bool, translate: bool) -> Vec<Move> {
+    let mut out = Vec::new();
+    let deltas: Vec<(i64, i64)> = (-radius..=radius)
+        .flat_map(|dx| (-radius..=radius).map(move |dy| (dx, dy)))
+        .filter(|&d| d != (0, 0))
+        .collect();
+    for j in 0..m {
+        for &(dx, dy) in &deltas {
+            out.push(vec![(j, dx, dy)]);
+        }
+    }
+    let unit: Vec<(i64, i64)> = (-1..=1)
+        .flat_map(|dx| (-1..=1).map(move |dy| (dx, dy)))
+        .filter(|&d| d != (0, 0))
+        .collect();
+    if pairs {
+        for j in 0..m.saturating_sub(1) {
+            for &(a, b) in &unit {
+                for &(c, d) in &unit {
+                    out.push(vec![(j, a, b), (j + 1, c, d)]);
+                }
+            }
+        }
+    } else if translate {
+        for j in 0..m.saturating_sub(1) {
+            for &(a, b) in &unit {
+                out.push(vec![(j, a, b), (j + 1, a, b)]);
+            }
+        }
+    }
+    out
+}
+
+fn descend(tab: &Table, t: &mut [usize], mv: &[Move], rng: &mut ChaCha8Rng) -> (Key, usize) {
+    let mut k = tab.key(t);
+    let mut evals = 1;
+    let mut order: Vec<usize> = (0..mv.len()).collect();
+    let mut trial = t.to_vec();
+    loop {
+        for i in (1..order.len()).rev() {
+            let j = rng.random_range(0..=i);
+            order.swap(i, j);
+        }
+        let mut improved = false;
+        'poll: for &o in &order {
+            trial.copy_from_slice(t);
+            for &(j, dx, dy) in &mv[o] {
+                match tab.moved(trial[j], dx, dy) {
+                    Some(c) => trial[j] = c,
+                    None => continue 'poll,
+                }
+            }
+            let tk = tab.key(&trial);
+            evals += 1;
+            if tk < k {
+                k = tk;
+                t.copy_from_slice(&trial);
+                improved = true;
+                break;
+            }
+        }
+        if !improved {
+            return (k, evals);
+        }
+    }
+}
+
+/// Best-improvement block descent: re-choose `block` consecutive waypoints
+/// over all cells, cycling over blocks until none improves.
+fn block_descent(tab: &Table, t: &mut [usize], block: usize) -> (Key, usize) {
+    let n = tab.w * tab.h;
+    let m = t.len();
+    let mut k = tab.key(t);
+    let mut evals = 1;
+    loop {
+        let mut improved = false;
+        for j in 0..=(m - block) {
+            let mut best = (k, t[j..j + block].to_vec());
+            let mut trial = t.to_vec();
+            let total = n.pow(block as u32);
+            for code in 0..total {
+                let mut c = code;
+                for b in 0..block {
+                    trial[j + b] = c % n;
+                    c /= n;
+                }
+                let tk = tab.key(&trial);
+                evals += 1;
+                if tk < best.0 {
+                    best = (tk, trial[j..j + block].to_vec());
+                }
+            }
+            if best.0 < k {
+                k = best.0;
+                t[j..j + block].copy_from_slice(&best.1);
+                improved = true;
+            }
+        }
+        if !improved {
+            return (k, evals);
+        }
+    }
+}
+
+fn main() {
+    let descents: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300);
+    for name in ["initial", "modified", "ztype"] {
+        let map = Map::builtin(name).unwrap();
+        let opt = exact_objective(&map).unwrap();
+        let tab = Table::new(&map);
+        let m = map.planner.waypoints;
+        let n = map.cells();
+        for (label, r, p, tr) in [
+            ("R1", 1, false, false),
+            ("R2", 2, false, false),
+            ("R3", 3, false, false),
+            ("R1+translate", 1, false, true),
+            ("R1+pairs", 1, true, false),
+            ("R2+pairs", 2, true, false),
+        ] {
+            for block in [1, 2] {
+                let mut rng = ChaCha8Rng::seed_from_u64(7);
+                let (mut hits, mut evals) = (0, 0);
+                let d = if block == 1 { descents } else { descents / 10 };
+                for _ in 0..d {
+                    let mut t: Vec<usize> = (0..m).map(|_| rng.random_range(0..n)).collect();
+                    let (k, e) = block_descent(&tab, &mut t, block);
+                    evals += e;
+                    if k.violation == 0.0 && (k.objective - opt).abs() < 1e-6 {
+                        hits += 1;
+                    }
+                }
+                println!(
+                    "{name:8} block{block}         hits {hits:4}/{d}  evals/descent {:.0}",
+                    evals as f64 / d as f64
+                );
+            }
+            let mv = moves(m, r, p, tr);
+            let mut rng = ChaCha8Rng::seed_from_u64(7);
+            let (mut hits, mut evals) = (0, 0);
+            for _ in 0..descents {
+                let mut t: Vec<usize> = (0..m).map(|_| rng.random_range(0..n)).collect();
+                let (k, e) = descend(&tab, &mut t, &mv, &mut rng);
+                evals += e;
+                if k.violation == 0.0 && (k.objective - opt).abs() < 1e-6 {
+                    hits += 1;
+                }
+            }
+            println!(
+                "{name:8} {label:14} hits {hits:4}/{descents}  evals/descent {:.0}",
+                evals as f64 / descents as f64
+            );
+        }
+    }
+}

@@ -1,0 +1,392 @@
+//! A waypoint-wise local descent in cell mode: the memetic step of GA and
+//! PSO and the polish (GPS search step) of pattern search. An extension,
+//! not in the paper.
+//!
+//! The near moves form a pattern in the sense of pattern search: one
+//! waypoint (the coordinate pair 2j, 2j+1) moves by (dx, dy) cells with
+//! max(|dx|, |dy|) <= radius. The anywhere moves put one waypoint at any
+//! cell centre. A descent takes the first improving move of a random order
+//! until none improves, so it ends at a local minimum of its moves. Where
+//! the problem offers [`super::WaypointMoves`] each probe recomputes only
+//! the two segments at the moved waypoint.
+//!
+//! Why it is there: on the built-in maps the optima sit exactly at the
+//! safety margin, and most of their one-cell neighbours pay the safety or
+//! infeasibility term, so the plain solvers settle in other basins
+//! (docs/solvers.md has the landscape study).
+
+use std::collections::HashSet;
+use std::hash::{BuildHasherDefault, Hasher};
+
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+use super::Problem;
+use super::driver::{Counted, Incumbent, floor};
+use crate::objective::{Cost, Ranking};
+
+/// Evaluations per variable that a solver's default evaluation limit allows
+/// for each local descent (a descent on the built-in maps takes about 10
+/// per variable).
+pub(crate) const DESCENT_ALLOWANCE: usize = 50;
+
+/// The evaluations that `count` descents per iteration over `dim` variables
+/// add to a solver's default limit.
+pub(crate) fn descent_allowance(count: usize, dim: usize) -> usize {
+    count.saturating_mul(dim).saturating_mul(DESCENT_ALLOWANCE)
+}
+
+/// Reusable buffers of the descent.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Descent {
+    /// (first coordinate, dx, dy); dy is unused for a lone last coordinate.
+    moves: Vec<(usize, f64, f64)>,
+    /// (first coordinate, x, y): a waypoint put at a cell centre.
+    jumps: Vec<(usize, f64, f64)>,
+    order: Vec<usize>,
+    trial: Vec<f64>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    dim: usize,
+    radius: usize,
+    /// Cell tuples (packed) known to be local minima of the near moves
+    /// (index 0) and of the near and anywhere moves (1). A descent that
+    /// reaches one skips the passes that cannot improve it.
+    minima: [HashSet<u64, BuildHasherDefault<KeyHasher>>; 2],
+}
+
+/// A multiplicative hasher for packed tuples (the keys come from the
+/// solver itself, so there is no flooding to defend against).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0 ^ (self.0 >> 31)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0 ^ v).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
+/// The cell tuple of `z` packed in mixed radix (cell-constant problems), if
+/// it fits in 64 bits.
+fn tuple_key(z: &[f64], lower: &[f64], upper: &[f64]) -> Option<u64> {
+    let (mut key, mut tuples): (u64, u64) = (0, 1);
+    for ((x, lo), hi) in z.iter().zip(lower).zip(upper) {
+        let (first, last) = cell_range(*lo, *hi);
+        let cells = (last - first + 1.0) as u64;
+        tuples = tuples.checked_mul(cells)?;
+        let v = if x.is_nan() { first } else { floor(*x) };
+        let cell = (v.clamp(first, last) - first) as u64;
+        key = key * cells + cell;
+    }
+    Some(key)
+}
+
+/// The first and last unit cell of a coordinate bounded to [lo, hi].
+fn cell_range(lo: f64, hi: f64) -> (f64, f64) {
+    (floor(lo), floor((hi - 1.0).max(lo)))
+}
+
+/// Which moves a pass of the descent tries.
+#[derive(Clone, Copy, PartialEq)]
+enum Pass {
+    /// One waypoint by (dx, dy) within the radius.
+    Near,
+    /// One waypoint to any cell centre (cell-constant problems).
+    Anywhere,
+}
+
+impl Descent {
+    fn prepare(&mut self, dim: usize, radius: usize, lower: &[f64], upper: &[f64]) {
+        if self.dim == dim
+            && self.radius == radius
+            && !self.moves.is_empty()
+            && self.lower == lower
+            && self.upper == upper
+        {
+            return;
+        }
+        self.lower = lower.to_vec();
+        self.upper = upper.to_vec();
+        self.dim = dim;
+        self.radius = radius;
+        self.moves.clear();
+        let r = radius as i64;
+        for j in (0..dim).step_by(2) {
+            for dx in -r..=r {
+                for dy in -r..=r {
+                    let lone = j + 1 >= dim;
+                    if (dx, dy) == (0, 0) || (lone && dy != 0) {
+                        continue;
+                    }
+                    self.moves.push((j, dx as f64, dy as f64));
+                }
+            }
+        }
+        self.jumps.clear();
+        if dim.is_multiple_of(2) {
+            for j in (0..dim).step_by(2) {
+                let (x0, x1) = cell_range(lower[j], upper[j]);
+                let (y0, y1) = cell_range(lower[j + 1], upper[j + 1]);
+                let (cols, rows) = ((x1 - x0) as usize + 1, (y1 - y0) as usize + 1);
+                for row in 0..rows {
+                    for col in 0..cols {
+                        let (x, y) = (x0 + col as f64 + 0.5, y0 + row as f64 + 0.5);
+                        self.jumps.push((j, x, y));
+                    }
+                }
+            }
+        }
+        self.trial = vec![0.0; dim];
+    }
+
+    /// Descent from `z` (cost `fz`), both updated in place: passes over the
+    /// moves of one waypoint within `radius` until one finds nothing; then,
+    /// with `anywhere` on a cell-constant problem, a pass that puts one
+    /// waypoint at any cell centre, and back to the near moves if that
+    /// improved (a variable neighbourhood descent). Each pass tries its
+    /// moves in a new random order (drawn as it goes) and ends at the first
+    /// improvement. Every improvement is offered to `best`. Returns whether
+    /// `z` moved.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run(
+        &mut self,
+        problem: &mut Counted<'_>,
+        (z, fz): (&mut [f64], &mut Cost),
+        radius: usize,
+        anywhere: bool,
+        ranking: Ranking,
+        rng: &mut ChaCha8Rng,
+        best: &mut Incumbent,
+    ) -> bool {
+        let dim = z.len();
+        // Unit steps are cells only where the cost is constant on cells.
+        if dim == 0 || radius == 0 || !problem.cell_constant() {
+            return false;
+        }
+        self.prepare(dim, radius, problem.lower(), problem.upper());
+        best.offer(z, *fz);
+        // Incremental probes need whole waypoints.
+        let fast = dim.is_multiple_of(2) && problem.load_moves(z).is_some();
+        let anywhere = anywhere && !self.jumps.is_empty();
+        let mut moved = false;
+        loop {
+            let here = tuple_key(z, &self.lower, &self.upper);
+            let known = |set: &HashSet<u64, BuildHasherDefault<KeyHasher>>| {
+                here.is_some_and(|k| set.contains(&k))
+            };
+            if known(&self.minima[usize::from(anywhere)]) {
+                return moved;
+            }
+            let mut improved = !known(&self.minima[0])
+                && self.pass(Pass::Near, problem, (z, fz), fast, ranking, rng);
+            if !improved && !problem.exhausted() {
+                self.remember(0, here);
+                if anywhere {
+                    improved = self.pass(Pass::Anywhere, problem, (z, fz), fast, ranking, rng);
+                    if !improved && !problem.exhausted() {
+                        self.remember(1, here);
+                    }
+                }
+            }
+            if !improved {
+                return moved;
+            }
+            moved = true;
+            best.offer(z, *fz);
+        }
+    }
+
+    fn remember(&mut self, kind: usize, key: Option<u64>) {
+        if let Some(k) = key {
+            self.minima[kind].insert(k);
+        }
+    }
+
+    /// One pass: the first improving move in a random order, applied.
+    fn pass(
+        &mut self,
+        kind: Pass,
+        problem: &mut Counted<'_>,
+        (z, fz): (&mut [f64], &mut Cost),
+        fast: bool,
+        ranking: Ranking,
+        rng: &mut ChaCha8Rng,
+    ) -> bool {
+        let dim = z.len();
+        let n = match kind {
+            Pass::Near => self.moves.len(),
+            Pass::Anywhere => self.jumps.len(),
+        };
+        if self.order.len() != n {
+            self.order = (0..n).collect();
+        }
+        for t in 0..n {
+            if problem.exhausted() {
+                return false;
+            }
+            let pick = rng.random_range(t..n);
+            self.order.swap(t, pick);
+            let k = self.order[t];
+            let (lo, hi) = (&self.lower, &self.upper);
+            let (j, x, y) = match kind {
+                Pass::Near => {
+                    let (j, dx, dy) = self.moves[k];
+                    let y = z.get(j + 1).map_or(0.0, |v| v + dy);
+                    (j, z[j] + dx, y)
+                }
+                Pass::Anywhere => {
+                    let (j, x, y) = self.jumps[k];
+                    if floor(x) == floor(z[j]) && floor(y) == floor(z[j + 1]) {
+                        continue;
+                    }
+                    (j, x, y)
+                }
+            };
+            if x < lo[j] || x > hi[j] {
+                continue;
+            }
+            if j + 1 < dim && (y < lo[j + 1] || y > hi[j + 1]) {
+                continue;
+            }
+            let set = |v: &mut [f64]| {
+                v[j] = x;
+                if j + 1 < dim {
+                    v[j + 1] = y;
+                }
+            };
+            let c = if fast {
+                problem.probe(j / 2, x, y)
+            } else {
+                self.trial.copy_from_slice(z);
+                set(&mut self.trial);
+                problem.cost(&self.trial)
+            };
+            if c.better(fz, ranking) {
+                set(z);
+                *fz = c;
+                if fast {
+                    problem.commit();
+                }
+                return true;
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+
+    use super::*;
+    use crate::map::Map;
+    use crate::objective::Evaluator;
+
+    fn random_point(rng: &mut ChaCha8Rng, ev: &Evaluator) -> Vec<f64> {
+        ev.lower()
+            .iter()
+            .zip(ev.upper())
+            .map(|(lo, hi)| lo + (hi - lo) * rng.random::<f64>())
+            .collect()
+    }
+
+    /// Every move of one waypoint within `radius` cells, or to any cell.
+    fn neighbours(z: &[f64], radius: i64, anywhere: bool) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        for j in (0..z.len()).step_by(2) {
+            for col in 0..10 {
+                for row in 0..10 {
+                    let (dx, dy) = (col - z[j].floor() as i64, row - z[j + 1].floor() as i64);
+                    let near = dx.abs().max(dy.abs()) <= radius;
+                    if (dx, dy) != (0, 0) && (near || anywhere) {
+                        let mut v = z.to_vec();
+                        v[j] = col as f64 + 0.5;
+                        v[j + 1] = row as f64 + 0.5;
+                        out.push(v);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn descent_ends_where_no_move_improves() {
+        for anywhere in [false, true] {
+            let map = Map::builtin("ztype").unwrap();
+            let mut ev = Evaluator::new(&map);
+            let mut check = Evaluator::new(&map);
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let mut descent = Descent::default();
+            for _ in 0..20 {
+                let mut z = random_point(&mut rng, &ev);
+                let start = check.cost(&z);
+                let mut fz = start;
+                let mut best = Incumbent::new(z.len(), Ranking::Guided);
+                let mut counted = Counted::new(&mut ev, usize::MAX);
+                descent.run(
+                    &mut counted,
+                    (&mut z, &mut fz),
+                    2,
+                    anywhere,
+                    Ranking::Guided,
+                    &mut rng,
+                    &mut best,
+                );
+                assert_eq!(fz, check.cost(&z), "the cost kept is the point's");
+                assert!(!start.better(&fz, Ranking::Guided), "never worse");
+                assert!(!fz.better(&best.cost, Ranking::Guided), "best offered");
+                for v in neighbours(&z, 2, anywhere) {
+                    let c = check.cost(&v);
+                    assert!(
+                        !c.better(&fz, Ranking::Guided),
+                        "{v:?} ({c:?}) improves on {z:?} ({fz:?}), anywhere {anywhere}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn descent_respects_the_evaluation_limit() {
+        let map = Map::builtin("initial").unwrap();
+        let mut ev = Evaluator::new(&map);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for limit in [0, 1, 9, 40] {
+            let mut z = random_point(&mut rng, &ev);
+            let mut fz = ev.cost(&z);
+            let mut best = Incumbent::new(z.len(), Ranking::Guided);
+            let mut counted = Counted::new(&mut ev, limit);
+            let mut descent = Descent::default();
+            descent.run(
+                &mut counted,
+                (&mut z, &mut fz),
+                3,
+                true,
+                Ranking::Guided,
+                &mut rng,
+                &mut best,
+            );
+            assert!(counted.evaluations() <= limit, "{limit}");
+        }
+    }
+
+    #[test]
+    fn tuple_keys_tell_cells_apart() {
+        let (lo, hi) = ([0.0, 0.0], [10.0, 10.0]);
+        let a = tuple_key(&[3.5, 0.5], &lo, &hi);
+        assert_eq!(a, tuple_key(&[3.9, 0.0], &lo, &hi));
+        assert_ne!(a, tuple_key(&[0.5, 3.5], &lo, &hi));
+        assert_eq!(tuple_key(&[10.0, 10.0], &lo, &hi), Some(99));
+        let wide = [1e6; 8];
+        assert_eq!(tuple_key(&[0.0; 8], &[0.0; 8], &wide), None);
+    }
+}
