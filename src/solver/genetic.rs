@@ -96,8 +96,9 @@ pub struct GaSettings {
     /// Each generation, this many new children drawn at random are
     /// improved by a local descent (one waypoint moved by up to
     /// `local_radius` cells at a time, first improvement) and written back
-    /// into their chromosomes: a memetic GA. 0 is the plain GA. An
-    /// extension, not in the paper.
+    /// into their chromosomes: a memetic GA. 0 is the plain GA. Only in
+    /// cell mode with the heading smoothness on maps up to 1024 cells
+    /// (where a probe is incremental). An extension, not in the paper.
     pub local_search: usize,
     /// Reach of the local descent, in cells (unit steps) per coordinate.
     pub local_radius: usize,

@@ -6,9 +6,11 @@
 //! waypoint (the coordinate pair 2j, 2j+1) moves by (dx, dy) cells with
 //! max(|dx|, |dy|) <= radius. The anywhere moves put one waypoint at any
 //! cell centre. A descent takes the first improving move of a random order
-//! until none improves, so it ends at a local minimum of its moves. Where
-//! the problem offers [`super::WaypointMoves`] each probe recomputes only
-//! the two segments at the moved waypoint.
+//! until none improves, so it ends at a local minimum of its moves. It runs
+//! only where the problem offers [`super::WaypointMoves`] (cell mode with
+//! the heading smoothness, maps up to 1024 cells), so that each probe
+//! recomputes just the two segments at the moved waypoint; elsewhere the
+//! solvers run without it.
 //!
 //! Why it is there: on the built-in maps the optima sit exactly at the
 //! safety margin, and most of their one-cell neighbours pay the safety or
@@ -36,6 +38,10 @@ pub(crate) fn descent_allowance(count: usize, dim: usize) -> usize {
     count.saturating_mul(dim).saturating_mul(DESCENT_ALLOWANCE)
 }
 
+/// Largest number of anywhere moves (waypoints x cells) a pass may try:
+/// 16 waypoints on a 32 x 32 map.
+const ANYWHERE_MAX_MOVES: usize = 16 * 1024;
+
 /// Reusable buffers of the descent.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Descent {
@@ -44,7 +50,6 @@ pub(crate) struct Descent {
     /// (first coordinate, x, y): a waypoint put at a cell centre.
     jumps: Vec<(usize, f64, f64)>,
     order: Vec<usize>,
-    trial: Vec<f64>,
     lower: Vec<f64>,
     upper: Vec<f64>,
     dim: usize,
@@ -144,7 +149,6 @@ impl Descent {
                 }
             }
         }
-        self.trial = vec![0.0; dim];
     }
 
     /// Descent from `z` (cost `fz`), both updated in place: passes over the
@@ -173,9 +177,15 @@ impl Descent {
         }
         self.prepare(dim, radius, problem.lower(), problem.upper());
         best.offer(z, *fz);
-        // Incremental probes need whole waypoints.
-        let fast = dim.is_multiple_of(2) && problem.load_moves(z).is_some();
-        let anywhere = anywhere && !self.jumps.is_empty();
+        // Incremental probes need whole waypoints. Without them (maps over
+        // 1024 cells, the turn smoothness) every probe is a full evaluation,
+        // up to microseconds on large maps: no descent there.
+        if !dim.is_multiple_of(2) || problem.load_moves(z).is_none() {
+            return false;
+        }
+        // Anywhere moves try every cell: only where the map is small enough
+        // for the pass to stay cheap.
+        let anywhere = anywhere && self.jumps.len() <= ANYWHERE_MAX_MOVES;
         let mut moved = false;
         loop {
             let here = tuple_key(z, &self.lower, &self.upper);
@@ -185,12 +195,12 @@ impl Descent {
             if known(&self.minima[usize::from(anywhere)]) {
                 return moved;
             }
-            let mut improved = !known(&self.minima[0])
-                && self.pass(Pass::Near, problem, (z, fz), fast, ranking, rng);
+            let mut improved =
+                !known(&self.minima[0]) && self.pass(Pass::Near, problem, (z, fz), ranking, rng);
             if !improved && !problem.exhausted() {
                 self.remember(0, here);
                 if anywhere {
-                    improved = self.pass(Pass::Anywhere, problem, (z, fz), fast, ranking, rng);
+                    improved = self.pass(Pass::Anywhere, problem, (z, fz), ranking, rng);
                     if !improved && !problem.exhausted() {
                         self.remember(1, here);
                     }
@@ -216,7 +226,6 @@ impl Descent {
         kind: Pass,
         problem: &mut Counted<'_>,
         (z, fz): (&mut [f64], &mut Cost),
-        fast: bool,
         ranking: Ranking,
         rng: &mut ChaCha8Rng,
     ) -> bool {
@@ -262,19 +271,11 @@ impl Descent {
                     v[j + 1] = y;
                 }
             };
-            let c = if fast {
-                problem.probe(j / 2, x, y)
-            } else {
-                self.trial.copy_from_slice(z);
-                set(&mut self.trial);
-                problem.cost(&self.trial)
-            };
+            let c = problem.probe(j / 2, x, y);
             if c.better(fz, ranking) {
                 set(z);
                 *fz = c;
-                if fast {
-                    problem.commit();
-                }
+                problem.commit();
                 return true;
             }
         }

@@ -89,8 +89,9 @@ pub struct PsSettings {
     pub restart_from: RestartFrom,
     /// After each local search, a variable neighbourhood descent from its
     /// end: one waypoint moved by up to this many cells, and when that
-    /// finds nothing one waypoint put at any cell (cell mode only; the GPS
-    /// "search step" on the cell mesh). 0 turns it off. An extension.
+    /// finds nothing one waypoint put at any cell: the GPS "search step" on
+    /// the cell mesh, so only in cell mode with the heading smoothness on
+    /// maps up to 1024 cells. 0 turns it off. An extension.
     pub polish_radius: usize,
     /// Coordinates redrawn per restart from the best point.
     pub perturb: usize,

@@ -50,7 +50,9 @@ pub struct PsoSettings {
     /// personal best in it (the best first) are improved further by a local
     /// descent (one waypoint moved by up to `local_radius` cells at a time,
     /// first improvement); the particle moves there and remembers it. 0 is
-    /// the plain PSO. An extension (a memetic PSO), not in the paper.
+    /// the plain PSO. Only in cell mode with the heading smoothness on maps
+    /// up to 1024 cells (where a probe is incremental). An extension (a
+    /// memetic PSO), not in the paper.
     pub local_search: usize,
     /// Reach of the local descent, in cells (unit steps) per coordinate.
     pub local_radius: usize,
