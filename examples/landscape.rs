@@ -1,8 +1,17 @@
 //! Landscape study on the built-in maps in cell mode: how often does a local
-//! descent from a random tuple of cells reach the exact optimum, for several
-//! neighbourhoods?
+//! descent from a uniformly random tuple of cells reach the exact optimum,
+//! for several neighbourhoods? (docs/solvers.md, "Why the plain solvers
+//! miss".)
 //!
 //! `cargo run --release --example landscape -- [DESCENTS]`
+//!
+//! Neighbourhoods: `R1`..`R3` move one waypoint by up to 1..3 cells in x and
+//! y; `+translate` also moves two consecutive waypoints by the same one-cell
+//! step; `+pairs` also moves two consecutive waypoints by any one-cell steps;
+//! `any 1 wp` re-chooses one waypoint over every cell (best improvement),
+//! `any 2 wps` two consecutive ones. Every descent takes the first improving
+//! move in a random order (`any`: the best), ranking feasible first, then by
+//! violation, then by objective (MODEL.md section 8).
 
 use evopath::experiment::exact_objective;
 use evopath::map::Map;
@@ -200,12 +209,21 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(300);
+    let success = |k: Key, opt: f64| k.violation == 0.0 && (k.objective - opt).abs() < 1e-6;
+    println!("map      neighbourhood  hits of the exact optimum  evaluations per descent");
     for name in ["initial", "modified", "ztype"] {
-        let map = Map::builtin(name).unwrap();
-        let opt = exact_objective(&map).unwrap();
+        let Some(map) = Map::builtin(name) else {
+            continue;
+        };
+        let Some(opt) = exact_objective(&map) else {
+            continue;
+        };
         let tab = Table::new(&map);
         let m = map.planner.waypoints;
         let n = map.cells();
+        let start = |rng: &mut ChaCha8Rng| -> Vec<usize> {
+            (0..m).map(|_| rng.random_range(0..n)).collect()
+        };
         for (label, r, p, tr) in [
             ("R1", 1, false, false),
             ("R2", 2, false, false),
@@ -214,37 +232,40 @@ fn main() {
             ("R1+pairs", 1, true, false),
             ("R2+pairs", 2, true, false),
         ] {
-            for block in [1, 2] {
-                let mut rng = ChaCha8Rng::seed_from_u64(7);
-                let (mut hits, mut evals) = (0, 0);
-                let d = if block == 1 { descents } else { descents / 10 };
-                for _ in 0..d {
-                    let mut t: Vec<usize> = (0..m).map(|_| rng.random_range(0..n)).collect();
-                    let (k, e) = block_descent(&tab, &mut t, block);
-                    evals += e;
-                    if k.violation == 0.0 && (k.objective - opt).abs() < 1e-6 {
-                        hits += 1;
-                    }
-                }
-                println!(
-                    "{name:8} block{block}         hits {hits:4}/{d}  evals/descent {:.0}",
-                    evals as f64 / d as f64
-                );
-            }
             let mv = moves(m, r, p, tr);
             let mut rng = ChaCha8Rng::seed_from_u64(7);
             let (mut hits, mut evals) = (0, 0);
             for _ in 0..descents {
-                let mut t: Vec<usize> = (0..m).map(|_| rng.random_range(0..n)).collect();
+                let mut t = start(&mut rng);
                 let (k, e) = descend(&tab, &mut t, &mv, &mut rng);
                 evals += e;
-                if k.violation == 0.0 && (k.objective - opt).abs() < 1e-6 {
-                    hits += 1;
-                }
+                hits += usize::from(success(k, opt));
             }
             println!(
-                "{name:8} {label:14} hits {hits:4}/{descents}  evals/descent {:.0}",
+                "{name:8} {label:14} {hits:4}/{descents}  {:.0}",
                 evals as f64 / descents as f64
+            );
+        }
+        // Exhaustive re-choice of one waypoint, or two consecutive ones,
+        // over every cell (the second is expensive: a tenth of the starts).
+        for block in [1, 2] {
+            let mut rng = ChaCha8Rng::seed_from_u64(7);
+            let (mut hits, mut evals) = (0, 0);
+            let d = if block == 1 {
+                descents
+            } else {
+                (descents / 10).max(1)
+            };
+            for _ in 0..d {
+                let mut t = start(&mut rng);
+                let (k, e) = block_descent(&tab, &mut t, block);
+                evals += e;
+                hits += usize::from(success(k, opt));
+            }
+            println!(
+                "{name:8} any {block} wp{}       {hits:4}/{d}  {:.0}",
+                if block == 1 { " " } else { "s" },
+                evals as f64 / d as f64
             );
         }
     }
