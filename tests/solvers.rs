@@ -414,3 +414,28 @@ fn continuous_mode_returns_a_feasible_path() {
         assert!(run.breakdown.cells.is_none());
     }
 }
+
+#[test]
+fn plain_settings_run_without_local_search() {
+    // The plain algorithms evaluate only their own candidates: at most the
+    // population (swarm) per generation (iteration), and pattern search
+    // only its polls; the defaults spend most evaluations in descents.
+    for name in ["initial", "ztype"] {
+        let mut m = map(name);
+        m.planner.ps = PsSettings::plain();
+        m.planner.ga = GaSettings::plain();
+        m.planner.pso = PsoSettings::plain();
+        let ga = solver::plan(&m, Algorithm::Ga, &opts(3), &mut NoObserver);
+        assert!(ga.evaluations <= m.planner.ga.population * (ga.iterations + 1));
+        let pso = solver::plan(&m, Algorithm::Pso, &opts(3), &mut NoObserver);
+        assert!(pso.evaluations <= m.planner.pso.swarm * (pso.iterations + 1));
+        let ps = solver::plan(&m, Algorithm::Ps, &opts(3), &mut NoObserver);
+        let dirs = 2 * 2 * m.planner.waypoints;
+        assert!(ps.evaluations <= 1 + dirs * ps.iterations, "{name}: ps");
+        let default = solver::plan(&map(name), Algorithm::Pso, &opts(3), &mut NoObserver);
+        assert!(
+            default.evaluations > PsoSettings::default().swarm * (default.iterations + 1),
+            "{name}: the default PSO descends"
+        );
+    }
+}

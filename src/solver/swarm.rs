@@ -46,7 +46,7 @@ pub struct PsoSettings {
     /// others uniformly at random; 0 scatters all at random. An extension,
     /// not in the paper (like the pattern search's restarts from the best).
     pub restart_perturb: usize,
-    /// Each iteration, this many of the particles that improved their
+    /// Each iteration, this many of the particles that are at their
     /// personal best in it (the best first) are improved further by a local
     /// descent (one waypoint moved by up to `local_radius` cells at a time,
     /// first improvement); the particle moves there and remembers it. 0 is
@@ -212,8 +212,8 @@ impl Swarm {
 
 impl Swarm {
     /// The memetic step: local descents from the positions of the
-    /// `local_search` best particles among those that improved their
-    /// personal best this iteration; a particle moves to where its descent
+    /// `local_search` best particles among those that are at their personal
+    /// best this iteration (they improved it, or came back to its cells); a particle moves to where its descent
     /// ends and remembers it. Then, if the global best improved, a descent
     /// from it that may also put one waypoint at any cell (`polish`). True
     /// if it found a new global best.
