@@ -243,7 +243,7 @@ fn solvers_on_the_ztype_environment() {
 }
 
 const FLOOR_PS: [usize; 3] = [30, 29, 8];
-const FLOOR_GA: [usize; 3] = [30, 30, 27];
+const FLOOR_GA: [usize; 3] = [30, 30, 28];
 const FLOOR_PSO: [usize; 3] = [30, 30, 29];
 
 fn without_time(mut r: Run) -> Run {

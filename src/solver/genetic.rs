@@ -112,7 +112,7 @@ impl Default for GaSettings {
         GaSettings {
             population: 50,
             generations: 200,
-            stall: 10,
+            stall: 12,
             encoding: Encoding::Binary,
             bits: 8,
             selection: Selection::StochasticUniform,
