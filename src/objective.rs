@@ -289,6 +289,20 @@ impl Evaluator {
         }
     }
 
+    /// True if this evaluator is what `Evaluator::new(map)` would make:
+    /// the same grid, obstacles, start, target, weights, mode and waypoint
+    /// count (its caches aside).
+    pub fn made_for(&self, map: &Map) -> bool {
+        self.width == map.width()
+            && self.height == map.height()
+            && self.waypoints == map.planner.waypoints
+            && self.mode == map.planner.mode
+            && self.weights == map.objective
+            && self.start == map.center(map.start)
+            && self.target == map.center(map.target)
+            && (0..self.obstacle.len()).all(|i| self.obstacle[i] == map.is_obstacle(map.cell_at(i)))
+    }
+
     fn geometry_key(&self) -> GeometryKey {
         GeometryKey {
             width: self.width,

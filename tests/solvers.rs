@@ -439,3 +439,31 @@ fn plain_settings_run_without_local_search() {
         );
     }
 }
+
+#[test]
+fn a_kept_evaluator_of_another_map_is_replaced() {
+    // plan_with must plan on the map it is given, whatever evaluator it is
+    // handed: an evaluator of the initial map on the modified map gives the
+    // modified map's run.
+    let (initial, modified) = (map("initial"), map("modified"));
+    for a in Algorithm::ALL {
+        let mut ev = evopath::objective::Evaluator::new(&initial);
+        assert!(ev.made_for(&initial) && !ev.made_for(&modified));
+        let kept = without_time(solver::plan_with(
+            &mut ev,
+            &modified,
+            a,
+            &opts(4),
+            &mut NoObserver,
+        ));
+        let fresh = without_time(solver::plan(&modified, a, &opts(4), &mut NoObserver));
+        assert_eq!(kept, fresh, "{a}");
+        assert!(ev.made_for(&modified));
+    }
+    let mut other = map("initial");
+    other.planner.waypoints = 2;
+    assert!(!evopath::objective::Evaluator::new(&initial).made_for(&other));
+    other = map("initial");
+    other.objective.gamma = 5.0;
+    assert!(!evopath::objective::Evaluator::new(&initial).made_for(&other));
+}

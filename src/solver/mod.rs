@@ -267,7 +267,9 @@ pub fn plan(
 /// [`plan`] with an evaluator made by `Evaluator::new(map)` and kept between
 /// runs: in cell mode it caches the geometry of every segment between cell
 /// centres it has seen, so later runs on the same map skip that work (the
-/// results are the same as with a fresh evaluator).
+/// results are the same as with a fresh evaluator). An evaluator made for
+/// another map (or other weights, mode or waypoint count) is replaced by a
+/// new one for `map` first.
 pub fn plan_with(
     ev: &mut Evaluator,
     map: &Map,
@@ -275,6 +277,9 @@ pub fn plan_with(
     options: &PlanOptions,
     observer: &mut dyn Observer,
 ) -> Run {
+    if !ev.made_for(map) {
+        *ev = Evaluator::new(map);
+    }
     let dim = ev.dim();
     let ranking = map.planner.ranking;
     let warm = options
