@@ -742,6 +742,10 @@ impl crate::solver::WaypointMoves for Evaluator {
         self.move_cost(Some((waypoint, new, &into, &out)))
     }
 
+    fn blocked(&self, x: f64, y: f64) -> bool {
+        self.obstacle[self.cell_index(x, y)]
+    }
+
     fn commit(&mut self) {
         if let Some((j, new, into, out)) = self.moves.probed.take() {
             self.moves.cells[j] = new;

@@ -166,6 +166,12 @@ impl Counted<'_> {
         }
     }
 
+    /// True if a waypoint at (x, y) is inside an obstacle (not an
+    /// evaluation).
+    pub fn blocked(&mut self, x: f64, y: f64) -> bool {
+        self.inner.waypoint_moves().is_some_and(|m| m.blocked(x, y))
+    }
+
     /// Makes the last probe the current point.
     pub fn commit(&mut self) {
         if let Some(m) = self.inner.waypoint_moves() {

@@ -237,6 +237,7 @@ impl Descent {
         if self.order.len() != n {
             self.order = (0..n).collect();
         }
+        let skip_blocked = ranking == Ranking::Guided && fz.feasible();
         for t in 0..n {
             if problem.exhausted() {
                 return false;
@@ -271,6 +272,11 @@ impl Descent {
                     v[j + 1] = y;
                 }
             };
+            // With feasibility first, a feasible point is never improved by
+            // a waypoint inside an obstacle: no need to evaluate it.
+            if skip_blocked && problem.blocked(x, y) {
+                continue;
+            }
             let c = problem.probe(j / 2, x, y);
             if c.better(fz, ranking) {
                 set(z);

@@ -69,6 +69,9 @@ pub trait WaypointMoves {
     fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost;
     /// Makes the last probed point the current one.
     fn commit(&mut self);
+    /// True if a waypoint at (x, y) is inside an obstacle, so that any path
+    /// through it is infeasible.
+    fn blocked(&self, x: f64, y: f64) -> bool;
 }
 
 /// The paper's three methods.
