@@ -728,8 +728,11 @@ impl crate::solver::WaypointMoves for Evaluator {
         self.move_cost(None)
     }
 
-    fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost {
+    fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost> {
         let new = self.cell_index(x, y);
+        if free_only && self.obstacle[new] {
+            return None;
+        }
         let st = &self.moves;
         let before = match waypoint {
             0 => st.ends.0,
@@ -739,11 +742,18 @@ impl crate::solver::WaypointMoves for Evaluator {
         let into = self.cell_segment(before, new);
         let out = self.cell_segment(new, after);
         self.moves.probed = Some((waypoint, new, into, out));
-        self.move_cost(Some((waypoint, new, &into, &out)))
+        Some(self.move_cost(Some((waypoint, new, &into, &out))))
     }
 
-    fn blocked(&self, x: f64, y: f64) -> bool {
-        self.obstacle[self.cell_index(x, y)]
+    fn key(&self) -> Option<u64> {
+        let cells = (self.width * self.height) as u64;
+        let mut key: u64 = 0;
+        for &c in &self.moves.cells {
+            key = key.checked_mul(cells)?.checked_add(c as u64)?;
+        }
+        // Distinct tuples may share a key only if it overflowed (refused
+        // above) or if the tuple is shorter: the waypoint count is fixed.
+        Some(key)
     }
 
     fn commit(&mut self) {

@@ -293,17 +293,30 @@ proptest! {
         let mut current = z.clone();
         let loaded = ev.waypoint_moves().expect("cell mode offers moves").load(&z);
         prop_assert_eq!(loaded, full.cost(&z));
+        let key = |ev: &mut Evaluator| ev.waypoint_moves().unwrap().key();
+        let start_key = key(&mut ev);
         for (j, x, y, commit) in moves {
-            let probed = ev.waypoint_moves().unwrap().probe(j, x, y);
+            let probed = ev.waypoint_moves().unwrap().probe(j, x, y, false);
             let mut moved = current.clone();
             moved[2 * j] = x;
             moved[2 * j + 1] = y;
-            prop_assert_eq!(probed, full.cost(&moved), "move {} to ({}, {})", j, x, y);
+            prop_assert_eq!(probed, Some(full.cost(&moved)), "move {} to ({}, {})", j, x, y);
+            let (col, row) = ((x as usize).min(map.width() - 1), (y as usize).min(map.height() - 1));
+            let inside = map.is_obstacle(Cell::new(col, row));
+            let free = ev.waypoint_moves().unwrap().probe(j, x, y, true);
+            prop_assert_eq!(free.is_none(), inside);
             if commit {
                 ev.waypoint_moves().unwrap().commit();
                 current = moved;
             }
         }
+        // The key names the cells of the current point.
+        let mut fresh = Evaluator::new(&map);
+        fresh.waypoint_moves().unwrap().load(&current);
+        prop_assert_eq!(key(&mut ev), key(&mut fresh));
+        let mut first = Evaluator::new(&map);
+        first.waypoint_moves().unwrap().load(&z);
+        prop_assert_eq!(key(&mut first), start_key);
     }
 }
 

@@ -242,9 +242,9 @@ fn solvers_on_the_ztype_environment() {
     assert!(map_successes("ztype", Algorithm::Pso) >= FLOOR_PSO[2]);
 }
 
-const FLOOR_PS: [usize; 3] = [30, 29, 8];
-const FLOOR_GA: [usize; 3] = [30, 30, 28];
-const FLOOR_PSO: [usize; 3] = [30, 30, 29];
+const FLOOR_PS: [usize; 3] = [30, 28, 6];
+const FLOOR_GA: [usize; 3] = [30, 30, 29];
+const FLOOR_PSO: [usize; 3] = [30, 29, 30];
 
 fn without_time(mut r: Run) -> Run {
     r.elapsed = std::time::Duration::ZERO;

@@ -151,25 +151,24 @@ impl Counted<'_> {
         self.inner.waypoint_moves().map(|m| m.load(z))
     }
 
-    /// The cost of the current point with `waypoint` at (x, y).
-    pub fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost {
+    /// The cost of the current point with `waypoint` at (x, y); with
+    /// `free_only`, None (not counted) when (x, y) is inside an obstacle.
+    pub fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost> {
         if self.evaluations >= self.limit {
             self.exhausted = true;
-            return REFUSED;
+            return Some(REFUSED);
         }
-        match self.inner.waypoint_moves() {
-            Some(m) => {
-                self.evaluations += 1;
-                m.probe(waypoint, x, y)
-            }
-            None => REFUSED,
-        }
+        let c = self
+            .inner
+            .waypoint_moves()?
+            .probe(waypoint, x, y, free_only)?;
+        self.evaluations += 1;
+        Some(c)
     }
 
-    /// True if a waypoint at (x, y) is inside an obstacle (not an
-    /// evaluation).
-    pub fn blocked(&mut self, x: f64, y: f64) -> bool {
-        self.inner.waypoint_moves().is_some_and(|m| m.blocked(x, y))
+    /// The packed cells of the current point of the moves.
+    pub fn moves_key(&mut self) -> Option<u64> {
+        self.inner.waypoint_moves()?.key()
     }
 
     /// Makes the last probe the current point.

@@ -79,24 +79,32 @@ impl Hasher for KeyHasher {
     }
 }
 
-/// The cell tuple of `z` packed in mixed radix (cell-constant problems), if
-/// it fits in 64 bits.
-fn tuple_key(z: &[f64], lower: &[f64], upper: &[f64]) -> Option<u64> {
-    let (mut key, mut tuples): (u64, u64) = (0, 1);
-    for ((x, lo), hi) in z.iter().zip(lower).zip(upper) {
-        let (first, last) = cell_range(*lo, *hi);
-        let cells = (last - first + 1.0) as u64;
-        tuples = tuples.checked_mul(cells)?;
-        let v = if x.is_nan() { first } else { floor(*x) };
-        let cell = (v.clamp(first, last) - first) as u64;
-        key = key * cells + cell;
-    }
-    Some(key)
-}
-
 /// The first and last unit cell of a coordinate bounded to [lo, hi].
 fn cell_range(lo: f64, hi: f64) -> (f64, f64) {
     (floor(lo), floor((hi - 1.0).max(lo)))
+}
+
+/// Random indices for the poll order, two from each 64-bit draw of the
+/// generator: `below(n)` is the high half of a 32 x 32-bit product (Lemire's
+/// method without the rejection step, so each index is off uniform by less
+/// than n / 2^32; the order only needs to be shuffled, not exact).
+#[derive(Default)]
+struct Picks {
+    spare: Option<u32>,
+}
+
+impl Picks {
+    fn below(&mut self, n: usize, rng: &mut ChaCha8Rng) -> usize {
+        let r = match self.spare.take() {
+            Some(r) => r,
+            None => {
+                let v: u64 = rng.random();
+                self.spare = Some((v >> 32) as u32);
+                v as u32
+            }
+        };
+        ((u64::from(r) * n as u64) >> 32) as usize
+    }
 }
 
 /// Which moves a pass of the descent tries.
@@ -188,7 +196,7 @@ impl Descent {
         let anywhere = anywhere && self.jumps.len() <= ANYWHERE_MAX_MOVES;
         let mut moved = false;
         loop {
-            let here = tuple_key(z, &self.lower, &self.upper);
+            let here = problem.moves_key();
             let known = |set: &HashSet<u64, BuildHasherDefault<KeyHasher>>| {
                 here.is_some_and(|k| set.contains(&k))
             };
@@ -238,11 +246,12 @@ impl Descent {
             self.order = (0..n).collect();
         }
         let skip_blocked = ranking == Ranking::Guided && fz.feasible();
+        let mut picks = Picks::default();
         for t in 0..n {
             if problem.exhausted() {
                 return false;
             }
-            let pick = rng.random_range(t..n);
+            let pick = t + picks.below(n - t, rng);
             self.order.swap(t, pick);
             let k = self.order[t];
             let (lo, hi) = (&self.lower, &self.upper);
@@ -274,10 +283,9 @@ impl Descent {
             };
             // With feasibility first, a feasible point is never improved by
             // a waypoint inside an obstacle: no need to evaluate it.
-            if skip_blocked && problem.blocked(x, y) {
+            let Some(c) = problem.probe(j / 2, x, y, skip_blocked) else {
                 continue;
-            }
-            let c = problem.probe(j / 2, x, y);
+            };
             if c.better(fz, ranking) {
                 set(z);
                 *fz = c;
@@ -384,16 +392,5 @@ mod tests {
             );
             assert!(counted.evaluations() <= limit, "{limit}");
         }
-    }
-
-    #[test]
-    fn tuple_keys_tell_cells_apart() {
-        let (lo, hi) = ([0.0, 0.0], [10.0, 10.0]);
-        let a = tuple_key(&[3.5, 0.5], &lo, &hi);
-        assert_eq!(a, tuple_key(&[3.9, 0.0], &lo, &hi));
-        assert_ne!(a, tuple_key(&[0.5, 3.5], &lo, &hi));
-        assert_eq!(tuple_key(&[10.0, 10.0], &lo, &hi), Some(99));
-        let wide = [1e6; 8];
-        assert_eq!(tuple_key(&[0.0; 8], &[0.0; 8], &wide), None);
     }
 }

@@ -65,13 +65,15 @@ pub trait Problem {
 pub trait WaypointMoves {
     /// Makes `z` the current point and returns its cost.
     fn load(&mut self, z: &[f64]) -> Cost;
-    /// The cost of the current point with waypoint `waypoint` at (x, y).
-    fn probe(&mut self, waypoint: usize, x: f64, y: f64) -> Cost;
+    /// The cost of the current point with waypoint `waypoint` at (x, y);
+    /// with `free_only`, None (nothing evaluated) when (x, y) is inside an
+    /// obstacle, where every path is infeasible.
+    fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost>;
     /// Makes the last probed point the current one.
     fn commit(&mut self);
-    /// True if a waypoint at (x, y) is inside an obstacle, so that any path
-    /// through it is infeasible.
-    fn blocked(&self, x: f64, y: f64) -> bool;
+    /// The current point's tuple of cells packed into one number, if it
+    /// fits in 64 bits: equal keys, equal cells.
+    fn key(&self) -> Option<u64>;
 }
 
 /// The paper's three methods.

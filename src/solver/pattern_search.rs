@@ -104,7 +104,7 @@ pub struct PsSettings {
 impl Default for PsSettings {
     fn default() -> Self {
         PsSettings {
-            restarts: 35,
+            restarts: 40,
             complete_poll: false,
             diagonals: true,
             poll_radius: 1,
