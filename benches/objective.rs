@@ -56,7 +56,7 @@ fn objective(c: &mut Criterion) {
                     i = (i + 1) % zs.len();
                     let z = &zs[i];
                     let j = i % m;
-                    black_box(moves.probe(j, z[2 * j], z[2 * j + 1]))
+                    black_box(moves.probe(j, z[2 * j], z[2 * j + 1], false))
                 })
             });
         }
