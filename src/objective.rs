@@ -729,8 +729,13 @@ impl crate::solver::WaypointMoves for Evaluator {
     }
 
     fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost> {
+        debug_assert!(
+            waypoint < self.moves.cells.len(),
+            "probe of waypoint {waypoint} before load or beyond m"
+        );
         let new = self.cell_index(x, y);
         if free_only && self.obstacle[new] {
+            self.moves.probed = None;
             return None;
         }
         let st = &self.moves;

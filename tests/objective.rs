@@ -296,15 +296,18 @@ proptest! {
         let key = |ev: &mut Evaluator| ev.waypoint_moves().unwrap().key();
         let start_key = key(&mut ev);
         for (j, x, y, commit) in moves {
+            let (col, row) = ((x as usize).min(map.width() - 1), (y as usize).min(map.height() - 1));
+            let inside = map.is_obstacle(Cell::new(col, row));
+            let free = ev.waypoint_moves().unwrap().probe(j, x, y, true);
+            prop_assert_eq!(free.is_none(), inside);
             let probed = ev.waypoint_moves().unwrap().probe(j, x, y, false);
             let mut moved = current.clone();
             moved[2 * j] = x;
             moved[2 * j + 1] = y;
             prop_assert_eq!(probed, Some(full.cost(&moved)), "move {} to ({}, {})", j, x, y);
-            let (col, row) = ((x as usize).min(map.width() - 1), (y as usize).min(map.height() - 1));
-            let inside = map.is_obstacle(Cell::new(col, row));
-            let free = ev.waypoint_moves().unwrap().probe(j, x, y, true);
-            prop_assert_eq!(free.is_none(), inside);
+            if let Some(c) = free {
+                prop_assert_eq!(Some(c), probed);
+            }
             if commit {
                 ev.waypoint_moves().unwrap().commit();
                 current = moved;
@@ -317,6 +320,21 @@ proptest! {
         let mut first = Evaluator::new(&map);
         first.waypoint_moves().unwrap().load(&z);
         prop_assert_eq!(key(&mut first), start_key);
+    }
+}
+
+#[test]
+fn moves_are_offered_up_to_1024_cells() {
+    use evopath::solver::Problem;
+    for (w, h, offered) in [(32, 32, true), (33, 32, false), (2, 2, true)] {
+        let mut map = Map::new(w, h).unwrap();
+        map.start = Cell::new(0, 0);
+        map.target = Cell::new(w - 1, h - 1);
+        assert_eq!(
+            Evaluator::new(&map).waypoint_moves().is_some(),
+            offered,
+            "{w} x {h}"
+        );
     }
 }
 

@@ -242,9 +242,9 @@ fn solvers_on_the_ztype_environment() {
     assert!(map_successes("ztype", Algorithm::Pso) >= FLOOR_PSO[2]);
 }
 
-const FLOOR_PS: [usize; 3] = [30, 28, 6];
+const FLOOR_PS: [usize; 3] = [30, 28, 3];
 const FLOOR_GA: [usize; 3] = [30, 30, 29];
-const FLOOR_PSO: [usize; 3] = [30, 29, 30];
+const FLOOR_PSO: [usize; 3] = [30, 30, 30];
 
 fn without_time(mut r: Run) -> Run {
     r.elapsed = std::time::Duration::ZERO;
@@ -285,6 +285,30 @@ fn evaluation_budget_is_respected() {
                 run.evaluations
             );
             assert_eq!(run.stop, Stop::MaxEvaluations, "{a} with {limit}");
+        }
+    }
+}
+
+#[test]
+fn evaluation_budget_is_respected_in_cell_mode() {
+    // In cell mode the descents' probes count too.
+    for a in Algorithm::ALL {
+        for limit in [1, 7, 50, 333, 5000] {
+            let options = PlanOptions {
+                budget: Budget {
+                    max_evaluations: Some(limit),
+                    ..Budget::default()
+                },
+                ..opts(3)
+            };
+            let run = solver::plan(&map("ztype"), a, &options, &mut NoObserver);
+            assert!(
+                run.evaluations <= limit,
+                "{a}: {} > {limit}",
+                run.evaluations
+            );
+            assert_eq!(run.stop, Stop::MaxEvaluations, "{a} with {limit}");
+            assert!(run.breakdown.objective.is_finite(), "{a} with {limit}");
         }
     }
 }

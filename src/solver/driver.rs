@@ -166,6 +166,12 @@ impl Counted<'_> {
         Some(c)
     }
 
+    /// Whether the inner problem offers single-waypoint moves (where the
+    /// local descents run).
+    pub fn has_moves(&mut self) -> bool {
+        self.inner.waypoint_moves().is_some()
+    }
+
     /// The packed cells of the current point of the moves.
     pub fn moves_key(&mut self) -> Option<u64> {
         self.inner.waypoint_moves()?.key()

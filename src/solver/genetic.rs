@@ -6,7 +6,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Incumbent, Solver, clamp_into};
+use super::driver::{Counted, Incumbent, Solver, clamp_into, floor};
 use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding};
 use super::{Candidates, Problem, Stop};
@@ -164,7 +164,7 @@ impl GaSettings {
         check_count("restarts", self.restarts, 0, 1_000_000)?;
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
         check_count("local_search", self.local_search, 0, self.population)?;
-        check_count("local_radius", self.local_radius, 1, 1_000)?;
+        check_count("local_radius", self.local_radius, 1, 10)?;
         Ok(())
     }
 
@@ -290,7 +290,7 @@ impl Genetic {
     ) -> bool {
         let p = self.genes.len();
         let count = self.settings.local_search.min(p - elites);
-        if count == 0 {
+        if count == 0 || !problem.has_moves() {
             return false;
         }
         let ranking = self.ranking;
@@ -315,14 +315,21 @@ impl Genetic {
                 &mut self.best,
             );
             if moved && self.settings.encoding != Encoding::Real {
-                // Back into the chromosome; its decoded point may differ a
-                // little from the descent's, so it is evaluated again (in
-                // cell mode the same cells, answered from memory).
+                // Back into the chromosome: the nearest lattice point to the
+                // descended cell centres. With enough bits per coordinate it
+                // lies in the same cells, whose cost is known; otherwise
+                // (a coarse lattice) it is evaluated.
                 let z = self.decoded[i].clone();
                 self.coding
                     .encode(&z, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
-                self.costs[i] = problem.cost(&self.decoded[i]);
-                self.best.offer(&self.decoded[i], self.costs[i]);
+                let same_cells = z
+                    .iter()
+                    .zip(&self.decoded[i])
+                    .all(|(a, b)| floor(*a) == floor(*b));
+                if !same_cells {
+                    self.costs[i] = problem.cost(&self.decoded[i]);
+                    self.best.offer(&self.decoded[i], self.costs[i]);
+                }
             }
         }
         if self.settings.polish && self.best.cost.better(&before, ranking) {

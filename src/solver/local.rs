@@ -24,7 +24,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::Problem;
-use super::driver::{Counted, Incumbent, floor};
+use super::driver::{Counted, Incumbent, floor, snap_to_cells};
 use crate::objective::{Cost, Ranking};
 
 /// Evaluations per variable that a solver's default evaluation limit allows
@@ -50,6 +50,11 @@ pub(crate) struct Descent {
     /// (first coordinate, x, y): a waypoint put at a cell centre.
     jumps: Vec<(usize, f64, f64)>,
     order: Vec<usize>,
+    jump_order: Vec<usize>,
+    /// `jumps` was made for the current box.
+    jumps_ready: bool,
+    /// The cell centres the descent works on.
+    here: Vec<f64>,
     lower: Vec<f64>,
     upper: Vec<f64>,
     dim: usize,
@@ -117,34 +122,44 @@ enum Pass {
 }
 
 impl Descent {
-    fn prepare(&mut self, dim: usize, radius: usize, lower: &[f64], upper: &[f64]) {
-        if self.dim == dim
-            && self.radius == radius
-            && !self.moves.is_empty()
-            && self.lower == lower
-            && self.upper == upper
-        {
-            return;
-        }
-        self.lower = lower.to_vec();
-        self.upper = upper.to_vec();
-        self.dim = dim;
-        self.radius = radius;
-        self.moves.clear();
-        let r = radius as i64;
-        for j in (0..dim).step_by(2) {
-            for dx in -r..=r {
-                for dy in -r..=r {
-                    let lone = j + 1 >= dim;
-                    if (dx, dy) == (0, 0) || (lone && dy != 0) {
-                        continue;
+    /// The move lists for `dim` variables in the box; `jumps` (the anywhere
+    /// moves) only when `anywhere` and there are at most
+    /// [`ANYWHERE_MAX_MOVES`] of them. The memory of minima belongs to one
+    /// neighbourhood and one box, so it starts empty when they change.
+    fn prepare(&mut self, dim: usize, radius: usize, anywhere: bool, lower: &[f64], upper: &[f64]) {
+        if self.dim != dim || self.radius != radius || self.lower != lower || self.upper != upper {
+            self.dim = dim;
+            self.radius = radius;
+            self.lower = lower.to_vec();
+            self.upper = upper.to_vec();
+            self.minima.iter_mut().for_each(HashSet::clear);
+            self.jumps_ready = false;
+            self.moves.clear();
+            let r = radius as i64;
+            for j in (0..dim).step_by(2) {
+                for dx in -r..=r {
+                    for dy in -r..=r {
+                        if (dx, dy) != (0, 0) {
+                            self.moves.push((j, dx as f64, dy as f64));
+                        }
                     }
-                    self.moves.push((j, dx as f64, dy as f64));
                 }
             }
         }
-        self.jumps.clear();
-        if dim.is_multiple_of(2) {
+        if anywhere && !self.jumps_ready {
+            self.jumps_ready = true;
+            self.jumps.clear();
+            let count: f64 = (0..dim)
+                .step_by(2)
+                .map(|j| {
+                    let (x0, x1) = cell_range(lower[j], upper[j]);
+                    let (y0, y1) = cell_range(lower[j + 1], upper[j + 1]);
+                    (x1 - x0 + 1.0) * (y1 - y0 + 1.0)
+                })
+                .sum();
+            if count > ANYWHERE_MAX_MOVES as f64 {
+                return;
+            }
             for j in (0..dim).step_by(2) {
                 let (x0, x1) = cell_range(lower[j], upper[j]);
                 let (y0, y1) = cell_range(lower[j + 1], upper[j + 1]);
@@ -179,21 +194,47 @@ impl Descent {
         best: &mut Incumbent,
     ) -> bool {
         let dim = z.len();
-        // Unit steps are cells only where the cost is constant on cells.
-        if dim == 0 || radius == 0 || !problem.cell_constant() {
+        // Unit steps are cells only where the cost is constant on cells, and
+        // incremental probes need whole waypoints. Without them (maps over
+        // 1024 cells, the turn smoothness) every probe would be a full
+        // evaluation, up to microseconds on large maps: no descent there.
+        if dim == 0 || radius == 0 || !dim.is_multiple_of(2) || !problem.cell_constant() {
             return false;
         }
-        self.prepare(dim, radius, problem.lower(), problem.upper());
         best.offer(z, *fz);
-        // Incremental probes need whole waypoints. Without them (maps over
-        // 1024 cells, the turn smoothness) every probe is a full evaluation,
-        // up to microseconds on large maps: no descent there.
-        if !dim.is_multiple_of(2) || problem.load_moves(z).is_none() {
+        // The descent works on the cell centres of `z` (the same cost), so
+        // that a move of k cells is k cells from any point of a cell, also
+        // from a coordinate on the upper bound.
+        let mut here = std::mem::take(&mut self.here);
+        here.clear();
+        here.extend_from_slice(z);
+        snap_to_cells(&mut here, problem.lower(), problem.upper());
+        if problem.load_moves(&here).is_none() {
+            self.here = here;
             return false;
         }
+        self.prepare(dim, radius, anywhere, problem.lower(), problem.upper());
         // Anywhere moves try every cell: only where the map is small enough
-        // for the pass to stay cheap.
-        let anywhere = anywhere && self.jumps.len() <= ANYWHERE_MAX_MOVES;
+        // for the pass to stay cheap (else `prepare` made none).
+        let anywhere = anywhere && !self.jumps.is_empty();
+        let moved = self.descend(problem, (&mut here, fz), anywhere, ranking, rng, best);
+        if moved {
+            z.copy_from_slice(&here);
+        }
+        self.here = here;
+        moved
+    }
+
+    /// The passes of [`Descent::run`] from the loaded point `z`.
+    fn descend(
+        &mut self,
+        problem: &mut Counted<'_>,
+        (z, fz): (&mut [f64], &mut Cost),
+        anywhere: bool,
+        ranking: Ranking,
+        rng: &mut ChaCha8Rng,
+        best: &mut Incumbent,
+    ) -> bool {
         let mut moved = false;
         loop {
             let here = problem.moves_key();
@@ -238,12 +279,12 @@ impl Descent {
         rng: &mut ChaCha8Rng,
     ) -> bool {
         let dim = z.len();
-        let n = match kind {
-            Pass::Near => self.moves.len(),
-            Pass::Anywhere => self.jumps.len(),
+        let (n, order) = match kind {
+            Pass::Near => (self.moves.len(), &mut self.order),
+            Pass::Anywhere => (self.jumps.len(), &mut self.jump_order),
         };
-        if self.order.len() != n {
-            self.order = (0..n).collect();
+        if order.len() != n {
+            *order = (0..n).collect();
         }
         let skip_blocked = ranking == Ranking::Guided && fz.feasible();
         let mut picks = Picks::default();
@@ -252,8 +293,12 @@ impl Descent {
                 return false;
             }
             let pick = t + picks.below(n - t, rng);
-            self.order.swap(t, pick);
-            let k = self.order[t];
+            let order = match kind {
+                Pass::Near => &mut self.order,
+                Pass::Anywhere => &mut self.jump_order,
+            };
+            order.swap(t, pick);
+            let k = order[t];
             let (lo, hi) = (&self.lower, &self.upper);
             let (j, x, y) = match kind {
                 Pass::Near => {
@@ -367,6 +412,36 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn descent_from_the_upper_bound_reaches_every_near_cell() {
+        // A coordinate on the upper bound (a GA gene of all ones, a clamped
+        // particle) lies in the last cell; moves of k cells from it are k
+        // cells away, and the end is a local minimum of the same moves.
+        let map = Map::builtin("initial").unwrap();
+        let mut ev = Evaluator::new(&map);
+        let mut check = Evaluator::new(&map);
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut z = ev.upper().to_vec();
+        let mut fz = check.cost(&z);
+        let mut best = Incumbent::new(z.len(), Ranking::Guided);
+        let mut counted = Counted::new(&mut ev, usize::MAX);
+        let mut descent = Descent::default();
+        let moved = descent.run(
+            &mut counted,
+            (&mut z, &mut fz),
+            2,
+            false,
+            Ranking::Guided,
+            &mut rng,
+            &mut best,
+        );
+        assert!(moved);
+        assert_eq!(fz, check.cost(&z));
+        for v in neighbours(&z, 2, false) {
+            assert!(!check.cost(&v).better(&fz, Ranking::Guided), "{v:?}");
         }
     }
 

@@ -65,9 +65,10 @@ pub trait Problem {
 pub trait WaypointMoves {
     /// Makes `z` the current point and returns its cost.
     fn load(&mut self, z: &[f64]) -> Cost;
-    /// The cost of the current point with waypoint `waypoint` at (x, y);
-    /// with `free_only`, None (nothing evaluated) when (x, y) is inside an
-    /// obstacle, where every path is infeasible.
+    /// The cost of the current point with waypoint `waypoint` (< m) at
+    /// (x, y); with `free_only`, None (nothing evaluated, nothing to commit)
+    /// when (x, y) is inside an obstacle, where every path is infeasible.
+    /// Only after [`WaypointMoves::load`].
     fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost>;
     /// Makes the last probed point the current one.
     fn commit(&mut self);

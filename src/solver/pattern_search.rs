@@ -104,7 +104,7 @@ pub struct PsSettings {
 impl Default for PsSettings {
     fn default() -> Self {
         PsSettings {
-            restarts: 40,
+            restarts: 45,
             complete_poll: false,
             diagonals: true,
             poll_radius: 1,
@@ -140,8 +140,8 @@ impl PsSettings {
     /// Checks every value; the error names the bad one.
     pub fn validate(&self) -> Result<(), String> {
         check_count("restarts", self.restarts, 0, 100_000)?;
-        check_count("poll_radius", self.poll_radius, 1, 100)?;
-        check_count("polish_radius", self.polish_radius, 0, 100)?;
+        check_count("poll_radius", self.poll_radius, 1, 10)?;
+        check_count("polish_radius", self.polish_radius, 0, 10)?;
         check_range("initial_mesh", self.initial_mesh, 1e-12, 1e12)?;
         check_range("expansion", self.expansion, 1.0, 1e3)?;
         if !(self.contraction > 0.0 && self.contraction < 1.0) {

@@ -82,9 +82,10 @@ impl Default for PsoSettings {
 }
 
 impl PsoSettings {
-    /// The paper's PSO without our extensions: no re-scattering, local
-    /// search or polish; stop after 20 iterations without a better best
-    /// (MATLAB's `MaxStallIterations`).
+    /// The paper's PSO without our extensions: no re-scattering (but while
+    /// the best is infeasible, the swarm is still scattered again rather
+    /// than stopped), local search or polish; stop after 20 iterations
+    /// without a better best (MATLAB's `MaxStallIterations`).
     pub fn plain() -> Self {
         PsoSettings {
             stall: 20,
@@ -106,7 +107,7 @@ impl PsoSettings {
         check_count("restarts", self.restarts, 0, 1_000_000)?;
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
         check_count("local_search", self.local_search, 0, self.swarm)?;
-        check_count("local_radius", self.local_radius, 1, 1_000)?;
+        check_count("local_radius", self.local_radius, 1, 10)?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
             return Err(format!(
                 "velocity_clamp must be a number in (0, 1], got {}",
@@ -218,7 +219,7 @@ impl Swarm {
     /// from it that may also put one waypoint at any cell (`polish`). True
     /// if it found a new global best.
     fn improve_particles(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> bool {
-        if self.settings.local_search == 0 {
+        if self.settings.local_search == 0 || !problem.has_moves() {
             return false;
         }
         let ranking = self.ranking;
