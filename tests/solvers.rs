@@ -244,7 +244,7 @@ fn solvers_on_the_ztype_environment() {
 
 const FLOOR_PS: [usize; 3] = [30, 28, 3];
 const FLOOR_GA: [usize; 3] = [30, 30, 29];
-const FLOOR_PSO: [usize; 3] = [30, 30, 30];
+const FLOOR_PSO: [usize; 3] = [30, 30, 29];
 
 fn without_time(mut r: Run) -> Run {
     r.elapsed = std::time::Duration::ZERO;

@@ -127,7 +127,7 @@ impl Default for GaSettings {
             waypoint_mutation: 0.0,
             restarts: 10,
             restart_perturb: 2,
-            local_search: 5,
+            local_search: 7,
             local_radius: 3,
             polish: true,
         }

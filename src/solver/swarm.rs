@@ -74,7 +74,7 @@ impl Default for PsoSettings {
             velocity_clamp: 0.2,
             hybrid: false,
             restart_perturb: 0,
-            local_search: 5,
+            local_search: 6,
             local_radius: 2,
             polish: true,
         }
