@@ -365,7 +365,7 @@ pub const PARAMS: &[Param] = &[
     },
     Param {
         label: "GA local search",
-        help: "children improved by a descent each generation; 0 = plain GA",
+        help: "children given a descent per generation; 0 = plain GA",
         show: |m| m.planner.ga.local_search.to_string(),
         step: |m, d| count(&mut m.planner.ga.local_search, d, 1),
         check: ga_ok,
@@ -442,7 +442,7 @@ pub const PARAMS: &[Param] = &[
     },
     Param {
         label: "PSO local search",
-        help: "particles improved by a descent each iteration; 0 = plain PSO",
+        help: "particles given a descent per iteration; 0 = plain PSO",
         show: |m| m.planner.pso.local_search.to_string(),
         step: |m, d| count(&mut m.planner.pso.local_search, d, 1),
         check: pso_ok,
