@@ -333,16 +333,9 @@ impl Genetic {
             }
         }
         if self.settings.polish && self.best.cost.better(&before, ranking) {
-            let (mut z, mut c) = (self.best.z.clone(), self.best.cost);
-            self.descent.run(
-                problem,
-                (&mut z, &mut c),
-                self.settings.local_radius,
-                true,
-                ranking,
-                rng,
-                &mut self.best,
-            );
+            let radius = self.settings.local_radius;
+            self.descent
+                .polish(problem, &mut self.best, radius, ranking, rng);
         }
         self.best.cost.better(&before, ranking)
     }

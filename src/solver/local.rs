@@ -225,6 +225,20 @@ impl Descent {
         moved
     }
 
+    /// Polish the incumbent: a descent from `best` with near moves within
+    /// `radius` and anywhere moves; whatever it finds replaces `best`.
+    pub(crate) fn polish(
+        &mut self,
+        problem: &mut Counted<'_>,
+        best: &mut Incumbent,
+        radius: usize,
+        ranking: Ranking,
+        rng: &mut ChaCha8Rng,
+    ) {
+        let (mut z, mut c) = (best.z.clone(), best.cost);
+        self.run(problem, (&mut z, &mut c), radius, true, ranking, rng, best);
+    }
+
     /// The passes of [`Descent::run`] from the loaded point `z`.
     fn descend(
         &mut self,

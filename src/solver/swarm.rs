@@ -214,10 +214,10 @@ impl Swarm {
 impl Swarm {
     /// The memetic step: local descents from the positions of the
     /// `local_search` best particles among those that are at their personal
-    /// best this iteration (they improved it, or came back to its cells); a particle moves to where its descent
-    /// ends and remembers it. Then, if the global best improved, a descent
-    /// from it that may also put one waypoint at any cell (`polish`). True
-    /// if it found a new global best.
+    /// best this iteration (they improved it, or came back to its cells); a
+    /// particle moves to where its descent ends and remembers it. Then, if
+    /// that found a new global best, a descent from it that may also put one
+    /// waypoint at any cell (`polish`). True if it found a new global best.
     fn improve_particles(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> bool {
         if self.settings.local_search == 0 || !problem.has_moves() {
             return false;
@@ -248,16 +248,9 @@ impl Swarm {
             }
         }
         if self.settings.polish && self.best.cost.better(&before, ranking) {
-            let (mut z, mut c) = (self.best.z.clone(), self.best.cost);
-            self.descent.run(
-                problem,
-                (&mut z, &mut c),
-                self.settings.local_radius,
-                true,
-                ranking,
-                rng,
-                &mut self.best,
-            );
+            let radius = self.settings.local_radius;
+            self.descent
+                .polish(problem, &mut self.best, radius, ranking, rng);
         }
         self.best.cost.better(&before, ranking)
     }
