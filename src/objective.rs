@@ -470,10 +470,7 @@ impl Evaluator {
         let pts = std::mem::take(&mut self.points);
         let totals = self.totals(&pts);
         self.points = pts;
-        Cost {
-            objective: self.combine(&totals),
-            violation: totals.violation,
-        }
+        self.cost_of(&totals)
     }
 
     /// True when [`WaypointMoves`] is available: cell mode with the pair
@@ -483,7 +480,10 @@ impl Evaluator {
         !self.cache.is_empty() && self.weights.smoothness == Smoothness::Heading
     }
 
-    /// The cell index a coordinate pair decodes to, as in `cost_cached`.
+    /// The cell index a coordinate pair decodes to in cell mode. Same as
+    /// floor().clamp(0, n - 1) with NaN as 0, without a libm call: `as
+    /// usize` truncates (floor for v >= 0) and saturates negatives and NaN
+    /// to 0.
     #[inline]
     fn cell_index(&self, x: f64, y: f64) -> usize {
         let cell = |v: f64, n: usize| -> usize { (v as usize).min(n - 1) };
@@ -512,61 +512,30 @@ impl Evaluator {
                 Some((j, _, _, out)) if i == j + 1 => out,
                 _ => seg,
             };
-            t.length += info.length;
-            t.heading += info.heading;
-            t.close |= info.close;
-            t.crosses |= info.crosses;
-            t.inside_length += info.inside_length;
+            t.add(info);
         }
-        t.smoothness = t.heading;
-        t.violation = t.inside_length + t.inside_points as f64;
-        if !t.feasible() && t.violation == 0.0 {
-            t.violation = f64::MIN_POSITIVE;
-        }
-        Cost {
-            objective: self.combine(&t),
-            violation: t.violation,
-        }
+        t.finish(t.heading);
+        self.cost_of(&t)
     }
 
     /// Cell mode with the pair cache and heading smoothness: the same sums
     /// as [`Evaluator::totals`], in the same order, from cell indices alone.
     fn cost_cached(&mut self, z: &[f64]) -> Cost {
-        let (w, h) = (self.width, self.height);
-        // Same as floor().clamp(0, n - 1) with NaN as 0, without a libm call:
-        // `as usize` truncates (floor for v >= 0) and saturates negatives and
-        // NaN to 0.
-        let cell = |v: f64, n: usize| -> usize { (v as usize).min(n - 1) };
         let mut t = Totals::default();
         let mut prev = self.index_of(&self.start);
         let target = self.index_of(&self.target);
-        let mut add = |ev: &mut Self, a: usize, b: usize| {
-            let info = ev.cell_segment(a, b);
-            t.length += info.length;
-            t.heading += info.heading;
-            t.close |= info.close;
-            t.crosses |= info.crosses;
-            t.inside_length += info.inside_length;
-        };
         for pair in z.chunks_exact(2).take(self.waypoints) {
-            let idx = cell(pair[1], h) * self.width + cell(pair[0], w);
+            let idx = self.cell_index(pair[0], pair[1]);
             if self.obstacle[idx] {
                 // A cell centre is always in its cell's open interior.
                 t.inside_points += 1;
             }
-            add(self, prev, idx);
+            t.add(&self.cell_segment(prev, idx));
             prev = idx;
         }
-        add(self, prev, target);
-        t.smoothness = t.heading;
-        t.violation = t.inside_length + t.inside_points as f64;
-        if !t.feasible() && t.violation == 0.0 {
-            t.violation = f64::MIN_POSITIVE;
-        }
-        Cost {
-            objective: self.combine(&t),
-            violation: t.violation,
-        }
+        t.add(&self.cell_segment(prev, target));
+        t.finish(t.heading);
+        self.cost_of(&t)
     }
 
     /// The full breakdown of a decision vector.
@@ -616,21 +585,23 @@ impl Evaluator {
             } else {
                 self.segment_info(&seg[0], &seg[1])
             };
-            t.length += info.length;
-            t.heading += info.heading;
-            t.close |= info.close;
-            t.crosses |= info.crosses;
-            t.inside_length += info.inside_length;
+            t.add(&info);
         }
-        t.smoothness = match self.weights.smoothness {
+        let smoothness = match self.weights.smoothness {
             Smoothness::Heading => t.heading,
             Smoothness::Turn => turn_smoothness(pts),
         };
-        t.violation = t.inside_length + t.inside_points as f64;
-        if !t.feasible() && t.violation == 0.0 {
-            t.violation = f64::MIN_POSITIVE;
-        }
+        t.finish(smoothness);
         t
+    }
+
+    /// The cost of finished totals: the section 5 objective and the
+    /// violation that guided ranking uses.
+    fn cost_of(&self, t: &Totals) -> Cost {
+        Cost {
+            objective: self.combine(t),
+            violation: t.violation,
+        }
     }
 
     fn combine(&self, t: &Totals) -> f64 {
@@ -674,6 +645,27 @@ struct Totals {
 }
 
 impl Totals {
+    /// Adds one segment's terms (in path order, so that every way of
+    /// evaluating a path sums in the same order).
+    #[inline]
+    fn add(&mut self, info: &SegmentInfo) {
+        self.length += info.length;
+        self.heading += info.heading;
+        self.close |= info.close;
+        self.crosses |= info.crosses;
+        self.inside_length += info.inside_length;
+    }
+
+    /// Sets the smoothness and the violation once every segment is in. An
+    /// infeasible path always has a positive violation.
+    fn finish(&mut self, smoothness: f64) {
+        self.smoothness = smoothness;
+        self.violation = self.inside_length + self.inside_points as f64;
+        if !self.feasible() && self.violation == 0.0 {
+            self.violation = f64::MIN_POSITIVE;
+        }
+    }
+
     fn feasible(&self) -> bool {
         !self.crosses && self.inside_points == 0
     }
