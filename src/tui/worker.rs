@@ -153,25 +153,22 @@ impl Recorder {
     }
 }
 
-/// A lane's evaluator and the map it was made for.
+/// A lane's evaluator, kept while the maps it plans on have its geometry,
+/// weights, mode and waypoint count (a change of solver settings keeps it).
 #[derive(Default)]
-pub struct Kept(Option<(Arc<Map>, Evaluator)>);
+pub struct Kept(Option<Evaluator>);
 
 impl Kept {
     /// The kept evaluator if it was made for `map`, else a new one.
-    fn evaluator(&mut self, map: &Arc<Map>) -> &mut Evaluator {
-        let kept = self
-            .0
-            .take()
-            .filter(|(m, _)| Arc::ptr_eq(m, map) || **m == **map);
-        let (_, ev) = self.0.insert(kept.unwrap_or_else(|| {
+    fn evaluator(&mut self, map: &Map) -> &mut Evaluator {
+        let kept = self.0.take().filter(|ev| ev.made_for(map));
+        self.0.insert(kept.unwrap_or_else(|| {
             // The map's segment geometry is computed here, once, so that
             // the time shown is the solver's own search.
             let mut ev = Evaluator::new(map);
             ev.prepare_cell_pairs();
-            (map.clone(), ev)
-        }));
-        ev
+            ev
+        }))
     }
 }
 
