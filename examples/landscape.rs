@@ -15,79 +15,47 @@
 
 use evopath::experiment::exact_objective;
 use evopath::map::Map;
-use evopath::objective::Evaluator;
+use std::cell::RefCell;
+
+use evopath::objective::{Cost, Evaluator, Ranking};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// A map's cells and its evaluator: a tuple of waypoint cells is costed
+/// by the engine itself at the cells' centres.
 struct Table {
     w: usize,
     h: usize,
-    start: usize,
-    target: usize,
-    obstacle: Vec<bool>,
-    // per pair: length+heading, close, crosses, inside length
-    seg: Vec<(f64, bool, bool, f64)>,
-    gamma_c: f64,
-    penalty: f64,
+    ev: RefCell<Evaluator>,
+    z: RefCell<Vec<f64>>,
 }
 
-#[derive(Clone, Copy, PartialEq, PartialOrd, Debug)]
-struct Key {
-    violation: f64,
-    objective: f64,
+/// The cost of a tuple, compared with the guided ranking.
+type Key = Cost;
+
+fn better(a: &Key, b: &Key) -> bool {
+    a.better(b, Ranking::Guided)
 }
 
 impl Table {
     fn new(map: &Map) -> Table {
         let mut ev = Evaluator::new(map);
-        let n = map.cells();
-        let mut seg = Vec::with_capacity(n * n);
-        for a in 0..n {
-            for b in 0..n {
-                let s = ev.cell_segment(a, b);
-                seg.push((s.length + s.heading, s.close, s.crosses, s.inside_length));
-            }
-        }
-        let idx = |c: evopath::map::Cell| c.row * map.width() + c.col;
+        ev.prepare_cell_pairs();
         Table {
             w: map.width(),
             h: map.height(),
-            start: idx(map.start),
-            target: idx(map.target),
-            obstacle: (0..n).map(|i| map.is_obstacle(map.cell_at(i))).collect(),
-            seg,
-            gamma_c: map.objective.gamma * map.objective.c,
-            penalty: map.objective.penalty,
+            ev: RefCell::new(ev),
+            z: RefCell::new(vec![0.0; 2 * map.planner.waypoints]),
         }
     }
 
     fn key(&self, t: &[usize]) -> Key {
-        let n = self.w * self.h;
-        let (mut sum, mut close, mut crosses, mut inside) = (0.0, false, false, 0.0);
-        let mut prev = self.start;
-        for &c in t.iter().chain(std::iter::once(&self.target)) {
-            let s = self.seg[prev * n + c];
-            sum += s.0;
-            close |= s.1;
-            crosses |= s.2;
-            inside += s.3;
-            if self.obstacle[c] && c != self.target {
-                inside += 1.0;
-                crosses = true;
-            }
-            prev = c;
+        let mut z = self.z.borrow_mut();
+        for (j, &c) in t.iter().enumerate() {
+            z[2 * j] = (c % self.w) as f64 + 0.5;
+            z[2 * j + 1] = (c / self.w) as f64 + 0.5;
         }
-        let mut obj = sum;
-        if close {
-            obj += self.gamma_c;
-        }
-        if crosses {
-            obj += self.penalty;
-        }
-        Key {
-            violation: if crosses { inside.max(1e-300) } else { 0.0 },
-            objective: obj,
-        }
+        self.ev.borrow_mut().cost(&z)
     }
 
     fn moved(&self, c: usize, dx: i64, dy: i64) -> Option<usize> {
@@ -154,7 +122,7 @@ fn descend(tab: &Table, t: &mut [usize], mv: &[Move], rng: &mut ChaCha8Rng) -> (
             }
             let tk = tab.key(&trial);
             evals += 1;
-            if tk < k {
+            if better(&tk, &k) {
                 k = tk;
                 t.copy_from_slice(&trial);
                 improved = true;
@@ -188,11 +156,11 @@ fn block_descent(tab: &Table, t: &mut [usize], block: usize) -> (Key, usize) {
                 }
                 let tk = tab.key(&trial);
                 evals += 1;
-                if tk < best.0 {
+                if better(&tk, &best.0) {
                     best = (tk, trial[j..j + block].to_vec());
                 }
             }
-            if best.0 < k {
+            if better(&best.0, &k) {
                 k = best.0;
                 t[j..j + block].copy_from_slice(&best.1);
                 improved = true;
@@ -209,7 +177,7 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(300);
-    let success = |k: Key, opt: f64| k.violation == 0.0 && (k.objective - opt).abs() < 1e-6;
+    let success = |k: Key, opt: f64| k.feasible() && (k.objective - opt).abs() < 1e-6;
     println!("map      neighbourhood  hits of the exact optimum  evaluations per descent");
     for name in ["initial", "modified", "ztype"] {
         let Some(map) = Map::builtin(name) else {
