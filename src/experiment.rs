@@ -2,13 +2,14 @@
 //! the exact optimum, and rendered in the layout of the paper's Table 2.
 
 use std::fmt::Write as _;
+use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::map::{Map, Mode};
 use crate::objective::Evaluator;
 use crate::optimum;
-use crate::solver::{self, Algorithm, NoObserver, PlanOptions, Run};
+use crate::solver::{self, Algorithm, Budget, NoObserver, PlanOptions, Run, Stop};
 
 /// A run succeeds when its objective is within this of the exact optimum.
 pub const SUCCESS_TOLERANCE: f64 = 1e-9;
@@ -129,13 +130,67 @@ pub struct Experiment {
 
 /// The exact optimum's objective, when it is defined for this map.
 pub fn exact_objective(map: &Map) -> Option<f64> {
+    exact_objective_until(map, None).unwrap_or(None)
+}
+
+/// [`exact_objective`] that stops at `deadline`.
+fn exact_objective_until(map: &Map, deadline: Option<Instant>) -> Result<Option<f64>, OutOfTime> {
     if map.planner.mode != Mode::Cell {
-        return None;
+        return Ok(None);
     }
-    optimum::exact(map)
-        .ok()
-        .flatten()
-        .map(|o| o.breakdown.objective)
+    match optimum::exact_until(map, deadline) {
+        Ok(found) => Ok(found.map(|o| o.breakdown.objective)),
+        Err(optimum::OptimumError::TimeLimit) => Err(OutOfTime { done: 0, total: 0 }),
+        Err(_) => Ok(None),
+    }
+}
+
+/// What a long experiment takes from its caller: a deadline, and a call
+/// after each run (for a progress bar).
+#[derive(Default)]
+pub struct Watch<'a> {
+    /// Runs stop here; the experiment then fails with [`OutOfTime`].
+    pub deadline: Option<Instant>,
+    /// Called once after every solver run and after the exact optimum.
+    pub tick: Option<&'a mut dyn FnMut()>,
+}
+
+impl Watch<'_> {
+    /// Options for one run: its seed and warm start, limited to the time left.
+    pub fn options(&self, seed: u64, warm_start: Option<Vec<f64>>) -> PlanOptions {
+        PlanOptions {
+            seed,
+            warm_start,
+            budget: Budget {
+                time_limit: self
+                    .deadline
+                    .map(|d| d.saturating_duration_since(Instant::now())),
+                ..Budget::default()
+            },
+            ..PlanOptions::default()
+        }
+    }
+
+    /// True when the deadline cut `run` short (or has passed).
+    pub fn late(&self, run: &Run) -> bool {
+        run.stop == Stop::TimeLimit || self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    pub fn ticked(&mut self) {
+        if let Some(t) = self.tick.as_mut() {
+            t();
+        }
+    }
+}
+
+/// An experiment that reached its deadline: `done` of `total` runs had
+/// finished. Its numbers would not be those of the configured solvers, so
+/// none are given.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the time limit was reached after {done} of {total} runs")]
+pub struct OutOfTime {
+    pub done: usize,
+    pub total: usize,
 }
 
 /// Run `algorithms` on `map` for seeds 1..=seeds with default options.
@@ -143,29 +198,46 @@ pub fn exact_objective(map: &Map) -> Option<f64> {
 /// The runs share one evaluator, so only the first pays for computing the
 /// segment geometry of the cells it visits (see [`solver::plan_with`]).
 pub fn compare(map: &Map, algorithms: &[Algorithm], seeds: u64) -> Experiment {
-    let optimum = exact_objective(map);
+    match compare_watched(map, algorithms, seeds, &mut Watch::default()) {
+        Ok(e) => e,
+        Err(_) => unreachable!("without a deadline no run stops at a time limit"),
+    }
+}
+
+/// [`compare`] under a [`Watch`]: fails once its deadline passes.
+pub fn compare_watched(
+    map: &Map,
+    algorithms: &[Algorithm],
+    seeds: u64,
+    watch: &mut Watch<'_>,
+) -> Result<Experiment, OutOfTime> {
+    let total = algorithms.len() * seeds as usize;
+    let optimum =
+        exact_objective_until(map, watch.deadline).map_err(|_| OutOfTime { done: 0, total })?;
+    watch.ticked();
     let mut ev = Evaluator::new(map);
-    let summaries = algorithms
-        .iter()
-        .map(|&a| {
-            let runs: Vec<Run> = (1..=seeds)
-                .map(|seed| {
-                    let options = PlanOptions {
-                        seed,
-                        ..PlanOptions::default()
-                    };
-                    solver::plan_with(&mut ev, map, a, &options, &mut NoObserver)
-                })
-                .collect();
-            summarize(a, &runs, optimum)
-        })
-        .collect();
-    Experiment {
+    let mut done = 0;
+    let mut summaries = Vec::with_capacity(algorithms.len());
+    for &a in algorithms {
+        let mut runs: Vec<Run> = Vec::with_capacity(seeds as usize);
+        for seed in 1..=seeds {
+            let options = watch.options(seed, None);
+            let run = solver::plan_with(&mut ev, map, a, &options, &mut NoObserver);
+            if watch.late(&run) {
+                return Err(OutOfTime { done, total });
+            }
+            runs.push(run);
+            done += 1;
+            watch.ticked();
+        }
+        summaries.push(summarize(a, &runs, optimum));
+    }
+    Ok(Experiment {
         map: map.name.clone(),
         seeds,
         optimum,
         summaries,
-    }
+    })
 }
 
 impl Experiment {

@@ -4,30 +4,38 @@ mod cli;
 
 use clap::Parser;
 
-use cli::{Cli, Command, Failure};
+use cli::output::{out, outln};
+use cli::{Cli, Command, Failure, Limit};
 
 fn main() {
-    let args = Cli::parse();
-    let result = match &args.command {
-        Some(Command::Eval(a)) => cli::inspect::eval(a),
-        Some(Command::Optimum(a)) => cli::inspect::optimum(a),
-        Some(Command::Show(a)) => cli::inspect::show(a),
-        Some(Command::Run(a)) => cli::experiments::run(a),
-        Some(Command::Compare(a)) => cli::experiments::compare(a),
-        Some(Command::Scenario(a)) => cli::experiments::scenario(a),
-        Some(Command::Import(a)) => cli::import::import(a),
-        Some(Command::Tui(a)) => open(&a.map.map, a.ascii || args.ascii),
-        None => open(args.map.as_deref().unwrap_or("initial"), args.ascii),
-    };
+    let mut args = Cli::parse();
+    let result = args.resolve().and_then(|()| dispatch(&args));
     if let Err(Failure { message, code }) = result {
-        eprintln!("error: {message}");
+        if !message.is_empty() {
+            cli::output::note(&format!("error: {message}"));
+        }
         std::process::exit(code);
+    }
+}
+
+fn dispatch(args: &Cli) -> cli::CliResult {
+    let limit = args.limit();
+    match &args.command {
+        Some(Command::Eval(a)) => cli::inspect::eval(a),
+        Some(Command::Optimum(a)) => cli::inspect::optimum(a, &limit),
+        Some(Command::Show(a)) => cli::inspect::show(a),
+        Some(Command::Run(a)) => cli::experiments::run(a, &limit),
+        Some(Command::Compare(a)) => cli::experiments::compare(a, &limit),
+        Some(Command::Scenario(a)) => cli::experiments::scenario(a, &limit),
+        Some(Command::Import(a)) => cli::import::import(a),
+        Some(Command::Tui(a)) => open(a.map.spec(), a.ascii || args.ascii, &limit),
+        None => open(args.map.as_deref().unwrap_or("initial"), args.ascii, &limit),
     }
 }
 
 /// The interactive view on a terminal; the printed map and its optimum
 /// when stdout is not a terminal or the TUI is not built in.
-fn open(spec: &str, ascii: bool) -> cli::CliResult {
+fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
     let map = cli::load_map(spec)?;
     #[cfg(feature = "tui")]
     {
@@ -40,28 +48,58 @@ fn open(spec: &str, ascii: bool) -> cli::CliResult {
             let options = evopath::tui::Options {
                 ascii,
                 color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
+                budget: evopath::solver::Budget {
+                    time_limit: (limit.seconds > 0.0)
+                        .then(|| std::time::Duration::from_secs_f64(limit.seconds)),
+                    ..Default::default()
+                },
                 ..Default::default()
             };
-            return evopath::tui::run(map, source, options).map_err(|e| Failure {
-                message: format!("terminal: {e}"),
-                code: 1,
-            });
+            return match evopath::tui::run(map, source, options) {
+                Ok(evopath::tui::Exit::Quit) => Ok(()),
+                Ok(evopath::tui::Exit::Signal { signal, recovery }) => {
+                    match recovery {
+                        Some(Ok(path)) => cli::output::note(&format!(
+                            "unsaved edits written to {} (offered the next time this map is opened)",
+                            path.display()
+                        )),
+                        Some(Err(e)) => {
+                            cli::output::note(&format!("error: unsaved edits were lost: {e}"))
+                        }
+                        None => {}
+                    }
+                    Err(Failure {
+                        message: String::new(),
+                        code: 128 + signal,
+                    })
+                }
+                Err(e) => Err(Failure {
+                    message: format!("terminal: {e}"),
+                    code: 1,
+                }),
+            };
         }
     }
     let _ = ascii;
-    print_view(&map)
+    print_view(&map, limit)
 }
 
 /// The map and its exact optimum, as text.
-fn print_view(map: &evopath::map::Map) -> cli::CliResult {
-    print!("{}", map.picture());
-    match evopath::optimum::exact(map) {
+fn print_view(map: &evopath::map::Map, limit: &Limit) -> cli::CliResult {
+    out!("{}", map.picture());
+    match evopath::optimum::exact_until(map, limit.deadline) {
         Ok(Some(opt)) => {
-            println!("exact optimum with m = {}:", map.planner.waypoints);
-            print!("{}", cli::inspect::describe(map, &opt.breakdown));
+            outln!("exact optimum with m = {}:", map.planner.waypoints);
+            out!("{}", cli::inspect::describe(map, &opt.breakdown));
         }
-        Ok(None) => println!("no feasible path"),
-        Err(e) => println!("{e}"),
+        Ok(None) => outln!("no feasible path"),
+        Err(evopath::optimum::OptimumError::TimeLimit) => {
+            return Err(Failure {
+                message: limit.reached("the exact optimum"),
+                code: 1,
+            });
+        }
+        Err(e) => outln!("{e}"),
     }
     Ok(())
 }

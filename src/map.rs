@@ -14,7 +14,7 @@ use crate::solver::{GaSettings, PsSettings, PsoSettings};
 mod file;
 pub mod movingai;
 
-pub use file::{MapError, MapErrorKind};
+pub use file::{MAX_WEIGHT, MapError, MapErrorKind};
 
 /// Smallest and largest width or height of a map.
 pub const MIN_SIDE: usize = 2;
@@ -267,10 +267,28 @@ impl Map {
         file::write(self)
     }
 
-    /// Save atomically: write a temporary file in the same folder, then
-    /// rename it over `path`. On failure nothing at `path` changes.
+    /// Save atomically: a reader sees the old file or the new one, never a
+    /// part. A link is written through, an existing file keeps its
+    /// permissions, a read-only file or a folder is refused; on failure
+    /// nothing at `path` changes.
     pub fn save(&self, path: &Path) -> Result<(), MapError> {
-        file::save_atomic(path, &self.to_toml()).map_err(|e| MapError {
+        self.save_text(path, &self.to_toml())
+    }
+
+    /// The map as TOML written over `original` (the text it was loaded
+    /// from): comments and layout stay where nothing changed. The whole
+    /// picture-form file when `original` is not a map file.
+    pub fn to_toml_over(&self, original: &str) -> String {
+        file::update(original, self).unwrap_or_else(|| self.to_toml())
+    }
+
+    /// [`Map::save`] keeping the comments and layout of `original`.
+    pub fn save_over(&self, path: &Path, original: &str) -> Result<(), MapError> {
+        self.save_text(path, &self.to_toml_over(original))
+    }
+
+    fn save_text(&self, path: &Path, text: &str) -> Result<(), MapError> {
+        file::save_atomic(path, text).map_err(|e| MapError {
             file: Some(path.to_path_buf()),
             position: None,
             kind: MapErrorKind::Io {
@@ -385,9 +403,12 @@ impl Map {
     /// Apply one change. Fails, leaving the map as it was, if a moved or
     /// removed cell is not an obstacle, or an obstacle would land off the map
     /// or on start or target.
+    ///
+    /// The whole change is checked against the current state first (for a
+    /// move: the lengths, then every `from`, then every `to`), then the map
+    /// is changed in place: the cost is proportional to the change, not to
+    /// the map. A `to` cell may be one of the `from` cells.
     pub fn apply(&mut self, change: &Change) -> Result<(), MapErrorKind> {
-        let mut next = self.obstacles.clone();
-        let idx = |c: &Cell| c.row * self.width + c.col;
         let check_free_target = |c: &Cell| -> Result<(), MapErrorKind> {
             if !self.contains(*c) {
                 return Err(MapErrorKind::EventCell {
@@ -412,7 +433,7 @@ impl Map {
             }
             Ok(())
         };
-        match change {
+        let (free, occupy): (&[Cell], &[Cell]) = match change {
             Change::Move { from, to } => {
                 if from.len() != to.len() {
                     return Err(MapErrorKind::MoveLengths {
@@ -420,29 +441,28 @@ impl Map {
                         to: to.len(),
                     });
                 }
-                for c in from {
-                    check_obstacle(c)?;
-                    next[idx(c)] = false;
-                }
-                for c in to {
-                    check_free_target(c)?;
-                    next[idx(c)] = true;
-                }
+                from.iter().try_for_each(check_obstacle)?;
+                to.iter().try_for_each(check_free_target)?;
+                (from, to)
             }
             Change::Add(cells) => {
-                for c in cells {
-                    check_free_target(c)?;
-                    next[idx(c)] = true;
-                }
+                cells.iter().try_for_each(check_free_target)?;
+                (&[], cells)
             }
             Change::Remove(cells) => {
-                for c in cells {
-                    check_obstacle(c)?;
-                    next[idx(c)] = false;
-                }
+                cells.iter().try_for_each(check_obstacle)?;
+                (cells, &[])
             }
+        };
+        // Every cell is on the map now. Free first, then occupy, so a cell
+        // that is both a `from` and a `to` ends up an obstacle.
+        let width = self.width;
+        for c in free {
+            self.obstacles[c.row * width + c.col] = false;
         }
-        self.obstacles = next;
+        for c in occupy {
+            self.obstacles[c.row * width + c.col] = true;
+        }
         Ok(())
     }
 
@@ -451,22 +471,39 @@ impl Map {
         self.events.iter().map(|e| e.step).max().unwrap_or(0)
     }
 
-    /// Apply every event of `step`, in order.
+    /// Apply every event of `step`, in order. Fails, leaving the map as it
+    /// was, at the first change that does not apply: the changes before it
+    /// are undone through a log of the cells they touched.
     pub fn apply_step(&mut self, step: u32) -> Result<(), MapErrorKind> {
-        let changes: Vec<Change> = self
-            .events
-            .iter()
-            .filter(|e| e.step == step)
-            .map(|e| e.change.clone())
-            .collect();
-        let before = self.obstacles.clone();
-        for c in &changes {
-            if let Err(e) = self.apply(c) {
-                self.obstacles = before;
-                return Err(e);
+        // The events are set aside while their changes alter the obstacles
+        // (`apply` does not read them), so none is cloned.
+        let events = std::mem::take(&mut self.events);
+        let mut undo: Vec<(usize, bool)> = Vec::new();
+        let mut result = Ok(());
+        for e in events.iter().filter(|e| e.step == step) {
+            let touched: &[&[Cell]] = match &e.change {
+                Change::Move { from, to } => &[from, to],
+                Change::Add(cells) | Change::Remove(cells) => &[cells],
+            };
+            // Old values of the cells this change may write; a failed
+            // `apply` writes nothing, so logging before it is safe.
+            for c in touched.iter().flat_map(|cells| cells.iter()) {
+                if self.contains(*c) {
+                    let i = c.row * self.width + c.col;
+                    undo.push((i, self.obstacles[i]));
+                }
+            }
+            if let Err(err) = self.apply(&e.change) {
+                // Newest first, so a cell touched twice gets its oldest value.
+                for &(i, old) in undo.iter().rev() {
+                    self.obstacles[i] = old;
+                }
+                result = Err(err);
+                break;
             }
         }
-        Ok(())
+        self.events = events;
+        result
     }
 
     /// The map as a picture, top row first: `.` free, `#` obstacle, `S`, `T`,

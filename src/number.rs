@@ -36,6 +36,17 @@ pub fn check_range(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// Check that a count that depends on another setting is at most that
+/// setting's value, naming both as the user wrote them.
+pub fn check_at_most(name: &str, v: usize, other: &str, limit: usize) -> Result<(), String> {
+    if v > limit {
+        return Err(format!(
+            "{name} = {v} is more than {other} = {limit}; {name} must be at most {other}"
+        ));
+    }
+    Ok(())
+}
+
 /// Check that a count is within `lo..=hi`.
 pub fn check_count(name: &str, v: usize, lo: usize, hi: usize) -> Result<(), String> {
     if v < lo || v > hi {

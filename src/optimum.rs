@@ -8,6 +8,8 @@
 //! in O(m * cells^2). The turn smoothness (an extension) needs the previous
 //! point too: states (previous cell, cell, flag), O(m * cells^3), small maps.
 
+use std::time::Instant;
+
 use crate::map::{Cell, Map, Mode, Smoothness};
 use crate::objective::{Breakdown, Evaluator};
 
@@ -36,6 +38,13 @@ pub enum OptimumError {
         "with the turn smoothness the exact optimum takes maps of at most {MAX_CELLS_TURN} cells; this one has {0}"
     )]
     TooLargeForTurn(usize),
+    #[error("the exact optimum did not finish before its deadline")]
+    TimeLimit,
+}
+
+/// True once `deadline` has passed (checked every few thousand steps).
+fn late(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
 }
 
 /// What both searches start from: an evaluator, the weights, the cell count,
@@ -85,6 +94,12 @@ impl Optimum {
 /// The minimum of the objective over every m-tuple of free cells, among the
 /// feasible paths; `Ok(None)` when no feasible path exists.
 pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
+    exact_until(map, None)
+}
+
+/// [`exact`] that gives up with [`OptimumError::TimeLimit`] once `deadline`
+/// has passed.
+pub fn exact_until(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimum>, OptimumError> {
     if map.planner.mode != Mode::Cell {
         return Err(OptimumError::NotCellMode(map.planner.mode));
     }
@@ -95,7 +110,7 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
         if map.cells() > MAX_CELLS_TURN {
             return Err(OptimumError::TooLargeForTurn(map.cells()));
         }
-        return Ok(exact_turn(map));
+        return exact_turn(map, deadline);
     }
     let Setup {
         mut ev,
@@ -117,7 +132,10 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
     for _ in 0..m {
         let mut next = [vec![f64::INFINITY; n], vec![f64::INFINITY; n]];
         let mut parent = [vec![(NONE, 0); n], vec![(NONE, 0); n]];
-        for &(a, fa) in &sources {
+        for (i, &(a, fa)) in sources.iter().enumerate() {
+            if i % 64 == 0 && late(deadline) {
+                return Err(OptimumError::TimeLimit);
+            }
             let base = cost[fa][a];
             for &b in &free {
                 let seg = ev.cell_segment(a, b);
@@ -170,7 +188,7 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
 /// on the previous distinct point too, so the states are (previous distinct
 /// cell, cell, close flag) and the search is O(m * cells^3). A zero-length
 /// segment keeps the state (it turns nothing) but may still be close.
-fn exact_turn(map: &Map) -> Option<Optimum> {
+fn exact_turn(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimum>, OptimumError> {
     let Setup {
         mut ev,
         w,
@@ -212,7 +230,10 @@ fn exact_turn(map: &Map) -> Option<Optimum> {
     for _ in 0..m {
         let mut next_cost = vec![f64::INFINITY; states];
         let mut parent = vec![NONE; states];
-        for &s in &live {
+        for (i, &s) in live.iter().enumerate() {
+            if i % 64 == 0 && late(deadline) {
+                return Err(OptimumError::TimeLimit);
+            }
             let (flag, pc) = (s % 2, s / 2);
             let (prev, cur) = (pc / n, pc % n);
             for &b in &free {
@@ -240,13 +261,15 @@ fn exact_turn(map: &Map) -> Option<Optimum> {
             }
         }
     }
-    let (_, mut s) = best?;
+    let Some((_, mut s)) = best else {
+        return Ok(None);
+    };
     let mut waypoints = vec![Cell::new(0, 0); m];
     for layer in (0..m).rev() {
         waypoints[layer] = map.cell_at((s / 2) % n);
         s = parents[layer][s];
     }
-    Some(Optimum::of(&mut ev, waypoints))
+    Ok(Some(Optimum::of(&mut ev, waypoints)))
 }
 
 #[cfg(test)]

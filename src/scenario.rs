@@ -5,9 +5,10 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::experiment::{OutOfTime, Watch};
 use crate::map::{Map, MapErrorKind};
 use crate::objective::Breakdown;
-use crate::solver::{self, Algorithm, NoObserver, PlanOptions};
+use crate::solver::{self, Algorithm, NoObserver};
 
 /// One solver's plan at one step.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -36,6 +37,15 @@ pub struct Scenario {
     pub results: Vec<StepResult>,
 }
 
+/// Why a scenario did not finish.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("cannot apply the map's events: {0}")]
+    Event(#[from] MapErrorKind),
+    #[error(transparent)]
+    OutOfTime(#[from] OutOfTime),
+}
+
 /// Plan with each algorithm on `map`, then for each event step 1..=last
 /// apply it and replan, warm-started from that solver's previous best
 /// unless `cold`. Fails if an event cannot be applied.
@@ -45,8 +55,25 @@ pub fn run(
     seed: u64,
     cold: bool,
 ) -> Result<Scenario, MapErrorKind> {
+    run_watched(map, algorithms, seed, cold, &mut Watch::default()).map_err(|e| match e {
+        ScenarioError::Event(k) => k,
+        ScenarioError::OutOfTime(_) => {
+            unreachable!("without a deadline no run stops at a time limit")
+        }
+    })
+}
+
+/// [`run`] under a [`Watch`]: fails once its deadline passes.
+pub fn run_watched(
+    map: &Map,
+    algorithms: &[Algorithm],
+    seed: u64,
+    cold: bool,
+    watch: &mut Watch<'_>,
+) -> Result<Scenario, ScenarioError> {
     let mut current = map.clone();
     let last = map.last_step();
+    let total = algorithms.len() * (last as usize + 1);
     let mut steps = Vec::new();
     let mut obstacles = Vec::new();
     let mut results = Vec::new();
@@ -58,12 +85,15 @@ pub fn run(
         steps.push(step);
         obstacles.push(current.obstacle_numbers());
         for (k, &algorithm) in algorithms.iter().enumerate() {
-            let options = PlanOptions {
-                seed,
-                warm_start: if cold { None } else { previous[k].take() },
-                ..PlanOptions::default()
-            };
+            let options = watch.options(seed, if cold { None } else { previous[k].take() });
             let run = solver::plan(&current, algorithm, &options, &mut NoObserver);
+            if watch.late(&run) {
+                return Err(OutOfTime {
+                    done: results.len(),
+                    total,
+                }
+                .into());
+            }
             results.push(StepResult {
                 algorithm,
                 step,
@@ -75,6 +105,7 @@ pub fn run(
                 breakdown: run.breakdown,
             });
             previous[k] = Some(run.best);
+            watch.ticked();
         }
     }
     Ok(Scenario {

@@ -8,9 +8,14 @@ use evopath::experiment;
 use evopath::map::Map;
 use evopath::objective::Breakdown;
 use evopath::scenario;
-use evopath::solver::{self, Algorithm, Encoding, NoObserver, PlanOptions, Selection};
+use evopath::solver::{self, Algorithm, Encoding, Selection};
 
-use super::{CliResult, Failure, MapArg, Overrides, load_map_with, map_label, print_json};
+use super::output::{out, outln};
+use super::progress::Progress;
+use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with, map_label, print_json};
+
+/// The most seeds `compare` takes.
+pub const MAX_SEEDS: u64 = 100_000;
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AlgoArg {
@@ -162,7 +167,7 @@ impl SolverArgs {
 
 /// Load the map with the planner and solver overrides applied.
 fn load(map: &MapArg, overrides: &Overrides, solvers: &SolverArgs) -> Result<Map, Failure> {
-    let mut m = load_map_with(&map.map, overrides)?;
+    let mut m = load_map_with(map.spec(), overrides)?;
     solvers.apply(&mut m)?;
     Ok(m)
 }
@@ -251,20 +256,43 @@ struct RunResult<'a> {
     stop: solver::Stop,
 }
 
-pub fn run(args: &RunArgs) -> CliResult {
+pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
+    let watch = experiment::Watch {
+        deadline: limit.deadline,
+        tick: None,
+    };
+    let progress = Progress::start("planning", None);
     let runs: Vec<solver::Run> = args
         .algo
         .algorithms()
         .into_iter()
         .map(|a| {
-            let options = PlanOptions {
-                seed: args.seed,
-                ..PlanOptions::default()
+            let options = watch.options(args.seed, None);
+            let mut observer = |it: &solver::Iteration<'_>| {
+                if it.iteration.is_multiple_of(16) {
+                    progress.message(format!(
+                        "{a}: iteration {}, best {:.4}",
+                        it.iteration, it.best_cost.objective
+                    ));
+                }
             };
-            solver::plan(&map, a, &options, &mut NoObserver)
+            solver::plan(&map, a, &options, &mut observer)
         })
         .collect();
+    drop(progress);
+    let cut: Vec<&str> = runs
+        .iter()
+        .filter(|r| r.stop == solver::Stop::TimeLimit)
+        .map(|r| r.algorithm.name())
+        .collect();
+    if !cut.is_empty() {
+        super::output::note(&format!(
+            "warning: the time limit of {} s stopped {} early, with the best found so far (raise it with --time-limit)",
+            limit.seconds,
+            cut.join(", ")
+        ));
+    }
     if args.json {
         let results = runs
             .iter()
@@ -278,21 +306,27 @@ pub fn run(args: &RunArgs) -> CliResult {
             })
             .collect();
         return print_json(&RunJson {
-            map: map_label(&args.map.map),
+            map: map_label(args.map.spec()),
             seed: args.seed,
             results,
         });
     }
-    println!("{} (seed {})", map.name, args.seed);
-    println!(
+    outln!("{} (seed {})", map.name, args.seed);
+    outln!(
         "{:<5} {:>11} {:>8} {:>10} {:>11} {:>9}  {:<18} cells",
-        "algo", "objective", "feasible", "iterations", "evaluations", "time ms", "stop"
+        "algo",
+        "objective",
+        "feasible",
+        "iterations",
+        "evaluations",
+        "time ms",
+        "stop"
     );
     for r in &runs {
         let cells = r.breakdown.cells.as_ref().map_or_else(String::new, |c| {
             c.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
         });
-        println!(
+        outln!(
             "{:<5} {:>11.6} {:>8} {:>10} {:>11} {:>9.3}  {:<18} {}",
             r.algorithm.name(),
             r.breakdown.objective,
@@ -307,27 +341,45 @@ pub fn run(args: &RunArgs) -> CliResult {
     Ok(())
 }
 
-pub fn compare(args: &CompareArgs) -> CliResult {
-    if args.seeds == 0 {
-        return Err(Failure::input("--seeds must be at least 1"));
+pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
+    if !(1..=MAX_SEEDS).contains(&args.seeds) {
+        return Err(Failure::input(format!(
+            "--seeds must be in 1..={MAX_SEEDS}, got {}",
+            args.seeds
+        )));
     }
     let map = load(&args.map, &args.overrides, &args.solvers)?;
-    let e = experiment::compare(&map, &args.algo.algorithms(), args.seeds);
+    let algorithms = args.algo.algorithms();
+    let progress = Progress::start("compare", Some(1 + args.seeds * algorithms.len() as u64));
+    let mut tick = || progress.inc();
+    let mut watch = experiment::Watch {
+        deadline: limit.deadline,
+        tick: Some(&mut tick),
+    };
+    let e =
+        experiment::compare_watched(&map, &algorithms, args.seeds, &mut watch).map_err(|e| {
+            Failure {
+                message: format!("{}: {e}", limit.reached("compare")),
+                code: 1,
+            }
+        })?;
+    drop(progress);
     if args.json {
         return print_json(&e);
     }
     if args.markdown {
-        print!("{}", e.markdown());
+        out!("{}", e.markdown());
         return Ok(());
     }
     let opt = e
         .optimum
         .map_or("n/a (continuous mode)".to_string(), |o| format!("{o:.6}"));
-    println!(
+    outln!(
         "{}: seeds 1..={}, exact optimum {opt}",
-        map.name, args.seeds
+        map.name,
+        args.seeds
     );
-    println!(
+    outln!(
         "{:<5} {:>10} {:>10} {:>10} {:>8} {:>10} {:>9} {:>10} {:>19} {:>7}",
         "algo",
         "best",
@@ -344,7 +396,7 @@ pub fn compare(args: &CompareArgs) -> CliResult {
         let success = s
             .successes
             .map_or("n/a".to_string(), |k| format!("{k}/{}", s.runs));
-        println!(
+        outln!(
             "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.1} {:>9.1}-{:<9.1} {:>7.0}",
             s.algorithm.name(),
             s.objective.best,
@@ -362,25 +414,43 @@ pub fn compare(args: &CompareArgs) -> CliResult {
     Ok(())
 }
 
-pub fn scenario(args: &ScenarioArgs) -> CliResult {
+pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
-    let sc = scenario::run(&map, &args.algo.algorithms(), args.seed, args.cold)
-        .map_err(|e| Failure::input(format!("cannot apply the map's events: {e}")))?;
+    let algorithms = args.algo.algorithms();
+    let progress = Progress::start(
+        "scenario",
+        Some(algorithms.len() as u64 * (u64::from(map.last_step()) + 1)),
+    );
+    let mut tick = || progress.inc();
+    let mut watch = experiment::Watch {
+        deadline: limit.deadline,
+        tick: Some(&mut tick),
+    };
+    let sc = scenario::run_watched(&map, &algorithms, args.seed, args.cold, &mut watch).map_err(
+        |e| match e {
+            scenario::ScenarioError::Event(_) => Failure::input(e.to_string()),
+            scenario::ScenarioError::OutOfTime(t) => Failure {
+                message: format!("{}: {t}", limit.reached("scenario")),
+                code: 1,
+            },
+        },
+    )?;
+    drop(progress);
     if args.json {
         return print_json(&sc);
     }
     if args.markdown {
-        print!("{}", sc.markdown());
+        out!("{}", sc.markdown());
         return Ok(());
     }
-    println!(
+    outln!(
         "{} (seed {}{})",
         map.name,
         args.seed,
         if args.cold { ", cold" } else { "" }
     );
     for r in &sc.results {
-        println!(
+        outln!(
             "step {:<2} {:<4} objective {:>11.6} feasible {:<3} time {:>9.1} us  evaluations {}",
             r.step,
             r.algorithm.name(),

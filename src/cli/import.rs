@@ -7,6 +7,7 @@ use clap::Args;
 
 use evopath::map::movingai;
 
+use super::output::out;
 use super::{CliResult, Failure};
 
 #[derive(Args, Debug)]
@@ -22,6 +23,9 @@ pub struct ImportArgs {
     /// Where to save the TOML map (atomically); without it, print it.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace the --out file if it exists.
+    #[arg(long, requires = "out")]
+    pub force: bool,
 }
 
 pub fn import(args: &ImportArgs) -> CliResult {
@@ -52,12 +56,19 @@ pub fn import(args: &ImportArgs) -> CliResult {
                     problems.len()
                 ))
             })?;
-        movingai::apply_problem(&mut map, p).map_err(|e| at(scen, e))?;
+        movingai::apply_problem(&mut map, &args.file.to_string_lossy(), p)
+            .map_err(|e| at(scen, e))?;
     }
     match &args.out {
         Some(out) => {
+            if !args.force && std::fs::symlink_metadata(out).is_ok() {
+                return Err(Failure::input(format!(
+                    "{} exists: pass --force to replace it, or choose another --out",
+                    out.display()
+                )));
+            }
             map.save(out).map_err(|e| Failure::input(e.to_string()))?;
-            eprintln!(
+            super::output::note(&format!(
                 "saved {} ({} x {}, {} obstacle cells, penalty {}) to {}",
                 map.name,
                 map.width(),
@@ -65,11 +76,11 @@ pub fn import(args: &ImportArgs) -> CliResult {
                 map.obstacles().count(),
                 map.objective.penalty,
                 out.display()
-            );
+            ));
             Ok(())
         }
         None => {
-            print!("{}", map.to_toml());
+            out!("{}", map.to_toml());
             Ok(())
         }
     }

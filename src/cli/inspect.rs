@@ -7,7 +7,8 @@ use evopath::map::{MAX_WAYPOINTS, Map, Mode};
 use evopath::objective::{Breakdown, Evaluator};
 use evopath::optimum;
 
-use super::{CliResult, Failure, MapArg, ModeArg, SmoothnessArg, load_map, print_json};
+use super::output::{out, outln};
+use super::{CliResult, Failure, Limit, MapArg, ModeArg, SmoothnessArg, load_map, print_json};
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -89,7 +90,7 @@ pub fn parse_points(text: &str, map: &Map) -> Result<Vec<Point>, Failure> {
 }
 
 pub fn eval(args: &EvalArgs) -> CliResult {
-    let mut map = load_map(&args.map.map)?;
+    let mut map = load_map(args.map.spec())?;
     if let Some(m) = args.mode {
         map.planner.mode = m.into();
     }
@@ -103,13 +104,13 @@ pub fn eval(args: &EvalArgs) -> CliResult {
     if args.json {
         print_json(&b)
     } else {
-        print!("{}", describe(&map, &b));
+        out!("{}", describe(&map, &b));
         Ok(())
     }
 }
 
-pub fn optimum(args: &OptimumArgs) -> CliResult {
-    let mut map = load_map(&args.map.map)?;
+pub fn optimum(args: &OptimumArgs, limit: &Limit) -> CliResult {
+    let mut map = load_map(args.map.spec())?;
     if let Some(m) = args.waypoints {
         if !(1..=MAX_WAYPOINTS).contains(&m) {
             return Err(Failure::input(format!(
@@ -121,15 +122,24 @@ pub fn optimum(args: &OptimumArgs) -> CliResult {
     if let Some(s) = args.smoothness {
         map.objective.smoothness = s.into();
     }
-    let found = optimum::exact(&map).map_err(|e| Failure::input(e.to_string()))?;
+    let progress = super::progress::Progress::start("exact optimum", None);
+    let found = optimum::exact_until(&map, limit.deadline).map_err(|e| match e {
+        optimum::OptimumError::TimeLimit => Failure {
+            message: limit.reached("the exact optimum"),
+            code: 1,
+        },
+        e => Failure::input(e.to_string()),
+    })?;
+    drop(progress);
     match (found, args.json) {
         (Some(opt), true) => print_json(&opt.breakdown),
         (Some(opt), false) => {
-            println!(
+            outln!(
                 "exact optimum of {} with m = {} waypoints:",
-                map.name, map.planner.waypoints
+                map.name,
+                map.planner.waypoints
             );
-            print!("{}", describe(&map, &opt.breakdown));
+            out!("{}", describe(&map, &opt.breakdown));
             Ok(())
         }
         (None, true) => print_json(&serde_json::json!({
@@ -137,7 +147,7 @@ pub fn optimum(args: &OptimumArgs) -> CliResult {
             "message": format!("no feasible path from start to target with {} waypoints", map.planner.waypoints),
         })),
         (None, false) => {
-            println!(
+            outln!(
                 "no feasible path from start to target with {} waypoints",
                 map.planner.waypoints
             );
@@ -147,8 +157,8 @@ pub fn optimum(args: &OptimumArgs) -> CliResult {
 }
 
 pub fn show(args: &ShowArgs) -> CliResult {
-    let map = load_map(&args.map.map)?;
-    println!(
+    let map = load_map(args.map.spec())?;
+    outln!(
         "{} ({} x {}), start {}, target {}",
         map.name,
         map.width(),
@@ -157,9 +167,9 @@ pub fn show(args: &ShowArgs) -> CliResult {
         map.number(map.target)
     );
     if args.numbers {
-        print!("{}", map.numbered_picture());
+        out!("{}", map.numbered_picture());
     } else {
-        print!("{}", map.picture());
+        out!("{}", map.picture());
     }
     Ok(())
 }

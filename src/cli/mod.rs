@@ -10,6 +10,8 @@ use evopath::objective::Ranking;
 pub mod experiments;
 pub mod import;
 pub mod inspect;
+pub mod output;
+pub mod progress;
 
 /// Mobile robot path planning with pattern search, a genetic algorithm and
 /// particle swarm optimization (Fetanat, Haghzad, Bagheri Shouraki).
@@ -22,26 +24,111 @@ pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// Map to open: a TOML file or a built-in name (initial, modified, ztype).
-    #[arg(long, global = false)]
+    #[arg(long, global = false, value_name = "MAP")]
     pub map: Option<String>,
     /// Draw paths with ASCII characters, for fonts without Braille.
     #[arg(long)]
     pub ascii: bool,
+    /// Most seconds a command may plan for (0: no limit). A solver run cut
+    /// by it keeps its best so far and says `time-limit` as its stop reason.
+    #[arg(long, global = true, value_name = "SECONDS", default_value_t = DEFAULT_TIME_LIMIT)]
+    pub time_limit: f64,
+}
+
+/// The default of `--time-limit`, in seconds.
+pub const DEFAULT_TIME_LIMIT: f64 = 60.0;
+
+/// The longest `--time-limit` (about 11.5 days).
+const MAX_TIME_LIMIT: f64 = 1e6;
+
+impl Cli {
+    /// Check what clap cannot and fold the top-level `--map` into the
+    /// subcommand's, so that `evopath --map ztype show` shows ztype.
+    pub fn resolve(&mut self) -> Result<(), Failure> {
+        let t = self.time_limit;
+        if !(t.is_finite() && (0.0..=MAX_TIME_LIMIT).contains(&t)) {
+            return Err(Failure::input(format!(
+                "--time-limit must be a number of seconds in 0..={MAX_TIME_LIMIT} (0: no limit), got {t}"
+            )));
+        }
+        let Some(global) = self.map.clone() else {
+            return Ok(());
+        };
+        let slot = match &mut self.command {
+            None => return Ok(()),
+            Some(Command::Eval(a)) => &mut a.map,
+            Some(Command::Optimum(a)) => &mut a.map,
+            Some(Command::Show(a)) => &mut a.map,
+            Some(Command::Run(a)) => &mut a.map,
+            Some(Command::Compare(a)) => &mut a.map,
+            Some(Command::Scenario(a)) => &mut a.map,
+            Some(Command::Tui(a)) => &mut a.map,
+            Some(Command::Import(_)) => {
+                return Err(Failure::input(
+                    "--map does not apply to import, which reads the .map file it is given",
+                ));
+            }
+        };
+        match &slot.map {
+            Some(own) if *own != global => Err(Failure::input(format!(
+                "--map is given twice ({global} before the subcommand, {own} after it): give it once"
+            ))),
+            _ => {
+                slot.map = Some(global);
+                Ok(())
+            }
+        }
+    }
+
+    /// When planning must stop, from now.
+    pub fn limit(&self) -> Limit {
+        Limit::seconds(self.time_limit)
+    }
+}
+
+/// The command's time budget: `--time-limit` from the start of the command.
+#[derive(Clone, Copy, Debug)]
+pub struct Limit {
+    pub seconds: f64,
+    pub deadline: Option<std::time::Instant>,
+}
+
+impl Limit {
+    pub fn seconds(seconds: f64) -> Limit {
+        Limit {
+            seconds,
+            deadline: (seconds > 0.0)
+                .then(|| std::time::Instant::now() + std::time::Duration::from_secs_f64(seconds)),
+        }
+    }
+
+    /// What to tell the user when the limit cut something short.
+    pub fn reached(&self, what: &str) -> String {
+        format!(
+            "{what} did not finish within the time limit of {} s (raise it with --time-limit)",
+            self.seconds
+        )
+    }
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Evaluate one path: the objective and its terms (eq. 1-5).
+    #[command(allow_negative_numbers = true)]
     Eval(inspect::EvalArgs),
     /// The exact optimum in cell mode (ground truth for the solvers).
+    #[command(allow_negative_numbers = true)]
     Optimum(inspect::OptimumArgs),
     /// Print the map as a picture.
     Show(inspect::ShowArgs),
     /// Plan a path with one solver or all three.
+    #[command(allow_negative_numbers = true)]
     Run(experiments::RunArgs),
     /// Every solver over many seeds against the exact optimum (Table 2).
+    #[command(allow_negative_numbers = true)]
     Compare(experiments::CompareArgs),
     /// Replan through the map's events, warm-started (Table 1).
+    #[command(allow_negative_numbers = true)]
     Scenario(experiments::ScenarioArgs),
     /// Convert a Moving AI benchmark map (.map, optionally a .scen problem) to TOML.
     Import(import::ImportArgs),
@@ -60,11 +147,19 @@ pub struct TuiArgs {
 }
 
 /// The map argument shared by every subcommand.
-#[derive(Args, Debug, Clone)]
+#[derive(Args, Debug, Clone, Default)]
 pub struct MapArg {
-    /// A TOML map file, or a built-in map: initial, modified, ztype.
-    #[arg(long, default_value = "initial")]
-    pub map: String,
+    /// A TOML map file, or a built-in map: initial, modified, ztype
+    /// [default: initial].
+    #[arg(long, value_name = "MAP")]
+    pub map: Option<String>,
+}
+
+impl MapArg {
+    /// The map to load: the one given, or the built-in initial map.
+    pub fn spec(&self) -> &str {
+        self.map.as_deref().unwrap_or("initial")
+    }
 }
 
 /// Settings that override the map's own, shared by the planning commands.
@@ -180,8 +275,7 @@ pub fn apply_overrides(map: &mut Map, o: &Overrides) -> CliResult {
 pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult {
     let text = serde_json::to_string(value)
         .map_err(|e| Failure::input(format!("cannot write JSON: {e}")))?;
-    println!("{text}");
-    Ok(())
+    output::emit(&format!("{text}\n"))
 }
 
 /// Where a map came from, for output.

@@ -14,6 +14,11 @@ use super::{Cell, Change, Event, MAX_SIDE, MAX_WAYPOINTS, MIN_SIDE, Map, Mode, P
 use crate::objective::Ranking;
 use crate::solver::{GaSettings, PsSettings, PsoSettings};
 
+/// The largest weight a map may give. Paths have at most 17 segments of at
+/// most 1449 cells each, so every objective stays below 1e29: finite, with
+/// room to compare.
+pub const MAX_WEIGHT: f64 = 1e12;
+
 /// What is wrong with a map, without where.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MapErrorKind {
@@ -58,7 +63,9 @@ pub enum MapErrorKind {
     GridChar { row: usize, ch: char },
     #[error("grid must mark exactly one {ch}, found {count}")]
     GridMarker { ch: char, count: usize },
-    #[error("weight {name} must be finite and non-negative, got {value}")]
+    #[error(
+        "weight {name} must be a number in 0..=1e12 (a larger one could make the objective overflow), got {value:?}"
+    )]
     Weight { name: &'static str, value: f64 },
     #[error("waypoints must be 1..={MAX_WAYPOINTS}, got {0}")]
     Waypoints(i64),
@@ -205,14 +212,23 @@ fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
     Some(s.span())
 }
 
+/// The TOML reader's message in the user's terms: a date-time where a map
+/// wants a table or a number is reported as what it is, not by the name of
+/// the reader's internal field.
+fn plain_message(message: &str) -> String {
+    let m = message.trim();
+    if m.contains("$__toml_private_datetime") {
+        "a date-time is not allowed here: give a table, a number or a string as the key expects"
+            .to_string()
+    } else {
+        m.to_string()
+    }
+}
+
 /// Parse and validate map text. On error, the kind and the byte span.
 pub(super) fn parse(text: &str) -> Result<Map, Failure> {
-    let raw: RawMap = toml::from_str(text).map_err(|e| {
-        (
-            MapErrorKind::Syntax(e.message().trim().to_string()),
-            e.span(),
-        )
-    })?;
+    let raw: RawMap = toml::from_str(text)
+        .map_err(|e| (MapErrorKind::Syntax(plain_message(e.message())), e.span()))?;
 
     let (w, h) = (*raw.width.get_ref(), *raw.height.get_ref());
     let side_ok = |v: i64| (MIN_SIDE as i64..=MAX_SIDE as i64).contains(&v);
@@ -299,7 +315,7 @@ pub(super) fn parse(text: &str) -> Result<Map, Failure> {
         for (name, raw_value, slot) in fields {
             if let Some(v) = raw_value {
                 let value = v.get_ref().0;
-                if !value.is_finite() || value < 0.0 {
+                if !(0.0..=MAX_WEIGHT).contains(&value) {
                     return Err((MapErrorKind::Weight { name, value }, at(v)));
                 }
                 *slot = value;
@@ -532,27 +548,177 @@ pub(super) fn write(map: &Map) -> String {
     out
 }
 
-/// Write `contents` to a temporary file beside `path`, flush it to disk,
-/// then rename it over `path`. The temporary file is removed on failure.
+/// Write `contents` to `path` so that a reader sees the old file or the new
+/// one, never a part: a temporary file with a random name, created
+/// exclusively in the same folder (tempfile), flushed to disk, renamed over
+/// the target, and the folder flushed.
+///
+/// A symbolic link is written through to its target. An existing file
+/// keeps its permissions; a read-only one is refused. A path that names a
+/// folder, or no file at all, is refused. On failure nothing at `path`
+/// changes and no temporary file is left.
 pub(super) fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
-    let dir = match path.parent() {
+    let target = resolve_links(path)?;
+    let name = target.file_name().filter(|n| !n.is_empty());
+    if name.is_none() || path.as_os_str().to_string_lossy().ends_with('/') {
+        return Err(std::io::Error::other("the path names a folder, not a file"));
+    }
+    let existing = match std::fs::metadata(&target) {
+        Ok(m) if m.is_dir() => {
+            return Err(std::io::Error::other("the path names a folder, not a file"));
+        }
+        Ok(m) if m.permissions().readonly() => {
+            return Err(std::io::Error::other(
+                "the file is read-only; make it writable or save under another name",
+            ));
+        }
+        Ok(m) => Some(m.permissions()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(e),
+    };
+    let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::other("the path names no file"))?
-        .to_string_lossy()
-        .into_owned();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".evopath-")
+        .suffix(".tmp")
+        .tempfile_in(&dir)?;
+    tmp.write_all(contents.as_bytes())?;
+    if let Some(permissions) = existing {
+        tmp.as_file().set_permissions(permissions)?;
     }
-    result
+    tmp.as_file().sync_all()?;
+    tmp.persist(&target).map_err(|e| e.error)?;
+    // The rename is durable once the folder is flushed too (not every
+    // platform can open a folder for that; the data is already on disk).
+    if let Ok(d) = std::fs::File::open(&dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Follow symbolic links from `path` to the file they name (which need not
+/// exist yet); at most 40 links, as the kernel allows.
+fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
+    let mut current = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&current) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = std::fs::read_link(&current)?;
+                current = match current.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            _ => return Ok(current),
+        }
+    }
+    Err(std::io::Error::other("too many levels of symbolic links"))
+}
+
+/// The map as TOML written over `original`, the text of a map file: every
+/// setting that `map` changes is written into it, and its comments, order
+/// and layout stay where nothing changed. None when `original` does not
+/// parse as a map or the merge would not read back as `map` (the caller
+/// then writes the file anew).
+pub(super) fn update(original: &str, map: &Map) -> Option<String> {
+    let base = parse(original).ok()?;
+    let mut doc: toml_edit::DocumentMut = original.parse().ok()?;
+    let old: toml_edit::DocumentMut = write(&base).parse().ok()?;
+    let new: toml_edit::DocumentMut = write(map).parse().ok()?;
+    let list_form = doc.contains_key("obstacles");
+    let moved =
+        base.obstacles != map.obstacles || base.start != map.start || base.target != map.target;
+    if list_form && moved {
+        {
+            let numbers: toml_edit::Array = map.obstacles().map(|c| map.number(c) as i64).collect();
+            set_value(doc.as_table_mut(), "obstacles", numbers.into());
+            set_value(
+                doc.as_table_mut(),
+                "start",
+                (map.number(map.start) as i64).into(),
+            );
+            set_value(
+                doc.as_table_mut(),
+                "target",
+                (map.number(map.target) as i64).into(),
+            );
+        }
+    }
+    merge(
+        doc.as_table_mut(),
+        old.as_table(),
+        new.as_table(),
+        list_form,
+    );
+    let text = doc.to_string();
+    (parse(&text).ok()? == *map).then_some(text)
+}
+
+/// Write into `doc` each value of `new` that differs from `old`, and remove
+/// what `old` has and `new` has not. Tables recurse; arrays of tables (the
+/// events) are replaced whole when they differ.
+fn merge(
+    doc: &mut dyn toml_edit::TableLike,
+    old: &dyn toml_edit::TableLike,
+    new: &dyn toml_edit::TableLike,
+    skip_grid: bool,
+) {
+    use toml_edit::Item;
+    let same = |a: Option<&Item>, b: &Item| {
+        a.is_some_and(|a| a.to_string().trim() == b.to_string().trim())
+    };
+    for (key, item) in new.iter() {
+        if skip_grid && key == "grid" {
+            continue;
+        }
+        match item {
+            Item::Table(t) => {
+                let empty = toml_edit::Table::new();
+                let old_t = old.get(key).and_then(Item::as_table_like).unwrap_or(&empty);
+                if doc.get(key).and_then(Item::as_table_like).is_none() {
+                    let mut fresh = toml_edit::Table::new();
+                    fresh.set_implicit(true);
+                    doc.insert(key, Item::Table(fresh));
+                }
+                if let Some(d) = doc.get_mut(key).and_then(Item::as_table_like_mut) {
+                    merge(d, old_t, t, false);
+                }
+            }
+            Item::Value(v) => {
+                if !same(old.get(key), item) {
+                    set_value(doc, key, v.clone());
+                }
+            }
+            Item::ArrayOfTables(_) => {
+                if !same(old.get(key), item) {
+                    doc.insert(key, item.clone());
+                }
+            }
+            Item::None => {}
+        }
+    }
+    let gone: Vec<String> = old
+        .iter()
+        .filter(|(k, _)| new.get(k).is_none() && !(skip_grid && *k == "grid"))
+        .map(|(k, _)| k.to_string())
+        .collect();
+    for k in gone {
+        doc.remove(&k);
+    }
+}
+
+/// Set `key` to `value`, keeping the comment and spacing around the value
+/// that the file had there.
+fn set_value(doc: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit::Value) {
+    let decor = doc
+        .get(key)
+        .and_then(toml_edit::Item::as_value)
+        .map(|v| v.decor().clone());
+    match decor {
+        Some(d) => *value.decor_mut() = d,
+        None => value.decor_mut().clear(),
+    }
+    doc.insert(key, toml_edit::Item::Value(value));
 }

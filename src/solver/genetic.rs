@@ -10,7 +10,7 @@ use super::driver::{Counted, Incumbent, Solver, clamp_into, floor};
 use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding};
 use super::{Candidates, Problem, Stop};
-use crate::number::{any_f64, check_count, check_range};
+use crate::number::{any_f64, check_at_most, check_count, check_range};
 use crate::objective::{Cost, Ranking};
 
 /// How a chromosome encodes the decision vector.
@@ -154,7 +154,8 @@ impl GaSettings {
         check_count("generations", self.generations, 1, 10_000_000)?;
         check_count("stall", self.stall, 1, 10_000_000)?;
         check_count("bits", self.bits as usize, 1, 52)?;
-        check_count("tournament", self.tournament, 1, self.population)?;
+        check_count("tournament", self.tournament, 1, 100_000)?;
+        check_at_most("tournament", self.tournament, "population", self.population)?;
         check_range("crossover_fraction", self.crossover_fraction, 0.0, 1.0)?;
         check_range("elite_fraction", self.elite_fraction, 0.0, 1.0)?;
         check_range("mutation_rate", self.mutation_rate, 0.0, 1.0)?;
@@ -163,7 +164,12 @@ impl GaSettings {
         check_range("waypoint_mutation", self.waypoint_mutation, 0.0, 1.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
-        check_count("local_search", self.local_search, 0, self.population)?;
+        check_at_most(
+            "local_search",
+            self.local_search,
+            "population",
+            self.population,
+        )?;
         check_count("local_radius", self.local_radius, 1, 10)?;
         Ok(())
     }

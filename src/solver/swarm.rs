@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::driver::{Counted, Incumbent, Solver, clamp_into};
 use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
-use crate::number::{any_f64, check_count, check_range};
+use crate::number::{any_f64, check_at_most, check_count, check_range};
 use crate::objective::{Cost, Ranking};
 
 /// Settings (the `[planner.pso]` table).
@@ -106,7 +106,7 @@ impl PsoSettings {
         check_range("c2", self.c2, 0.0, 10.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
-        check_count("local_search", self.local_search, 0, self.swarm)?;
+        check_at_most("local_search", self.local_search, "swarm", self.swarm)?;
         check_count("local_radius", self.local_radius, 1, 10)?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
             return Err(format!(

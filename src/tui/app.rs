@@ -37,6 +37,8 @@ pub struct Options {
     pub seed: u64,
     /// Where the map picker looks for `*.toml` and built-in maps are saved.
     pub maps_dir: PathBuf,
+    /// Offer a recovery file left by a signal when a map is opened.
+    pub offer_recovery: bool,
 }
 
 impl Default for Options {
@@ -49,6 +51,7 @@ impl Default for Options {
             budget: Budget::default(),
             seed: 1,
             maps_dir: PathBuf::from("maps"),
+            offer_recovery: true,
         }
     }
 }
@@ -65,6 +68,15 @@ pub enum View {
 pub enum Question {
     Quit,
     Open(Source),
+    /// Replace a file that is not the one this map came from.
+    Overwrite(PathBuf),
+    /// Save without the map's events, which no longer fit the edited map.
+    DropEvents {
+        path: PathBuf,
+        what: String,
+    },
+    /// Open the edits that a signal saved to this recovery file.
+    Recover(PathBuf),
 }
 
 /// What is open over the main screen.
@@ -168,6 +180,10 @@ pub struct App {
     /// The layout of the last frame, for input.
     pub screen: Screen,
     quit: bool,
+    /// The signal that ended the loop, if one did.
+    signalled: Option<i32>,
+    /// The recovery file whose edits were opened (removed once saved).
+    recovered: Option<PathBuf>,
 }
 
 /// Pause between animation frames.
@@ -200,9 +216,56 @@ impl App {
             options,
             screen: Screen::default(),
             quit: false,
+            signalled: None,
+            recovered: None,
         };
         app.replan(false);
+        app.offer_recovery();
         app
+    }
+
+    /// A signal asks the program to end: leave the loop (the caller writes
+    /// unsaved edits to a recovery file).
+    pub fn signal(&mut self, signal: i32) {
+        self.signalled = Some(signal);
+        self.quit = true;
+    }
+
+    pub fn signalled(&self) -> Option<i32> {
+        self.signalled
+    }
+
+    /// Ask whether to open the recovery file of this map, if there is one.
+    fn offer_recovery(&mut self) {
+        let path = super::recovery::path_for(&self.source);
+        if self.options.offer_recovery && path.is_file() {
+            self.modal = Modal::Question(Question::Recover(path));
+        }
+    }
+
+    /// Open the edits saved in a recovery file as unsaved edits of this map.
+    fn recover(&mut self, path: PathBuf) {
+        match Map::load(&path) {
+            Ok(map) if map.width() == self.map.width() && map.height() == self.map.height() => {
+                self.history.push(self.snapshot());
+                self.map = map;
+                self.step = 0;
+                self.clamp_cursor();
+                self.replan(false);
+                self.status = Some(format!(
+                    "recovered the edits from {}: w saves them",
+                    path.display()
+                ));
+                self.recovered = Some(path);
+            }
+            Ok(_) => {
+                self.status = Some(format!(
+                    "{} holds a map of another size: not opened",
+                    path.display()
+                ))
+            }
+            Err(e) => self.status = Some(format!("cannot read the recovery file: {e}")),
+        }
     }
 
     /// The generation of the newest planning request (answers with another
@@ -310,7 +373,7 @@ impl App {
                 map,
                 seed: 0,
                 warm_start: None,
-                budget: Budget::default(),
+                budget: self.options.budget,
             });
         }
     }
@@ -382,6 +445,19 @@ impl App {
                 match (action, q) {
                     (Action::Answer(true), Question::Quit) => self.quit = true,
                     (Action::Answer(true), Question::Open(source)) => self.open(source),
+                    (Action::Answer(true), Question::Overwrite(path)) => {
+                        self.save(path, true, false)
+                    }
+                    (Action::Answer(true), Question::DropEvents { path, .. }) => {
+                        self.save(path, true, true)
+                    }
+                    (Action::Answer(true), Question::Recover(path)) => self.recover(path),
+                    (_, Question::Recover(path)) => {
+                        self.status = Some(format!(
+                            "kept {}; it is offered again until you delete it",
+                            path.display()
+                        ))
+                    }
                     _ => self.status = Some("cancelled".into()),
                 }
             }
@@ -395,12 +471,23 @@ impl App {
                     self.modal = Modal::Name { text };
                 }
                 Action::Select => {
+                    let name = text.trim();
+                    if name.is_empty() {
+                        self.status = Some("type a file name to save to".into());
+                        self.modal = Modal::Name { text };
+                        return;
+                    }
+                    if name.ends_with('/') || Path::new(name).is_dir() {
+                        self.status = Some(format!("{name} is a folder: type a file name"));
+                        self.modal = Modal::Name { text };
+                        return;
+                    }
                     self.modal = Modal::None;
-                    let mut path = PathBuf::from(text.trim());
+                    let mut path = PathBuf::from(name);
                     if path.extension().is_none_or(|e| e != "toml") {
                         path.as_mut_os_string().push(".toml");
                     }
-                    self.save_to(&path);
+                    self.save(path, false, false);
                 }
                 Action::Close => {
                     self.modal = Modal::None;
@@ -467,7 +554,7 @@ impl App {
             Action::Save => match &self.source {
                 Source::File(path) => {
                     let path = path.clone();
-                    self.save_to(&path);
+                    self.save(path, true, false);
                 }
                 Source::Builtin(_) => {
                     let dir = self.options.maps_dir.display().to_string();
@@ -685,36 +772,88 @@ impl App {
                 self.clamp_cursor();
                 self.replan(false);
                 self.status = Some(format!("opened {}", self.map.name));
+                self.recovered = None;
+                self.offer_recovery();
             }
             Err(e) => self.status = Some(format!("cannot open: {e}")),
         }
     }
 
-    fn save_to(&mut self, path: &Path) {
+    /// Save to `path`, asking first before replacing a file that is not
+    /// this map's own (unless `replace`) and before dropping events that no
+    /// longer fit (unless `drop_events`).
+    fn save(&mut self, path: PathBuf, replace: bool, drop_events: bool) {
+        if !replace && path.exists() && !self.is_source(&path) {
+            self.modal = Modal::Question(Question::Overwrite(path));
+            return;
+        }
+        let mut map = self.map.clone();
+        let fits = map.events.is_empty() || Map::from_toml(&map.to_toml(), None).is_ok();
+        if !fits {
+            if !drop_events {
+                let steps: Vec<String> = map.events.iter().map(|e| e.step.to_string()).collect();
+                let what = format!(
+                    "{} event{} at step{} {}",
+                    steps.len(),
+                    if steps.len() == 1 { "" } else { "s" },
+                    if steps.len() == 1 { "" } else { "s" },
+                    steps.join(", ")
+                );
+                self.modal = Modal::Question(Question::DropEvents { path, what });
+                return;
+            }
+            map.events.clear();
+        }
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             // A missing folder is created; any other problem is reported by save.
             let _ = std::fs::create_dir_all(dir);
         }
-        // Events that no longer fit the edited obstacles would make the file
-        // unreadable: save without them, and say so.
-        let mut map = self.map.clone();
-        let mut note = "";
-        if !map.events.is_empty() && Map::from_toml(&map.to_toml(), None).is_err() {
-            map.events.clear();
-            note = " (events dropped: they no longer fit the edited map)";
-        }
-        match map.save(path) {
+        let saved = match self.source_text() {
+            Some(text) => map.save_over(&path, &text),
+            None => map.save(&path),
+        };
+        match saved {
             Ok(()) => {
-                if !note.is_empty() {
+                let note = if fits { "" } else { " without its events" };
+                if !fits {
                     self.history.push(self.snapshot());
                     self.map = map;
                     self.step = 0;
                 }
+                if let Some(r) = self.recovered.take() {
+                    let _ = std::fs::remove_file(r);
+                }
                 self.saved = self.map.clone();
-                self.source = Source::File(path.to_path_buf());
+                self.source = Source::File(path.clone());
                 self.status = Some(format!("saved to {}{note}", path.display()));
             }
             Err(e) => self.status = Some(format!("save failed, edits kept: {e}")),
+        }
+    }
+
+    /// Whether `path` is the file this map was loaded from (or last saved to).
+    fn is_source(&self, path: &Path) -> bool {
+        match &self.source {
+            Source::File(own) => {
+                own == path
+                    || matches!(
+                        (std::fs::canonicalize(own), std::fs::canonicalize(path)),
+                        (Ok(a), Ok(b)) if a == b
+                    )
+            }
+            Source::Builtin(_) => false,
+        }
+    }
+
+    /// The text this map was loaded from, whose comments and layout a save
+    /// keeps.
+    fn source_text(&self) -> Option<String> {
+        match &self.source {
+            Source::File(path) => std::fs::read_to_string(path).ok(),
+            Source::Builtin(name) => BUILTIN
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, text)| (*text).to_string()),
         }
     }
 }

@@ -28,6 +28,7 @@ pub mod edit;
 pub mod input;
 pub mod keys;
 pub mod params;
+pub mod recovery;
 pub mod theme;
 pub mod ui;
 pub mod worker;
@@ -40,6 +41,21 @@ pub enum LoopEvent {
     Input(Event),
     Planned(Box<worker::Planned>),
     Tick,
+    /// SIGTERM, SIGINT, SIGHUP or SIGQUIT arrived.
+    Signal(i32),
+}
+
+/// How the TUI ended.
+#[derive(Debug)]
+pub enum Exit {
+    /// The user quit.
+    Quit,
+    /// A signal ended it; unsaved edits went to a recovery file (its path,
+    /// or why it could not be written), if there were any.
+    Signal {
+        signal: i32,
+        recovery: Option<Result<std::path::PathBuf, String>>,
+    },
 }
 
 /// Where the loop's events come from: the terminal, or a script in tests.
@@ -89,6 +105,10 @@ fn handle<B: Backend, S: EventSource<B>>(
             true
         }
         LoopEvent::Tick => app.on_tick(),
+        LoopEvent::Signal(s) => {
+            app.signal(s);
+            true
+        }
     }
 }
 
@@ -161,10 +181,18 @@ fn spawn_input(tx: Sender<LoopEvent>, stop: Arc<AtomicBool>) -> io::Result<()> {
     Ok(())
 }
 
-/// Mouse capture is ours to undo (ratatui's restore does not): on panic
-/// too, before ratatui's own hook restores the screen. Panics in the
-/// planner threads are caught there and shown in their pane, so they leave
-/// the terminal alone.
+/// Put the terminal back as the shell had it: mouse reporting off, the main
+/// screen, the cursor shown, cooked mode. Safe to call more than once.
+pub fn restore_terminal() {
+    use ratatui::crossterm::cursor::Show;
+    use ratatui::crossterm::terminal::{LeaveAlternateScreen, disable_raw_mode};
+    let _ = execute!(stdout(), DisableMouseCapture, LeaveAlternateScreen, Show);
+    let _ = disable_raw_mode();
+}
+
+/// A panic restores the terminal before its message is printed. Panics in
+/// the planner threads are caught there and shown in their pane, so they
+/// leave the terminal alone.
 fn install_panic_hook() {
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -174,13 +202,58 @@ fn install_panic_hook() {
         {
             return;
         }
-        let _ = execute!(stdout(), DisableMouseCapture);
+        restore_terminal();
         previous(info);
     }));
 }
 
-/// Open the TUI on a real terminal until the user quits.
-pub fn run(map: Map, source: Source, options: Options) -> io::Result<()> {
+/// The signals that end the TUI: each is passed to the loop, which quits
+/// and restores the terminal. Should the loop not answer within
+/// [`SIGNAL_GRACE`] (or a second signal come), this thread restores the
+/// terminal itself and exits with 128 + the signal.
+const ENDING_SIGNALS: [i32; 4] = [
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGHUP,
+    signal_hook::consts::SIGQUIT,
+];
+
+const SIGNAL_GRACE: Duration = Duration::from_secs(3);
+
+fn spawn_signals(tx: Sender<LoopEvent>) -> io::Result<signal_hook::iterator::Handle> {
+    let mut signals = signal_hook::iterator::Signals::new(ENDING_SIGNALS)?;
+    let handle = signals.handle();
+    thread::Builder::new()
+        .name("signals".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                if tx.send(LoopEvent::Signal(sig)).is_ok() {
+                    let (done, again) = mpsc::channel::<i32>();
+                    thread::spawn(move || {
+                        if let Some(s) = signals.forever().next() {
+                            let _ = done.send(s);
+                        }
+                    });
+                    match again.recv_timeout(SIGNAL_GRACE) {
+                        Ok(s) => force_exit(s),
+                        Err(RecvTimeoutError::Timeout) => force_exit(sig),
+                        Err(RecvTimeoutError::Disconnected) => {}
+                    }
+                } else {
+                    force_exit(sig);
+                }
+            }
+        })?;
+    Ok(handle)
+}
+
+fn force_exit(sig: i32) -> ! {
+    restore_terminal();
+    std::process::exit(128 + sig)
+}
+
+/// Open the TUI on a real terminal until the user quits or a signal ends it.
+pub fn run(map: Map, source: Source, options: Options) -> io::Result<Exit> {
     let mut terminal = ratatui::try_init()?;
     install_panic_hook();
     let result = (|| {
@@ -188,14 +261,25 @@ pub fn run(map: Map, source: Source, options: Options) -> io::Result<()> {
         let (tx, rx) = mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
         spawn_input(tx.clone(), stop.clone())?;
+        let signals = spawn_signals(tx.clone())?;
         let mut app = App::new(map, source, options, tx);
         let result = run_loop(&mut terminal, &mut app, &mut Live { rx });
         stop.store(true, Ordering::Relaxed);
-        result
+        if app.signalled().is_none() {
+            signals.close();
+        }
+        result.map(|()| app)
     })();
-    let _ = execute!(stdout(), DisableMouseCapture);
-    ratatui::restore();
-    result
+    drop(terminal);
+    restore_terminal();
+    let app = result?;
+    Ok(match app.signalled() {
+        None => Exit::Quit,
+        Some(signal) => Exit::Signal {
+            signal,
+            recovery: app.dirty().then(|| recovery::write(&app.map, &app.source)),
+        },
+    })
 }
 
 /// A scripted event source for tests: planner answers first, then the

@@ -28,7 +28,7 @@ fn clean(v: f64) -> f64 {
 /// A weight: snapped to multiples of `step`, never below zero.
 fn weight(v: &mut f64, dir: i32, step: f64) -> bool {
     let next = clean(((*v + f64::from(dir) * step) / step).round() * step).max(0.0);
-    if next == *v || !next.is_finite() {
+    if next == *v || !(0.0..=crate::map::MAX_WEIGHT).contains(&next) {
         return false;
     }
     *v = next;

@@ -192,9 +192,15 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
             }
         }
         Lane::Optimum => Outcome::Optimum(
-            optimum::exact(&job.map)
-                .map(|o| o.map(|o| Box::new(o.breakdown)))
-                .map_err(|e| e.to_string()),
+            optimum::exact_until(
+                &job.map,
+                job.budget.time_limit.map(|t| std::time::Instant::now() + t),
+            )
+            .map(|o| o.map(|o| Box::new(o.breakdown)))
+            .map_err(|e| match e {
+                optimum::OptimumError::TimeLimit => "not found within the time limit".to_string(),
+                e => e.to_string(),
+            }),
         ),
     };
     catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|_| {

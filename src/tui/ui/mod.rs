@@ -147,23 +147,43 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
         ),
         Modal::Question(q) => {
             let (title, line) = match q {
-                Question::Quit => ("quit?", "There are unsaved changes. Quit anyway?"),
+                Question::Quit => ("quit?", "There are unsaved changes. Quit anyway?".into()),
                 Question::Open(_) => (
                     "open?",
-                    "There are unsaved changes. Open the other map anyway?",
+                    "There are unsaved changes. Open the other map anyway?".into(),
+                ),
+                Question::Overwrite(path) => (
+                    "replace?",
+                    format!(
+                        "{} exists and is not the file this map came from. Replace it?",
+                        path.display()
+                    ),
+                ),
+                Question::DropEvents { path, what } => (
+                    "save without events?",
+                    format!(
+                        "The map's {what} no longer fit the edited obstacles. Save {} without them?",
+                        path.display()
+                    ),
+                ),
+                Question::Recover(path) => (
+                    "recover?",
+                    format!(
+                        "Unsaved edits of this map were written to {} when evopath was stopped. Open them? (no keeps the file)",
+                        path.display()
+                    ),
                 ),
             };
+            let width: u16 = 64;
+            let text_rows =
+                u16::try_from(line.chars().count().div_ceil(usize::from(width - 2))).unwrap_or(4);
             frame.render_widget(
                 &dialog::Dialog {
                     title,
-                    lines: vec![
-                        line.into(),
-                        String::new(),
-                        "y: yes    any other key: no".into(),
-                    ],
+                    lines: vec![line, String::new(), "y: yes    any other key: no".into()],
                     theme,
                 },
-                centred(body, 60, 6),
+                centred(body, width, text_rows + 4),
             );
         }
         Modal::Name { text } => frame.render_widget(
