@@ -19,13 +19,17 @@ struct Session {
 }
 
 fn session(map: Map) -> Session {
+    session_at(map, Source::Builtin("initial".into()))
+}
+
+fn session_at(map: Map, source: Source) -> Session {
     let options = Options {
         color: false,
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
         ..Options::default()
     };
-    let (app, script) = tui::scripted(map, Source::Builtin("initial".into()), options);
+    let (app, script) = tui::scripted(map, source, options);
     let terminal = match Terminal::new(TestBackend::new(120, 40)) {
         Ok(t) => t,
         Err(e) => match e {},
@@ -397,6 +401,14 @@ fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
         s.ch(c);
     }
     s.key(KeyCode::Enter, KeyModifiers::NONE);
+    // Clearing every obstacle leaves the map's event nothing to move.
+    s.run();
+    assert!(
+        s.screen().contains("save without events?"),
+        "{}",
+        s.screen()
+    );
+    s.ch('y');
     s.run();
     assert!(
         s.app
@@ -414,7 +426,7 @@ fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
     for c in path.display().to_string().chars() {
         s.ch(c);
     }
-    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    s.key(KeyCode::Enter, KeyModifiers::NONE).ch('y');
     s.run();
     assert!(!s.app.dirty(), "{:?}", s.app.status);
     let saved = Map::load(&dir.join("cleared.toml")).map(|m| m.obstacle_numbers());
@@ -431,4 +443,147 @@ fn the_picker_opens_a_builtin_map() {
         .key(KeyCode::Enter, KeyModifiers::NONE);
     s.run();
     assert_eq!(Some(s.app.map.clone()), Map::builtin("ztype"));
+}
+
+/// Type `text` into the save-as box, replacing what it proposes.
+fn save_as(s: &mut Session, text: &str) {
+    s.ch('w');
+    for _ in 0..300 {
+        s.key(KeyCode::Backspace, KeyModifiers::NONE);
+    }
+    for c in text.chars() {
+        s.ch(c);
+    }
+    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("evopath-tui-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn saving_over_another_file_asks_first_naming_it() {
+    let dir = scratch("overwrite");
+    let mine = dir.join("mine.toml");
+    std::fs::write(&mine, "# hand-written\n").unwrap();
+    let mut s = session(Map::builtin("ztype").unwrap());
+    let at = s.cell(0, 9);
+    s.down(at).up(at);
+    save_as(&mut s, &mine.display().to_string());
+    assert!(s.screen().contains("replace?"), "{}", s.screen());
+    assert!(s.screen().contains("mine.toml"));
+    s.ch('n');
+    s.run();
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "# hand-written\n");
+    assert!(s.app.dirty());
+    save_as(&mut s, &mine.display().to_string());
+    s.ch('y');
+    s.run();
+    assert!(!s.app.dirty(), "{:?}", s.app.status);
+    assert_eq!(Map::load(&mine).unwrap(), s.app.map);
+    // Now it is this map's own file: `w` saves without asking.
+    s.down(at).up(at).ch('w');
+    s.run();
+    assert!(!s.app.dirty(), "{:?}", s.app.status);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn dropping_events_is_asked_and_names_them() {
+    let dir = scratch("events");
+    let mut s = session(Map::initial());
+    s.ch('c');
+    save_as(&mut s, &dir.join("cleared.toml").display().to_string());
+    let screen = s.screen();
+    assert!(screen.contains("save without events?"), "{screen}");
+    assert!(screen.contains("1 event at step 1"), "{screen}");
+    s.ch('n');
+    s.run();
+    assert!(!dir.join("cleared.toml").exists());
+    assert!(s.app.dirty() && !s.app.map.events.is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_empty_name_or_a_folder_is_not_saved() {
+    let dir = scratch("names");
+    let mut s = session(Map::builtin("ztype").unwrap());
+    let at = s.cell(0, 9);
+    s.down(at).up(at);
+    save_as(&mut s, "   ");
+    assert!(s.screen().contains("save as"), "the box stays open");
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("type a file name"))
+    );
+    s.key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    save_as(&mut s, &format!("{}/", dir.display()));
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("is a folder")),
+        "{:?}",
+        s.app.status
+    );
+    s.key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    assert!(
+        std::fs::read_dir(&dir).unwrap().next().is_none(),
+        "nothing written"
+    );
+    assert!(s.app.dirty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_signal_ends_the_loop_and_the_edits_recover_next_time() {
+    let dir = scratch("recover");
+    let file = dir.join("z.toml");
+    std::fs::write(&file, evopath::map::BUILTIN[2].1).unwrap();
+    let source = Source::File(file.clone());
+    let mut s = session_at(Map::load(&file).unwrap(), source.clone());
+    let at = s.cell(0, 9);
+    s.down(at).up(at);
+    s.script.events.push_back(tui::LoopEvent::Signal(15));
+    s.ch('c'); // never reached: the signal ends the loop first
+    s.run();
+    assert!(s.app.should_quit());
+    assert_eq!(s.app.signalled(), Some(15));
+    assert!(s.app.dirty());
+    let edited = s.app.map.clone();
+    let path = tui::recovery::write(&edited, &source).unwrap();
+    assert_eq!(path, dir.join("z.toml.recover"));
+    assert_eq!(
+        Map::load(&file).unwrap(),
+        Map::builtin("ztype").unwrap(),
+        "the file is untouched"
+    );
+
+    // Opened again: the recovery file is offered; `n` keeps it.
+    let mut s = session_at(Map::load(&file).unwrap(), source.clone());
+    assert!(s.screen().contains("recover?"), "{}", s.screen());
+    s.ch('n');
+    s.run();
+    assert!(path.exists());
+    assert!(!s.app.dirty());
+    // `y` opens the edits as unsaved changes; saving removes the file.
+    let mut s = session_at(Map::load(&file).unwrap(), source);
+    s.ch('y');
+    s.run();
+    assert_eq!(s.app.map, edited);
+    assert!(s.app.dirty());
+    s.ch('w');
+    s.run();
+    assert!(!s.app.dirty(), "{:?}", s.app.status);
+    assert_eq!(Map::load(&file).unwrap(), edited);
+    assert!(!path.exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -580,10 +580,17 @@ pub(super) fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".evopath-")
-        .suffix(".tmp")
-        .tempfile_in(&dir)?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".evopath-").suffix(".tmp");
+    // A new file gets the usual permissions (0666 less the umask), not the
+    // private ones of a temporary file; an existing file's are copied below.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = existing.as_ref().map_or(0o666, |p| p.mode() & 0o7777);
+        builder.permissions(std::fs::Permissions::from_mode(mode));
+    }
+    let mut tmp = builder.tempfile_in(&dir)?;
     tmp.write_all(contents.as_bytes())?;
     if let Some(permissions) = existing {
         tmp.as_file().set_permissions(permissions)?;
@@ -693,7 +700,12 @@ fn merge(
             }
             Item::ArrayOfTables(_) => {
                 if !same(old.get(key), item) {
-                    doc.insert(key, item.clone());
+                    match doc.get_mut(key) {
+                        Some(d) => *d = item.clone(),
+                        None => {
+                            doc.insert(key, item.clone());
+                        }
+                    }
                 }
             }
             Item::None => {}
@@ -720,5 +732,12 @@ fn set_value(doc: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit
         Some(d) => *value.decor_mut() = d,
         None => value.decor_mut().clear(),
     }
-    doc.insert(key, toml_edit::Item::Value(value));
+    // Replacing the item in place keeps the key, and with it the comments
+    // and blank lines above it.
+    match doc.get_mut(key) {
+        Some(item) => *item = toml_edit::Item::Value(value),
+        None => {
+            doc.insert(key, toml_edit::Item::Value(value));
+        }
+    }
 }

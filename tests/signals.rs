@@ -1,0 +1,180 @@
+//! The TUI under signals, on a real terminal: tmux runs the binary as a
+//! person would, the test sends SIGTERM, SIGINT, SIGHUP and SIGQUIT, and
+//! reads the terminal's state back from tmux afterwards.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+/// A tmux server of this test's own (its own socket), killed on drop.
+struct Tmux {
+    socket: String,
+}
+
+impl Tmux {
+    fn new(tag: &str) -> Tmux {
+        Tmux {
+            socket: format!("evopath-signals-{}-{tag}", std::process::id()),
+        }
+    }
+
+    fn run(&self, args: &[&str]) -> Output {
+        Command::new("tmux")
+            .arg("-L")
+            .arg(&self.socket)
+            .args(args)
+            .output()
+            .expect("tmux is installed (it is on the project's machines)")
+    }
+
+    fn screen(&self) -> String {
+        String::from_utf8_lossy(&self.run(&["capture-pane", "-p", "-t", "t"]).stdout).into_owned()
+    }
+
+    fn format(&self, f: &str) -> String {
+        let o = self.run(&["display-message", "-p", "-t", "t", f]);
+        String::from_utf8_lossy(&o.stdout).trim().to_string()
+    }
+
+    /// Wait until the screen contains `text`.
+    fn wait_for(&self, text: &str, within: Duration) -> String {
+        let until = Instant::now() + within;
+        loop {
+            let s = self.screen();
+            if s.contains(text) || Instant::now() > until {
+                return s;
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = self.run(&["kill-server"]);
+    }
+}
+
+/// The evopath process: the child of the pane's shell.
+fn evopath_pid(tmux: &Tmux) -> String {
+    let shell = tmux.format("#{pane_pid}");
+    let until = Instant::now() + Duration::from_secs(10);
+    loop {
+        let children = std::fs::read_to_string(format!("/proc/{shell}/task/{shell}/children"))
+            .unwrap_or_default();
+        if let Some(pid) = children.split_whitespace().next() {
+            return pid.to_string();
+        }
+        assert!(Instant::now() < until, "no evopath process under the shell");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("evopath-signals-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Open the TUI on a copy of the Z-type map, edit it if `edit`, send
+/// `signal`, and check what the terminal and the files look like after.
+fn end_by(signal: &str, number: i32, edit: bool) {
+    let dir = scratch(signal);
+    let map = dir.join("z.toml");
+    std::fs::write(&map, evopath::map::BUILTIN[2].1).unwrap();
+    let tmux = Tmux::new(signal);
+    let script = format!(
+        "cd {} && {} --map z.toml; echo EXIT=$?; stty -a; sleep 30",
+        dir.display(),
+        env!("CARGO_BIN_EXE_evopath")
+    );
+    let o = tmux.run(&[
+        "new-session",
+        "-d",
+        "-s",
+        "t",
+        "-x",
+        "120",
+        "-y",
+        "40",
+        &script,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let screen = tmux.wait_for("evopath |", Duration::from_secs(20));
+    assert!(
+        screen.contains("evopath |"),
+        "the TUI did not start:\n{screen}"
+    );
+    assert_eq!(tmux.format("#{alternate_on}"), "1");
+    if edit {
+        // A click on a free cell of the first pane adds an obstacle.
+        let _ = tmux.run(&["send-keys", "-t", "t", "-l", "\x1b[<0;12;4M\x1b[<0;12;4m"]);
+        let s = tmux.wait_for("[+]", Duration::from_secs(10));
+        assert!(s.contains("[+]"), "the click made no edit:\n{s}");
+    }
+    let pid = evopath_pid(&tmux);
+    let k = Command::new("kill")
+        .args(["-s", signal, &pid])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let screen = tmux.wait_for("EXIT=", Duration::from_secs(20));
+    assert!(
+        screen.contains(&format!("EXIT={}", 128 + number)),
+        "{signal}: {screen}"
+    );
+    assert_eq!(
+        tmux.format("#{alternate_on}"),
+        "0",
+        "{signal}: main screen back"
+    );
+    assert_eq!(tmux.format("#{mouse_any_flag}"), "0", "{signal}: mouse off");
+    assert_eq!(tmux.format("#{mouse_button_flag}"), "0");
+    assert_eq!(tmux.format("#{cursor_flag}"), "1", "{signal}: cursor shown");
+    let stty = screen.split("EXIT=").nth(1).unwrap_or_default();
+    let words: Vec<&str> = stty.split_whitespace().collect();
+    for mode in ["icanon", "echo", "isig", "icrnl", "opost"] {
+        assert!(
+            words.contains(&mode),
+            "{signal}: tty left raw ({mode}):\n{stty}"
+        );
+    }
+    let recovery = dir.join("z.toml.recover");
+    if edit {
+        assert!(
+            screen.contains("unsaved edits written to z.toml.recover"),
+            "{signal}: {screen}"
+        );
+        let recovered = evopath::map::Map::load(&recovery).unwrap();
+        assert_ne!(Some(recovered), evopath::map::Map::builtin("ztype"));
+    } else {
+        assert!(!recovery.exists());
+    }
+    assert_eq!(
+        std::fs::read_to_string(&map).unwrap(),
+        evopath::map::BUILTIN[2].1,
+        "{signal}: the map file is untouched"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_keeps_the_edits() {
+    end_by("TERM", 15, true);
+}
+
+#[test]
+fn sighup_restores_the_terminal_and_keeps_the_edits() {
+    end_by("HUP", 1, true);
+}
+
+#[test]
+fn sigint_restores_the_terminal() {
+    end_by("INT", 2, false);
+}
+
+#[test]
+fn sigquit_restores_the_terminal() {
+    end_by("QUIT", 3, false);
+}
