@@ -408,3 +408,70 @@ mod never_panics {
         }
     }
 }
+
+/// The TOML text of a 1024 x 1024 map with `events` alternating add/remove
+/// events of one cell, 1000 events per step; `extra` is appended verbatim.
+fn many_events_text(events: usize, extra: &str) -> String {
+    let side = 1024;
+    let cell = 512 * side + 512 + 1;
+    let mut text = format!(
+        "name = \"Many events\"\nwidth = {side}\nheight = {side}\n\
+         obstacles = [2, {side}, {cell2}]\nstart = 1\ntarget = {last}\n",
+        cell2 = cell + 1,
+        last = side * side,
+    );
+    for i in 0..events {
+        let key = if i % 2 == 0 { "add" } else { "remove" };
+        text.push_str(&format!(
+            "\n[[events]]\nstep = {}\n{key} = [{cell}]\n",
+            1 + i / 1000
+        ));
+    }
+    text.push_str(extra);
+    text
+}
+
+#[test]
+fn a_hundred_thousand_events_load_in_time_proportional_to_the_file() {
+    let text = many_events_text(100_000, "");
+    assert!(text.len() > 3_000_000, "{} bytes", text.len());
+    let map = parse(&text).unwrap();
+    assert_eq!((map.width(), map.height()), (1024, 1024));
+    assert_eq!(map.events.len(), 100_000);
+    assert_eq!(map.last_step(), 100);
+    let cell = Cell::new(512, 512);
+    assert_eq!(map.events[0].change, Change::Add(vec![cell]));
+    assert_eq!(map.events[99_999].change, Change::Remove(vec![cell]));
+    let initial = vec![2, 1024, map.number(cell) + 1];
+    assert_eq!(map.obstacle_numbers(), initial);
+    // Every event toggles the cell; the other obstacles stay.
+    let mut sim = map.clone();
+    for (i, e) in map.events.iter().take(2000).enumerate() {
+        sim.apply(&e.change).unwrap();
+        assert_eq!(sim.is_obstacle(cell), i % 2 == 0, "event {i}");
+    }
+    // Step by step: each step ends with the cell free again.
+    let mut sim = map.clone();
+    for step in 1..=map.last_step() {
+        sim.apply_step(step).unwrap();
+        assert_eq!(sim.obstacle_numbers(), initial, "step {step}");
+    }
+    // One more removal of the (now free) cell is refused, naming the event.
+    let bad = many_events_text(
+        100_000,
+        &format!(
+            "\n[[events]]\nstep = 100\nremove = [{}]\n",
+            map.number(cell)
+        ),
+    );
+    let err = parse(&bad).unwrap_err();
+    assert_eq!(
+        err.kind,
+        MapErrorKind::EventCell {
+            cell: Some(map.number(cell)),
+            what: "is not an obstacle",
+        }
+    );
+    let lines = bad.lines().count();
+    assert_eq!(err.position.map(|p| p.0), Some(lines - 2), "{err}");
+}
