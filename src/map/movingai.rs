@@ -8,10 +8,19 @@
 
 use super::{Cell, MAX_SIDE, MIN_SIDE, Map};
 
-/// One line of a `.scen` file: a start and a goal in benchmark coordinates
-/// (x from the left, y from the top) and the optimal 8-connected length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One line of a `.scen` file: the map it is for (as the file names it,
+/// possibly with folders), that map's width and height, a start and a goal
+/// in benchmark coordinates (x from the left, y from the top) and the
+/// optimal 8-connected length.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
+    /// The line (1-based) of the `.scen` file.
+    pub line: usize,
+    pub bucket: usize,
+    /// The map-file field, e.g. `maps/dao/arena.map`.
+    pub map_file: String,
+    pub width: usize,
+    pub height: usize,
     pub start: (usize, usize),
     pub goal: (usize, usize),
     pub optimal_length: f64,
@@ -37,10 +46,11 @@ fn fail(line: Option<usize>, message: impl Into<String>) -> ImportError {
 /// any feasible path's cost (MODEL.md section 8).
 pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
     let mut lines = text.lines().enumerate();
-    let mut header = |key: &str| -> Result<Option<usize>, ImportError> {
-        let (i, line) = lines
-            .next()
-            .ok_or_else(|| fail(None, format!("missing header line `{key}`")))?;
+    // The header: `type octile`, `height N`, `width N`, `map`, in that order.
+    let mut header = |key: &str| -> Result<(usize, Vec<&str>), ImportError> {
+        let Some((i, line)) = lines.next() else {
+            return Err(fail(None, format!("missing header line `{key}`")));
+        };
         let mut parts = line.split_whitespace();
         if parts.next() != Some(key) {
             return Err(fail(
@@ -48,26 +58,52 @@ pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
                 format!("expected `{key}`, found {line:?}"),
             ));
         }
-        match parts.next() {
-            None => Ok(None),
-            Some(_) if key == "type" => Ok(None),
-            Some(v) => v.parse().map(Some).map_err(|_| {
-                fail(
-                    Some(i + 1),
-                    format!("`{key}` needs a whole number, got {v:?}"),
-                )
-            }),
-        }
+        Ok((i + 1, parts.collect()))
     };
-    header("type").map_err(|_| {
+    let not_movingai = || {
         fail(
             Some(1),
             "not a Moving AI map: the first line must be `type octile`",
         )
-    })?;
-    let height = header("height")?.ok_or_else(|| fail(Some(2), "`height` needs a number"))?;
-    let width = header("width")?.ok_or_else(|| fail(Some(3), "`width` needs a number"))?;
-    header("map")?;
+    };
+    let (line, kind) = header("type").map_err(|_| not_movingai())?;
+    if kind != ["octile"] {
+        return Err(match kind.as_slice() {
+            [] => not_movingai(),
+            _ => fail(
+                Some(line),
+                format!(
+                    "map type {:?} is not supported: the first line must be `type octile`",
+                    kind.join(" ")
+                ),
+            ),
+        });
+    }
+    let mut side = |key: &str| -> Result<usize, ImportError> {
+        let (line, values) = header(key)?;
+        match values.as_slice() {
+            [v] => v.parse().ok(),
+            _ => None,
+        }
+        .ok_or_else(|| {
+            fail(
+                Some(line),
+                format!(
+                    "`{key}` needs exactly one whole number, got {:?}",
+                    values.join(" ")
+                ),
+            )
+        })
+    };
+    let height = side("height")?;
+    let width = side("width")?;
+    let (line, rest) = header("map")?;
+    if !rest.is_empty() {
+        return Err(fail(
+            Some(line),
+            format!("expected `map` alone, found {:?}", rest.join(" ")),
+        ));
+    }
     if !(MIN_SIDE..=MAX_SIDE).contains(&width) || !(MIN_SIDE..=MAX_SIDE).contains(&height) {
         return Err(fail(
             Some(2),
@@ -135,43 +171,73 @@ pub fn large_map_penalty(map: &Map) -> f64 {
     p.max(1000.0)
 }
 
-/// Parse a `.scen` file's problems.
+/// Parse a `.scen` file's problems. The first line must be `version 1`
+/// (or `version 1.0`); every other non-blank line is a problem of nine
+/// tab-separated fields: bucket, map file, map width, map height, start x,
+/// start y, goal x, goal y, optimal length.
 pub fn parse_scen(text: &str) -> Result<Vec<Problem>, ImportError> {
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim_end_matches('\r');
-        if i == 0 {
-            if !line.starts_with("version") {
-                return Err(fail(
-                    Some(1),
-                    "not a scenario file: the first line must be `version 1`",
-                ));
-            }
-            continue;
+    let version_needed = "not a scenario file: the first line must be `version 1`";
+    let mut lines = text.lines().enumerate();
+    let first = lines.next().map_or("", |(_, l)| l);
+    let version: Vec<&str> = first.split_whitespace().collect();
+    match version.as_slice() {
+        ["version", "1" | "1.0"] => {}
+        ["version", v] => {
+            return Err(fail(
+                Some(1),
+                format!(
+                    "scenario version {v:?} is not supported: the first line must be `version 1`"
+                ),
+            ));
         }
+        [] if text.trim().is_empty() => {
+            return Err(fail(None, format!("the file is empty; {version_needed}")));
+        }
+        _ => return Err(fail(Some(1), version_needed)),
+    }
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let line = line.trim_end();
         if line.trim().is_empty() {
             continue;
         }
+        let at = Some(i + 1);
         let f: Vec<&str> = line.split('\t').collect();
-        if f.len() < 9 {
+        if f.len() != 9 {
             return Err(fail(
-                Some(i + 1),
+                at,
                 format!("expected 9 tab-separated fields, found {}", f.len()),
             ));
         }
         let num = |k: usize| -> Result<usize, ImportError> {
             f[k].trim().parse().map_err(|_| {
                 fail(
-                    Some(i + 1),
+                    at,
                     format!("field {} is not a whole number: {:?}", k + 1, f[k]),
                 )
             })
         };
+        let map_file = f[1].trim();
+        if map_file.is_empty() {
+            return Err(fail(at, "field 2 (the map file) is empty"));
+        }
         let optimal_length: f64 = f[8]
             .trim()
             .parse()
-            .map_err(|_| fail(Some(i + 1), format!("field 9 is not a number: {:?}", f[8])))?;
+            .ok()
+            .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| {
+                fail(
+                    at,
+                    format!("field 9 is not a non-negative number: {:?}", f[8]),
+                )
+            })?;
         out.push(Problem {
+            line: i + 1,
+            bucket: num(0)?,
+            map_file: map_file.to_string(),
+            width: num(2)?,
+            height: num(3)?,
             start: (num(4)?, num(5)?),
             goal: (num(6)?, num(7)?),
             optimal_length,
@@ -180,26 +246,54 @@ pub fn parse_scen(text: &str) -> Result<Vec<Problem>, ImportError> {
     Ok(out)
 }
 
+/// The last component of a path written with `/` or `\`.
+fn file_name(path: &str) -> &str {
+    path.rsplit(['/', '\\']).next().unwrap_or(path)
+}
+
 /// Put a scenario problem's start and goal on the map (benchmark y counts
-/// from the top).
-pub fn apply_problem(map: &mut Map, p: &Problem) -> Result<(), ImportError> {
+/// from the top). `map_file` is the imported `.map` file (a path or just its
+/// name): the problem must name a file of the same name (folders aside) and
+/// give the map's width and height.
+pub fn apply_problem(map: &mut Map, map_file: &str, p: &Problem) -> Result<(), ImportError> {
+    let at = Some(p.line);
+    let (ours, theirs) = (file_name(map_file), file_name(&p.map_file));
+    let (w, h) = (map.width(), map.height());
+    if ours != theirs {
+        return Err(fail(
+            at,
+            format!(
+                "this problem is for {theirs} ({} x {}), not {ours} ({w} x {h})",
+                p.width, p.height
+            ),
+        ));
+    }
+    if (p.width, p.height) != (w, h) {
+        return Err(fail(
+            at,
+            format!(
+                "this problem gives {ours} as {} x {}, but the map is {w} x {h}",
+                p.width, p.height
+            ),
+        ));
+    }
     let to_cell = |(x, y): (usize, usize), what: &str| -> Result<Cell, ImportError> {
-        if x >= map.width() || y >= map.height() {
-            return Err(fail(None, format!("{what} ({x}, {y}) is off the map")));
+        if x >= w || y >= h {
+            return Err(fail(at, format!("{what} ({x}, {y}) is off the map")));
         }
-        Ok(Cell::new(x, map.height() - 1 - y))
+        Ok(Cell::new(x, h - 1 - y))
     };
     let (s, t) = (to_cell(p.start, "start")?, to_cell(p.goal, "goal")?);
     for (c, what) in [(s, "start"), (t, "goal")] {
         if map.is_obstacle(c) {
             return Err(fail(
-                None,
+                at,
                 format!("{what} cell {} is an obstacle", map.number(c)),
             ));
         }
     }
     if s == t {
-        return Err(fail(None, "start and goal are the same cell"));
+        return Err(fail(at, "start and goal are the same cell"));
     }
     map.start = s;
     map.target = t;
@@ -229,7 +323,24 @@ mod tests {
             ("hello\n", "line 1: not a Moving AI map"),
             (
                 "type octile\nheight x\n",
-                "line 2: `height` needs a whole number",
+                "line 2: `height` needs exactly one whole number, got \"x\"",
+            ),
+            (
+                "type octile\nheight 3 7\nwidth 3\nmap\n",
+                "line 2: `height` needs exactly one whole number, got \"3 7\"",
+            ),
+            (
+                "type octile\nheight 3\nwidth\nmap\n",
+                "line 3: `width` needs exactly one whole number, got \"\"",
+            ),
+            (
+                "type hex\nheight 2\nwidth 2\nmap\n..\n..\n",
+                "line 1: map type \"hex\" is not supported",
+            ),
+            ("type\nheight 2\n", "line 1: not a Moving AI map"),
+            (
+                "type octile\nheight 2\nwidth 2\nmap x\n..\n..\n",
+                "line 4: expected `map` alone",
             ),
             (
                 "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
@@ -257,23 +368,28 @@ mod tests {
 
     #[test]
     fn scenario_problems_set_start_and_goal() {
-        let scen = "version 1\n0\tsmall.map\t4\t3\t1\t1\t3\t0\t2.41421356\n";
+        let scen = "version 1\n0\tmaps/x/small.map\t4\t3\t1\t1\t3\t0\t2.41421356\n";
         let problems = parse_scen(scen).unwrap();
         assert_eq!(problems.len(), 1);
+        assert_eq!(problems[0].map_file, "maps/x/small.map");
+        assert_eq!(
+            (problems[0].width, problems[0].height, problems[0].line),
+            (4, 3, 2)
+        );
         let mut map = parse_map(SMALL, "small").unwrap();
-        apply_problem(&mut map, &problems[0]).unwrap();
+        apply_problem(&mut map, "some/dir/small.map", &problems[0]).unwrap();
         assert_eq!(map.start, Cell::new(1, 1));
         assert_eq!(map.target, Cell::new(3, 2));
         let bad = Problem {
             start: (2, 0),
             goal: (0, 0),
-            optimal_length: 0.0,
+            ..problems[0].clone()
         };
-        assert!(
-            apply_problem(&mut map, &bad)
+        assert_eq!(
+            apply_problem(&mut map, "small.map", &bad)
                 .unwrap_err()
-                .to_string()
-                .contains("is an obstacle")
+                .to_string(),
+            "line 2: start cell 11 is an obstacle"
         );
         assert!(parse_scen("v\n").is_err());
         assert!(
@@ -282,5 +398,76 @@ mod tests {
                 .to_string()
                 .contains("line 2")
         );
+    }
+
+    #[test]
+    fn a_problem_must_be_for_this_map() {
+        let mut map = parse_map(SMALL, "small").unwrap();
+        let before = map.clone();
+        let line = |m: &str, w: usize, h: usize| {
+            format!("version 1\n\n0\t{m}\t{w}\t{h}\t1\t1\t3\t0\t2.4\n")
+        };
+        let cases = [
+            (
+                line("Berlin_0_512.map", 512, 512),
+                "line 3: this problem is for Berlin_0_512.map (512 x 512), not small.map (4 x 3)",
+            ),
+            (
+                line("a\\other.map", 4, 3),
+                "line 3: this problem is for other.map (4 x 3), not small.map (4 x 3)",
+            ),
+            (
+                line("small.map", 3, 4),
+                "line 3: this problem gives small.map as 3 x 4, but the map is 4 x 3",
+            ),
+        ];
+        for (text, message) in cases {
+            let p = parse_scen(&text).unwrap();
+            let err = apply_problem(&mut map, "small.map", &p[0]).unwrap_err();
+            assert_eq!(err.to_string(), message);
+            assert_eq!(map, before, "nothing changes");
+        }
+    }
+
+    #[test]
+    fn scenario_lines_must_parse() {
+        let ok = "0\tsmall.map\t4\t3\t1\t1\t3\t0\t2.4";
+        let cases = [
+            ("".to_string(), "the file is empty"),
+            ("version 2\n".to_string(), "line 1: scenario version \"2\""),
+            (
+                format!("0\tsmall.map\n{ok}\n"),
+                "line 1: not a scenario file",
+            ),
+            (format!("version 1.0\n{ok}\tx\n"), "line 2: expected 9"),
+            (
+                format!("version 1\n{ok}\n{}\n", ok.replacen('0', "b", 1)),
+                "line 3: field 1 is not a whole number",
+            ),
+            (
+                format!("version 1\n{}\n", ok.replace("\t4\t", "\t-4\t")),
+                "line 2: field 3 is not a whole number",
+            ),
+            (
+                format!("version 1\n{}\n", ok.replace("small.map", " ")),
+                "line 2: field 2 (the map file) is empty",
+            ),
+            (
+                format!("version 1\n{}\n", ok.replace("2.4", "NaN")),
+                "line 2: field 9 is not a non-negative number",
+            ),
+            (
+                format!("version 1\n{}\n", ok.replace("2.4", "-1")),
+                "line 2: field 9 is not a non-negative number",
+            ),
+        ];
+        for (text, needle) in cases {
+            let err = parse_scen(&text).unwrap_err().to_string();
+            assert!(err.contains(needle), "{err:?} lacks {needle:?}");
+            assert!(!err.contains('\n'), "{err:?}");
+        }
+        let p = parse_scen(&format!("version 1.0\r\n{ok}\r\n\r\n")).unwrap();
+        assert_eq!(p.len(), 1);
+        assert_eq!(p[0].optimal_length, 2.4);
     }
 }
