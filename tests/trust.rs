@@ -48,14 +48,15 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 
 /// Run with stdout a pipe whose reader is already gone, as in `| head -0`.
 fn into_closed_pipe(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
     let mut child = bin()
         .args(args)
         .env("RUST_BACKTRACE", "1")
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn");
-    drop(child.stdout.take());
     let mut err = Vec::new();
     if let Some(mut e) = child.stderr.take() {
         let _ = e.read_to_end(&mut err);

@@ -184,6 +184,10 @@ pub struct App {
     signalled: Option<i32>,
     /// The recovery file whose edits were opened (removed once saved).
     recovered: Option<PathBuf>,
+    /// Where a map loaded in the background is sent (None: load in place).
+    loads: Option<Sender<LoopEvent>>,
+    /// The map being loaded in the background.
+    pub opening: Option<Source>,
 }
 
 /// Pause between animation frames.
@@ -203,6 +207,8 @@ impl App {
             generation: 0,
             optimum_generation: 0,
             optimum_map: None,
+            loads: (options.planner == worker::Mode::Threads).then(|| tx.clone()),
+            opening: None,
             worker: Worker::new(options.planner, tx),
             view: View::Panes,
             numbers: false,
@@ -751,14 +757,35 @@ impl App {
         }
     }
 
-    /// Open another map, discarding the current one and its history.
+    /// Open another map, discarding the current one and its history. A
+    /// file loads in a background thread when the TUI plans in threads, so
+    /// a large file never freezes the screen; [`App::opened`] takes it.
     pub fn open(&mut self, source: Source) {
-        let loaded = match &source {
-            Source::Builtin(name) => {
-                Map::builtin(name).ok_or_else(|| format!("no built-in map {name:?}"))
+        if let (Source::File(path), Some(tx)) = (&source, &self.loads) {
+            let shown = path.display().to_string();
+            let (path, tx, s) = (path.clone(), tx.clone(), source.clone());
+            let spawned = std::thread::Builder::new()
+                .name("load".into())
+                .spawn(move || {
+                    let loaded = Map::load(&path).map_err(|e| e.to_string());
+                    let _ = tx.send(LoopEvent::Opened(s, Box::new(loaded)));
+                });
+            if spawned.is_ok() {
+                self.status = Some(format!("opening {shown}..."));
+                self.opening = Some(source);
+                return;
             }
-            Source::File(path) => Map::load(path).map_err(|e| e.to_string()),
-        };
+        }
+        let loaded = load(&source);
+        self.opened(source, loaded);
+    }
+
+    /// A map loaded for [`App::open`]: it replaces the current one (an
+    /// answer for a map no longer being opened is dropped).
+    pub fn opened(&mut self, source: Source, loaded: Result<Map, String>) {
+        if self.opening.take().is_some_and(|o| o != source) {
+            return;
+        }
         match loaded {
             Ok(map) => {
                 self.saved = map.clone();
@@ -855,6 +882,16 @@ impl App {
                 .find(|(n, _)| n == name)
                 .map(|(_, text)| (*text).to_string()),
         }
+    }
+}
+
+/// Load the map of `source`.
+fn load(source: &Source) -> Result<Map, String> {
+    match source {
+        Source::Builtin(name) => {
+            Map::builtin(name).ok_or_else(|| format!("no built-in map {name:?}"))
+        }
+        Source::File(path) => Map::load(path).map_err(|e| e.to_string()),
     }
 }
 

@@ -43,6 +43,8 @@ pub enum LoopEvent {
     Tick,
     /// SIGTERM, SIGINT, SIGHUP or SIGQUIT arrived.
     Signal(i32),
+    /// A map file loaded in the background (see `App::open`).
+    Opened(Source, Box<Result<Map, String>>),
 }
 
 /// How the TUI ended.
@@ -107,6 +109,10 @@ fn handle<B: Backend, S: EventSource<B>>(
         LoopEvent::Tick => app.on_tick(),
         LoopEvent::Signal(s) => {
             app.signal(s);
+            true
+        }
+        LoopEvent::Opened(source, loaded) => {
+            app.opened(source, *loaded);
             true
         }
     }

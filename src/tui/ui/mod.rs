@@ -174,7 +174,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                     ),
                 ),
             };
-            let width: u16 = 64;
+            let width: u16 = 60;
             let text_rows =
                 u16::try_from(line.chars().count().div_ceil(usize::from(width - 2))).unwrap_or(4);
             frame.render_widget(
@@ -183,7 +183,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                     lines: vec![line, String::new(), "y: yes    any other key: no".into()],
                     theme,
                 },
-                centred(body, width, text_rows + 4),
+                centred(body, width, text_rows + 5),
             );
         }
         Modal::Name { text } => frame.render_widget(
