@@ -8,7 +8,8 @@ use std::hint::black_box;
 
 use evopath::map::Map;
 use evopath::objective::Evaluator;
-use evopath::solver::{self, Algorithm, NoObserver, PlanOptions};
+use evopath::planning;
+use evopath::solver::{Algorithm, NoObserver, PlanOptions};
 
 fn solvers(c: &mut Criterion) {
     for name in ["initial", "modified", "ztype"] {
@@ -24,7 +25,12 @@ fn solvers(c: &mut Criterion) {
                         seed,
                         ..PlanOptions::default()
                     };
-                    black_box(solver::plan(black_box(&map), a, &options, &mut NoObserver))
+                    black_box(planning::plan(
+                        black_box(&map),
+                        a,
+                        &options,
+                        &mut NoObserver,
+                    ))
                 })
             });
             let mut ev = Evaluator::new(&map);
@@ -35,7 +41,7 @@ fn solvers(c: &mut Criterion) {
                         seed,
                         ..PlanOptions::default()
                     };
-                    black_box(solver::plan_with(
+                    black_box(planning::plan_with(
                         &mut ev,
                         black_box(&map),
                         a,

@@ -17,7 +17,8 @@ use evopath::experiment::exact_objective;
 use evopath::map::Map;
 use std::cell::RefCell;
 
-use evopath::objective::{Cost, Evaluator, Ranking};
+use evopath::objective::Evaluator;
+use evopath::solver::{Cost, Ranking};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -14,8 +14,9 @@
 use evopath::experiment::{exact_objective, summarize};
 use evopath::map::Map;
 use evopath::objective::Evaluator;
+use evopath::planning::{plan, plan_with};
 use evopath::solver::pattern_search::RestartFrom;
-use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection, plan, plan_with};
+use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection};
 
 fn set(map: &mut Map, kv: &str) -> Result<(), String> {
     let (k, v) = kv.split_once('=').ok_or(format!("{kv}: not key=value"))?;

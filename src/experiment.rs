@@ -2,14 +2,16 @@
 //! the exact optimum, and rendered in the layout of the paper's Table 2.
 
 use std::fmt::Write as _;
+use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::map::{Map, Mode};
-use crate::objective::Evaluator;
+use crate::objective::{Evaluator, Segments};
 use crate::optimum;
-use crate::solver::{self, Algorithm, Budget, NoObserver, PlanOptions, Run, Stop};
+use crate::planning::{self, OutOfTime, Run, Watch};
+use crate::solver::{Algorithm, NoObserver};
 
 /// A run succeeds when its objective is within this of the exact optimum.
 pub const SUCCESS_TOLERANCE: f64 = 1e-9;
@@ -130,73 +132,29 @@ pub struct Experiment {
 
 /// The exact optimum's objective, when it is defined for this map.
 pub fn exact_objective(map: &Map) -> Option<f64> {
-    exact_objective_until(map, None).unwrap_or(None)
+    exact_objective_until(map, &Segments::of(map), None).unwrap_or(None)
 }
 
 /// [`exact_objective`] that stops at `deadline`.
-fn exact_objective_until(map: &Map, deadline: Option<Instant>) -> Result<Option<f64>, OutOfTime> {
+fn exact_objective_until(
+    map: &Map,
+    segments: &Arc<Segments>,
+    deadline: Option<Instant>,
+) -> Result<Option<f64>, OutOfTime> {
     if map.planner.mode != Mode::Cell {
         return Ok(None);
     }
-    match optimum::exact_until(map, deadline) {
+    match optimum::exact_with(map, segments.clone(), deadline) {
         Ok(found) => Ok(found.map(|o| o.breakdown.objective)),
         Err(optimum::OptimumError::TimeLimit) => Err(OutOfTime { done: 0, total: 0 }),
         Err(_) => Ok(None),
     }
 }
 
-/// What a long experiment takes from its caller: a deadline, and a call
-/// after each run (for a progress bar).
-#[derive(Default)]
-pub struct Watch<'a> {
-    /// Runs stop here; the experiment then fails with [`OutOfTime`].
-    pub deadline: Option<Instant>,
-    /// Called once after every solver run and after the exact optimum.
-    pub tick: Option<&'a mut dyn FnMut()>,
-}
-
-impl Watch<'_> {
-    /// Options for one run: its seed and warm start, limited to the time left.
-    pub fn options(&self, seed: u64, warm_start: Option<Vec<f64>>) -> PlanOptions {
-        PlanOptions {
-            seed,
-            warm_start,
-            budget: Budget {
-                time_limit: self
-                    .deadline
-                    .map(|d| d.saturating_duration_since(Instant::now())),
-                ..Budget::default()
-            },
-            ..PlanOptions::default()
-        }
-    }
-
-    /// True when the deadline cut `run` short (or has passed).
-    pub fn late(&self, run: &Run) -> bool {
-        run.stop == Stop::TimeLimit || self.deadline.is_some_and(|d| Instant::now() >= d)
-    }
-
-    pub fn ticked(&mut self) {
-        if let Some(t) = self.tick.as_mut() {
-            t();
-        }
-    }
-}
-
-/// An experiment that reached its deadline: `done` of `total` runs had
-/// finished. Its numbers would not be those of the configured solvers, so
-/// none are given.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("the time limit was reached after {done} of {total} runs")]
-pub struct OutOfTime {
-    pub done: usize,
-    pub total: usize,
-}
-
 /// Run `algorithms` on `map` for seeds 1..=seeds with default options.
 ///
 /// The runs share one evaluator, so only the first pays for computing the
-/// segment geometry of the cells it visits (see [`solver::plan_with`]).
+/// segment geometry of the cells it visits (see [`planning::plan_with`]).
 pub fn compare(map: &Map, algorithms: &[Algorithm], seeds: u64) -> Experiment {
     match compare_watched(map, algorithms, seeds, &mut Watch::default()) {
         Ok(e) => e,
@@ -212,17 +170,19 @@ pub fn compare_watched(
     watch: &mut Watch<'_>,
 ) -> Result<Experiment, OutOfTime> {
     let total = algorithms.len() * seeds as usize;
-    let optimum =
-        exact_objective_until(map, watch.deadline).map_err(|_| OutOfTime { done: 0, total })?;
+    // One segment geometry for the exact optimum and every run.
+    let segments = Segments::of(map);
+    let optimum = exact_objective_until(map, &segments, watch.deadline)
+        .map_err(|_| OutOfTime { done: 0, total })?;
     watch.ticked();
-    let mut ev = Evaluator::new(map);
+    let mut ev = Evaluator::with_segments(map, segments);
     let mut done = 0;
     let mut summaries = Vec::with_capacity(algorithms.len());
     for &a in algorithms {
         let mut runs: Vec<Run> = Vec::with_capacity(seeds as usize);
         for seed in 1..=seeds {
             let options = watch.options(seed, None);
-            let run = solver::plan_with(&mut ev, map, a, &options, &mut NoObserver);
+            let run = planning::plan_with(&mut ev, map, a, &options, &mut NoObserver);
             if watch.late(&run) {
                 return Err(OutOfTime { done, total });
             }

@@ -3,11 +3,22 @@
 //! and Bagheri Shouraki, "Optimization of Dynamic Mobile Robot Path Planning
 //! based on Evolutionary Methods".
 //!
-//! The engine has no terminal dependency: `map` (grid, cells, TOML files),
-//! `geometry` (inside / crosses / clearance), `objective` (eq. 1-5),
-//! `optimum` (the exact minimum in cell mode), `solver` (PS, GA, PSO and
-//! the driver that runs them), `experiment` (many seeds, the paper's Table 2)
-//! and `scenario` (replanning through a map's events, the paper's Table 1).
+//! The engine has no terminal dependency. It is a stack: each module uses
+//! only the ones above it in this list (a test, `tests/layers.rs`, keeps it so).
+//!
+//! 1. `geometry`: points, squares, inside / crosses / clearance.
+//! 2. `solver`: box-bounded minimisation with PS, GA and PSO, the driver
+//!    that runs them, costs and rankings; it knows nothing of maps.
+//! 3. `map`: the grid, the paper's cell numbers, TOML files, Moving AI import.
+//! 4. `objective`: a map's objective (eq. 1-5) as a solver problem, and the
+//!    segment geometry that evaluators on one map share.
+//! 5. `optimum` (the exact minimum in cell mode) and `planning` (a map, its
+//!    objective and a solver bound into one run).
+//! 6. `experiment` (many seeds, the paper's Table 2) and `scenario`
+//!    (replanning through a map's events, Table 1).
+//!
+//! The TUI (`tui`, behind the `tui` feature) and the command line (the
+//! binary) sit on top.
 
 pub mod experiment;
 pub mod geometry;
@@ -15,6 +26,7 @@ pub mod map;
 pub(crate) mod number;
 pub mod objective;
 pub mod optimum;
+pub mod planning;
 pub mod scenario;
 pub mod solver;
 #[cfg(feature = "tui")]

@@ -8,8 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point;
-use crate::objective::Ranking;
-use crate::solver::{GaSettings, PsSettings, PsoSettings};
+use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 
 mod file;
 pub mod movingai;

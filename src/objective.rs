@@ -3,65 +3,14 @@
 //! and safety, the penalty for infeasible paths, and the breakdown that every
 //! report prints.
 
-use std::cmp::Ordering;
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
+use std::sync::{Arc, OnceLock};
 
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Serialize, Serializer};
 
 use crate::geometry::{self, Point, Square};
 use crate::map::{Map, Mode, Smoothness, Weights};
-
-/// How solvers rank candidates (MODEL.md section 8).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Ranking {
-    /// Feasible before infeasible; infeasible ones by how badly they violate,
-    /// then by objective. Never changes which feasible path is best.
-    #[default]
-    Guided,
-    /// The plain objective, as the paper prints it.
-    Literal,
-}
-
-/// What a solver sees of a candidate: the section 5 objective and a measure
-/// of violation, 0 exactly when the path is feasible.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cost {
-    pub objective: f64,
-    /// Length of path inside obstacle cells plus the number of waypoints
-    /// inside obstacles; 0 if and only if the path is feasible.
-    pub violation: f64,
-}
-
-impl Cost {
-    /// A cost with no violation (for problems without constraints).
-    pub fn unconstrained(objective: f64) -> Self {
-        Cost {
-            objective,
-            violation: 0.0,
-        }
-    }
-
-    pub fn feasible(&self) -> bool {
-        self.violation == 0.0
-    }
-
-    /// Total order of candidates under `ranking`; NaN sorts last.
-    pub fn compare(&self, other: &Cost, ranking: Ranking) -> Ordering {
-        match ranking {
-            Ranking::Literal => self.objective.total_cmp(&other.objective),
-            Ranking::Guided => self
-                .violation
-                .total_cmp(&other.violation)
-                .then(self.objective.total_cmp(&other.objective)),
-        }
-    }
-
-    /// True if `self` ranks strictly before `other`.
-    pub fn better(&self, other: &Cost, ranking: Ranking) -> bool {
-        self.compare(other, ranking) == Ordering::Less
-    }
-}
+use crate::solver::{Cost, Problem, WaypointMoves};
 
 /// A path and every term of its objective (MODEL.md section 5).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -126,9 +75,11 @@ pub struct Evaluator {
     lower: Vec<f64>,
     upper: Vec<f64>,
     points: Vec<Point>,
-    /// Cell mode, small maps: segment info between cell centres, filled on
-    /// first use. Index a * cells + b.
-    cache: PairCache,
+    /// The map's segment geometry between cell centres, shared with every
+    /// evaluator on the same geometry.
+    segments: Arc<Segments>,
+    /// Cell mode with a segment table: segments are looked up in it.
+    cached: bool,
     /// The current point of [`WaypointMoves`].
     moves: MoveState,
 }
@@ -145,109 +96,140 @@ struct MoveState {
     probed: Option<(usize, usize, SegmentInfo, SegmentInfo)>,
 }
 
-/// Segment info between cell centres, one entry of four words per pair
-/// (length, heading, inside length, flags) so that a lookup touches one
-/// cache line, and a new cache is a zeroed allocation (pages the search
-/// never touches cost nothing).
-#[derive(Clone, Debug, Default)]
-struct PairCache {
-    /// Flags in the bits of the fourth word: bit 0 filled, bit 1 close,
-    /// bit 2 crosses (all zero: not filled yet).
-    entries: Vec<[f64; 4]>,
-}
-
-impl PairCache {
-    fn new(pairs: usize) -> Self {
-        PairCache {
-            entries: vec![[0.0; 4]; pairs],
-        }
-    }
-
-    fn is_empty(&self) -> bool {
-        self.entries.is_empty()
-    }
-
-    #[inline]
-    fn get(&self, i: usize) -> Option<SegmentInfo> {
-        let e = self.entries.get(i)?;
-        // The flags are stored in the bits of the fourth word (no float
-        // conversion on the hot path).
-        let f = e[3].to_bits() as u8;
-        (f & 1 == 1).then(|| SegmentInfo {
-            length: e[0],
-            heading: e[1],
-            close: f & 2 != 0,
-            crosses: f & 4 != 0,
-            inside_length: e[2],
-        })
-    }
-
-    fn set(&mut self, i: usize, info: &SegmentInfo) {
-        let f = 1 | (u8::from(info.close) << 1) | (u8::from(info.crosses) << 2);
-        self.entries[i] = [
-            info.length,
-            info.heading,
-            info.inside_length,
-            f64::from_bits(u64::from(f)),
-        ];
-    }
-}
-
-/// Largest map whose free-cell pairs [`Evaluator::prepare_cell_pairs`] fills.
-pub const PREPARE_MAX_CELLS: usize = 256;
-
-/// Above this many cells the pair cache (cells^2 entries) is not used.
-const CACHE_MAX_CELLS: usize = 1024;
-
-/// What the segment geometry between cell centres depends on: an evaluator
-/// may reuse another one's pair cache exactly when these agree.
-#[derive(Clone, Debug, PartialEq)]
-struct GeometryKey {
+/// What the segment geometry between cell centres depends on: the grid,
+/// its obstacles and the safety margin k. Two maps share their geometry
+/// exactly when their keys agree.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GeometryKey {
     width: usize,
     height: usize,
     k: u64,
     obstacle: Vec<bool>,
 }
 
-/// Pair caches of evaluators that were dropped, most recent last, so that a
-/// new evaluator on the same geometry (every [`crate::solver::plan`] on an
-/// unchanged map) starts with the segments computed before. Only speed
-/// depends on it: a cached entry equals what would be computed.
-static SPARE_CACHES: Mutex<Vec<(GeometryKey, PairCache)>> = Mutex::new(Vec::new());
-
-/// Pair caches kept in [`SPARE_CACHES`] (each up to 32 MB of mostly untouched
-/// zero pages on the largest maps).
-const SPARE_CACHES_KEPT: usize = 4;
-
-fn take_spare_cache(key: &GeometryKey) -> Option<PairCache> {
-    let mut spare = SPARE_CACHES.lock().ok()?;
-    let i = spare.iter().rposition(|(k, _)| k == key)?;
-    Some(spare.remove(i).1)
-}
-
-fn return_spare_cache(key: GeometryKey, cache: PairCache) {
-    if let Ok(mut spare) = SPARE_CACHES.lock() {
-        spare.retain(|(k, _)| *k != key);
-        if spare.len() >= SPARE_CACHES_KEPT {
-            spare.remove(0);
+impl GeometryKey {
+    pub fn of(map: &Map) -> GeometryKey {
+        GeometryKey {
+            width: map.width(),
+            height: map.height(),
+            k: map.objective.k.to_bits(),
+            obstacle: (0..map.cells())
+                .map(|i| map.is_obstacle(map.cell_at(i)))
+                .collect(),
         }
-        spare.push((key, cache));
+    }
+
+    /// The same as `GeometryKey::of(map) == *self`, without building a key.
+    fn matches(&self, map: &Map) -> bool {
+        self.width == map.width()
+            && self.height == map.height()
+            && self.k == map.objective.k.to_bits()
+            && (0..self.obstacle.len()).all(|i| self.obstacle[i] == map.is_obstacle(map.cell_at(i)))
     }
 }
 
-impl Drop for Evaluator {
-    fn drop(&mut self) {
-        if self.cache.is_empty() {
+/// A map's segment geometry between cell centres (length, heading, whether
+/// the segment crosses an obstacle or comes closer than k): computed once
+/// per map version and shared (an `Arc`) by every evaluator that plans on
+/// it, from any thread. Entries are filled on first use; an entry is four
+/// words (length, heading, inside length, flags) so that a lookup touches
+/// one cache line.
+#[derive(Debug)]
+pub struct Segments {
+    key: GeometryKey,
+    /// Index a * cells + b; empty when the map has no table (continuous
+    /// mode, or more than [`CACHE_MAX_CELLS`] cells).
+    entries: Vec<[AtomicU64; 4]>,
+    /// Set once every pair of free cells is filled.
+    prepared: OnceLock<()>,
+}
+
+/// Flags in the fourth word of an entry: bit 0 filled, bit 1 close, bit 2
+/// crosses (all zero: not filled yet).
+const FILLED: u64 = 1;
+
+impl Segments {
+    /// The segment geometry of `map`: a table of every pair of cells in
+    /// cell mode on maps of at most [`CACHE_MAX_CELLS`] cells.
+    pub fn of(map: &Map) -> Arc<Segments> {
+        let cells = map.cells();
+        let entries = if Segments::wants_table(map) {
+            std::iter::repeat_with(Default::default)
+                .take(cells * cells)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Arc::new(Segments {
+            key: GeometryKey::of(map),
+            entries,
+            prepared: OnceLock::new(),
+        })
+    }
+
+    fn wants_table(map: &Map) -> bool {
+        map.planner.mode == Mode::Cell && map.cells() <= CACHE_MAX_CELLS
+    }
+
+    /// True if this is the geometry of `map`, with a table where `map`
+    /// would have one: the one test of whether a geometry can be reused.
+    pub fn fits(&self, map: &Map) -> bool {
+        self.key.matches(map) && self.entries.is_empty() != Segments::wants_table(map)
+    }
+
+    fn has_table(&self) -> bool {
+        !self.entries.is_empty()
+    }
+
+    #[inline]
+    fn get(&self, i: usize) -> Option<SegmentInfo> {
+        let e = self.entries.get(i)?;
+        let f = e[3].load(AtomicOrdering::Acquire);
+        (f & FILLED != 0).then(|| SegmentInfo {
+            length: f64::from_bits(e[0].load(AtomicOrdering::Relaxed)),
+            heading: f64::from_bits(e[1].load(AtomicOrdering::Relaxed)),
+            close: f & 2 != 0,
+            crosses: f & 4 != 0,
+            inside_length: f64::from_bits(e[2].load(AtomicOrdering::Relaxed)),
+        })
+    }
+
+    /// Store an entry. Two threads may store the same entry at once: both
+    /// store the same values, and the flags go last, so a reader sees a
+    /// whole entry or none.
+    fn set(&self, i: usize, info: &SegmentInfo) {
+        let Some(e) = self.entries.get(i) else {
             return;
-        }
-        let cache = std::mem::take(&mut self.cache);
-        return_spare_cache(self.geometry_key(), cache);
+        };
+        let f = FILLED | (u64::from(info.close) << 1) | (u64::from(info.crosses) << 2);
+        e[0].store(info.length.to_bits(), AtomicOrdering::Relaxed);
+        e[1].store(info.heading.to_bits(), AtomicOrdering::Relaxed);
+        e[2].store(info.inside_length.to_bits(), AtomicOrdering::Relaxed);
+        e[3].store(f, AtomicOrdering::Release);
     }
 }
+
+/// Largest map whose free-cell pairs [`Evaluator::prepare_cell_pairs`] fills.
+pub const PREPARE_MAX_CELLS: usize = 256;
+
+/// Above this many cells the segment table (cells^2 entries) is not used.
+pub const CACHE_MAX_CELLS: usize = 1024;
 
 impl Evaluator {
-    /// An evaluator for `map` with its own weights, mode and waypoint count.
+    /// An evaluator for `map` with its own weights, mode and waypoint count,
+    /// and a segment geometry of its own.
     pub fn new(map: &Map) -> Self {
+        Evaluator::with_segments(map, Segments::of(map))
+    }
+
+    /// An evaluator for `map` that shares `segments`, the geometry of its
+    /// map (a geometry that does not fit `map` is replaced by its own).
+    pub fn with_segments(map: &Map, segments: Arc<Segments>) -> Self {
+        let segments = if segments.fits(map) {
+            segments
+        } else {
+            Segments::of(map)
+        };
         let (w, h) = (map.width(), map.height());
         let m = map.planner.waypoints;
         let mut lower = Vec::with_capacity(2 * m);
@@ -260,17 +242,6 @@ impl Evaluator {
         let obstacle: Vec<bool> = (0..cells)
             .map(|i| map.is_obstacle(map.cell_at(i)))
             .collect();
-        let cache = if map.planner.mode == Mode::Cell && cells <= CACHE_MAX_CELLS {
-            let key = GeometryKey {
-                width: w,
-                height: h,
-                k: map.objective.k.to_bits(),
-                obstacle: obstacle.clone(),
-            };
-            take_spare_cache(&key).unwrap_or_else(|| PairCache::new(cells * cells))
-        } else {
-            PairCache::default()
-        };
         Evaluator {
             width: w,
             height: h,
@@ -284,32 +255,28 @@ impl Evaluator {
             lower,
             upper,
             points: Vec::with_capacity(m + 2),
-            cache,
+            cached: map.planner.mode == Mode::Cell && segments.has_table(),
+            segments,
             moves: MoveState::default(),
         }
     }
 
     /// True if this evaluator is what `Evaluator::new(map)` would make:
-    /// the same grid, obstacles, start, target, weights, mode and waypoint
-    /// count (its caches aside).
+    /// the same geometry, start, target, weights, mode and waypoint count
+    /// (its buffers aside).
     pub fn made_for(&self, map: &Map) -> bool {
-        self.width == map.width()
-            && self.height == map.height()
-            && self.waypoints == map.planner.waypoints
+        self.waypoints == map.planner.waypoints
             && self.mode == map.planner.mode
             && self.weights == map.objective
             && self.start == map.center(map.start)
             && self.target == map.center(map.target)
-            && (0..self.obstacle.len()).all(|i| self.obstacle[i] == map.is_obstacle(map.cell_at(i)))
+            && self.segments.fits(map)
     }
 
-    fn geometry_key(&self) -> GeometryKey {
-        GeometryKey {
-            width: self.width,
-            height: self.height,
-            k: self.weights.k.to_bits(),
-            obstacle: self.obstacle.clone(),
-        }
+    /// The segment geometry this evaluator uses (to share with others on
+    /// the same map).
+    pub fn segments(&self) -> &Arc<Segments> {
+        &self.segments
     }
 
     pub fn waypoints(&self) -> usize {
@@ -426,33 +393,35 @@ impl Evaluator {
     /// solvers' timed runs do not include the map's one-off segment geometry.
     /// Does nothing without a cache or on maps of more than
     /// [`PREPARE_MAX_CELLS`] cells, where it would take too long.
+    /// Done once per geometry: evaluators that share it find it filled.
     pub fn prepare_cell_pairs(&mut self) {
         let cells = self.width * self.height;
-        if self.cache.is_empty() || cells > PREPARE_MAX_CELLS {
+        if !self.segments.has_table() || cells > PREPARE_MAX_CELLS {
             return;
         }
-        let free: Vec<usize> = (0..cells).filter(|&i| !self.obstacle[i]).collect();
-        for &a in &free {
-            for &b in &free {
-                self.cell_segment(a, b);
+        let segments = self.segments.clone();
+        segments.prepared.get_or_init(|| {
+            let free: Vec<usize> = (0..cells).filter(|&i| !self.obstacle[i]).collect();
+            for &a in &free {
+                for &b in &free {
+                    self.cell_segment(a, b);
+                }
             }
-        }
+        });
     }
 
     /// Segment info between the centres of cells with indices `a` and `b`
     /// (row * width + col), cached in cell mode on small maps.
     #[inline]
-    pub fn cell_segment(&mut self, a: usize, b: usize) -> SegmentInfo {
+    pub fn cell_segment(&self, a: usize, b: usize) -> SegmentInfo {
         let cells = self.width * self.height;
-        if let Some(info) = self.cache.get(a * cells + b) {
+        if let Some(info) = self.segments.get(a * cells + b) {
             return info;
         }
         let pa = self.index_center(a);
         let pb = self.index_center(b);
         let info = self.segment_info(&pa, &pb);
-        if !self.cache.is_empty() {
-            self.cache.set(a * cells + b, &info);
-        }
+        self.segments.set(a * cells + b, &info);
         info
     }
 
@@ -463,7 +432,7 @@ impl Evaluator {
     /// The cost of a decision vector: the section 5 objective and the
     /// violation used for guided ranking. Does not allocate.
     pub fn cost(&mut self, z: &[f64]) -> Cost {
-        if !self.cache.is_empty() && self.weights.smoothness == Smoothness::Heading {
+        if self.cached && self.weights.smoothness == Smoothness::Heading {
             return self.cost_cached(z);
         }
         self.decode_into_buffer(z);
@@ -477,7 +446,7 @@ impl Evaluator {
     /// cache and the heading smoothness, where a move changes two segment
     /// terms and nothing else.
     fn moves_available(&self) -> bool {
-        !self.cache.is_empty() && self.weights.smoothness == Smoothness::Heading
+        self.cached && self.weights.smoothness == Smoothness::Heading
     }
 
     /// The cell index a coordinate pair decodes to in cell mode. Same as
@@ -577,7 +546,7 @@ impl Evaluator {
                 t.inside_points += 1;
             }
         }
-        let cached = self.mode == Mode::Cell && !self.cache.is_empty();
+        let cached = self.cached;
         for seg in pts.windows(2) {
             let info = if cached {
                 let (a, b) = (self.index_of(&seg[0]), self.index_of(&seg[1]));
@@ -676,7 +645,7 @@ impl Totals {
 }
 
 /// A [`crate::solver::Problem`] over a map: the 2m waypoint coordinates.
-impl crate::solver::Problem for Evaluator {
+impl Problem for Evaluator {
     fn lower(&self) -> &[f64] {
         Evaluator::lower(self)
     }
@@ -689,7 +658,7 @@ impl crate::solver::Problem for Evaluator {
     fn cell_constant(&self) -> bool {
         self.mode == Mode::Cell
     }
-    fn waypoint_moves(&mut self) -> Option<&mut dyn crate::solver::WaypointMoves> {
+    fn waypoint_moves(&mut self) -> Option<&mut dyn WaypointMoves> {
         if self.moves_available() {
             Some(self)
         } else {
@@ -700,7 +669,7 @@ impl crate::solver::Problem for Evaluator {
 
 /// Single-waypoint moves in cell mode with the heading smoothness: each
 /// probe looks up the two segments that meet at the moved waypoint.
-impl crate::solver::WaypointMoves for Evaluator {
+impl WaypointMoves for Evaluator {
     fn load(&mut self, z: &[f64]) -> Cost {
         let m = self.waypoints;
         let mut st = std::mem::take(&mut self.moves);

@@ -8,10 +8,11 @@
 //! in O(m * cells^2). The turn smoothness (an extension) needs the previous
 //! point too: states (previous cell, cell, flag), O(m * cells^3), small maps.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::map::{Cell, Map, Mode, Smoothness};
-use crate::objective::{Breakdown, Evaluator};
+use crate::objective::{Breakdown, Evaluator, Segments};
 
 /// Largest map (in cells) the exact search takes: it visits cells^2 segments.
 pub const MAX_CELLS: usize = 1024;
@@ -42,6 +43,20 @@ pub enum OptimumError {
     TimeLimit,
 }
 
+/// True if `a` and `b` pose the same exact-optimum problem: the same grid,
+/// obstacles, start, target, weights, waypoint count and mode. Solver
+/// settings, the ranking, names and events do not change the optimum.
+pub fn same_problem(a: &Map, b: &Map) -> bool {
+    a.width() == b.width()
+        && a.height() == b.height()
+        && a.start == b.start
+        && a.target == b.target
+        && a.objective == b.objective
+        && a.planner.waypoints == b.planner.waypoints
+        && a.planner.mode == b.planner.mode
+        && a.obstacles().eq(b.obstacles())
+}
+
 /// True once `deadline` has passed (checked every few thousand steps).
 fn late(deadline: Option<Instant>) -> bool {
     deadline.is_some_and(|d| Instant::now() >= d)
@@ -60,11 +75,11 @@ struct Setup {
 }
 
 impl Setup {
-    fn new(map: &Map) -> Self {
+    fn new(map: &Map, segments: Arc<Segments>) -> Self {
         let n = map.cells();
         let index = |c: Cell| c.row * map.width() + c.col;
         Setup {
-            ev: Evaluator::new(map),
+            ev: Evaluator::with_segments(map, segments),
             w: map.objective,
             n,
             m: map.planner.waypoints,
@@ -100,6 +115,16 @@ pub fn exact(map: &Map) -> Result<Option<Optimum>, OptimumError> {
 /// [`exact`] that gives up with [`OptimumError::TimeLimit`] once `deadline`
 /// has passed.
 pub fn exact_until(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimum>, OptimumError> {
+    exact_with(map, Segments::of(map), deadline)
+}
+
+/// [`exact_until`] on the segment geometry `segments` of `map`, shared with
+/// the solvers that plan on it.
+pub fn exact_with(
+    map: &Map,
+    segments: Arc<Segments>,
+    deadline: Option<Instant>,
+) -> Result<Option<Optimum>, OptimumError> {
     if map.planner.mode != Mode::Cell {
         return Err(OptimumError::NotCellMode(map.planner.mode));
     }
@@ -110,7 +135,7 @@ pub fn exact_until(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimu
         if map.cells() > MAX_CELLS_TURN {
             return Err(OptimumError::TooLargeForTurn(map.cells()));
         }
-        return exact_turn(map, deadline);
+        return exact_turn(map, segments, deadline);
     }
     let Setup {
         mut ev,
@@ -120,7 +145,7 @@ pub fn exact_until(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimu
         free,
         start,
         target,
-    } = Setup::new(map);
+    } = Setup::new(map, segments);
 
     // cost[flag][cell] of the best partial path ending at `cell` after the
     // current layer; parent[layer][flag][cell] = (previous cell, its flag).
@@ -188,7 +213,11 @@ pub fn exact_until(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimu
 /// on the previous distinct point too, so the states are (previous distinct
 /// cell, cell, close flag) and the search is O(m * cells^3). A zero-length
 /// segment keeps the state (it turns nothing) but may still be close.
-fn exact_turn(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimum>, OptimumError> {
+fn exact_turn(
+    map: &Map,
+    segments: Arc<Segments>,
+    deadline: Option<Instant>,
+) -> Result<Option<Optimum>, OptimumError> {
     let Setup {
         mut ev,
         w,
@@ -197,7 +226,7 @@ fn exact_turn(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimum>, O
         free,
         start,
         target,
-    } = Setup::new(map);
+    } = Setup::new(map, segments);
     let center = |i: usize| map.center(map.cell_at(i));
     // State index: (prev * n + cur) * 2 + flag, with prev == n for "none".
     let states = (n + 1) * n * 2;
@@ -209,7 +238,7 @@ fn exact_turn(map: &Map, deadline: Option<Instant>) -> Result<Option<Optimum>, O
     let mut parents: Vec<Vec<usize>> = Vec::with_capacity(m);
     // The cost of stepping from state (prev, cur) to cell `next`: the new
     // state and the added length and turn, or None if the segment crosses.
-    let mut step = |prev: usize, cur: usize, next: usize, flag: usize| {
+    let step = |prev: usize, cur: usize, next: usize, flag: usize| {
         let seg = ev.cell_segment(cur, next);
         if seg.crosses {
             return None;

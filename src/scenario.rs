@@ -5,10 +5,10 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::experiment::{OutOfTime, Watch};
 use crate::map::{Map, MapErrorKind};
 use crate::objective::Breakdown;
-use crate::solver::{self, Algorithm, NoObserver};
+use crate::planning::{self, OutOfTime, Watch};
+use crate::solver::{Algorithm, NoObserver};
 
 /// One solver's plan at one step.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -86,7 +86,7 @@ pub fn run_watched(
         obstacles.push(current.obstacle_numbers());
         for (k, &algorithm) in algorithms.iter().enumerate() {
             let options = watch.options(seed, if cold { None } else { previous[k].take() });
-            let run = solver::plan(&current, algorithm, &options, &mut NoObserver);
+            let run = planning::plan(&current, algorithm, &options, &mut NoObserver);
             if watch.late(&run) {
                 return Err(OutOfTime {
                     done: results.len(),

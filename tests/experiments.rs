@@ -79,7 +79,7 @@ fn cold_scenario_does_not_warm_start() {
     let sc = scenario::run(&map("initial"), &[Algorithm::Ps], 2, true).expect("events apply");
     assert!(sc.results.iter().all(|r| !r.warm));
     // Cold replanning at step 1 is the same as planning on the modified map.
-    let direct = evopath::solver::plan(
+    let direct = evopath::planning::plan(
         &map("modified"),
         Algorithm::Ps,
         &evopath::solver::PlanOptions {

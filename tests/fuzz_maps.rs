@@ -56,31 +56,15 @@ fn check(text: &str) -> Result<(), String> {
             }
             Err(e) => {
                 let message = e.to_string();
-                if (message.contains(['\n', '\r']) || message.trim().is_empty())
-                    && !known_raw_name_in_message(&e)
-                {
-                    return Err(format!("not exactly one line: {message:?}"));
+                if message.chars().any(char::is_control) || message.trim().is_empty() {
+                    return Err(format!(
+                        "not one line free of control characters: {message:?}"
+                    ));
                 }
             }
         }
     }
     Ok(())
-}
-
-/// A known bug, tolerated here so the fuzz run stays green while it is
-/// open, and checked strictly by the ignored regression tests at the end of
-/// this file: serde's "unknown variant `...`" and "unknown field `...`"
-/// messages quote the name from the file as it is, so a TOML escape such as
-/// `smoothness = "a\nb"` or `"a\nb" = 1` puts a raw newline (or any other
-/// control character) into the error. The messages pass unchanged through
-/// `plain_message` in src/map/file.rs. Remove this once they are escaped.
-fn known_raw_name_in_message(e: &MapError) -> bool {
-    match &e.kind {
-        MapErrorKind::Syntax(m) => {
-            m.starts_with("unknown variant `") || m.starts_with("unknown field `")
-        }
-        _ => false,
-    }
 }
 
 /// `s` as a TOML basic string with every character written as an escape.
@@ -455,11 +439,9 @@ fn every_mutation_kind_changes_the_text() {
 }
 
 /// Regression cases found by fuzzing: a name quoted from the file in a
-/// serde message keeps its control characters, so the error is not one line
-/// (and can carry terminal escapes). Ignored until `plain_message` in
-/// src/map/file.rs escapes them; see `known_raw_name_in_message`.
+/// serde message had its control characters raw, so the error was not one
+/// line (and could carry terminal escapes).
 #[test]
-#[ignore = "open bug: unknown-variant/field messages quote control characters raw (src/map/file.rs plain_message)"]
 fn regression_error_names_with_control_characters_are_one_line() {
     let cases = [
         "\n[objective]\nsmoothness = \"a\\nb\"\n",

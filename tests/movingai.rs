@@ -37,7 +37,7 @@ fn check_map(text: &str, name: &str, scen: Option<&str>) -> Map {
     assert_eq!(back, map, "{name}");
     // The objective runs on it.
     let mut ev = Evaluator::new(&map);
-    let z = evopath::solver::straight_line(&map);
+    let z = evopath::planning::straight_line(&map);
     assert!(ev.cost(&z).objective.is_finite());
     map
 }

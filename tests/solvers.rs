@@ -9,13 +9,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use evopath::map::{Map, Mode};
-use evopath::objective::{Cost, Ranking};
 use evopath::optimum;
+use evopath::planning::{self, Run};
 use evopath::solver::{
-    self, Algorithm, Budget, Candidates, Encoding, GaSettings, Genetic, Iteration, NoObserver,
-    Outcome, PatternSearch, PlanOptions, Problem, PsSettings, PsoSettings, Run, Solver, Stop,
-    Swarm, drive,
+    Algorithm, Budget, Candidates, Encoding, GaSettings, Genetic, Iteration, NoObserver, Outcome,
+    PatternSearch, PlanOptions, Problem, PsSettings, PsoSettings, Solver, Stop, Swarm, drive,
 };
+use evopath::solver::{Cost, Ranking};
 
 /// A box-bounded test function.
 struct Function {
@@ -209,7 +209,7 @@ fn map_successes(name: &str, a: Algorithm) -> usize {
         .expect("a feasible path");
     (1..=30)
         .filter(|&seed| {
-            let run = solver::plan(&m, a, &opts(seed), &mut NoObserver);
+            let run = planning::plan(&m, a, &opts(seed), &mut NoObserver);
             assert!(run.breakdown.feasible, "{name} {a} seed {seed}: infeasible");
             assert!(run.breakdown.objective >= opt.breakdown.objective - 1e-9);
             (run.breakdown.objective - opt.breakdown.objective).abs() <= 1e-9
@@ -256,10 +256,10 @@ fn same_seed_same_run() {
     for a in Algorithm::ALL {
         for name in ["initial", "ztype"] {
             let m = map(name);
-            let r1 = without_time(solver::plan(&m, a, &opts(7), &mut NoObserver));
-            let r2 = without_time(solver::plan(&m, a, &opts(7), &mut NoObserver));
+            let r1 = without_time(planning::plan(&m, a, &opts(7), &mut NoObserver));
+            let r2 = without_time(planning::plan(&m, a, &opts(7), &mut NoObserver));
             assert_eq!(r1, r2, "{a} on {name}");
-            let r3 = without_time(solver::plan(&m, a, &opts(8), &mut NoObserver));
+            let r3 = without_time(planning::plan(&m, a, &opts(8), &mut NoObserver));
             assert_ne!(r1.trace, r3.trace, "{a} on {name}: seeds 7 and 8 agree");
         }
     }
@@ -278,7 +278,7 @@ fn evaluation_budget_is_respected() {
                 },
                 ..opts(3)
             };
-            let run = solver::plan(&m, a, &options, &mut NoObserver);
+            let run = planning::plan(&m, a, &options, &mut NoObserver);
             assert!(
                 run.evaluations <= limit,
                 "{a}: {} > {limit}",
@@ -301,7 +301,7 @@ fn evaluation_budget_is_respected_in_cell_mode() {
                 },
                 ..opts(3)
             };
-            let run = solver::plan(&map("ztype"), a, &options, &mut NoObserver);
+            let run = planning::plan(&map("ztype"), a, &options, &mut NoObserver);
             assert!(
                 run.evaluations <= limit,
                 "{a}: {} > {limit}",
@@ -323,7 +323,7 @@ fn iteration_budget_is_respected() {
             },
             ..opts(3)
         };
-        let run = solver::plan(&map("ztype"), a, &options, &mut NoObserver);
+        let run = planning::plan(&map("ztype"), a, &options, &mut NoObserver);
         assert_eq!(run.iterations, 5, "{a}");
         assert_eq!(run.stop, Stop::MaxIterations, "{a}");
         assert_eq!(run.trace.len(), 6, "{a}: iteration 0 and five more");
@@ -345,7 +345,7 @@ fn cancel_stops_within_one_iteration() {
                 flag.store(true, Ordering::Relaxed);
             }
         };
-        let run = solver::plan(&map("ztype"), a, &options, &mut observer);
+        let run = planning::plan(&map("ztype"), a, &options, &mut observer);
         assert_eq!(run.stop, Stop::Cancelled, "{a}");
         assert!(run.iterations <= 4 && seen <= 4, "{a}: {}", run.iterations);
     }
@@ -373,7 +373,7 @@ fn observer_sees_every_iteration_with_candidates() {
             assert!(kind_ok, "{a}: wrong candidates");
             calls.push((it.iteration, it.evaluations, it.best_cost.objective));
         };
-        let run = solver::plan(&map("initial"), a, &opts(2), &mut observer);
+        let run = planning::plan(&map("initial"), a, &opts(2), &mut observer);
         assert_eq!(calls.len(), run.iterations + 1, "{a}");
         assert!(calls.iter().enumerate().all(|(i, c)| c.0 == i), "{a}");
         let last = calls.last().copied().unwrap_or_default();
@@ -396,7 +396,7 @@ fn warm_start_never_returns_worse() {
             },
             ..opts(5)
         };
-        let poor = solver::plan(&m, Algorithm::Ga, &short, &mut NoObserver);
+        let poor = planning::plan(&m, Algorithm::Ga, &short, &mut NoObserver);
         for a in Algorithm::ALL {
             for (z, f) in [
                 (&opt.z, opt.breakdown.objective),
@@ -406,7 +406,7 @@ fn warm_start_never_returns_worse() {
                     warm_start: Some(z.clone()),
                     ..opts(9)
                 };
-                let run = solver::plan(&m, a, &options, &mut NoObserver);
+                let run = planning::plan(&m, a, &options, &mut NoObserver);
                 assert!(
                     run.breakdown.objective <= f + 1e-12,
                     "{a} on {name}: {} > {f}",
@@ -422,7 +422,7 @@ fn literal_ranking_runs_and_reports_the_section_5_objective() {
     let mut m = map("initial");
     m.planner.ranking = Ranking::Literal;
     for a in Algorithm::ALL {
-        let run = solver::plan(&m, a, &opts(4), &mut NoObserver);
+        let run = planning::plan(&m, a, &opts(4), &mut NoObserver);
         let again = evopath::objective::Evaluator::new(&m).breakdown(&run.best);
         assert_eq!(run.breakdown, again, "{a}");
     }
@@ -433,7 +433,7 @@ fn continuous_mode_returns_a_feasible_path() {
     let mut m = map("initial");
     m.planner.mode = Mode::Continuous;
     for a in Algorithm::ALL {
-        let run = solver::plan(&m, a, &opts(1), &mut NoObserver);
+        let run = planning::plan(&m, a, &opts(1), &mut NoObserver);
         assert!(run.breakdown.feasible, "{a}");
         assert!(run.breakdown.cells.is_none());
     }
@@ -449,14 +449,14 @@ fn plain_settings_run_without_local_search() {
         m.planner.ps = PsSettings::plain();
         m.planner.ga = GaSettings::plain();
         m.planner.pso = PsoSettings::plain();
-        let ga = solver::plan(&m, Algorithm::Ga, &opts(3), &mut NoObserver);
+        let ga = planning::plan(&m, Algorithm::Ga, &opts(3), &mut NoObserver);
         assert!(ga.evaluations <= m.planner.ga.population * (ga.iterations + 1));
-        let pso = solver::plan(&m, Algorithm::Pso, &opts(3), &mut NoObserver);
+        let pso = planning::plan(&m, Algorithm::Pso, &opts(3), &mut NoObserver);
         assert!(pso.evaluations <= m.planner.pso.swarm * (pso.iterations + 1));
-        let ps = solver::plan(&m, Algorithm::Ps, &opts(3), &mut NoObserver);
+        let ps = planning::plan(&m, Algorithm::Ps, &opts(3), &mut NoObserver);
         let dirs = 2 * 2 * m.planner.waypoints;
         assert!(ps.evaluations <= 1 + dirs * ps.iterations, "{name}: ps");
-        let default = solver::plan(&map(name), Algorithm::Pso, &opts(3), &mut NoObserver);
+        let default = planning::plan(&map(name), Algorithm::Pso, &opts(3), &mut NoObserver);
         assert!(
             default.evaluations > PsoSettings::default().swarm * (default.iterations + 1),
             "{name}: the default PSO descends"
@@ -473,14 +473,14 @@ fn a_kept_evaluator_of_another_map_is_replaced() {
     for a in Algorithm::ALL {
         let mut ev = evopath::objective::Evaluator::new(&initial);
         assert!(ev.made_for(&initial) && !ev.made_for(&modified));
-        let kept = without_time(solver::plan_with(
+        let kept = without_time(planning::plan_with(
             &mut ev,
             &modified,
             a,
             &opts(4),
             &mut NoObserver,
         ));
-        let fresh = without_time(solver::plan(&modified, a, &opts(4), &mut NoObserver));
+        let fresh = without_time(planning::plan(&modified, a, &opts(4), &mut NoObserver));
         assert_eq!(kept, fresh, "{a}");
         assert!(ev.made_for(&modified));
     }

@@ -587,3 +587,47 @@ fn a_signal_ends_the_loop_and_the_edits_recover_next_time() {
     assert!(!path.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
+    let mut s = session(Map::initial());
+    assert_eq!((s.app.geometries, s.app.optimum_requests()), (1, 1));
+    // An edit: one new geometry for all four lanes, one new optimum.
+    let at = s.cell(4, 5);
+    s.down(at).up(at);
+    s.run();
+    assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 2));
+    // A solver setting and a new seed: the same geometry, the same optimum.
+    let Some(row) = tui::params::PARAMS
+        .iter()
+        .position(|p| p.label == "GA population")
+    else {
+        panic!("no GA population row");
+    };
+    s.ch('p');
+    for _ in 0..row {
+        s.key(KeyCode::Down, KeyModifiers::NONE);
+    }
+    s.key(KeyCode::Right, KeyModifiers::NONE)
+        .key(KeyCode::Esc, KeyModifiers::NONE)
+        .ch('r');
+    s.run();
+    assert!(s.app.generation() >= 4, "the solvers reran");
+    assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 2));
+    // A weight: the same geometry (k unchanged), a new optimum.
+    let Some(row) = tui::params::PARAMS.iter().position(|p| p.label == "alpha") else {
+        panic!("no alpha row");
+    };
+    s.ch('p');
+    for _ in 0..row {
+        s.key(KeyCode::Down, KeyModifiers::NONE);
+    }
+    s.key(KeyCode::Right, KeyModifiers::NONE)
+        .key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 3));
+    // Undo back to the first map: a new version again.
+    s.undo_all();
+    assert_eq!(s.app.map, Map::initial());
+    assert_eq!(s.app.geometries, 3);
+}

@@ -7,6 +7,7 @@ use serde::Serialize;
 use evopath::experiment;
 use evopath::map::Map;
 use evopath::objective::Breakdown;
+use evopath::planning;
 use evopath::scenario;
 use evopath::solver::{self, Algorithm, Encoding, Selection};
 
@@ -258,12 +259,12 @@ struct RunResult<'a> {
 
 pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
-    let watch = experiment::Watch {
+    let watch = planning::Watch {
         deadline: limit.deadline,
         tick: None,
     };
     let progress = Progress::start("planning", None);
-    let runs: Vec<solver::Run> = args
+    let runs: Vec<planning::Run> = args
         .algo
         .algorithms()
         .into_iter()
@@ -277,7 +278,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
                     ));
                 }
             };
-            solver::plan(&map, a, &options, &mut observer)
+            planning::plan(&map, a, &options, &mut observer)
         })
         .collect();
     drop(progress);
@@ -352,7 +353,7 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
     let algorithms = args.algo.algorithms();
     let progress = Progress::start("compare", Some(1 + args.seeds * algorithms.len() as u64));
     let mut tick = || progress.inc();
-    let mut watch = experiment::Watch {
+    let mut watch = planning::Watch {
         deadline: limit.deadline,
         tick: Some(&mut tick),
     };
@@ -422,7 +423,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
         Some(algorithms.len() as u64 * (u64::from(map.last_step()) + 1)),
     );
     let mut tick = || progress.inc();
-    let mut watch = experiment::Watch {
+    let mut watch = planning::Watch {
         deadline: limit.deadline,
         tick: Some(&mut tick),
     };

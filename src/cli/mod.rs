@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use evopath::map::{Map, Mode, Smoothness};
-use evopath::objective::Ranking;
+use evopath::solver::Ranking;
 
 pub mod experiments;
 pub mod import;

@@ -11,8 +11,7 @@ use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use super::{Cell, Change, Event, MAX_SIDE, MAX_WAYPOINTS, MIN_SIDE, Map, Mode, Planner, Weights};
-use crate::objective::Ranking;
-use crate::solver::{GaSettings, PsSettings, PsoSettings};
+use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 
 /// The largest weight a map may give. Paths have at most 17 segments of at
 /// most 1449 cells each, so every objective stays below 1e29: finite, with
@@ -218,11 +217,21 @@ fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
 fn plain_message(message: &str) -> String {
     let m = message.trim();
     if m.contains("$__toml_private_datetime") {
-        "a date-time is not allowed here: give a table, a number or a string as the key expects"
-            .to_string()
-    } else {
-        m.to_string()
+        return "a date-time is not allowed here: give a table, a number or a string as the key expects"
+            .to_string();
     }
+    // A name quoted from the file ("unknown field `...`") may hold control
+    // characters through TOML escapes: write them as escapes, so that the
+    // message stays one line and nothing reaches a terminal raw.
+    m.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// Parse and validate map text. On error, the kind and the byte span.

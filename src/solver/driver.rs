@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Candidates, Iteration, Observer, Problem, Stop, TracePoint};
-use crate::objective::{Cost, Ranking};
+use super::{Cost, Ranking};
 
 /// One of the paper's solvers, as the driver sees it.
 ///

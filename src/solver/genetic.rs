@@ -10,8 +10,8 @@ use super::driver::{Counted, Incumbent, Solver, clamp_into, floor};
 use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding};
 use super::{Candidates, Problem, Stop};
+use super::{Cost, Ranking};
 use crate::number::{any_f64, check_at_most, check_count, check_range};
-use crate::objective::{Cost, Ranking};
 
 /// How a chromosome encodes the decision vector.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use super::driver::{Counted, Solver};
 use super::pattern_search::{PatternSearch, PsSettings};
 use super::{Candidates, Problem, Stop};
-use crate::objective::{Cost, Ranking};
+use super::{Cost, Ranking};
 
 /// A global solver followed by one local pattern search from its best point.
 ///

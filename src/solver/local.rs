@@ -25,7 +25,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::Problem;
 use super::driver::{Counted, Incumbent, floor, snap_to_cells};
-use crate::objective::{Cost, Ranking};
+use super::{Cost, Ranking};
 
 /// Evaluations per variable that a solver's default evaluation limit allows
 /// for each local descent (a descent on the built-in maps takes about 10

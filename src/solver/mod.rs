@@ -9,13 +9,9 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::map::Map;
-use crate::objective::{Breakdown, Cost, Evaluator};
-
+mod cost;
 pub mod driver;
 pub mod genetic;
 pub mod hybrid;
@@ -24,6 +20,7 @@ mod operators;
 pub mod pattern_search;
 pub mod swarm;
 
+pub use cost::{Cost, Ranking};
 pub use driver::{Outcome, Solver, drive};
 
 pub use genetic::{Encoding, GaSettings, Genetic, Selection};
@@ -234,111 +231,4 @@ pub struct PlanOptions {
     pub budget: Budget,
     /// Set to true from another thread to stop the run within an iteration.
     pub cancel: Option<Arc<AtomicBool>>,
-}
-
-/// The result of one run on a map.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Run {
-    pub algorithm: Algorithm,
-    /// Best decision vector found.
-    pub best: Vec<f64>,
-    /// Its section 5 breakdown.
-    pub breakdown: Breakdown,
-    pub iterations: usize,
-    pub evaluations: usize,
-    /// The solver's own run time, measured by the engine.
-    pub elapsed: Duration,
-    pub stop: Stop,
-    /// Best objective after each iteration.
-    pub trace: Vec<TracePoint>,
-}
-
-/// Run `algorithm` on `map` with the map's planner settings
-/// (`planner.ps`, `planner.ga`, `planner.pso`, `planner.ranking`).
-///
-/// Randomness comes only from a `ChaCha8Rng` seeded with `options.seed`: the
-/// same map, settings and seed give the same `Run` except `elapsed`. A warm
-/// start of the wrong length (another waypoint count) is ignored; a right
-/// one becomes PS's initial point, GA's first individual or PSO's first
-/// particle, and the run never returns anything ranked worse than it.
-pub fn plan(
-    map: &Map,
-    algorithm: Algorithm,
-    options: &PlanOptions,
-    observer: &mut dyn Observer,
-) -> Run {
-    plan_with(&mut Evaluator::new(map), map, algorithm, options, observer)
-}
-
-/// [`plan`] with an evaluator made by `Evaluator::new(map)` and kept between
-/// runs: in cell mode it caches the geometry of every segment between cell
-/// centres it has seen, so later runs on the same map skip that work (the
-/// results are the same as with a fresh evaluator). An evaluator made for
-/// another map (or other weights, mode or waypoint count) is replaced by a
-/// new one for `map` first.
-pub fn plan_with(
-    ev: &mut Evaluator,
-    map: &Map,
-    algorithm: Algorithm,
-    options: &PlanOptions,
-    observer: &mut dyn Observer,
-) -> Run {
-    if !ev.made_for(map) {
-        *ev = Evaluator::new(map);
-    }
-    let dim = ev.dim();
-    let ranking = map.planner.ranking;
-    let warm = options
-        .warm_start
-        .clone()
-        .filter(|z| z.len() == dim && z.iter().all(|v| v.is_finite()));
-    let mut solver: Box<dyn Solver> = match algorithm {
-        Algorithm::Ps => Box::new(PatternSearch::new(
-            &map.planner.ps,
-            ranking,
-            warm.unwrap_or_else(|| straight_line(map)),
-        )),
-        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, warm)),
-        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, warm)),
-    };
-    let hybrid = match algorithm {
-        Algorithm::Ps => false,
-        Algorithm::Ga => map.planner.ga.hybrid,
-        Algorithm::Pso => map.planner.pso.hybrid,
-    };
-    if hybrid {
-        solver = Box::new(hybrid::Hybrid::new(solver, &map.planner.ps, ranking));
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let out = drive(
-        solver.as_mut(),
-        ev,
-        &options.budget,
-        options.cancel.as_deref(),
-        observer,
-        &mut rng,
-    );
-    let breakdown = ev.breakdown(&out.best);
-    Run {
-        algorithm,
-        best: out.best,
-        breakdown,
-        iterations: out.iterations,
-        evaluations: out.evaluations,
-        elapsed: out.elapsed,
-        stop: out.stop,
-        trace: out.trace,
-    }
-}
-
-/// The m waypoints evenly spaced on the segment from start to target centre.
-pub fn straight_line(map: &Map) -> Vec<f64> {
-    let (a, b) = (map.center(map.start), map.center(map.target));
-    let m = map.planner.waypoints;
-    (1..=m)
-        .flat_map(|i| {
-            let t = i as f64 / (m + 1) as f64;
-            [a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t]
-        })
-        .collect()
 }

@@ -8,7 +8,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::genetic::Encoding;
-use crate::objective::{Cost, Ranking};
+use super::{Cost, Ranking};
 
 /// Encodes decision vectors as chromosomes and applies the variation
 /// operators. With binary and Gray coding each coordinate is one word of

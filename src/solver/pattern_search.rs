@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use super::driver::{Counted, Incumbent, Solver, clamp_into, snap_to_cells};
 use super::{Candidates, Problem, Stop};
+use super::{Cost, Ranking};
 use crate::number::{any_f64, check_count, check_range};
-use crate::objective::{Cost, Ranking};
 
 /// Where the restarts of pattern search begin.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 use super::driver::{Counted, Incumbent, Solver, clamp_into};
 use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
+use super::{Cost, Ranking};
 use crate::number::{any_f64, check_at_most, check_count, check_range};
-use crate::objective::{Cost, Ranking};
 
 /// Settings (the `[planner.pso]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

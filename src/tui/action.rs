@@ -63,3 +63,16 @@ pub enum Action {
     Type(char),
     Backspace,
 }
+
+/// What currently receives input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Focus {
+    Main,
+    Help,
+    Params,
+    Picker,
+    /// A yes/no question.
+    Question,
+    /// A text field (the file name when saving).
+    Text,
+}

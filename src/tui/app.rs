@@ -7,18 +7,19 @@ use std::sync::mpsc::Sender;
 use std::time::Duration;
 
 use crate::map::{BUILTIN, Cell, Map, Source};
-use crate::objective::Breakdown;
-use crate::solver::{Algorithm, Budget, Run};
+use crate::objective::{Breakdown, Segments};
+use crate::planning::Run;
+use crate::solver::{Algorithm, Budget};
 
 mod gesture;
 
-use super::LoopEvent;
 use super::action::Action;
+use super::action::Focus;
 use super::edit::{self, History, Snapshot};
-use super::input::Focus;
+use super::events::LoopEvent;
 use super::params::PARAMS;
 use super::theme::Theme;
-use super::ui::layout::Screen;
+use super::ui::layout::{Screen, View};
 use super::worker::{self, Frame, Job, Lane, Outcome, Planned, Worker};
 
 /// How the TUI runs.
@@ -54,13 +55,6 @@ impl Default for Options {
             offer_recovery: true,
         }
     }
-}
-
-/// Three panes side by side, or all paths on one grid (the paper's Fig. 10).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum View {
-    Panes,
-    Overlay,
 }
 
 /// A question that waits for `y`.
@@ -165,6 +159,10 @@ pub struct App {
     generation: u64,
     optimum_generation: u64,
     optimum_map: Option<Arc<Map>>,
+    /// The segment geometry of the current map, shared by every lane.
+    segments: Arc<Segments>,
+    /// How many times a segment geometry was made (once per map version).
+    pub geometries: u64,
     worker: Worker,
     pub view: View,
     pub numbers: bool,
@@ -195,6 +193,7 @@ pub const ANIMATION_TICK: Duration = Duration::from_millis(80);
 
 impl App {
     pub fn new(map: Map, source: Source, options: Options, tx: Sender<LoopEvent>) -> Self {
+        let segments = Segments::of(&map);
         let mut app = App {
             saved: map.clone(),
             map,
@@ -207,9 +206,14 @@ impl App {
             generation: 0,
             optimum_generation: 0,
             optimum_map: None,
+            segments,
+            geometries: 1,
             loads: (options.planner == worker::Mode::Threads).then(|| tx.clone()),
             opening: None,
-            worker: Worker::new(options.planner, tx),
+            worker: Worker::new(
+                options.planner,
+                Arc::new(move |p| tx.send(LoopEvent::Planned(Box::new(p))).is_ok()),
+            ),
             view: View::Panes,
             numbers: false,
             cursor: Cell::new(0, 0),
@@ -272,6 +276,11 @@ impl App {
             }
             Err(e) => self.status = Some(format!("cannot read the recovery file: {e}")),
         }
+    }
+
+    /// How many times the exact optimum was asked for.
+    pub fn optimum_requests(&self) -> u64 {
+        self.optimum_generation
     }
 
     /// The generation of the newest planning request (answers with another
@@ -353,6 +362,10 @@ impl App {
         self.generation += 1;
         self.animation = None;
         let map = Arc::new(self.map.clone());
+        if !self.segments.fits(&map) {
+            self.segments = Segments::of(&map);
+            self.geometries += 1;
+        }
         let dim = 2 * self.map.planner.waypoints;
         for (slot, algorithm) in self.slots.iter_mut().zip(Algorithm::ALL) {
             let warm_start = warm
@@ -364,12 +377,17 @@ impl App {
                 generation: self.generation,
                 lane: Lane::Solver(algorithm),
                 map: map.clone(),
+                segments: self.segments.clone(),
                 seed: self.seed,
                 warm_start,
                 budget: self.options.budget,
             });
         }
-        if self.optimum_map.as_deref() != Some(&*map) {
+        if !self
+            .optimum_map
+            .as_deref()
+            .is_some_and(|m| crate::optimum::same_problem(m, &map))
+        {
             self.optimum_generation += 1;
             self.optimum = Optimum::Pending;
             self.optimum_map = Some(map.clone());
@@ -377,6 +395,7 @@ impl App {
                 generation: self.optimum_generation,
                 lane: Lane::Optimum,
                 map,
+                segments: self.segments.clone(),
                 seed: 0,
                 warm_start: None,
                 budget: self.options.budget,

@@ -5,22 +5,9 @@ use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
 
-use super::action::{Action, Button, Hit, Pointer};
+use super::action::{Action, Button, Focus, Hit, Pointer};
 use super::keys;
 use super::ui::layout::Screen;
-
-/// What currently receives input.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Focus {
-    Main,
-    Help,
-    Params,
-    Picker,
-    /// A yes/no question.
-    Question,
-    /// A text field (the file name when saving).
-    Text,
-}
 
 /// The action an event asks for.
 pub fn action(event: &Event, screen: &Screen, focus: Focus) -> Action {

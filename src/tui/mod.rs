@@ -25,6 +25,7 @@ use crate::map::{Map, Source};
 pub mod action;
 pub mod app;
 pub mod edit;
+pub mod events;
 pub mod input;
 pub mod keys;
 pub mod params;
@@ -34,18 +35,7 @@ pub mod ui;
 pub mod worker;
 
 pub use app::{App, Options};
-
-/// Everything the loop reacts to, on one channel (ratatui demo2, bottom).
-#[derive(Debug)]
-pub enum LoopEvent {
-    Input(Event),
-    Planned(Box<worker::Planned>),
-    Tick,
-    /// SIGTERM, SIGINT, SIGHUP or SIGQUIT arrived.
-    Signal(i32),
-    /// A map file loaded in the background (see `App::open`).
-    Opened(Source, Box<Result<Map, String>>),
-}
+pub use events::LoopEvent;
 
 /// How the TUI ended.
 #[derive(Debug)]

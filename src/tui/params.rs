@@ -3,7 +3,7 @@
 //! any other: add a line here.
 
 use crate::map::{MAX_WAYPOINTS, Map, Mode, Smoothness};
-use crate::objective::Ranking;
+use crate::solver::Ranking;
 use crate::solver::pattern_search::RestartFrom;
 use crate::solver::{Encoding, Selection};
 

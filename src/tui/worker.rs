@@ -12,16 +12,14 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::Sender;
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread;
 
 use crate::map::Map;
-use crate::objective::{Breakdown, Evaluator};
+use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum;
-use crate::solver::{self, Algorithm, Budget, Candidates, Iteration, PlanOptions, Run};
-
-use super::LoopEvent;
+use crate::planning::{self, Run};
+use crate::solver::{Algorithm, Budget, Candidates, Iteration, PlanOptions};
 
 /// Threads, or plan synchronously in the caller (tests).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,6 +59,8 @@ pub struct Job {
     pub generation: u64,
     pub lane: Lane,
     pub map: Arc<Map>,
+    /// The segment geometry of `map`, computed once for all lanes.
+    pub segments: Arc<Segments>,
     pub seed: u64,
     pub warm_start: Option<Vec<f64>>,
     pub budget: Budget,
@@ -159,13 +159,15 @@ impl Recorder {
 pub struct Kept(Option<Evaluator>);
 
 impl Kept {
-    /// The kept evaluator if it was made for `map`, else a new one.
-    fn evaluator(&mut self, map: &Map) -> &mut Evaluator {
+    /// The kept evaluator if it was made for `map`, else a new one on the
+    /// job's shared geometry.
+    fn evaluator(&mut self, map: &Map, segments: &Arc<Segments>) -> &mut Evaluator {
         let kept = self.0.take().filter(|ev| ev.made_for(map));
         self.0.insert(kept.unwrap_or_else(|| {
-            // The map's segment geometry is computed here, once, so that
-            // the time shown is the solver's own search.
-            let mut ev = Evaluator::new(map);
+            // The segments are filled here, before the timed run and once
+            // per geometry (the lanes share it), so that the time shown is
+            // the solver's own search.
+            let mut ev = Evaluator::with_segments(map, segments.clone());
             ev.prepare_cell_pairs();
             ev
         }))
@@ -184,16 +186,17 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
                 cancel,
             };
             let mut observer = |it: &Iteration<'_>| rec.observe(it);
-            let ev = kept.evaluator(&job.map);
-            let run = solver::plan_with(ev, &job.map, algorithm, &options, &mut observer);
+            let ev = kept.evaluator(&job.map, &job.segments);
+            let run = planning::plan_with(ev, &job.map, algorithm, &options, &mut observer);
             Outcome::Run {
                 run: Box::new(run),
                 frames: rec.frames,
             }
         }
         Lane::Optimum => Outcome::Optimum(
-            optimum::exact_until(
+            optimum::exact_with(
                 &job.map,
+                job.segments.clone(),
                 job.budget.time_limit.map(|t| std::time::Instant::now() + t),
             )
             .map(|o| o.map(|o| Box::new(o.breakdown)))
@@ -223,30 +226,34 @@ struct Slot {
 
 type Shared = Arc<(Mutex<Slot>, Condvar)>;
 
+/// Where the worker sends its answers; false once nobody listens (the
+/// loop has ended).
+pub type Notify = Arc<dyn Fn(Planned) -> bool + Send + Sync>;
+
 /// The planner: four single-slot lanes.
 pub struct Worker {
     mode: Mode,
-    tx: Sender<LoopEvent>,
+    notify: Notify,
     lanes: Vec<Shared>,
     /// The evaluators of synchronous planning, one a lane.
     kept: [Kept; 4],
 }
 
 impl Worker {
-    pub fn new(mode: Mode, tx: Sender<LoopEvent>) -> Self {
+    pub fn new(mode: Mode, notify: Notify) -> Self {
         let mut lanes = Vec::new();
         if mode == Mode::Threads {
             for lane in Lane::ALL {
                 let shared: Shared = Arc::default();
-                let (s, lane_tx) = (shared.clone(), tx.clone());
+                let (s, lane_notify) = (shared.clone(), notify.clone());
                 let spawned = thread::Builder::new()
                     .name(format!("plan-{}", lane.index()))
-                    .spawn(move || lane_loop(&s, &lane_tx));
+                    .spawn(move || lane_loop(&s, &*lane_notify));
                 if spawned.is_err() {
                     // No threads: fall back to planning in the caller.
                     return Worker {
                         mode: Mode::Sync,
-                        tx,
+                        notify,
                         lanes: Vec::new(),
                         kept: Default::default(),
                     };
@@ -256,7 +263,7 @@ impl Worker {
         }
         Worker {
             mode,
-            tx,
+            notify,
             lanes,
             kept: Default::default(),
         }
@@ -278,11 +285,11 @@ impl Worker {
             _ => {
                 let outcome = compute(&job, None, &mut self.kept[job.lane.index()]);
                 // The receiver is gone only when the loop has ended.
-                let _ = self.tx.send(LoopEvent::Planned(Box::new(Planned {
+                let _ = (self.notify)(Planned {
                     generation: job.generation,
                     lane: job.lane,
                     outcome,
-                })));
+                });
             }
         }
     }
@@ -303,7 +310,7 @@ impl Drop for Worker {
     }
 }
 
-fn lane_loop(shared: &Shared, tx: &Sender<LoopEvent>) {
+fn lane_loop(shared: &Shared, notify: &(dyn Fn(Planned) -> bool + Send + Sync)) {
     let (lock, cv) = &**shared;
     let mut kept = Kept::default();
     loop {
@@ -328,7 +335,7 @@ fn lane_loop(shared: &Shared, tx: &Sender<LoopEvent>) {
             lane: job.lane,
             outcome,
         };
-        if tx.send(LoopEvent::Planned(Box::new(planned))).is_err() {
+        if !notify(planned) {
             return;
         }
     }
@@ -361,6 +368,7 @@ mod tests {
                 generation: 1,
                 lane: Lane::Solver(Algorithm::Ps),
                 map: map.clone(),
+                segments: Segments::of(&map),
                 seed: 7,
                 warm_start: None,
                 budget: Budget::default(),
@@ -372,7 +380,12 @@ mod tests {
                 seed: 7,
                 ..PlanOptions::default()
             };
-            let fresh = solver::plan(&map, Algorithm::Ps, &options, &mut solver::NoObserver);
+            let fresh = planning::plan(
+                &map,
+                Algorithm::Ps,
+                &options,
+                &mut crate::solver::NoObserver,
+            );
             assert_eq!(
                 (&run.best, &run.breakdown, run.evaluations),
                 (&fresh.best, &fresh.breakdown, fresh.evaluations),
@@ -384,7 +397,7 @@ mod tests {
     #[test]
     fn threads_answer_every_lane_with_the_newest_generation() {
         let (tx, rx) = mpsc::channel();
-        let mut w = Worker::new(Mode::Threads, tx);
+        let mut w = Worker::new(Mode::Threads, Arc::new(move |p| tx.send(p).is_ok()));
         let map = Arc::new(Map::initial());
         for generation in 1..=5 {
             for lane in Lane::ALL {
@@ -392,6 +405,7 @@ mod tests {
                     generation,
                     lane,
                     map: map.clone(),
+                    segments: Segments::of(&map),
                     seed: 1,
                     warm_start: None,
                     budget: Budget::default(),
@@ -401,8 +415,7 @@ mod tests {
         let mut newest = [0u64; 4];
         while newest.iter().any(|g| *g < 5) {
             match rx.recv_timeout(Duration::from_secs(60)) {
-                Ok(LoopEvent::Planned(p)) => newest[p.lane.index()] = p.generation,
-                Ok(_) => {}
+                Ok(p) => newest[p.lane.index()] = p.generation,
                 Err(e) => panic!("no answer: {e}"),
             }
         }

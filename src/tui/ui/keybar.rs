@@ -6,8 +6,8 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
+use super::super::action::Focus;
 use super::super::app::App;
-use super::super::input::Focus;
 use super::super::keys;
 
 pub struct KeyBar<'a> {

@@ -5,7 +5,12 @@ use ratatui::layout::{Constraint, Layout, Position, Rect};
 
 use crate::map::{Cell, Map};
 
-use super::super::app::View;
+/// Three panes side by side, or all paths on one grid (the paper's Fig. 10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    Panes,
+    Overlay,
+}
 
 /// Height of the readout table: borders, header, three solvers, optimum.
 pub const READOUT_HEIGHT: u16 = 7;

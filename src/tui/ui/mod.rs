@@ -5,7 +5,8 @@ use ratatui::layout::Rect;
 
 use crate::solver::Algorithm;
 
-use super::app::{App, Modal, Question, View};
+use super::app::{App, Modal, Question};
+use layout::View;
 
 pub mod chart;
 pub mod dialog;
@@ -162,7 +163,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                 Question::DropEvents { path, what } => (
                     "save without events?",
                     format!(
-                        "The map's {what} no longer fit the edited obstacles. Save {} without them?",
+                        "The edited obstacles no longer fit the map's {what}. Save {} without them?",
                         path.display()
                     ),
                 ),
