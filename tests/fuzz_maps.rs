@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use evopath::map::{Map, MapError, MapErrorKind};
+use evopath::map::Map;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
