@@ -4,6 +4,7 @@
 use std::time::Duration;
 
 use evopath::map::{Cell, Map, Source};
+use evopath::solver::Budget;
 use evopath::tui::{self, App, Options, Script, worker};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -23,10 +24,16 @@ fn session(map: Map) -> Session {
 }
 
 fn session_at(map: Map, source: Source) -> Session {
+    // These tests are about editing: a small fixed budget keeps each of the
+    // many replans short (the solvers' quality is tested in solvers.rs).
     let options = Options {
         color: false,
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
+        budget: Budget {
+            max_evaluations: Some(2000),
+            ..Budget::default()
+        },
         ..Options::default()
     };
     let (app, script) = tui::scripted(map, source, options);
@@ -500,7 +507,15 @@ fn dropping_events_is_asked_and_names_them() {
     save_as(&mut s, &dir.join("cleared.toml").display().to_string());
     let screen = s.screen();
     assert!(screen.contains("save without events?"), "{screen}");
-    assert!(screen.contains("1 event at step 1"), "{screen}");
+    assert!(
+        matches!(
+            &s.app.modal,
+            tui::app::Modal::Question(tui::app::Question::DropEvents { what, .. })
+                if what == "1 event at step 1"
+        ),
+        "{:?}",
+        s.app.modal
+    );
     s.ch('n');
     s.run();
     assert!(!dir.join("cleared.toml").exists());
