@@ -264,3 +264,25 @@ fn import_out_does_not_replace_a_file_without_force() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(std::fs::read_to_string(&out).unwrap().contains("width = 4"));
 }
+
+#[test]
+fn counts_in_map_files_are_bounded() {
+    let dir = scratch("filecounts");
+    for (table, key, value) in [
+        ("planner.ps", "perturb", "1000000000"),
+        ("planner.ps", "restarts", "1000000000"),
+        ("planner.ga", "generations", "100000000000"),
+        ("planner.pso", "swarm", "1000000000"),
+        ("planner", "waypoints", "17"),
+    ] {
+        let f = write(
+            &dir,
+            "counts.toml",
+            &format!(
+                "name = \"c\"\nwidth = 3\nheight = 3\nobstacles = []\nstart = 1\ntarget = 9\n[{table}]\n{key} = {value}\n"
+            ),
+        );
+        let o = evopath(&["run", "--map", &f]);
+        assert_one_line(&o, 2, &[key, value]);
+    }
+}

@@ -646,3 +646,39 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
     assert_eq!(s.app.map, Map::initial());
     assert_eq!(s.app.geometries, 3);
 }
+
+#[test]
+fn opening_a_file_loads_in_the_background() {
+    let dir = scratch("background");
+    let file = dir.join("z.toml");
+    std::fs::write(&file, evopath::map::BUILTIN[2].1).unwrap();
+    let options = Options {
+        color: false,
+        planner: worker::Mode::Threads,
+        budget: Budget {
+            max_evaluations: Some(500),
+            ..Budget::default()
+        },
+        ..Options::default()
+    };
+    let (mut app, mut script) =
+        tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
+    let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
+        Ok(t) => t,
+        Err(e) => match e {},
+    };
+    app.open(Source::File(file.clone()));
+    // The loop goes on while the file loads; the map changes when it arrives.
+    assert_eq!(app.opening, Some(Source::File(file.clone())));
+    assert_eq!(app.map, Map::initial());
+    let until = std::time::Instant::now() + Duration::from_secs(20);
+    while app.opening.is_some() && std::time::Instant::now() < until {
+        if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
+            match e {}
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(Some(app.map.clone()), Map::builtin("ztype"));
+    assert_eq!(app.source, Source::File(file));
+    let _ = std::fs::remove_dir_all(&dir);
+}

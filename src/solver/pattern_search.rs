@@ -142,6 +142,7 @@ impl PsSettings {
         check_count("restarts", self.restarts, 0, 100_000)?;
         check_count("poll_radius", self.poll_radius, 1, 10)?;
         check_count("polish_radius", self.polish_radius, 0, 10)?;
+        check_count("perturb", self.perturb, 0, 1_000)?;
         check_range("initial_mesh", self.initial_mesh, 1e-12, 1e12)?;
         check_range("expansion", self.expansion, 1.0, 1e3)?;
         if !(self.contraction > 0.0 && self.contraction < 1.0) {
