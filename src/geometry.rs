@@ -97,18 +97,41 @@ pub fn clip(a: &Point, b: &Point, sq: &Square) -> Option<(f64, f64)> {
     Some((t0, t1))
 }
 
-/// If the segment a-b crosses the square (meets its open interior), the
-/// length of the piece of the segment inside the closed square; None if it
-/// does not cross. Running along an edge or touching a corner is no crossing.
-pub fn crossing_length(a: &Point, b: &Point, sq: &Square) -> Option<f64> {
-    let (t0, t1) = clip(a, b, sq)?;
+/// How a segment meets a closed square.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Contact {
+    /// They share no point.
+    Apart,
+    /// They share points, but not of the open interior: the segment runs
+    /// along an edge or touches a corner.
+    Touches,
+    /// The segment meets the open interior; the length of the piece inside
+    /// the closed square.
+    Crosses(f64),
+}
+
+/// How the segment a-b meets the square `sq`.
+pub fn contact(a: &Point, b: &Point, sq: &Square) -> Contact {
+    let Some((t0, t1)) = clip(a, b, sq) else {
+        return Contact::Apart;
+    };
     let d = b - a;
     let mid = a + d * (0.5 * (t0 + t1));
     if sq.interior_contains(&mid) {
-        Some((t1 - t0) * d.norm())
+        Contact::Crosses((t1 - t0) * d.norm())
     } else {
-        None
+        Contact::Touches
     }
+}
+
+/// The cell (column, row) of a `width` x `height` grid that holds the point
+/// (x, y): floor of each coordinate, clamped onto the grid, NaN as 0. The
+/// one rule for which cell holds a point (cell mode decodes to its centre).
+#[inline]
+pub fn cell_of(x: f64, y: f64, width: usize, height: usize) -> (usize, usize) {
+    // `as usize` truncates (floor for v >= 0) and saturates negatives and
+    // NaN to 0: floor().clamp(0, n - 1) without a libm call.
+    ((x as usize).min(width - 1), (y as usize).min(height - 1))
 }
 
 /// Distance from point `p` to the segment a-b.
@@ -227,6 +250,40 @@ fn clamp_index(v: f64, n: usize) -> Option<usize> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn a_point_is_in_the_cell_below_and_left_of_it_clamped_onto_the_grid() {
+        assert_eq!(cell_of(2.5, 0.5, 10, 10), (2, 0));
+        assert_eq!(
+            cell_of(3.0, 7.0, 10, 10),
+            (3, 7),
+            "an edge belongs to the cell above/right"
+        );
+        assert_eq!(
+            cell_of(10.0, 10.0, 10, 10),
+            (9, 9),
+            "the far edge: the last cell"
+        );
+        assert_eq!(cell_of(-0.5, 1e300, 10, 4), (0, 3));
+        assert_eq!(cell_of(f64::NAN, f64::INFINITY, 10, 4), (0, 3));
+        assert_eq!(cell_of(-0.0, 9.999, 10, 10), (0, 9));
+    }
+
+    #[test]
+    fn touching_and_apart_are_told_apart() {
+        let sq = Square::cell(1, 1);
+        assert_eq!(contact(&p(0.0, 0.0), &p(0.5, 0.5), &sq), Contact::Apart);
+        assert_eq!(contact(&p(0.0, 0.0), &p(1.0, 1.0), &sq), Contact::Touches);
+        assert_eq!(contact(&p(1.0, 0.0), &p(1.0, 3.0), &sq), Contact::Touches);
+    }
+
+    /// The crossing length, None when the segment does not cross.
+    fn crossing(a: &Point, b: &Point, sq: &Square) -> Option<f64> {
+        match contact(a, b, sq) {
+            Contact::Crosses(len) => Some(len),
+            Contact::Apart | Contact::Touches => None,
+        }
+    }
+
     fn p(x: f64, y: f64) -> Point {
         Point::new(x, y)
     }
@@ -234,35 +291,35 @@ mod tests {
     #[test]
     fn segment_along_an_edge_does_not_cross_but_touches() {
         let sq = Square::cell(1, 1);
-        assert_eq!(crossing_length(&p(1.0, 0.0), &p(1.0, 3.0), &sq), None);
+        assert_eq!(crossing(&p(1.0, 0.0), &p(1.0, 3.0), &sq), None);
         assert_eq!(
             segment_square_distance(&p(1.0, 0.0), &p(1.0, 3.0), &sq),
             0.0
         );
-        assert_eq!(crossing_length(&p(0.0, 2.0), &p(3.0, 2.0), &sq), None);
+        assert_eq!(crossing(&p(0.0, 2.0), &p(3.0, 2.0), &sq), None);
     }
 
     #[test]
     fn segment_through_a_shared_corner_of_diagonal_cells_does_not_cross() {
         // Obstacles (1,0) and (0,1) meet at (1,1); the diagonal passes there.
         for sq in [Square::cell(1, 0), Square::cell(0, 1)] {
-            assert_eq!(crossing_length(&p(0.5, 0.5), &p(1.5, 1.5), &sq), None);
+            assert_eq!(crossing(&p(0.5, 0.5), &p(1.5, 1.5), &sq), None);
             assert_eq!(
                 segment_square_distance(&p(0.5, 0.5), &p(1.5, 1.5), &sq),
                 0.0
             );
         }
         // The same diagonal does cross the cell it enters.
-        let len = crossing_length(&p(0.5, 0.5), &p(1.5, 1.5), &Square::cell(1, 1)).unwrap();
+        let len = crossing(&p(0.5, 0.5), &p(1.5, 1.5), &Square::cell(1, 1)).unwrap();
         assert!((len - 0.5 * 2f64.sqrt()).abs() < 1e-12);
     }
 
     #[test]
     fn vertical_and_horizontal_segments_cross_and_measure() {
         let sq = Square::cell(2, 2);
-        let len = crossing_length(&p(2.5, 0.5), &p(2.5, 5.5), &sq).unwrap();
+        let len = crossing(&p(2.5, 0.5), &p(2.5, 5.5), &sq).unwrap();
         assert!((len - 1.0).abs() < 1e-12);
-        let len = crossing_length(&p(0.5, 2.25), &p(9.5, 2.25), &sq).unwrap();
+        let len = crossing(&p(0.5, 2.25), &p(9.5, 2.25), &sq).unwrap();
         assert!((len - 1.0).abs() < 1e-12);
         // Missing by a little: distance is the gap.
         let d = segment_square_distance(&p(0.5, 3.25), &p(9.5, 3.25), &sq);
@@ -273,9 +330,9 @@ mod tests {
     fn zero_length_segments() {
         let sq = Square::cell(0, 0);
         // Inside: crosses with zero length.
-        assert_eq!(crossing_length(&p(0.5, 0.5), &p(0.5, 0.5), &sq), Some(0.0));
+        assert_eq!(crossing(&p(0.5, 0.5), &p(0.5, 0.5), &sq), Some(0.0));
         // On an edge: not inside, distance 0.
-        assert_eq!(crossing_length(&p(1.0, 0.5), &p(1.0, 0.5), &sq), None);
+        assert_eq!(crossing(&p(1.0, 0.5), &p(1.0, 0.5), &sq), None);
         assert_eq!(
             segment_square_distance(&p(1.0, 0.5), &p(1.0, 0.5), &sq),
             0.0

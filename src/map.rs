@@ -108,27 +108,6 @@ impl Default for Weights {
     }
 }
 
-impl Weights {
-    /// The numeric weights with their names, for validation and display.
-    pub fn named(&self) -> [(&'static str, f64); 6] {
-        [
-            ("alpha", self.alpha),
-            ("beta", self.beta),
-            ("gamma", self.gamma),
-            ("c", self.c),
-            ("k", self.k),
-            ("penalty", self.penalty),
-        ]
-    }
-
-    /// The first weight that is negative or not finite.
-    pub fn invalid(&self) -> Option<(&'static str, f64)> {
-        self.named()
-            .into_iter()
-            .find(|(_, v)| !v.is_finite() || *v < 0.0)
-    }
-}
-
 /// The planner settings (the `[planner]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -338,8 +317,7 @@ impl Map {
 
     /// The cell that contains world point `p` (clamped to the map).
     pub fn cell_of_point(&self, p: &Point) -> Cell {
-        let col = p.x.floor().clamp(0.0, self.width as f64 - 1.0) as usize;
-        let row = p.y.floor().clamp(0.0, self.height as f64 - 1.0) as usize;
+        let (col, row) = crate::geometry::cell_of(p.x, p.y, self.width, self.height);
         Cell::new(col, row)
     }
 

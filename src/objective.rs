@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 
 use serde::{Serialize, Serializer};
 
-use crate::geometry::{self, Point, Square};
+use crate::geometry::{self, Contact, Point, Square};
 use crate::map::{Map, Mode, Smoothness, Weights};
 use crate::solver::{Cost, Problem, WaypointMoves};
 
@@ -308,34 +308,29 @@ impl Evaluator {
 
     /// The cell index (row * width + col) of a cell-mode point.
     fn index_of(&self, p: &Point) -> usize {
-        // `as usize` truncates (floor for v >= 0) and saturates negatives
-        // and NaN to 0: floor().max(0) without a libm call.
-        let col = (p.x as usize).min(self.width - 1);
-        let row = (p.y as usize).min(self.height - 1);
-        row * self.width + col
+        self.cell_index(p.x, p.y)
     }
 
     /// Fill the point buffer with start, decoded waypoints, target.
     fn decode_into_buffer(&mut self, z: &[f64]) {
         let mut pts = std::mem::take(&mut self.points);
-        self.fill_path(z, &mut pts);
+        self.path_into(z, &mut pts);
         self.points = pts;
     }
 
     /// The path of a decision vector: start, m decoded waypoints, target.
     pub fn path(&self, z: &[f64]) -> Vec<Point> {
         let mut pts = Vec::with_capacity(self.waypoints + 2);
-        self.fill_path(z, &mut pts);
+        self.path_into(z, &mut pts);
         pts
     }
 
-    fn fill_path(&self, z: &[f64], pts: &mut Vec<Point>) {
-        pts.clear();
-        pts.push(self.start);
-        for pair in z.chunks_exact(2).take(self.waypoints) {
-            pts.push(self.decode(pair[0], pair[1]));
-        }
-        pts.push(self.target);
+    fn path_into(&self, z: &[f64], pts: &mut Vec<Point>) {
+        let waypoints = z
+            .chunks_exact(2)
+            .take(self.waypoints)
+            .map(|xy| self.decode(xy[0], xy[1]));
+        fill_path(pts, self.start, self.target, waypoints);
     }
 
     /// True if `p` lies in the open interior of an obstacle cell.
@@ -344,7 +339,7 @@ impl Evaluator {
         if !(p.x > 0.0 && p.x < w && p.y > 0.0 && p.y < h) {
             return false;
         }
-        let (col, row) = (p.x.floor() as usize, p.y.floor() as usize);
+        let (col, row) = geometry::cell_of(p.x, p.y, self.width, self.height);
         self.obstacle[row * self.width + col] && Square::cell(col, row).interior_contains(p)
     }
 
@@ -365,20 +360,15 @@ impl Evaluator {
                 return true;
             }
             let sq = Square::cell(col, row);
-            match geometry::clip(a, b, &sq) {
-                Some((t0, t1)) => {
-                    // Touching: distance 0.
-                    if k > 0.0 {
-                        info.close = true;
-                    }
-                    let d = b - a;
-                    let mid = a + d * (0.5 * (t0 + t1));
-                    if sq.interior_contains(&mid) {
-                        info.crosses = true;
-                        info.inside_length += (t1 - t0) * d.norm();
-                    }
+            match geometry::contact(a, b, &sq) {
+                Contact::Crosses(inside) => {
+                    // Meeting the square is distance 0.
+                    info.close |= k > 0.0;
+                    info.crosses = true;
+                    info.inside_length += inside;
                 }
-                None => {
+                Contact::Touches => info.close |= k > 0.0,
+                Contact::Apart => {
                     if !info.close && geometry::segment_square_distance(a, b, &sq) < k {
                         info.close = true;
                     }
@@ -449,14 +439,11 @@ impl Evaluator {
         self.cached && self.weights.smoothness == Smoothness::Heading
     }
 
-    /// The cell index a coordinate pair decodes to in cell mode. Same as
-    /// floor().clamp(0, n - 1) with NaN as 0, without a libm call: `as
-    /// usize` truncates (floor for v >= 0) and saturates negatives and NaN
-    /// to 0.
+    /// The cell index (row * width + col) that holds (x, y).
     #[inline]
     fn cell_index(&self, x: f64, y: f64) -> usize {
-        let cell = |v: f64, n: usize| -> usize { (v as usize).min(n - 1) };
-        cell(y, self.height) * self.width + cell(x, self.width)
+        let (col, row) = geometry::cell_of(x, y, self.width, self.height);
+        row * self.width + col
     }
 
     /// Totals of the current move point with segments `j` and `j + 1`
@@ -735,15 +722,17 @@ impl WaypointMoves for Evaluator {
 /// (MODEL.md section 3): clamped in continuous mode, the centre of the cell
 /// in cell mode. NaN decodes to 0 so that a broken candidate is still a path.
 pub fn decode_waypoint(mode: Mode, width: usize, height: usize, x: f64, y: f64) -> Point {
-    let (w, h) = (width as f64, height as f64);
-    let x = if x.is_nan() { 0.0 } else { x };
-    let y = if y.is_nan() { 0.0 } else { y };
     match mode {
-        Mode::Continuous => Point::new(x.clamp(0.0, w), y.clamp(0.0, h)),
+        Mode::Continuous => {
+            let (x, y) = (
+                if x.is_nan() { 0.0 } else { x },
+                if y.is_nan() { 0.0 } else { y },
+            );
+            Point::new(x.clamp(0.0, width as f64), y.clamp(0.0, height as f64))
+        }
         Mode::Cell => {
-            let col = x.floor().clamp(0.0, w - 1.0);
-            let row = y.floor().clamp(0.0, h - 1.0);
-            Point::new(col + 0.5, row + 0.5)
+            let (col, row) = geometry::cell_of(x, y, width, height);
+            Point::new(col as f64 + 0.5, row as f64 + 0.5)
         }
     }
 }
@@ -752,11 +741,27 @@ pub fn decode_waypoint(mode: Mode, width: usize, height: usize, x: f64, y: f64) 
 /// the waypoints, target (for drawing; no evaluator needed).
 pub fn decode_path(map: &Map, z: &[f64]) -> Vec<Point> {
     let (mode, w, h) = (map.planner.mode, map.width(), map.height());
-    let mut pts = vec![map.center(map.start)];
-    pts.extend(
+    let mut pts = Vec::with_capacity(z.len() / 2 + 2);
+    fill_path(
+        &mut pts,
+        map.center(map.start),
+        map.center(map.target),
         z.chunks_exact(2)
             .map(|xy| decode_waypoint(mode, w, h, xy[0], xy[1])),
     );
-    pts.push(map.center(map.target));
     pts
+}
+
+/// `pts` := start, the waypoints, target: the one way a path is put
+/// together (evaluators and drawing).
+fn fill_path(
+    pts: &mut Vec<Point>,
+    start: Point,
+    target: Point,
+    waypoints: impl Iterator<Item = Point>,
+) {
+    pts.clear();
+    pts.push(start);
+    pts.extend(waypoints);
+    pts.push(target);
 }

@@ -475,3 +475,14 @@ fn a_hundred_thousand_events_load_in_time_proportional_to_the_file() {
     let lines = bad.lines().count();
     assert_eq!(err.position.map(|p| p.0), Some(lines - 2), "{err}");
 }
+
+#[test]
+fn integer_solver_settings_are_accepted_where_a_float_is_meant() {
+    let text = format!(
+        "{HEAD}grid = \"\"\"\n. . T\n. # .\nS . .\n\"\"\"\n[planner.pso]\nc1 = 2\ninertia = 1\n[planner.ps]\ninitial_mesh = 2\n[planner.ga]\nmutation_rate = 0\n"
+    );
+    let map = parse(&text).unwrap();
+    assert_eq!((map.planner.pso.c1, map.planner.pso.inertia), (2.0, 1.0));
+    assert_eq!(map.planner.ps.initial_mesh, 2.0);
+    assert_eq!(map.planner.ga.mutation_rate, 0.0);
+}

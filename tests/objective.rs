@@ -52,7 +52,10 @@ fn waypoint_inside_an_obstacle_is_infeasible() {
     assert!(ev.inside_obstacle(&Point::new(4.5, 4.5)));
     assert!(!ev.inside_obstacle(&Point::new(5.0, 4.5)));
     assert!(!ev.inside_obstacle(&Point::new(3.0, 3.0)));
-    let _ = ev.cost(&[4.5, 4.5]);
+    // The waypoint inside counts towards the violation, and the penalty is added.
+    let inside = ev.cost(&[4.5, 4.5]);
+    assert!(!inside.feasible() && inside.violation >= 1.0, "{inside:?}");
+    assert!(inside.objective >= cont.objective.penalty);
 }
 
 #[test]
@@ -317,9 +320,14 @@ proptest! {
         let mut fresh = Evaluator::new(&map);
         fresh.waypoint_moves().unwrap().load(&current);
         prop_assert_eq!(key(&mut ev), key(&mut fresh));
-        let mut first = Evaluator::new(&map);
-        first.waypoint_moves().unwrap().load(&z);
-        prop_assert_eq!(key(&mut first), start_key);
+        // ... and changes with them: the key of the start point is the same
+        // as the current one exactly when every waypoint is in its cell.
+        let cells = |v: &[f64]| -> Vec<(usize, usize)> {
+            v.chunks_exact(2)
+                .map(|p| ((p[0] as usize).min(map.width() - 1), (p[1] as usize).min(map.height() - 1)))
+                .collect()
+        };
+        prop_assert_eq!(key(&mut ev) == start_key, cells(&current) == cells(&z));
     }
 }
 

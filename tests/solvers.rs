@@ -418,13 +418,30 @@ fn warm_start_never_returns_worse() {
 }
 
 #[test]
-fn literal_ranking_runs_and_reports_the_section_5_objective() {
+fn literal_ranking_follows_the_plain_objective_and_guided_ranking_feasibility() {
+    // Without penalty and safety weight, the straight line through the
+    // obstacles (13.51) beats every feasible path (the best is 14.80): the
+    // literal objective prefers it, the guided ranking never does.
     let mut m = map("initial");
-    m.planner.ranking = Ranking::Literal;
+    m.objective.penalty = 0.0;
+    m.objective.gamma = 0.0;
+    let mut literal = m.clone();
+    literal.planner.ranking = Ranking::Literal;
+    let best_feasible = optimum::exact(&m).unwrap().unwrap().breakdown.objective;
     for a in Algorithm::ALL {
-        let run = planning::plan(&m, a, &opts(4), &mut NoObserver);
-        let again = evopath::objective::Evaluator::new(&m).breakdown(&run.best);
-        assert_eq!(run.breakdown, again, "{a}");
+        let lit = planning::plan(&literal, a, &opts(4), &mut NoObserver);
+        let guided = planning::plan(&m, a, &opts(4), &mut NoObserver);
+        assert!(guided.breakdown.feasible, "{a}");
+        assert!(guided.breakdown.objective >= best_feasible - 1e-9, "{a}");
+        assert!(!lit.breakdown.feasible, "{a}: {:?}", lit.breakdown.cells);
+        assert!(lit.breakdown.objective < best_feasible, "{a}");
+        // The reported breakdown is the objective of the returned vector.
+        let again = evopath::objective::Evaluator::new(&literal).breakdown(&lit.best);
+        assert_eq!(lit.breakdown.objective, again.objective, "{a}");
+        assert_eq!(
+            lit.trace.last().map(|t| t.best),
+            Some(lit.breakdown.objective)
+        );
     }
 }
 

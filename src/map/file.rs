@@ -141,7 +141,7 @@ struct Number(f64);
 
 impl<'de> Deserialize<'de> for Number {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        crate::number::any_f64(d).map(Number)
+        f64::deserialize(d).map(Number)
     }
 }
 

@@ -11,7 +11,7 @@ use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
-use crate::number::{any_f64, check_at_most, check_count, check_range};
+use crate::number::{check_at_most, check_count, check_range};
 
 /// How a chromosome encodes the decision vector.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -58,23 +58,18 @@ pub struct GaSettings {
     pub tournament: usize,
     /// Share of the non-elite children made by crossover (MATLAB: 0.8); the
     /// rest are mutated copies of one parent.
-    #[serde(deserialize_with = "any_f64")]
     pub crossover_fraction: f64,
     /// Share of the population kept unchanged (MATLAB: 5%, at least one).
-    #[serde(deserialize_with = "any_f64")]
     pub elite_fraction: f64,
     /// Probability to flip each bit (binary, Gray) or to mutate each gene
     /// (real) of a mutation child; 0 means one over the chromosome length.
-    #[serde(deserialize_with = "any_f64")]
     pub mutation_rate: f64,
     /// Also apply mutation to the crossover children (the classic GA: cross,
     /// then mutate); MATLAB mutates only the mutation children.
     pub mutate_crossover_children: bool,
     /// Distribution index of SBX crossover (real coding).
-    #[serde(deserialize_with = "any_f64")]
     pub sbx_eta: f64,
     /// Distribution index of polynomial mutation (real coding).
-    #[serde(deserialize_with = "any_f64")]
     pub mutation_eta: f64,
     /// When the global search ends, run one pattern search (the map's
     /// `[planner.ps]` settings without restarts) from its best point:
@@ -84,7 +79,6 @@ pub struct GaSettings {
     /// waypoint redrawn: the coordinate pair (2j, 2j+1) of a random j set to
     /// uniformly random bits. An extension, not in the paper: a move bit
     /// flips rarely make, since a waypoint moves as an (x, y) pair.
-    #[serde(deserialize_with = "any_f64")]
     pub waypoint_mutation: f64,
     /// When the population stalls, re-seed it this many times (keeping the
     /// elites) before stopping: every second new individual is uniformly

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::driver::{Counted, Incumbent, Solver, clamp_into, snap_to_cells};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
-use crate::number::{any_f64, check_count, check_range};
+use crate::number::{check_count, check_range};
 
 /// Where the restarts of pattern search begin.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -65,22 +65,16 @@ pub struct PsSettings {
     /// Order of the poll directions.
     pub poll_order: PollOrder,
     /// Mesh size of the first poll (step 2: "a scalar = 1").
-    #[serde(deserialize_with = "any_f64")]
     pub initial_mesh: f64,
     /// Mesh factor after a successful poll (step 6).
-    #[serde(deserialize_with = "any_f64")]
     pub expansion: f64,
     /// Mesh factor after an unsuccessful poll (step 7).
-    #[serde(deserialize_with = "any_f64")]
     pub contraction: f64,
     /// Step 8: stop when the mesh is below this.
-    #[serde(deserialize_with = "any_f64")]
     pub mesh_tolerance: f64,
     /// Step 8: stop when a successful poll moved less than this.
-    #[serde(deserialize_with = "any_f64")]
     pub step_tolerance: f64,
     /// Step 8: stop when a successful poll changed the objective by less.
-    #[serde(deserialize_with = "any_f64")]
     pub function_tolerance: f64,
     /// Where restarts begin: uniformly random points, the best point so
     /// far with `perturb` of its coordinates redrawn at random (iterated

@@ -8,7 +8,7 @@ use super::driver::{Counted, Incumbent, Solver, clamp_into};
 use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
-use crate::number::{any_f64, check_at_most, check_count, check_range};
+use crate::number::{check_at_most, check_count, check_range};
 
 /// Settings (the `[planner.pso]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -26,16 +26,12 @@ pub struct PsoSettings {
     /// paper.
     pub restarts: usize,
     /// Inertia weight w (the paper's w1).
-    #[serde(deserialize_with = "any_f64")]
     pub inertia: f64,
     /// Cognitive weight c1 (towards the particle's own best).
-    #[serde(deserialize_with = "any_f64")]
     pub c1: f64,
     /// Social weight c2 (towards the swarm's best).
-    #[serde(deserialize_with = "any_f64")]
     pub c2: f64,
     /// Largest speed per coordinate, as a fraction of its range.
-    #[serde(deserialize_with = "any_f64")]
     pub velocity_clamp: f64,
     /// When the global search ends, run one pattern search (the map's
     /// `[planner.ps]` settings without restarts) from its best point:
