@@ -2,10 +2,10 @@
 //!
 //! `cargo run --release --example measure -- SEEDS [ps|ga|pso|all] [key=value ...]`
 //!
-//! Keys override settings, e.g. `ps.restarts=20`, `ps.complete=1`,
-//! `ps.alternate=2`, `ps.diagonals=0`, `ps.order=consecutive|success|random`,
-//! `ps.expansion=2`, `ps.evals=2000`, `ga.population=80`, `ga.encoding=gray`,
-//! `ga.hybrid=1`, `pso.swarm=40`, `pso.hybrid=1`.
+//! Each `key=value` changes a setting through the map-file keys, the same
+//! as `evopath --set`: e.g. `ps.restarts=20`, `ps.complete_poll=true`,
+//! `ps.poll_order=consecutive`, `ga.population=80`, `ga.encoding=gray`,
+//! `pso.swarm=40`, `gamma=20`.
 //! Each seed runs `REPS` times (environment, default 3) and keeps the least
 //! elapsed time, which filters out preemption on a shared machine. Runs on
 //! a map share one evaluator (as `evopath compare` does); `COLD=1` gives
@@ -15,74 +15,12 @@ use evopath::experiment::{exact_objective, summarize};
 use evopath::map::Map;
 use evopath::objective::Evaluator;
 use evopath::planning::{plan, plan_with};
-use evopath::solver::pattern_search::RestartFrom;
-use evopath::solver::{Algorithm, Encoding, NoObserver, PlanOptions, Selection};
+use evopath::solver::{Algorithm, NoObserver, PlanOptions};
 
+/// Apply `key=value` through the map-file keys (`evopath --set` uses the same).
 fn set(map: &mut Map, kv: &str) -> Result<(), String> {
     let (k, v) = kv.split_once('=').ok_or(format!("{kv}: not key=value"))?;
-    let f: f64 = v.parse().unwrap_or(0.0);
-    let n = f as usize;
-    let (ps, ga, pso) = (
-        &mut map.planner.ps,
-        &mut map.planner.ga,
-        &mut map.planner.pso,
-    );
-    match k {
-        "ps.restarts" => ps.restarts = n,
-        "ps.complete" => ps.complete_poll = n != 0,
-        "ps.best" => (ps.restart_from, ps.perturb) = (RestartFrom::Best, n),
-        "ps.radius" => ps.poll_radius = n,
-        "ps.polish" => ps.polish_radius = n,
-        "ga.polish" => ga.polish = n != 0,
-        "pso.polish" => pso.polish = n != 0,
-        "ps.relink" => ps.restart_from = RestartFrom::Relink,
-        "ps.alternate" => (ps.restart_from, ps.perturb) = (RestartFrom::Alternate, n),
-        "ga.population" => ga.population = n,
-        "ga.generations" => ga.generations = n,
-        "ga.stall" => ga.stall = n,
-        "ga.bits" => ga.bits = n as u32,
-        "ga.mutation" => ga.mutation_rate = f,
-        "ga.crossover" => ga.crossover_fraction = f,
-        "ga.elite" => ga.elite_fraction = f,
-        "ga.tournament" => (ga.selection, ga.tournament) = (Selection::Tournament, n),
-        "ga.encoding" => {
-            ga.encoding = match v {
-                "gray" => Encoding::Gray,
-                "real" => Encoding::Real,
-                _ => Encoding::Binary,
-            }
-        }
-        "ga.hybrid" => ga.hybrid = n != 0,
-        "ga.waypoint" => ga.waypoint_mutation = f,
-        "ga.restarts" => ga.restarts = n,
-        "ga.perturb" => ga.restart_perturb = n,
-        "ga.crossmut" => ga.mutate_crossover_children = n != 0,
-        "pso.perturb" => pso.restart_perturb = n,
-        "pso.local" => pso.local_search = n,
-        "pso.radius" => pso.local_radius = n,
-        "ga.local" => ga.local_search = n,
-        "ga.radius" => ga.local_radius = n,
-        "pso.hybrid" => pso.hybrid = n != 0,
-        "ps.diagonals" => ps.diagonals = n != 0,
-        "ps.expansion" => ps.expansion = f,
-        "ps.order" => {
-            ps.poll_order = match v {
-                "success" => evopath::solver::PollOrder::Success,
-                "random" => evopath::solver::PollOrder::Random,
-                _ => evopath::solver::PollOrder::Consecutive,
-            }
-        }
-        "ps.evals" => ps.evaluations_per_variable = n,
-        "pso.swarm" => pso.swarm = n,
-        "pso.iterations" => pso.iterations = n,
-        "pso.stall" => pso.stall = n,
-        "pso.restarts" => pso.restarts = n,
-        "pso.w" => pso.inertia = f,
-        "pso.c1" => pso.c1 = f,
-        "pso.c2" => pso.c2 = f,
-        "pso.vclamp" => pso.velocity_clamp = f,
-        _ => return Err(format!("unknown key {k}")),
-    }
+    *map = map.with_setting(k, v).map_err(|e| format!("{kv}: {e}"))?;
     Ok(())
 }
 

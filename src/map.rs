@@ -253,6 +253,19 @@ impl Map {
         self.save_text(path, &self.to_toml())
     }
 
+    /// This map with one setting changed, checked as a map file is: `key`
+    /// is a file key (`alpha`, `waypoints`, `ps.restarts`, `ga.encoding`,
+    /// `planner.pso.swarm`, ...), `value` a TOML value. The one way to
+    /// change a setting from the command line, the TUI panel or a script.
+    pub fn with_setting(&self, key: &str, value: &str) -> Result<Map, MapErrorKind> {
+        file::with_setting(self, key, value)
+    }
+
+    /// A setting's value as a map file writes it (see [`Map::with_setting`]).
+    pub fn setting(&self, key: &str) -> Option<String> {
+        file::setting(self, key)
+    }
+
     /// The map as TOML written over `original` (the text it was loaded
     /// from): comments and layout stay where nothing changed. The whole
     /// picture-form file when `original` is not a map file.

@@ -157,8 +157,10 @@ fn run_with_one_algorithm_and_overrides() {
         "ga",
         "--waypoints",
         "2",
-        "--ga-population",
-        "12",
+        "--set",
+        "ga.population=12",
+        "--set",
+        "ga.local_search=2",
         "--json",
     ]);
     assert_eq!(code, 0, "{err}");
@@ -222,11 +224,11 @@ fn scenario_json_and_markdown() {
 #[test]
 fn bad_parameters_exit_2_with_one_line() {
     for (args, needle) in [
-        (vec!["run", "--ga-population", "0"], "population"),
-        (vec!["run", "--ga-bits", "0"], "bits"),
-        (vec!["run", "--ga-bits", "53"], "bits"),
-        (vec!["run", "--pso-inertia", "NaN"], "inertia"),
-        (vec!["run", "--pso-swarm", "0"], "swarm"),
+        (vec!["run", "--set", "ga.population=0"], "population"),
+        (vec!["run", "--set", "ga.bits=0"], "bits"),
+        (vec!["run", "--set", "ga.bits=53"], "bits"),
+        (vec!["run", "--set", "pso.inertia=nan"], "inertia"),
+        (vec!["run", "--set", "pso.swarm=0"], "swarm"),
         (vec!["compare", "--seeds", "0"], "seeds"),
         (vec!["run", "--waypoints", "0"], "waypoints"),
         (vec!["scenario", "--map", "no-such-map"], "no-such-map"),

@@ -173,12 +173,20 @@ fn messages_say_what_the_user_wrote() {
     assert_one_line(&o, 2, &["date-time", ":7:"]);
     assert!(!stderr(&o).contains("$__toml"), "{}", stderr(&o));
 
-    let o = evopath(&["run", "--ga-mutation-rate", "-0.1"]);
-    assert_one_line(&o, 2, &["mutation_rate", "-0.1"]);
-    let o = evopath(&["run", "--pso-swarm", "1"]);
+    let o = evopath(&["run", "--set", "ga.mutation_rate=-0.1"]);
+    assert_one_line(
+        &o,
+        2,
+        &["--set ga.mutation_rate=-0.1", "mutation_rate", "0..=1"],
+    );
+    let o = evopath(&["run", "--set", "pso.swarm=1"]);
     assert_one_line(&o, 2, &["swarm = 1", "local_search = 6"]);
-    let o = evopath(&["run", "--ga-population", "2"]);
+    let o = evopath(&["run", "--set", "ga.population=2"]);
     assert_one_line(&o, 2, &["population = 2", "tournament"]);
+    let o = evopath(&["run", "--set", "ps.restartz=3"]);
+    assert_one_line(&o, 2, &["unknown field `restartz`", "`restarts`"]);
+    let o = evopath(&["run", "--set", "restarts"]);
+    assert_one_line(&o, 2, &["KEY=VALUE"]);
 }
 
 #[test]

@@ -352,7 +352,7 @@ fn a_solver_setting_changes_the_map_and_reruns() {
     let mut s = session(Map::initial());
     let Some(row) = tui::params::PARAMS
         .iter()
-        .position(|p| p.label == "GA population")
+        .position(|p| p.key == "ga.population")
     else {
         panic!("no GA population row");
     };
@@ -615,7 +615,7 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
     // A solver setting and a new seed: the same geometry, the same optimum.
     let Some(row) = tui::params::PARAMS
         .iter()
-        .position(|p| p.label == "GA population")
+        .position(|p| p.key == "ga.population")
     else {
         panic!("no GA population row");
     };
@@ -630,7 +630,7 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
     assert!(s.app.generation() >= 4, "the solvers reran");
     assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 2));
     // A weight: the same geometry (k unchanged), a new optimum.
-    let Some(row) = tui::params::PARAMS.iter().position(|p| p.label == "alpha") else {
+    let Some(row) = tui::params::PARAMS.iter().position(|p| p.key == "alpha") else {
         panic!("no alpha row");
     };
     s.ch('p');

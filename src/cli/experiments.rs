@@ -9,7 +9,7 @@ use evopath::map::Map;
 use evopath::objective::Breakdown;
 use evopath::planning;
 use evopath::scenario;
-use evopath::solver::{self, Algorithm, Encoding, Selection};
+use evopath::solver::{self, Algorithm};
 
 use super::output::{out, outln};
 use super::progress::Progress;
@@ -37,131 +37,42 @@ impl AlgoArg {
     }
 }
 
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EncodingArg {
-    Binary,
-    Gray,
-    Real,
-}
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SelectionArg {
-    StochasticUniform,
-    Tournament,
-}
-
-/// Solver settings that override the map's `[planner.ps/ga/pso]` tables.
+/// Settings that override the map's own, through the same keys, types and
+/// checks as a map file.
 #[derive(Args, Debug, Clone, Default)]
 pub struct SolverArgs {
     /// The three methods without our extensions (no restarts, local search
-    /// or polish; MATLAB's 2N poll): the paper's algorithms. Other solver
-    /// flags apply on top.
+    /// or polish; MATLAB's 2N poll): the paper's algorithms. `--set` applies
+    /// on top.
     #[arg(long)]
     pub plain: bool,
-    /// Pattern search: extra local searches from random points.
-    #[arg(long)]
-    pub ps_restarts: Option<usize>,
-    /// Pattern search: evaluate every poll point (default: opportunistic).
-    #[arg(long)]
-    pub ps_complete_poll: bool,
-    /// Pattern search: reach in cells of the descent after each local
-    /// search (0 = off).
-    #[arg(long)]
-    pub ps_polish: Option<usize>,
-    /// GA: individuals per generation.
-    #[arg(long)]
-    pub ga_population: Option<usize>,
-    /// GA: maximum generations.
-    #[arg(long)]
-    pub ga_generations: Option<usize>,
-    /// GA: bits per coordinate (1..=52).
-    #[arg(long)]
-    pub ga_bits: Option<u32>,
-    /// GA: chromosome encoding.
-    #[arg(long, value_enum)]
-    pub ga_encoding: Option<EncodingArg>,
-    /// GA: parent selection.
-    #[arg(long, value_enum)]
-    pub ga_selection: Option<SelectionArg>,
-    /// GA: mutation probability per bit (0 = one over the chromosome length).
-    #[arg(long)]
-    pub ga_mutation_rate: Option<f64>,
-    /// GA: children improved by a local descent each generation (0 = the
-    /// plain GA).
-    #[arg(long)]
-    pub ga_local_search: Option<usize>,
-    /// PSO: particles in the swarm.
-    #[arg(long)]
-    pub pso_swarm: Option<usize>,
-    /// PSO: maximum iterations.
-    #[arg(long)]
-    pub pso_iterations: Option<usize>,
-    /// PSO: inertia weight w.
-    #[arg(long)]
-    pub pso_inertia: Option<f64>,
-    /// PSO: cognitive weight c1.
-    #[arg(long)]
-    pub pso_c1: Option<f64>,
-    /// PSO: social weight c2.
-    #[arg(long)]
-    pub pso_c2: Option<f64>,
-    /// PSO: particles improved by a local descent each iteration (0 = the
-    /// plain PSO).
-    #[arg(long)]
-    pub pso_local_search: Option<usize>,
-}
-
-/// Overwrite `slot` with a given option's value.
-fn set<T>(slot: &mut T, value: Option<T>) {
-    if let Some(v) = value {
-        *slot = v;
-    }
+    /// Change one setting of the map, KEY=VALUE with a map-file key:
+    /// an objective or planner key (alpha, gamma, waypoints, mode, ...) or a
+    /// solver's (ps.restarts, ga.population, ga.encoding, pso.swarm, ...).
+    /// Repeatable; later ones win.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 impl SolverArgs {
-    /// Apply to the map's planner settings and check them.
+    /// Apply to the map and check it as a map file is checked.
     fn apply(&self, map: &mut Map) -> CliResult {
-        let p = &mut map.planner;
         if self.plain {
+            let p = &mut map.planner;
             p.ps = solver::PsSettings::plain();
             p.ga = solver::GaSettings::plain();
             p.pso = solver::PsoSettings::plain();
         }
-        set(&mut p.ps.restarts, self.ps_restarts);
-        if self.ps_complete_poll {
-            p.ps.complete_poll = true;
-        }
-        set(&mut p.ps.polish_radius, self.ps_polish);
-        let ga = &mut p.ga;
-        set(&mut ga.population, self.ga_population);
-        set(&mut ga.generations, self.ga_generations);
-        set(&mut ga.bits, self.ga_bits);
-        if let Some(v) = self.ga_encoding {
-            ga.encoding = match v {
-                EncodingArg::Binary => Encoding::Binary,
-                EncodingArg::Gray => Encoding::Gray,
-                EncodingArg::Real => Encoding::Real,
+        for item in &self.set {
+            let Some((key, value)) = item.split_once('=') else {
+                return Err(Failure::input(format!(
+                    "--set {item}: give KEY=VALUE, for example --set ga.population=100"
+                )));
             };
+            *map = map
+                .with_setting(key.trim(), value)
+                .map_err(|e| Failure::input(format!("--set {item}: {e}")))?;
         }
-        if let Some(v) = self.ga_selection {
-            ga.selection = match v {
-                SelectionArg::StochasticUniform => Selection::StochasticUniform,
-                SelectionArg::Tournament => Selection::Tournament,
-            };
-        }
-        set(&mut ga.mutation_rate, self.ga_mutation_rate);
-        set(&mut ga.local_search, self.ga_local_search);
-        let pso = &mut p.pso;
-        set(&mut pso.swarm, self.pso_swarm);
-        set(&mut pso.iterations, self.pso_iterations);
-        set(&mut pso.inertia, self.pso_inertia);
-        set(&mut pso.c1, self.pso_c1);
-        set(&mut pso.c2, self.pso_c2);
-        set(&mut pso.local_search, self.pso_local_search);
-        let fail = |solver: &str, e: String| Failure::input(format!("{solver} setting: {e}"));
-        p.ps.validate().map_err(|e| fail("ps", e))?;
-        p.ga.validate().map_err(|e| fail("ga", e))?;
-        p.pso.validate().map_err(|e| fail("pso", e))?;
         Ok(())
     }
 }

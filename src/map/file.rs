@@ -81,6 +81,10 @@ pub enum MapErrorKind {
     },
     #[error("planner setting: {0}")]
     Setting(String),
+    #[error(
+        "unknown setting `{0}`: use an objective or planner key (alpha, waypoints, ...), or ps.KEY, ga.KEY, pso.KEY"
+    )]
+    UnknownSetting(String),
 }
 
 /// A map error with the file and, where TOML gives one, line and column.
@@ -749,4 +753,78 @@ fn set_value(doc: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit
             doc.insert(key, toml_edit::Item::Value(value));
         }
     }
+}
+
+/// Where a setting lives in a map file: `alpha` (an `[objective]` key),
+/// `waypoints` (a `[planner]` key), `ps.restarts` / `ga.population` /
+/// `pso.swarm` (a solver's table), or a full path such as
+/// `objective.gamma` or `planner.ga.bits`.
+fn setting_path(key: &str) -> Result<Vec<String>, MapErrorKind> {
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(MapErrorKind::UnknownSetting(key.to_string()));
+    }
+    let path: Vec<&str> = match parts.as_slice() {
+        [name] if OBJECTIVE_KEYS.contains(name) => vec!["objective", name],
+        [name] if PLANNER_KEYS.contains(name) => vec!["planner", name],
+        [solver, name] if ["ps", "ga", "pso"].contains(solver) => vec!["planner", solver, name],
+        ["objective", name] => vec!["objective", name],
+        ["planner", rest @ ..] if !rest.is_empty() => {
+            let mut p = vec!["planner"];
+            p.extend_from_slice(rest);
+            p
+        }
+        _ => return Err(MapErrorKind::UnknownSetting(key.to_string())),
+    };
+    Ok(path.into_iter().map(str::to_string).collect())
+}
+
+const OBJECTIVE_KEYS: [&str; 7] = ["alpha", "beta", "gamma", "c", "k", "penalty", "smoothness"];
+const PLANNER_KEYS: [&str; 3] = ["waypoints", "mode", "ranking"];
+
+/// `map` with one setting changed, read and checked exactly as a map file's
+/// (the same types, ranges and messages). `value` is a TOML value (`20`,
+/// `0.5`, `true`, `"gray"`); a bare word is taken as a string.
+pub(super) fn with_setting(map: &Map, key: &str, value: &str) -> Result<Map, MapErrorKind> {
+    let path = setting_path(key)?;
+    let value: toml_edit::Value = value
+        .trim()
+        .parse()
+        .unwrap_or_else(|_| toml_edit::Value::from(value.trim()));
+    let mut doc: toml_edit::DocumentMut = write(map)
+        .parse()
+        .map_err(|e: toml_edit::TomlError| MapErrorKind::Syntax(e.message().to_string()))?;
+    let (last, tables) = path
+        .split_last()
+        .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
+    let mut table: &mut dyn toml_edit::TableLike = doc.as_table_mut();
+    for name in tables {
+        if table
+            .get(name)
+            .and_then(toml_edit::Item::as_table_like)
+            .is_none()
+        {
+            let mut fresh = toml_edit::Table::new();
+            fresh.set_implicit(true);
+            table.insert(name, toml_edit::Item::Table(fresh));
+        }
+        table = table
+            .get_mut(name)
+            .and_then(toml_edit::Item::as_table_like_mut)
+            .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
+    }
+    table.insert(last, toml_edit::Item::Value(value));
+    parse(&doc.to_string()).map_err(|(kind, _)| kind)
+}
+
+/// The value of a setting as the map file writes it (None for an unknown
+/// key, or a setting the map leaves at a default the file omits).
+pub(super) fn setting(map: &Map, key: &str) -> Option<String> {
+    let path = setting_path(key).ok()?;
+    let doc: toml_edit::DocumentMut = write(map).parse().ok()?;
+    let mut item = doc.as_item();
+    for name in &path {
+        item = item.get(name)?;
+    }
+    Some(item.as_value()?.to_string().trim().to_string())
 }

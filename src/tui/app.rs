@@ -725,7 +725,7 @@ impl App {
                 }
             });
             if let Some(e) = refused {
-                self.status = Some(format!("{}: {e}", p.label));
+                self.status = Some(format!("{}: {e}", p.key));
             }
         };
         match action {

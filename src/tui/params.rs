@@ -9,7 +9,8 @@ use crate::solver::{Encoding, Selection};
 
 /// One adjustable setting of the map.
 pub struct Param {
-    pub label: &'static str,
+    /// The setting's map-file key, as `--set` and map files name it.
+    pub key: &'static str,
     pub help: &'static str,
     pub show: fn(&Map) -> String,
     /// Step the value by `dir` (-1 or +1); false if nothing changed.
@@ -116,49 +117,49 @@ const SELECTIONS: [Selection; 2] = [Selection::StochasticUniform, Selection::Tou
 /// The rows, in panel order.
 pub const PARAMS: &[Param] = &[
     Param {
-        label: "alpha",
+        key: "alpha",
         help: "weight of path length (eq. 1)",
         show: |m| number(m.objective.alpha),
         step: |m, d| weight(&mut m.objective.alpha, d, 0.1),
         check: fine,
     },
     Param {
-        label: "beta",
+        key: "beta",
         help: "weight of smoothness (eq. 1)",
         show: |m| number(m.objective.beta),
         step: |m, d| weight(&mut m.objective.beta, d, 0.1),
         check: fine,
     },
     Param {
-        label: "gamma",
+        key: "gamma",
         help: "weight of the safety term (eq. 2)",
         show: |m| number(m.objective.gamma),
         step: |m, d| weight(&mut m.objective.gamma, d, 1.0),
         check: fine,
     },
     Param {
-        label: "C",
+        key: "c",
         help: "the constant C of eq. 2",
         show: |m| number(m.objective.c),
         step: |m, d| weight(&mut m.objective.c, d, 0.1),
         check: fine,
     },
     Param {
-        label: "k",
+        key: "k",
         help: "safety margin: clearance below k adds gamma*C",
         show: |m| number(m.objective.k),
         step: |m, d| weight(&mut m.objective.k, d, 0.05),
         check: fine,
     },
     Param {
-        label: "penalty",
+        key: "penalty",
         help: "added to infeasible paths (eq. 3)",
         show: |m| number(m.objective.penalty),
         step: |m, d| weight(&mut m.objective.penalty, d, 100.0),
         check: fine,
     },
     Param {
-        label: "smoothness",
+        key: "smoothness",
         help: "heading (eq. 5, the paper) or turn angle",
         show: |m| m.objective.smoothness.to_string(),
         step: |m, _| {
@@ -171,7 +172,7 @@ pub const PARAMS: &[Param] = &[
         check: fine,
     },
     Param {
-        label: "waypoints m",
+        key: "waypoints",
         help: "intermediate points (the paper's n = m + 2)",
         show: |m| m.planner.waypoints.to_string(),
         step: |m, d| {
@@ -187,7 +188,7 @@ pub const PARAMS: &[Param] = &[
         check: fine,
     },
     Param {
-        label: "mode",
+        key: "mode",
         help: "cell: waypoints snap to cell centres; continuous",
         show: |m| m.planner.mode.to_string(),
         step: |m, _| {
@@ -200,7 +201,7 @@ pub const PARAMS: &[Param] = &[
         check: fine,
     },
     Param {
-        label: "ranking",
+        key: "ranking",
         help: "guided (feasible first) or literal (the paper's objective)",
         show: |m| {
             match m.planner.ranking {
@@ -219,21 +220,21 @@ pub const PARAMS: &[Param] = &[
         check: fine,
     },
     Param {
-        label: "PS restarts",
+        key: "ps.restarts",
         help: "extra local searches after the first; the best is kept",
         show: |m| m.planner.ps.restarts.to_string(),
         step: |m, d| count(&mut m.planner.ps.restarts, d, 1),
         check: ps_ok,
     },
     Param {
-        label: "PS complete poll",
+        key: "ps.complete_poll",
         help: "poll every point and take the best, else the first better",
         show: |m| on_off(m.planner.ps.complete_poll),
         step: |m, _| toggle(&mut m.planner.ps.complete_poll),
         check: ps_ok,
     },
     Param {
-        label: "PS restart from",
+        key: "ps.restart_from",
         help: "random points, the best perturbed, alternate, or relink",
         show: |m| {
             match m.planner.ps.restart_from {
@@ -248,42 +249,42 @@ pub const PARAMS: &[Param] = &[
         check: ps_ok,
     },
     Param {
-        label: "PS perturb",
+        key: "ps.perturb",
         help: "coordinates redrawn per restart from the best",
         show: |m| m.planner.ps.perturb.to_string(),
         step: |m, d| count(&mut m.planner.ps.perturb, d, 1),
         check: ps_ok,
     },
     Param {
-        label: "PS polish",
+        key: "ps.polish_radius",
         help: "cells of the descent after each local search; 0 = off",
         show: |m| m.planner.ps.polish_radius.to_string(),
         step: |m, d| count(&mut m.planner.ps.polish_radius, d, 1),
         check: ps_ok,
     },
     Param {
-        label: "GA population",
+        key: "ga.population",
         help: "individuals per generation",
         show: |m| m.planner.ga.population.to_string(),
         step: |m, d| count(&mut m.planner.ga.population, d, 10),
         check: ga_ok,
     },
     Param {
-        label: "GA generations",
+        key: "ga.generations",
         help: "most generations",
         show: |m| m.planner.ga.generations.to_string(),
         step: |m, d| count(&mut m.planner.ga.generations, d, 10),
         check: ga_ok,
     },
     Param {
-        label: "GA stall",
+        key: "ga.stall",
         help: "stop after this many generations without a better best",
         show: |m| m.planner.ga.stall.to_string(),
         step: |m, d| count(&mut m.planner.ga.stall, d, 5),
         check: ga_ok,
     },
     Param {
-        label: "GA encoding",
+        key: "ga.encoding",
         help: "binary (the paper), gray, or real (SBX, an extension)",
         show: |m| {
             match m.planner.ga.encoding {
@@ -297,7 +298,7 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
-        label: "GA bits",
+        key: "ga.bits",
         help: "bits per coordinate (binary and gray)",
         show: |m| m.planner.ga.bits.to_string(),
         step: |m, d| {
@@ -309,7 +310,7 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
-        label: "GA selection",
+        key: "ga.selection",
         help: "stochastic uniform (MATLAB's) or tournament",
         show: |m| {
             match m.planner.ga.selection {
@@ -322,28 +323,28 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
-        label: "GA tournament",
+        key: "ga.tournament",
         help: "tournament size (selection = tournament)",
         show: |m| m.planner.ga.tournament.to_string(),
         step: |m, d| count(&mut m.planner.ga.tournament, d, 1),
         check: ga_ok,
     },
     Param {
-        label: "GA crossover",
+        key: "ga.crossover_fraction",
         help: "share of the non-elite children made by crossover",
         show: |m| number(m.planner.ga.crossover_fraction),
         step: |m, d| real(&mut m.planner.ga.crossover_fraction, d, 0.05),
         check: ga_ok,
     },
     Param {
-        label: "GA elite",
+        key: "ga.elite_fraction",
         help: "share of the population kept unchanged",
         show: |m| number(m.planner.ga.elite_fraction),
         step: |m, d| real(&mut m.planner.ga.elite_fraction, d, 0.05),
         check: ga_ok,
     },
     Param {
-        label: "GA mutation",
+        key: "ga.mutation_rate",
         help: "chance to flip a bit (mutate a gene); auto = 1/length",
         show: |m| {
             let v = m.planner.ga.mutation_rate;
@@ -357,105 +358,105 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
-        label: "GA mutate cross",
+        key: "ga.mutate_crossover_children",
         help: "also mutate crossover children (classic GA; MATLAB: off)",
         show: |m| on_off(m.planner.ga.mutate_crossover_children),
         step: |m, _| toggle(&mut m.planner.ga.mutate_crossover_children),
         check: ga_ok,
     },
     Param {
-        label: "GA local search",
+        key: "ga.local_search",
         help: "children given a descent per generation; 0 = plain GA",
         show: |m| m.planner.ga.local_search.to_string(),
         step: |m, d| count(&mut m.planner.ga.local_search, d, 1),
         check: ga_ok,
     },
     Param {
-        label: "GA local radius",
+        key: "ga.local_radius",
         help: "cells a waypoint moves in one step of the descent",
         show: |m| m.planner.ga.local_radius.to_string(),
         step: |m, d| count(&mut m.planner.ga.local_radius, d, 1),
         check: ga_ok,
     },
     Param {
-        label: "GA polish",
+        key: "ga.polish",
         help: "descend from each new best, moving waypoints anywhere",
         show: |m| on_off(m.planner.ga.polish),
         step: |m, _| toggle(&mut m.planner.ga.polish),
         check: ga_ok,
     },
     Param {
-        label: "PSO swarm",
+        key: "pso.swarm",
         help: "particles",
         show: |m| m.planner.pso.swarm.to_string(),
         step: |m, d| count(&mut m.planner.pso.swarm, d, 5),
         check: pso_ok,
     },
     Param {
-        label: "PSO iterations",
+        key: "pso.iterations",
         help: "most iterations",
         show: |m| m.planner.pso.iterations.to_string(),
         step: |m, d| count(&mut m.planner.pso.iterations, d, 10),
         check: pso_ok,
     },
     Param {
-        label: "PSO stall",
+        key: "pso.stall",
         help: "stop after this many iterations without a better best",
         show: |m| m.planner.pso.stall.to_string(),
         step: |m, d| count(&mut m.planner.pso.stall, d, 5),
         check: pso_ok,
     },
     Param {
-        label: "PSO restarts",
+        key: "pso.restarts",
         help: "scatter a stalled swarm again this often (an extension)",
         show: |m| m.planner.pso.restarts.to_string(),
         step: |m, d| count(&mut m.planner.pso.restarts, d, 1),
         check: pso_ok,
     },
     Param {
-        label: "PSO inertia w",
+        key: "pso.inertia",
         help: "inertia weight (eq. 6)",
         show: |m| number(m.planner.pso.inertia),
         step: |m, d| real(&mut m.planner.pso.inertia, d, 0.05),
         check: pso_ok,
     },
     Param {
-        label: "PSO c1",
+        key: "pso.c1",
         help: "cognitive weight: towards the particle's own best (eq. 6)",
         show: |m| number(m.planner.pso.c1),
         step: |m, d| real(&mut m.planner.pso.c1, d, 0.1),
         check: pso_ok,
     },
     Param {
-        label: "PSO c2",
+        key: "pso.c2",
         help: "social weight: towards the swarm's best (eq. 6)",
         show: |m| number(m.planner.pso.c2),
         step: |m, d| real(&mut m.planner.pso.c2, d, 0.1),
         check: pso_ok,
     },
     Param {
-        label: "PSO speed clamp",
+        key: "pso.velocity_clamp",
         help: "largest speed per coordinate, as a share of its range",
         show: |m| number(m.planner.pso.velocity_clamp),
         step: |m, d| real(&mut m.planner.pso.velocity_clamp, d, 0.05),
         check: pso_ok,
     },
     Param {
-        label: "PSO local search",
+        key: "pso.local_search",
         help: "particles given a descent per iteration; 0 = plain PSO",
         show: |m| m.planner.pso.local_search.to_string(),
         step: |m, d| count(&mut m.planner.pso.local_search, d, 1),
         check: pso_ok,
     },
     Param {
-        label: "PSO local radius",
+        key: "pso.local_radius",
         help: "cells a waypoint moves in one step of the descent",
         show: |m| m.planner.pso.local_radius.to_string(),
         step: |m, d| count(&mut m.planner.pso.local_radius, d, 1),
         check: pso_ok,
     },
     Param {
-        label: "PSO polish",
+        key: "pso.polish",
         help: "descend from each new best, moving waypoints anywhere",
         show: |m| on_off(m.planner.pso.polish),
         step: |m, _| toggle(&mut m.planner.pso.polish),
@@ -473,10 +474,10 @@ mod tests {
             let mut m = Map::initial();
             let before = (p.show)(&m);
             // Waypoints at 3 and weights above 0 can go either way.
-            assert!((p.step)(&mut m, 1), "{} did not step", p.label);
-            assert_ne!((p.show)(&m), before, "{}", p.label);
+            assert!((p.step)(&mut m, 1), "{} did not step", p.key);
+            assert_ne!((p.show)(&m), before, "{}", p.key);
             (p.step)(&mut m, -1);
-            assert_eq!((p.show)(&m), before, "{}", p.label);
+            assert_eq!((p.show)(&m), before, "{}", p.key);
         }
     }
 
@@ -487,13 +488,31 @@ mod tests {
                 panic!("no built-in map {name}");
             };
             for p in PARAMS {
-                assert_eq!((p.check)(&m), Ok(()), "{name}: {}", p.label);
+                assert_eq!((p.check)(&m), Ok(()), "{name}: {}", p.key);
+            }
+        }
+    }
+
+    #[test]
+    fn every_row_is_a_map_file_setting_and_steps_as_set_would() {
+        for p in PARAMS {
+            let m = Map::initial();
+            assert!(m.setting(p.key).is_some(), "{} is no setting", p.key);
+            for dir in [1, -1] {
+                let mut stepped = m.clone();
+                if !(p.step)(&mut stepped, dir) || (p.check)(&stepped).is_err() {
+                    continue;
+                }
+                // The same change through the one settings path.
+                let value = stepped.setting(p.key).unwrap_or_default();
+                let set = m.with_setting(p.key, &value);
+                assert_eq!(set.as_ref().ok(), Some(&stepped), "{} = {value}", p.key);
             }
         }
     }
 
     fn row(label: &str) -> &'static Param {
-        match PARAMS.iter().find(|p| p.label == label) {
+        match PARAMS.iter().find(|p| p.key == label) {
             Some(p) => p,
             None => panic!("no row {label}"),
         }
@@ -501,7 +520,7 @@ mod tests {
 
     #[test]
     fn solver_rows_are_checked_by_the_settings_validate() {
-        let p = row("GA population");
+        let p = row("ga.population");
         let mut m = Map::initial();
         while m.planner.ga.population > 0 {
             (p.step)(&mut m, -1);
@@ -511,7 +530,7 @@ mod tests {
             refused.as_ref().is_err_and(|e| e.contains("population")),
             "{refused:?}"
         );
-        let p = row("PSO inertia w");
+        let p = row("pso.inertia");
         let mut m = Map::initial();
         for _ in 0..100 {
             (p.step)(&mut m, 1);
@@ -526,8 +545,8 @@ mod tests {
         (row("alpha").step)(&mut m, 1);
         assert_eq!((row("alpha").show)(&m), "1.1");
         m.planner.pso.c1 = 0.2;
-        (row("PSO c1").step)(&mut m, 1);
-        assert_eq!((row("PSO c1").show)(&m), "0.3");
+        (row("pso.c1").step)(&mut m, 1);
+        assert_eq!((row("pso.c1").show)(&m), "0.3");
     }
 
     #[test]

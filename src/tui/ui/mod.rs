@@ -130,7 +130,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             // view while a change reruns.
             right(
                 body,
-                90,
+                102,
                 u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,
             ),
         ),

@@ -22,6 +22,7 @@ impl Widget for &ParamsPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
         let t = &self.theme;
+        let width = PARAMS.iter().map(|p| p.key.len()).max().unwrap_or(16);
         let lines: Vec<Line> = PARAMS
             .iter()
             .enumerate()
@@ -32,7 +33,7 @@ impl Widget for &ParamsPanel<'_> {
                     t.dialog()
                 };
                 Line::from(vec![
-                    Span::styled(format!(" {:<16}", p.label), style),
+                    Span::styled(format!(" {:<width$}", p.key), style),
                     Span::styled(format!("{:>10} ", (p.show)(self.map)), style),
                     Span::styled(format!(" {}", p.help), t.key_text()),
                 ])
