@@ -2,12 +2,11 @@
 //! the budget, the cancel flag, the observer, the stop reason and the trace
 //! live here, so that a solver only knows how to take one step.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rand_chacha::ChaCha8Rng;
+use rustc_hash::FxHashMap;
 
 use super::{Candidates, Iteration, Observer, Problem, Stop, TracePoint};
 use super::{Cost, Ranking};
@@ -47,7 +46,7 @@ pub struct Counted<'a> {
 
 /// Costs by cell tuple, the tuple packed into one integer in mixed radix.
 struct Memo {
-    seen: HashMap<u128, Cost, BuildHasherDefault<TupleHasher>>,
+    seen: FxHashMap<u128, Cost>,
     /// Per coordinate: the first cell, the last cell and the number of cells.
     axes: Vec<(f64, f64, u128)>,
     key: u128,
@@ -55,27 +54,6 @@ struct Memo {
     narrow: bool,
     /// Every axis starts at 0 (its first cell is [0, 1)).
     zero_based: bool,
-}
-
-/// A fast multiplicative hasher for packed tuples (no DoS concern: the keys
-/// come from the solver itself).
-#[derive(Default)]
-struct TupleHasher(u64);
-
-impl Hasher for TupleHasher {
-    fn finish(&self) -> u64 {
-        let h = self.0;
-        h ^ (h >> 29)
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    fn write_u128(&mut self, v: u128) {
-        let (lo, hi) = (v as u64, (v >> 64) as u64);
-        self.0 = (lo ^ hi.rotate_left(32) ^ self.0).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    }
 }
 
 impl Memo {
@@ -92,7 +70,7 @@ impl Memo {
             product = product.checked_mul(cells as u128)?;
             axes.push((first, last, cells as u128));
         }
-        let mut seen = HashMap::default();
+        let mut seen = FxHashMap::default();
         seen.reserve(4096);
         Some(Memo {
             seen,

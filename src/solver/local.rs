@@ -17,8 +17,7 @@
 //! infeasibility term, so the plain solvers settle in other basins
 //! (docs/solvers.md has the landscape study).
 
-use std::collections::HashSet;
-use std::hash::{BuildHasherDefault, Hasher};
+use rustc_hash::FxHashSet;
 
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -62,26 +61,7 @@ pub(crate) struct Descent {
     /// Cell tuples (packed) known to be local minima of the near moves
     /// (index 0) and of the near and anywhere moves (1). A descent that
     /// reaches one skips the passes that cannot improve it.
-    minima: [HashSet<u64, BuildHasherDefault<KeyHasher>>; 2],
-}
-
-/// A multiplicative hasher for packed tuples (the keys come from the
-/// solver itself, so there is no flooding to defend against).
-#[derive(Default)]
-struct KeyHasher(u64);
-
-impl Hasher for KeyHasher {
-    fn finish(&self) -> u64 {
-        self.0 ^ (self.0 >> 31)
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0 ^ v).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    }
+    minima: [FxHashSet<u64>; 2],
 }
 
 /// The first and last unit cell of a coordinate bounded to [lo, hi].
@@ -132,7 +112,7 @@ impl Descent {
             self.radius = radius;
             self.lower = lower.to_vec();
             self.upper = upper.to_vec();
-            self.minima.iter_mut().for_each(HashSet::clear);
+            self.minima.iter_mut().for_each(FxHashSet::clear);
             self.jumps_ready = false;
             self.moves.clear();
             let r = radius as i64;
@@ -252,9 +232,7 @@ impl Descent {
         let mut moved = false;
         loop {
             let here = problem.moves_key();
-            let known = |set: &HashSet<u64, BuildHasherDefault<KeyHasher>>| {
-                here.is_some_and(|k| set.contains(&k))
-            };
+            let known = |set: &FxHashSet<u64>| here.is_some_and(|k| set.contains(&k));
             if known(&self.minima[usize::from(anywhere)]) {
                 return moved;
             }
