@@ -1,5 +1,7 @@
-//! Pattern search (paper section III.A): generalized pattern search with the
-//! positive basis 2N, as MATLAB's `patternsearch` runs it by default.
+//! Pattern search (paper section III.A): generalized pattern search on the
+//! positive basis 2N, as MATLAB's `patternsearch` runs it, with our
+//! extensions on by default (diagonal poll directions, random poll order,
+//! restarts, polish); `PsSettings::plain()` is MATLAB's method.
 
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -167,9 +169,11 @@ impl PsSettings {
 /// Generalized pattern search (section III.A, steps 1-8) with seeded
 /// restarts.
 ///
-/// Each iteration is one poll of the 2N points x ± mesh·e_i, in the order
-/// +e1..+eN, -e1..-eN (step 3); points outside the bounds are skipped, as
-/// MATLAB does. A successful poll moves there and doubles the mesh (step 6),
+/// Each iteration is one poll (step 3) of the 2N points x ± k·mesh·e_i (k up
+/// to `poll_radius`) and, with `diagonals` (the default), the four diagonal
+/// moves of each waypoint; in a new random order each poll by default, or
+/// MATLAB's consecutive +e1..+eN, -e1..-eN (`plain()`). Points outside the
+/// bounds are skipped, as MATLAB does. A successful poll moves there and doubles the mesh (step 6),
 /// an unsuccessful one halves it (step 7). When the cost is constant on unit
 /// cells (cell mode), the search starts at cell centres and a mesh below one
 /// cell ends it: every neighbouring cell has been polled and a finer mesh
