@@ -85,7 +85,7 @@ fn end_by(signal: &str, number: i32, edit: bool) {
     std::fs::write(&map, evopath::map::BUILTIN[2].1).unwrap();
     let tmux = Tmux::new(signal);
     let script = format!(
-        "cd {} && {} --map z.toml; echo EXIT=$?; stty -a; sleep 30",
+        "cd {} && {} --map z.toml; echo EXIT=$?; stty -a; echo STTY-END; sleep 30",
         dir.display(),
         env!("CARGO_BIN_EXE_evopath")
     );
@@ -119,7 +119,7 @@ fn end_by(signal: &str, number: i32, edit: bool) {
         .status()
         .unwrap();
     assert!(k.success());
-    let screen = tmux.wait_for("EXIT=", Duration::from_secs(20));
+    let screen = tmux.wait_for("STTY-END", Duration::from_secs(20));
     assert!(
         screen.contains(&format!("EXIT={}", 128 + number)),
         "{signal}: {screen}"
