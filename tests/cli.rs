@@ -1,38 +1,16 @@
 //! The command line as a script sees it: JSON shapes, exit codes, messages.
 
-use std::process::{Command, Output};
+mod common;
+
+use common::{assert_refused, evopath, stderr, stdout};
+
+use std::process::Output;
 
 use evopath::map::Map;
-
-fn evopath(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evopath"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn json(o: &Output) -> serde_json::Value {
     assert!(o.status.success(), "failed: {}", stderr(o));
     serde_json::from_str(&stdout(o)).expect("valid JSON")
-}
-
-/// A bad input: exit 2, one line on stderr that contains `needle`, nothing
-/// on stdout.
-fn assert_refused(o: &Output, needle: &str) {
-    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
-    let err = stderr(o);
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    assert!(err.starts_with("error: "), "{err}");
-    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
-    assert!(o.stdout.is_empty(), "stdout: {}", stdout(o));
 }
 
 #[test]

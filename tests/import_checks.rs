@@ -2,52 +2,13 @@
 //! refuses a problem for another map, a header it does not know and a
 //! scenario line that does not parse, with exit 2 and one line on stderr.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::{assert_refused, evopath, scratch, stderr, write};
 
 use evopath::map::Map;
 
 const RANDOM: &str = "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n";
-
-/// A fresh folder under the system's temporary folder, unique to this
-/// process and test.
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "evopath-import-checks-{}-{test}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_str().unwrap().to_string()
-}
-
-fn evopath(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evopath"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Exit 2, exactly one line on stderr containing `needle`, nothing on stdout.
-fn assert_refused(o: &Output, needle: &str) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
-    assert_eq!(err.lines().count(), 1, "one line: {err:?}");
-    assert!(err.ends_with('\n'), "{err:?}");
-    assert!(err.starts_with("error: "), "{err:?}");
-    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
-    assert!(o.stdout.is_empty(), "stdout: {:?}", o.stdout);
-}
 
 /// A scenario line: bucket 0, the map field, its size, start, goal, length.
 fn problem(map: &str, w: usize, h: usize, start: (usize, usize), goal: (usize, usize)) -> String {
