@@ -274,11 +274,10 @@ fn readme_commands_work_as_shown() {
         if !word.is_empty() {
             args.push(word);
         }
-        let uses_shared = args.iter().any(|a| a.contains("../shared/"));
-        if uses_shared && !std::path::Path::new("../shared/data/movingai").is_dir() {
-            eprintln!("not run (../shared/data/movingai absent): {line}");
-            continue;
-        }
+        assert!(
+            !args.iter().any(|a| a.starts_with("..")),
+            "a README command reaches outside the repository: {line}"
+        );
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = evopath(&refs);
         assert!(
