@@ -11,7 +11,7 @@
 //! `any 1 wp` re-chooses one waypoint over every cell (best improvement),
 //! `any 2 wps` two consecutive ones. Every descent takes the first improving
 //! move in a random order (`any`: the best), ranking feasible first, then by
-//! violation, then by objective (MODEL.md section 8).
+//! violation, then by objective (docs/model.md, rankings).
 
 use evopath::experiment::exact_objective;
 use evopath::map::Map;

@@ -1,5 +1,5 @@
 //! Geometry of segments and grid cells, with the exact conventions of
-//! MODEL.md section 4: closed cells, an open interior 1e-9 away from every
+//! docs/model.md, geometry: closed cells, an open interior 1e-9 away from every
 //! edge, Liang-Barsky clipping, and clearance as the least Euclidean distance
 //! between a segment and a closed square.
 
@@ -147,7 +147,7 @@ pub fn point_segment_distance(p: &Point, a: &Point, b: &Point) -> f64 {
 
 /// Least Euclidean distance between the segment a-b and the closed square:
 /// 0 if they touch, otherwise the least of each segment end to the square and
-/// each square corner to the segment (MODEL.md section 4).
+/// each square corner to the segment (docs/model.md, geometry).
 pub fn segment_square_distance(a: &Point, b: &Point, sq: &Square) -> f64 {
     if clip(a, b, sq).is_some() {
         return 0.0;

@@ -1,4 +1,5 @@
-//! Grid maps with the paper's numbered cells (MODEL.md sections 1, 2, 7):
+//! Grid maps with the paper's numbered cells (docs/model.md: grid and cell
+//! numbers, map files, built-in maps):
 //! obstacles, start, target, objective weights, planner settings and the
 //! events of a dynamic environment; loaded from and saved to TOML.
 
@@ -35,7 +36,7 @@ impl Cell {
     }
 }
 
-/// Which smoothness term the objective uses (MODEL.md section 5).
+/// Which smoothness term the objective uses (docs/model.md, objective).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Smoothness {
@@ -46,7 +47,7 @@ pub enum Smoothness {
     Turn,
 }
 
-/// How a decision vector decodes into waypoints (MODEL.md section 3).
+/// How a decision vector decodes into waypoints (docs/model.md, paths and the decision vector).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
@@ -115,7 +116,7 @@ pub struct Planner {
     /// Intermediate waypoints m (the paper's n = m + 2).
     pub waypoints: usize,
     pub mode: Mode,
-    /// How solvers rank candidates (MODEL.md section 8).
+    /// How solvers rank candidates (docs/model.md, rankings).
     pub ranking: Ranking,
     /// Pattern search settings (`[planner.ps]`).
     pub ps: PsSettings,
@@ -172,7 +173,7 @@ pub struct Map {
     pub events: Vec<Event>,
 }
 
-/// The built-in maps, by name: the paper's environments (MODEL.md section 7).
+/// The built-in maps, by name: the paper's environments (docs/model.md, built-in maps).
 pub const BUILTIN: [(&str, &str); 3] = [
     ("initial", include_str!("../maps/initial.toml")),
     ("modified", include_str!("../maps/modified.toml")),

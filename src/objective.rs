@@ -1,5 +1,5 @@
-//! The paper's objective (section II.B, eq. 1-5) as fixed by MODEL.md
-//! sections 3-5: decoding of decision vectors, the path's length, smoothness
+//! The paper's objective (section II.B, eq. 1-5) as docs/model.md states
+//! it: decoding of decision vectors, the path's length, smoothness
 //! and safety, the penalty for infeasible paths, and the breakdown that every
 //! report prints.
 
@@ -12,7 +12,7 @@ use crate::geometry::{self, Contact, Point, Square};
 use crate::map::{Map, Mode, Smoothness, Weights};
 use crate::solver::{Cost, Problem, WaypointMoves};
 
-/// A path and every term of its objective (MODEL.md section 5).
+/// A path and every term of its objective (docs/model.md, objective).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Breakdown {
     pub objective: f64,
@@ -301,7 +301,7 @@ impl Evaluator {
         &self.upper
     }
 
-    /// Decode one coordinate pair into a waypoint (MODEL.md section 3).
+    /// Decode one coordinate pair into a waypoint (docs/model.md, paths and the decision vector).
     pub fn decode(&self, x: f64, y: f64) -> Point {
         decode_waypoint(self.mode, self.width, self.height, x, y)
     }
@@ -719,7 +719,7 @@ impl WaypointMoves for Evaluator {
 }
 
 /// Decode one coordinate pair into a waypoint on a `width` x `height` map
-/// (MODEL.md section 3): clamped in continuous mode, the centre of the cell
+/// (docs/model.md, paths and the decision vector): clamped in continuous mode, the centre of the cell
 /// in cell mode. NaN decodes to 0 so that a broken candidate is still a path.
 pub fn decode_waypoint(mode: Mode, width: usize, height: usize, x: f64, y: f64) -> Point {
     match mode {

@@ -1,4 +1,4 @@
-//! The exact optimum in cell mode (MODEL.md section 6): the ground truth that
+//! The exact optimum in cell mode (docs/model.md, exact optimum): the ground truth that
 //! every solver is measured against.
 //!
 //! With the heading smoothness every term but safety is a sum over segments,

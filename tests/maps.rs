@@ -1,5 +1,5 @@
 //! Map files: the built-in environments, round trips, events, atomic saving,
-//! and every bad-input class of MODEL.md section 2.
+//! and every bad-input class of docs/model.md, map files.
 
 use std::path::Path;
 

@@ -1,4 +1,4 @@
-//! The objective (MODEL.md sections 3-5): hand-checked values, geometry edge
+//! The objective (docs/model.md, paths and the decision vector, objective): hand-checked values, geometry edge
 //! cases through the whole objective, and properties over random maps.
 
 use evopath::geometry::{Point, Square};

@@ -219,7 +219,7 @@ fn map_successes(name: &str, a: Algorithm) -> usize {
 
 // Floors: the counts measured with the default settings over seeds 1..=30
 // (deterministic, so any change to a solver that loses a success shows).
-// The bar is 27 of 30 everywhere; PS on the Z map falls short (see
+// GA and PSO reach 27 of 30 or more everywhere; PS on the Z map does not (see
 // docs/solvers.md for why).
 #[test]
 fn solvers_on_the_initial_environment() {

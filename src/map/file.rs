@@ -1,4 +1,4 @@
-//! The TOML map format (MODEL.md section 2): parsing with positions for
+//! The TOML map format (docs/model.md, map files): parsing with positions for
 //! every error, validation, writing in the picture form, atomic saving.
 
 use std::fmt;

@@ -43,7 +43,7 @@ fn fail(line: Option<usize>, message: impl Into<String>) -> ImportError {
 
 /// Parse a `.map` file. Start and target are the first free cell from the
 /// bottom-left and the last one from the top-right; the penalty is set above
-/// any feasible path's cost (MODEL.md section 8).
+/// any feasible path's cost (docs/model.md, rankings).
 pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
     let mut lines = text.lines().enumerate();
     // The header: `type octile`, `height N`, `width N`, `map`, in that order.
@@ -164,7 +164,7 @@ pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
 }
 
 /// A penalty above the cost of any feasible path on a large map:
-/// 10 x (width + height) x (m + 1) (MODEL.md section 8), never below the
+/// 10 x (width + height) x (m + 1) (docs/model.md, rankings), never below the
 /// paper's 1000.
 pub fn large_map_penalty(map: &Map) -> f64 {
     let p = 10.0 * (map.width() + map.height()) as f64 * (map.planner.waypoints + 1) as f64;

@@ -1,4 +1,4 @@
-//! The loop that runs any solver one iteration at a time (STYLE.md, argmin):
+//! The loop that runs any solver one iteration at a time (as argmin's executor does):
 //! the budget, the cancel flag, the observer, the stop reason and the trace
 //! live here, so that a solver only knows how to take one step.
 
@@ -372,7 +372,7 @@ pub(crate) fn floor(x: f64) -> f64 {
 }
 
 /// Snap a vector to the centres of the unit cells of its coordinates (for
-/// problems whose cost is constant on each cell, MODEL.md section 3).
+/// problems whose cost is constant on each cell, docs/model.md, paths and the decision vector).
 pub fn snap_to_cells(z: &mut [f64], lower: &[f64], upper: &[f64]) {
     for ((x, lo), hi) in z.iter_mut().zip(lower).zip(upper) {
         let top = (hi - 1.0).max(*lo);

@@ -1,7 +1,7 @@
 //! The three solvers of the paper (section III) and the driver that runs them.
 //!
 //! A solver only knows how to take one step over a [`Problem`]; the driver owns
-//! the loop, the budget, the cancel flag and the observer (STYLE.md, argmin).
+//! the loop, the budget, the cancel flag and the observer (as argmin's executor does).
 
 use std::fmt;
 use std::str::FromStr;
@@ -43,7 +43,7 @@ pub trait Problem {
         self.lower().len()
     }
     /// True if the cost is constant on every unit cell [k, k+1) of each
-    /// coordinate, the last one closed (cell mode, MODEL.md section 3).
+    /// coordinate, the last one closed (cell mode, docs/model.md, paths and the decision vector).
     /// Solvers may then search cell centres only.
     fn cell_constant(&self) -> bool {
         false

@@ -1,5 +1,5 @@
 //! The key table: one source for the key bar, the help page, the README
-//! section and the key handling itself (STYLE.md, gitui's `commands()`).
+//! section and the key handling itself (as gitui's `commands()` does).
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 

@@ -1,7 +1,7 @@
 //! The interactive view: three panes (PS | GA | PSO) over the same map, the
 //! readout table, the convergence chart, live replanning while you edit.
 //!
-//! A thin shell over the engine (STYLE.md): `app` holds the state and
+//! A thin shell over the engine: `app` holds the state and
 //! `update(Action)`, `input` turns terminal events into actions, `ui` draws,
 //! `worker` plans in background threads. The loop is generic over the
 //! ratatui `Backend`, so tests run it on a `TestBackend` with a scripted

@@ -1,4 +1,4 @@
-//! Every colour and glyph of the TUI, in one place (STYLE.md: theme.rs).
+//! Every colour and glyph of the TUI, in one place.
 //!
 //! Without colour (NO_COLOR) each element still reads: solvers by glyph,
 //! obstacles by a shade character, the cursor by reversed video.

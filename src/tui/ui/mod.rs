@@ -1,4 +1,4 @@
-//! Drawing: the layout, then one widget a file (STYLE.md).
+//! Drawing: the layout, then one widget a file.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
