@@ -34,6 +34,9 @@ fn session_at(map: Map, source: Source) -> Session {
             max_evaluations: Some(2000),
             ..Budget::default()
         },
+        // Built-in maps would look for a recovery file in the working folder;
+        // the files these tests use are their own.
+        offer_recovery: matches!(source, Source::File(_)),
         ..Options::default()
     };
     let (app, script) = tui::scripted(map, source, options);
@@ -659,6 +662,7 @@ fn opening_a_file_loads_in_the_background() {
             max_evaluations: Some(500),
             ..Budget::default()
         },
+        offer_recovery: false,
         ..Options::default()
     };
     let (mut app, mut script) =

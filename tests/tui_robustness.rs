@@ -89,6 +89,7 @@ fn random_events_never_panic() {
             ..Budget::default()
         },
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
+        offer_recovery: false,
         ..Options::default()
     };
     for seed in [1u64, 2] {

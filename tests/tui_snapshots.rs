@@ -21,6 +21,8 @@ fn options() -> Options {
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_micros(1234)),
         seed: 1,
+        // A recovery file left in the working folder must not change a frame.
+        offer_recovery: false,
         ..Options::default()
     }
 }
