@@ -205,7 +205,7 @@ impl Map {
 
     /// The built-in map of that name (`initial`, `modified`, `ztype`).
     pub fn builtin(name: &str) -> Option<Map> {
-        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name)?;
+        let text = builtin_text(name)?;
         // The built-in files are tested to parse.
         Map::from_toml(text, Some(Path::new(&format!("{name}.toml")))).ok()
     }
@@ -567,4 +567,30 @@ impl Map {
 pub enum Source {
     Builtin(String),
     File(PathBuf),
+}
+
+/// The TOML text of the built-in map of that name.
+pub fn builtin_text(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+impl Source {
+    /// Load the map from where it came from; the error as one line.
+    pub fn load(&self) -> Result<Map, String> {
+        match self {
+            Source::Builtin(name) => {
+                Map::builtin(name).ok_or_else(|| format!("no built-in map {name:?}"))
+            }
+            Source::File(path) => Map::load(path).map_err(|e| e.to_string()),
+        }
+    }
+
+    /// The text the map was read from (None for a file that cannot be
+    /// read): what a save keeps the comments and layout of.
+    pub fn text(&self) -> Option<String> {
+        match self {
+            Source::Builtin(name) => builtin_text(name).map(str::to_string),
+            Source::File(path) => std::fs::read_to_string(path).ok(),
+        }
+    }
 }

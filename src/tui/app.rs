@@ -782,11 +782,11 @@ impl App {
     pub fn open(&mut self, source: Source) {
         if let (Source::File(path), Some(tx)) = (&source, &self.loads) {
             let shown = path.display().to_string();
-            let (path, tx, s) = (path.clone(), tx.clone(), source.clone());
+            let (tx, s) = (tx.clone(), source.clone());
             let spawned = std::thread::Builder::new()
                 .name("load".into())
                 .spawn(move || {
-                    let loaded = Map::load(&path).map_err(|e| e.to_string());
+                    let loaded = s.load();
                     let _ = tx.send(LoopEvent::Opened(s, Box::new(loaded)));
                 });
             if spawned.is_ok() {
@@ -795,7 +795,7 @@ impl App {
                 return;
             }
         }
-        let loaded = load(&source);
+        let loaded = source.load();
         self.opened(source, loaded);
     }
 
@@ -854,7 +854,7 @@ impl App {
             // A missing folder is created; any other problem is reported by save.
             let _ = std::fs::create_dir_all(dir);
         }
-        let saved = match self.source_text() {
+        let saved = match self.source.text() {
             Some(text) => map.save_over(&path, &text),
             None => map.save(&path),
         };
@@ -889,28 +889,6 @@ impl App {
             }
             Source::Builtin(_) => false,
         }
-    }
-
-    /// The text this map was loaded from, whose comments and layout a save
-    /// keeps.
-    fn source_text(&self) -> Option<String> {
-        match &self.source {
-            Source::File(path) => std::fs::read_to_string(path).ok(),
-            Source::Builtin(name) => BUILTIN
-                .iter()
-                .find(|(n, _)| n == name)
-                .map(|(_, text)| (*text).to_string()),
-        }
-    }
-}
-
-/// Load the map of `source`.
-fn load(source: &Source) -> Result<Map, String> {
-    match source {
-        Source::Builtin(name) => {
-            Map::builtin(name).ok_or_else(|| format!("no built-in map {name:?}"))
-        }
-        Source::File(path) => Map::load(path).map_err(|e| e.to_string()),
     }
 }
 

@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use crate::map::{BUILTIN, Map, Source};
+use crate::map::{Map, Source};
 
 /// The recovery file of a map from `source`.
 pub fn path_for(source: &Source) -> PathBuf {
@@ -24,14 +24,7 @@ pub fn path_for(source: &Source) -> PathBuf {
 /// comments of the source file where it has them); its path, or why not.
 pub fn write(map: &Map, source: &Source) -> Result<PathBuf, String> {
     let path = path_for(source);
-    let original = match source {
-        Source::File(p) => std::fs::read_to_string(p).ok(),
-        Source::Builtin(name) => BUILTIN
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, t)| (*t).to_string()),
-    };
-    match original {
+    match source.text() {
         Some(text) => map.save_over(&path, &text),
         None => map.save(&path),
     }
