@@ -457,6 +457,15 @@ impl Map {
         Ok(())
     }
 
+    /// Whether every event still applies, in order, to this map (what a
+    /// map file needs to load): an edit can take away an obstacle an event
+    /// moves, or put the start where an event adds one.
+    pub fn events_apply(&self) -> bool {
+        let mut sim = self.clone();
+        sim.events.clear();
+        self.events.iter().all(|e| sim.apply(&e.change).is_ok())
+    }
+
     /// The last event step (0 when the map is static).
     pub fn last_step(&self) -> u32 {
         self.events.iter().map(|e| e.step).max().unwrap_or(0)

@@ -486,3 +486,14 @@ fn integer_solver_settings_are_accepted_where_a_float_is_meant() {
     assert_eq!(map.planner.ps.initial_mesh, 2.0);
     assert_eq!(map.planner.ga.mutation_rate, 0.0);
 }
+
+#[test]
+fn events_apply_until_an_edit_takes_away_what_they_move() {
+    let mut m = Map::initial();
+    assert!(m.events_apply());
+    // The built-in event moves the obstacle at cells 62 and 72.
+    let moved = m.cell(62).unwrap();
+    m.set_obstacle(moved, false);
+    assert!(!m.events_apply());
+    assert!(Map::from_toml(&m.to_toml(), None).is_err(), "a file would refuse it too");
+}

@@ -834,7 +834,7 @@ impl App {
             return;
         }
         let mut map = self.map.clone();
-        let fits = map.events.is_empty() || Map::from_toml(&map.to_toml(), None).is_ok();
+        let fits = map.events_apply();
         if !fits {
             if !drop_events {
                 let steps: Vec<String> = map.events.iter().map(|e| e.step.to_string()).collect();
