@@ -222,23 +222,22 @@ fn spawn_signals(tx: Sender<LoopEvent>) -> io::Result<signal_hook::iterator::Han
     thread::Builder::new()
         .name("signals".into())
         .spawn(move || {
-            if let Some(sig) = signals.forever().next() {
-                if tx.send(LoopEvent::Signal(sig)).is_ok() {
-                    let (done, again) = mpsc::channel::<i32>();
-                    thread::spawn(move || {
-                        if let Some(s) = signals.forever().next() {
-                            let _ = done.send(s);
-                        }
-                    });
-                    match again.recv_timeout(SIGNAL_GRACE) {
-                        Ok(s) => force_exit(s),
-                        Err(RecvTimeoutError::Timeout) => force_exit(sig),
-                        Err(RecvTimeoutError::Disconnected) => {}
-                    }
-                } else {
-                    force_exit(sig);
-                }
+            let Some(sig) = signals.forever().next() else {
+                return; // closed: the loop ended without a signal
+            };
+            if tx.send(LoopEvent::Signal(sig)).is_err() {
+                force_exit(sig);
             }
+            // The loop restores the terminal and exits; should it not within
+            // the grace time, or should a second signal come, do it here.
+            let until = std::time::Instant::now() + SIGNAL_GRACE;
+            while std::time::Instant::now() < until {
+                if let Some(again) = signals.pending().next() {
+                    force_exit(again);
+                }
+                thread::sleep(Duration::from_millis(50));
+            }
+            force_exit(sig)
         })?;
     Ok(handle)
 }
