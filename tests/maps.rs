@@ -495,5 +495,8 @@ fn events_apply_until_an_edit_takes_away_what_they_move() {
     let moved = m.cell(62).unwrap();
     m.set_obstacle(moved, false);
     assert!(!m.events_apply());
-    assert!(Map::from_toml(&m.to_toml(), None).is_err(), "a file would refuse it too");
+    assert!(
+        Map::from_toml(&m.to_toml(), None).is_err(),
+        "a file would refuse it too"
+    );
 }

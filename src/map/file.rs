@@ -758,35 +758,48 @@ fn set_value(doc: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit
 /// Where a setting lives in a map file: `alpha` (an `[objective]` key),
 /// `waypoints` (a `[planner]` key), `ps.restarts` / `ga.population` /
 /// `pso.swarm` (a solver's table), or a full path such as
-/// `objective.gamma` or `planner.ga.bits`.
-fn setting_path(key: &str) -> Result<Vec<String>, MapErrorKind> {
+/// `objective.gamma` or `planner.ga.bits`. The keys are looked up in `doc`,
+/// the map written out with every setting, so they are the serde types' own;
+/// an unknown last name is left for the map reader to refuse by name.
+fn setting_path<'k>(
+    doc: &toml_edit::DocumentMut,
+    key: &'k str,
+) -> Result<Vec<&'k str>, MapErrorKind> {
+    use toml_edit::Item;
+    let unknown = || MapErrorKind::UnknownSetting(key.to_string());
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
-        return Err(MapErrorKind::UnknownSetting(key.to_string()));
+        return Err(unknown());
     }
-    let path: Vec<&str> = match parts.as_slice() {
-        [name] if OBJECTIVE_KEYS.contains(name) => vec!["objective", name],
-        [name] if PLANNER_KEYS.contains(name) => vec!["planner", name],
-        [solver, name] if ["ps", "ga", "pso"].contains(solver) => vec!["planner", solver, name],
-        ["objective", name] => vec!["objective", name],
-        ["planner", rest @ ..] if !rest.is_empty() => {
-            let mut p = vec!["planner"];
-            p.extend_from_slice(rest);
-            p
-        }
-        _ => return Err(MapErrorKind::UnknownSetting(key.to_string())),
+    let table = |path: &[&str]| {
+        path.iter()
+            .try_fold(doc.as_item(), |item, name| item.get(name))
+            .is_some_and(Item::is_table_like)
     };
-    Ok(path.into_iter().map(str::to_string).collect())
+    let value_in = |t: &str, name: &str| {
+        doc.get(t)
+            .and_then(|t| t.get(name))
+            .is_some_and(Item::is_value)
+    };
+    let path: Vec<&str> = match parts.as_slice() {
+        [name] if value_in("objective", name) => vec!["objective", name],
+        [name] if value_in("planner", name) => vec!["planner", name],
+        ["objective" | "planner", _, ..] => parts,
+        [first, _, ..] if table(&["planner", first]) => {
+            std::iter::once("planner").chain(parts).collect()
+        }
+        _ => return Err(unknown()),
+    };
+    if !table(&path[..path.len() - 1]) {
+        return Err(unknown());
+    }
+    Ok(path)
 }
-
-const OBJECTIVE_KEYS: [&str; 7] = ["alpha", "beta", "gamma", "c", "k", "penalty", "smoothness"];
-const PLANNER_KEYS: [&str; 3] = ["waypoints", "mode", "ranking"];
 
 /// `map` with one setting changed, read and checked exactly as a map file's
 /// (the same types, ranges and messages). `value` is a TOML value (`20`,
 /// `0.5`, `true`, `"gray"`); a bare word is taken as a string.
 pub(super) fn with_setting(map: &Map, key: &str, value: &str) -> Result<Map, MapErrorKind> {
-    let path = setting_path(key)?;
     let value: toml_edit::Value = value
         .trim()
         .parse()
@@ -794,37 +807,26 @@ pub(super) fn with_setting(map: &Map, key: &str, value: &str) -> Result<Map, Map
     let mut doc: toml_edit::DocumentMut = write(map)
         .parse()
         .map_err(|e: toml_edit::TomlError| MapErrorKind::Syntax(e.message().to_string()))?;
+    let path = setting_path(&doc, key)?;
     let (last, tables) = path
         .split_last()
         .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
-    let mut table: &mut dyn toml_edit::TableLike = doc.as_table_mut();
-    for name in tables {
-        if table
-            .get(name)
-            .and_then(toml_edit::Item::as_table_like)
-            .is_none()
-        {
-            let mut fresh = toml_edit::Table::new();
-            fresh.set_implicit(true);
-            table.insert(name, toml_edit::Item::Table(fresh));
-        }
-        table = table
-            .get_mut(name)
-            .and_then(toml_edit::Item::as_table_like_mut)
-            .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
-    }
+    let table = tables
+        .iter()
+        .try_fold(doc.as_item_mut(), |item, name| item.get_mut(name))
+        .and_then(toml_edit::Item::as_table_like_mut)
+        .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
     table.insert(last, toml_edit::Item::Value(value));
     parse(&doc.to_string()).map_err(|(kind, _)| kind)
 }
 
-/// The value of a setting as the map file writes it (None for an unknown
-/// key, or a setting the map leaves at a default the file omits).
+/// The value of a setting as the map file writes it (None for a key that
+/// names no setting).
 pub(super) fn setting(map: &Map, key: &str) -> Option<String> {
-    let path = setting_path(key).ok()?;
     let doc: toml_edit::DocumentMut = write(map).parse().ok()?;
-    let mut item = doc.as_item();
-    for name in &path {
-        item = item.get(name)?;
-    }
+    let path = setting_path(&doc, key).ok()?;
+    let item = path
+        .iter()
+        .try_fold(doc.as_item(), |item, name| item.get(name))?;
     Some(item.as_value()?.to_string().trim().to_string())
 }
