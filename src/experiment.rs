@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::map::{Map, Mode};
+use crate::map::Map;
 use crate::objective::{Evaluator, Segments};
 use crate::optimum;
 use crate::planning::{self, OutOfTime, Run, Watch};
@@ -135,18 +135,16 @@ pub fn exact_objective(map: &Map) -> Option<f64> {
     exact_objective_until(map, &Segments::of(map), None).unwrap_or(None)
 }
 
-/// [`exact_objective`] that stops at `deadline`.
+/// [`exact_objective`] that gives up with `TimeLimit` once `deadline` has
+/// passed (where the optimum is not defined, `Ok(None)`).
 fn exact_objective_until(
     map: &Map,
     segments: &Arc<Segments>,
     deadline: Option<Instant>,
-) -> Result<Option<f64>, OutOfTime> {
-    if map.planner.mode != Mode::Cell {
-        return Ok(None);
-    }
+) -> Result<Option<f64>, optimum::OptimumError> {
     match optimum::exact_with(map, segments.clone(), deadline) {
         Ok(found) => Ok(found.map(|o| o.breakdown.objective)),
-        Err(optimum::OptimumError::TimeLimit) => Err(OutOfTime { done: 0, total: 0 }),
+        Err(e @ optimum::OptimumError::TimeLimit) => Err(e),
         Err(_) => Ok(None),
     }
 }
