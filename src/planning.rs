@@ -11,8 +11,8 @@ use crate::objective::{Breakdown, Evaluator};
 use std::time::Duration;
 
 use crate::solver::{
-    Algorithm, Budget, Genetic, Observer, PatternSearch, PlanOptions, Problem, Solver, Stop, Swarm,
-    TracePoint, drive, hybrid,
+    Algorithm, Budget, Controls, Genetic, Observer, PatternSearch, PlanOptions, Problem, Solver,
+    Stop, Swarm, TracePoint, drive, hybrid,
 };
 
 /// The result of one run on a map.
@@ -85,18 +85,18 @@ pub fn plan_with(
         Algorithm::Ga => map.planner.ga.hybrid,
         Algorithm::Pso => map.planner.pso.hybrid,
     };
-    if hybrid {
-        solver = Box::new(hybrid::Hybrid::new(solver, &map.planner.ps, ranking));
-    }
+    let controls = Controls {
+        budget: options.budget,
+        ranking,
+        cancel: options.cancel.as_deref(),
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let out = drive(
-        solver.as_mut(),
-        ev,
-        &options.budget,
-        options.cancel.as_deref(),
-        observer,
-        &mut rng,
-    );
+    let out = if hybrid {
+        let ps = &map.planner.ps;
+        hybrid::drive_hybrid(solver.as_mut(), ps, ev, &controls, observer, &mut rng)
+    } else {
+        drive(solver.as_mut(), ev, &controls, observer, &mut rng)
+    };
     let breakdown = ev.breakdown(&out.best);
     Run {
         algorithm,

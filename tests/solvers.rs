@@ -15,7 +15,7 @@ use evopath::solver::{
     Algorithm, Budget, Candidates, Encoding, GaSettings, Genetic, Iteration, NoObserver, Outcome,
     PatternSearch, PlanOptions, Problem, PsSettings, PsoSettings, Solver, Stop, Swarm, drive,
 };
-use evopath::solver::{Cost, Ranking};
+use evopath::solver::{Controls, Cost, Ranking};
 
 /// A box-bounded test function.
 struct Function {
@@ -96,11 +96,15 @@ fn solve(kind: Algorithm, problem: &mut Function, seed: u64) -> Outcome {
         }
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let controls = Controls {
+        budget: Budget::default(),
+        ranking: Ranking::Guided,
+        cancel: None,
+    };
     drive(
         solver.as_mut(),
         problem,
-        &Budget::default(),
-        None,
+        &controls,
         &mut NoObserver,
         &mut rng,
     )

@@ -1,100 +1,74 @@
-//! The loop that runs any solver one iteration at a time (as argmin's executor does):
-//! the budget, the cancel flag, the observer, the stop reason and the trace
-//! live here, so that a solver only knows how to take one step.
+//! The loop that runs any solver one iteration at a time (as argmin's
+//! executor does): the budget, the cancel flag, the observer, the stop
+//! reason, the trace and the best point so far live here, so that a solver
+//! only knows how to take one step.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rand_chacha::ChaCha8Rng;
-use rustc_hash::FxHashMap;
 
-use super::{Candidates, Iteration, Observer, Problem, Stop, TracePoint};
+use super::memo::CellMemo;
+use super::{Budget, Candidates, Iteration, Observer, Problem, Stop, TracePoint};
 use super::{Cost, Ranking};
 
 /// One of the paper's solvers, as the driver sees it.
 ///
 /// `start` evaluates the initial point(s) (iteration 0); each `step` is one
 /// iteration (a poll, a generation, a swarm move) and returns the solver's
-/// own reason to stop, if it has one.
+/// own reason to stop, if it has one. The best point so far is not the
+/// solver's to keep: the [`Counted`] problem sees every evaluation and
+/// holds it ([`Counted::best`]).
 pub trait Solver {
     fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng);
     fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop>;
-    /// Best decision vector so far and its cost.
-    fn best(&self) -> (&[f64], Cost);
     /// What the solver looks at now, for observers.
     fn candidates(&self) -> Candidates<'_>;
     /// Iteration and evaluation limits when the budget leaves them open.
     fn default_limits(&self, dim: usize) -> (usize, usize);
 }
 
-/// A problem that counts its evaluations and refuses any beyond a limit.
+/// The problem as a solver sees it during a run: it counts evaluations,
+/// refuses any beyond a limit, and keeps the best point evaluated so far.
 ///
 /// A refused evaluation costs infinitely much (it never becomes a best) and
 /// marks the problem exhausted, so the driver stops after that iteration:
 /// a run never evaluates more than `max_evaluations` vectors.
 ///
-/// When the cost is constant on unit cells (cell mode) it remembers the cost
-/// of every cell tuple it has seen: a vector in an already evaluated tuple
-/// of cells is answered from memory and is not counted as an evaluation.
+/// When the cost is constant on unit cells (cell mode), a vector in a tuple
+/// of cells already evaluated is answered from a [`CellMemo`] and is not
+/// counted as an evaluation. Single-waypoint moves go through [`Moves`].
 pub struct Counted<'a> {
     inner: &'a mut dyn Problem,
     evaluations: usize,
     limit: usize,
     exhausted: bool,
-    memo: Option<Memo>,
-}
-
-/// Costs by cell tuple, the tuple packed into one integer in mixed radix.
-struct Memo {
-    seen: FxHashMap<u128, Cost>,
-    /// Per coordinate: the first cell, the last cell and the number of cells.
-    axes: Vec<(f64, f64, u128)>,
-    key: u128,
-    /// Every key fits in 64 bits.
-    narrow: bool,
-    /// Every axis starts at 0 (its first cell is [0, 1)).
-    zero_based: bool,
-}
-
-impl Memo {
-    /// A memo for a cell-constant problem whose tuples fit in 128 bits.
-    fn new(lower: &[f64], upper: &[f64]) -> Option<Memo> {
-        let mut axes = Vec::with_capacity(lower.len());
-        let mut product: u128 = 1;
-        for (l, h) in lower.iter().zip(upper) {
-            let (first, last) = (floor(*l), floor((h - 1.0).max(*l)));
-            let cells = last - first + 1.0;
-            if !(1.0..=1e9).contains(&cells) {
-                return None;
-            }
-            product = product.checked_mul(cells as u128)?;
-            axes.push((first, last, cells as u128));
-        }
-        let mut seen = FxHashMap::default();
-        seen.reserve(4096);
-        Some(Memo {
-            seen,
-            key: 0,
-            narrow: product <= u64::MAX as u128,
-            zero_based: axes.iter().all(|a| a.0 == 0.0),
-            axes,
-        })
-    }
+    memo: Option<CellMemo>,
+    best: Incumbent,
+    /// The current point of the waypoint moves, and the last probe.
+    moves_at: Vec<f64>,
+    probed: (usize, f64, f64),
 }
 
 impl<'a> Counted<'a> {
-    pub fn new(inner: &'a mut dyn Problem, limit: usize) -> Self {
+    /// `inner` with at most `limit` evaluations; the best is the first
+    /// evaluated point that no later one ranks strictly before.
+    pub fn new(inner: &'a mut dyn Problem, limit: usize, ranking: Ranking) -> Self {
         let memo = if inner.cell_constant() {
-            Memo::new(inner.lower(), inner.upper())
+            CellMemo::new(inner.lower(), inner.upper())
         } else {
             None
         };
+        let dim = inner.dim();
         Counted {
             inner,
             evaluations: 0,
             limit,
             exhausted: false,
             memo,
+            best: Incumbent::new(dim, ranking),
+            moves_at: Vec::new(),
+            probed: (0, 0.0, 0.0),
         }
     }
 
@@ -111,6 +85,43 @@ impl<'a> Counted<'a> {
     pub fn remaining(&self) -> usize {
         self.limit.saturating_sub(self.evaluations)
     }
+
+    /// The best point evaluated so far and its cost ([`REFUSED`] before the
+    /// first evaluation).
+    pub fn best(&self) -> (&[f64], Cost) {
+        (&self.best.z, self.best.cost)
+    }
+
+    /// The ranking the best is kept under.
+    pub fn ranking(&self) -> Ranking {
+        self.best.ranking
+    }
+
+    /// Counts one evaluation; false (and exhausted) at the limit.
+    fn admit(&mut self) -> bool {
+        if self.evaluations >= self.limit {
+            self.exhausted = true;
+            false
+        } else {
+            self.evaluations += 1;
+            true
+        }
+    }
+
+    /// Single-waypoint moves from `z`, if the inner problem offers them;
+    /// `z`'s cost is not counted (the caller already knows it).
+    pub(crate) fn moves(&mut self, z: &[f64]) -> Option<Moves<'_, 'a>> {
+        self.inner.waypoint_moves()?.load(z);
+        self.moves_at.clear();
+        self.moves_at.extend_from_slice(z);
+        Some(Moves { counted: self })
+    }
+
+    /// Whether the inner problem offers single-waypoint moves (where the
+    /// local descents run).
+    pub fn has_moves(&mut self) -> bool {
+        self.inner.waypoint_moves().is_some()
+    }
 }
 
 /// The cost given to an evaluation beyond the budget.
@@ -119,47 +130,66 @@ pub const REFUSED: Cost = Cost {
     violation: f64::INFINITY,
 };
 
-/// Single-waypoint moves ([`super::WaypointMoves`]) through the counter:
-/// every probe is one evaluation (probes skip the tuple memory) and none is
-/// made beyond the limit.
-impl Counted<'_> {
-    /// Makes `z` the current point of the inner problem's moves; None if it
-    /// has none. Not counted: the caller already knows the cost of `z`.
-    pub fn load_moves(&mut self, z: &[f64]) -> Option<Cost> {
-        self.inner.waypoint_moves().map(|m| m.load(z))
-    }
+/// Single-waypoint moves ([`super::WaypointMoves`]) from a current point,
+/// through the counter: every probe is one evaluation (probes skip the
+/// tuple memory), none is made beyond the limit, and a probe better than
+/// the best becomes the best.
+pub(crate) struct Moves<'c, 'a> {
+    counted: &'c mut Counted<'a>,
+}
 
+impl Moves<'_, '_> {
     /// The cost of the current point with `waypoint` at (x, y); with
     /// `free_only`, None (not counted) when (x, y) is inside an obstacle.
-    pub fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost> {
-        if self.evaluations >= self.limit {
-            self.exhausted = true;
+    pub(crate) fn probe(
+        &mut self,
+        waypoint: usize,
+        x: f64,
+        y: f64,
+        free_only: bool,
+    ) -> Option<Cost> {
+        let c = &mut *self.counted;
+        if c.evaluations >= c.limit {
+            c.exhausted = true;
             return Some(REFUSED);
         }
-        let c = self
-            .inner
-            .waypoint_moves()?
-            .probe(waypoint, x, y, free_only)?;
-        self.evaluations += 1;
-        Some(c)
-    }
-
-    /// Whether the inner problem offers single-waypoint moves (where the
-    /// local descents run).
-    pub fn has_moves(&mut self) -> bool {
-        self.inner.waypoint_moves().is_some()
-    }
-
-    /// The packed cells of the current point of the moves.
-    pub fn moves_key(&mut self) -> Option<u64> {
-        self.inner.waypoint_moves()?.key()
+        let cost = c.inner.waypoint_moves()?.probe(waypoint, x, y, free_only)?;
+        c.evaluations += 1;
+        c.probed = (waypoint, x, y);
+        if cost.better(&c.best.cost, c.best.ranking) {
+            c.best.z.copy_from_slice(&c.moves_at);
+            place(&mut c.best.z, waypoint, x, y);
+            c.best.cost = cost;
+        }
+        Some(cost)
     }
 
     /// Makes the last probe the current point.
-    pub fn commit(&mut self) {
-        if let Some(m) = self.inner.waypoint_moves() {
+    pub(crate) fn commit(&mut self) {
+        let c = &mut *self.counted;
+        if let Some(m) = c.inner.waypoint_moves() {
             m.commit();
+            let (w, x, y) = c.probed;
+            place(&mut c.moves_at, w, x, y);
         }
+    }
+
+    /// The packed cells of the current point.
+    pub(crate) fn key(&mut self) -> Option<u64> {
+        self.counted.inner.waypoint_moves()?.key()
+    }
+
+    /// True once a probe was refused or the limit is reached.
+    pub(crate) fn exhausted(&self) -> bool {
+        self.counted.exhausted()
+    }
+}
+
+/// Puts waypoint `w` of `z` at (x, y) (a lone last coordinate takes x).
+fn place(z: &mut [f64], w: usize, x: f64, y: f64) {
+    z[2 * w] = x;
+    if let Some(v) = z.get_mut(2 * w + 1) {
+        *v = y;
     }
 }
 
@@ -171,48 +201,20 @@ impl Problem for Counted<'_> {
         self.inner.upper()
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
-        if let Some(memo) = &mut self.memo {
-            let cell = |x: &f64, first: f64, last: f64| {
-                let v = if x.is_nan() { first } else { floor(*x) };
-                (v.clamp(first, last) - first) as u64
-            };
-            let key = if memo.narrow && memo.zero_based {
-                // Every axis starts at cell 0: `as u64` truncates (floor for
-                // x >= 0) and saturates negatives and NaN to 0, as above.
-                let mut key: u64 = 0;
-                for (x, &(_, _, cells)) in z.iter().zip(&memo.axes) {
-                    let cells = cells as u64;
-                    key = key * cells + (*x as u64).min(cells - 1);
-                }
-                key as u128
-            } else if memo.narrow {
-                // The same number in 64-bit arithmetic (cheaper).
-                let mut key: u64 = 0;
-                for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
-                    key = key * cells as u64 + cell(x, first, last);
-                }
-                key as u128
-            } else {
-                let mut key: u128 = 0;
-                for (x, &(first, last, cells)) in z.iter().zip(&memo.axes) {
-                    key = key * cells + cell(x, first, last) as u128;
-                }
-                key
-            };
-            memo.key = key;
-            if let Some(c) = memo.seen.get(&key) {
-                return *c;
-            }
+        let key = self.memo.as_ref().map(|m| m.key(z));
+        if let (Some(memo), Some(key)) = (&self.memo, key)
+            && let Some(c) = memo.get(key)
+        {
+            return c;
         }
-        if self.evaluations >= self.limit {
-            self.exhausted = true;
+        if !self.admit() {
             return REFUSED;
         }
-        self.evaluations += 1;
         let c = self.inner.cost(z);
-        if let Some(memo) = &mut self.memo {
-            memo.seen.insert(memo.key, c);
+        if let (Some(memo), Some(key)) = (&mut self.memo, key) {
+            memo.insert(key, c);
         }
+        self.best.offer(z, c);
         c
     }
     fn cell_constant(&self) -> bool {
@@ -228,6 +230,26 @@ pub struct Limits {
     pub time_limit: Option<Duration>,
 }
 
+impl Limits {
+    /// `budget`, with `defaults` (iterations, evaluations) where it is open.
+    pub fn new(budget: &Budget, (iterations, evaluations): (usize, usize)) -> Limits {
+        Limits {
+            max_iterations: budget.max_iterations.unwrap_or(iterations),
+            max_evaluations: budget.max_evaluations.unwrap_or(evaluations),
+            time_limit: budget.time_limit,
+        }
+    }
+}
+
+/// What a run is held to: its budget, its ranking and a cancel flag
+/// (checked before every iteration).
+#[derive(Clone, Copy, Debug)]
+pub struct Controls<'c> {
+    pub budget: Budget,
+    pub ranking: Ranking,
+    pub cancel: Option<&'c AtomicBool>,
+}
+
 /// What the driver returns.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
@@ -240,84 +262,172 @@ pub struct Outcome {
     pub trace: Vec<TracePoint>,
 }
 
-/// Run `solver` on `problem` until it stops, a limit is reached or `cancel`
-/// is set (checked before every iteration). The observer sees iteration 0
-/// (the initial candidates) and every iteration after it.
+/// Run `solver` on `problem` until it stops, a limit is reached or the
+/// cancel flag is set. The observer sees iteration 0 (the initial
+/// candidates) and every iteration after it.
 pub fn drive(
     solver: &mut dyn Solver,
     problem: &mut dyn Problem,
-    budget: &super::Budget,
-    cancel: Option<&AtomicBool>,
+    controls: &Controls<'_>,
     observer: &mut dyn Observer,
     rng: &mut ChaCha8Rng,
 ) -> Outcome {
-    let clock = Instant::now();
-    let (def_iter, def_eval) = solver.default_limits(problem.dim());
-    let limits = Limits {
-        max_iterations: budget.max_iterations.unwrap_or(def_iter),
-        max_evaluations: budget.max_evaluations.unwrap_or(def_eval),
-        time_limit: budget.time_limit,
-    };
-    let mut counted = Counted::new(problem, limits.max_evaluations);
-    let mut trace = Vec::new();
-    let mut iteration = 0;
-    solver.start(&mut counted, rng);
-    report(solver, &counted, iteration, observer, &mut trace);
-    let stop = loop {
-        if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            break Stop::Cancelled;
+    let limits = Limits::new(&controls.budget, solver.default_limits(problem.dim()));
+    let mut driver = Driver::new(problem, limits, controls, observer);
+    driver.start(solver, rng);
+    let stop = driver.run(solver, rng);
+    driver.finish(stop)
+}
+
+/// How [`Driver::iterate`] ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Ended {
+    /// A limit of the whole run, or the cancel flag.
+    Limit(Stop),
+    /// The solver's own reason.
+    Solver(Stop),
+    /// The phase's own iteration or evaluation limit.
+    Phase,
+}
+
+/// One run of one or more solvers in a row over one counted problem (the
+/// same evaluation count, memory of cells and best): the loop of [`drive`],
+/// open so that a run can have phases (a global search, then a local one).
+pub struct Driver<'p, 'o> {
+    counted: Counted<'p>,
+    limits: Limits,
+    cancel: Option<&'o AtomicBool>,
+    observer: &'o mut dyn Observer,
+    clock: Instant,
+    trace: Vec<TracePoint>,
+    iteration: usize,
+}
+
+impl<'p, 'o> Driver<'p, 'o> {
+    pub fn new(
+        problem: &'p mut dyn Problem,
+        limits: Limits,
+        controls: &Controls<'o>,
+        observer: &'o mut dyn Observer,
+    ) -> Self {
+        Driver {
+            counted: Counted::new(problem, limits.max_evaluations, controls.ranking),
+            limits,
+            cancel: controls.cancel,
+            observer,
+            clock: Instant::now(),
+            trace: Vec::new(),
+            iteration: 0,
         }
-        if counted.exhausted() {
-            break Stop::MaxEvaluations;
+    }
+
+    /// The best point so far and its cost.
+    pub fn best(&self) -> (&[f64], Cost) {
+        self.counted.best()
+    }
+
+    /// `solver`'s start (its initial points, not an iteration), reported.
+    pub fn start(&mut self, solver: &mut dyn Solver, rng: &mut ChaCha8Rng) {
+        solver.start(&mut self.counted, rng);
+        self.report(solver);
+    }
+
+    /// Iterations of `solver` until it stops or a limit of the run is
+    /// reached; the reason.
+    pub fn run(&mut self, solver: &mut dyn Solver, rng: &mut ChaCha8Rng) -> Stop {
+        match self.iterate(solver, None, rng) {
+            Ended::Limit(stop) | Ended::Solver(stop) => stop,
+            // Only a phase ends by its own limits.
+            Ended::Phase => Stop::MaxIterations,
         }
-        if iteration >= limits.max_iterations {
-            break Stop::MaxIterations;
+    }
+
+    /// Iterations of `solver` as one phase of the run: until the solver
+    /// stops, this phase has taken `iterations` iterations, or the run
+    /// `evaluations` evaluations (None: the phase is over), or a limit of
+    /// the whole run ends it (Some, the reason).
+    pub fn run_phase(
+        &mut self,
+        solver: &mut dyn Solver,
+        (iterations, evaluations): (usize, usize),
+        rng: &mut ChaCha8Rng,
+    ) -> Option<Stop> {
+        match self.iterate(solver, Some((iterations, evaluations)), rng) {
+            Ended::Limit(stop) => Some(stop),
+            Ended::Solver(_) | Ended::Phase => None,
         }
-        if limits.time_limit.is_some_and(|t| clock.elapsed() >= t) {
-            break Stop::TimeLimit;
+    }
+
+    fn iterate(
+        &mut self,
+        solver: &mut dyn Solver,
+        phase: Option<(usize, usize)>,
+        rng: &mut ChaCha8Rng,
+    ) -> Ended {
+        let first = self.iteration;
+        loop {
+            if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Ended::Limit(Stop::Cancelled);
+            }
+            if self.counted.exhausted() {
+                return Ended::Limit(Stop::MaxEvaluations);
+            }
+            if self.iteration >= self.limits.max_iterations {
+                return Ended::Limit(Stop::MaxIterations);
+            }
+            if self
+                .limits
+                .time_limit
+                .is_some_and(|t| self.clock.elapsed() >= t)
+            {
+                return Ended::Limit(Stop::TimeLimit);
+            }
+            let own = solver.step(&mut self.counted, rng);
+            self.iteration += 1;
+            self.report(solver);
+            if let Some(stop) = own {
+                return Ended::Solver(stop);
+            }
+            if let Some((iterations, evaluations)) = phase
+                && (self.iteration - first >= iterations
+                    || self.counted.evaluations() >= evaluations)
+            {
+                return Ended::Phase;
+            }
         }
-        let own = solver.step(&mut counted, rng);
-        iteration += 1;
-        report(solver, &counted, iteration, observer, &mut trace);
-        if let Some(stop) = own {
-            break stop;
+    }
+
+    /// The run's outcome, stopped for `stop`.
+    pub fn finish(self, stop: Stop) -> Outcome {
+        let (best, cost) = self.counted.best();
+        Outcome {
+            best: best.to_vec(),
+            cost,
+            iterations: self.iteration,
+            evaluations: self.counted.evaluations(),
+            elapsed: self.clock.elapsed(),
+            stop,
+            trace: self.trace,
         }
-    };
-    let (best, cost) = solver.best();
-    Outcome {
-        best: best.to_vec(),
-        cost,
-        iterations: iteration,
-        evaluations: counted.evaluations(),
-        elapsed: clock.elapsed(),
-        stop,
-        trace,
+    }
+
+    fn report(&mut self, solver: &dyn Solver) {
+        let (best, best_cost) = self.counted.best();
+        self.trace.push(TracePoint {
+            iteration: self.iteration,
+            evaluations: self.counted.evaluations(),
+            best: best_cost.objective,
+        });
+        self.observer.observe(&Iteration {
+            iteration: self.iteration,
+            evaluations: self.counted.evaluations(),
+            best,
+            best_cost,
+            candidates: solver.candidates(),
+        });
     }
 }
 
-fn report(
-    solver: &dyn Solver,
-    counted: &Counted<'_>,
-    iteration: usize,
-    observer: &mut dyn Observer,
-    trace: &mut Vec<TracePoint>,
-) {
-    let (best, best_cost) = solver.best();
-    trace.push(TracePoint {
-        iteration,
-        evaluations: counted.evaluations(),
-        best: best_cost.objective,
-    });
-    observer.observe(&Iteration {
-        iteration,
-        evaluations: counted.evaluations(),
-        best,
-        best_cost,
-        candidates: solver.candidates(),
-    });
-}
-
-/// The best of what a solver has evaluated, under a ranking.
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -332,30 +442,28 @@ mod tests {
     }
 }
 
+/// The best of what has been evaluated, under a ranking.
 #[derive(Clone, Debug)]
-pub struct Incumbent {
-    pub z: Vec<f64>,
-    pub cost: Cost,
+struct Incumbent {
+    z: Vec<f64>,
+    cost: Cost,
     ranking: Ranking,
 }
 
 impl Incumbent {
-    pub fn new(dim: usize, ranking: Ranking) -> Self {
+    fn new(dim: usize, ranking: Ranking) -> Self {
         Incumbent {
             z: vec![0.0; dim],
-            cost: super::driver::REFUSED,
+            cost: REFUSED,
             ranking,
         }
     }
 
-    /// Keep `z` if it ranks strictly before the incumbent; true if kept.
-    pub fn offer(&mut self, z: &[f64], cost: Cost) -> bool {
+    /// Keep `z` if it ranks strictly before the incumbent.
+    fn offer(&mut self, z: &[f64], cost: Cost) {
         if cost.better(&self.cost, self.ranking) {
             self.z.copy_from_slice(z);
             self.cost = cost;
-            true
-        } else {
-            false
         }
     }
 }

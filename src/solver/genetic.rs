@@ -6,7 +6,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Incumbent, Solver, clamp_into, floor};
+use super::driver::{Counted, Solver, clamp_into, floor};
 use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding};
 use super::{Candidates, Problem, Stop};
@@ -199,7 +199,6 @@ pub struct Genetic {
     parents: Vec<usize>,
     /// Children chosen for the memetic step.
     picked: Vec<usize>,
-    best: Incumbent,
     stall: usize,
     restarts_done: usize,
     descent: Descent,
@@ -228,7 +227,6 @@ impl Genetic {
             order: (0..p).collect(),
             parents: Vec::with_capacity(2 * p),
             picked: Vec::with_capacity(p),
-            best: Incumbent::new(dim, ranking),
             stall: 0,
             restarts_done: 0,
             descent: Descent::default(),
@@ -256,7 +254,7 @@ impl Genetic {
                 self.coding
                     .random(rng, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
             } else {
-                let best = self.best.z.clone();
+                let best = problem.best().0.to_vec();
                 self.coding
                     .encode(&best, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
                 for _ in 0..self.settings.restart_perturb.min(dim) {
@@ -271,7 +269,6 @@ impl Genetic {
                 }
             }
             self.costs[i] = problem.cost(&self.decoded[i]);
-            self.best.offer(&self.decoded[i], self.costs[i]);
         }
     }
 }
@@ -294,7 +291,7 @@ impl Genetic {
             return false;
         }
         let ranking = self.ranking;
-        let before = self.best.cost;
+        let before = problem.best().1;
         let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
         // The first `count` of a partial Fisher-Yates shuffle of the children.
         self.picked.clear();
@@ -310,9 +307,7 @@ impl Genetic {
                 (&mut self.decoded[i], &mut self.costs[i]),
                 self.settings.local_radius,
                 false,
-                ranking,
                 rng,
-                &mut self.best,
             );
             if moved && self.settings.encoding != Encoding::Real {
                 // Back into the chromosome: the nearest lattice point to the
@@ -328,16 +323,14 @@ impl Genetic {
                     .all(|(a, b)| floor(*a) == floor(*b));
                 if !same_cells {
                     self.costs[i] = problem.cost(&self.decoded[i]);
-                    self.best.offer(&self.decoded[i], self.costs[i]);
                 }
             }
         }
-        if self.settings.polish && self.best.cost.better(&before, ranking) {
-            let radius = self.settings.local_radius;
+        if self.settings.polish && problem.best().1.better(&before, ranking) {
             self.descent
-                .polish(problem, &mut self.best, radius, ranking, rng);
+                .polish(problem, self.settings.local_radius, rng);
         }
-        self.best.cost.better(&before, ranking)
+        problem.best().1.better(&before, ranking)
     }
 }
 
@@ -348,8 +341,7 @@ impl Solver for Genetic {
             let mut w = w;
             clamp_into(&mut w, &lo, &hi);
             // The warm start as given, so a GA never returns worse than it.
-            let c = problem.cost(&w);
-            self.best.offer(&w, c);
+            problem.cost(&w);
             self.coding
                 .encode(&w, &lo, &hi, &mut self.genes[0], &mut self.decoded[0]);
             for i in 1..self.genes.len() {
@@ -364,13 +356,12 @@ impl Solver for Genetic {
         }
         for i in 0..self.decoded.len() {
             self.costs[i] = problem.cost(&self.decoded[i]);
-            self.best.offer(&self.decoded[i], self.costs[i]);
         }
     }
 
     fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
         let s = &self.settings;
-        let (p, dim) = (s.population, self.best.z.len());
+        let (p, dim) = (s.population, problem.dim());
         let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
         let costs = &self.costs;
         let ranking = self.ranking;
@@ -455,12 +446,12 @@ impl Solver for Genetic {
         std::mem::swap(&mut self.genes, &mut self.next_genes);
         std::mem::swap(&mut self.decoded, &mut self.next_decoded);
         std::mem::swap(&mut self.costs, &mut self.next_costs);
-        let mut improved = false;
+        let before = problem.best().1;
         for i in elites..p {
             self.costs[i] = problem.cost(&self.decoded[i]);
-            improved |= self.best.offer(&self.decoded[i], self.costs[i]);
         }
-        improved |= self.improve_children(problem, rng, elites);
+        self.improve_children(problem, rng, elites);
+        let improved = problem.best().1.better(&before, ranking);
         self.stall = if improved { 0 } else { self.stall + 1 };
         if self.stall < self.settings.stall {
             return None;
@@ -472,10 +463,6 @@ impl Solver for Genetic {
             return None;
         }
         Some(Stop::Stall)
-    }
-
-    fn best(&self) -> (&[f64], Cost) {
-        (&self.best.z, self.best.cost)
     }
 
     fn candidates(&self) -> Candidates<'_> {

@@ -23,7 +23,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::Problem;
-use super::driver::{Counted, Incumbent, floor, snap_to_cells};
+use super::driver::{Counted, Moves, floor, snap_to_cells};
 use super::{Cost, Ranking};
 
 /// Evaluations per variable that a solver's default evaluation limit allows
@@ -160,18 +160,15 @@ impl Descent {
     /// waypoint at any cell centre, and back to the near moves if that
     /// improved (a variable neighbourhood descent). Each pass tries its
     /// moves in a new random order (drawn as it goes) and ends at the first
-    /// improvement. Every improvement is offered to `best`. Returns whether
-    /// `z` moved.
-    #[allow(clippy::too_many_arguments)]
+    /// improvement (the counted problem keeps the best of its probes).
+    /// Returns whether `z` moved.
     pub(crate) fn run(
         &mut self,
         problem: &mut Counted<'_>,
         (z, fz): (&mut [f64], &mut Cost),
         radius: usize,
         anywhere: bool,
-        ranking: Ranking,
         rng: &mut ChaCha8Rng,
-        best: &mut Incumbent,
     ) -> bool {
         let dim = z.len();
         // Unit steps are cells only where the cost is constant on cells, and
@@ -181,7 +178,6 @@ impl Descent {
         if dim == 0 || radius == 0 || !dim.is_multiple_of(2) || !problem.cell_constant() {
             return false;
         }
-        best.offer(z, *fz);
         // The descent works on the cell centres of `z` (the same cost), so
         // that a move of k cells is k cells from any point of a cell, also
         // from a coordinate on the upper bound.
@@ -189,15 +185,16 @@ impl Descent {
         here.clear();
         here.extend_from_slice(z);
         snap_to_cells(&mut here, problem.lower(), problem.upper());
-        if problem.load_moves(&here).is_none() {
+        self.prepare(dim, radius, anywhere, problem.lower(), problem.upper());
+        let ranking = problem.ranking();
+        let Some(mut moves) = problem.moves(&here) else {
             self.here = here;
             return false;
-        }
-        self.prepare(dim, radius, anywhere, problem.lower(), problem.upper());
+        };
         // Anywhere moves try every cell: only where the map is small enough
         // for the pass to stay cheap (else `prepare` made none).
         let anywhere = anywhere && !self.jumps.is_empty();
-        let moved = self.descend(problem, (&mut here, fz), anywhere, ranking, rng, best);
+        let moved = self.descend(&mut moves, (&mut here, fz), anywhere, ranking, rng);
         if moved {
             z.copy_from_slice(&here);
         }
@@ -205,33 +202,31 @@ impl Descent {
         moved
     }
 
-    /// Polish the incumbent: a descent from `best` with near moves within
-    /// `radius` and anywhere moves; whatever it finds replaces `best`.
+    /// Polish the best point so far: a descent from it with near moves
+    /// within `radius` and anywhere moves (what it finds becomes the best).
     pub(crate) fn polish(
         &mut self,
         problem: &mut Counted<'_>,
-        best: &mut Incumbent,
         radius: usize,
-        ranking: Ranking,
         rng: &mut ChaCha8Rng,
     ) {
-        let (mut z, mut c) = (best.z.clone(), best.cost);
-        self.run(problem, (&mut z, &mut c), radius, true, ranking, rng, best);
+        let (z, c) = problem.best();
+        let (mut z, mut c) = (z.to_vec(), c);
+        self.run(problem, (&mut z, &mut c), radius, true, rng);
     }
 
     /// The passes of [`Descent::run`] from the loaded point `z`.
     fn descend(
         &mut self,
-        problem: &mut Counted<'_>,
+        problem: &mut Moves<'_, '_>,
         (z, fz): (&mut [f64], &mut Cost),
         anywhere: bool,
         ranking: Ranking,
         rng: &mut ChaCha8Rng,
-        best: &mut Incumbent,
     ) -> bool {
         let mut moved = false;
         loop {
-            let here = problem.moves_key();
+            let here = problem.key();
             let known = |set: &FxHashSet<u64>| here.is_some_and(|k| set.contains(&k));
             if known(&self.minima[usize::from(anywhere)]) {
                 return moved;
@@ -251,7 +246,6 @@ impl Descent {
                 return moved;
             }
             moved = true;
-            best.offer(z, *fz);
         }
     }
 
@@ -265,7 +259,7 @@ impl Descent {
     fn pass(
         &mut self,
         kind: Pass,
-        problem: &mut Counted<'_>,
+        problem: &mut Moves<'_, '_>,
         (z, fz): (&mut [f64], &mut Cost),
         ranking: Ranking,
         rng: &mut ChaCha8Rng,
@@ -382,20 +376,15 @@ mod tests {
                 let mut z = random_point(&mut rng, &ev);
                 let start = check.cost(&z);
                 let mut fz = start;
-                let mut best = Incumbent::new(z.len(), Ranking::Guided);
-                let mut counted = Counted::new(&mut ev, usize::MAX);
-                descent.run(
-                    &mut counted,
-                    (&mut z, &mut fz),
-                    2,
-                    anywhere,
-                    Ranking::Guided,
-                    &mut rng,
-                    &mut best,
-                );
+                let mut counted = Counted::new(&mut ev, usize::MAX, Ranking::Guided);
+                descent.run(&mut counted, (&mut z, &mut fz), 2, anywhere, &mut rng);
                 assert_eq!(fz, check.cost(&z), "the cost kept is the point's");
                 assert!(!start.better(&fz, Ranking::Guided), "never worse");
-                assert!(!fz.better(&best.cost, Ranking::Guided), "best offered");
+                let (best, best_cost) = counted.best();
+                if fz.better(&start, Ranking::Guided) {
+                    assert_eq!(best_cost, fz, "the counter keeps the probes' best");
+                    assert_eq!(check.cost(best), fz, "the best is the point of its cost");
+                }
                 for v in neighbours(&z, 2, anywhere) {
                     let c = check.cost(&v);
                     assert!(
@@ -418,18 +407,9 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let mut z = ev.upper().to_vec();
         let mut fz = check.cost(&z);
-        let mut best = Incumbent::new(z.len(), Ranking::Guided);
-        let mut counted = Counted::new(&mut ev, usize::MAX);
+        let mut counted = Counted::new(&mut ev, usize::MAX, Ranking::Guided);
         let mut descent = Descent::default();
-        let moved = descent.run(
-            &mut counted,
-            (&mut z, &mut fz),
-            2,
-            false,
-            Ranking::Guided,
-            &mut rng,
-            &mut best,
-        );
+        let moved = descent.run(&mut counted, (&mut z, &mut fz), 2, false, &mut rng);
         assert!(moved);
         assert_eq!(fz, check.cost(&z));
         for v in neighbours(&z, 2, false) {
@@ -445,18 +425,9 @@ mod tests {
         for limit in [0, 1, 9, 40] {
             let mut z = random_point(&mut rng, &ev);
             let mut fz = ev.cost(&z);
-            let mut best = Incumbent::new(z.len(), Ranking::Guided);
-            let mut counted = Counted::new(&mut ev, limit);
+            let mut counted = Counted::new(&mut ev, limit, Ranking::Guided);
             let mut descent = Descent::default();
-            descent.run(
-                &mut counted,
-                (&mut z, &mut fz),
-                3,
-                true,
-                Ranking::Guided,
-                &mut rng,
-                &mut best,
-            );
+            descent.run(&mut counted, (&mut z, &mut fz), 3, true, &mut rng);
             assert!(counted.evaluations() <= limit, "{limit}");
         }
     }

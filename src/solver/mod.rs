@@ -16,12 +16,13 @@ pub mod driver;
 pub mod genetic;
 pub mod hybrid;
 mod local;
+mod memo;
 mod operators;
 pub mod pattern_search;
 pub mod swarm;
 
 pub use cost::{Cost, Ranking};
-pub use driver::{Outcome, Solver, drive};
+pub use driver::{Controls, Outcome, Solver, drive};
 
 pub use genetic::{Encoding, GaSettings, Genetic, Selection};
 pub use pattern_search::{PatternSearch, PollOrder, PsSettings};

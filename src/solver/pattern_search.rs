@@ -7,7 +7,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Incumbent, Solver, clamp_into, snap_to_cells};
+use super::driver::{Counted, Solver, clamp_into, snap_to_cells};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
 use crate::number::{check_count, check_range};
@@ -193,7 +193,6 @@ pub struct PatternSearch {
     slot_direction: Vec<usize>,
     order: Vec<usize>,
     last_success: Option<usize>,
-    best: Incumbent,
     restarts_done: usize,
     local_iterations: usize,
     local_start_evaluations: usize,
@@ -208,7 +207,6 @@ impl PatternSearch {
     /// A search starting at `initial` (step 1: the straight line or a warm
     /// start), then at random points for the restarts.
     pub fn new(settings: &PsSettings, ranking: Ranking, initial: Vec<f64>) -> Self {
-        let n = initial.len();
         PatternSearch {
             settings: settings.clone(),
             ranking,
@@ -223,7 +221,6 @@ impl PatternSearch {
             slot_direction: Vec::new(),
             order: Vec::new(),
             last_success: None,
-            best: Incumbent::new(n, ranking),
             restarts_done: 0,
             local_iterations: 0,
             local_start_evaluations: 0,
@@ -240,7 +237,6 @@ impl PatternSearch {
             snap_to_cells(&mut self.x, problem.lower(), problem.upper());
         }
         self.fx = problem.cost(&self.x);
-        self.best.offer(&self.x, self.fx);
         self.mesh = self.settings.initial_mesh;
         self.polled = 0;
         self.local_iterations = 0;
@@ -299,7 +295,6 @@ impl PatternSearch {
             self.slot_direction[slot] = k;
             self.polled += 1;
             let c = problem.cost(&self.poll[slot]);
-            self.best.offer(&self.poll[slot], c);
             let reference = chosen.map_or(self.fx, |(_, c)| c);
             if c.better(&reference, self.ranking) {
                 chosen = Some((slot, c));
@@ -402,7 +397,6 @@ impl Solver for PatternSearch {
             .collect();
         self.directions = poll_directions(n, self.settings.diagonals, self.settings.poll_radius);
         self.poll = vec![vec![0.0; n]; self.directions.len()];
-        self.best = Incumbent::new(n, self.ranking);
         self.begin_local(problem);
     }
 
@@ -428,12 +422,13 @@ impl Solver for PatternSearch {
             match from {
                 RestartFrom::Relink => {
                     let e = &self.ends[rng.random_range(0..self.ends.len())];
+                    let best = problem.best().0;
                     for (i, x) in self.x.iter_mut().enumerate() {
-                        *x = e[i] + rng.random::<f64>() * (self.best.z[i] - e[i]);
+                        *x = e[i] + rng.random::<f64>() * (best[i] - e[i]);
                     }
                 }
                 RestartFrom::Best => {
-                    self.x.copy_from_slice(&self.best.z);
+                    self.x.copy_from_slice(problem.best().0);
                     for _ in 0..self.settings.perturb.min(n) {
                         let i = rng.random_range(0..n);
                         let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
@@ -467,15 +462,9 @@ impl Solver for PatternSearch {
             // The search step of GPS on the cell mesh: each waypoint within
             // `polish_radius` cells, then anywhere.
             let mut c = self.fx;
-            self.descent.run(
-                problem,
-                (&mut self.x, &mut c),
-                self.settings.polish_radius,
-                true,
-                self.ranking,
-                rng,
-                &mut self.best,
-            );
+            let radius = self.settings.polish_radius;
+            self.descent
+                .run(problem, (&mut self.x, &mut c), radius, true, rng);
             self.fx = c;
         }
         if self.settings.restart_from == RestartFrom::Relink {
@@ -492,10 +481,6 @@ impl Solver for PatternSearch {
         } else {
             Some(stop)
         }
-    }
-
-    fn best(&self) -> (&[f64], Cost) {
-        (&self.best.z, self.best.cost)
     }
 
     fn candidates(&self) -> Candidates<'_> {

@@ -4,7 +4,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Incumbent, Solver, clamp_into};
+use super::driver::{Counted, Solver, clamp_into};
 use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
@@ -136,7 +136,6 @@ pub struct Swarm {
     v: Vec<Vec<f64>>,
     pbest: Vec<Vec<f64>>,
     pcost: Vec<Cost>,
-    best: Incumbent,
     stall: usize,
     restarts_done: usize,
     /// This iteration's cost of each particle, and the descent's buffers.
@@ -162,7 +161,6 @@ impl Swarm {
             v: vec![vec![0.0; dim]; n],
             pbest: vec![vec![0.0; dim]; n],
             pcost: vec![super::driver::REFUSED; n],
-            best: Incumbent::new(dim, ranking),
             stall: 0,
             restarts_done: 0,
             xcost: vec![super::driver::REFUSED; n],
@@ -190,7 +188,7 @@ impl Swarm {
         let perturb = self.settings.restart_perturb.min(lo.len());
         if self.restarts_done > 0 && perturb > 0 {
             for i in (1..self.x.len()).step_by(2) {
-                self.x[i].copy_from_slice(&self.best.z);
+                self.x[i].copy_from_slice(problem.best().0);
                 self.v[i].fill(0.0);
                 for _ in 0..perturb {
                     let d = rng.random_range(0..lo.len());
@@ -202,7 +200,6 @@ impl Swarm {
             let c = problem.cost(&self.x[i]);
             self.pbest[i].copy_from_slice(&self.x[i]);
             self.pcost[i] = c;
-            self.best.offer(&self.x[i], c);
         }
     }
 }
@@ -219,7 +216,7 @@ impl Swarm {
             return false;
         }
         let ranking = self.ranking;
-        let before = self.best.cost;
+        let before = problem.best().1;
         let (costs, pcost) = (&self.xcost, &self.pcost);
         self.ranked.clear();
         self.ranked
@@ -234,21 +231,18 @@ impl Swarm {
                 (&mut self.x[i], &mut self.xcost[i]),
                 self.settings.local_radius,
                 false,
-                ranking,
                 rng,
-                &mut self.best,
             );
             if moved && self.xcost[i].better(&self.pcost[i], ranking) {
                 self.pcost[i] = self.xcost[i];
                 self.pbest[i].copy_from_slice(&self.x[i]);
             }
         }
-        if self.settings.polish && self.best.cost.better(&before, ranking) {
-            let radius = self.settings.local_radius;
+        if self.settings.polish && problem.best().1.better(&before, ranking) {
             self.descent
-                .polish(problem, &mut self.best, radius, ranking, rng);
+                .polish(problem, self.settings.local_radius, rng);
         }
-        self.best.cost.better(&before, ranking)
+        problem.best().1.better(&before, ranking)
     }
 }
 
@@ -261,7 +255,7 @@ impl Solver for Swarm {
     fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
         let s = &self.settings;
         let (lo, hi) = (problem.lower(), problem.upper());
-        let g = &self.best.z;
+        let g = problem.best().0;
         for i in 0..self.x.len() {
             let (x, v, p) = (&mut self.x[i], &mut self.v[i], &self.pbest[i]);
             for d in 0..x.len() {
@@ -281,7 +275,7 @@ impl Solver for Swarm {
                 }
             }
         }
-        let mut improved = false;
+        let before = problem.best().1;
         for i in 0..self.x.len() {
             let c = problem.cost(&self.x[i]);
             self.xcost[i] = c;
@@ -289,26 +283,22 @@ impl Solver for Swarm {
                 self.pcost[i] = c;
                 self.pbest[i].copy_from_slice(&self.x[i]);
             }
-            improved |= self.best.offer(&self.x[i], c);
         }
-        improved |= self.improve_particles(problem, rng);
+        self.improve_particles(problem, rng);
+        let improved = problem.best().1.better(&before, self.ranking);
         self.stall = if improved { 0 } else { self.stall + 1 };
         if self.stall < self.settings.stall {
             return None;
         }
         // An infeasible best is never a result worth stopping on while the
         // iteration budget lasts.
-        if self.restarts_done < self.settings.restarts || !self.best.cost.feasible() {
+        if self.restarts_done < self.settings.restarts || !problem.best().1.feasible() {
             self.restarts_done += 1;
             self.stall = 0;
             self.scatter(problem, rng, None);
             return None;
         }
         Some(Stop::Stall)
-    }
-
-    fn best(&self) -> (&[f64], Cost) {
-        (&self.best.z, self.best.cost)
     }
 
     fn candidates(&self) -> Candidates<'_> {
