@@ -512,3 +512,173 @@ fn a_kept_evaluator_of_another_map_is_replaced() {
     other.objective.gamma = 5.0;
     assert!(!evopath::objective::Evaluator::new(&initial).made_for(&other));
 }
+
+/// An evaluator that records the cost of every evaluation and probe.
+struct Recording {
+    ev: evopath::objective::Evaluator,
+    seen: Vec<(Vec<f64>, Cost)>,
+    here: Vec<f64>,
+    probed: Vec<f64>,
+}
+
+impl Recording {
+    fn new(map: &Map) -> Self {
+        Recording {
+            ev: evopath::objective::Evaluator::new(map),
+            seen: Vec::new(),
+            here: Vec::new(),
+            probed: Vec::new(),
+        }
+    }
+
+    /// The first recorded point that no later one ranks strictly before.
+    fn best(&self, ranking: Ranking) -> Option<&(Vec<f64>, Cost)> {
+        self.seen
+            .iter()
+            .reduce(|a, b| if b.1.better(&a.1, ranking) { b } else { a })
+    }
+}
+
+impl Problem for Recording {
+    fn lower(&self) -> &[f64] {
+        self.ev.lower()
+    }
+    fn upper(&self) -> &[f64] {
+        self.ev.upper()
+    }
+    fn cost(&mut self, z: &[f64]) -> Cost {
+        let c = self.ev.cost(z);
+        self.seen.push((z.to_vec(), c));
+        c
+    }
+    fn cell_constant(&self) -> bool {
+        self.ev.cell_constant()
+    }
+    fn waypoint_moves(&mut self) -> Option<&mut dyn evopath::solver::WaypointMoves> {
+        self.ev.waypoint_moves()?;
+        Some(self)
+    }
+}
+
+impl evopath::solver::WaypointMoves for Recording {
+    fn load(&mut self, z: &[f64]) -> Cost {
+        self.here = z.to_vec();
+        self.ev.load(z)
+    }
+    fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost> {
+        let c = self.ev.probe(waypoint, x, y, free_only)?;
+        self.probed = self.here.clone();
+        self.probed[2 * waypoint] = x;
+        self.probed[2 * waypoint + 1] = y;
+        self.seen.push((self.probed.clone(), c));
+        Some(c)
+    }
+    fn commit(&mut self) {
+        self.ev.commit();
+        self.here = self.probed.clone();
+    }
+    fn key(&self) -> Option<u64> {
+        self.ev.key()
+    }
+}
+
+/// Each of the three memetic solvers, with a map's settings.
+fn map_solver(map: &Map, algorithm: Algorithm, dim: usize) -> Box<dyn Solver> {
+    let ranking = map.planner.ranking;
+    match algorithm {
+        Algorithm::Ps => Box::new(PatternSearch::new(
+            &map.planner.ps,
+            ranking,
+            planning::straight_line(map),
+        )),
+        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, None)),
+        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, None)),
+    }
+}
+
+#[test]
+fn a_run_returns_the_best_of_every_evaluation_and_probe() {
+    // The driver, not the solver, keeps the best: whatever a solver looks
+    // at (polls, children, particles, the probes of its descents), the
+    // outcome is the first point that nothing evaluated later beats.
+    for name in ["initial", "ztype"] {
+        let map = Map::builtin(name).unwrap();
+        for algorithm in Algorithm::ALL {
+            for seed in 1..=3 {
+                let mut problem = Recording::new(&map);
+                let dim = problem.dim();
+                let mut solver = map_solver(&map, algorithm, dim);
+                let controls = Controls {
+                    budget: Budget {
+                        max_evaluations: Some(3000),
+                        ..Budget::default()
+                    },
+                    ranking: map.planner.ranking,
+                    cancel: None,
+                };
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let out = drive(
+                    solver.as_mut(),
+                    &mut problem,
+                    &controls,
+                    &mut NoObserver,
+                    &mut rng,
+                );
+                let (z, c) = problem.best(controls.ranking).cloned().unwrap();
+                assert!(
+                    problem.seen.len() >= out.evaluations,
+                    "{name} {algorithm} {seed}: every counted evaluation reached the problem"
+                );
+                assert_eq!(out.cost, c, "{name} {algorithm} {seed}");
+                assert_eq!(
+                    problem.ev.cost(&out.best),
+                    out.cost,
+                    "{name} {algorithm} {seed}"
+                );
+                assert_eq!(problem.ev.cost(&z), out.cost, "{name} {algorithm} {seed}");
+                let trace_end = out.trace.last().unwrap().best;
+                assert_eq!(trace_end, out.cost.objective, "{name} {algorithm} {seed}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_hybrid_continues_the_global_run_and_is_never_worse() {
+    // The hybrid's first phase is the global solver's own run (same limits,
+    // same draws), so the pattern search after it can only improve on it;
+    // the two phases share one evaluation count.
+    let base = Map::builtin("ztype").unwrap();
+    for algorithm in [Algorithm::Ga, Algorithm::Pso] {
+        for seed in 1..=4 {
+            let mut plain = base.clone();
+            plain.planner.ga = GaSettings::plain();
+            plain.planner.pso = PsoSettings::plain();
+            let mut hybrid = plain.clone();
+            hybrid.planner.ga.hybrid = true;
+            hybrid.planner.pso.hybrid = true;
+            let options = PlanOptions {
+                seed,
+                ..PlanOptions::default()
+            };
+            let alone = planning::plan(&plain, algorithm, &options, &mut NoObserver);
+            let both = planning::plan(&hybrid, algorithm, &options, &mut NoObserver);
+            let (a, b) = (&alone.breakdown, &both.breakdown);
+            assert!(
+                b.feasible >= a.feasible && (b.feasible > a.feasible || b.objective <= a.objective),
+                "{algorithm} {seed}: {} then {}",
+                a.objective,
+                b.objective
+            );
+            assert!(both.evaluations > alone.evaluations, "{algorithm} {seed}");
+            assert!(both.iterations > alone.iterations, "{algorithm} {seed}");
+            assert!(
+                both.trace
+                    .windows(2)
+                    .all(|w| w[0].evaluations <= w[1].evaluations
+                        && w[0].iteration <= w[1].iteration),
+                "{algorithm} {seed}: one count across the phases"
+            );
+        }
+    }
+}
