@@ -665,7 +665,8 @@ fn a_hybrid_continues_the_global_run_and_is_never_worse() {
             let both = planning::plan(&hybrid, algorithm, &options, &mut NoObserver);
             let (a, b) = (&alone.breakdown, &both.breakdown);
             assert!(
-                b.feasible >= a.feasible && (b.feasible > a.feasible || b.objective <= a.objective),
+                (b.feasible && !a.feasible)
+                    || (b.feasible == a.feasible && b.objective <= a.objective),
                 "{algorithm} {seed}: {} then {}",
                 a.objective,
                 b.objective
