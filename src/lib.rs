@@ -6,7 +6,8 @@
 //! The engine has no terminal dependency. It is a stack: each module uses
 //! only the ones above it in this list (a test, `tests/layers.rs`, keeps it so).
 //!
-//! 1. `geometry`: points, squares, inside / crosses / clearance.
+//! 1. `geometry`: points, squares, inside / crosses / clearance; `text`:
+//!    file text made safe to print.
 //! 2. `solver`: box-bounded minimisation with PS, GA and PSO, the driver
 //!    that runs them, costs and rankings; it knows nothing of maps.
 //! 3. `map`: the grid, the paper's cell numbers, TOML files, Moving AI import.
@@ -29,5 +30,6 @@ pub mod optimum;
 pub mod planning;
 pub mod scenario;
 pub mod solver;
+pub mod text;
 #[cfg(feature = "tui")]
 pub mod tui;

@@ -11,6 +11,7 @@ const LEVELS: &[(&str, u32)] = &[
     // engine
     ("geometry", 0),
     ("number", 0),
+    ("text", 0),
     ("solver", 1),
     ("map", 2),
     ("objective", 3),

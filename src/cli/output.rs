@@ -11,32 +11,7 @@ use super::Failure;
 /// SIGPIPE reports (128 + 13).
 pub const BROKEN_PIPE: i32 = 141;
 
-/// `text` with every control character except newline and tab written as a
-/// visible escape (`\u{1b}`), so that nothing from a map file reaches the
-/// terminal raw.
-pub fn escape_controls(text: &str) -> String {
-    escape(text, |c| c == '\n' || c == '\t')
-}
-
-/// `text` as one line: every control character escaped, newlines too.
-pub fn one_line(text: &str) -> String {
-    escape(text.trim_end(), |_| false)
-}
-
-fn escape(text: &str, keep: impl Fn(char) -> bool) -> String {
-    if !text.chars().any(|c| c.is_control() && !keep(c)) {
-        return text.to_string();
-    }
-    let mut out = String::with_capacity(text.len() + 8);
-    for c in text.chars() {
-        if c.is_control() && !keep(c) {
-            out.push_str(&c.escape_unicode().to_string());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
+pub use evopath::text::{escape_controls, one_line};
 
 /// The failure for a write to stdout that did not go through.
 pub fn write_failure(e: &io::Error) -> Failure {

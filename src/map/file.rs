@@ -227,15 +227,7 @@ fn plain_message(message: &str) -> String {
     // A name quoted from the file ("unknown field `...`") may hold control
     // characters through TOML escapes: write them as escapes, so that the
     // message stays one line and nothing reaches a terminal raw.
-    m.chars()
-        .map(|c| {
-            if c.is_control() {
-                c.escape_default().to_string()
-            } else {
-                c.to_string()
-            }
-        })
-        .collect()
+    crate::text::one_line(m)
 }
 
 /// Parse and validate map text. On error, the kind and the byte span.
