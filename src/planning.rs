@@ -148,9 +148,11 @@ impl Watch<'_> {
         }
     }
 
-    /// True when the deadline cut `run` short (or has passed).
+    /// True when the deadline cut `run` short. A run that ended by itself
+    /// counts, even if the deadline passed as it finished; one started
+    /// after the deadline has no time left and stops at once.
     pub fn late(&self, run: &Run) -> bool {
-        run.stop == Stop::TimeLimit || self.deadline.is_some_and(|d| Instant::now() >= d)
+        run.stop == Stop::TimeLimit
     }
 
     pub fn ticked(&mut self) {
