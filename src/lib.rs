@@ -17,6 +17,8 @@
 //!    objective and a solver bound into one run).
 //! 6. `experiment` (many seeds, the paper's Table 2) and `scenario`
 //!    (replanning through a map's events, Table 1).
+//! 7. `suite`: generated families of maps with their exact optima, every
+//!    solver over seeds on each.
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
@@ -30,6 +32,7 @@ pub mod optimum;
 pub mod planning;
 pub mod scenario;
 pub mod solver;
+pub mod suite;
 pub mod text;
 #[cfg(feature = "tui")]
 pub mod tui;

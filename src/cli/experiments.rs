@@ -27,7 +27,7 @@ pub enum AlgoArg {
 }
 
 impl AlgoArg {
-    fn algorithms(self) -> Vec<Algorithm> {
+    pub fn algorithms(self) -> Vec<Algorithm> {
         match self {
             AlgoArg::Ps => vec![Algorithm::Ps],
             AlgoArg::Ga => vec![Algorithm::Ga],
@@ -56,7 +56,7 @@ pub struct SolverArgs {
 
 impl SolverArgs {
     /// Apply to the map and check it as a map file is checked.
-    fn apply(&self, map: &mut Map) -> CliResult {
+    pub fn apply(&self, map: &mut Map) -> CliResult {
         if self.plain {
             let p = &mut map.planner;
             p.ps = solver::PsSettings::plain();

@@ -12,6 +12,7 @@ pub mod import;
 pub mod inspect;
 pub mod output;
 pub mod progress;
+pub mod suite;
 
 /// Mobile robot path planning with pattern search, a genetic algorithm and
 /// particle swarm optimization (Fetanat, Haghzad, Bagheri Shouraki).
@@ -63,6 +64,11 @@ impl Cli {
             Some(Command::Compare(a)) => &mut a.map,
             Some(Command::Scenario(a)) => &mut a.map,
             Some(Command::Tui(a)) => &mut a.map,
+            Some(Command::Suite(_)) => {
+                return Err(Failure::input(
+                    "--map does not apply to suite, which generates its maps",
+                ));
+            }
             Some(Command::Import(_)) => {
                 return Err(Failure::input(
                     "--map does not apply to import, which reads the .map file it is given",
@@ -130,6 +136,9 @@ pub enum Command {
     /// Replan through the map's events, warm-started (Table 1).
     #[command(allow_negative_numbers = true)]
     Scenario(experiments::ScenarioArgs),
+    /// Generated maps with their exact optima, every solver over seeds.
+    #[command(allow_negative_numbers = true)]
+    Suite(suite::SuiteArgs),
     /// Convert a Moving AI benchmark map (.map, optionally a .scen problem) to TOML.
     Import(import::ImportArgs),
     /// Open the interactive view (the default with no subcommand).

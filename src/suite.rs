@@ -1,0 +1,709 @@
+//! A benchmark suite with ground truth: families of maps generated from a
+//! seed, the exact optimum of each, and every solver over seeds, summarized
+//! by success (the exact optimum reached), feasibility, gap, evaluations
+//! and time.
+//!
+//! A family is a rule for drawing one map from a random stream. Map `i` of
+//! a suite with seed `s` is drawn from ChaCha8 seeded with `s` on stream
+//! `i`, so a map does not depend on how many maps the suite has, and the
+//! suite is the same on every machine and thread count. The runs use every
+//! core (rayon); their results do not depend on the order they run in.
+
+use std::fmt::{self, Write as _};
+use std::str::FromStr;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::experiment::{SUCCESS_TOLERANCE, quantile};
+use crate::map::{Cell, Map};
+use crate::objective::{Evaluator, Segments};
+use crate::optimum::{self, OptimumError};
+use crate::planning::{self, OutOfTime};
+use crate::solver::{Algorithm, Budget, NoObserver, PlanOptions, Stop};
+
+/// A family of generated maps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Family {
+    /// Maps like the paper's: 6 to 12 cells a side, blocks of 1-4 cells at
+    /// 10-35% density, weights and k drawn around the paper's, m of 2 to 4.
+    Paper,
+    /// Mazes of corridors 2 or 3 cells wide with some loops, 16 to 32 cells
+    /// a side.
+    Mazes,
+    /// A grid of rooms joined by doors, 16 to 32 cells a side.
+    Rooms,
+}
+
+impl Family {
+    pub const ALL: [Family; 3] = [Family::Paper, Family::Mazes, Family::Rooms];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Paper => "paper",
+            Family::Mazes => "mazes",
+            Family::Rooms => "rooms",
+        }
+    }
+
+    /// What the family draws, in one line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Family::Paper => {
+                "6-12 cells a side, blocks of 1-4 cells at 10-35% density, alpha and beta in [0.5, 2], gamma in [5, 20], k in [0.25, 1], m of 2 to 4"
+            }
+            Family::Mazes => {
+                "16-32 cells a side, corridors 2-3 cells wide with some loops, k in [0.25, 0.75], m one more than the fewest waypoints of a feasible path"
+            }
+            Family::Rooms => {
+                "16-32 cells a side, 2-4 x 2-4 rooms with doors 1-2 cells wide, k in [0.25, 0.75], m one more than the fewest waypoints of a feasible path"
+            }
+        }
+    }
+
+    /// How many maps a suite of this family has unless told.
+    pub fn default_maps(self) -> usize {
+        match self {
+            Family::Paper => 200,
+            Family::Mazes | Family::Rooms => 20,
+        }
+    }
+}
+
+impl fmt::Display for Family {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Family {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Family::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| format!("unknown family {s:?} (use paper, mazes or rooms)"))
+    }
+}
+
+/// One generated map and its segment geometry (already partly computed
+/// for the larger families, whose m is chosen by looking at it).
+#[derive(Clone, Debug)]
+pub struct Generated {
+    pub map: Map,
+    pub segments: Arc<Segments>,
+}
+
+/// Map `index` of the suite of `family` with seed `seed`.
+pub fn generate(family: Family, seed: u64, index: usize) -> Generated {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(index as u64);
+    let mut generated = match family {
+        Family::Paper => {
+            let map = paper_map(&mut rng);
+            let segments = Segments::of(&map);
+            Generated { map, segments }
+        }
+        Family::Mazes => with_fewest_links(&mut rng, maze_map),
+        Family::Rooms => with_fewest_links(&mut rng, rooms_map),
+    };
+    let map = &mut generated.map;
+    map.name = format!("{family}-{index:03}");
+    map.description = format!(
+        "Map {index} of the `{family}` suite with seed {seed} ({}x{}, m = {}): {}.",
+        map.width(),
+        map.height(),
+        map.planner.waypoints,
+        family.describe()
+    );
+    generated
+}
+
+/// Maps 0..count of a suite, drawn in parallel.
+pub fn generate_all(family: Family, seed: u64, count: usize) -> Vec<Generated> {
+    (0..count)
+        .into_par_iter()
+        .map(|i| generate(family, seed, i))
+        .collect()
+}
+
+/// A draw from [lo, hi] spread evenly on a log scale.
+fn log_uniform(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {
+    (lo.ln() + (hi.ln() - lo.ln()) * rng.random::<f64>()).exp()
+}
+
+/// Start and target: distinct cells at least `apart` apart (Manhattan),
+/// drawn until found (the first pair at the greatest distance tried if
+/// none is).
+fn far_pair(rng: &mut ChaCha8Rng, w: usize, h: usize, apart: usize) -> (Cell, Cell) {
+    let mut best = (Cell::new(0, 0), Cell::new(w - 1, h - 1), 0);
+    for _ in 0..200 {
+        let a = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+        let b = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+        let d = a.col.abs_diff(b.col) + a.row.abs_diff(b.row);
+        if d >= apart {
+            return (a, b);
+        }
+        if d > best.2 {
+            best = (a, b, d);
+        }
+    }
+    (best.0, best.1)
+}
+
+/// Puts start and target on the map (both free).
+fn place_ends(map: &mut Map, start: Cell, target: Cell) {
+    map.set_obstacle(start, false);
+    map.set_obstacle(target, false);
+    // Through a free cell that is neither, so that the two moves never
+    // clash with the old start or target.
+    if map.set_target(target) {
+        map.set_start(start);
+    } else {
+        map.set_start(start);
+        map.set_target(target);
+    }
+}
+
+fn paper_map(rng: &mut ChaCha8Rng) -> Map {
+    let (w, h) = (rng.random_range(6..=12), rng.random_range(6..=12));
+    let mut map = blank(w, h);
+    let (s, t) = far_pair(rng, w, h, (w + h) / 2);
+    place_ends(&mut map, s, t);
+    const BLOCKS: [(usize, usize); 8] = [
+        (1, 1),
+        (2, 1),
+        (1, 2),
+        (3, 1),
+        (1, 3),
+        (2, 2),
+        (4, 1),
+        (1, 4),
+    ];
+    let density = rng.random_range(0.10..=0.35);
+    let wanted = (density * map.cells() as f64).round() as usize;
+    let mut placed = 0;
+    for _ in 0..20 * map.cells() {
+        if placed >= wanted {
+            break;
+        }
+        let (bw, bh) = BLOCKS[rng.random_range(0..BLOCKS.len())];
+        let (c0, r0) = (rng.random_range(0..w), rng.random_range(0..h));
+        for row in r0..(r0 + bh).min(h) {
+            for col in c0..(c0 + bw).min(w) {
+                let cell = Cell::new(col, row);
+                if placed < wanted && map.is_free(cell) && map.set_obstacle(cell, true) {
+                    placed += 1;
+                }
+            }
+        }
+    }
+    let o = &mut map.objective;
+    o.alpha = log_uniform(rng, 0.5, 2.0);
+    o.beta = log_uniform(rng, 0.5, 2.0);
+    o.gamma = rng.random_range(5.0..=20.0);
+    o.k = rng.random_range(0.25..=1.0);
+    map.planner.waypoints = rng.random_range(2..=4);
+    map
+}
+
+/// A free map of w x h cells.
+fn blank(w: usize, h: usize) -> Map {
+    match Map::new(w, h) {
+        Ok(m) => m,
+        // The families draw sides in 6..=32, inside the map's limits.
+        Err(_) => Map::initial(),
+    }
+}
+
+/// A maze: corridors `c` cells wide between walls one cell thick, carved by
+/// a depth-first walk over a grid of corridor cells, then about one wall in
+/// eight between neighbours opened to make loops.
+fn maze_map(rng: &mut ChaCha8Rng) -> Map {
+    let c = rng.random_range(2..=3);
+    let (w, h) = (rng.random_range(16..=32), rng.random_range(16..=32));
+    let (nx, ny) = ((w - 1) / (c + 1), (h - 1) / (c + 1));
+    let mut map = blank(w, h);
+    let start = Cell::new(1, 1);
+    let target = Cell::new(nx * (c + 1) - 1, ny * (c + 1) - 1);
+    place_ends(&mut map, start, target);
+    for i in 0..map.cells() {
+        let cell = map.cell_at(i);
+        map.set_obstacle(cell, true);
+    }
+    // Corridor cell (i, j) covers cols 1 + i(c+1) .. +c, rows likewise.
+    let open = |map: &mut Map, col0: usize, row0: usize, cw: usize, ch: usize| {
+        for row in row0..row0 + ch {
+            for col in col0..col0 + cw {
+                map.set_obstacle(Cell::new(col, row), false);
+            }
+        }
+    };
+    let origin = |i: usize| 1 + i * (c + 1);
+    let mut seen = vec![false; nx * ny];
+    let mut stack = vec![(0usize, 0usize)];
+    seen[0] = true;
+    open(&mut map, origin(0), origin(0), c, c);
+    let mut walls = Vec::new();
+    while let Some(&(i, j)) = stack.last() {
+        let mut next = Vec::with_capacity(4);
+        if i > 0 && !seen[j * nx + i - 1] {
+            next.push((i - 1, j));
+        }
+        if i + 1 < nx && !seen[j * nx + i + 1] {
+            next.push((i + 1, j));
+        }
+        if j > 0 && !seen[(j - 1) * nx + i] {
+            next.push((i, j - 1));
+        }
+        if j + 1 < ny && !seen[(j + 1) * nx + i] {
+            next.push((i, j + 1));
+        }
+        if next.is_empty() {
+            stack.pop();
+            continue;
+        }
+        let (a, b) = next[rng.random_range(0..next.len())];
+        seen[b * nx + a] = true;
+        open(&mut map, origin(a), origin(b), c, c);
+        // The wall between (i, j) and (a, b).
+        let (col0, row0) = (origin(i.min(a)), origin(j.min(b)));
+        if a != i {
+            open(&mut map, col0 + c, row0, 1, c);
+        } else {
+            open(&mut map, col0, row0 + c, c, 1);
+        }
+        stack.push((a, b));
+    }
+    // Loops: open some walls the walk left closed.
+    for j in 0..ny {
+        for i in 0..nx {
+            if i + 1 < nx {
+                walls.push((i, j, true));
+            }
+            if j + 1 < ny {
+                walls.push((i, j, false));
+            }
+        }
+    }
+    for (i, j, east) in walls {
+        if rng.random_range(0..8) == 0 {
+            if east {
+                open(&mut map, origin(i) + c, origin(j), 1, c);
+            } else {
+                open(&mut map, origin(i), origin(j) + c, c, 1);
+            }
+        }
+    }
+    map
+}
+
+/// Rooms: 2-4 columns by 2-4 rows of rooms, walls one cell thick, and in
+/// every wall between two rooms a door 1 or 2 cells wide.
+fn rooms_map(rng: &mut ChaCha8Rng) -> Map {
+    let (w, h) = (rng.random_range(16..=32), rng.random_range(16..=32));
+    let (rx, ry) = (rng.random_range(2..=4), rng.random_range(2..=4));
+    let mut map = blank(w, h);
+    // Wall positions: evenly spaced with a jitter of one cell.
+    let walls = |rng: &mut ChaCha8Rng, side: usize, rooms: usize| -> Vec<usize> {
+        (1..rooms)
+            .map(|k| {
+                let at = k * side / rooms;
+                (at + rng.random_range(0..=2))
+                    .saturating_sub(1)
+                    .clamp(2, side - 3)
+            })
+            .collect()
+    };
+    let xs = walls(rng, w, rx);
+    let ys = walls(rng, h, ry);
+    for &x in &xs {
+        for row in 0..h {
+            map.set_obstacle(Cell::new(x, row), true);
+        }
+    }
+    for &y in &ys {
+        for col in 0..w {
+            map.set_obstacle(Cell::new(col, y), true);
+        }
+    }
+    // Doors: in each stretch of wall between two crossings.
+    let bounds = |cuts: &[usize], side: usize| -> Vec<(usize, usize)> {
+        let mut edges = vec![0];
+        edges.extend(cuts.iter().map(|&c| c + 1));
+        let mut ends: Vec<usize> = cuts.to_vec();
+        ends.push(side);
+        edges.into_iter().zip(ends).collect()
+    };
+    let door = |rng: &mut ChaCha8Rng, lo: usize, hi: usize| -> (usize, usize) {
+        let width = rng.random_range(1..=2).min(hi - lo);
+        (rng.random_range(lo..=hi - width), width)
+    };
+    for &x in &xs {
+        for (lo, hi) in bounds(&ys, h) {
+            if hi > lo {
+                let (at, width) = door(rng, lo, hi);
+                for row in at..at + width {
+                    map.set_obstacle(Cell::new(x, row), false);
+                }
+            }
+        }
+    }
+    for &y in &ys {
+        for (lo, hi) in bounds(&xs, w) {
+            if hi > lo {
+                let (at, width) = door(rng, lo, hi);
+                for col in at..at + width {
+                    map.set_obstacle(Cell::new(col, y), false);
+                }
+            }
+        }
+    }
+    // Ends on free cells far apart (a few hundred draws find them; the
+    // last draw is used, and cleared, if they do not).
+    let mut ends = far_pair(rng, w, h, (w + h) * 2 / 3);
+    for _ in 0..500 {
+        if !map.is_obstacle(ends.0) && !map.is_obstacle(ends.1) {
+            break;
+        }
+        ends = far_pair(rng, w, h, (w + h) * 2 / 3);
+    }
+    place_ends(&mut map, ends.0, ends.1);
+    map
+}
+
+/// A map from `draw` with m one more than the fewest waypoints of a
+/// feasible path (so a solver has one to spare), at least 2 and at most
+/// 16; drawn again (up to 20 times) while no feasible path has 17
+/// segments or fewer (16 waypoints).
+fn with_fewest_links(rng: &mut ChaCha8Rng, draw: fn(&mut ChaCha8Rng) -> Map) -> Generated {
+    let mut last = None;
+    for _ in 0..20 {
+        let mut map = draw(rng);
+        map.objective.k = rng.random_range(0.25..=0.75);
+        let segments = Segments::of(&map);
+        let links = fewest_links(&map, &segments);
+        let found = links.filter(|&l| l <= 17);
+        map.planner.waypoints = found.map_or(16, |l| l.clamp(2, 16));
+        // Above any feasible path, as the importer's.
+        let (w, h, m) = (map.width(), map.height(), map.planner.waypoints);
+        map.objective.penalty = 10.0 * (w + h) as f64 * (m + 1) as f64;
+        if found.is_some() {
+            return Generated { map, segments };
+        }
+        last = Some(Generated { map, segments });
+    }
+    last.unwrap_or_else(|| {
+        let map = Map::initial();
+        let segments = Segments::of(&map);
+        Generated { map, segments }
+    })
+}
+
+/// The fewest segments of a feasible path from start to target through
+/// free cell centres (a breadth-first search over segments that cross no
+/// obstacle); None if there is none. Fills `segments` on the way.
+pub fn fewest_links(map: &Map, segments: &Arc<Segments>) -> Option<usize> {
+    let ev = Evaluator::with_segments(map, segments.clone());
+    let index = |c: Cell| c.row * map.width() + c.col;
+    let (s, t) = (index(map.start), index(map.target));
+    let mut unseen: Vec<usize> = (0..map.cells())
+        .filter(|&i| i != s && !map.is_obstacle(map.cell_at(i)))
+        .collect();
+    let mut frontier = vec![s];
+    let mut links = 0;
+    while !frontier.is_empty() {
+        links += 1;
+        let mut next = Vec::new();
+        unseen.retain(|&b| {
+            let reached = frontier.iter().any(|&a| !ev.cell_segment(a, b).crosses);
+            if reached {
+                next.push(b);
+            }
+            !reached
+        });
+        if next.contains(&t) {
+            return Some(links);
+        }
+        frontier = next;
+    }
+    None
+}
+
+/// What one solver run on one map gave.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunResult {
+    pub algorithm: Algorithm,
+    pub seed: u64,
+    pub objective: f64,
+    pub feasible: bool,
+    /// Reached the exact optimum (within [`SUCCESS_TOLERANCE`]); None when
+    /// the map has no feasible path.
+    pub success: Option<bool>,
+    /// (objective - optimum) / optimum, for feasible runs on maps with one.
+    pub gap: Option<f64>,
+    pub evaluations: usize,
+    pub time_ms: f64,
+}
+
+/// One map of the suite: its shape, its optimum and the runs on it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Case {
+    pub name: String,
+    pub width: usize,
+    pub height: usize,
+    pub waypoints: usize,
+    pub obstacles: usize,
+    /// The exact optimum's objective; None when no feasible path exists.
+    pub optimum: Option<f64>,
+    pub exact_ms: f64,
+    pub runs: Vec<RunResult>,
+}
+
+/// One solver over the whole suite.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SolverSummary {
+    pub algorithm: Algorithm,
+    /// Runs on maps with a feasible path.
+    pub runs: usize,
+    pub successes: usize,
+    pub success_rate: f64,
+    /// Share of those runs that returned a feasible path.
+    pub feasible_rate: f64,
+    /// Over feasible runs on maps with a feasible path.
+    pub gap_median: f64,
+    pub gap_worst: f64,
+    pub evaluations_median: f64,
+    pub evaluations_p10: f64,
+    pub evaluations_p90: f64,
+    pub time_median_ms: f64,
+    pub time_p90_ms: f64,
+}
+
+/// A whole suite: how it was made, the summary per solver and every case.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Suite {
+    pub family: Family,
+    pub suite_seed: u64,
+    pub maps: usize,
+    pub seeds: u64,
+    /// Maps with a feasible path (the others count for no solver).
+    pub solvable: usize,
+    pub exact_median_ms: f64,
+    pub exact_worst_ms: f64,
+    pub summaries: Vec<SolverSummary>,
+    pub cases: Vec<Case>,
+}
+
+/// What a suite run takes besides the maps.
+pub struct SuiteRun<'a> {
+    pub family: Family,
+    pub suite_seed: u64,
+    pub algorithms: &'a [Algorithm],
+    pub seeds: u64,
+    /// Everything stops here; the suite then fails with [`OutOfTime`].
+    pub deadline: Option<Instant>,
+    /// Called after each map is done (from any thread).
+    pub tick: &'a (dyn Fn() + Sync),
+}
+
+/// The exact optimum and every solver over seeds 1..=seeds on each map,
+/// in parallel over maps.
+pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> {
+    let done = AtomicUsize::new(0);
+    let late = AtomicBool::new(false);
+    let total = maps.len();
+    let cases: Vec<Option<Case>> = maps
+        .par_iter()
+        .map(|g| {
+            if late.load(Ordering::Relaxed) {
+                return None;
+            }
+            let case = run_case(g, spec);
+            match &case {
+                Some(_) => {
+                    done.fetch_add(1, Ordering::Relaxed);
+                    (spec.tick)();
+                }
+                None => late.store(true, Ordering::Relaxed),
+            }
+            case
+        })
+        .collect();
+    let Some(cases) = cases.into_iter().collect::<Option<Vec<Case>>>() else {
+        return Err(OutOfTime {
+            done: done.load(Ordering::Relaxed),
+            total,
+        });
+    };
+    Ok(summarize(spec, cases))
+}
+
+/// One map: None if the deadline cut it short.
+fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
+    let map = &g.map;
+    let clock = Instant::now();
+    let optimum = match optimum::exact_with(map, g.segments.clone(), spec.deadline) {
+        Ok(found) => found.map(|o| o.breakdown.objective),
+        Err(OptimumError::TimeLimit) => return None,
+        // Outside the exact search's scope (continuous mode, a large map
+        // with the turn smoothness): no ground truth.
+        Err(_) => None,
+    };
+    let exact_ms = clock.elapsed().as_secs_f64() * 1e3;
+    let mut ev = Evaluator::with_segments(map, g.segments.clone());
+    let mut runs = Vec::with_capacity(spec.algorithms.len() * spec.seeds as usize);
+    for &algorithm in spec.algorithms {
+        for seed in 1..=spec.seeds {
+            let options = PlanOptions {
+                seed,
+                budget: Budget {
+                    time_limit: spec
+                        .deadline
+                        .map(|d| d.saturating_duration_since(Instant::now())),
+                    ..Budget::default()
+                },
+                ..PlanOptions::default()
+            };
+            let run = planning::plan_with(&mut ev, map, algorithm, &options, &mut NoObserver);
+            if run.stop == Stop::TimeLimit {
+                return None;
+            }
+            let b = &run.breakdown;
+            runs.push(RunResult {
+                algorithm,
+                seed,
+                objective: b.objective,
+                feasible: b.feasible,
+                success: optimum.map(|o| (b.objective - o).abs() <= SUCCESS_TOLERANCE),
+                gap: optimum
+                    .filter(|_| b.feasible)
+                    .map(|o| (b.objective - o) / o.abs().max(f64::MIN_POSITIVE)),
+                evaluations: run.evaluations,
+                time_ms: run.elapsed.as_secs_f64() * 1e3,
+            });
+        }
+    }
+    Some(Case {
+        name: map.name.clone(),
+        width: map.width(),
+        height: map.height(),
+        waypoints: map.planner.waypoints,
+        obstacles: map.obstacles().count(),
+        optimum,
+        exact_ms,
+        runs,
+    })
+}
+
+fn sorted(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+fn summarize(spec: &SuiteRun<'_>, cases: Vec<Case>) -> Suite {
+    let exact = sorted(cases.iter().map(|c| c.exact_ms).collect());
+    let summaries = spec
+        .algorithms
+        .iter()
+        .map(|&algorithm| {
+            let runs: Vec<&RunResult> = cases
+                .iter()
+                .filter(|c| c.optimum.is_some())
+                .flat_map(|c| c.runs.iter())
+                .filter(|r| r.algorithm == algorithm)
+                .collect();
+            let n = runs.len();
+            let share = |k: usize| if n == 0 { 0.0 } else { k as f64 / n as f64 };
+            let successes = runs.iter().filter(|r| r.success == Some(true)).count();
+            let feasible = runs.iter().filter(|r| r.feasible).count();
+            let gaps = sorted(runs.iter().filter_map(|r| r.gap).collect());
+            let all: Vec<&RunResult> = cases
+                .iter()
+                .flat_map(|c| c.runs.iter())
+                .filter(|r| r.algorithm == algorithm)
+                .collect();
+            let evals = sorted(all.iter().map(|r| r.evaluations as f64).collect());
+            let times = sorted(all.iter().map(|r| r.time_ms).collect());
+            SolverSummary {
+                algorithm,
+                runs: n,
+                successes,
+                success_rate: share(successes),
+                feasible_rate: share(feasible),
+                gap_median: quantile(&gaps, 0.5),
+                gap_worst: gaps.last().copied().unwrap_or(f64::NAN),
+                evaluations_median: quantile(&evals, 0.5),
+                evaluations_p10: quantile(&evals, 0.1),
+                evaluations_p90: quantile(&evals, 0.9),
+                time_median_ms: quantile(&times, 0.5),
+                time_p90_ms: quantile(&times, 0.9),
+            }
+        })
+        .collect();
+    Suite {
+        family: spec.family,
+        suite_seed: spec.suite_seed,
+        maps: cases.len(),
+        seeds: spec.seeds,
+        solvable: cases.iter().filter(|c| c.optimum.is_some()).count(),
+        exact_median_ms: quantile(&exact, 0.5),
+        exact_worst_ms: exact.last().copied().unwrap_or(f64::NAN),
+        summaries,
+        cases,
+    }
+}
+
+impl Suite {
+    /// The summary as a markdown table (times in ms).
+    pub fn markdown(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "Suite `{}` (seed {}): {} maps, {} with a feasible path; seeds 1..={} per solver. Exact optimum: median {:.1} ms, worst {:.1} ms.\n",
+            self.family,
+            self.suite_seed,
+            self.maps,
+            self.solvable,
+            self.seeds,
+            self.exact_median_ms,
+            self.exact_worst_ms
+        );
+        out.push_str("| solver | runs | success | feasible | gap median | gap worst | evaluations median (p10-p90) | time median (p90) ms |\n");
+        out.push_str("|---|---|---|---|---|---|---|---|\n");
+        for s in &self.summaries {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {:.1}% ({}) | {:.1}% | {} | {} | {:.0} ({:.0}-{:.0}) | {:.2} ({:.2}) |",
+                s.algorithm.label(),
+                s.runs,
+                100.0 * s.success_rate,
+                s.successes,
+                100.0 * s.feasible_rate,
+                percent(s.gap_median),
+                percent(s.gap_worst),
+                s.evaluations_median,
+                s.evaluations_p10,
+                s.evaluations_p90,
+                s.time_median_ms,
+                s.time_p90_ms
+            );
+        }
+        out
+    }
+}
+
+/// A gap as a signed percentage, or "n/a".
+pub fn percent(gap: f64) -> String {
+    if gap.is_finite() {
+        format!("{:+.2}%", 100.0 * gap)
+    } else {
+        "n/a".into()
+    }
+}

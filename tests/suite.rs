@@ -1,0 +1,239 @@
+//! The benchmark suite: generated maps are deterministic and well formed,
+//! the larger families get an m that admits a feasible path, the solvers
+//! keep their success floors on a small fixed sub-suite, and `evopath
+//! suite` prints, saves and refuses as it should.
+
+mod common;
+
+use common::{assert_refused, evopath, scratch, stdout};
+
+use evopath::map::Map;
+use evopath::optimum;
+use evopath::solver::Algorithm;
+use evopath::suite::{self, Family, SuiteRun};
+
+#[test]
+fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
+    for family in Family::ALL {
+        let count = if family == Family::Paper { 6 } else { 2 };
+        let all = suite::generate_all(family, 7, count);
+        for (i, g) in all.iter().enumerate() {
+            let again = suite::generate(family, 7, i);
+            assert_eq!(g.map, again.map, "{family} {i}");
+            assert_eq!(g.map.to_toml(), again.map.to_toml(), "{family} {i}");
+        }
+        let other = suite::generate(family, 8, 0);
+        assert_ne!(other.map, all[0].map, "{family}: another seed, another map");
+        assert_ne!(all[0].map, all[1].map, "{family}: maps differ");
+    }
+}
+
+#[test]
+fn maps_are_well_formed_and_load_back() {
+    for family in Family::ALL {
+        let count = if family == Family::Paper { 40 } else { 3 };
+        for g in suite::generate_all(family, 1, count) {
+            let map = &g.map;
+            let (w, h) = (map.width(), map.height());
+            let sides = if family == Family::Paper {
+                6..=12
+            } else {
+                16..=32
+            };
+            assert!(
+                sides.contains(&w) && sides.contains(&h),
+                "{}: {w}x{h}",
+                map.name
+            );
+            assert!(
+                map.is_free(map.start) && map.is_free(map.target),
+                "{}",
+                map.name
+            );
+            assert_ne!(map.start, map.target, "{}", map.name);
+            assert!((1..=16).contains(&map.planner.waypoints), "{}", map.name);
+            if family == Family::Paper {
+                assert!((2..=4).contains(&map.planner.waypoints), "{}", map.name);
+                let density = map.obstacles().count() as f64 / map.cells() as f64;
+                assert!((0.05..=0.40).contains(&density), "{}: {density}", map.name);
+            }
+            let back = Map::from_toml(&map.to_toml(), None).unwrap();
+            assert_eq!(&back, map, "{}", map.name);
+        }
+    }
+}
+
+#[test]
+fn fewest_links_is_where_a_feasible_path_begins() {
+    // With m = links - 1 waypoints a feasible path exists, with one fewer
+    // none does: the exact optimum is the judge.
+    let mut checked = 0;
+    for g in suite::generate_all(Family::Paper, 3, 30) {
+        let Some(links) = suite::fewest_links(&g.map, &g.segments) else {
+            assert_eq!(optimum::exact(&g.map).unwrap(), None, "{}", g.map.name);
+            continue;
+        };
+        for m in [links.saturating_sub(2), links - 1] {
+            if m == 0 {
+                continue;
+            }
+            let mut map = g.map.clone();
+            map.planner.waypoints = m;
+            let found = optimum::exact(&map).unwrap();
+            assert_eq!(found.is_some(), m == links - 1, "{} m = {m}", map.name);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+}
+
+#[test]
+fn the_larger_families_admit_a_feasible_path() {
+    for family in [Family::Mazes, Family::Rooms] {
+        let g = suite::generate(family, 1, 0);
+        let links = suite::fewest_links(&g.map, &g.segments).expect("connected");
+        assert_eq!(g.map.planner.waypoints, links.clamp(2, 16), "{family}");
+        let found = optimum::exact_with(&g.map, g.segments.clone(), None).unwrap();
+        assert!(found.is_some_and(|o| o.breakdown.feasible), "{family}");
+    }
+}
+
+fn small_suite() -> suite::Suite {
+    let maps = suite::generate_all(Family::Paper, 1, 12);
+    let spec = SuiteRun {
+        family: Family::Paper,
+        suite_seed: 1,
+        algorithms: &Algorithm::ALL,
+        seeds: 2,
+        deadline: None,
+        tick: &|| {},
+    };
+    suite::run(&maps, &spec).unwrap()
+}
+
+#[test]
+fn a_suite_is_deterministic_and_keeps_its_success_floors() {
+    let (a, b) = (small_suite(), small_suite());
+    type Runs = Vec<(f64, usize)>;
+    let strip = |s: &suite::Suite| -> Vec<(String, Option<f64>, Runs)> {
+        s.cases
+            .iter()
+            .map(|c| {
+                let runs = c
+                    .runs
+                    .iter()
+                    .map(|r| (r.objective, r.evaluations))
+                    .collect();
+                (c.name.clone(), c.optimum, runs)
+            })
+            .collect()
+    };
+    assert_eq!(
+        strip(&a),
+        strip(&b),
+        "same maps, seeds and settings, same runs"
+    );
+    assert_eq!(a.maps, 12);
+    assert!(a.solvable >= 10, "{}", a.solvable);
+    // Floors a little under what the defaults reach on these 12 maps
+    // (`evopath suite --maps 12 --seeds 2`).
+    for s in &a.summaries {
+        let floor = match s.algorithm {
+            Algorithm::Ps => 0.85,
+            Algorithm::Ga | Algorithm::Pso => 0.95,
+        };
+        assert!(
+            s.success_rate >= floor,
+            "{}: success {} below {floor}",
+            s.algorithm,
+            s.success_rate
+        );
+        assert!(
+            s.feasible_rate >= 0.95,
+            "{}: {}",
+            s.algorithm,
+            s.feasible_rate
+        );
+        assert_eq!(s.runs, 2 * a.solvable);
+        let successes = a
+            .cases
+            .iter()
+            .flat_map(|c| &c.runs)
+            .filter(|r| r.algorithm == s.algorithm && r.success == Some(true))
+            .count();
+        assert_eq!(s.successes, successes, "{}", s.algorithm);
+    }
+}
+
+#[test]
+fn the_command_prints_json_and_markdown() {
+    let o = evopath(&["suite", "--maps", "3", "--seeds", "1", "--json"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["family"], "paper");
+    assert_eq!(v["maps"], 3);
+    assert_eq!(v["cases"].as_array().unwrap().len(), 3);
+    assert_eq!(v["summaries"].as_array().unwrap().len(), 3);
+    assert_eq!(v["cases"][0]["runs"].as_array().unwrap().len(), 3);
+    let o = evopath(&[
+        "suite",
+        "--maps",
+        "2",
+        "--seeds",
+        "1",
+        "--algo",
+        "ga",
+        "--markdown",
+    ]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    assert!(text.contains("| solver | runs | success |"), "{text}");
+    assert!(text.contains("| Genetic Algorithm |"), "{text}");
+    assert!(!text.contains("Pattern Search"), "{text}");
+}
+
+#[test]
+fn the_command_saves_the_maps_and_never_replaces_them_unasked() {
+    let dir = scratch("suite-save");
+    let out = dir.join("maps");
+    let path = out.to_str().unwrap();
+    let o = evopath(&[
+        "suite", "--maps", "2", "--seeds", "1", "--algo", "pso", "--save", path,
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let first = out.join("paper-000.toml");
+    let text = std::fs::read_to_string(&first).unwrap();
+    let map = Map::from_toml(&text, None).unwrap();
+    assert_eq!(map, suite::generate(Family::Paper, 1, 0).map);
+    assert!(out.join("paper-001.toml").is_file());
+    std::fs::write(&first, "# mine\n").unwrap();
+    let o = evopath(&["suite", "--maps", "2", "--seeds", "1", "--save", path]);
+    assert_refused(&o, "paper-000.toml exists: pass --force");
+    assert_eq!(std::fs::read_to_string(&first).unwrap(), "# mine\n");
+    let o = evopath(&[
+        "suite", "--maps", "2", "--seeds", "1", "--algo", "pso", "--save", path, "--force",
+    ]);
+    assert!(o.status.success());
+    assert_eq!(std::fs::read_to_string(&first).unwrap(), text);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_counts_are_refused() {
+    assert_refused(
+        &evopath(&["suite", "--maps", "0"]),
+        "--maps must be in 1..=",
+    );
+    assert_refused(
+        &evopath(&["suite", "--seeds", "0"]),
+        "--seeds must be in 1..=",
+    );
+    assert_refused(
+        &evopath(&["suite", "--maps", "1", "--set", "ga.population=0"]),
+        "--set ga.population=0",
+    );
+    assert_refused(
+        &evopath(&["--map", "ztype", "suite"]),
+        "--map does not apply to suite",
+    );
+}
