@@ -18,12 +18,13 @@
 //! 6. `experiment` (many seeds, the paper's Table 2) and `scenario`
 //!    (replanning through a map's events, Table 1).
 //! 7. `suite`: generated families of maps with their exact optima, every
-//!    solver over seeds on each.
+//!    solver over seeds on each; `figure`: maps and paths as SVG.
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
 
 pub mod experiment;
+pub mod figure;
 pub mod geometry;
 pub mod map;
 pub(crate) mod number;

@@ -14,7 +14,7 @@ use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 mod file;
 pub mod movingai;
 
-pub use file::{MAX_WEIGHT, MapError, MapErrorKind};
+pub use file::{MAX_WEIGHT, MapError, MapErrorKind, save_atomic};
 
 /// Smallest and largest width or height of a map.
 pub const MIN_SIDE: usize = 2;

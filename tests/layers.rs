@@ -20,6 +20,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("experiment", 5),
     ("scenario", 5),
     ("suite", 6),
+    ("figure", 6),
     // the TUI, on top of the engine
     ("tui::action", 10),
     ("tui::theme", 10),

@@ -11,6 +11,7 @@ pub mod experiments;
 pub mod import;
 pub mod inspect;
 pub mod output;
+pub mod plot;
 pub mod progress;
 pub mod suite;
 
@@ -63,6 +64,7 @@ impl Cli {
             Some(Command::Run(a)) => &mut a.map,
             Some(Command::Compare(a)) => &mut a.map,
             Some(Command::Scenario(a)) => &mut a.map,
+            Some(Command::Plot(a)) => &mut a.map,
             Some(Command::Tui(a)) => &mut a.map,
             Some(Command::Suite(_)) => {
                 return Err(Failure::input(
@@ -136,6 +138,9 @@ pub enum Command {
     /// Replan through the map's events, warm-started (Table 1).
     #[command(allow_negative_numbers = true)]
     Scenario(experiments::ScenarioArgs),
+    /// Draw a map with its paths as an SVG figure.
+    #[command(allow_negative_numbers = true)]
+    Plot(plot::PlotArgs),
     /// Generated maps with their exact optima, every solver over seeds.
     #[command(allow_negative_numbers = true)]
     Suite(suite::SuiteArgs),

@@ -562,7 +562,7 @@ pub(super) fn write(map: &Map) -> String {
 /// keeps its permissions; a read-only one is refused. A path that names a
 /// folder, or no file at all, is refused. On failure nothing at `path`
 /// changes and no temporary file is left.
-pub(super) fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
+pub fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
     let target = resolve_links(path)?;
     let name = target.file_name().filter(|n| !n.is_empty());
     if name.is_none() || path.as_os_str().to_string_lossy().ends_with('/') {

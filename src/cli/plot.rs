@@ -1,0 +1,106 @@
+//! `plot`: one map with its paths as an SVG figure.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use evopath::figure::{self, Drawn, PathFigure};
+use evopath::map;
+use evopath::optimum;
+use evopath::planning;
+use evopath::solver::NoObserver;
+
+use super::experiments::{AlgoArg, SolverArgs};
+use super::output::note;
+use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with};
+
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    #[command(flatten)]
+    pub map: MapArg,
+    /// Which solvers' paths to draw.
+    #[arg(long, value_enum, default_value = "all")]
+    pub algo: AlgoArg,
+    /// Random seed of the runs (same seed, same figure).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write the paper's cell numbers in the cells.
+    #[arg(long)]
+    pub numbers: bool,
+    /// Leave out the exact optimum (drawn dashed where it is defined).
+    #[arg(long)]
+    pub no_optimum: bool,
+    /// The SVG file to write (atomically).
+    #[arg(long, value_name = "FILE.svg")]
+    pub out: PathBuf,
+    /// Replace the --out file if it exists.
+    #[arg(long)]
+    pub force: bool,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    #[command(flatten)]
+    pub solvers: SolverArgs,
+}
+
+pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
+    if !args.force && std::fs::symlink_metadata(&args.out).is_ok() {
+        return Err(Failure::input(format!(
+            "{} exists: pass --force to replace it, or choose another --out",
+            args.out.display()
+        )));
+    }
+    let mut m = load_map_with(args.map.spec(), &args.overrides)?;
+    args.solvers.apply(&mut m)?;
+    let watch = planning::Watch {
+        deadline: limit.deadline,
+        tick: None,
+    };
+    let runs: Vec<planning::Run> = args
+        .algo
+        .algorithms()
+        .into_iter()
+        .map(|a| planning::plan(&m, a, &watch.options(args.seed, None), &mut NoObserver))
+        .collect();
+    if runs.iter().any(|r| watch.late(r)) {
+        return Err(Failure {
+            message: limit.reached("plot"),
+            code: 1,
+        });
+    }
+    let optimum = if args.no_optimum {
+        None
+    } else {
+        match optimum::exact_until(&m, limit.deadline) {
+            Ok(found) => found,
+            Err(optimum::OptimumError::TimeLimit) => {
+                return Err(Failure {
+                    message: limit.reached("the exact optimum"),
+                    code: 1,
+                });
+            }
+            // Not defined here (continuous mode, a large map): no dashed path.
+            Err(_) => None,
+        }
+    };
+    let fig = PathFigure {
+        map: &m,
+        title: format!("{} (seed {})", m.name, args.seed),
+        paths: runs
+            .iter()
+            .map(|r| Drawn {
+                algorithm: r.algorithm,
+                breakdown: &r.breakdown,
+            })
+            .collect(),
+        optimum: optimum.as_ref().map(|o| &o.breakdown),
+        numbers: args.numbers,
+    };
+    let svg = figure::path_svg(&fig).map_err(|e| Failure {
+        message: e.to_string(),
+        code: 1,
+    })?;
+    map::save_atomic(&args.out, &svg)
+        .map_err(|e| Failure::input(format!("{}: cannot write: {e}", args.out.display())))?;
+    note(&format!("wrote {}", args.out.display()));
+    Ok(())
+}

@@ -1,0 +1,204 @@
+//! Figures: every SVG written parses as XML and holds what it must (one
+//! polyline per solver path with the path's points, the obstacles, the axis
+//! labels, the caption's numbers), a small figure's text is stable, and
+//! `evopath plot` refuses what it should.
+
+mod common;
+
+use common::{assert_refused, evopath, scratch, stdout};
+
+use evopath::figure::{self, Drawn, PathFigure};
+use evopath::map::Map;
+use evopath::optimum;
+use evopath::solver::Algorithm;
+
+fn hex((r, g, b): (u8, u8, u8)) -> String {
+    format!("#{r:02X}{g:02X}{b:02X}")
+}
+
+/// The polylines of a document with their stroke and point count.
+fn polylines(doc: &roxmltree::Document<'_>) -> Vec<(String, usize)> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .map(|n| {
+            let points = n
+                .attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .count();
+            (n.attribute("stroke").unwrap_or("").to_string(), points)
+        })
+        .collect()
+}
+
+fn texts(doc: &roxmltree::Document<'_>) -> Vec<String> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
+        .collect()
+}
+
+#[test]
+fn a_plot_draws_each_solver_path_the_obstacles_and_the_axes() {
+    let dir = scratch("plot");
+    let out = dir.join("z.svg");
+    let o = evopath(&[
+        "plot",
+        "--map",
+        "ztype",
+        "--numbers",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is XML");
+    assert!(doc.root_element().has_tag_name("svg"));
+    let map = Map::builtin("ztype").unwrap();
+    let m = map.planner.waypoints;
+    let lines = polylines(&doc);
+    for a in Algorithm::ALL {
+        let stroke = hex(figure::solver_rgb(a));
+        let paths = lines
+            .iter()
+            .filter(|(s, n)| *s == stroke && *n == m + 2)
+            .count();
+        assert_eq!(paths, 1, "{a}: one polyline through S, {m} waypoints and T");
+    }
+    let obstacles = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("#6E6E6E"))
+        .count();
+    assert_eq!(obstacles, map.obstacles().count());
+    let words = texts(&doc);
+    for label in [
+        "column (x)",
+        "row (y)",
+        "S",
+        "T",
+        "100",
+        "Z-type environment (seed 1)",
+    ] {
+        assert!(words.iter().any(|t| t == label), "{label} in {words:?}");
+    }
+    // The caption gives each solver's objective as `run` reports it.
+    let run = evopath(&["run", "--map", "ztype", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&run)).unwrap();
+    for r in v["results"].as_array().unwrap() {
+        let objective = format!("objective {:.4}", r["objective"].as_f64().unwrap());
+        assert!(words.iter().any(|t| t.contains(&objective)), "{objective}");
+    }
+    assert!(
+        words
+            .iter()
+            .any(|t| t.starts_with("- - exact optimum: objective 21.9305"))
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_plot_in_continuous_mode_has_no_optimum_and_an_infeasible_path_says_so() {
+    let dir = scratch("plot-cont");
+    let out = dir.join("c.svg");
+    let o = evopath(&[
+        "plot",
+        "--map",
+        "initial",
+        "--algo",
+        "pso",
+        "--mode",
+        "continuous",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert!(!texts(&doc).iter().any(|t| t.contains("exact optimum")));
+    let pso = hex(figure::solver_rgb(Algorithm::Pso));
+    let m = Map::builtin("initial").unwrap().planner.waypoints;
+    let paths = polylines(&doc)
+        .into_iter()
+        .filter(|(s, n)| *s == pso && *n == m + 2)
+        .count();
+    assert_eq!(paths, 1, "the continuous path through its {m} waypoints");
+    // A map with a wall across it has no feasible path.
+    let wall = common::write(
+        &dir,
+        "wall.toml",
+        "name = \"wall\"\nwidth = 4\nheight = 3\ngrid = \"\"\"\n. . . T\n# # # #\nS . . .\n\"\"\"\n",
+    );
+    let out = dir.join("w.svg");
+    let o = evopath(&[
+        "plot",
+        "--map",
+        &wall,
+        "--algo",
+        "ga",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let doc_text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&doc_text).unwrap();
+    let words = texts(&doc);
+    assert!(words.iter().any(|t| t.contains("infeasible")), "{words:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plot_never_replaces_a_file_unasked() {
+    let dir = scratch("plot-force");
+    let out = dir.join("mine.svg");
+    std::fs::write(&out, "mine").unwrap();
+    let path = out.to_str().unwrap();
+    assert_refused(
+        &evopath(&["plot", "--map", "initial", "--out", path]),
+        "mine.svg exists: pass --force",
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "mine");
+    let o = evopath(&[
+        "plot", "--map", "initial", "--algo", "ps", "--out", path, "--force",
+    ]);
+    assert!(o.status.success());
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with("<svg"));
+    assert_refused(
+        &evopath(&[
+            "plot",
+            "--map",
+            "nowhere.toml",
+            "--out",
+            dir.join("x.svg").to_str().unwrap(),
+        ]),
+        "nowhere.toml",
+    );
+    assert!(!dir.join("x.svg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_small_figure_is_stable() {
+    let map = Map::from_toml(
+        "name = \"small\"\nwidth = 4\nheight = 3\ngrid = \"\"\"\n. . . T\n. # . .\nS . . .\n\"\"\"\n[planner]\nwaypoints = 1\n",
+        None,
+    )
+    .unwrap();
+    let opt = optimum::exact(&map).unwrap().unwrap();
+    let fig = PathFigure {
+        map: &map,
+        title: "small".into(),
+        paths: vec![Drawn {
+            algorithm: Algorithm::Ps,
+            breakdown: &opt.breakdown,
+        }],
+        optimum: Some(&opt.breakdown),
+        numbers: true,
+    };
+    let svg = figure::path_svg(&fig).unwrap();
+    assert_eq!(
+        svg,
+        figure::path_svg(&fig).unwrap(),
+        "the same figure twice"
+    );
+    insta::assert_snapshot!(svg);
+}
