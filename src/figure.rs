@@ -87,21 +87,41 @@ pub fn terms(b: &Breakdown) -> String {
 
 /// The figure as an SVG document.
 pub fn path_svg(f: &PathFigure<'_>) -> Result<String, FigureError> {
+    panels_svg(std::slice::from_ref(f))
+}
+
+/// Figures side by side in one SVG document (the initial and modified
+/// environments, say), each with its own caption.
+pub fn panels_svg(figures: &[PathFigure<'_>]) -> Result<String, FigureError> {
+    let sizes: Vec<((u32, u32), u32, u32)> = figures.iter().map(panel_size).collect();
+    let width = sizes.iter().map(|s| s.0.0).sum::<u32>().max(1);
+    let height = sizes.iter().map(|s| s.0.1).max().unwrap_or(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(fail)?;
+        let mut left = 0;
+        for (f, &((w, _), cell, caption)) in figures.iter().zip(&sizes) {
+            let area = root.margin(0, 0, left, 0);
+            let area = area.shrink((0, 0), (w, height));
+            let (top, bottom) = area.split_vertically(height - caption);
+            draw_grid(&top, f, cell)?;
+            draw_caption(&bottom, f)?;
+            left += w as i32;
+        }
+        root.present().map_err(fail)?;
+    }
+    Ok(svg)
+}
+
+/// A panel's size in pixels, its cell size and its caption's height.
+fn panel_size(f: &PathFigure<'_>) -> ((u32, u32), u32, u32) {
     let (w, h) = (f.map.width(), f.map.height());
     let cell = (640 / w.max(h)).clamp(4, 56) as u32;
     let lines = f.paths.len() + usize::from(f.optimum.is_some());
     let caption = 12 + 20 * lines as u32;
-    let size = (cell * w as u32 + 90, cell * h as u32 + 100 + caption);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(fail)?;
-        let (top, bottom) = root.split_vertically(size.1 - caption);
-        draw_grid(&top, f, cell)?;
-        draw_caption(&bottom, f)?;
-        root.present().map_err(fail)?;
-    }
-    Ok(svg)
+    let width = (cell * w as u32 + 90).max(560);
+    ((width, cell * h as u32 + 100 + caption), cell, caption)
 }
 
 fn draw_grid(
@@ -255,4 +275,116 @@ fn draw_caption(
         line(format!("- - exact optimum: {}", terms(opt)), &BLACK, y)?;
     }
     Ok(())
+}
+
+/// One solver's curve over a sample of runs: at each x, the 10th
+/// percentile, the median and the 90th percentile.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    pub algorithm: Algorithm,
+    /// (x, low, median, high), x increasing.
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+/// A chart of curves against evaluations (log scale).
+#[derive(Clone, Debug)]
+pub struct LineChart<'a> {
+    pub title: String,
+    pub y_desc: String,
+    pub bands: &'a [Band],
+    /// The y range drawn; values outside it are drawn at its edge.
+    pub y_range: (f64, f64),
+    /// A horizontal reference line (the exact optimum) and its label.
+    pub reference: Option<(f64, String)>,
+    /// The legend in the upper left corner (else the upper right).
+    pub legend_left: bool,
+}
+
+/// The chart as an SVG document: each band shaded, its median a line in
+/// the solver's colour, the reference dashed beneath.
+pub fn line_chart_svg(c: &LineChart<'_>) -> Result<String, FigureError> {
+    let x_max = c
+        .bands
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| p.0))
+        .fold(10.0_f64, f64::max);
+    let (y0, y1) = c.y_range;
+    let clamp = |y: f64| if y.is_nan() { y1 } else { y.clamp(y0, y1) };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();
+        root.fill(&WHITE).map_err(fail)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&c.title, ("sans-serif", 18))
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d((1.0..x_max).log_scale(), y0..y1)
+            .map_err(fail)?;
+        chart
+            .configure_mesh()
+            .light_line_style(GRID.mix(0.5))
+            .x_desc("evaluations (log scale)")
+            .y_desc(&c.y_desc)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .draw()
+            .map_err(fail)?;
+        if let Some((y, label)) = &c.reference {
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(
+                    vec![(1.0, *y), (x_max, *y)],
+                    7,
+                    5,
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(fail)?
+                .label(label.as_str())
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK));
+        }
+        for b in c.bands {
+            let col = colour(b.algorithm);
+            let mut outline: Vec<(f64, f64)> = b.points.iter().map(|p| (p.0, clamp(p.1))).collect();
+            outline.extend(b.points.iter().rev().map(|p| (p.0, clamp(p.3))));
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    outline,
+                    col.mix(0.18).filled(),
+                )))
+                .map_err(fail)?;
+        }
+        for b in c.bands {
+            let col = colour(b.algorithm);
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    b.points
+                        .iter()
+                        .map(|p| (p.0, clamp(p.2)))
+                        .collect::<Vec<_>>(),
+                    col.stroke_width(2),
+                )))
+                .map_err(fail)?
+                .label(format!(
+                    "{} {}",
+                    solver_glyph(b.algorithm),
+                    b.algorithm.label()
+                ))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(if c.legend_left {
+                SeriesLabelPosition::UpperLeft
+            } else {
+                SeriesLabelPosition::UpperRight
+            })
+            .background_style(WHITE.mix(0.85))
+            .border_style(GRID)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(fail)?;
+        root.present().map_err(fail)?;
+    }
+    Ok(svg)
 }

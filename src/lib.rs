@@ -19,6 +19,7 @@
 //!    (replanning through a map's events, Table 1).
 //! 7. `suite`: generated families of maps with their exact optima, every
 //!    solver over seeds on each; `figure`: maps and paths as SVG.
+//! 8. `report`: the paper's experiment section, its tables and figures.
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
@@ -31,6 +32,7 @@ pub(crate) mod number;
 pub mod objective;
 pub mod optimum;
 pub mod planning;
+pub mod report;
 pub mod scenario;
 pub mod solver;
 pub mod suite;

@@ -28,6 +28,7 @@ fn dispatch(args: &Cli) -> cli::CliResult {
         Some(Command::Compare(a)) => cli::experiments::compare(a, &limit),
         Some(Command::Scenario(a)) => cli::experiments::scenario(a, &limit),
         Some(Command::Plot(a)) => cli::plot::plot(a, &limit),
+        Some(Command::Report(a)) => cli::report::report(a, &limit),
         Some(Command::Suite(a)) => cli::suite::suite(a, &limit),
         Some(Command::Import(a)) => cli::import::import(a),
         Some(Command::Tui(a)) => open(a.map.spec(), a.ascii || args.ascii, &limit),

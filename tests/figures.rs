@@ -202,3 +202,120 @@ fn a_small_figure_is_stable() {
     );
     insta::assert_snapshot!(svg);
 }
+
+fn report(seeds: u64) -> Vec<evopath::report::ReportFile> {
+    let mut spec = evopath::report::ReportSpec {
+        seeds,
+        command: "evopath report --out DIR".into(),
+        version: "test".into(),
+        machine: "a test".into(),
+        watch: Default::default(),
+    };
+    evopath::report::build(&mut spec).unwrap()
+}
+
+#[test]
+fn a_report_links_every_figure_and_each_figure_holds_its_curves() {
+    let files = report(2);
+    assert_eq!(files[0].name, "README.md");
+    let readme = &files[0].contents;
+    let svgs: Vec<&evopath::report::ReportFile> = files[1..].iter().collect();
+    assert_eq!(
+        svgs.len(),
+        3 * 4 + 3 + 3 + 3,
+        "paths, dynamic, convergence, success"
+    );
+    for f in &svgs {
+        assert!(f.name.ends_with(".svg"), "{}", f.name);
+        assert!(
+            readme.contains(&format!("]({})", f.name)),
+            "{} is linked",
+            f.name
+        );
+        roxmltree::Document::parse(&f.contents).unwrap_or_else(|e| panic!("{}: {e}", f.name));
+    }
+    // Every link leads to a file of the report.
+    for link in readme.split("](").skip(1) {
+        let name = link.split(')').next().unwrap();
+        assert!(svgs.iter().any(|f| f.name == name), "{name}");
+    }
+    for needle in [
+        "| Genetic Algorithm | 15.7511 | 16.5503 |",
+        "| 17.8051 | 18.4410 | 0.9310 | 1.1180 |",
+        "Exact optimum of the reconstructed Z-type map: 21.9305",
+        "Made by `evopath report --out DIR` (evopath test) on a test",
+    ] {
+        assert!(readme.contains(needle), "{needle} in\n{readme}");
+    }
+    let get = |name: &str| {
+        let f = svgs.iter().find(|f| f.name == name).unwrap();
+        roxmltree::Document::parse(&f.contents).unwrap()
+    };
+    let m = Map::builtin("ztype").unwrap().planner.waypoints;
+    let doc = get("paths-ztype-all.svg");
+    for a in Algorithm::ALL {
+        let stroke = hex(figure::solver_rgb(a));
+        let n = polylines(&doc)
+            .iter()
+            .filter(|(s, k)| *s == stroke && *k == m + 2)
+            .count();
+        assert_eq!(n, 1, "{a}");
+    }
+    let doc = get("convergence-ztype.svg");
+    for a in Algorithm::ALL {
+        let stroke = hex(figure::solver_rgb(a));
+        let medians = polylines(&doc)
+            .iter()
+            .filter(|(s, k)| *s == stroke && *k > 40)
+            .count();
+        assert_eq!(medians, 1, "{a}: one median curve");
+    }
+    let words = texts(&doc);
+    for label in [
+        "evaluations (log scale)",
+        "best objective so far",
+        "exact optimum 21.9305",
+    ] {
+        assert!(words.iter().any(|t| t == label), "{label} in {words:?}");
+    }
+    assert!(
+        texts(&get("dynamic-ps.svg"))
+            .iter()
+            .any(|t| t == "after the move: Pattern Search")
+    );
+}
+
+#[test]
+fn a_report_draws_the_same_figures_every_time() {
+    let (a, b) = (report(1), report(1));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b).skip(1) {
+        assert_eq!(x, y, "{}", x.name);
+    }
+}
+
+#[test]
+fn the_report_command_writes_a_folder_and_keeps_an_old_one() {
+    let dir = scratch("report");
+    let out = dir.join("rep");
+    let path = out.to_str().unwrap();
+    let o = evopath(&["report", "--out", path, "--seeds", "1"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(readme.starts_with("# The paper's experiments"));
+    assert!(out.join("convergence-initial.svg").is_file());
+    std::fs::write(out.join("README.md"), "mine").unwrap();
+    assert_refused(
+        &evopath(&["report", "--out", path, "--seeds", "1"]),
+        "README.md exists: pass --force",
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("README.md")).unwrap(),
+        "mine"
+    );
+    assert_refused(
+        &evopath(&["report", "--out", path, "--seeds", "0"]),
+        "--seeds must be in 1..=",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

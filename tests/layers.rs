@@ -21,6 +21,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("scenario", 5),
     ("suite", 6),
     ("figure", 6),
+    ("report", 7),
     // the TUI, on top of the engine
     ("tui::action", 10),
     ("tui::theme", 10),

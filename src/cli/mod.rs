@@ -13,6 +13,7 @@ pub mod inspect;
 pub mod output;
 pub mod plot;
 pub mod progress;
+pub mod report;
 pub mod suite;
 
 /// Mobile robot path planning with pattern search, a genetic algorithm and
@@ -66,6 +67,11 @@ impl Cli {
             Some(Command::Scenario(a)) => &mut a.map,
             Some(Command::Plot(a)) => &mut a.map,
             Some(Command::Tui(a)) => &mut a.map,
+            Some(Command::Report(_)) => {
+                return Err(Failure::input(
+                    "--map does not apply to report, which runs the paper's three maps",
+                ));
+            }
             Some(Command::Suite(_)) => {
                 return Err(Failure::input(
                     "--map does not apply to suite, which generates its maps",
@@ -141,6 +147,8 @@ pub enum Command {
     /// Draw a map with its paths as an SVG figure.
     #[command(allow_negative_numbers = true)]
     Plot(plot::PlotArgs),
+    /// The paper's experiments as a README with its figures (SVG).
+    Report(report::ReportArgs),
     /// Generated maps with their exact optima, every solver over seeds.
     #[command(allow_negative_numbers = true)]
     Suite(suite::SuiteArgs),

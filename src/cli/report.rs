@@ -1,0 +1,108 @@
+//! `report`: the paper's experiments as a README with its figures.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use evopath::map;
+use evopath::planning::Watch;
+use evopath::report::{self, ReportSpec};
+
+use super::output::note;
+use super::progress::Progress;
+use super::{CliResult, Failure, Limit};
+
+/// The most seeds a report takes.
+const MAX_SEEDS: u64 = 10_000;
+
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// The folder to write README.md and the figures into (made if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Run seeds 1..=N of each solver on each map.
+    #[arg(long, default_value_t = 30)]
+    pub seeds: u64,
+    /// Replace the report's files if they exist.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// This machine in a few words: CPU model, cores, system.
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_string())
+        })
+        .unwrap_or_else(|| "an unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!(
+        "{cpu}, {cores} cores, {} {}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
+    if !(1..=MAX_SEEDS).contains(&args.seeds) {
+        return Err(Failure::input(format!(
+            "--seeds must be in 1..={MAX_SEEDS}, got {}",
+            args.seeds
+        )));
+    }
+    let readme = args.out.join("README.md");
+    if !args.force && std::fs::symlink_metadata(&readme).is_ok() {
+        return Err(Failure::input(format!(
+            "{} exists: pass --force to replace the report, or choose another --out",
+            readme.display()
+        )));
+    }
+    let progress = Progress::start("report", Some(3 * (1 + 3 * args.seeds) + 3));
+    let mut tick = || progress.inc();
+    let mut spec = ReportSpec {
+        seeds: args.seeds,
+        command: format!("evopath report --out DIR --seeds {}", args.seeds),
+        version: env!("CARGO_PKG_VERSION").into(),
+        machine: machine(),
+        watch: Watch {
+            deadline: limit.deadline,
+            tick: Some(&mut tick),
+        },
+    };
+    let files = report::build(&mut spec).map_err(|e| match e {
+        report::ReportError::OutOfTime(t) => Failure {
+            message: format!("{}: {t}", limit.reached("report")),
+            code: 1,
+        },
+        e => Failure {
+            message: e.to_string(),
+            code: 1,
+        },
+    })?;
+    drop(spec);
+    drop(progress);
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        Failure::input(format!(
+            "{}: cannot make the folder: {e}",
+            args.out.display()
+        ))
+    })?;
+    // The figures first and the README last, so that a README never links
+    // a figure that is not there.
+    for f in files.iter().skip(1).chain(files.first()) {
+        let path = args.out.join(&f.name);
+        map::save_atomic(&path, &f.contents)
+            .map_err(|e| Failure::input(format!("{}: cannot write: {e}", path.display())))?;
+    }
+    note(&format!(
+        "wrote {} and {} figures to {}",
+        readme.display(),
+        files.len() - 1,
+        args.out.display()
+    ));
+    Ok(())
+}
