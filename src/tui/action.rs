@@ -29,6 +29,10 @@ pub enum Pointer {
 pub enum Action {
     Nothing,
     Quit,
+    /// Esc on the main screen: stop what is going on, never quit.
+    Cancel,
+    /// The pointer moved (no button) over a grid cell or off the grids.
+    Hover(Option<Hit>),
     Help,
     ToggleOverlay,
     ToggleNumbers,

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::Sender;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use crate::map::{BUILTIN, Cell, Map, Source};
 use crate::objective::{Breakdown, Segments};
@@ -40,6 +40,8 @@ pub struct Options {
     pub maps_dir: PathBuf,
     /// Offer a recovery file left by a signal when a map is opened.
     pub offer_recovery: bool,
+    /// How long a status message stays on the status line.
+    pub message_time: Duration,
 }
 
 impl Default for Options {
@@ -53,6 +55,7 @@ impl Default for Options {
             seed: 1,
             maps_dir: PathBuf::from("maps"),
             offer_recovery: true,
+            message_time: MESSAGE_TIME,
         }
     }
 }
@@ -82,6 +85,8 @@ pub enum Modal {
     },
     Params {
         selected: usize,
+        /// A value being typed for the selected row.
+        entry: Option<String>,
     },
     Picker {
         entries: Vec<Source>,
@@ -171,6 +176,15 @@ pub struct App {
     pub drag: Option<Drag>,
     pub modal: Modal,
     pub status: Option<String>,
+    /// The message on the status line and when it appeared (it expires).
+    shown: Option<(String, Instant)>,
+    /// The grid cell under the mouse pointer, if any.
+    pub hover: Option<Cell>,
+    /// The parameters panel's row, kept while the panel is closed.
+    params_row: usize,
+    /// The panel row whose last change is the newest undo step, and the
+    /// history's count at that time: further presses on the row join it.
+    coalesce: Option<(usize, u64)>,
     /// The animation's frame index, while it plays.
     pub animation: Option<usize>,
     pub theme: Theme,
@@ -190,6 +204,9 @@ pub struct App {
 
 /// Pause between animation frames.
 pub const ANIMATION_TICK: Duration = Duration::from_millis(80);
+
+/// How long a status message stays by default.
+pub const MESSAGE_TIME: Duration = Duration::from_secs(5);
 
 impl App {
     pub fn new(map: Map, source: Source, options: Options, tx: Sender<LoopEvent>) -> Self {
@@ -221,6 +238,10 @@ impl App {
             drag: None,
             modal: Modal::None,
             status: None,
+            shown: None,
+            hover: None,
+            params_row: 0,
+            coalesce: None,
             animation: None,
             theme: Theme::new(options.color, options.ascii),
             options,
@@ -302,6 +323,7 @@ impl App {
         match self.modal {
             Modal::None => Focus::Main,
             Modal::Help { .. } => Focus::Help,
+            Modal::Params { entry: Some(_), .. } => Focus::Text,
             Modal::Params { .. } => Focus::Params,
             Modal::Picker { .. } => Focus::Picker,
             Modal::Question(_) => Focus::Question,
@@ -314,9 +336,37 @@ impl App {
         self.options.fixed_elapsed.unwrap_or(run.elapsed)
     }
 
-    /// How long the loop may wait for input before a tick.
+    /// How long the loop may wait for input before a tick: the next
+    /// animation frame, or when the status message expires.
     pub fn tick(&self) -> Option<Duration> {
-        self.animation.map(|_| ANIMATION_TICK)
+        if self.animation.is_some() {
+            return Some(ANIMATION_TICK);
+        }
+        self.shown
+            .as_ref()
+            .map(|(_, at)| self.options.message_time.saturating_sub(at.elapsed()))
+    }
+
+    /// Note when the status message changed, so that it expires
+    /// [`Options::message_time`] after it appeared (called after every
+    /// event).
+    pub fn stamp_status(&mut self) {
+        if self.status.as_deref() != self.shown.as_ref().map(|(s, _)| s.as_str()) {
+            self.shown = self.status.clone().map(|s| (s, Instant::now()));
+        }
+    }
+
+    /// Drop the status message once its time is up; true if it went.
+    fn expire_status(&mut self) -> bool {
+        let due = self
+            .shown
+            .as_ref()
+            .is_some_and(|(_, at)| at.elapsed() >= self.options.message_time);
+        if due {
+            self.status = None;
+            self.shown = None;
+        }
+        due
     }
 
     /// Longest recording among the solvers.
@@ -352,6 +402,19 @@ impl App {
             true
         } else {
             self.map = before.map;
+            false
+        }
+    }
+
+    /// Apply an edit that joins the newest undo step (no new step); rerun if
+    /// it changed the map.
+    fn edit_joined(&mut self, f: impl FnOnce(&mut Map) -> bool) -> bool {
+        let before = self.map.clone();
+        if f(&mut self.map) && self.map != before {
+            self.replan(false);
+            true
+        } else {
+            self.map = before;
             false
         }
     }
@@ -432,8 +495,9 @@ impl App {
 
     /// Advance the animation; true if the screen changed.
     pub fn on_tick(&mut self) -> bool {
+        let expired = self.expire_status();
         let Some(i) = self.animation else {
-            return false;
+            return expired;
         };
         if i + 1 >= self.frames() {
             self.animation = None;
@@ -463,7 +527,11 @@ impl App {
                 }
                 _ => self.modal = Modal::None,
             },
-            Modal::Params { selected } => self.update_params(action, selected),
+            Modal::Params {
+                selected,
+                entry: Some(text),
+            } => self.update_entry(action, selected, text),
+            Modal::Params { selected, .. } => self.update_params(action, selected),
             Modal::Picker { entries, selected } => self.update_picker(action, entries, selected),
             Modal::Question(q) => {
                 self.modal = Modal::None;
@@ -524,19 +592,35 @@ impl App {
     }
 
     fn update_main(&mut self, action: Action) {
-        if !matches!(action, Action::Pointer(_)) {
+        if !matches!(action, Action::Pointer(_) | Action::Hover(_)) {
             self.status = None;
         }
         match action {
             Action::Quit => {
-                if self.carry.take().is_some() {
-                    self.status = Some("block put back".into());
-                } else if self.dirty() {
+                if self.dirty() {
                     self.modal = Modal::Question(Question::Quit);
                 } else {
                     self.quit = true;
                 }
             }
+            Action::Cancel => {
+                let mut done = Vec::new();
+                if self.animation.take().is_some() {
+                    done.push("animation stopped");
+                }
+                if self.carry.take().is_some() {
+                    done.push("block put back");
+                }
+                if self.drag.take().is_some() {
+                    done.push("drag cancelled");
+                }
+                self.status = Some(if done.is_empty() {
+                    "nothing to stop (q quits)".into()
+                } else {
+                    done.join(", ")
+                });
+            }
+            Action::Hover(at) => self.hover = at.map(|h| h.cell),
             Action::Help => self.modal = Modal::Help { scroll: 0 },
             Action::ToggleOverlay => {
                 self.view = match self.view {
@@ -569,7 +653,12 @@ impl App {
                 }
             }
             Action::PlayEvents => self.play_events(),
-            Action::Params => self.modal = Modal::Params { selected: 0 },
+            Action::Params => {
+                self.modal = Modal::Params {
+                    selected: self.params_row,
+                    entry: None,
+                }
+            }
             Action::Open => {
                 self.modal = Modal::Picker {
                     entries: picker_entries(&self.options.maps_dir),
@@ -706,43 +795,129 @@ impl App {
     fn update_params(&mut self, action: Action, selected: usize) {
         let n = PARAMS.len();
         let selected = selected.min(n.saturating_sub(1));
-        let mut step = |dir: i32| {
-            let Some(p) = PARAMS.get(selected) else {
-                return;
-            };
-            self.status = None;
-            let mut refused = None;
-            self.edit(|m| {
-                if !(p.step)(m, dir) {
-                    return false;
+        match action {
+            Action::Up => self.params_go((selected + n - 1) % n),
+            Action::Down => self.params_go((selected + 1) % n),
+            Action::Left => self.params_step(selected, -1),
+            Action::Right => self.params_step(selected, 1),
+            Action::Select => {
+                if let Some(p) = PARAMS.get(selected) {
+                    self.modal = Modal::Params {
+                        selected,
+                        entry: Some((p.show)(&self.map)),
+                    };
                 }
-                match (p.check)(m) {
-                    Ok(()) => true,
-                    Err(e) => {
-                        refused = Some(e);
-                        false
-                    }
+            }
+            Action::Close => {
+                self.coalesce = None;
+                self.modal = Modal::None
+            }
+            _ => {}
+        }
+    }
+
+    fn params_go(&mut self, row: usize) {
+        self.params_row = row;
+        self.coalesce = None;
+        self.modal = Modal::Params {
+            selected: row,
+            entry: None,
+        };
+    }
+
+    /// Step the setting of panel row `selected`; presses in a row on one
+    /// row are one undo step.
+    fn params_step(&mut self, selected: usize, dir: i32) {
+        let Some(p) = PARAMS.get(selected) else {
+            return;
+        };
+        self.status = None;
+        let mut refused = None;
+        let step = |m: &mut Map| {
+            if !(p.step)(m, dir) {
+                return false;
+            }
+            match (p.check)(m) {
+                Ok(()) => true,
+                Err(e) => {
+                    refused = Some(e);
+                    false
                 }
-            });
-            if let Some(e) = refused {
-                self.status = Some(format!("{}: {e}", p.key));
             }
         };
+        let joins = self.coalesce == Some((selected, self.history.count()));
+        let changed = if joins {
+            self.edit_joined(step)
+        } else {
+            self.edit(step)
+        };
+        if changed {
+            self.coalesce = Some((selected, self.history.count()));
+        }
+        if let Some(e) = refused {
+            self.status = Some(format!("{}: {e}", p.key));
+        }
+    }
+
+    /// Typing a value for a panel row: Enter sets it through the map file's
+    /// own reading of the key (so the panel refuses what a file refuses).
+    fn update_entry(&mut self, action: Action, selected: usize, mut text: String) {
+        let keep = |text| Modal::Params {
+            selected,
+            entry: Some(text),
+        };
         match action {
-            Action::Up => {
+            Action::Type(c) => {
+                text.push(c);
+                self.modal = keep(text);
+            }
+            Action::Backspace => {
+                text.pop();
+                self.modal = keep(text);
+            }
+            Action::Close => {
                 self.modal = Modal::Params {
-                    selected: (selected + n - 1) % n,
+                    selected,
+                    entry: None,
                 }
             }
-            Action::Down => {
-                self.modal = Modal::Params {
-                    selected: (selected + 1) % n,
+            Action::Select => {
+                let Some(p) = PARAMS.get(selected) else {
+                    return;
+                };
+                let value = text.trim();
+                // A word (a mode, an encoding) is a TOML string.
+                let set = self
+                    .map
+                    .with_setting(p.key, value)
+                    .or_else(|e| {
+                        self.map
+                            .with_setting(p.key, &format!("{value:?}"))
+                            .map_err(|_| e)
+                    })
+                    .map_err(|e| e.to_string())
+                    .and_then(|m| (p.check)(&m).map(|()| m));
+                match set {
+                    Ok(map) => {
+                        self.coalesce = None;
+                        if !self.edit(|m| {
+                            *m = map;
+                            true
+                        }) {
+                            self.status = Some(format!("{} is already {value}", p.key));
+                        }
+                        self.modal = Modal::Params {
+                            selected,
+                            entry: None,
+                        };
+                    }
+                    Err(e) => {
+                        self.status = Some(format!("{}: {e}", p.key));
+                        self.modal = keep(text);
+                    }
                 }
             }
-            Action::Left => step(-1),
-            Action::Right | Action::Select => step(1),
-            Action::Close => self.modal = Modal::None,
-            _ => {}
+            _ => self.modal = keep(text),
         }
     }
 

@@ -115,6 +115,8 @@ pub struct Snapshot {
 pub struct History {
     undo: Vec<Snapshot>,
     redo: Vec<Snapshot>,
+    /// Changes of the history so far (pushes, undos, redos, clears).
+    count: u64,
 }
 
 const MAX_HISTORY: usize = 500;
@@ -122,6 +124,7 @@ const MAX_HISTORY: usize = 500;
 impl History {
     /// Remember the state before an edit.
     pub fn push(&mut self, before: Snapshot) {
+        self.count += 1;
         self.undo.push(before);
         if self.undo.len() > MAX_HISTORY {
             self.undo.remove(0);
@@ -131,19 +134,28 @@ impl History {
 
     pub fn undo(&mut self, now: Snapshot) -> Option<Snapshot> {
         let prev = self.undo.pop()?;
+        self.count += 1;
         self.redo.push(now);
         Some(prev)
     }
 
     pub fn redo(&mut self, now: Snapshot) -> Option<Snapshot> {
         let next = self.redo.pop()?;
+        self.count += 1;
         self.undo.push(now);
         Some(next)
     }
 
     pub fn clear(&mut self) {
+        self.count += 1;
         self.undo.clear();
         self.redo.clear();
+    }
+
+    /// How many times the history changed: equal counts mean no step was
+    /// added, undone or redone in between.
+    pub fn count(&self) -> u64 {
+        self.count
     }
 }
 

@@ -2,7 +2,7 @@
 //! function, so every key and every click is testable without a terminal.
 
 use ratatui::crossterm::event::{
-    Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+    Event, KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind,
 };
 
 use super::action::{Action, Button, Focus, Hit, Pointer};
@@ -10,11 +10,19 @@ use super::keys;
 use super::ui::layout::Screen;
 
 /// The action an event asks for.
+/// Below the minimum size only `v`, `?` and quitting act on the main
+/// screen (and resizing, which the loop handles): nothing edits a map that
+/// cannot be seen.
 pub fn action(event: &Event, screen: &Screen, focus: Focus) -> Action {
-    match event {
+    let action = match event {
         Event::Key(key) => key_action(key, focus),
         Event::Mouse(mouse) if focus == Focus::Main => mouse_action(mouse, screen),
         _ => Action::Nothing,
+    };
+    match action {
+        Action::Quit | Action::Help | Action::ToggleOverlay => action,
+        _ if screen.too_small.is_some() && focus == Focus::Main => Action::Nothing,
+        _ => action,
     }
 }
 
@@ -24,38 +32,7 @@ fn key_action(key: &KeyEvent, focus: Focus) -> Action {
         KeyEventKind::Repeat => true,
         KeyEventKind::Release => return Action::Nothing,
     };
-    let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
-    let action = match focus {
-        Focus::Main => keys::lookup(key),
-        Focus::Help => match key.code {
-            KeyCode::Up | KeyCode::Char('k') => Action::Up,
-            KeyCode::Down | KeyCode::Char('j') => Action::Down,
-            _ => Action::Close,
-        },
-        Focus::Params | Focus::Picker => match key.code {
-            KeyCode::Up | KeyCode::Char('k') => Action::Up,
-            KeyCode::Down | KeyCode::Char('j') => Action::Down,
-            KeyCode::Left | KeyCode::Char('h') | KeyCode::Char('-') => Action::Left,
-            KeyCode::Right | KeyCode::Char('l') | KeyCode::Char('+') | KeyCode::Char('=') => {
-                Action::Right
-            }
-            KeyCode::Enter | KeyCode::Char(' ') => Action::Select,
-            KeyCode::Esc | KeyCode::Char('q') | KeyCode::Char('p') | KeyCode::Char('o') => {
-                Action::Close
-            }
-            KeyCode::Char('c') if ctrl => Action::Close,
-            _ => Action::Nothing,
-        },
-        Focus::Question => Action::Answer(key.code == KeyCode::Char('y') && !ctrl),
-        Focus::Text => match key.code {
-            KeyCode::Enter => Action::Select,
-            KeyCode::Esc => Action::Close,
-            KeyCode::Backspace => Action::Backspace,
-            KeyCode::Char('c') if ctrl => Action::Close,
-            KeyCode::Char(c) if !ctrl && !c.is_control() => Action::Type(c),
-            _ => Action::Nothing,
-        },
-    };
+    let action = keys::lookup_in(keys::table(focus), key);
     if repeatable && !matches!(action, Action::Cursor(..) | Action::Up | Action::Down) {
         return Action::Nothing;
     }
@@ -73,6 +50,7 @@ fn mouse_action(mouse: &MouseEvent, screen: &Screen) -> Action {
         MouseEventKind::Down(b) => button(b).map(|b| Pointer::Down(b, at)),
         MouseEventKind::Drag(b) => button(b).map(|b| Pointer::Drag(b, at)),
         MouseEventKind::Up(b) => button(b).map(|b| Pointer::Up(b, at)),
+        MouseEventKind::Moved => return Action::Hover(at),
         _ => None,
     };
     pointer.map_or(Action::Nothing, Action::Pointer)

@@ -3,7 +3,7 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use super::action::Action;
+use super::action::{Action, Focus};
 
 /// A key with or without Ctrl.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,11 +64,18 @@ const fn bind(
 pub const KEYS: &[Binding] = &[
     bind(&[ch('?')], "?", Action::Help, "help: this page", "help"),
     bind(
-        &[ch('q'), code(KeyCode::Esc), ctrl('c')],
-        "q Esc",
+        &[ch('q'), ctrl('c')],
+        "q Ctrl-c",
         Action::Quit,
         "quit (asks first when there are unsaved changes: y quits)",
         "quit",
+    ),
+    bind(
+        &[code(KeyCode::Esc)],
+        "Esc",
+        Action::Cancel,
+        "stop the animation, put a carried block back (never quits)",
+        "",
     ),
     bind(
         &[code(KeyCode::Left), ch('h')],
@@ -196,14 +203,210 @@ pub const MOUSE: &[(&str, &str)] = &[
     ("drag S / T", "move the start / target"),
 ];
 
-/// Keys inside the panels and questions.
-pub const PANEL_KEYS: &[(&str, &str)] = &[
-    ("↑ ↓ j k", "panel, picker: choose a line"),
-    ("← → h l - +", "parameters: change the value"),
-    ("Enter", "picker: open the map; name: save"),
-    ("Esc", "close the panel, cancel a carried block"),
-    ("y", "confirm a question (any other key says no)"),
+/// The key bar's entries, most useful first: a narrow bar keeps the front.
+const BAR: &[Action] = &[
+    Action::Help,
+    Action::Quit,
+    Action::ToggleObstacle,
+    Action::Undo,
+    Action::Rerun,
+    Action::PlayEvents,
+    Action::Params,
+    Action::Open,
+    Action::Save,
+    Action::ToggleOverlay,
+    Action::Animate,
+    Action::Carry,
 ];
+
+/// A binding with no chords is what every other key does in that panel;
+/// `Action::Type` there types the key's character.
+const fn other(
+    keys: &'static str,
+    action: Action,
+    help: &'static str,
+    bar: &'static str,
+) -> Binding {
+    bind(&[], keys, action, help, bar)
+}
+
+/// The keys of one panel or question: one table feeds its key handling,
+/// its key bar and its part of the help page.
+pub struct Panel {
+    pub focus: Focus,
+    /// The heading of its part of the help page.
+    pub name: &'static str,
+    pub keys: &'static [Binding],
+}
+
+/// The help page.
+pub const HELP: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "scroll up",
+        "scroll",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j')],
+        "↓ j",
+        Action::Down,
+        "scroll down",
+        "",
+    ),
+    other("any other key", Action::Close, "close the help", "close"),
+];
+
+/// The parameters panel.
+pub const PARAMS: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "previous setting",
+        "choose",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j')],
+        "↓ j",
+        Action::Down,
+        "next setting",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Left), ch('h'), ch('-')],
+        "← h -",
+        Action::Left,
+        "smaller value (presses in a row are one undo step)",
+        "change",
+    ),
+    bind(
+        &[code(KeyCode::Right), ch('l'), ch('+'), ch('=')],
+        "→ l +",
+        Action::Right,
+        "larger value, or the next choice",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Enter), ch(' ')],
+        "Enter space",
+        Action::Select,
+        "type a value (Enter sets it, Esc cancels)",
+        "type",
+    ),
+    bind(
+        &[code(KeyCode::Esc), ch('q'), ch('p'), ctrl('c')],
+        "Esc q p Ctrl-c",
+        Action::Close,
+        "close the panel",
+        "close",
+    ),
+];
+
+/// The map picker.
+pub const PICKER: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "previous map",
+        "choose",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j')],
+        "↓ j",
+        Action::Down,
+        "next map",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Enter)],
+        "Enter",
+        Action::Select,
+        "open the chosen map",
+        "open",
+    ),
+    bind(
+        &[code(KeyCode::Esc), ch('q'), ch('o'), ctrl('c')],
+        "Esc q o Ctrl-c",
+        Action::Close,
+        "close the picker",
+        "close",
+    ),
+];
+
+/// A yes/no question.
+pub const QUESTION: &[Binding] = &[
+    bind(&[ch('y')], "y", Action::Answer(true), "yes", "yes"),
+    other("any other key", Action::Answer(false), "no", "no"),
+];
+
+/// A text field (a file name, a value).
+pub const TEXT: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Enter)],
+        "Enter",
+        Action::Select,
+        "accept",
+        "accept",
+    ),
+    bind(
+        &[code(KeyCode::Esc), ctrl('c')],
+        "Esc Ctrl-c",
+        Action::Close,
+        "cancel",
+        "cancel",
+    ),
+    bind(
+        &[code(KeyCode::Backspace)],
+        "Backspace",
+        Action::Backspace,
+        "delete the last character",
+        "",
+    ),
+    other("any character", Action::Type(' '), "type it", ""),
+];
+
+pub const PANELS: &[Panel] = &[
+    Panel {
+        focus: Focus::Params,
+        name: "Parameters panel",
+        keys: PARAMS,
+    },
+    Panel {
+        focus: Focus::Picker,
+        name: "Map picker",
+        keys: PICKER,
+    },
+    Panel {
+        focus: Focus::Text,
+        name: "Typing a file name or a value",
+        keys: TEXT,
+    },
+    Panel {
+        focus: Focus::Question,
+        name: "Questions",
+        keys: QUESTION,
+    },
+    Panel {
+        focus: Focus::Help,
+        name: "Help page",
+        keys: HELP,
+    },
+];
+
+/// The key table of what has the focus.
+pub fn table(focus: Focus) -> &'static [Binding] {
+    match focus {
+        Focus::Main => KEYS,
+        Focus::Help => HELP,
+        Focus::Params => PARAMS,
+        Focus::Picker => PICKER,
+        Focus::Question => QUESTION,
+        Focus::Text => TEXT,
+    }
+}
 
 impl Chord {
     fn matches(&self, key: &KeyEvent) -> bool {
@@ -219,16 +422,60 @@ impl Chord {
 
 /// The action of a key on the main screen.
 pub fn lookup(key: &KeyEvent) -> Action {
-    KEYS.iter()
-        .find(|b| b.chords.iter().any(|c| c.matches(key)))
-        .map_or(Action::Nothing, |b| b.action)
+    lookup_in(KEYS, key)
 }
 
-/// The key bar entries: (keys, short name).
+/// The action of a key in a table: its binding, else the table's binding
+/// for every other key, else nothing. Up and down share a binding.
+pub fn lookup_in(table: &[Binding], key: &KeyEvent) -> Action {
+    let found = table
+        .iter()
+        .find(|b| b.chords.iter().any(|c| c.matches(key)));
+    match found {
+        Some(b) => b.action,
+        None => match table.iter().find(|b| b.chords.is_empty()).map(|b| b.action) {
+            Some(Action::Type(_)) => match key.code {
+                KeyCode::Char(c)
+                    if !key.modifiers.contains(KeyModifiers::CONTROL) && !c.is_control() =>
+                {
+                    Action::Type(c)
+                }
+                _ => Action::Nothing,
+            },
+            Some(action) => action,
+            None => Action::Nothing,
+        },
+    }
+}
+
+/// The key bar entries of the main screen: (keys, short name).
 pub fn bar() -> impl Iterator<Item = (&'static str, &'static str)> {
-    KEYS.iter()
-        .filter(|b| !b.bar.is_empty())
-        .map(|b| (b.keys.split(' ').next().unwrap_or(b.keys), b.bar))
+    BAR.iter()
+        .filter_map(|a| KEYS.iter().find(|b| b.action == *a && !b.bar.is_empty()))
+        .map(short)
+}
+
+/// The key bar entries of a table, in its order.
+/// An up binding followed by a down one shows as `↑↓`.
+pub fn bar_of(table: &'static [Binding]) -> impl Iterator<Item = (&'static str, &'static str)> {
+    table
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| !b.bar.is_empty())
+        .map(|(i, b)| {
+            let pair = b.action == Action::Up
+                && table.get(i + 1).is_some_and(|n| n.action == Action::Down);
+            if pair { ("↑↓", b.bar) } else { short(b) }
+        })
+}
+
+fn short(b: &Binding) -> (&'static str, &'static str) {
+    let keys = if b.chords.is_empty() {
+        b.keys
+    } else {
+        b.keys.split(' ').next().unwrap_or(b.keys)
+    };
+    (keys, b.bar)
 }
 
 /// The key and mouse map as Markdown, for the README.
@@ -241,8 +488,16 @@ pub fn markdown() -> String {
             b.help
         ));
     }
-    for (k, h) in PANEL_KEYS {
-        s.push_str(&format!("| `{}` | {} |\n", k.replace(' ', "` `"), h));
+    for p in PANELS {
+        s.push_str(&format!("\n| {} | Action |\n|---|---|\n", p.name));
+        for b in p.keys {
+            let keys = if b.chords.is_empty() {
+                b.keys.to_string()
+            } else {
+                format!("`{}`", b.keys.replace(' ', "` `"))
+            };
+            s.push_str(&format!("| {keys} | {} |\n", b.help));
+        }
     }
     s.push_str("\n| Mouse | Action |\n|---|---|\n");
     for (m, h) in MOUSE {
@@ -257,14 +512,39 @@ mod tests {
     use ratatui::crossterm::event::KeyEvent;
 
     #[test]
-    fn every_key_is_bound_once() {
-        let mut seen = Vec::new();
-        for b in KEYS {
-            for c in b.chords {
-                assert!(!seen.contains(c), "{c:?} bound twice");
-                seen.push(*c);
+    fn every_key_is_bound_once_in_each_table() {
+        for table in std::iter::once(KEYS).chain(PANELS.iter().map(|p| p.keys)) {
+            let mut seen = Vec::new();
+            for b in table {
+                for c in b.chords {
+                    assert!(!seen.contains(c), "{c:?} bound twice");
+                    seen.push(*c);
+                }
             }
         }
+    }
+
+    #[test]
+    fn esc_never_quits() {
+        let esc = KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE);
+        assert_eq!(lookup(&esc), Action::Cancel);
+        for p in PANELS {
+            assert_ne!(lookup_in(p.keys, &esc), Action::Quit, "{}", p.name);
+        }
+    }
+
+    #[test]
+    fn panel_tables_answer_their_keys() {
+        let k = |c| KeyEvent::new(c, KeyModifiers::NONE);
+        assert_eq!(lookup_in(PARAMS, &k(KeyCode::Char('j'))), Action::Down);
+        assert_eq!(lookup_in(PARAMS, &k(KeyCode::Up)), Action::Up);
+        assert_eq!(lookup_in(PICKER, &k(KeyCode::Char('o'))), Action::Close);
+        assert_eq!(lookup_in(TEXT, &k(KeyCode::Char('q'))), Action::Type('q'));
+        assert_eq!(lookup_in(HELP, &k(KeyCode::Char('x'))), Action::Close);
+        assert_eq!(
+            lookup_in(QUESTION, &k(KeyCode::Char('n'))),
+            Action::Answer(false)
+        );
     }
 
     #[test]

@@ -132,6 +132,7 @@ pub fn run_loop<B: Backend, S: EventSource<B>>(
             let Some(ev) = source.try_next() else { break };
             redraw |= handle(terminal, app, source, ev);
         }
+        app.stamp_status();
     }
 }
 

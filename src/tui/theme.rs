@@ -165,6 +165,29 @@ impl Theme {
         self.fg(Color::LightRed)
     }
 
+    /// The colour of an infeasible path's dashes.
+    pub fn infeasible_color(&self) -> Color {
+        if self.color {
+            Color::LightRed
+        } else {
+            Color::Reset
+        }
+    }
+
+    /// How an infeasible path looks in the legend: dashes.
+    pub fn infeasible_sample(&self) -> &'static str {
+        if self.ascii { "! !" } else { "⠒ ⠒" }
+    }
+
+    /// The marker of an infeasible path's dashes in ASCII mode.
+    pub fn infeasible_marker(&self) -> Marker {
+        if self.ascii {
+            Marker::Custom('!')
+        } else {
+            Marker::Braille
+        }
+    }
+
     pub fn planning(&self) -> Style {
         self.fg(Color::LightYellow).add_modifier(Modifier::ITALIC)
     }

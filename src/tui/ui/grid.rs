@@ -49,11 +49,23 @@ impl MapView<'_> {
         slot.run.as_ref().map(|r| r.breakdown.points.clone())
     }
 
+    /// Whether `a`'s path on screen is infeasible (its final result; the
+    /// animation's frames are not judged).
+    fn infeasible(&self, a: Algorithm) -> bool {
+        let slot = &self.app.slots[a as usize];
+        self.app.animation.is_none() && slot.run.as_ref().is_some_and(|r| !r.breakdown.feasible)
+    }
+
+    /// The width of the cell numbers when they are shown.
+    fn digits(&self) -> Option<u16> {
+        let digits = u16::try_from(self.app.map.cells().to_string().len()).unwrap_or(u16::MAX);
+        (self.app.numbers && self.grid.cw >= digits).then_some(digits)
+    }
+
     fn cells(&self, buf: &mut Buffer) {
         let (app, g) = (self.app, &self.grid);
         let theme = &app.theme;
-        let digits = app.map.cells().to_string().len();
-        let numbers = app.numbers && usize::from(g.cw) >= digits;
+        let numbers = self.digits().is_some();
         for i in 0..app.map.cells() {
             let cell = app.map.cell_at(i);
             let r = g.rect(cell);
@@ -72,14 +84,34 @@ impl MapView<'_> {
             } else if !numbers {
                 put(buf, centre(r), theme.free_fill(), theme.free());
             }
-            if numbers && cell != app.map.start && cell != app.map.target {
-                let text = format!("{:>w$}", app.map.number(cell), w = usize::from(g.cw));
-                let style = if app.map.is_obstacle(cell) {
-                    theme.obstacle()
-                } else {
-                    theme.number()
-                };
-                buf.set_stringn(r.x, r.y, text, usize::from(r.width), style);
+        }
+    }
+
+    /// The paper's cell numbers, right-aligned on each cell's top row, over
+    /// the path lines so that they stay readable.
+    fn numbers(&self, buf: &mut Buffer) {
+        let (app, g) = (self.app, &self.grid);
+        let theme = &app.theme;
+        if self.digits().is_none() {
+            return;
+        }
+        for i in 0..app.map.cells() {
+            let cell = app.map.cell_at(i);
+            if cell == app.map.start || cell == app.map.target {
+                continue;
+            }
+            let r = g.rect(cell);
+            let text = format!("{:>w$}", app.map.number(cell), w = usize::from(g.cw));
+            let style = if app.map.is_obstacle(cell) {
+                theme.obstacle()
+            } else {
+                theme.number()
+            };
+            for (k, ch) in text.chars().enumerate() {
+                let x = r.x + u16::try_from(k).unwrap_or(u16::MAX);
+                if ch != ' ' && x < r.right() {
+                    put(buf, Position::new(x, r.y), ch, style);
+                }
             }
         }
     }
@@ -89,26 +121,37 @@ impl MapView<'_> {
         if area.is_empty() {
             return;
         }
-        let paths: Vec<(Algorithm, Vec<Point>)> = self
+        let paths: Vec<(Algorithm, Vec<Point>, bool)> = self
             .algorithms
             .iter()
-            .filter_map(|a| self.path(*a).map(|p| (*a, p)))
+            .filter_map(|a| self.path(*a).map(|p| (*a, p, self.infeasible(*a))))
             .collect();
         let theme = app.theme;
         let canvas = Canvas::default()
             .x_bounds([0.0, app.map.width() as f64])
             .y_bounds([0.0, app.map.height() as f64])
             .paint(|ctx| {
-                for (a, pts) in &paths {
-                    ctx.marker(theme.marker(*a));
-                    for w in pts.windows(2) {
-                        ctx.draw(&Line::new(
-                            w[0].x,
-                            w[0].y,
-                            w[1].x,
-                            w[1].y,
-                            theme.solver_color(*a),
-                        ));
+                for (a, pts, bad) in &paths {
+                    if *bad {
+                        // Dashes in the warning colour: unmistakable with or
+                        // without colour.
+                        ctx.marker(theme.infeasible_marker());
+                        for w in pts.windows(2) {
+                            for (x0, y0, x1, y1) in dashes(w[0], w[1]) {
+                                ctx.draw(&Line::new(x0, y0, x1, y1, theme.infeasible_color()));
+                            }
+                        }
+                    } else {
+                        ctx.marker(theme.marker(*a));
+                        for w in pts.windows(2) {
+                            ctx.draw(&Line::new(
+                                w[0].x,
+                                w[0].y,
+                                w[1].x,
+                                w[1].y,
+                                theme.solver_color(*a),
+                            ));
+                        }
                     }
                     ctx.layer();
                 }
@@ -153,28 +196,73 @@ impl MapView<'_> {
         }
     }
 
+    /// Where a waypoint glyph goes. In cell mode it sits in its cell (the
+    /// k-th of several solvers further right), on the row of the path's
+    /// centre, beside the cell number rather than on it; `None` when the
+    /// number fills the cell's only row (the number is marked instead).
+    fn glyph_at(&self, p: &Point, k: u16, many: bool) -> Option<Position> {
+        let (app, g) = (self.app, &self.grid);
+        if app.map.planner.mode != Mode::Cell {
+            return g.position(p.x, p.y);
+        }
+        let r = g.rect(app.map.cell_of_point(p));
+        let mid = centre(r);
+        let spread = |w: u16| {
+            if many {
+                (k * w / 3).min(w.saturating_sub(1))
+            } else {
+                w.saturating_sub(1) / 2
+            }
+        };
+        match self.digits() {
+            Some(_) if r.height >= 2 => Some(Position::new(
+                r.x + spread(r.width),
+                r.y + r.height.saturating_sub(1).div_ceil(2).max(1),
+            )),
+            Some(d) => {
+                let free = r.width.saturating_sub(d);
+                (free > 0).then(|| Position::new(r.x + spread(free).min(free - 1), mid.y))
+            }
+            None => Some(Position::new(r.x + spread(r.width), mid.y)),
+        }
+    }
+
     fn waypoints(&self, buf: &mut Buffer) {
         let (app, g) = (self.app, &self.grid);
         let many = self.algorithms.len() > 1;
         for (k, a) in self.algorithms.iter().enumerate() {
             let Some(pts) = self.path(*a) else { continue };
+            let style = app
+                .theme
+                .solver(*a)
+                .add_modifier(ratatui::style::Modifier::BOLD);
             let inner = pts.len().saturating_sub(1);
             for p in pts.iter().take(inner).skip(1) {
-                let Some(mut pos) = g.position(p.x, p.y) else {
-                    continue;
-                };
-                if many && app.map.planner.mode == Mode::Cell {
-                    let r = g.rect(app.map.cell_of_point(p));
-                    let k = u16::try_from(k).unwrap_or(0);
-                    pos.x = r.x + (k * r.width / 3).min(r.width.saturating_sub(1));
+                let k = u16::try_from(k).unwrap_or(0);
+                match self.glyph_at(p, k, many) {
+                    Some(pos) => put(buf, pos, app.theme.glyph(*a), style),
+                    None => {
+                        // No room beside the number: the number itself shows
+                        // the waypoint, in the solver's style.
+                        let r = g.rect(app.map.cell_of_point(p));
+                        buf.set_style(r, style.add_modifier(ratatui::style::Modifier::UNDERLINED));
+                    }
                 }
-                let style = app
-                    .theme
-                    .solver(*a)
-                    .add_modifier(ratatui::style::Modifier::BOLD);
-                put(buf, pos, app.theme.glyph(*a), style);
             }
         }
+    }
+
+    /// Whether a waypoint of these solvers lies in `cell` (S or T hide it).
+    fn waypoint_in(&self, cell: Cell) -> Option<Algorithm> {
+        self.algorithms.iter().copied().find(|a| {
+            self.path(*a).is_some_and(|pts| {
+                let inner = pts.len().saturating_sub(1);
+                pts.iter()
+                    .take(inner)
+                    .skip(1)
+                    .any(|p| self.app.map.cell_of_point(p) == cell)
+            })
+        })
     }
 
     fn marks(&self, buf: &mut Buffer) {
@@ -191,8 +279,19 @@ impl MapView<'_> {
                 }
             }
         }
-        put(buf, centre(g.rect(app.map.start)), 'S', theme.start());
-        put(buf, centre(g.rect(app.map.target)), 'T', theme.target());
+        // A waypoint under S or T underlines it in the solver's colour.
+        for (cell, ch, style) in [
+            (app.map.start, 'S', theme.start()),
+            (app.map.target, 'T', theme.target()),
+        ] {
+            let style = match self.waypoint_in(cell) {
+                Some(a) => style
+                    .patch(theme.solver(a))
+                    .add_modifier(ratatui::style::Modifier::UNDERLINED),
+                None => style,
+            };
+            put(buf, centre(g.rect(cell)), ch, style);
+        }
         if let Some((start, c)) = app.endpoint_ghost() {
             let (ch, style) = if start {
                 ('S', theme.start())
@@ -207,6 +306,30 @@ impl MapView<'_> {
     }
 }
 
+/// A segment cut into dashes (world coordinates), gaps between them.
+fn dashes(a: Point, b: Point) -> Vec<(f64, f64, f64, f64)> {
+    const DASH: f64 = 0.35;
+    const GAP: f64 = 0.3;
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let len = dx.hypot(dy);
+    if len <= 0.0 || !len.is_finite() {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    let mut t = 0.0;
+    while t < len {
+        let e = (t + DASH).min(len);
+        out.push((
+            a.x + dx * t / len,
+            a.y + dy * t / len,
+            a.x + dx * e / len,
+            a.y + dy * e / len,
+        ));
+        t = e + GAP;
+    }
+    out
+}
+
 fn clamp(map: &Map, c: Cell) -> Cell {
     Cell::new(c.col.min(map.width() - 1), c.row.min(map.height() - 1))
 }
@@ -219,6 +342,7 @@ impl Widget for &MapView<'_> {
         }
         self.cells(buf);
         self.lines(buf);
+        self.numbers(buf);
         self.candidates(buf);
         self.waypoints(buf);
         self.marks(buf);

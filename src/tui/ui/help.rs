@@ -5,8 +5,9 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
-use super::super::keys::{KEYS, MOUSE, PANEL_KEYS};
+use super::super::keys::{KEYS, MOUSE, PANELS};
 use super::super::theme::Theme;
+use super::legend;
 
 pub struct Help {
     pub theme: Theme,
@@ -15,19 +16,42 @@ pub struct Help {
     pub min_size: (u16, u16),
 }
 
+/// What the screen shows, for newcomers.
+const LOOKING_AT: &[&str] = &[
+    "Three panes plan the same map with pattern search (PS), a genetic algorithm (GA)",
+    "and particle swarm optimisation (PSO), after Fetanat et al. Each draws its best",
+    "path from S to T through its waypoints (o x +); a dashed red path is infeasible:",
+    "it crosses obstacles. Cells are numbered as in the paper, 1 at the bottom left",
+    "(n shows the numbers); the status line names the cell under the mouse or cursor.",
+    "The results table compares the three with the exact optimum; the chart shows",
+    "each solver's best feasible objective so far against evaluations.",
+];
+
 /// The help page's lines.
 pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
     let row = |k: &str, h: &str| {
         Line::from(vec![
-            Span::styled(format!("  {k:<12}"), theme.key()),
+            Span::styled(format!("  {k:<16}"), theme.key()),
             Span::raw(h.to_string()),
         ])
     };
-    let mut out = vec![Line::styled("Keys", theme.header())];
-    out.extend(KEYS.iter().map(|b| row(b.keys, b.help)));
+    let mut out = vec![Line::styled("What you are looking at", theme.header())];
+    out.extend(LOOKING_AT.iter().map(|l| Line::raw(format!("  {l}"))));
+    let mut legend = vec![Span::raw(" ")];
+    for item in legend::items(theme, true, true) {
+        legend.push(Span::raw(" "));
+        legend.extend(item.into_iter().map(|(t, s)| Span::styled(t, s)));
+        legend.push(Span::raw(" "));
+    }
+    out.push(Line::from(legend));
     out.push(Line::raw(""));
-    out.push(Line::styled("In panels and questions", theme.header()));
-    out.extend(PANEL_KEYS.iter().map(|(k, h)| row(k, h)));
+    out.push(Line::styled("Keys", theme.header()));
+    out.extend(KEYS.iter().map(|b| row(b.keys, b.help)));
+    for p in PANELS {
+        out.push(Line::raw(""));
+        out.push(Line::styled(p.name, theme.header()));
+        out.extend(p.keys.iter().map(|b| row(b.keys, b.help)));
+    }
     out.push(Line::raw(""));
     out.push(Line::styled("Mouse", theme.header()));
     out.extend(MOUSE.iter().map(|(k, h)| {

@@ -19,11 +19,7 @@ impl Widget for &KeyBar<'_> {
         let theme = &self.app.theme;
         let entries: Vec<(&str, &str)> = match self.app.focus() {
             Focus::Main => keys::bar().collect(),
-            Focus::Help => vec![("↑↓", "scroll"), ("any key", "close")],
-            Focus::Params => vec![("↑↓", "choose"), ("←→", "change"), ("Esc", "close")],
-            Focus::Picker => vec![("↑↓", "choose"), ("Enter", "open"), ("Esc", "close")],
-            Focus::Question => vec![("y", "yes"), ("any other key", "no")],
-            Focus::Text => vec![("Enter", "save"), ("Esc", "cancel")],
+            focus => keys::bar_of(keys::table(focus)).collect(),
         };
         let mut spans = Vec::new();
         let mut used = 0usize;

@@ -79,6 +79,11 @@ pub struct Screen {
     pub chart: Option<Rect>,
     /// Rows left over where the chart did not fit (a hint goes there).
     pub spare: Option<Rect>,
+    /// Where the legend goes: rows under the overlay's map, else the
+    /// readout's bottom border.
+    pub legend: Rect,
+    /// The cursor readout and the latest message.
+    pub status: Rect,
     pub keybar: Rect,
 }
 
@@ -91,8 +96,8 @@ fn clamp16(v: u32) -> u16 {
 }
 
 /// The smallest terminal that shows this map: three panes of 2 x 1
-/// character cells with borders, a title, the readout table and the key
-/// bar. For the paper's 10 x 10 maps: 66 x 21.
+/// character cells with borders, a title, the readout table, the status
+/// line and the key bar. For the paper's 10 x 10 maps: 66 x 22.
 pub fn min_size(map: &Map) -> (u16, u16) {
     min_size_in(map, View::Panes)
 }
@@ -106,7 +111,7 @@ pub fn min_size_in(map: &Map, view: View) -> (u16, u16) {
         View::Overlay => 1,
     };
     let width = (grids * (2 * w + 2)).max(60);
-    let height = h + 2 + 1 + 1 + u32::from(READOUT_HEIGHT);
+    let height = h + 2 + 1 + 1 + 1 + u32::from(READOUT_HEIGHT);
     (clamp16(width), clamp16(height))
 }
 
@@ -133,6 +138,16 @@ fn grid_in(inner: Rect, cw: u16, ch: u16, map: &Map) -> Grid {
     }
 }
 
+/// The bottom border of a box, less its corners and a space each side.
+fn bottom_border(r: Rect) -> Rect {
+    Rect::new(
+        r.x.saturating_add(2),
+        r.bottom().saturating_sub(1),
+        r.width.saturating_sub(4),
+        r.height.min(1),
+    )
+}
+
 fn inner(r: Rect) -> Rect {
     Rect::new(
         r.x.saturating_add(1),
@@ -152,9 +167,10 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
             ..Screen::default()
         };
     }
-    let [title, body, keybar] = area.layout(&Layout::vertical([
+    let [title, body, status, keybar] = area.layout(&Layout::vertical([
         Constraint::Length(1),
         Constraint::Fill(1),
+        Constraint::Length(1),
         Constraint::Length(1),
     ]));
     let rows = side(map.height());
@@ -168,8 +184,10 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 .min()
                 .unwrap_or(0)
                 .saturating_sub(2);
-            // Leave the chart room when that still gives one row a cell.
-            let with_chart = spare_h.saturating_sub(CHART_MIN_HEIGHT + 2);
+            // Leave the chart room (a third of the body on a tall
+            // terminal) when that still gives one row a cell.
+            let chart_share = (CHART_MIN_HEIGHT + 2).max(body.height / 3);
+            let with_chart = spare_h.saturating_sub(chart_share);
             let h = if u32::from(with_chart) >= rows {
                 with_chart
             } else {
@@ -199,6 +217,8 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 readout,
                 chart: (chart.height >= CHART_MIN_HEIGHT).then_some(chart),
                 spare: (chart.height > 0 && chart.height < CHART_MIN_HEIGHT).then_some(chart),
+                legend: bottom_border(readout),
+                status,
                 keybar,
             }
         }
@@ -221,6 +241,7 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
             let pane_h = clamp16(rows * u32::from(ch) + 2).min(top.height);
             let pane = Rect::new(top.x, top.y, pane_w, pane_h);
             let chart = Rect::new(top.x + pane_w, top.y, top.width - pane_w, top.height);
+            let under = Rect::new(top.x, top.y + pane_h, pane_w, top.height - pane_h);
             Screen {
                 area,
                 too_small: None,
@@ -230,6 +251,17 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 readout,
                 chart: (chart.width >= 24 && chart.height >= CHART_MIN_HEIGHT).then_some(chart),
                 spare: None,
+                legend: if under.height > 0 {
+                    Rect::new(
+                        under.x + 1,
+                        under.y,
+                        under.width.saturating_sub(2),
+                        under.height,
+                    )
+                } else {
+                    bottom_border(readout)
+                },
+                status,
                 keybar,
             }
         }
@@ -241,17 +273,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_paper_maps_need_66_by_21() {
-        assert_eq!(min_size(&Map::initial()), (66, 21));
+    fn the_paper_maps_need_66_by_22() {
+        assert_eq!(min_size(&Map::initial()), (66, 22));
         let big = Map::new(32, 32).unwrap();
-        assert_eq!(min_size_in(&big, View::Panes), (198, 43));
-        assert_eq!(min_size_in(&big, View::Overlay), (66, 43));
+        assert_eq!(min_size_in(&big, View::Panes), (198, 44));
+        assert_eq!(min_size_in(&big, View::Overlay), (66, 44));
     }
 
     #[test]
     fn cells_round_trip_through_the_screen() {
         let map = Map::initial();
-        for (w, h) in [(66, 21), (80, 24), (120, 40), (200, 60)] {
+        for (w, h) in [(66, 22), (80, 24), (120, 40), (200, 60)] {
             for view in [View::Panes, View::Overlay] {
                 let s = compute(Rect::new(0, 0, w, h), &map, view);
                 assert!(s.too_small.is_none());
@@ -274,8 +306,8 @@ mod tests {
 
     #[test]
     fn below_the_minimum_there_is_no_grid() {
-        let s = compute(Rect::new(0, 0, 65, 21), &Map::initial(), View::Panes);
-        assert_eq!(s.too_small, Some((66, 21)));
+        let s = compute(Rect::new(0, 0, 65, 22), &Map::initial(), View::Panes);
+        assert_eq!(s.too_small, Some((66, 22)));
         assert!(s.grids.is_empty());
     }
 }

@@ -14,10 +14,12 @@ pub mod grid;
 pub mod help;
 pub mod keybar;
 pub mod layout;
+pub mod legend;
 pub mod pane;
 pub mod params;
 pub mod picker;
 pub mod readout;
+pub mod status;
 pub mod title;
 pub mod too_small;
 
@@ -57,6 +59,10 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             },
             area,
         );
+        // The help page and questions (quit?) still show there.
+        if matches!(app.modal, Modal::Help { .. } | Modal::Question(_)) {
+            modal(frame, app, area, area);
+        }
         return;
     }
     frame.render_widget(&title::TitleBar { app }, screen.title);
@@ -101,13 +107,45 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
         );
     }
+    let infeasible = app
+        .slots
+        .iter()
+        .filter_map(|s| s.run.as_ref())
+        .any(|r| !r.breakdown.feasible);
+    frame.render_widget(
+        &legend::Legend {
+            theme: app.theme,
+            candidates: app.animation.is_some(),
+            infeasible,
+        },
+        screen.legend,
+    );
+    frame.render_widget(&status::StatusLine { app }, screen.status);
     frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
     let body = Rect::new(
         area.x,
         area.y + 1,
         area.width,
-        area.height.saturating_sub(2),
+        area.height.saturating_sub(3),
     );
+    // The parameters panel leaves the results in view where it can.
+    let above_results = Rect::new(
+        body.x,
+        body.y,
+        body.width,
+        screen.readout.y.saturating_sub(body.y),
+    );
+    let panel = if above_results.height >= 8 {
+        above_results
+    } else {
+        body
+    };
+    modal(frame, app, body, panel);
+}
+
+/// The open panel, question or help page, over `body` (the parameters
+/// panel over `panel`).
+fn modal(frame: &mut Frame, app: &App, body: Rect, panel: Rect) {
     let theme = app.theme;
     match &app.modal {
         Modal::None => {}
@@ -119,17 +157,16 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             },
             centred(body, 100, 60),
         ),
-        Modal::Params { selected } => frame.render_widget(
+        Modal::Params { selected, entry } => frame.render_widget(
             &params::ParamsPanel {
                 map: &app.map,
                 selected: *selected,
-                status: app.status.as_deref(),
+                entry: entry.as_deref(),
                 theme,
             },
-            // On the right, so the readout's objective column stays in
-            // view while a change reruns.
+            // On the right, so the panes' left parts stay in view too.
             right(
-                body,
+                panel,
                 102,
                 u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,
             ),

@@ -22,11 +22,26 @@ impl Widget for &Pane<'_> {
         let app = self.app;
         let theme = &app.theme;
         let mut title = vec![Span::raw(" ")];
+        let infeasible = |a: &Algorithm| {
+            app.animation.is_none()
+                && app.slots[*a as usize]
+                    .run
+                    .as_ref()
+                    .is_some_and(|r| !r.breakdown.feasible)
+        };
         for a in self.algorithms {
             title.push(Span::styled(
                 format!("{} {} ", theme.glyph(*a), a.name().to_uppercase()),
                 theme.solver(*a),
             ));
+            if infeasible(a) {
+                let text = if self.algorithms.len() > 1 {
+                    "infeasible "
+                } else {
+                    "INFEASIBLE: crosses obstacles "
+                };
+                title.push(Span::styled(text, theme.warning()));
+            }
         }
         if self.algorithms.len() > 1 {
             title.push(Span::styled("overlay ", theme.title()));

@@ -1,4 +1,5 @@
-//! The parameters panel: the rows of the parameter table with their values.
+//! The parameters panel: the rows of the parameter table with their values,
+//! where the list is, and the value being typed.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -13,9 +14,16 @@ use super::super::theme::Theme;
 pub struct ParamsPanel<'a> {
     pub map: &'a Map,
     pub selected: usize,
-    /// The last message (a refused value), shown in the bottom border.
-    pub status: Option<&'a str>,
+    /// The value being typed for the selected row.
+    pub entry: Option<&'a str>,
     pub theme: Theme,
+}
+
+/// The first row shown so that `selected` is in view with one row of
+/// context below it where there is one.
+pub fn first_shown(selected: usize, visible: usize, total: usize) -> usize {
+    let last = total.saturating_sub(visible);
+    (selected + 2).saturating_sub(visible).min(last)
 }
 
 impl Widget for &ParamsPanel<'_> {
@@ -27,29 +35,54 @@ impl Widget for &ParamsPanel<'_> {
             .iter()
             .enumerate()
             .map(|(i, p)| {
-                let style = if i == self.selected {
-                    t.selected()
-                } else {
-                    t.dialog()
+                let chosen = i == self.selected;
+                let style = if chosen { t.selected() } else { t.dialog() };
+                let value = match self.entry {
+                    Some(text) if chosen => format!("[{text}_]"),
+                    _ => (p.show)(self.map),
                 };
                 Line::from(vec![
                     Span::styled(format!(" {:<width$}", p.key), style),
-                    Span::styled(format!("{:>10} ", (p.show)(self.map)), style),
+                    Span::styled(format!("{value:>10} "), style),
                     Span::styled(format!(" {}", p.help), t.key_text()),
                 ])
             })
             .collect();
+        let total = lines.len();
         let visible = usize::from(area.height.saturating_sub(2));
-        let scroll = self.selected.saturating_sub(visible.saturating_sub(1));
-        let mut block = Block::bordered()
+        let first = first_shown(self.selected, visible, total);
+        let above = if first > 0 { "▲ " } else { "" };
+        let below = if first + visible < total { " ▼" } else { "" };
+        let place = format!(" {above}{} of {total}{below} ", self.selected + 1);
+        let title = if self.entry.is_some() {
+            " parameters: type a value, Enter sets it, Esc cancels "
+        } else {
+            " parameters (←→ change, Enter types a value) "
+        };
+        let block = Block::bordered()
             .border_style(t.border())
-            .title(" parameters (←→ change, any change reruns) ");
-        if let Some(s) = self.status {
-            block = block.title_bottom(Line::styled(format!(" {s} "), t.warning()));
-        }
+            .title(title)
+            .title_bottom(Line::styled(place, t.key_text()).right_aligned());
         Paragraph::new(lines)
-            .scroll((u16::try_from(scroll).unwrap_or(0), 0))
+            .scroll((u16::try_from(first).unwrap_or(0), 0))
             .block(block)
             .render(area, buf);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_shown;
+
+    #[test]
+    fn the_selected_row_stays_in_view() {
+        for total in [5, 39] {
+            for visible in [3, 10, 39] {
+                for selected in 0..total {
+                    let first = first_shown(selected, visible, total);
+                    assert!(first <= selected && selected < first + visible);
+                }
+            }
+        }
     }
 }

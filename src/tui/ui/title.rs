@@ -1,5 +1,4 @@
-//! The title bar: map, unsaved mark, seed, waypoints, mode, event step and
-//! the latest status message.
+//! The title bar: map, unsaved mark, seed, waypoints, mode and event step.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -35,19 +34,5 @@ impl Widget for &TitleBar<'_> {
         Line::from(vec![Span::raw(left)])
             .style(theme.title_bar())
             .render(area, buf);
-        if let Some(status) = &app.status {
-            let text = format!(" {status} ");
-            let w = u16::try_from(text.chars().count()).unwrap_or(u16::MAX);
-            // Up to three quarters of the bar: the map name stays readable.
-            let w = w.min(area.width - area.width / 4).max(1);
-            let r = Rect::new(area.right().saturating_sub(w), area.y, w, 1).intersection(area);
-            buf.set_stringn(
-                r.x,
-                r.y,
-                text,
-                usize::from(r.width),
-                theme.title_bar().patch(theme.status()),
-            );
-        }
     }
 }

@@ -1,0 +1,95 @@
+//! The legend: what the shades, glyphs and lines on the grids mean, as many
+//! items as fit, most basic first.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+use crate::solver::Algorithm;
+
+use super::super::theme::Theme;
+
+pub struct Legend {
+    pub theme: Theme,
+    /// Candidates are on screen (the animation plays).
+    pub candidates: bool,
+    /// An infeasible path is on screen.
+    pub infeasible: bool,
+}
+
+/// The items: a sample drawn as on the grid, and what it means.
+pub fn items(theme: &Theme, candidates: bool, infeasible: bool) -> Vec<Vec<(String, Style)>> {
+    let fill = theme.obstacle_fill().to_string().repeat(2);
+    let mut items = vec![
+        vec![
+            (fill, theme.obstacle()),
+            (" obstacle".into(), theme.key_text()),
+        ],
+        vec![
+            (theme.free_fill().to_string(), theme.free()),
+            (" free".into(), theme.key_text()),
+        ],
+        vec![
+            ("S".into(), theme.start()),
+            (" start ".into(), theme.key_text()),
+            ("T".into(), theme.target()),
+            (" target".into(), theme.key_text()),
+        ],
+    ];
+    if infeasible {
+        items.push(vec![
+            (theme.infeasible_sample().into(), theme.infeasible()),
+            (" infeasible path".into(), theme.key_text()),
+        ]);
+    }
+    let mut waypoints = Vec::new();
+    for a in Algorithm::ALL {
+        waypoints.push((theme.glyph(a).to_string(), theme.solver(a)));
+        waypoints.push((format!(" {} ", a.name().to_uppercase()), theme.key_text()));
+    }
+    waypoints.push(("waypoints".into(), theme.key_text()));
+    items.push(waypoints);
+    if candidates {
+        items.push(vec![
+            (theme.candidate().to_string(), theme.key_text()),
+            (" candidates".into(), theme.key_text()),
+        ]);
+    }
+    items
+}
+
+impl Widget for &Legend {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let width = usize::from(area.width);
+        let mut lines: Vec<Vec<Span>> = vec![Vec::new()];
+        let mut used = 0;
+        for item in items(&self.theme, self.candidates, self.infeasible) {
+            let w: usize = item.iter().map(|(t, _)| t.chars().count()).sum::<usize>() + 2;
+            if used + w > width {
+                if lines.len() >= usize::from(area.height) {
+                    break;
+                }
+                lines.push(Vec::new());
+                used = 0;
+                if w > width {
+                    break;
+                }
+            }
+            used += w;
+            let line = lines.last_mut();
+            if let Some(line) = line {
+                line.push(Span::raw(" "));
+                line.extend(item.into_iter().map(|(t, s)| Span::styled(t, s)));
+                line.push(Span::raw(" "));
+            }
+        }
+        for (i, spans) in lines.into_iter().enumerate() {
+            let y = area.y + u16::try_from(i).unwrap_or(u16::MAX);
+            if y < area.bottom() && !spans.is_empty() {
+                Line::from(spans).render(Rect::new(area.x, y, area.width, 1), buf);
+            }
+        }
+    }
+}

@@ -1,0 +1,125 @@
+//! The status line: which cell the mouse (or else the cursor) is on, with
+//! its number, (col, row) and what is there, then the latest message. A
+//! message that does not fit ends in an ellipsis, never silently.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+use crate::map::Cell;
+use crate::solver::Algorithm;
+
+use super::super::app::App;
+
+pub struct StatusLine<'a> {
+    pub app: &'a App,
+}
+
+/// What is in `cell`: free, obstacle, S, T, and whose waypoints.
+pub fn contents(app: &App, cell: Cell) -> String {
+    let map = &app.map;
+    let mut what = vec![
+        if cell == map.start {
+            "start S"
+        } else if cell == map.target {
+            "target T"
+        } else if map.is_obstacle(cell) {
+            "obstacle"
+        } else {
+            "free"
+        }
+        .to_string(),
+    ];
+    let owners: Vec<String> = Algorithm::ALL
+        .iter()
+        .zip(&app.slots)
+        .filter(|(_, s)| {
+            s.run.as_ref().is_some_and(|r| {
+                let pts = &r.breakdown.points;
+                let inner = pts.len().saturating_sub(1);
+                pts.iter()
+                    .take(inner)
+                    .skip(1)
+                    .any(|p| map.cell_of_point(p) == cell)
+            })
+        })
+        .map(|(a, _)| a.name().to_uppercase())
+        .collect();
+    if !owners.is_empty() {
+        what.push(format!("waypoint of {}", owners.join(", ")));
+    }
+    what.join(", ")
+}
+
+/// `text` cut to `width` characters, with an ellipsis when cut.
+pub fn fit(text: &str, width: usize, ellipsis: &str) -> String {
+    if text.chars().count() <= width {
+        return text.to_string();
+    }
+    let keep = width.saturating_sub(ellipsis.chars().count());
+    let mut out: String = text.chars().take(keep).collect();
+    out.push_str(ellipsis);
+    out.chars().take(width).collect()
+}
+
+impl Widget for &StatusLine<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let app = self.app;
+        let theme = &app.theme;
+        let width = usize::from(area.width);
+        let (who, cell) = match app.hover {
+            Some(c) => ("mouse", c),
+            None => ("cursor", app.cursor),
+        };
+        let what = contents(app, cell);
+        let n = app.map.number(cell);
+        let long = format!(
+            " {who}: cell {n} (col {}, row {}) {what}",
+            cell.col, cell.row
+        );
+        let short = format!(" {n} ({},{}) {what}", cell.col, cell.row);
+        let mut spans = Vec::new();
+        match &app.status {
+            None => spans.push(Span::styled(
+                fit(&long, width, theme.ellipsis()),
+                theme.key_text(),
+            )),
+            Some(msg) => {
+                let need = msg.chars().count() + 3;
+                let place = [long, short]
+                    .into_iter()
+                    .find(|p| p.chars().count() + need <= width);
+                let used = match place {
+                    Some(p) => {
+                        let used = p.chars().count() + 3;
+                        spans.push(Span::styled(p, theme.key_text()));
+                        spans.push(Span::styled(" │ ", theme.border()));
+                        used
+                    }
+                    None => {
+                        spans.push(Span::raw(" "));
+                        1
+                    }
+                };
+                spans.push(Span::styled(
+                    fit(msg, width.saturating_sub(used), theme.ellipsis()),
+                    theme.status(),
+                ));
+            }
+        }
+        Line::from(spans).render(area, buf);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fit;
+
+    #[test]
+    fn a_cut_message_ends_in_an_ellipsis() {
+        assert_eq!(fit("abcdef", 6, "…"), "abcdef");
+        assert_eq!(fit("abcdefg", 6, "…"), "abcde…");
+        assert_eq!(fit("abcdefg", 6, "..."), "abc...");
+    }
+}
