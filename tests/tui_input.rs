@@ -305,9 +305,209 @@ fn quitting_with_unsaved_changes_asks() {
 #[test]
 fn quitting_a_clean_map_needs_no_answer() {
     let mut s = session(Map::initial());
-    s.key(KeyCode::Esc, KeyModifiers::NONE);
+    s.ch('q');
     s.run();
     assert!(s.app.should_quit());
+}
+
+#[test]
+fn ctrl_c_quits_too() {
+    let mut s = session(Map::initial());
+    s.key(KeyCode::Char('c'), KeyModifiers::CONTROL);
+    s.run();
+    assert!(s.app.should_quit());
+}
+
+#[test]
+fn esc_never_quits_from_any_mode() {
+    let mut s = session(Map::initial());
+    let esc = |s: &mut Session| {
+        s.key(KeyCode::Esc, KeyModifiers::NONE);
+    };
+    // The main screen, idle and while the animation plays.
+    esc(&mut s);
+    s.ch('a');
+    esc(&mut s);
+    s.run();
+    assert!(!s.app.should_quit());
+    assert_eq!(s.app.animation, None, "Esc stops the animation");
+    // Help, parameters (and a value being typed), picker.
+    for open in ['?', 'p', 'o'] {
+        s.ch(open);
+        esc(&mut s);
+        esc(&mut s);
+    }
+    s.ch('p').key(KeyCode::Enter, KeyModifiers::NONE);
+    esc(&mut s);
+    esc(&mut s);
+    // Carrying a block: Esc puts it back.
+    s.ch('k')
+        .ch('k')
+        .ch('k')
+        .ch('k')
+        .ch('k')
+        .ch('k')
+        .ch('l')
+        .ch('m');
+    esc(&mut s);
+    s.run();
+    assert!(!s.app.should_quit());
+    assert!(s.app.carry.is_none());
+    assert_eq!(s.numbers(), initial());
+    // The save-as name, then the unsaved-changes question.
+    s.ch(' ').ch('w');
+    esc(&mut s);
+    s.ch('q');
+    esc(&mut s);
+    esc(&mut s);
+    s.run();
+    assert!(!s.app.should_quit());
+    assert!(s.app.dirty());
+    assert_eq!(s.app.focus(), evopath::tui::action::Focus::Main);
+}
+
+#[test]
+fn the_too_small_screen_takes_only_resize_v_help_and_quit() {
+    let mut s = session(Map::initial());
+    let before = s.app.map.clone();
+    let seed = s.app.seed;
+    s.script.push(Event::Resize(50, 16));
+    for c in [
+        ' ', 'c', 'm', 's', 't', 'u', 'r', ']', 'e', 'p', 'o', 'w', 'n', 'a', 'h', 'k',
+    ] {
+        s.ch(c);
+    }
+    s.key(KeyCode::Esc, KeyModifiers::NONE)
+        .key(KeyCode::Up, KeyModifiers::NONE)
+        .key(KeyCode::Char('r'), KeyModifiers::CONTROL);
+    s.down((10, 10)).up((10, 10));
+    s.run();
+    assert!(s.app.screen.too_small.is_some());
+    assert_eq!(s.app.map, before);
+    assert_eq!(s.app.seed, seed);
+    assert_eq!(s.app.focus(), evopath::tui::action::Focus::Main);
+    assert!(!s.app.numbers && s.app.animation.is_none());
+    assert!(s.screen().contains("terminal too small"));
+    // ? opens the help there, any key closes it.
+    s.ch('?');
+    s.run();
+    assert_eq!(s.app.focus(), evopath::tui::action::Focus::Help);
+    assert!(s.screen().contains("help"));
+    s.ch('x');
+    // v: the overlay needs less room (66 x 22 would be the panes').
+    s.script.push(Event::Resize(60, 24));
+    s.run();
+    assert!(s.screen().contains("press v"), "{}", s.screen());
+    s.ch('v');
+    s.run();
+    assert!(s.app.screen.too_small.is_none(), "{}", s.screen());
+    s.ch('v');
+    s.run();
+    assert!(s.app.screen.too_small.is_some());
+    s.ch('q');
+    s.run();
+    assert!(s.app.should_quit());
+}
+
+#[test]
+fn one_undo_step_per_setting_change() {
+    let mut s = session(Map::initial());
+    let beta = s.app.map.objective.beta;
+    let gamma = s.app.map.objective.gamma;
+    // beta is row 2: 30 presses up, then 3 down, are one step.
+    s.ch('p').key(KeyCode::Down, KeyModifiers::NONE);
+    for _ in 0..30 {
+        s.key(KeyCode::Right, KeyModifiers::NONE);
+    }
+    for _ in 0..3 {
+        s.key(KeyCode::Left, KeyModifiers::NONE);
+    }
+    // Another row is another step; and back on beta, a third.
+    s.key(KeyCode::Down, KeyModifiers::NONE)
+        .key(KeyCode::Right, KeyModifiers::NONE)
+        .key(KeyCode::Up, KeyModifiers::NONE)
+        .key(KeyCode::Right, KeyModifiers::NONE)
+        .key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    let raised = s.app.map.objective.beta;
+    assert!((raised - (beta + 2.8)).abs() < 1e-9, "{raised}");
+    assert!(s.app.map.objective.gamma > gamma);
+    s.ch('u');
+    s.run();
+    assert!((s.app.map.objective.beta - (beta + 2.7)).abs() < 1e-9);
+    s.ch('u');
+    s.run();
+    assert_eq!(s.app.map.objective.gamma, gamma);
+    s.ch('u');
+    s.run();
+    assert_eq!(s.app.map.objective.beta, beta);
+    assert_eq!(s.app.map, Map::initial());
+}
+
+#[test]
+fn a_typed_value_sets_the_setting_and_a_bad_one_is_refused() {
+    let mut s = session(Map::initial());
+    let Some(row) = tui::params::PARAMS
+        .iter()
+        .position(|p| p.key == "ga.population")
+    else {
+        panic!("no GA population row");
+    };
+    s.ch('p');
+    for _ in 0..row {
+        s.key(KeyCode::Down, KeyModifiers::NONE);
+    }
+    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    for _ in 0..5 {
+        s.key(KeyCode::Backspace, KeyModifiers::NONE);
+    }
+    s.ch('1').ch('x').key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+    assert!(
+        s.app
+            .status
+            .as_deref()
+            .is_some_and(|m| m.contains("ga.population")),
+        "{:?}",
+        s.app.status
+    );
+    assert_eq!(
+        s.app.focus(),
+        evopath::tui::action::Focus::Text,
+        "the entry stays open"
+    );
+    s.key(KeyCode::Backspace, KeyModifiers::NONE)
+        .ch('7')
+        .key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+    assert_eq!(s.app.map.planner.ga.population, 17);
+    // A word is read as a string: the mode.
+    let Some(mode) = tui::params::PARAMS.iter().position(|p| p.key == "mode") else {
+        panic!("no mode row");
+    };
+    for _ in mode..row {
+        s.key(KeyCode::Up, KeyModifiers::NONE);
+    }
+    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    for _ in 0..12 {
+        s.key(KeyCode::Backspace, KeyModifiers::NONE);
+    }
+    for c in "continuous".chars() {
+        s.ch(c);
+    }
+    s.key(KeyCode::Enter, KeyModifiers::NONE)
+        .key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    assert_eq!(
+        s.app.map.planner.mode,
+        evopath::map::Mode::Continuous,
+        "{:?}",
+        s.app.status
+    );
+    // The panel opens again on the row it was left at.
+    s.ch('p');
+    s.run();
+    assert!(matches!(s.app.modal, tui::app::Modal::Params { selected, .. } if selected == mode));
 }
 
 #[test]
@@ -372,7 +572,7 @@ fn a_solver_setting_changes_the_map_and_reruns() {
     assert!(s.app.slots.iter().all(|slot| !slot.planning));
     // Down past the smallest population: refused by GaSettings::validate,
     // with a status line, and the last good value stays.
-    for _ in 0..(population / 10 + 3) {
+    for _ in 0..(population / 10 + 12) {
         s.key(KeyCode::Left, KeyModifiers::NONE);
     }
     s.run();
@@ -385,15 +585,15 @@ fn a_solver_setting_changes_the_map_and_reruns() {
         s.app
             .status
             .as_deref()
-            .is_some_and(|m| m.contains("population must be")),
+            .is_some_and(|m| m.starts_with("ga.population: ") && m.contains("must be")),
         "{:?}",
         s.app.status
     );
-    assert!(s.screen().contains("population must be"));
-    // Each accepted step is one undo.
+    assert!(s.screen().contains("ga.population: "));
+    // The presses on one row are one undo step.
     s.key(KeyCode::Esc, KeyModifiers::NONE).ch('u');
     s.run();
-    assert_eq!(s.app.map.planner.ga.population, last + 10);
+    assert_eq!(s.app.map.planner.ga.population, population);
 }
 
 #[test]
@@ -632,12 +832,14 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
     s.run();
     assert!(s.app.generation() >= 4, "the solvers reran");
     assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 2));
-    // A weight: the same geometry (k unchanged), a new optimum.
-    let Some(row) = tui::params::PARAMS.iter().position(|p| p.key == "alpha") else {
+    // A weight: the same geometry (k unchanged), a new optimum. The panel
+    // opens on the row it was left at.
+    let Some(alpha) = tui::params::PARAMS.iter().position(|p| p.key == "alpha") else {
         panic!("no alpha row");
     };
+    let n = tui::params::PARAMS.len();
     s.ch('p');
-    for _ in 0..row {
+    for _ in 0..(alpha + n - row) % n {
         s.key(KeyCode::Down, KeyModifiers::NONE);
     }
     s.key(KeyCode::Right, KeyModifiers::NONE)

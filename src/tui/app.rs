@@ -137,6 +137,8 @@ pub struct Carry {
 pub struct Slot {
     pub run: Option<Run>,
     pub frames: Vec<Frame>,
+    /// The best so far each time it changed (the chart's curve).
+    pub curve: Vec<worker::Best>,
     pub planning: bool,
     pub error: Option<String>,
 }
@@ -473,9 +475,10 @@ impl App {
                 let slot = &mut self.slots[a as usize];
                 slot.planning = false;
                 match p.outcome {
-                    Outcome::Run { run, frames } => {
+                    Outcome::Run { run, frames, curve } => {
                         slot.run = Some(*run);
                         slot.frames = frames;
+                        slot.curve = curve;
                         slot.error = None;
                     }
                     Outcome::Failed(e) => slot.error = Some(e),

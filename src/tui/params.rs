@@ -46,12 +46,14 @@ fn real(v: &mut f64, dir: i32, step: f64) -> bool {
     true
 }
 
-/// A count: plus or minus `step`, stopping at zero; its range is `check`'s.
+/// A count: plus or minus `step`, by one at or below `step` so that every
+/// small value is reachable, stopping at zero; its range is `check`'s.
 fn count(v: &mut usize, dir: i32, step: usize) -> bool {
-    let next = if dir < 0 {
-        v.saturating_sub(step)
-    } else {
-        v.saturating_add(step)
+    let next = match (dir < 0, *v) {
+        (true, n) if n <= step => n.saturating_sub(1),
+        (true, n) => n - step,
+        (false, n) if n < step => n + 1,
+        (false, n) => n.saturating_add(step),
     };
     let changed = next != *v;
     *v = next;

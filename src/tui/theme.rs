@@ -196,6 +196,14 @@ impl Theme {
         self.fg(Color::Gray)
     }
 
+    pub fn optimum_color(&self) -> Color {
+        if self.color {
+            Color::Gray
+        } else {
+            Color::Reset
+        }
+    }
+
     pub fn selected(&self) -> Style {
         if self.color {
             Style::default().bg(Color::Blue).fg(Color::White)

@@ -86,6 +86,8 @@ pub enum Outcome {
     Run {
         run: Box<Run>,
         frames: Vec<Frame>,
+        /// The best so far each time it changed, for the chart.
+        curve: Vec<Best>,
     },
     /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
     /// reason it is not defined (continuous mode, turn smoothness, size).
@@ -102,6 +104,16 @@ pub struct Planned {
     pub outcome: Outcome,
 }
 
+/// The best so far after an iteration: the convergence chart's data,
+/// with feasibility, so that the chart keeps the infeasible phase (ranked
+/// by violation first, its objective may rise) off the objective scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Best {
+    pub evaluations: usize,
+    pub objective: f64,
+    pub feasible: bool,
+}
+
 /// Frames kept per run (at 80 ms a frame, 16 s of animation at most);
 /// longer runs keep every second frame, then every fourth, and so on. Every
 /// rerun records, so this also bounds what recording costs a live replan.
@@ -109,6 +121,7 @@ const MAX_FRAMES: usize = 200;
 
 struct Recorder {
     frames: Vec<Frame>,
+    curve: Vec<Best>,
     stride: usize,
     seen: usize,
 }
@@ -117,12 +130,25 @@ impl Recorder {
     fn new() -> Self {
         Recorder {
             frames: Vec::with_capacity(MAX_FRAMES),
+            curve: Vec::new(),
             stride: 1,
             seen: 0,
         }
     }
 
     fn observe(&mut self, it: &Iteration<'_>) {
+        let best = Best {
+            evaluations: it.evaluations,
+            objective: it.best_cost.objective,
+            feasible: it.best_cost.feasible(),
+        };
+        let changed = self
+            .curve
+            .last()
+            .is_none_or(|b| (b.objective, b.feasible) != (best.objective, best.feasible));
+        if changed {
+            self.curve.push(best);
+        }
         self.seen += 1;
         if !(self.seen - 1).is_multiple_of(self.stride) {
             return;
@@ -191,6 +217,7 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
             Outcome::Run {
                 run: Box::new(run),
                 frames: rec.frames,
+                curve: rec.curve,
             }
         }
         Lane::Optimum => Outcome::Optimum(

@@ -1,76 +1,118 @@
-//! The convergence chart: best objective against evaluations for the three
-//! solvers, on log axes where the data spans more than a decade.
+//! The convergence chart: each solver's best feasible objective so far, as
+//! steps, against evaluations on a log axis, over the exact optimum.
 //!
-//! The legend sits in the bottom border: ratatui's own legend box covers the
-//! top right of the plot, where the curves of a slow solver still run.
+//! The y-range is the feasible phase near its end (earlier, higher values
+//! enter from the top), so that a gap of a few percent spans several rows.
+//! The infeasible phase has no place on that scale (its objective carries
+//! the penalty and, ranked by violation first, may rise): a strip under the
+//! plot marks it, one dotted line a solver.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::Rect;
+use ratatui::layout::{Position, Rect};
+use ratatui::style::Style;
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Widget};
+use ratatui::widgets::canvas::{Canvas, Context, Line as Segment};
+use ratatui::widgets::{Block, Paragraph, Widget};
 
 use crate::solver::Algorithm;
 
 use super::super::app::{App, Optimum};
+use super::super::worker::Best;
 
 pub struct Convergence<'a> {
     pub app: &'a App,
 }
 
-/// An axis: linear, or log10 when the values span more than `decades`.
-#[derive(Clone, Copy)]
-struct Scale {
-    log: bool,
-    lo: f64,
-    hi: f64,
+/// One solver's curve, ready to draw.
+struct Curve {
+    algorithm: Algorithm,
+    /// (log10 evaluations, best feasible objective so far), each a step.
+    steps: Vec<(f64, f64)>,
+    /// Where the infeasible phase ends (log10 evaluations), if it had one.
+    infeasible_until: Option<f64>,
+    /// Where the run ended (log10 evaluations).
+    end: f64,
 }
 
-impl Scale {
-    fn of(values: impl Iterator<Item = f64> + Clone, decades: f64) -> Scale {
-        let lo = values.clone().fold(f64::INFINITY, f64::min);
-        let hi = values.fold(f64::NEG_INFINITY, f64::max);
-        if !lo.is_finite() || !hi.is_finite() {
-            return Scale {
-                log: false,
-                lo: 0.0,
-                hi: 1.0,
-            };
-        }
-        let log = lo > 0.0 && hi / lo > 10f64.powf(decades);
-        let (lo, hi) = if log {
-            (lo.log10(), hi.log10())
-        } else {
-            (lo, hi)
-        };
-        let (lo, hi) = if hi - lo < 1e-9 {
-            (lo - 0.5, hi + 0.5)
-        } else {
-            (lo, hi)
-        };
-        Scale { log, lo, hi }
-    }
+fn lg(evaluations: usize) -> f64 {
+    (evaluations.max(1) as f64).log10()
+}
 
-    fn map(&self, v: f64) -> f64 {
-        if self.log {
-            v.max(f64::MIN_POSITIVE).log10()
-        } else {
-            v
+impl Curve {
+    fn of(algorithm: Algorithm, points: &[Best], evaluations: usize) -> Curve {
+        let mut steps: Vec<(f64, f64)> = Vec::new();
+        for p in points
+            .iter()
+            .filter(|p| p.feasible && p.objective.is_finite())
+        {
+            // The best feasible so far never rises.
+            let y = steps.last().map_or(p.objective, |s| s.1.min(p.objective));
+            steps.push((lg(p.evaluations), y));
+        }
+        let first_feasible = steps.first().map(|s| s.0);
+        let starts_infeasible = points.first().is_some_and(|p| !p.feasible);
+        let end = lg(evaluations).max(steps.last().map_or(0.0, |s| s.0));
+        Curve {
+            algorithm,
+            infeasible_until: starts_infeasible.then(|| first_feasible.unwrap_or(end)),
+            steps,
+            end,
         }
     }
 
-    fn label(&self, t: f64) -> String {
-        let v = self.lo + (self.hi - self.lo) * t;
-        let v = if self.log { 10f64.powf(v) } else { v };
-        if v.abs() >= 1000.0 {
-            format!("{v:.0}")
-        } else {
-            format!("{v:.1}")
-        }
+    fn last(&self) -> Option<f64> {
+        self.steps.last().map(|s| s.1)
     }
+}
 
-    fn labels(&self) -> Vec<Span<'static>> {
-        [0.0, 0.5, 1.0].map(|t| Span::raw(self.label(t))).to_vec()
+/// The y-range: from the lowest value (the optimum or a solver's end) to a
+/// few times the spread of the ends above it, but no higher than the
+/// highest feasible value. Padded so that no line lies on the border.
+fn y_range(curves: &[Curve], optimum: Option<f64>) -> Option<(f64, f64, bool)> {
+    let values = || curves.iter().flat_map(|c| c.steps.iter().map(|s| s.1));
+    let ends: Vec<f64> = curves
+        .iter()
+        .filter_map(Curve::last)
+        .chain(optimum)
+        .collect();
+    let lo = values().chain(optimum).fold(f64::INFINITY, f64::min);
+    let top = values().chain(optimum).fold(f64::NEG_INFINITY, f64::max);
+    let high_end = ends.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !lo.is_finite() || !top.is_finite() || !high_end.is_finite() {
+        return None;
+    }
+    let least = (lo.abs() * 0.01).max(1e-3);
+    let want = high_end + (3.0 * (high_end - lo)).max(least);
+    let hi = top.min(want).max(lo + least);
+    let pad = hi - lo;
+    Some((lo - 0.1 * pad, hi + 0.05 * pad, top > hi + 1e-9))
+}
+
+/// Digits after the point that tell the labels of a range apart.
+fn decimals(span: f64) -> usize {
+    match span {
+        s if s < 0.1 => 4,
+        s if s < 1.0 => 3,
+        s if s < 10.0 => 2,
+        s if s < 100.0 => 1,
+        _ => 0,
+    }
+}
+
+/// An evaluation count for an axis tick: 1, 10, 100, 1k, 10k, 100k, 1M.
+fn tick(decade: i32) -> String {
+    match decade {
+        d if d < 3 => 10u64.pow(d.max(0).unsigned_abs()).to_string(),
+        d if d < 6 => format!("{}k", 10u64.pow((d - 3).unsigned_abs())),
+        d => format!("{}M", 10u64.pow((d - 6).unsigned_abs())),
+    }
+}
+
+fn write(buf: &mut Buffer, x: u16, y: u16, text: &str, style: Style, right: u16) {
+    let room = usize::from(right.saturating_sub(x));
+    if room > 0 {
+        buf.set_stringn(x, y, text, room, style);
     }
 }
 
@@ -78,106 +120,288 @@ impl Widget for &Convergence<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.app;
         let theme = &app.theme;
-        let traces: Vec<(Algorithm, Vec<(f64, f64)>)> = Algorithm::ALL
+        let curves: Vec<Curve> = Algorithm::ALL
             .iter()
             .zip(&app.slots)
-            .filter_map(|(a, s)| s.run.as_ref().map(|r| (*a, r)))
-            .map(|(a, r)| {
-                let pts = r
-                    .trace
-                    .iter()
-                    .filter(|t| t.best.is_finite())
-                    .map(|t| (t.evaluations.max(1) as f64, t.best))
-                    .collect();
-                (a, pts)
+            .filter_map(|(a, s)| {
+                s.run
+                    .as_ref()
+                    .map(|r| Curve::of(*a, &s.curve, r.evaluations))
             })
             .collect();
         let optimum = match &app.optimum {
             Optimum::Ready(Some(b)) => Some(b.objective),
             _ => None,
         };
-        let all = || traces.iter().flat_map(|(_, p)| p.iter().copied());
-        let xs = Scale::of(all().map(|p| p.0), 2.0);
-        let ys = Scale::of(all().map(|p| p.1).chain(optimum), 1.0);
-        let mapped: Vec<(Algorithm, Vec<(f64, f64)>)> = traces
-            .iter()
-            .map(|(a, pts)| {
-                (
-                    *a,
-                    pts.iter().map(|(x, y)| (xs.map(*x), ys.map(*y))).collect(),
-                )
-            })
-            .collect();
-        let opt_line: Vec<(f64, f64)> = optimum
-            .map(|o| vec![(xs.lo, ys.map(o)), (xs.hi, ys.map(o))])
-            .unwrap_or_default();
-        let mut datasets: Vec<Dataset> = mapped
-            .iter()
-            .map(|(a, pts)| {
-                Dataset::default()
-                    .marker(if theme.ascii {
-                        Marker::Custom(theme.glyph(*a))
-                    } else {
-                        Marker::Braille
-                    })
-                    .graph_type(if pts.len() > 1 {
-                        GraphType::Line
-                    } else {
-                        GraphType::Scatter
-                    })
-                    .style(theme.solver(*a))
-                    .data(pts)
-            })
-            .collect();
-        if !opt_line.is_empty() {
-            datasets.push(
-                Dataset::default()
-                    .marker(if theme.ascii {
-                        Marker::Custom('-')
-                    } else {
-                        Marker::Braille
-                    })
-                    .graph_type(GraphType::Line)
-                    .style(theme.optimum())
-                    .data(&opt_line),
-            );
-        }
+        let range = y_range(&curves, optimum);
+        // Higher values enter from the top: the title says so.
+        let clipped = range.is_some_and(|r| r.2);
         let title = format!(
-            " convergence: best objective{} vs evaluations{} ",
-            if ys.log { " (log)" } else { "" },
-            if xs.log { " (log)" } else { "" },
+            " convergence: best feasible objective so far{} vs evaluations (log) ",
+            if clipped { " ▲" } else { "" }
         );
-        let mut legend: Vec<Span> = mapped
+        let mut legend: Vec<Span> = curves
             .iter()
-            .map(|(a, _)| {
+            .map(|c| {
+                let a = c.algorithm;
                 Span::styled(
-                    format!(" {} {} ", theme.glyph(*a), a.name().to_uppercase()),
-                    theme.solver(*a),
+                    format!(" {} {} ", theme.glyph(a), a.name().to_uppercase()),
+                    theme.solver(a),
                 )
             })
             .collect();
-        if !opt_line.is_empty() {
-            legend.push(Span::styled(" optimum ", theme.optimum()));
+        if optimum.is_some() {
+            legend.push(Span::styled(" ─ optimum ", theme.optimum()));
         }
         let block = Block::bordered()
             .border_style(theme.border())
             .title(title)
             .title_bottom(Line::from(legend).right_aligned());
-        let chart = Chart::new(datasets)
-            .legend_position(None)
-            .block(block)
-            .x_axis(
-                Axis::default()
-                    .bounds([xs.lo, xs.hi])
-                    .labels(xs.labels())
-                    .style(theme.border()),
-            )
-            .y_axis(
-                Axis::default()
-                    .bounds([ys.lo, ys.hi])
-                    .labels(ys.labels())
-                    .style(theme.border()),
-            );
-        Widget::render(chart, area, buf);
+        let inner = block.inner(area);
+        block.render(area, buf);
+        if inner.height < 3 || inner.width < 20 {
+            return;
+        }
+        if curves.is_empty() {
+            Paragraph::new(format!("planning{}", theme.ellipsis()))
+                .style(theme.planning())
+                .centered()
+                .render(
+                    Rect::new(inner.x, inner.y + inner.height / 2, inner.width, 1),
+                    buf,
+                );
+            return;
+        }
+        let x_hi = curves.iter().map(|c| c.end).fold(1.0, f64::max);
+        let strip = curves.iter().any(|c| c.infeasible_until.is_some());
+        // Labels: values on the left, the curves' end values on the right.
+        let digits = range.map_or(1, |(lo, hi, _)| decimals(hi - lo));
+        let value = |v: f64| format!("{v:.digits$}");
+        let left = range.map_or(3, |(lo, hi, _)| value(lo).len().max(value(hi).len())) as u16;
+        let left = left.max(if strip { 6 } else { 0 }) + 1;
+        let labels: Vec<(String, Style, Option<f64>)> = curves
+            .iter()
+            .map(|c| {
+                let a = c.algorithm;
+                let name = format!("{} {}", theme.glyph(a), a.name().to_uppercase());
+                match c.last() {
+                    Some(v) => (format!("{name} {}", value(v)), theme.solver(a), Some(v)),
+                    None => (
+                        format!("{name}: no feasible path yet"),
+                        theme.warning(),
+                        None,
+                    ),
+                }
+            })
+            .chain(optimum.map(|o| (format!("optimum {}", value(o)), theme.optimum(), Some(o))))
+            .collect();
+        let right = labels
+            .iter()
+            .map(|l| l.0.chars().count())
+            .max()
+            .unwrap_or(0) as u16
+            + 1;
+        let right = right.min(inner.width / 3);
+        let rows = inner.height - 1 - u16::from(strip);
+        let plot = Rect::new(
+            inner.x + left,
+            inner.y,
+            inner.width.saturating_sub(left + right),
+            rows,
+        );
+        if plot.width < 4 || plot.height < 1 {
+            return;
+        }
+        let marker = |a: Option<Algorithm>| match (theme.ascii, a) {
+            (true, Some(a)) => Marker::Custom(theme.glyph(a)),
+            (true, None) => Marker::Custom('-'),
+            (false, _) => Marker::Braille,
+        };
+        // The plot.
+        if let Some((lo, hi, _)) = range {
+            let canvas = Canvas::default()
+                .x_bounds([0.0, x_hi])
+                .y_bounds([lo, hi])
+                .paint(|ctx| {
+                    if let Some(o) = optimum {
+                        ctx.marker(marker(None));
+                        ctx.draw(&Segment::new(0.0, o, x_hi, o, theme.optimum_color()));
+                        ctx.layer();
+                    }
+                    for c in &curves {
+                        ctx.marker(marker(Some(c.algorithm)));
+                        steps(ctx, c, hi, theme.solver_color(c.algorithm));
+                        ctx.layer();
+                    }
+                });
+            (&canvas).render(plot, buf);
+            let row = |v: f64| {
+                let t = ((hi - v) / (hi - lo)).clamp(0.0, 1.0);
+                let dots = f64::from(plot.height) * 4.0 - 1.0;
+                plot.y + ((t * dots) as u16 / 4).min(plot.height - 1)
+            };
+            // The value axis: top, bottom and the optimum's row.
+            for y in plot.top()..plot.bottom() {
+                put(buf, plot.x - 1, y, '│', theme.border());
+            }
+            let mut ticks = vec![(plot.y, hi), (plot.bottom() - 1, lo)];
+            if let Some(o) = optimum {
+                ticks.push((row(o), o));
+            }
+            for (y, v) in ticks {
+                put(buf, plot.x - 1, y, '┤', theme.border());
+                let text = format!("{:>w$}", value(v), w = usize::from(left - 1));
+                write(buf, inner.x, y, &text, theme.key_text(), plot.x - 1);
+            }
+            // End labels, at their curve's row, moved to a free row when
+            // two would meet.
+            let mut used: Vec<u16> = Vec::new();
+            let mut place = |want: u16| {
+                let free = (0..plot.height)
+                    .flat_map(|d| [want.saturating_add(d), want.saturating_sub(d)])
+                    .find(|y| *y >= plot.y && *y < plot.bottom() && !used.contains(y));
+                if let Some(y) = free {
+                    used.push(y);
+                }
+                free
+            };
+            let mut order: Vec<&(String, Style, Option<f64>)> = labels.iter().collect();
+            order.sort_by_key(|l| l.2.map_or(0, row));
+            for (text, style, v) in order {
+                if let Some(y) = place(v.map_or(plot.y, row)) {
+                    write(buf, plot.right() + 1, y, text, *style, inner.right());
+                }
+            }
+        } else {
+            let mid = plot.y + plot.height / 2;
+            Paragraph::new("no feasible path yet: every path so far crosses an obstacle")
+                .style(theme.warning())
+                .centered()
+                .render(Rect::new(plot.x, mid, plot.width, 1), buf);
+        }
+        // The infeasible phase, off the objective scale.
+        if strip {
+            let y = plot.bottom();
+            write(buf, inner.x, y, "infeas", theme.infeasible(), plot.x - 1);
+            put(buf, plot.x - 1, y, '┤', theme.border());
+            let lanes = [3.0, 2.0, 1.0];
+            let canvas = Canvas::default()
+                .x_bounds([0.0, x_hi])
+                .y_bounds([0.0, 3.0])
+                .paint(|ctx| {
+                    for (c, lane) in curves.iter().zip(lanes) {
+                        if let Some(until) = c.infeasible_until {
+                            ctx.marker(marker(Some(c.algorithm)));
+                            let mut x = 0.0;
+                            // Dotted: the infeasible path's look.
+                            while x < until {
+                                let e = (x + x_hi / 80.0).min(until);
+                                ctx.draw(&Segment::new(
+                                    x,
+                                    lane,
+                                    e,
+                                    lane,
+                                    theme.solver_color(c.algorithm),
+                                ));
+                                x = e + x_hi / 60.0;
+                            }
+                            ctx.layer();
+                        }
+                    }
+                });
+            (&canvas).render(Rect::new(plot.x, y, plot.width, 1), buf);
+        }
+        // The evaluation axis: a tick a decade.
+        let y = inner.bottom() - 1;
+        let mut free_from = plot.x;
+        for d in 0..=(x_hi.floor() as i32) {
+            let t = f64::from(d) / x_hi;
+            let x = plot.x + (t * f64::from(plot.width - 1)).round() as u16;
+            let text = tick(d);
+            let w = text.len() as u16;
+            let x0 = x.saturating_sub(w / 2).max(plot.x.saturating_sub(1));
+            if x0 >= free_from && x0 + w <= inner.right() {
+                write(buf, x0, y, &text, theme.key_text(), inner.right());
+                free_from = x0 + w + 1;
+            }
+        }
+        let unit = "evaluations";
+        let ux = plot.right().saturating_sub(unit.len() as u16);
+        if ux >= free_from {
+            write(buf, ux, y, unit, theme.key_text(), inner.right());
+        }
+    }
+}
+
+fn put(buf: &mut Buffer, x: u16, y: u16, ch: char, style: Style) {
+    if let Some(c) = buf.cell_mut(Position::new(x, y)) {
+        c.set_char(ch).set_style(style);
+    }
+}
+
+/// A best-so-far curve as steps: flat until the next improvement, then
+/// down. Values above the plot's top enter from it.
+fn steps(ctx: &mut Context, c: &Curve, top: f64, color: ratatui::style::Color) {
+    let clip = |y: f64| y.min(top);
+    for (i, &(x, y)) in c.steps.iter().enumerate() {
+        let next = c.steps.get(i + 1).map_or(c.end, |s| s.0);
+        if y <= top {
+            ctx.draw(&Segment::new(x, y, next, y, color));
+        }
+        if let Some(&(nx, ny)) = c.steps.get(i + 1)
+            && ny < top
+        {
+            ctx.draw(&Segment::new(nx, clip(y), nx, ny, color));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_read_as_people_write_counts() {
+        let t: Vec<String> = (0..7).map(tick).collect();
+        assert_eq!(t, ["1", "10", "100", "1k", "10k", "100k", "1M"]);
+    }
+
+    #[test]
+    fn the_infeasible_phase_stays_off_the_curve() {
+        let p = |evaluations, objective, feasible| Best {
+            evaluations,
+            objective,
+            feasible,
+        };
+        let c = Curve::of(
+            Algorithm::Ps,
+            &[
+                p(1, 1030.0, false),
+                p(100, 1040.0, false),
+                p(1000, 20.0, true),
+                p(2000, 18.0, true),
+            ],
+            3000,
+        );
+        assert_eq!(c.steps, vec![(3.0, 20.0), (2000f64.log10(), 18.0)]);
+        assert_eq!(c.infeasible_until, Some(3.0));
+        assert_eq!(c.last(), Some(18.0));
+    }
+
+    #[test]
+    fn a_gap_of_a_few_percent_fills_a_good_part_of_the_range() {
+        let c = |a, end: f64| Curve {
+            algorithm: a,
+            steps: vec![(0.0, 40.0), (3.0, end)],
+            infeasible_until: None,
+            end: 4.0,
+        };
+        let curves = [c(Algorithm::Ps, 21.13), c(Algorithm::Ga, 20.0)];
+        let Some((lo, hi, clipped)) = y_range(&curves, Some(20.0)) else {
+            panic!("a range")
+        };
+        assert!(clipped, "40 is above the top");
+        let gap = (21.13 - 20.0) / (hi - lo);
+        assert!(gap > 0.2, "the gap is {gap} of the range");
     }
 }

@@ -51,10 +51,9 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
         frame.render_widget(
             &too_small::TooSmall {
                 need,
-                overlay_fits: app.view == View::Panes && {
-                    let (w, h) = layout::min_size_in(&app.map, View::Overlay);
-                    area.width >= w && area.height >= h
-                },
+                overlay: Some(layout::min_size_in(&app.map, View::Overlay)).filter(|(w, h)| {
+                    app.view == View::Panes && area.width >= *w && area.height >= *h
+                }),
                 theme: app.theme,
             },
             area,

@@ -10,7 +10,7 @@ use super::super::theme::Theme;
 pub struct TooSmall {
     pub need: (u16, u16),
     /// The overlay view's smaller need, when it would fit this terminal.
-    pub overlay_fits: bool,
+    pub overlay: Option<(u16, u16)>,
     pub theme: Theme,
 }
 
@@ -23,11 +23,13 @@ impl Widget for &TooSmall {
                 area.width, area.height
             )),
             Line::from(format!("this map needs at least {w} x {h}")),
-            Line::from(if self.overlay_fits {
-                "enlarge it, press v for the overlay view (one grid), or q to quit"
-            } else {
-                "enlarge it, or press q to quit"
+            Line::from(match self.overlay {
+                Some((w, h)) => format!(
+                    "enlarge it, or press v for the overlay view (one grid), which needs only {w} x {h}"
+                ),
+                None => "enlarge it".to_string(),
             }),
+            Line::from("? help, q quit; other keys wait until the map fits"),
         ];
         Paragraph::new(text)
             .style(self.theme.warning())
