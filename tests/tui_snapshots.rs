@@ -1,18 +1,23 @@
 //! Rendered frames of the TUI on a `TestBackend`, through the real loop.
 //!
-//! Frames are reproducible: fixed seed, synchronous planning and a fixed run
-//! time. After a solver change, regenerate every snapshot with
+//! Frames are reproducible: fixed seed, synchronous planning, a small fixed
+//! budget and a fixed run time. Each snapshot shows what its test is about:
+//! whole screens mask the evaluation and iteration counts and the chart's
+//! plot (the chart tests show it), so a change of solver tuning that keeps
+//! the results rewrites only the chart snapshots. Regenerate with
 //! `INSTA_UPDATE=always cargo test --test tui_snapshots` and review the diff.
 
 use std::time::Duration;
 
-use evopath::map::{Map, Source};
-use evopath::tui::{self, Options, worker};
+use evopath::map::{Cell, Map, Source};
+use evopath::solver::Budget;
+use evopath::tui::{self, App, Options, Script, worker};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
+use ratatui::layout::Rect;
 
 fn options() -> Options {
     Options {
@@ -20,6 +25,10 @@ fn options() -> Options {
         color: false,
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_micros(1234)),
+        budget: Budget {
+            max_evaluations: Some(2000),
+            ..Budget::default()
+        },
         seed: 1,
         // A recovery file left in the working folder must not change a frame.
         offer_recovery: false,
@@ -31,6 +40,10 @@ fn key(c: char) -> Event {
     Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE))
 }
 
+fn code(c: KeyCode) -> Event {
+    Event::Key(KeyEvent::new(c, KeyModifiers::NONE))
+}
+
 fn mouse(kind: MouseEventKind, column: u16, row: u16) -> Event {
     Event::Mouse(MouseEvent {
         kind,
@@ -40,31 +53,152 @@ fn mouse(kind: MouseEventKind, column: u16, row: u16) -> Event {
     })
 }
 
-/// Run the loop on `map` at `w` x `h` with these events; the final frame.
-fn frame(map: &str, w: u16, h: u16, opts: Options, events: Vec<Event>) -> String {
-    let map = Map::builtin(map).unwrap_or_else(Map::initial);
-    let (mut app, mut script) = tui::scripted(map, Source::Builtin("initial".into()), opts);
-    for e in events {
-        script.push(e);
+/// An app on a test terminal, fed by a script.
+struct Shot {
+    app: App,
+    script: Script,
+    terminal: Terminal<TestBackend>,
+}
+
+impl Shot {
+    fn new(map: Map, w: u16, h: u16, opts: Options) -> Shot {
+        let (app, script) = tui::scripted(map, Source::Builtin("initial".into()), opts);
+        let terminal = match Terminal::new(TestBackend::new(w, h)) {
+            Ok(t) => t,
+            Err(e) => match e {},
+        };
+        let mut s = Shot {
+            app,
+            script,
+            terminal,
+        };
+        s.run(vec![]);
+        s
     }
-    let mut terminal = match Terminal::new(TestBackend::new(w, h)) {
-        Ok(t) => t,
-        Err(e) => match e {},
-    };
-    if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-        match e {}
+
+    fn builtin(name: &str, w: u16, h: u16) -> Shot {
+        Shot::new(
+            Map::builtin(name).unwrap_or_else(Map::initial),
+            w,
+            h,
+            options(),
+        )
     }
-    terminal.backend().to_string()
+
+    fn run(&mut self, events: Vec<Event>) -> &mut Self {
+        for e in events {
+            self.script.push(e);
+        }
+        if let Err(e) = tui::run_loop(&mut self.terminal, &mut self.app, &mut self.script) {
+            match e {}
+        }
+        self
+    }
+
+    /// The screen's rows, one string of cells each.
+    fn rows(&self) -> Vec<Vec<String>> {
+        let buf = self.terminal.backend().buffer();
+        let a = buf.area;
+        (a.top()..a.bottom())
+            .map(|y| {
+                (a.left()..a.right())
+                    .map(|x| buf[(x, y)].symbol().to_string())
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The rows of `r`, each quoted (trailing spaces stay visible).
+    fn region(&self, r: Rect) -> String {
+        show(&self.rows(), r)
+    }
+
+    /// The whole screen with the counts of evaluations and iterations in
+    /// the results table masked, and the chart's inside left out.
+    fn masked(&self) -> String {
+        let mut rows = self.rows();
+        let s = &self.app.screen;
+        if s.too_small.is_none() {
+            let header = usize::from(s.readout.y) + 1;
+            let text: String = rows[header].concat();
+            for name in ["evals", "iters"] {
+                let Some(byte) = text.find(name) else {
+                    continue;
+                };
+                let col = text[..byte].chars().count();
+                for row in rows.iter_mut().skip(header + 1).take(4) {
+                    for cell in row.iter_mut().skip(col).take(7) {
+                        if cell.chars().all(|c| c.is_ascii_digit()) && !cell.trim().is_empty() {
+                            *cell = "#".into();
+                        }
+                    }
+                }
+            }
+            if let Some(c) = s.chart {
+                let note = "(the plot: see the chart tests)";
+                let mid = usize::from(c.y + c.height / 2);
+                for y in c.y + 1..c.bottom() - 1 {
+                    for x in c.x + 1..c.right() - 1 {
+                        rows[usize::from(y)][usize::from(x)] = " ".into();
+                    }
+                }
+                for (i, ch) in note.chars().enumerate() {
+                    let x = usize::from(c.x) + 2 + i;
+                    if x + 1 < usize::from(c.right()) {
+                        rows[mid][x] = ch.to_string();
+                    }
+                }
+            }
+        }
+        show(&rows, s.area)
+    }
+}
+
+fn show(rows: &[Vec<String>], r: Rect) -> String {
+    rows.iter()
+        .skip(usize::from(r.y))
+        .take(usize::from(r.height))
+        .map(|row| {
+            let line: String = row
+                .iter()
+                .skip(usize::from(r.x))
+                .take(usize::from(r.width))
+                .map(String::as_str)
+                .collect();
+            format!("\"{line}\"\n")
+        })
+        .collect()
+}
+
+fn frame(map: &str, w: u16, h: u16, events: Vec<Event>) -> String {
+    Shot::builtin(map, w, h).run(events).masked()
+}
+
+/// The initial map with its start walled in: no path is feasible.
+fn walled_in() -> Map {
+    let mut map = Map::initial();
+    for (col, row) in [(1, 0), (0, 1), (1, 1)] {
+        map.set_obstacle(Cell::new(col, row), true);
+    }
+    map
 }
 
 #[test]
 fn default_screen_120x40() {
-    insta::assert_snapshot!(frame("initial", 120, 40, options(), vec![]));
+    insta::assert_snapshot!(frame("initial", 120, 40, vec![]));
 }
 
 #[test]
 fn default_screen_80x24() {
-    insta::assert_snapshot!(frame("initial", 80, 24, options(), vec![]));
+    insta::assert_snapshot!(frame("initial", 80, 24, vec![]));
+}
+
+#[test]
+fn default_screen_200x50_shares_the_height() {
+    let s = Shot::builtin("initial", 200, 50);
+    let chart = s.app.screen.chart.map_or(0, |c| c.height);
+    assert!(chart >= 12, "the chart has {chart} rows");
+    insta::assert_snapshot!(s.masked());
 }
 
 #[test]
@@ -73,36 +207,76 @@ fn ascii_screen_120x40() {
         ascii: true,
         ..options()
     };
-    insta::assert_snapshot!(frame("ztype", 120, 40, opts, vec![]));
+    let map = Map::builtin("ztype").unwrap_or_else(Map::initial);
+    insta::assert_snapshot!(Shot::new(map, 120, 40, opts).masked());
 }
 
 #[test]
 fn overlay_view() {
-    insta::assert_snapshot!(frame("initial", 120, 40, options(), vec![key('v')]));
+    insta::assert_snapshot!(frame("initial", 120, 40, vec![key('v')]));
 }
 
 #[test]
 fn help_page() {
-    insta::assert_snapshot!(frame("initial", 120, 40, options(), vec![key('?')]));
+    insta::assert_snapshot!(frame("initial", 120, 40, vec![key('?')]));
 }
 
 #[test]
 fn parameters_panel() {
-    let down = Event::Key(KeyEvent::new(KeyCode::Down, KeyModifiers::NONE));
-    let right = Event::Key(KeyEvent::new(KeyCode::Right, KeyModifiers::NONE));
     // Open the panel, go to beta and raise it once.
     insta::assert_snapshot!(frame(
         "initial",
         120,
         40,
-        options(),
-        vec![key('p'), down, right]
+        vec![key('p'), code(KeyCode::Down), code(KeyCode::Right)]
     ));
 }
 
 #[test]
-fn cell_numbers() {
-    insta::assert_snapshot!(frame("initial", 120, 40, options(), vec![key('n')]));
+fn parameters_panel_at_80x24_leaves_the_results_visible() {
+    let mut s = Shot::builtin("initial", 80, 24);
+    // Far down the list: the panel scrolls and says where it is.
+    let mut events = vec![key('p')];
+    events.extend(std::iter::repeat_n(code(KeyCode::Down), 20));
+    s.run(events);
+    let screen = s.masked();
+    assert!(screen.contains("results"), "{screen}");
+    assert!(screen.contains("o PS") && screen.contains("exact"));
+    assert!(screen.contains("21 of"), "{screen}");
+    insta::assert_snapshot!(screen);
+}
+
+#[test]
+fn a_typed_parameter_value() {
+    let mut events = vec![key('p'), code(KeyCode::Enter), code(KeyCode::Backspace)];
+    events.extend("2.5".chars().map(key));
+    insta::assert_snapshot!(frame("initial", 120, 40, events));
+}
+
+#[test]
+fn cell_numbers_under_a_path() {
+    let mut s = Shot::builtin("initial", 120, 40);
+    s.run(vec![key('n')]);
+    let rows = s.rows();
+    let map = &s.app.map;
+    let g = s.app.screen.grids[0];
+    // Every number reads whole in its cell, paths and waypoints or not.
+    for i in 0..map.cells() {
+        let c = map.cell_at(i);
+        if c == map.start || c == map.target {
+            continue;
+        }
+        let r = g.rect(c);
+        let text: String = rows[usize::from(r.y)]
+            .iter()
+            .skip(usize::from(r.x))
+            .take(usize::from(r.width))
+            .map(String::as_str)
+            .collect();
+        let n = map.number(c).to_string();
+        assert!(text.ends_with(&n), "cell {n} reads {text:?}");
+    }
+    insta::assert_snapshot!(s.region(s.app.screen.panes[0]));
 }
 
 #[test]
@@ -121,29 +295,157 @@ fn map_after_edits() {
         mouse(Drag(MouseButton::Left), x(3), y(6)),
         mouse(Up(MouseButton::Left), x(3), y(6)),
     ];
-    insta::assert_snapshot!(frame("initial", 120, 40, options(), events));
+    insta::assert_snapshot!(frame("initial", 120, 40, events));
 }
 
 #[test]
 fn too_small_screen() {
-    insta::assert_snapshot!(frame("initial", 50, 12, options(), vec![]));
+    insta::assert_snapshot!(frame("initial", 50, 12, vec![]));
+}
+
+#[test]
+fn too_small_screen_that_the_overlay_fits() {
+    let screen = frame("initial", 64, 24, vec![]);
+    assert!(screen.contains("needs only 60 x 22"), "{screen}");
+    insta::assert_snapshot!(screen);
 }
 
 #[test]
 fn unsaved_quit_question() {
-    insta::assert_snapshot!(frame(
-        "initial",
-        80,
-        24,
-        options(),
-        vec![key('c'), key('q')]
-    ));
+    insta::assert_snapshot!(frame("initial", 80, 24, vec![key('c'), key('q')]));
 }
 
 #[test]
 fn dynamic_step_applied() {
     // The initial map's step 1: obstacle 62,72 moves to 58,68.
-    insta::assert_snapshot!(frame("initial", 120, 40, options(), vec![key('e')]));
+    insta::assert_snapshot!(frame("initial", 120, 40, vec![key('e')]));
+}
+
+#[test]
+fn status_line_with_a_cursor_readout() {
+    let mut s = Shot::builtin("initial", 120, 40);
+    // The cursor two right and one up: cell 13, an obstacle; then the
+    // mouse over the obstacle cell 62 (col 1, row 6) in the GA pane.
+    s.run(vec![key('l'), key('l'), key('k')]);
+    let status = s.app.screen.status;
+    let cursor = s.region(status);
+    assert!(
+        cursor.contains("cursor: cell 13 (col 2, row 1) obstacle"),
+        "{cursor}"
+    );
+    let r = s.app.screen.grids[1].rect(Cell::new(1, 6));
+    s.run(vec![mouse(MouseEventKind::Moved, r.x, r.y)]);
+    let hover = s.region(status);
+    assert!(
+        hover.contains("mouse: cell 62 (col 1, row 6) obstacle"),
+        "{hover}"
+    );
+    // A waypoint names its solvers.
+    let Some(w) = s.app.slots[0]
+        .run
+        .as_ref()
+        .and_then(|r| r.breakdown.points.get(1).copied())
+    else {
+        panic!("a PS path")
+    };
+    let c = s.app.map.cell_of_point(&w);
+    let r = s.app.screen.grids[0].rect(c);
+    s.run(vec![mouse(MouseEventKind::Moved, r.x, r.y)]);
+    let waypoint = s.region(status);
+    assert!(waypoint.contains("waypoint of PS"), "{waypoint}");
+    insta::assert_snapshot!(format!("{cursor}{hover}{waypoint}"));
+}
+
+#[test]
+fn a_message_has_its_own_line_and_expires() {
+    let opts = Options {
+        message_time: Duration::ZERO,
+        ..options()
+    };
+    let mut s = Shot::new(Map::initial(), 120, 40, opts);
+    s.run(vec![key('e')]);
+    let status = s.app.screen.status;
+    let shown = s.region(status);
+    assert!(shown.contains("event step 1 of 1"), "{shown}");
+    let title = s.region(s.app.screen.title);
+    assert!(
+        title.contains("step 1/1"),
+        "the title keeps its fields: {title}"
+    );
+    s.script.tick();
+    s.run(vec![]);
+    let after = s.region(status);
+    assert!(!after.contains("event step"), "{after}");
+    assert!(after.contains("cursor: cell 1"), "{after}");
+    insta::assert_snapshot!(format!("{shown}{after}"));
+}
+
+#[test]
+fn a_long_message_ends_in_an_ellipsis() {
+    // Cell numbers of a 100-cell map need 3 columns; these cells have 2.
+    let mut s = Shot::builtin("initial", 66, 22);
+    s.run(vec![key('n')]);
+    let line = s.region(s.app.screen.status);
+    assert!(line.contains('…'), "{line}");
+    insta::assert_snapshot!(line);
+}
+
+#[test]
+fn an_infeasible_path() {
+    let s = Shot::new(walled_in(), 120, 40, options());
+    assert!(
+        s.app
+            .slots
+            .iter()
+            .all(|slot| slot.run.as_ref().is_some_and(|r| !r.breakdown.feasible))
+    );
+    let r = s.app.screen.panes[0];
+    let top = Rect::new(0, r.y, 120, r.height);
+    let panes = s.region(top);
+    assert!(panes.contains("INFEASIBLE: crosses obstacles"), "{panes}");
+    let legend = s.region(s.app.screen.legend);
+    assert!(legend.contains("infeasible path"), "{legend}");
+    insta::assert_snapshot!(format!("{panes}{legend}"));
+}
+
+#[test]
+fn the_chart_before_any_feasible_path() {
+    let s = Shot::new(walled_in(), 120, 40, options());
+    let Some(chart) = s.app.screen.chart else {
+        panic!("a chart at 120 x 40")
+    };
+    let text = s.region(chart);
+    assert!(text.contains("no feasible path yet"), "{text}");
+    assert!(text.contains("infeas"), "{text}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn the_chart_shows_the_gap_of_ps_on_the_ztype_map() {
+    // Seed 16: PS ends at 22.253 (+1.47%), GA at the optimum 21.931.
+    let opts = Options {
+        seed: 16,
+        ..options()
+    };
+    let map = Map::builtin("ztype").unwrap_or_else(Map::initial);
+    let s = Shot::new(map, 120, 40, opts);
+    let Some(chart) = s.app.screen.chart else {
+        panic!("a chart at 120 x 40")
+    };
+    let text = s.region(chart);
+    let row_of = |needle: &str| {
+        text.lines()
+            .position(|l| l.contains(needle))
+            .unwrap_or_else(|| panic!("{needle:?} not in\n{text}"))
+    };
+    let ps = row_of("o PS ");
+    let optimum = row_of("┤⠤");
+    assert!(
+        optimum >= ps + 3,
+        "PS ends {} rows above the optimum\n{text}",
+        optimum - ps
+    );
+    insta::assert_snapshot!(text);
 }
 
 #[test]
@@ -151,25 +453,18 @@ fn animation_frame() {
     // The real runs' recorded frames, a few ticks into the animation: each
     // pane shows its solver's best path so far and its candidates (PS poll
     // points, GA population, PSO swarm) at that iteration.
-    let map = Map::initial();
-    let (mut app, mut script) = tui::scripted(map, Source::Builtin("initial".into()), options());
-    let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
-        Ok(t) => t,
-        Err(e) => match e {},
-    };
-    script.push(key('a'));
-    for _ in 0..3 {
-        script.tick();
+    let mut s = Shot::builtin("initial", 120, 40);
+    s.script.push(key('a'));
+    for _ in 0..2 {
+        s.script.tick();
     }
-    if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-        match e {}
-    }
-    assert_eq!(app.animation, Some(3));
-    for slot in &app.slots {
-        assert!(slot.frames.len() > 3, "{} frames", slot.frames.len());
+    s.run(vec![]);
+    assert_eq!(s.app.animation, Some(2));
+    for slot in &s.app.slots {
+        assert!(slot.frames.len() > 2, "{} frames", slot.frames.len());
         assert!(slot.frames.iter().all(|f| !f.candidates.is_empty()));
     }
-    let screen = terminal.backend().to_string();
+    let screen = s.masked();
     assert!(screen.contains('•'), "candidates are drawn");
     insta::assert_snapshot!(screen);
 }

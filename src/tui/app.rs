@@ -774,10 +774,10 @@ impl App {
         let next = self.step + 1;
         let last = self.map.last_step();
         if next > last {
-            self.status = Some(if last == 0 {
-                "this map has no events".into()
-            } else {
-                format!("all {last} event steps played (u undoes)")
+            self.status = Some(match last {
+                0 => "this map has no events".into(),
+                1 => "the map's one event step is played (u undoes it)".into(),
+                _ => format!("all {last} event steps are played (u undoes them)"),
             });
             return;
         }

@@ -456,16 +456,20 @@ pub fn bar() -> impl Iterator<Item = (&'static str, &'static str)> {
 }
 
 /// The key bar entries of a table, in its order.
-/// An up binding followed by a down one shows as `↑↓`.
+/// An up binding followed by a down one shows as `↑↓`, left and right as
+/// `←→`.
 pub fn bar_of(table: &'static [Binding]) -> impl Iterator<Item = (&'static str, &'static str)> {
     table
         .iter()
         .enumerate()
         .filter(|(_, b)| !b.bar.is_empty())
         .map(|(i, b)| {
-            let pair = b.action == Action::Up
-                && table.get(i + 1).is_some_and(|n| n.action == Action::Down);
-            if pair { ("↑↓", b.bar) } else { short(b) }
+            let next = table.get(i + 1).map(|n| n.action);
+            match (b.action, next) {
+                (Action::Up, Some(Action::Down)) => ("↑↓", b.bar),
+                (Action::Left, Some(Action::Right)) => ("←→", b.bar),
+                _ => short(b),
+            }
         })
 }
 

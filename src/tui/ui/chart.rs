@@ -83,7 +83,7 @@ fn y_range(curves: &[Curve], optimum: Option<f64>) -> Option<(f64, f64, bool)> {
         return None;
     }
     let least = (lo.abs() * 0.01).max(1e-3);
-    let want = high_end + (3.0 * (high_end - lo)).max(least);
+    let want = high_end + (2.0 * (high_end - lo)).max(least);
     let hi = top.min(want).max(lo + least);
     let pad = hi - lo;
     Some((lo - 0.1 * pad, hi + 0.05 * pad, top > hi + 1e-9))
@@ -134,12 +134,9 @@ impl Widget for &Convergence<'_> {
             _ => None,
         };
         let range = y_range(&curves, optimum);
-        // Higher values enter from the top: the title says so.
+        // Higher values enter from the top: its tick says so (▲).
         let clipped = range.is_some_and(|r| r.2);
-        let title = format!(
-            " convergence: best feasible objective so far{} vs evaluations (log) ",
-            if clipped { " ▲" } else { "" }
-        );
+        let title = " convergence: best feasible objective so far vs evaluations (log) ";
         let mut legend: Vec<Span> = curves
             .iter()
             .map(|c| {
@@ -249,7 +246,8 @@ impl Widget for &Convergence<'_> {
                 ticks.push((row(o), o));
             }
             for (y, v) in ticks {
-                put(buf, plot.x - 1, y, '┤', theme.border());
+                let mark = if clipped && y == plot.y { '▲' } else { '┤' };
+                put(buf, plot.x - 1, y, mark, theme.border());
                 let text = format!("{:>w$}", value(v), w = usize::from(left - 1));
                 write(buf, inner.x, y, &text, theme.key_text(), plot.x - 1);
             }

@@ -214,13 +214,15 @@ impl MapView<'_> {
                 w.saturating_sub(1) / 2
             }
         };
-        match self.digits() {
+        let cell = app.map.cell_of_point(p);
+        let numbered = self.digits().is_some() && cell != app.map.start && cell != app.map.target;
+        match numbered.then(|| app.map.number(cell).to_string().len()) {
             Some(_) if r.height >= 2 => Some(Position::new(
                 r.x + spread(r.width),
                 r.y + r.height.saturating_sub(1).div_ceil(2).max(1),
             )),
             Some(d) => {
-                let free = r.width.saturating_sub(d);
+                let free = r.width.saturating_sub(u16::try_from(d).unwrap_or(u16::MAX));
                 (free > 0).then(|| Position::new(r.x + spread(free).min(free - 1), mid.y))
             }
             None => Some(Position::new(r.x + spread(r.width), mid.y)),
@@ -309,7 +311,7 @@ impl MapView<'_> {
 /// A segment cut into dashes (world coordinates), gaps between them.
 fn dashes(a: Point, b: Point) -> Vec<(f64, f64, f64, f64)> {
     const DASH: f64 = 0.35;
-    const GAP: f64 = 0.3;
+    const GAP: f64 = 0.45;
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     let len = dx.hypot(dy);
     if len <= 0.0 || !len.is_finite() {

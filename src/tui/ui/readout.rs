@@ -27,22 +27,20 @@ const COLUMNS: [(&str, u16, u8); 11] = [
     ("smooth", 7, 3),
     ("safety", 6, 2),
     ("feasible", 8, 8),
-    ("time", 9, 8),
+    ("time ms", 9, 8),
     ("evals", 7, 6),
     ("iters", 6, 1),
     ("stop", 18, 0),
     ("gap", 10, 7),
 ];
 
-/// A run time for people: µs, ms or s.
-pub fn duration(d: Duration, ascii: bool) -> String {
-    let us = d.as_secs_f64() * 1e6;
-    if us < 1000.0 {
-        format!("{us:.0} {}", if ascii { "us" } else { "µs" })
-    } else if us < 1e6 {
-        format!("{:.1} ms", us / 1000.0)
+/// A run time in milliseconds, the table's one unit (its header says so).
+pub fn millis(d: Duration) -> String {
+    let ms = d.as_secs_f64() * 1e3;
+    if ms < 10.0 {
+        format!("{ms:.2}")
     } else {
-        format!("{:.2} s", us / 1e6)
+        format!("{ms:.1}")
     }
 }
 
@@ -119,7 +117,7 @@ impl Widget for &Readout<'_> {
                         },
                     ));
                     cells.push((
-                        format!("{}{}", duration(t, theme.ascii), mark(is_fast)),
+                        format!("{}{}", millis(t), mark(is_fast)),
                         if is_fast { theme.best() } else { plain },
                     ));
                     cells.push((run.evaluations.to_string(), plain));
@@ -151,20 +149,16 @@ impl Widget for &Readout<'_> {
         match &app.optimum {
             Optimum::Ready(Some(b)) => {
                 opt.extend(terms(b).into_iter().map(|t| (t, style)));
-                opt.extend(
-                    ["-", "-", "-", "optimum (sec. 6)", "0"].map(|t| (t.to_string(), style)),
-                );
+                opt.extend(["-", "-", "-", "optimum (sec. 6)"].map(|t| (t.to_string(), style)));
+                opt.push((gap(b.objective, &app.optimum, wait), style));
             }
             Optimum::Ready(None) => {
                 opt.extend(std::iter::repeat_n(("-".to_string(), style), 8));
                 opt.push(("no feasible path".into(), style));
                 opt.push(("-".into(), style));
             }
-            Optimum::NotDefined(why) => {
-                opt.extend(std::iter::repeat_n(("n/a".to_string(), style), 8));
-                opt.push((why.clone(), style));
-                opt.push(("n/a".into(), style));
-            }
+            // Written across the row below: the reason, whole.
+            Optimum::NotDefined(_) => {}
             Optimum::Pending => opt.extend(std::iter::repeat_n(
                 (wait.to_string(), theme.planning()),
                 10,
@@ -192,5 +186,17 @@ impl Widget for &Readout<'_> {
                     .title(" results (* best objective, fastest time; gap to the exact optimum) "),
             );
         Widget::render(table, area, buf);
+        if let Optimum::NotDefined(why) = &app.optimum {
+            // The exact optimum's row: "exact" and why it is not defined,
+            // across the columns (a cell would cut it).
+            let y = area.y + 2 + 3;
+            let x = area.x + 1 + COLUMNS[0].1 + 1;
+            let right = area.right().saturating_sub(1);
+            if y + 1 < area.bottom() && x < right {
+                let width = usize::from(right - x);
+                let text = super::status::fit(why, width, wait);
+                buf.set_stringn(x, y, text, width, theme.optimum());
+            }
+        }
     }
 }

@@ -6,6 +6,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
 use super::super::app::App;
+use super::status::fit;
 
 pub struct TitleBar<'a> {
     pub app: &'a App,
@@ -22,8 +23,8 @@ impl Widget for &TitleBar<'_> {
             0 => String::new(),
             last => format!(" | step {}/{last}", app.step),
         };
-        let left = format!(
-            " evopath | {}{dirty} | seed {} | m {} | {} | {}{}",
+        let fields = format!(
+            "{}{dirty} | seed {} | m {} | {} | {}{}",
             map.name,
             app.seed,
             map.planner.waypoints,
@@ -31,7 +32,16 @@ impl Widget for &TitleBar<'_> {
             map.objective.smoothness,
             steps,
         );
-        Line::from(vec![Span::raw(left)])
+        // The program's name goes first when the fields need the room;
+        // what still does not fit ends in an ellipsis.
+        let width = usize::from(area.width);
+        let full = format!(" evopath | {fields}");
+        let text = if full.chars().count() <= width {
+            full
+        } else {
+            fit(&format!(" {fields}"), width, theme.ellipsis())
+        };
+        Line::from(vec![Span::raw(text)])
             .style(theme.title_bar())
             .render(area, buf);
     }
