@@ -23,6 +23,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("tui::theme", 10),
     ("tui::edit", 10),
     ("tui::params", 10),
+    ("tui::picker", 10),
     ("tui::recovery", 10),
     ("tui::worker", 10),
     ("tui::keys", 11),

@@ -655,6 +655,99 @@ fn the_picker_opens_a_builtin_map() {
     assert_eq!(Some(s.app.map.clone()), Map::builtin("ztype"));
 }
 
+#[test]
+fn the_picker_starts_on_the_open_map_and_takes_the_mouse() {
+    let path = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/maps/ztype.toml"));
+    let Ok(map) = Map::load(&path) else {
+        panic!("maps/ztype.toml loads")
+    };
+    let mut s = session_at(map, Source::File(path.clone()));
+    s.ch('o');
+    s.run();
+    let tui::app::Modal::Picker {
+        entries, selected, ..
+    } = s.app.modal.clone()
+    else {
+        panic!("the picker is open")
+    };
+    assert!(s.app.is_open(&entries[selected]), "{:?}", entries[selected]);
+    assert!(s.screen().contains("(open)"));
+    // A click on "initial (built-in)" (the first entry) chooses it, a
+    // second click opens it.
+    let Some((rows, first)) = s.app.screen.list else {
+        panic!("the picker's list is laid out")
+    };
+    assert_eq!(first, 0);
+    let at = (rows.x + 3, rows.y);
+    s.down(at).up(at);
+    s.run();
+    assert!(matches!(
+        s.app.modal,
+        tui::app::Modal::Picker { selected: 0, .. }
+    ));
+    s.down(at).up(at);
+    s.run();
+    assert_eq!(s.app.source, Source::Builtin("initial".into()));
+    assert_eq!(s.app.map, Map::initial());
+}
+
+#[test]
+fn the_picker_opens_a_typed_path_completed_with_tab_and_remembers_it() {
+    let dir = scratch("picker");
+    let file = dir.join("mymap.toml");
+    let Some(ztype) = Map::builtin("ztype") else {
+        panic!("the built-in ztype map")
+    };
+    ztype.save(&file).unwrap();
+    let recent = dir.join("state/recent");
+    let options = Options {
+        color: false,
+        planner: worker::Mode::Sync,
+        budget: Budget {
+            max_evaluations: Some(2000),
+            ..Budget::default()
+        },
+        offer_recovery: false,
+        recent: Some(recent.clone()),
+        ..Options::default()
+    };
+    let (app, script) = tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
+    let Ok(terminal) = Terminal::new(TestBackend::new(120, 40));
+    let mut s = Session {
+        app,
+        script,
+        terminal,
+    };
+    s.ch('o');
+    // Letters type (q and o do not close the picker); Tab completes.
+    for c in format!("{}/my", dir.display()).chars() {
+        s.ch(c);
+    }
+    s.key(KeyCode::Tab, KeyModifiers::NONE);
+    s.run();
+    let tui::app::Modal::Picker { text, .. } = s.app.modal.clone() else {
+        panic!("the picker is open")
+    };
+    assert_eq!(text, file.display().to_string());
+    assert!(s.screen().contains("nothing matches"), "{}", s.screen());
+    s.key(KeyCode::Enter, KeyModifiers::NONE);
+    s.run();
+    assert_eq!(s.app.source, Source::File(file.clone()));
+    assert_eq!(s.app.map.name, ztype.name);
+    // Next time the picker lists it among the recent files.
+    s.ch('o');
+    s.run();
+    let tui::app::Modal::Picker { entries, .. } = s.app.modal.clone() else {
+        panic!("the picker is open")
+    };
+    let listed = entries.iter().any(|e| {
+        matches!(e, Source::File(p)
+        if std::fs::canonicalize(p).ok() == std::fs::canonicalize(&file).ok())
+    });
+    assert!(listed, "{entries:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Type `text` into the save-as box, replacing what it proposes.
 fn save_as(s: &mut Session, text: &str) {
     s.ch('w');

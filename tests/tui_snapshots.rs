@@ -116,6 +116,12 @@ impl Shot {
     /// The whole screen with the counts of evaluations and iterations in
     /// the results table masked, and the chart's inside left out.
     fn masked(&self) -> String {
+        self.masked_around(None)
+    }
+
+    /// [`Shot::masked`], but what is drawn over the chart in `keep` (a
+    /// panel) stays.
+    fn masked_around(&self, keep: Option<Rect>) -> String {
         let mut rows = self.rows();
         let s = &self.app.screen;
         if s.too_small.is_none() {
@@ -137,15 +143,20 @@ impl Shot {
             if let Some(c) = s.chart {
                 let note = "(the plot: see the chart tests)";
                 let mid = usize::from(c.y + c.height / 2);
+                let kept = |x: u16, y: u16| {
+                    keep.is_some_and(|k| k.contains(ratatui::layout::Position::new(x, y)))
+                };
                 for y in c.y + 1..c.bottom() - 1 {
                     for x in c.x + 1..c.right() - 1 {
-                        rows[usize::from(y)][usize::from(x)] = " ".into();
+                        if !kept(x, y) {
+                            rows[usize::from(y)][usize::from(x)] = " ".into();
+                        }
                     }
                 }
                 for (i, ch) in note.chars().enumerate() {
-                    let x = usize::from(c.x) + 2 + i;
-                    if x + 1 < usize::from(c.right()) {
-                        rows[mid][x] = ch.to_string();
+                    let x = c.x + 2 + u16::try_from(i).unwrap_or(u16::MAX);
+                    if x + 1 < c.right() && !kept(x, c.y + c.height / 2) {
+                        rows[mid][usize::from(x)] = ch.to_string();
                     }
                 }
             }
@@ -218,7 +229,14 @@ fn overlay_view() {
 
 #[test]
 fn help_page() {
-    insta::assert_snapshot!(frame("initial", 120, 40, vec![key('?')]));
+    let s = Shot::builtin("initial", 120, 40);
+    let area = s.app.screen.area;
+    let mut s = s;
+    s.run(vec![key('?')]);
+    let help = tui::ui::help_area(tui::ui::body(area));
+    let screen = s.masked_around(Some(help));
+    assert!(screen.contains("What you are looking at"), "{screen}");
+    insta::assert_snapshot!(screen);
 }
 
 #[test]
@@ -251,6 +269,51 @@ fn a_typed_parameter_value() {
     let mut events = vec![key('p'), code(KeyCode::Enter), code(KeyCode::Backspace)];
     events.extend("2.5".chars().map(key));
     insta::assert_snapshot!(frame("initial", 120, 40, events));
+}
+
+#[test]
+fn the_picker_with_a_typed_path() {
+    let mut s = Shot::builtin("initial", 120, 40);
+    s.run("omaps/z".chars().map(key).collect());
+    let picker = |s: &Shot| {
+        let Some((rows, _)) = s.app.screen.list else {
+            panic!("the picker is open")
+        };
+        s.region(Rect::new(
+            rows.x - 1,
+            rows.y - 3,
+            rows.width + 2,
+            rows.height + 4,
+        ))
+    };
+    let typed = picker(&s);
+    assert!(typed.contains("path or filter: maps/z_"), "{typed}");
+    assert!(typed.contains("maps/ztype.toml") && !typed.contains("maps/initial.toml"));
+    s.run(vec![code(KeyCode::Tab)]);
+    let completed = picker(&s);
+    assert!(
+        completed.contains("path or filter: maps/ztype.toml_"),
+        "{completed}"
+    );
+    insta::assert_snapshot!(format!("{typed}{completed}"));
+}
+
+#[test]
+fn the_picker_lists_every_source_and_marks_the_open_map() {
+    let mut s = Shot::builtin("initial", 120, 40);
+    s.run(vec![key('o')]);
+    let Some((rows, _)) = s.app.screen.list else {
+        panic!("the picker is open")
+    };
+    let screen = s.region(Rect::new(
+        rows.x - 1,
+        rows.y - 3,
+        rows.width + 2,
+        rows.height + 4,
+    ));
+    assert!(screen.contains("● initial (built-in)  (open)"), "{screen}");
+    assert!(screen.contains("maps/initial.toml") && !screen.contains("Cargo.toml"));
+    insta::assert_snapshot!(screen);
 }
 
 #[test]

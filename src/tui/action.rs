@@ -66,6 +66,10 @@ pub enum Action {
     /// In a text field.
     Type(char),
     Backspace,
+    /// Complete the typed path (Tab in the picker).
+    Complete,
+    /// A click on the picker's entry at this index of its list.
+    Pick(usize),
 }
 
 /// What currently receives input.

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::sync::mpsc::Sender;
 use std::time::{Duration, Instant};
 
-use crate::map::{BUILTIN, Cell, Map, Source};
+use crate::map::{Cell, Map, Source};
 use crate::objective::{Breakdown, Segments};
 use crate::planning::Run;
 use crate::solver::{Algorithm, Budget};
@@ -18,6 +18,7 @@ use super::action::Focus;
 use super::edit::{self, History, Snapshot};
 use super::events::LoopEvent;
 use super::params::PARAMS;
+use super::picker;
 use super::theme::Theme;
 use super::ui::layout::{Screen, View};
 use super::worker::{self, Frame, Job, Lane, Outcome, Planned, Worker};
@@ -40,6 +41,8 @@ pub struct Options {
     pub maps_dir: PathBuf,
     /// Offer a recovery file left by a signal when a map is opened.
     pub offer_recovery: bool,
+    /// Where the recently opened files are kept (none: not kept).
+    pub recent: Option<PathBuf>,
     /// How long a status message stays on the status line.
     pub message_time: Duration,
 }
@@ -55,6 +58,7 @@ impl Default for Options {
             seed: 1,
             maps_dir: PathBuf::from("maps"),
             offer_recovery: true,
+            recent: None,
             message_time: MESSAGE_TIME,
         }
     }
@@ -90,7 +94,10 @@ pub enum Modal {
     },
     Picker {
         entries: Vec<Source>,
+        /// The chosen line of the entries that match `text`.
         selected: usize,
+        /// A typed path, or part of a name that filters the list.
+        text: String,
     },
     Question(Question),
     Name {
@@ -535,7 +542,11 @@ impl App {
                 entry: Some(text),
             } => self.update_entry(action, selected, text),
             Modal::Params { selected, .. } => self.update_params(action, selected),
-            Modal::Picker { entries, selected } => self.update_picker(action, entries, selected),
+            Modal::Picker {
+                entries,
+                selected,
+                text,
+            } => self.update_picker(action, entries, selected, text),
             Modal::Question(q) => {
                 self.modal = Modal::None;
                 match (action, q) {
@@ -663,9 +674,19 @@ impl App {
                 }
             }
             Action::Open => {
+                let recent = self
+                    .options
+                    .recent
+                    .as_deref()
+                    .map(picker::load_recent)
+                    .unwrap_or_default();
+                let entries = picker::entries(&self.options.maps_dir, &recent);
+                // The open map is chosen first (and marked in the list).
+                let selected = entries.iter().position(|e| self.is_open(e)).unwrap_or(0);
                 self.modal = Modal::Picker {
-                    entries: picker_entries(&self.options.maps_dir),
-                    selected: 0,
+                    entries,
+                    selected,
+                    text: String::new(),
                 }
             }
             Action::Save => match &self.source {
@@ -924,33 +945,77 @@ impl App {
         }
     }
 
-    fn update_picker(&mut self, action: Action, entries: Vec<Source>, selected: usize) {
-        let n = entries.len().max(1);
+    fn update_picker(
+        &mut self,
+        action: Action,
+        entries: Vec<Source>,
+        selected: usize,
+        mut text: String,
+    ) {
+        let view = picker::matching(&entries, &text);
+        let n = view.len().max(1);
+        let mut selected = selected.min(n - 1);
         match action {
-            Action::Up => {
-                self.modal = Modal::Picker {
-                    selected: (selected + n - 1) % n,
-                    entries,
-                }
+            Action::Up => selected = (selected + n - 1) % n,
+            Action::Down => selected = (selected + 1) % n,
+            Action::Type(c) => {
+                text.push(c);
+                selected = 0;
             }
-            Action::Down => {
-                self.modal = Modal::Picker {
-                    selected: (selected + 1) % n,
-                    entries,
-                }
+            Action::Backspace => {
+                text.pop();
+                selected = 0;
             }
+            Action::Complete => {
+                text = picker::complete(&text);
+                selected = 0;
+            }
+            Action::Pick(i) if i < view.len() && i != selected => selected = i,
+            Action::Pick(i) if i < view.len() => return self.pick(entries[view[i]].clone()),
             Action::Select => {
-                self.modal = Modal::None;
-                if let Some(source) = entries.get(selected).cloned() {
-                    if self.dirty() {
-                        self.modal = Modal::Question(Question::Open(source));
-                    } else {
-                        self.open(source);
-                    }
+                let chosen = match view.get(selected) {
+                    Some(i) => entries.get(*i).cloned(),
+                    None => picker::typed(&text),
+                };
+                match chosen {
+                    Some(source) => return self.pick(source),
+                    None => self.status = Some("no map matches: type a path".into()),
                 }
             }
-            Action::Close => self.modal = Modal::None,
+            Action::Close => {
+                self.modal = Modal::None;
+                return;
+            }
             _ => {}
+        }
+        self.modal = Modal::Picker {
+            entries,
+            selected,
+            text,
+        };
+    }
+
+    /// Open a map chosen in the picker (asking first if edits are unsaved).
+    fn pick(&mut self, source: Source) {
+        self.modal = Modal::None;
+        if self.dirty() {
+            self.modal = Modal::Question(Question::Open(source));
+        } else {
+            self.open(source);
+        }
+    }
+
+    /// Whether `source` is the map that is open.
+    pub fn is_open(&self, source: &Source) -> bool {
+        match source {
+            Source::Builtin(_) => *source == self.source,
+            Source::File(p) => self.is_source(p),
+        }
+    }
+
+    fn remember(&self, path: &Path) {
+        if let Some(file) = &self.options.recent {
+            picker::remember(file, path);
         }
     }
 
@@ -985,6 +1050,9 @@ impl App {
         }
         match loaded {
             Ok(map) => {
+                if let Source::File(p) = &source {
+                    self.remember(p);
+                }
                 self.saved = map.clone();
                 self.map = map;
                 self.source = source;
@@ -1048,6 +1116,7 @@ impl App {
                     let _ = std::fs::remove_file(r);
                 }
                 self.saved = self.map.clone();
+                self.remember(&path);
                 self.source = Source::File(path.clone());
                 self.status = Some(format!("saved to {}{note}", path.display()));
             }
@@ -1068,23 +1137,6 @@ impl App {
             Source::Builtin(_) => false,
         }
     }
-}
-
-/// The built-in maps, then `dir/*.toml` sorted by name.
-pub fn picker_entries(dir: &Path) -> Vec<Source> {
-    let mut entries: Vec<Source> = BUILTIN
-        .iter()
-        .map(|(n, _)| Source::Builtin((*n).to_string()))
-        .collect();
-    if let Ok(read) = std::fs::read_dir(dir) {
-        let mut files: Vec<PathBuf> = read
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-            .collect();
-        files.sort();
-        entries.extend(files.into_iter().map(Source::File));
-    }
-    entries
 }
 
 /// A well-mixed next seed (SplitMix64), so `r` jumps far.

@@ -17,6 +17,7 @@ pub fn action(event: &Event, screen: &Screen, focus: Focus) -> Action {
     let action = match event {
         Event::Key(key) => key_action(key, focus),
         Event::Mouse(mouse) if focus == Focus::Main => mouse_action(mouse, screen),
+        Event::Mouse(mouse) if focus == Focus::Picker => list_action(mouse, screen),
         _ => Action::Nothing,
     };
     match action {
@@ -54,6 +55,24 @@ fn mouse_action(mouse: &MouseEvent, screen: &Screen) -> Action {
         _ => None,
     };
     pointer.map_or(Action::Nothing, Action::Pointer)
+}
+
+/// A click on a picker entry picks it (a second click opens it); the
+/// wheel moves the choice.
+fn list_action(mouse: &MouseEvent, screen: &Screen) -> Action {
+    let Some((rows, first)) = screen.list else {
+        return Action::Nothing;
+    };
+    match mouse.kind {
+        MouseEventKind::Down(MouseButton::Left)
+            if rows.contains(ratatui::layout::Position::new(mouse.column, mouse.row)) =>
+        {
+            Action::Pick(first + usize::from(mouse.row - rows.y))
+        }
+        MouseEventKind::ScrollUp => Action::Up,
+        MouseEventKind::ScrollDown => Action::Down,
+        _ => Action::Nothing,
+    }
 }
 
 /// The grid cell at a screen position, if any.

@@ -304,35 +304,49 @@ pub const PARAMS: &[Binding] = &[
     ),
 ];
 
-/// The map picker.
+/// The map picker: letters type a path or a filter.
 pub const PICKER: &[Binding] = &[
     bind(
-        &[code(KeyCode::Up), ch('k')],
-        "↑ k",
+        &[code(KeyCode::Up)],
+        "↑",
         Action::Up,
         "previous map",
         "choose",
     ),
-    bind(
-        &[code(KeyCode::Down), ch('j')],
-        "↓ j",
-        Action::Down,
-        "next map",
-        "",
-    ),
+    bind(&[code(KeyCode::Down)], "↓", Action::Down, "next map", ""),
     bind(
         &[code(KeyCode::Enter)],
         "Enter",
         Action::Select,
-        "open the chosen map",
+        "open the chosen map (or the typed path when nothing matches)",
         "open",
     ),
     bind(
-        &[code(KeyCode::Esc), ch('q'), ch('o'), ctrl('c')],
-        "Esc q o Ctrl-c",
+        &[code(KeyCode::Tab)],
+        "Tab",
+        Action::Complete,
+        "complete the typed path",
+        "complete",
+    ),
+    bind(
+        &[code(KeyCode::Esc), ctrl('c')],
+        "Esc Ctrl-c",
         Action::Close,
         "close the picker",
         "close",
+    ),
+    bind(
+        &[code(KeyCode::Backspace)],
+        "Backspace",
+        Action::Backspace,
+        "delete the last character",
+        "",
+    ),
+    other(
+        "any character",
+        Action::Type(' '),
+        "type a path, or part of a name to filter the list",
+        "",
     ),
 ];
 
@@ -542,7 +556,8 @@ mod tests {
         let k = |c| KeyEvent::new(c, KeyModifiers::NONE);
         assert_eq!(lookup_in(PARAMS, &k(KeyCode::Char('j'))), Action::Down);
         assert_eq!(lookup_in(PARAMS, &k(KeyCode::Up)), Action::Up);
-        assert_eq!(lookup_in(PICKER, &k(KeyCode::Char('o'))), Action::Close);
+        assert_eq!(lookup_in(PICKER, &k(KeyCode::Char('o'))), Action::Type('o'));
+        assert_eq!(lookup_in(PICKER, &k(KeyCode::Tab)), Action::Complete);
         assert_eq!(lookup_in(TEXT, &k(KeyCode::Char('q'))), Action::Type('q'));
         assert_eq!(lookup_in(HELP, &k(KeyCode::Char('x'))), Action::Close);
         assert_eq!(

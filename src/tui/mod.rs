@@ -29,6 +29,7 @@ pub mod events;
 pub mod input;
 pub mod keys;
 pub mod params;
+pub mod picker;
 pub mod recovery;
 pub mod theme;
 pub mod ui;
@@ -66,7 +67,8 @@ pub trait EventSource<B: Backend> {
 fn draw<B: Backend>(terminal: &mut Terminal<B>, app: &mut App) -> Result<(), B::Error> {
     let mut screen = None;
     terminal.draw(|f| {
-        let s = ui::layout::compute(f.area(), &app.map, app.view);
+        let mut s = ui::layout::compute(f.area(), &app.map, app.view);
+        s.list = ui::picker_list(f.area(), app);
         ui::render(f, app, &s);
         screen = Some(s);
     })?;
@@ -249,7 +251,10 @@ fn force_exit(sig: i32) -> ! {
 }
 
 /// Open the TUI on a real terminal until the user quits or a signal ends it.
-pub fn run(map: Map, source: Source, options: Options) -> io::Result<Exit> {
+pub fn run(map: Map, source: Source, mut options: Options) -> io::Result<Exit> {
+    if options.recent.is_none() {
+        options.recent = picker::recent_file();
+    }
     let mut terminal = ratatui::try_init()?;
     install_panic_hook();
     let result = (|| {

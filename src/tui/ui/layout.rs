@@ -84,6 +84,8 @@ pub struct Screen {
     pub legend: Rect,
     /// The cursor readout and the latest message.
     pub status: Rect,
+    /// The open picker's list rows and the first entry shown in them.
+    pub list: Option<(Rect, usize)>,
     pub keybar: Rect,
 }
 
@@ -219,6 +221,7 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                 spare: (chart.height > 0 && chart.height < CHART_MIN_HEIGHT).then_some(chart),
                 legend: bottom_border(readout),
                 status,
+                list: None,
                 keybar,
             }
         }
@@ -262,6 +265,7 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
                     bottom_border(readout)
                 },
                 status,
+                list: None,
                 keybar,
             }
         }

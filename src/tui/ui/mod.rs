@@ -26,7 +26,7 @@ pub mod too_small;
 use layout::Screen;
 
 /// A box of at most `w` x `h` centred in `area`.
-fn centred(area: Rect, w: u16, h: u16) -> Rect {
+pub fn centred(area: Rect, w: u16, h: u16) -> Rect {
     let w = w.min(area.width);
     let h = h.min(area.height);
     Rect::new(
@@ -42,6 +42,39 @@ fn centred(area: Rect, w: u16, h: u16) -> Rect {
 fn right(area: Rect, w: u16, h: u16) -> Rect {
     let c = centred(area, w, h);
     Rect::new(area.right() - c.width, c.y, c.width, c.height)
+}
+
+/// The help page's box in `body`.
+pub fn help_area(body: Rect) -> Rect {
+    centred(body, 100, 60)
+}
+
+/// The body under the title and over the status line and key bar.
+pub fn body(area: Rect) -> Rect {
+    Rect::new(
+        area.x,
+        area.y + 1,
+        area.width,
+        area.height.saturating_sub(3),
+    )
+}
+
+/// The picker's list rows and first entry shown, when the picker is open
+/// (for the mouse).
+pub fn picker_list(area: Rect, app: &App) -> Option<(Rect, usize)> {
+    match &app.modal {
+        Modal::Picker {
+            entries,
+            selected,
+            text,
+        } => Some(picker::list(
+            picker::area(body(area), entries.len()),
+            entries,
+            text,
+            *selected,
+        )),
+        _ => None,
+    }
 }
 
 /// Draw the whole screen as laid out in `screen`.
@@ -121,12 +154,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
     );
     frame.render_widget(&status::StatusLine { app }, screen.status);
     frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
-    let body = Rect::new(
-        area.x,
-        area.y + 1,
-        area.width,
-        area.height.saturating_sub(3),
-    );
+    let body = body(area);
     // The parameters panel leaves the results in view where it can.
     let above_results = Rect::new(
         body.x,
@@ -154,7 +182,7 @@ fn modal(frame: &mut Frame, app: &App, body: Rect, panel: Rect) {
                 scroll: *scroll,
                 min_size: layout::min_size(&app.map),
             },
-            centred(body, 100, 60),
+            help_area(body),
         ),
         Modal::Params { selected, entry } => frame.render_widget(
             &params::ParamsPanel {
@@ -170,17 +198,19 @@ fn modal(frame: &mut Frame, app: &App, body: Rect, panel: Rect) {
                 u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,
             ),
         ),
-        Modal::Picker { entries, selected } => frame.render_widget(
+        Modal::Picker {
+            entries,
+            selected,
+            text,
+        } => frame.render_widget(
             &picker::Picker {
                 entries,
                 selected: *selected,
+                text,
+                open: entries.iter().position(|e| app.is_open(e)),
                 theme,
             },
-            centred(
-                body,
-                60,
-                u16::try_from(entries.len()).unwrap_or(20).saturating_add(2),
-            ),
+            picker::area(body, entries.len()),
         ),
         Modal::Question(q) => {
             let (title, line) = match q {

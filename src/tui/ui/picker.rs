@@ -1,53 +1,98 @@
-//! The map picker: built-in maps and `maps/*.toml`.
+//! The map picker: what it lists, the typed path or filter, the entries
+//! that match it with the open map marked, and where the list is.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::text::Line;
+use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 
 use crate::map::Source;
 
+use super::super::picker::{label, matching};
 use super::super::theme::Theme;
+use super::params::first_shown;
 
 pub struct Picker<'a> {
     pub entries: &'a [Source],
     pub selected: usize,
+    pub text: &'a str,
+    /// Which entry is the open map.
+    pub open: Option<usize>,
     pub theme: Theme,
 }
 
-/// How a map source reads in the picker and the title.
-pub fn label(s: &Source) -> String {
-    match s {
-        Source::Builtin(name) => format!("{name} (built-in)"),
-        Source::File(p) => p.display().to_string(),
-    }
+/// The rows of the list inside the picker's box, and the first entry shown.
+pub fn list(area: Rect, entries: &[Source], text: &str, selected: usize) -> (Rect, usize) {
+    let rows = Rect::new(
+        area.x + 1,
+        area.y + 3,
+        area.width.saturating_sub(2),
+        area.height.saturating_sub(4),
+    );
+    let total = matching(entries, text).len();
+    (rows, first_shown(selected, usize::from(rows.height), total))
+}
+
+/// The picker's box in `body` for this many entries.
+pub fn area(body: Rect, entries: usize) -> Rect {
+    let h = u16::try_from(entries).unwrap_or(u16::MAX).saturating_add(4);
+    super::centred(body, 72, h.max(8))
 }
 
 impl Widget for &Picker<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
         let t = &self.theme;
-        let lines: Vec<Line> = self
-            .entries
+        let view = matching(self.entries, self.text);
+        let (rows, first) = list(area, self.entries, self.text, self.selected);
+        let mut lines = vec![
+            Line::from(vec![
+                Span::styled(" path or filter: ", t.key_text()),
+                Span::styled(format!("{}_", self.text), t.dialog()),
+            ]),
+            Line::styled(
+                " built-in maps, map files in . and maps/, recent files",
+                t.key_text(),
+            ),
+        ];
+        if view.is_empty() {
+            lines.push(Line::styled(
+                " nothing matches: Enter opens the typed path, Tab completes it",
+                t.key_text(),
+            ));
+        }
+        for (row, i) in view
             .iter()
             .enumerate()
-            .map(|(i, s)| {
-                let style = if i == self.selected {
-                    t.selected()
-                } else {
-                    t.dialog()
-                };
-                Line::styled(format!(" {} ", label(s)), style)
-            })
-            .collect();
-        let visible = usize::from(area.height.saturating_sub(2));
-        let scroll = self.selected.saturating_sub(visible.saturating_sub(1));
+            .skip(first)
+            .take(usize::from(rows.height))
+        {
+            let style = if row == self.selected {
+                t.selected()
+            } else {
+                t.dialog()
+            };
+            let mark = if Some(*i) == self.open { "● " } else { "  " };
+            let open = if Some(*i) == self.open {
+                "  (open)"
+            } else {
+                ""
+            };
+            lines.push(Line::styled(
+                format!("{mark}{}{open} ", label(&self.entries[*i])),
+                style,
+            ));
+        }
+        let place = match view.len() {
+            0 => " no match ".to_string(),
+            n => format!(" {} of {n} ", self.selected.min(n - 1) + 1),
+        };
         Paragraph::new(lines)
-            .scroll((u16::try_from(scroll).unwrap_or(0), 0))
             .block(
                 Block::bordered()
                     .border_style(t.border())
-                    .title(" open a map (Enter opens, Esc closes) "),
+                    .title(" open a map (Enter opens, Tab completes, Esc closes) ")
+                    .title_bottom(Line::styled(place, t.key_text()).right_aligned()),
             )
             .render(area, buf);
     }
