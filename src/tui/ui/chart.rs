@@ -136,7 +136,15 @@ impl Widget for &Convergence<'_> {
         let range = y_range(&curves, optimum);
         // Higher values enter from the top: its tick says so (▲).
         let clipped = range.is_some_and(|r| r.2);
-        let title = " convergence: best feasible objective so far vs evaluations (log) ";
+        // The title as long as the border allows (ratatui would cut it).
+        let title = [
+            " convergence: best feasible objective so far vs evaluations (log) ",
+            " best feasible objective vs evaluations (log) ",
+            " convergence ",
+        ]
+        .into_iter()
+        .find(|t| t.chars().count() + 2 <= usize::from(area.width))
+        .unwrap_or("");
         let mut legend: Vec<Span> = curves
             .iter()
             .map(|c| {
@@ -192,13 +200,30 @@ impl Widget for &Convergence<'_> {
             })
             .chain(optimum.map(|o| (format!("optimum {}", value(o)), theme.optimum(), Some(o))))
             .collect();
-        let right = labels
-            .iter()
-            .map(|l| l.0.chars().count())
-            .max()
-            .unwrap_or(0) as u16
-            + 1;
-        let right = right.min(inner.width / 3);
+        // Where the labels need more than a third of the width, they shrink
+        // to the solver's glyph and the value.
+        let widest = |ls: &[(String, Style, Option<f64>)]| {
+            ls.iter().map(|l| l.0.chars().count()).max().unwrap_or(0) as u16 + 1
+        };
+        let labels = if widest(&labels) <= inner.width / 3 {
+            labels
+        } else {
+            let glyphs = curves
+                .iter()
+                .map(|c| theme.glyph(c.algorithm).to_string())
+                .chain(optimum.map(|_| "─".to_string()));
+            labels
+                .into_iter()
+                .zip(glyphs)
+                .map(|((_, style, v), g)| {
+                    let text = v.map_or(format!("{g} none feasible"), |v| {
+                        format!("{g} {}", value(v))
+                    });
+                    (text, style, v)
+                })
+                .collect()
+        };
+        let right = widest(&labels).min(inner.width / 3);
         let rows = inner.height - 1 - u16::from(strip);
         let plot = Rect::new(
             inner.x + left,
@@ -235,7 +260,8 @@ impl Widget for &Convergence<'_> {
             let row = |v: f64| {
                 let t = ((hi - v) / (hi - lo)).clamp(0.0, 1.0);
                 let dots = f64::from(plot.height) * 4.0 - 1.0;
-                plot.y + ((t * dots) as u16 / 4).min(plot.height - 1)
+                // As the canvas rounds a value to its dot row.
+                plot.y + ((t * dots).round() as u16 / 4).min(plot.height - 1)
             };
             // The value axis: top, bottom and the optimum's row.
             for y in plot.top()..plot.bottom() {
