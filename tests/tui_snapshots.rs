@@ -429,7 +429,8 @@ fn a_message_has_its_own_line_and_expires() {
     s.run(vec![key('e')]);
     let status = s.app.screen.status;
     let shown = s.region(status);
-    assert!(shown.contains("event step 1 of 1"), "{shown}");
+    // Once every solver has answered, "replanning" says it is done.
+    assert!(shown.contains("event step 1 of 1: replanned"), "{shown}");
     let title = s.region(s.app.screen.title);
     assert!(
         title.contains("step 1/1"),

@@ -194,6 +194,9 @@ pub struct App {
     /// The panel row whose last change is the newest undo step, and the
     /// history's count at that time: further presses on the row join it.
     coalesce: Option<(usize, u64)>,
+    /// The message that replaces the current one once every solver has
+    /// answered (an event step's "replanning" becomes "replanned").
+    after_planning: Option<String>,
     /// The animation's frame index, while it plays.
     pub animation: Option<usize>,
     pub theme: Theme,
@@ -251,6 +254,7 @@ impl App {
             hover: None,
             params_row: 0,
             coalesce: None,
+            after_planning: None,
             animation: None,
             theme: Theme::new(options.color, options.ascii),
             options,
@@ -490,6 +494,15 @@ impl App {
                     }
                     Outcome::Failed(e) => slot.error = Some(e),
                     Outcome::Optimum(_) => {}
+                }
+                if self.slots.iter().all(|s| !s.planning)
+                    && let Some(done) = self.after_planning.take()
+                    && self
+                        .status
+                        .as_deref()
+                        .is_some_and(|m| m.ends_with("replanning from the last paths"))
+                {
+                    self.status = Some(done);
                 }
             }
             Lane::Optimum if p.generation == self.optimum_generation => {
@@ -808,9 +821,9 @@ impl App {
                 self.step = next;
                 self.history.push(before);
                 self.replan(true);
-                self.status = Some(format!(
-                    "event step {next} of {last}: replanning from the last paths"
-                ));
+                let note = format!("event step {next} of {last}");
+                self.status = Some(format!("{note}: replanning from the last paths"));
+                self.after_planning = Some(format!("{note}: replanned from the last paths"));
             }
             Err(e) => self.status = Some(format!("event step {next} cannot apply: {e}")),
         }
