@@ -16,16 +16,15 @@ pub struct Help {
     pub min_size: (u16, u16),
 }
 
-/// What the screen shows, for newcomers.
-const LOOKING_AT: &[&str] = &[
-    "Three panes plan the same map with pattern search (PS), a genetic algorithm (GA)",
-    "and particle swarm optimisation (PSO), after Fetanat et al. Each draws its best",
-    "path from S to T through its waypoints (o x +); a dashed red path is infeasible:",
-    "it crosses obstacles. Cells are numbered as in the paper, 1 at the bottom left",
-    "(n shows the numbers); the status line names the cell under the mouse or cursor.",
-    "The results table compares the three with the exact optimum; the chart shows",
-    "each solver's best feasible objective so far against evaluations.",
-];
+/// What the screen shows, for newcomers (one paragraph, wrapped to the
+/// page).
+const LOOKING_AT: &str = "Three panes plan the same map with pattern search (PS), a genetic \
+    algorithm (GA) and particle swarm optimisation (PSO), after Fetanat et al. Each draws its \
+    best path from S to T through its waypoints (o x +); a dashed red path is infeasible: it \
+    crosses obstacles. Cells are numbered as in the paper, 1 at the bottom left (n shows the \
+    numbers); the status line names the cell under the mouse or the cursor. The results table \
+    compares the three with the exact optimum; the chart shows each solver's best feasible \
+    objective so far against evaluations.";
 
 /// The help page's lines.
 pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
@@ -36,7 +35,7 @@ pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
         ])
     };
     let mut out = vec![Line::styled("What you are looking at", theme.header())];
-    out.extend(LOOKING_AT.iter().map(|l| Line::raw(format!("  {l}"))));
+    out.push(Line::raw(LOOKING_AT));
     let mut legend = vec![Span::raw(" ")];
     for item in legend::items(theme, true, true) {
         legend.push(Span::raw(" "));
