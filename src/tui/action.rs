@@ -29,6 +29,10 @@ pub enum Pointer {
 pub enum Action {
     Nothing,
     Quit,
+    /// Esc on the main screen: stop what is going on, never quit.
+    Cancel,
+    /// The pointer moved (no button) over a grid cell or off the grids.
+    Hover(Option<Hit>),
     Help,
     ToggleOverlay,
     ToggleNumbers,
@@ -62,6 +66,10 @@ pub enum Action {
     /// In a text field.
     Type(char),
     Backspace,
+    /// Complete the typed path (Tab in the picker).
+    Complete,
+    /// A click on the picker's entry at this index of its list.
+    Pick(usize),
 }
 
 /// What currently receives input.

@@ -4,20 +4,21 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::Sender;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use crate::map::{BUILTIN, Cell, Map, Source};
+use crate::map::{Cell, Map, Source};
 use crate::objective::{Breakdown, Segments};
 use crate::planning::Run;
 use crate::solver::{Algorithm, Budget};
 
 mod gesture;
+mod panels;
 
-use super::action::Action;
 use super::action::Focus;
+use super::action::{Action, Pointer};
 use super::edit::{self, History, Snapshot};
 use super::events::LoopEvent;
-use super::params::PARAMS;
+use super::picker;
 use super::theme::Theme;
 use super::ui::layout::{Screen, View};
 use super::worker::{self, Frame, Job, Lane, Outcome, Planned, Worker};
@@ -40,6 +41,10 @@ pub struct Options {
     pub maps_dir: PathBuf,
     /// Offer a recovery file left by a signal when a map is opened.
     pub offer_recovery: bool,
+    /// Where the recently opened files are kept (none: not kept).
+    pub recent: Option<PathBuf>,
+    /// How long a status message stays on the status line.
+    pub message_time: Duration,
 }
 
 impl Default for Options {
@@ -53,6 +58,8 @@ impl Default for Options {
             seed: 1,
             maps_dir: PathBuf::from("maps"),
             offer_recovery: true,
+            recent: None,
+            message_time: MESSAGE_TIME,
         }
     }
 }
@@ -82,10 +89,15 @@ pub enum Modal {
     },
     Params {
         selected: usize,
+        /// A value being typed for the selected row.
+        entry: Option<String>,
     },
     Picker {
         entries: Vec<Source>,
+        /// The chosen line of the entries that match `text`.
         selected: usize,
+        /// A typed path, or part of a name that filters the list.
+        text: String,
     },
     Question(Question),
     Name {
@@ -132,6 +144,8 @@ pub struct Carry {
 pub struct Slot {
     pub run: Option<Run>,
     pub frames: Vec<Frame>,
+    /// The best so far each time it changed (the chart's curve).
+    pub curve: Vec<worker::Best>,
     pub planning: bool,
     pub error: Option<String>,
 }
@@ -171,6 +185,18 @@ pub struct App {
     pub drag: Option<Drag>,
     pub modal: Modal,
     pub status: Option<String>,
+    /// The message on the status line and when it appeared (it expires).
+    shown: Option<(String, Instant)>,
+    /// The grid cell under the mouse pointer, if any.
+    pub hover: Option<Cell>,
+    /// The parameters panel's row, kept while the panel is closed.
+    params_row: usize,
+    /// The panel row whose last change is the newest undo step, and the
+    /// history's count at that time: further presses on the row join it.
+    coalesce: Option<(usize, u64)>,
+    /// The message that replaces the current one once every solver has
+    /// answered (an event step's "replanning" becomes "replanned").
+    after_planning: Option<String>,
     /// The animation's frame index, while it plays.
     pub animation: Option<usize>,
     pub theme: Theme,
@@ -190,6 +216,9 @@ pub struct App {
 
 /// Pause between animation frames.
 pub const ANIMATION_TICK: Duration = Duration::from_millis(80);
+
+/// How long a status message stays by default.
+pub const MESSAGE_TIME: Duration = Duration::from_secs(5);
 
 impl App {
     pub fn new(map: Map, source: Source, options: Options, tx: Sender<LoopEvent>) -> Self {
@@ -221,6 +250,11 @@ impl App {
             drag: None,
             modal: Modal::None,
             status: None,
+            shown: None,
+            hover: None,
+            params_row: 0,
+            coalesce: None,
+            after_planning: None,
             animation: None,
             theme: Theme::new(options.color, options.ascii),
             options,
@@ -302,6 +336,7 @@ impl App {
         match self.modal {
             Modal::None => Focus::Main,
             Modal::Help { .. } => Focus::Help,
+            Modal::Params { entry: Some(_), .. } => Focus::Text,
             Modal::Params { .. } => Focus::Params,
             Modal::Picker { .. } => Focus::Picker,
             Modal::Question(_) => Focus::Question,
@@ -314,9 +349,37 @@ impl App {
         self.options.fixed_elapsed.unwrap_or(run.elapsed)
     }
 
-    /// How long the loop may wait for input before a tick.
+    /// How long the loop may wait for input before a tick: the next
+    /// animation frame, or when the status message expires.
     pub fn tick(&self) -> Option<Duration> {
-        self.animation.map(|_| ANIMATION_TICK)
+        if self.animation.is_some() {
+            return Some(ANIMATION_TICK);
+        }
+        self.shown
+            .as_ref()
+            .map(|(_, at)| self.options.message_time.saturating_sub(at.elapsed()))
+    }
+
+    /// Note when the status message changed, so that it expires
+    /// [`Options::message_time`] after it appeared (called after every
+    /// event).
+    pub fn stamp_status(&mut self) {
+        if self.status.as_deref() != self.shown.as_ref().map(|(s, _)| s.as_str()) {
+            self.shown = self.status.clone().map(|s| (s, Instant::now()));
+        }
+    }
+
+    /// Drop the status message once its time is up; true if it went.
+    fn expire_status(&mut self) -> bool {
+        let due = self
+            .shown
+            .as_ref()
+            .is_some_and(|(_, at)| at.elapsed() >= self.options.message_time);
+        if due {
+            self.status = None;
+            self.shown = None;
+        }
+        due
     }
 
     /// Longest recording among the solvers.
@@ -352,6 +415,19 @@ impl App {
             true
         } else {
             self.map = before.map;
+            false
+        }
+    }
+
+    /// Apply an edit that joins the newest undo step (no new step); rerun if
+    /// it changed the map.
+    fn edit_joined(&mut self, f: impl FnOnce(&mut Map) -> bool) -> bool {
+        let before = self.map.clone();
+        if f(&mut self.map) && self.map != before {
+            self.replan(false);
+            true
+        } else {
+            self.map = before;
             false
         }
     }
@@ -410,13 +486,23 @@ impl App {
                 let slot = &mut self.slots[a as usize];
                 slot.planning = false;
                 match p.outcome {
-                    Outcome::Run { run, frames } => {
+                    Outcome::Run { run, frames, curve } => {
                         slot.run = Some(*run);
                         slot.frames = frames;
+                        slot.curve = curve;
                         slot.error = None;
                     }
                     Outcome::Failed(e) => slot.error = Some(e),
                     Outcome::Optimum(_) => {}
+                }
+                if self.slots.iter().all(|s| !s.planning)
+                    && let Some(done) = self.after_planning.take()
+                    && self
+                        .status
+                        .as_deref()
+                        .is_some_and(|m| m.ends_with("replanning from the last paths"))
+                {
+                    self.status = Some(done);
                 }
             }
             Lane::Optimum if p.generation == self.optimum_generation => {
@@ -432,8 +518,9 @@ impl App {
 
     /// Advance the animation; true if the screen changed.
     pub fn on_tick(&mut self) -> bool {
+        let expired = self.expire_status();
         let Some(i) = self.animation else {
-            return false;
+            return expired;
         };
         if i + 1 >= self.frames() {
             self.animation = None;
@@ -463,8 +550,16 @@ impl App {
                 }
                 _ => self.modal = Modal::None,
             },
-            Modal::Params { selected } => self.update_params(action, selected),
-            Modal::Picker { entries, selected } => self.update_picker(action, entries, selected),
+            Modal::Params {
+                selected,
+                entry: Some(text),
+            } => self.update_entry(action, selected, text),
+            Modal::Params { selected, .. } => self.update_params(action, selected),
+            Modal::Picker {
+                entries,
+                selected,
+                text,
+            } => self.update_picker(action, entries, selected, text),
             Modal::Question(q) => {
                 self.modal = Modal::None;
                 match (action, q) {
@@ -524,19 +619,35 @@ impl App {
     }
 
     fn update_main(&mut self, action: Action) {
-        if !matches!(action, Action::Pointer(_)) {
+        if !matches!(action, Action::Pointer(_) | Action::Hover(_)) {
             self.status = None;
         }
         match action {
             Action::Quit => {
-                if self.carry.take().is_some() {
-                    self.status = Some("block put back".into());
-                } else if self.dirty() {
+                if self.dirty() {
                     self.modal = Modal::Question(Question::Quit);
                 } else {
                     self.quit = true;
                 }
             }
+            Action::Cancel => {
+                let mut done = Vec::new();
+                if self.animation.take().is_some() {
+                    done.push("animation stopped");
+                }
+                if self.carry.take().is_some() {
+                    done.push("block put back");
+                }
+                if self.drag.take().is_some() {
+                    done.push("drag cancelled");
+                }
+                self.status = Some(if done.is_empty() {
+                    "nothing to stop (q quits)".into()
+                } else {
+                    done.join(", ")
+                });
+            }
+            Action::Hover(at) => self.hover = at.map(|h| h.cell),
             Action::Help => self.modal = Modal::Help { scroll: 0 },
             Action::ToggleOverlay => {
                 self.view = match self.view {
@@ -569,11 +680,26 @@ impl App {
                 }
             }
             Action::PlayEvents => self.play_events(),
-            Action::Params => self.modal = Modal::Params { selected: 0 },
+            Action::Params => {
+                self.modal = Modal::Params {
+                    selected: self.params_row,
+                    entry: None,
+                }
+            }
             Action::Open => {
+                let recent = self
+                    .options
+                    .recent
+                    .as_deref()
+                    .map(picker::load_recent)
+                    .unwrap_or_default();
+                let entries = picker::entries(&self.options.maps_dir, &recent);
+                // The open map is chosen first (and marked in the list).
+                let selected = entries.iter().position(|e| self.is_open(e)).unwrap_or(0);
                 self.modal = Modal::Picker {
-                    entries: picker_entries(&self.options.maps_dir),
-                    selected: 0,
+                    entries,
+                    selected,
+                    text: String::new(),
                 }
             }
             Action::Save => match &self.source {
@@ -641,7 +767,11 @@ impl App {
                         Some("the target goes on a free cell other than the start".into());
                 }
             }
-            Action::Pointer(p) => self.pointer(p),
+            Action::Pointer(p) => {
+                let (Pointer::Down(_, at) | Pointer::Drag(_, at) | Pointer::Up(_, at)) = p;
+                self.hover = at.map(|h| h.cell);
+                self.pointer(p)
+            }
             _ => {}
         }
     }
@@ -682,10 +812,10 @@ impl App {
         let next = self.step + 1;
         let last = self.map.last_step();
         if next > last {
-            self.status = Some(if last == 0 {
-                "this map has no events".into()
-            } else {
-                format!("all {last} event steps played (u undoes)")
+            self.status = Some(match last {
+                0 => "this map has no events".into(),
+                1 => "the map's one event step is played (u undoes it)".into(),
+                _ => format!("all {last} event steps are played (u undoes them)"),
             });
             return;
         }
@@ -695,84 +825,11 @@ impl App {
                 self.step = next;
                 self.history.push(before);
                 self.replan(true);
-                self.status = Some(format!(
-                    "event step {next} of {last}: replanning from the last paths"
-                ));
+                let note = format!("event step {next} of {last}");
+                self.status = Some(format!("{note}: replanning from the last paths"));
+                self.after_planning = Some(format!("{note}: replanned from the last paths"));
             }
             Err(e) => self.status = Some(format!("event step {next} cannot apply: {e}")),
-        }
-    }
-
-    fn update_params(&mut self, action: Action, selected: usize) {
-        let n = PARAMS.len();
-        let selected = selected.min(n.saturating_sub(1));
-        let mut step = |dir: i32| {
-            let Some(p) = PARAMS.get(selected) else {
-                return;
-            };
-            self.status = None;
-            let mut refused = None;
-            self.edit(|m| {
-                if !(p.step)(m, dir) {
-                    return false;
-                }
-                match (p.check)(m) {
-                    Ok(()) => true,
-                    Err(e) => {
-                        refused = Some(e);
-                        false
-                    }
-                }
-            });
-            if let Some(e) = refused {
-                self.status = Some(format!("{}: {e}", p.key));
-            }
-        };
-        match action {
-            Action::Up => {
-                self.modal = Modal::Params {
-                    selected: (selected + n - 1) % n,
-                }
-            }
-            Action::Down => {
-                self.modal = Modal::Params {
-                    selected: (selected + 1) % n,
-                }
-            }
-            Action::Left => step(-1),
-            Action::Right | Action::Select => step(1),
-            Action::Close => self.modal = Modal::None,
-            _ => {}
-        }
-    }
-
-    fn update_picker(&mut self, action: Action, entries: Vec<Source>, selected: usize) {
-        let n = entries.len().max(1);
-        match action {
-            Action::Up => {
-                self.modal = Modal::Picker {
-                    selected: (selected + n - 1) % n,
-                    entries,
-                }
-            }
-            Action::Down => {
-                self.modal = Modal::Picker {
-                    selected: (selected + 1) % n,
-                    entries,
-                }
-            }
-            Action::Select => {
-                self.modal = Modal::None;
-                if let Some(source) = entries.get(selected).cloned() {
-                    if self.dirty() {
-                        self.modal = Modal::Question(Question::Open(source));
-                    } else {
-                        self.open(source);
-                    }
-                }
-            }
-            Action::Close => self.modal = Modal::None,
-            _ => {}
         }
     }
 
@@ -807,6 +864,9 @@ impl App {
         }
         match loaded {
             Ok(map) => {
+                if let Source::File(p) = &source {
+                    self.remember(p);
+                }
                 self.saved = map.clone();
                 self.map = map;
                 self.source = source;
@@ -870,6 +930,7 @@ impl App {
                     let _ = std::fs::remove_file(r);
                 }
                 self.saved = self.map.clone();
+                self.remember(&path);
                 self.source = Source::File(path.clone());
                 self.status = Some(format!("saved to {}{note}", path.display()));
             }
@@ -890,23 +951,6 @@ impl App {
             Source::Builtin(_) => false,
         }
     }
-}
-
-/// The built-in maps, then `dir/*.toml` sorted by name.
-pub fn picker_entries(dir: &Path) -> Vec<Source> {
-    let mut entries: Vec<Source> = BUILTIN
-        .iter()
-        .map(|(n, _)| Source::Builtin((*n).to_string()))
-        .collect();
-    if let Ok(read) = std::fs::read_dir(dir) {
-        let mut files: Vec<PathBuf> = read
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-            .collect();
-        files.sort();
-        entries.extend(files.into_iter().map(Source::File));
-    }
-    entries
 }
 
 /// A well-mixed next seed (SplitMix64), so `r` jumps far.

@@ -14,17 +14,19 @@ pub mod grid;
 pub mod help;
 pub mod keybar;
 pub mod layout;
+pub mod legend;
 pub mod pane;
 pub mod params;
 pub mod picker;
 pub mod readout;
+pub mod status;
 pub mod title;
 pub mod too_small;
 
 use layout::Screen;
 
 /// A box of at most `w` x `h` centred in `area`.
-fn centred(area: Rect, w: u16, h: u16) -> Rect {
+pub fn centred(area: Rect, w: u16, h: u16) -> Rect {
     let w = w.min(area.width);
     let h = h.min(area.height);
     Rect::new(
@@ -42,6 +44,39 @@ fn right(area: Rect, w: u16, h: u16) -> Rect {
     Rect::new(area.right() - c.width, c.y, c.width, c.height)
 }
 
+/// The help page's box in `body`.
+pub fn help_area(body: Rect) -> Rect {
+    centred(body, 100, 60)
+}
+
+/// The body under the title and over the status line and key bar.
+pub fn body(area: Rect) -> Rect {
+    Rect::new(
+        area.x,
+        area.y + 1,
+        area.width,
+        area.height.saturating_sub(3),
+    )
+}
+
+/// The picker's list rows and first entry shown, when the picker is open
+/// (for the mouse).
+pub fn picker_list(area: Rect, app: &App) -> Option<(Rect, usize)> {
+    match &app.modal {
+        Modal::Picker {
+            entries,
+            selected,
+            text,
+        } => Some(picker::list(
+            picker::area(body(area), entries.len()),
+            entries,
+            text,
+            *selected,
+        )),
+        _ => None,
+    }
+}
+
 /// Draw the whole screen as laid out in `screen`.
 pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
     let area = frame.area();
@@ -49,14 +84,17 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
         frame.render_widget(
             &too_small::TooSmall {
                 need,
-                overlay_fits: app.view == View::Panes && {
-                    let (w, h) = layout::min_size_in(&app.map, View::Overlay);
-                    area.width >= w && area.height >= h
-                },
+                overlay: Some(layout::min_size_in(&app.map, View::Overlay)).filter(|(w, h)| {
+                    app.view == View::Panes && area.width >= *w && area.height >= *h
+                }),
                 theme: app.theme,
             },
             area,
         );
+        // The help page and questions (quit?) still show there.
+        if matches!(app.modal, Modal::Help { .. } | Modal::Question(_)) {
+            modal(frame, app, area, area);
+        }
         return;
     }
     frame.render_widget(&title::TitleBar { app }, screen.title);
@@ -101,13 +139,40 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
         );
     }
-    frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
-    let body = Rect::new(
-        area.x,
-        area.y + 1,
-        area.width,
-        area.height.saturating_sub(2),
+    let infeasible = app
+        .slots
+        .iter()
+        .filter_map(|s| s.run.as_ref())
+        .any(|r| !r.breakdown.feasible);
+    frame.render_widget(
+        &legend::Legend {
+            theme: app.theme,
+            candidates: app.animation.is_some(),
+            infeasible,
+        },
+        screen.legend,
     );
+    frame.render_widget(&status::StatusLine { app }, screen.status);
+    frame.render_widget(&keybar::KeyBar { app }, screen.keybar);
+    let body = body(area);
+    // The parameters panel leaves the results in view where it can.
+    let above_results = Rect::new(
+        body.x,
+        body.y,
+        body.width,
+        screen.readout.y.saturating_sub(body.y),
+    );
+    let panel = if above_results.height >= 8 {
+        above_results
+    } else {
+        body
+    };
+    modal(frame, app, body, panel);
+}
+
+/// The open panel, question or help page, over `body` (the parameters
+/// panel over `panel`).
+fn modal(frame: &mut Frame, app: &App, body: Rect, panel: Rect) {
     let theme = app.theme;
     match &app.modal {
         Modal::None => {}
@@ -117,34 +182,35 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
                 scroll: *scroll,
                 min_size: layout::min_size(&app.map),
             },
-            centred(body, 100, 60),
+            help_area(body),
         ),
-        Modal::Params { selected } => frame.render_widget(
+        Modal::Params { selected, entry } => frame.render_widget(
             &params::ParamsPanel {
                 map: &app.map,
                 selected: *selected,
-                status: app.status.as_deref(),
+                entry: entry.as_deref(),
                 theme,
             },
-            // On the right, so the readout's objective column stays in
-            // view while a change reruns.
+            // On the right, so the panes' left parts stay in view too.
             right(
-                body,
+                panel,
                 102,
                 u16::try_from(super::params::PARAMS.len()).unwrap_or(20) + 2,
             ),
         ),
-        Modal::Picker { entries, selected } => frame.render_widget(
+        Modal::Picker {
+            entries,
+            selected,
+            text,
+        } => frame.render_widget(
             &picker::Picker {
                 entries,
                 selected: *selected,
+                text,
+                open: entries.iter().position(|e| app.is_open(e)),
                 theme,
             },
-            centred(
-                body,
-                60,
-                u16::try_from(entries.len()).unwrap_or(20).saturating_add(2),
-            ),
+            picker::area(body, entries.len()),
         ),
         Modal::Question(q) => {
             let (title, line) = match q {

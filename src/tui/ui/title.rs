@@ -1,5 +1,4 @@
-//! The title bar: map, unsaved mark, seed, waypoints, mode, event step and
-//! the latest status message.
+//! The title bar: map, unsaved mark, seed, waypoints, mode and event step.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -7,6 +6,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
 use super::super::app::App;
+use super::status::fit;
 
 pub struct TitleBar<'a> {
     pub app: &'a App,
@@ -23,8 +23,8 @@ impl Widget for &TitleBar<'_> {
             0 => String::new(),
             last => format!(" | step {}/{last}", app.step),
         };
-        let left = format!(
-            " evopath | {}{dirty} | seed {} | m {} | {} | {}{}",
+        let fields = format!(
+            "{}{dirty} | seed {} | m {} | {} | {}{}",
             map.name,
             app.seed,
             map.planner.waypoints,
@@ -32,22 +32,17 @@ impl Widget for &TitleBar<'_> {
             map.objective.smoothness,
             steps,
         );
-        Line::from(vec![Span::raw(left)])
+        // The program's name goes first when the fields need the room;
+        // what still does not fit ends in an ellipsis.
+        let width = usize::from(area.width);
+        let full = format!(" evopath | {fields}");
+        let text = if full.chars().count() <= width {
+            full
+        } else {
+            fit(&format!(" {fields}"), width, theme.ellipsis())
+        };
+        Line::from(vec![Span::raw(text)])
             .style(theme.title_bar())
             .render(area, buf);
-        if let Some(status) = &app.status {
-            let text = format!(" {status} ");
-            let w = u16::try_from(text.chars().count()).unwrap_or(u16::MAX);
-            // Up to three quarters of the bar: the map name stays readable.
-            let w = w.min(area.width - area.width / 4).max(1);
-            let r = Rect::new(area.right().saturating_sub(w), area.y, w, 1).intersection(area);
-            buf.set_stringn(
-                r.x,
-                r.y,
-                text,
-                usize::from(r.width),
-                theme.title_bar().patch(theme.status()),
-            );
-        }
     }
 }
