@@ -300,8 +300,8 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         "std",
         "worst",
         "success",
-        "time us",
-        "p10-p90 us",
+        "time ms",
+        "p10-p90 ms",
         "evals"
     );
     for s in &e.summaries {
@@ -309,7 +309,7 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
             .successes
             .map_or("n/a".to_string(), |k| format!("{k}/{}", s.runs));
         outln!(
-            "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.1} {:>9.1}-{:<9.1} {:>7.0}",
+            "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.3} {:>9.3}-{:<9.3} {:>7.0}",
             s.algorithm.name(),
             s.objective.best,
             s.objective.median,
@@ -317,9 +317,9 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
             s.objective.std,
             s.objective.worst,
             success,
-            s.time_median_us,
-            s.time_p10_us,
-            s.time_p90_us,
+            s.time_median_us / 1e3,
+            s.time_p10_us / 1e3,
+            s.time_p90_us / 1e3,
             s.evaluations_median
         );
     }
@@ -363,12 +363,12 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     );
     for r in &sc.results {
         outln!(
-            "step {:<2} {:<4} objective {:>11.6} feasible {:<3} time {:>9.1} us  evaluations {}",
+            "step {:<2} {:<4} objective {:>11.6} feasible {:<3} time {:>9.3} ms  evaluations {}",
             r.step,
             r.algorithm.name(),
             r.objective,
             if r.breakdown.feasible { "yes" } else { "no" },
-            r.time_us,
+            r.time_us / 1e3,
             r.evaluations
         );
     }
