@@ -28,6 +28,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("tui::edit", 10),
     ("tui::params", 10),
     ("tui::picker", 10),
+    ("tui::export", 10),
     ("tui::recovery", 10),
     ("tui::worker", 10),
     ("tui::keys", 11),

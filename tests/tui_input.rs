@@ -37,6 +37,8 @@ fn session_at(map: Map, source: Source) -> Session {
         // Built-in maps would look for a recovery file in the working folder;
         // the files these tests use are their own.
         offer_recovery: matches!(source, Source::File(_)),
+        // Pictures of the screen (`x`) go to a folder of these tests.
+        export_dir: export_dir(),
         ..Options::default()
     };
     let (app, script) = tui::scripted(map, source, options);
@@ -109,6 +111,10 @@ impl Session {
     fn screen(&self) -> String {
         self.terminal.backend().to_string()
     }
+}
+
+fn export_dir() -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("evopath-tui-export-{}", std::process::id()))
 }
 
 fn initial() -> Vec<usize> {
@@ -979,5 +985,41 @@ fn opening_a_file_loads_in_the_background() {
     }
     assert_eq!(Some(app.map.clone()), Map::builtin("ztype"));
     assert_eq!(app.source, Source::File(file));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn x_exports_the_screen_as_svg_and_never_over_a_file() {
+    let dir = export_dir();
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let first = dir.join("initial-environment-screen-1.svg");
+    std::fs::write(&first, "mine").unwrap();
+    let mut s = session(Map::initial());
+    s.ch('x');
+    s.run();
+    let second = dir.join("initial-environment-screen-2.svg");
+    assert_eq!(
+        s.app.status.as_deref(),
+        Some(format!("wrote {}", second.display()).as_str())
+    );
+    assert_eq!(std::fs::read_to_string(&first).unwrap(), "mine");
+    let svg = std::fs::read_to_string(&second).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("XML");
+    let words: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(str::trim))
+        .collect();
+    // The panes' titles and the results table, as on the screen.
+    for w in ["PS", "GA", "PSO", "Initial"] {
+        assert!(words.contains(&w), "{w} in {words:?}");
+    }
+    assert!(words.len() > 50, "{}", words.len());
+    let root = doc.root_element();
+    assert_eq!(root.attribute("width"), Some("1080"), "120 columns of 9 px");
+    assert_eq!(root.attribute("height"), Some("720"), "40 rows of 18 px");
+    // The message of the export is on the next frame, not in the picture.
+    assert!(s.screen().contains("wrote"), "{}", s.screen());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -41,6 +41,8 @@ pub enum Action {
     Params,
     Open,
     Save,
+    /// Write the screen as an SVG picture.
+    Export,
     Undo,
     Redo,
     Clear,

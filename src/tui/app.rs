@@ -45,6 +45,8 @@ pub struct Options {
     pub recent: Option<PathBuf>,
     /// How long a status message stays on the status line.
     pub message_time: Duration,
+    /// Where `x` writes its pictures of the screen.
+    pub export_dir: PathBuf,
 }
 
 impl Default for Options {
@@ -60,6 +62,7 @@ impl Default for Options {
             offer_recovery: true,
             recent: None,
             message_time: MESSAGE_TIME,
+            export_dir: PathBuf::from("."),
         }
     }
 }
@@ -212,6 +215,8 @@ pub struct App {
     loads: Option<Sender<LoopEvent>>,
     /// The map being loaded in the background.
     pub opening: Option<Source>,
+    /// The next frame drawn is to be written as SVG.
+    export: bool,
 }
 
 /// Pause between animation frames.
@@ -239,6 +244,7 @@ impl App {
             geometries: 1,
             loads: (options.planner == worker::Mode::Threads).then(|| tx.clone()),
             opening: None,
+            export: false,
             worker: Worker::new(
                 options.planner,
                 Arc::new(move |p| tx.send(LoopEvent::Planned(Box::new(p))).is_ok()),
@@ -358,6 +364,23 @@ impl App {
         self.shown
             .as_ref()
             .map(|(_, at)| self.options.message_time.saturating_sub(at.elapsed()))
+    }
+
+    /// True once after `x`: the frame just drawn is to be exported.
+    pub fn take_export(&mut self) -> bool {
+        std::mem::take(&mut self.export)
+    }
+
+    /// Write an exported frame to a new file in the export folder, and say
+    /// where (or why not).
+    pub fn exported(&mut self, svg: Result<String, String>) {
+        let path = super::export::free_name(&self.options.export_dir, &self.map.file_stem());
+        self.status = Some(
+            match svg.and_then(|s| crate::map::save_atomic(&path, &s).map_err(|e| e.to_string())) {
+                Ok(()) => format!("wrote {}", path.display()),
+                Err(e) => format!("cannot export the screen to {}: {e}", path.display()),
+            },
+        );
     }
 
     /// Note when the status message changed, so that it expires
@@ -702,6 +725,7 @@ impl App {
                     text: String::new(),
                 }
             }
+            Action::Export => self.export = true,
             Action::Save => match &self.source {
                 Source::File(path) => {
                     let path = path.clone();

@@ -182,6 +182,13 @@ pub const KEYS: &[Binding] = &[
     ),
     bind(&[ch('o')], "o", Action::Open, "open another map", "open"),
     bind(
+        &[ch('x')],
+        "x",
+        Action::Export,
+        "export the screen as an SVG picture (MAP-screen-N.svg, never over a file)",
+        "",
+    ),
+    bind(
         &[ch('w')],
         "w",
         Action::Save,

@@ -26,6 +26,7 @@ pub mod action;
 pub mod app;
 pub mod edit;
 pub mod events;
+pub mod export;
 pub mod input;
 pub mod keys;
 pub mod params;
@@ -66,14 +67,21 @@ pub trait EventSource<B: Backend> {
 
 fn draw<B: Backend>(terminal: &mut Terminal<B>, app: &mut App) -> Result<(), B::Error> {
     let mut screen = None;
-    terminal.draw(|f| {
+    let frame = terminal.draw(|f| {
         let mut s = ui::layout::compute(f.area(), &app.map, app.view);
         s.list = ui::picker_list(f.area(), app);
         ui::render(f, app, &s);
         screen = Some(s);
     })?;
+    let export = app.take_export().then(|| export::buffer_svg(frame.buffer));
     if let Some(s) = screen {
         app.screen = s;
+    }
+    if let Some(svg) = export {
+        // The picture is of the frame just drawn; the next says where it went.
+        app.exported(svg);
+        app.stamp_status();
+        return draw(terminal, app);
     }
     Ok(())
 }
