@@ -14,12 +14,14 @@
 //!    segment geometry that evaluators on one map share.
 //! 5. `optimum` (the exact minimum in cell mode) and `planning` (a map, its
 //!    objective and a solver bound into one run).
-//! 6. `experiment` (many seeds, the paper's Table 2) and `scenario`
-//!    (replanning through a map's events, Table 1).
+//! 6. `experiment` (many seeds, the paper's Table 2), `scenario`
+//!    (replanning through a map's events, Table 1) and `drive` (a robot
+//!    that moves along its plan in ticks while obstacles move, and replans).
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
 
+pub mod drive;
 pub mod experiment;
 pub mod geometry;
 pub mod map;

@@ -27,6 +27,7 @@ fn dispatch(args: &Cli) -> cli::CliResult {
         Some(Command::Run(a)) => cli::experiments::run(a, &limit),
         Some(Command::Compare(a)) => cli::experiments::compare(a, &limit),
         Some(Command::Scenario(a)) => cli::experiments::scenario(a, &limit),
+        Some(Command::Drive(a)) => cli::drive::drive(a, &limit),
         Some(Command::Import(a)) => cli::import::import(a),
         Some(Command::Tui(a)) => open(a.map.spec(), a.ascii || args.ascii, &limit),
         None => open(args.map.as_deref().unwrap_or("initial"), args.ascii, &limit),

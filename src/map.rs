@@ -11,9 +11,11 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::Point;
 use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 
+mod drive;
 mod file;
 pub mod movingai;
 
+pub use drive::{DriveSettings, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
 pub use file::{MAX_WEIGHT, MapError, MapErrorKind};
 
 /// Smallest and largest width or height of a map.
@@ -151,11 +153,22 @@ pub enum Change {
     Remove(Vec<Cell>),
 }
 
-/// A change that happens at a replanning step (1, 2, ...).
+/// A change that happens at a replanning step (1, 2, ...) of a scenario,
+/// and at a tick of a drive.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Event {
     pub step: u32,
+    /// The drive tick (>= 1) when given; otherwise `step * event_ticks`.
+    pub tick: Option<u32>,
     pub change: Change,
+}
+
+impl Event {
+    /// The tick at which a drive applies this event.
+    pub fn drive_tick(&self, drive: &DriveSettings) -> u64 {
+        self.tick
+            .map_or(u64::from(self.step) * u64::from(drive.event_ticks), u64::from)
+    }
 }
 
 /// A grid map: cells, obstacles, start, target, and the settings to plan on it.
@@ -171,6 +184,10 @@ pub struct Map {
     pub objective: Weights,
     pub planner: Planner,
     pub events: Vec<Event>,
+    /// How a drive runs on this map (the `[drive]` table).
+    pub drive: DriveSettings,
+    /// Obstacle blocks that move on their own during a drive.
+    pub movers: Vec<Mover>,
 }
 
 /// The built-in maps, by name: the paper's environments (docs/model.md, built-in maps).
@@ -200,6 +217,8 @@ impl Map {
             objective: Weights::default(),
             planner: Planner::default(),
             events: Vec::new(),
+            drive: DriveSettings::default(),
+            movers: Vec::new(),
         })
     }
 

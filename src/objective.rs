@@ -70,7 +70,12 @@ pub struct Evaluator {
     weights: Weights,
     mode: Mode,
     waypoints: usize,
+    /// P_1: the start cell's centre, or any point a drive replans from.
     start: Point,
+    /// Segment info from an off-centre `start` to every cell centre,
+    /// computed when the start is set (empty when the start is a cell
+    /// centre, whose segments are in the shared table, or without a table).
+    from_start: Vec<SegmentInfo>,
     target: Point,
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -251,6 +256,7 @@ impl Evaluator {
             mode: map.planner.mode,
             waypoints: m,
             start: map.center(map.start),
+            from_start: Vec::new(),
             target: map.center(map.target),
             lower,
             upper,
@@ -271,6 +277,55 @@ impl Evaluator {
             && self.start == map.center(map.start)
             && self.target == map.center(map.target)
             && self.segments.fits(map)
+    }
+
+    /// True if this evaluator is what `Evaluator::new(map)` would make, but
+    /// for its start point (which a drive sets with [`Evaluator::set_start`]).
+    pub fn made_for_any_start(&self, map: &Map) -> bool {
+        self.waypoints == map.planner.waypoints
+            && self.mode == map.planner.mode
+            && self.weights == map.objective
+            && self.target == map.center(map.target)
+            && self.segments.fits(map)
+    }
+
+    /// P_1 of every path this evaluator scores.
+    pub fn start(&self) -> Point {
+        self.start
+    }
+
+    /// Plan from `p` (any point of the map, not necessarily a cell centre):
+    /// the paths start there. The segments from `p` to every cell centre
+    /// are computed here, once; the cell-to-cell table is kept.
+    pub fn set_start(&mut self, p: Point) {
+        if p == self.start {
+            return;
+        }
+        self.start = p;
+        self.moves = MoveState::default();
+        self.from_start.clear();
+        if self.cached && !self.is_centre(&p) {
+            let cells = self.width * self.height;
+            let infos: Vec<SegmentInfo> = (0..cells)
+                .map(|i| self.segment_info(&p, &self.index_center(i)))
+                .collect();
+            self.from_start = infos;
+        }
+    }
+
+    /// True if `p` is the centre of the cell that holds it.
+    fn is_centre(&self, p: &Point) -> bool {
+        self.index_center(self.index_of(p)) == *p
+    }
+
+    /// The first segment of a cell-mode path: from the start to the centre
+    /// of cell `b`.
+    #[inline]
+    pub fn start_segment(&self, b: usize) -> SegmentInfo {
+        match self.from_start.get(b) {
+            Some(info) => *info,
+            None => self.cell_segment(self.index_of(&self.start), b),
+        }
     }
 
     /// The segment geometry this evaluator uses (to share with others on
@@ -478,7 +533,7 @@ impl Evaluator {
     /// as [`Evaluator::totals`], in the same order, from cell indices alone.
     fn cost_cached(&mut self, z: &[f64]) -> Cost {
         let mut t = Totals::default();
-        let mut prev = self.index_of(&self.start);
+        let mut prev = None;
         let target = self.index_of(&self.target);
         for pair in z.chunks_exact(2).take(self.waypoints) {
             let idx = self.cell_index(pair[0], pair[1]);
@@ -486,9 +541,13 @@ impl Evaluator {
                 // A cell centre is always in its cell's open interior.
                 t.inside_points += 1;
             }
-            t.add(&self.cell_segment(prev, idx));
-            prev = idx;
+            t.add(&match prev {
+                None => self.start_segment(idx),
+                Some(p) => self.cell_segment(p, idx),
+            });
+            prev = Some(idx);
         }
+        let prev = prev.unwrap_or_else(|| self.index_of(&self.start));
         t.add(&self.cell_segment(prev, target));
         t.finish(t.heading);
         self.cost_of(&t)
@@ -535,7 +594,9 @@ impl Evaluator {
         }
         let cached = self.cached;
         for seg in pts.windows(2) {
-            let info = if cached {
+            // A point off the cell centres (a drive's robot) has no entry in
+            // the table: its segments are computed.
+            let info = if cached && self.is_centre(&seg[0]) && self.is_centre(&seg[1]) {
                 let (a, b) = (self.index_of(&seg[0]), self.index_of(&seg[1]));
                 self.cell_segment(a, b)
             } else {
@@ -664,13 +725,17 @@ impl WaypointMoves for Evaluator {
         st.segments.clear();
         st.probed = None;
         st.ends = (self.index_of(&self.start), self.index_of(&self.target));
-        let mut prev = st.ends.0;
+        let mut prev = None;
         for pair in z.chunks_exact(2).take(m) {
             let idx = self.cell_index(pair[0], pair[1]);
             st.cells.push(idx);
-            st.segments.push(self.cell_segment(prev, idx));
-            prev = idx;
+            st.segments.push(match prev {
+                None => self.start_segment(idx),
+                Some(p) => self.cell_segment(p, idx),
+            });
+            prev = Some(idx);
         }
+        let prev = prev.unwrap_or(st.ends.0);
         st.segments.push(self.cell_segment(prev, st.ends.1));
         self.moves = st;
         self.move_cost(None)
@@ -687,12 +752,11 @@ impl WaypointMoves for Evaluator {
             return None;
         }
         let st = &self.moves;
-        let before = match waypoint {
-            0 => st.ends.0,
-            j => st.cells[j - 1],
-        };
         let after = st.cells.get(waypoint + 1).copied().unwrap_or(st.ends.1);
-        let into = self.cell_segment(before, new);
+        let into = match waypoint {
+            0 => self.start_segment(new),
+            j => self.cell_segment(st.cells[j - 1], new),
+        };
         let out = self.cell_segment(new, after);
         self.moves.probed = Some((waypoint, new, into, out));
         Some(self.move_cost(Some((waypoint, new, &into, &out))))

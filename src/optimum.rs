@@ -11,6 +11,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use crate::geometry::Point;
 use crate::map::{Cell, Map, Mode, Smoothness};
 use crate::objective::{Breakdown, Evaluator, Segments};
 
@@ -75,16 +76,18 @@ struct Setup {
 }
 
 impl Setup {
-    fn new(map: &Map, segments: Arc<Segments>) -> Self {
+    fn new(map: &Map, segments: Arc<Segments>, from: Point) -> Self {
         let n = map.cells();
         let index = |c: Cell| c.row * map.width() + c.col;
+        let mut ev = Evaluator::with_segments(map, segments);
+        ev.set_start(from);
         Setup {
-            ev: Evaluator::with_segments(map, segments),
+            ev,
             w: map.objective,
             n,
             m: map.planner.waypoints,
             free: (0..n).filter(|&i| map.is_free(map.cell_at(i))).collect(),
-            start: index(map.start),
+            start: index(map.cell_of_point(&from)),
             target: index(map.target),
         }
     }
@@ -125,6 +128,18 @@ pub fn exact_with(
     segments: Arc<Segments>,
     deadline: Option<Instant>,
 ) -> Result<Option<Optimum>, OptimumError> {
+    exact_from(map, segments, map.center(map.start), deadline)
+}
+
+/// [`exact_with`] with the paths starting at the point `from` (any point of
+/// the map, not necessarily a cell centre): a drive's reference replanning
+/// from wherever the robot is (docs/model.md, drives).
+pub fn exact_from(
+    map: &Map,
+    segments: Arc<Segments>,
+    from: Point,
+    deadline: Option<Instant>,
+) -> Result<Option<Optimum>, OptimumError> {
     if map.planner.mode != Mode::Cell {
         return Err(OptimumError::NotCellMode(map.planner.mode));
     }
@@ -135,7 +150,7 @@ pub fn exact_with(
         if map.cells() > MAX_CELLS_TURN {
             return Err(OptimumError::TooLargeForTurn(map.cells()));
         }
-        return exact_turn(map, segments, deadline);
+        return exact_turn(map, segments, from, deadline);
     }
     let Setup {
         mut ev,
@@ -145,7 +160,7 @@ pub fn exact_with(
         free,
         start,
         target,
-    } = Setup::new(map, segments);
+    } = Setup::new(map, segments, from);
 
     // cost[flag][cell] of the best partial path ending at `cell` after the
     // current layer; parent[layer][flag][cell] = (previous cell, its flag).
@@ -154,7 +169,7 @@ pub fn exact_with(
     cost[0][start] = 0.0;
     let mut sources = vec![(start, 0usize)];
     let mut parents: Vec<[Vec<(usize, usize)>; 2]> = Vec::with_capacity(m);
-    for _ in 0..m {
+    for layer in 0..m {
         let mut next = [vec![f64::INFINITY; n], vec![f64::INFINITY; n]];
         let mut parent = [vec![(NONE, 0); n], vec![(NONE, 0); n]];
         for (i, &(a, fa)) in sources.iter().enumerate() {
@@ -163,7 +178,13 @@ pub fn exact_with(
             }
             let base = cost[fa][a];
             for &b in &free {
-                let seg = ev.cell_segment(a, b);
+                // The first layer leaves the start point, which may lie
+                // off the cell centres.
+                let seg = if layer == 0 {
+                    ev.start_segment(b)
+                } else {
+                    ev.cell_segment(a, b)
+                };
                 if seg.crosses {
                     continue;
                 }
@@ -216,6 +237,7 @@ pub fn exact_with(
 fn exact_turn(
     map: &Map,
     segments: Arc<Segments>,
+    from: Point,
     deadline: Option<Instant>,
 ) -> Result<Option<Optimum>, OptimumError> {
     let Setup {
@@ -226,10 +248,20 @@ fn exact_turn(
         free,
         start,
         target,
-    } = Setup::new(map, segments);
-    let center = |i: usize| map.center(map.cell_at(i));
+    } = Setup::new(map, segments, from);
+    // An off-centre start point is the previous point n + 1 of the first
+    // waypoint's state; a centred one is its cell, as any waypoint's.
+    let off_centre = from != map.center(map.cell_at(start));
+    let start_prev = if off_centre { n + 1 } else { start };
+    let center = |i: usize| {
+        if i == n + 1 {
+            from
+        } else {
+            map.center(map.cell_at(i))
+        }
+    };
     // State index: (prev * n + cur) * 2 + flag, with prev == n for "none".
-    let states = (n + 1) * n * 2;
+    let states = (n + 2) * n * 2;
     let key = |prev: usize, cur: usize, flag: usize| (prev * n + cur) * 2 + flag;
     const NONE: usize = usize::MAX;
     let mut cost = vec![f64::INFINITY; states];
@@ -238,12 +270,19 @@ fn exact_turn(
     let mut parents: Vec<Vec<usize>> = Vec::with_capacity(m);
     // The cost of stepping from state (prev, cur) to cell `next`: the new
     // state and the added length and turn, or None if the segment crosses.
-    let step = |prev: usize, cur: usize, next: usize, flag: usize| {
-        let seg = ev.cell_segment(cur, next);
+    let step = |prev: usize, cur: usize, next: usize, flag: usize, first: bool| {
+        let seg = if first {
+            ev.start_segment(next)
+        } else {
+            ev.cell_segment(cur, next)
+        };
         if seg.crosses {
             return None;
         }
         let f = flag | usize::from(seg.close);
+        if first && off_centre {
+            return Some((key(start_prev, next, f), w.alpha * seg.length));
+        }
         if next == cur {
             return Some((key(prev, cur, f), 0.0));
         }
@@ -256,7 +295,7 @@ fn exact_turn(
         };
         Some((key(cur, next, f), w.alpha * seg.length + w.beta * turn))
     };
-    for _ in 0..m {
+    for layer in 0..m {
         let mut next_cost = vec![f64::INFINITY; states];
         let mut parent = vec![NONE; states];
         for (i, &s) in live.iter().enumerate() {
@@ -266,7 +305,7 @@ fn exact_turn(
             let (flag, pc) = (s % 2, s / 2);
             let (prev, cur) = (pc / n, pc % n);
             for &b in &free {
-                if let Some((t, add)) = step(prev, cur, b, flag) {
+                if let Some((t, add)) = step(prev, cur, b, flag, layer == 0) {
                     let c = cost[s] + add;
                     if c < next_cost[t] {
                         next_cost[t] = c;
@@ -283,7 +322,7 @@ fn exact_turn(
     for &s in &live {
         let (flag, pc) = (s % 2, s / 2);
         let (prev, cur) = (pc / n, pc % n);
-        if let Some((t, add)) = step(prev, cur, target, flag) {
+        if let Some((t, add)) = step(prev, cur, target, flag, false) {
             let total = cost[s] + add + if t % 2 == 1 { w.gamma * w.c } else { 0.0 };
             if best.is_none_or(|(b, _)| total < b) {
                 best = Some((total, s));

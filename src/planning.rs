@@ -6,6 +6,7 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::geometry::Point;
 use crate::map::Map;
 use crate::objective::{Breakdown, Evaluator};
 use std::time::Duration;
@@ -62,9 +63,24 @@ pub fn plan_with(
     options: &PlanOptions,
     observer: &mut dyn Observer,
 ) -> Run {
-    if !ev.made_for(map) {
+    plan_from(ev, map, map.center(map.start), algorithm, options, observer)
+}
+
+/// [`plan_with`] from the point `start` instead of the start cell's centre:
+/// a drive's replanning from wherever the robot is (docs/model.md, drives).
+/// The paths are `start`, the map's m waypoints, the target.
+pub fn plan_from(
+    ev: &mut Evaluator,
+    map: &Map,
+    start: Point,
+    algorithm: Algorithm,
+    options: &PlanOptions,
+    observer: &mut dyn Observer,
+) -> Run {
+    if !ev.made_for_any_start(map) {
         *ev = Evaluator::with_segments(map, ev.segments().clone());
     }
+    ev.set_start(start);
     let dim = ev.dim();
     let ranking = map.planner.ranking;
     let warm = options
@@ -75,7 +91,7 @@ pub fn plan_with(
         Algorithm::Ps => Box::new(PatternSearch::new(
             &map.planner.ps,
             ranking,
-            warm.unwrap_or_else(|| straight_line(map)),
+            warm.unwrap_or_else(|| straight_line_from(map, start)),
         )),
         Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, warm)),
         Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, warm)),
@@ -112,7 +128,12 @@ pub fn plan_with(
 
 /// The m waypoints evenly spaced on the segment from start to target centre.
 pub fn straight_line(map: &Map) -> Vec<f64> {
-    let (a, b) = (map.center(map.start), map.center(map.target));
+    straight_line_from(map, map.center(map.start))
+}
+
+/// The m waypoints evenly spaced on the segment from `a` to the target centre.
+pub fn straight_line_from(map: &Map, a: Point) -> Vec<f64> {
+    let b = map.center(map.target);
     let m = map.planner.waypoints;
     (1..=m)
         .flat_map(|i| {

@@ -17,6 +17,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("optimum", 4),
     ("planning", 4),
     ("experiment", 5),
+    ("drive", 5),
     ("scenario", 5),
     // the TUI, on top of the engine
     ("tui::action", 10),

@@ -9,6 +9,9 @@ fn parse(text: &str) -> Result<Map, evopath::map::MapError> {
     Map::from_toml(text, Some(Path::new("bad.toml")))
 }
 
+/// The drive tick of the initial map's event (the Fig. 7 change).
+const INITIAL_EVENT_TICK: u32 = 10;
+
 #[test]
 fn builtin_maps_match_model_section_7() {
     let initial = Map::builtin("initial").unwrap();
@@ -23,6 +26,7 @@ fn builtin_maps_match_model_section_7() {
         initial.events,
         vec![evopath::map::Event {
             step: 1,
+            tick: Some(INITIAL_EVENT_TICK),
             change: Change::Move {
                 from: vec![Cell::new(1, 6), Cell::new(1, 7)],
                 to: vec![Cell::new(7, 5), Cell::new(7, 6)],

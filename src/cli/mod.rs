@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use evopath::map::{Map, Mode, Smoothness};
 use evopath::solver::Ranking;
 
+pub mod drive;
 pub mod experiments;
 pub mod import;
 pub mod inspect;
@@ -62,6 +63,7 @@ impl Cli {
             Some(Command::Run(a)) => &mut a.map,
             Some(Command::Compare(a)) => &mut a.map,
             Some(Command::Scenario(a)) => &mut a.map,
+            Some(Command::Drive(a)) => &mut a.map,
             Some(Command::Tui(a)) => &mut a.map,
             Some(Command::Import(_)) => {
                 return Err(Failure::input(
@@ -130,6 +132,10 @@ pub enum Command {
     /// Replan through the map's events, warm-started (Table 1).
     #[command(allow_negative_numbers = true)]
     Scenario(experiments::ScenarioArgs),
+    /// Drive a robot along each planner's plan while obstacles move,
+    /// replanning from where it is (ticks; the dynamic environment).
+    #[command(allow_negative_numbers = true)]
+    Drive(drive::DriveArgs),
     /// Convert a Moving AI benchmark map (.map, optionally a .scen problem) to TOML.
     Import(import::ImportArgs),
     /// Open the interactive view (the default with no subcommand).

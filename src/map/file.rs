@@ -10,7 +10,10 @@ use serde::de::Deserializer;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
-use super::{Cell, Change, Event, MAX_SIDE, MAX_WAYPOINTS, MIN_SIDE, Map, Mode, Planner, Weights};
+use super::{
+    Cell, Change, DriveSettings, Event, MAX_SIDE, MAX_SPEED, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE, Map,
+    Mode, Mover, Planner, Repeat, Replan, Weights,
+};
 use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 
 /// The largest weight a map may give. Paths have at most 17 segments of at
@@ -81,6 +84,12 @@ pub enum MapErrorKind {
     },
     #[error("planner setting: {0}")]
     Setting(String),
+    #[error("[drive]: {0}")]
+    Drive(String),
+    #[error("[[movers]]: {0}")]
+    Mover(String),
+    #[error("event tick must be 1..={MAX_TICKS}, got {0}")]
+    EventTick(i64),
     #[error(
         "unknown setting `{0}`: use an objective or planner key (alpha, waypoints, ...), or ps.KEY, ga.KEY, pso.KEY"
     )]
@@ -167,6 +176,36 @@ struct RawMap {
     planner: Option<RawPlanner>,
     #[serde(default)]
     events: Vec<Spanned<RawEvent>>,
+    drive: Option<Spanned<RawDrive>>,
+    #[serde(default)]
+    movers: Vec<Spanned<RawMover>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDrive {
+    speed: SNum,
+    replan: Option<Spanned<RawReplan>>,
+    margin: SNum,
+    max_ticks: Option<Spanned<i64>>,
+    event_ticks: Option<Spanned<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawReplan {
+    Ticks(i64),
+    Word(String),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMover {
+    cells: Spanned<Vec<Spanned<i64>>>,
+    steps: Spanned<Vec<Spanned<Vec<i64>>>>,
+    every: Option<Spanned<i64>>,
+    first: Option<Spanned<i64>>,
+    repeat: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -196,6 +235,7 @@ struct RawPlanner {
 #[serde(deny_unknown_fields)]
 struct RawEvent {
     step: Spanned<i64>,
+    tick: Option<Spanned<i64>>,
     #[serde(rename = "move")]
     mv: Option<Spanned<RawMove>>,
     add: Option<Vec<Spanned<i64>>>,
@@ -397,12 +437,211 @@ pub(super) fn parse(text: &str) -> Result<Map, Failure> {
             _ => return Err((MapErrorKind::EventChange, at(ev))),
         };
         sim.apply(&change).map_err(|k| (k, at(ev)))?;
+        let tick = match &e.tick {
+            Some(t) => {
+                let v = *t.get_ref();
+                if !(1..=i64::from(MAX_TICKS)).contains(&v) {
+                    return Err((MapErrorKind::EventTick(v), at(t)));
+                }
+                Some(v as u32)
+            }
+            None => None,
+        };
         map.events.push(Event {
             step: step as u32,
+            tick,
             change,
         });
     }
+    if let Some(d) = &raw.drive {
+        map.drive = parse_drive(d)?;
+    }
+    for m in &raw.movers {
+        let mover = parse_mover(&map, m)?;
+        map.movers.push(mover);
+    }
     Ok(map)
+}
+
+/// An integer setting in `range`, or the error `what` at its position.
+fn int_in(
+    v: &Spanned<i64>,
+    range: std::ops::RangeInclusive<i64>,
+    err: impl Fn(i64) -> MapErrorKind,
+) -> Result<u32, Failure> {
+    let x = *v.get_ref();
+    if range.contains(&x) {
+        Ok(x as u32)
+    } else {
+        Err((err(x), at(v)))
+    }
+}
+
+/// The `[drive]` table, checked (docs/model.md, drives).
+fn parse_drive(d: &Spanned<RawDrive>) -> Result<DriveSettings, Failure> {
+    let raw = d.get_ref();
+    let mut out = DriveSettings::default();
+    let bad = |msg: String| MapErrorKind::Drive(msg);
+    if let Some(v) = &raw.speed {
+        let x = v.get_ref().0;
+        if !(x > 0.0 && x <= MAX_SPEED) {
+            return Err((
+                bad(format!(
+                    "speed must be a number of cells per tick above 0 and at most {MAX_SPEED:e}, got {x}"
+                )),
+                at(v),
+            ));
+        }
+        out.speed = x;
+    }
+    if let Some(v) = &raw.margin {
+        let x = v.get_ref().0;
+        if !(x.is_finite() && x >= 0.0) {
+            return Err((
+                bad(format!(
+                    "margin must be a fraction >= 0 (0.05 is 5%), got {x}"
+                )),
+                at(v),
+            ));
+        }
+        out.margin = x;
+    }
+    if let Some(v) = &raw.replan {
+        let word = match v.get_ref() {
+            RawReplan::Ticks(n) => n.to_string(),
+            RawReplan::Word(w) => w.clone(),
+        };
+        let refused = || {
+            (
+                bad(format!(
+                    "replan must be \"blocked\", \"every\" or a number of ticks 1..={MAX_TICKS}, got {word:?}"
+                )),
+                at(v),
+            )
+        };
+        out.replan = match v.get_ref() {
+            RawReplan::Ticks(n) if (1..=i64::from(MAX_TICKS)).contains(n) => {
+                Replan::Ticks(*n as u32)
+            }
+            RawReplan::Ticks(_) => return Err(refused()),
+            RawReplan::Word(w) if w == "blocked" => Replan::Blocked,
+            RawReplan::Word(w) if w == "every" => Replan::Every,
+            RawReplan::Word(_) => return Err(refused()),
+        };
+    }
+    if let Some(v) = &raw.max_ticks {
+        out.max_ticks = int_in(v, 1..=i64::from(MAX_TICKS), |x| {
+            bad(format!("max_ticks must be 1..={MAX_TICKS}, got {x}"))
+        })?;
+    }
+    if let Some(v) = &raw.event_ticks {
+        out.event_ticks = int_in(v, 1..=i64::from(MAX_TICKS), |x| {
+            bad(format!("event_ticks must be 1..={MAX_TICKS}, got {x}"))
+        })?;
+    }
+    Ok(out)
+}
+
+/// One `[[movers]]` entry, checked against the map's obstacles and the
+/// movers before it (docs/model.md, drives).
+fn parse_mover(map: &Map, m: &Spanned<RawMover>) -> Result<Mover, Failure> {
+    let raw = m.get_ref();
+    let bad = |msg: String| MapErrorKind::Mover(msg);
+    if raw.cells.get_ref().is_empty() {
+        return Err((bad("cells must list at least one obstacle cell".into()), at(&raw.cells)));
+    }
+    let mut cells = Vec::new();
+    for n in raw.cells.get_ref() {
+        let v = *n.get_ref();
+        let cell = usize::try_from(v).ok().and_then(|u| map.cell(u)).ok_or((
+            MapErrorKind::CellOutOfRange {
+                number: v,
+                cells: map.cells(),
+            },
+            at(n),
+        ))?;
+        if !map.is_obstacle(cell) {
+            return Err((
+                bad(format!("cell {v} is not an obstacle of the map")),
+                at(n),
+            ));
+        }
+        if cells.contains(&cell) {
+            return Err((bad(format!("cell {v} is listed twice")), at(n)));
+        }
+        if map.movers.iter().any(|o| o.cells.contains(&cell)) {
+            return Err((
+                bad(format!("cell {v} already belongs to an earlier mover")),
+                at(n),
+            ));
+        }
+        cells.push(cell);
+    }
+    if raw.steps.get_ref().is_empty() {
+        return Err((
+            bad("steps must list at least one offset [dx, dy]".into()),
+            at(&raw.steps),
+        ));
+    }
+    let limit = MAX_SIDE as i64;
+    let mut steps = Vec::new();
+    for s in raw.steps.get_ref() {
+        match s.get_ref().as_slice() {
+            [dx, dy] if dx.abs() <= limit && dy.abs() <= limit => {
+                steps.push((*dx as i32, *dy as i32))
+            }
+            [_, _] => {
+                return Err((
+                    bad(format!("an offset must be at most {limit} cells each way")),
+                    at(s),
+                ));
+            }
+            other => {
+                return Err((
+                    bad(format!(
+                        "an offset is a pair [dx, dy] of whole cells, got {} numbers",
+                        other.len()
+                    )),
+                    at(s),
+                ));
+            }
+        }
+    }
+    let every = match &raw.every {
+        Some(v) => int_in(v, 1..=i64::from(MAX_TICKS), |x| {
+            bad(format!("every must be 1..={MAX_TICKS} ticks, got {x}"))
+        })?,
+        None => 1,
+    };
+    let first = match &raw.first {
+        Some(v) => int_in(v, 1..=i64::from(MAX_TICKS), |x| {
+            bad(format!("first must be a tick 1..={MAX_TICKS}, got {x}"))
+        })?,
+        None => 1,
+    };
+    let repeat = match &raw.repeat {
+        None => Repeat::Once,
+        Some(r) => match r.get_ref().as_str() {
+            "once" => Repeat::Once,
+            "loop" => Repeat::Loop,
+            "bounce" => Repeat::Bounce,
+            other => {
+                return Err((
+                    bad(format!(
+                        "repeat must be \"once\", \"loop\" or \"bounce\", got {other:?}"
+                    )),
+                    at(r),
+                ));
+            }
+        },
+    };
+    Ok(Mover {
+        cells,
+        steps,
+        every,
+        first,
+        repeat,
+    })
 }
 
 /// Read the picture: top row first, `.` `#` `S` `T`, spaces optional.
@@ -494,13 +733,36 @@ fn grid_row_span(text: &str, span: Range<usize>, i: usize) -> Option<Range<usize
 struct Tables<'a> {
     objective: &'a Weights,
     planner: &'a Planner,
+    drive: DriveOut,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     events: Vec<EventOut>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    movers: Vec<MoverOut>,
+}
+
+#[derive(Serialize)]
+struct DriveOut {
+    speed: f64,
+    replan: toml::Value,
+    margin: f64,
+    max_ticks: u32,
+    event_ticks: u32,
+}
+
+#[derive(Serialize)]
+struct MoverOut {
+    cells: Vec<usize>,
+    steps: Vec<[i32; 2]>,
+    every: u32,
+    first: u32,
+    repeat: &'static str,
 }
 
 #[derive(Serialize)]
 struct EventOut {
     step: u32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tick: Option<u32>,
     #[serde(rename = "move", skip_serializing_if = "Option::is_none")]
     mv: Option<MoveOut>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -534,6 +796,7 @@ pub(super) fn write(map: &Map) -> String {
         .map(|e| {
             let mut out = EventOut {
                 step: e.step,
+                tick: e.tick,
                 mv: None,
                 add: None,
                 remove: None,
@@ -551,10 +814,34 @@ pub(super) fn write(map: &Map) -> String {
             out
         })
         .collect();
+    let d = &map.drive;
+    let drive = DriveOut {
+        speed: d.speed,
+        replan: match d.replan {
+            Replan::Ticks(n) => toml::Value::Integer(i64::from(n)),
+            other => toml::Value::String(other.to_string()),
+        },
+        margin: d.margin,
+        max_ticks: d.max_ticks,
+        event_ticks: d.event_ticks,
+    };
+    let movers = map
+        .movers
+        .iter()
+        .map(|m| MoverOut {
+            cells: numbers(&m.cells),
+            steps: m.steps.iter().map(|&(dx, dy)| [dx, dy]).collect(),
+            every: m.every,
+            first: m.first,
+            repeat: m.repeat.name(),
+        })
+        .collect();
     let tables = Tables {
         objective: &map.objective,
         planner: &map.planner,
+        drive,
         events,
+        movers,
     };
     // Serializing plain structs of numbers, strings and lists cannot fail.
     out.push_str(&toml::to_string(&tables).unwrap_or_default());
@@ -784,7 +1071,8 @@ fn setting_path<'k>(
     let path: Vec<&str> = match parts.as_slice() {
         [name] if value_in("objective", name) => vec!["objective", name],
         [name] if value_in("planner", name) => vec!["planner", name],
-        ["objective" | "planner", _, ..] => parts,
+        [name] if value_in("drive", name) => vec!["drive", name],
+        ["objective" | "planner" | "drive", _, ..] => parts,
         [first, _, ..] if table(&["planner", first]) => {
             std::iter::once("planner").chain(parts).collect()
         }

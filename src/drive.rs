@@ -1,0 +1,852 @@
+//! Drives (docs/model.md, drives): a robot moves along its plan in ticks
+//! while obstacles move, and replans from wherever it is. The dynamic
+//! environment of the paper ("re-planning and updating are expected in a
+//! short time (such as every iteration)", section I), as a step-wise,
+//! deterministic simulation over any of the planners.
+
+use std::fmt::{self, Write as _};
+use std::str::FromStr;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use serde::{Serialize, Serializer};
+
+use crate::geometry::{self, Point, Square};
+use crate::map::{Cell, Change, Map, Mode, Replan};
+use crate::objective::{Evaluator, Segments};
+use crate::optimum::{self, OptimumError};
+use crate::planning;
+use crate::solver::{Algorithm, Budget, NoObserver, PlanOptions, Stop};
+
+/// What plans a drive: one of the paper's solvers, or the exact optimum
+/// (cell mode) as the reference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Method {
+    Solver(Algorithm),
+    Exact,
+}
+
+impl Method {
+    /// The three solvers and the reference, in table order.
+    pub const ALL: [Method; 4] = [
+        Method::Solver(Algorithm::Ps),
+        Method::Solver(Algorithm::Ga),
+        Method::Solver(Algorithm::Pso),
+        Method::Exact,
+    ];
+
+    /// Short name, as on the command line: `ps`, `ga`, `pso`, `exact`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Solver(a) => a.name(),
+            Method::Exact => "exact",
+        }
+    }
+
+    /// Name in tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Solver(a) => a.label(),
+            Method::Exact => "Exact optimum (reference)",
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown planner {s:?} (use ps, ga, pso or exact)"))
+    }
+}
+
+impl Serialize for Method {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// Why a drive cannot start.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DriveError {
+    #[error("the exact reference cannot drive on this map: {0}")]
+    Exact(#[from] OptimumError),
+}
+
+/// How a drive ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum End {
+    /// The robot reached the target's centre.
+    Arrived,
+    /// `max_ticks` ticks ran without arriving.
+    MaxTicks,
+    /// The cancel flag was set.
+    Cancelled,
+    /// The deadline passed.
+    TimeLimit,
+}
+
+impl End {
+    pub fn name(self) -> &'static str {
+        match self {
+            End::Arrived => "arrived",
+            End::MaxTicks => "max-ticks",
+            End::Cancelled => "cancelled",
+            End::TimeLimit => "time-limit",
+        }
+    }
+}
+
+/// One search of a drive.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Replanning {
+    pub tick: u32,
+    /// The rest of the current plan was blocked (always false at tick 0).
+    pub blocked: bool,
+    /// The new plan was taken.
+    pub adopted: bool,
+    /// Section 5 objective of the new plan, from the robot's position.
+    pub objective: f64,
+    /// Objective of the rest of the current plan (None at tick 0).
+    #[serde(serialize_with = "option_finite")]
+    pub current: Option<f64>,
+    pub feasible: bool,
+    /// The planner's time (not part of what is deterministic).
+    pub time_us: f64,
+}
+
+/// What happened in one tick.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TickReport {
+    pub tick: u32,
+    /// An event or a mover changed the obstacles.
+    pub changed: bool,
+    /// The search run at this tick, if one was due.
+    pub replanning: Option<Replanning>,
+    /// The plan was infeasible, so the robot waited.
+    pub waited: bool,
+    /// Where the robot is after the tick.
+    pub robot: Point,
+    pub arrived: bool,
+}
+
+/// A mover's block as it is now.
+#[derive(Clone, Debug)]
+struct MoverState {
+    cells: Vec<Cell>,
+    /// Moves made so far (the index of the next offset).
+    moves: usize,
+}
+
+/// A drive in progress: call [`Drive::step`] for each tick.
+#[derive(Clone, Debug)]
+pub struct Drive {
+    method: Method,
+    seed: u64,
+    world: Map,
+    ev: Evaluator,
+    /// Recent segment geometries, reused when a block returns to where it
+    /// was (a patrol revisits the same few obstacle sets).
+    geometries: Vec<Arc<Segments>>,
+    movers: Vec<MoverState>,
+    /// Indices of events whose tick has come and that have not applied.
+    pending: Vec<usize>,
+    /// Index of the first event not yet due.
+    next_event: usize,
+    /// Events in the order of their ticks (file order within a tick).
+    event_order: Vec<usize>,
+    tick: u32,
+    robot: Point,
+    plan: Vec<Point>,
+    /// Index in `plan` of the next point to reach.
+    next: usize,
+    plan_feasible: bool,
+    previous: Option<Vec<Point>>,
+    travelled: Vec<Point>,
+    length: f64,
+    replannings: Vec<Replanning>,
+    blocked_ticks: u32,
+    first_blocked: Option<u32>,
+    clearance: f64,
+    end: Option<End>,
+    cancel: Option<Arc<AtomicBool>>,
+    deadline: Option<Instant>,
+}
+
+/// Geometries kept for reuse by one drive.
+const GEOMETRIES_KEPT: usize = 8;
+
+/// The seed of the replan at tick `t`: the drive's seed at tick 0 (so the
+/// first plan is the plan of `run` with that seed), mixed with t after.
+pub fn tick_seed(seed: u64, t: u32) -> u64 {
+    if t == 0 {
+        return seed;
+    }
+    // splitmix64 of (seed, t): nearby ticks get unrelated streams.
+    let mut z = seed ^ u64::from(t).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl Drive {
+    /// A drive on `map` with its `[drive]` settings, movers and events,
+    /// planned by `method` with the randomness of `seed`. Nothing runs
+    /// until the first [`Drive::step`].
+    pub fn new(map: &Map, method: Method, seed: u64) -> Result<Drive, DriveError> {
+        if method == Method::Exact {
+            if map.planner.mode != Mode::Cell {
+                return Err(OptimumError::NotCellMode(map.planner.mode).into());
+            }
+            if map.cells() > optimum::MAX_CELLS {
+                return Err(OptimumError::TooLarge(map.cells()).into());
+            }
+            if map.objective.smoothness == crate::map::Smoothness::Turn
+                && map.cells() > optimum::MAX_CELLS_TURN
+            {
+                return Err(OptimumError::TooLargeForTurn(map.cells()).into());
+            }
+        }
+        let world = map.clone();
+        let ev = Evaluator::new(&world);
+        let robot = world.center(world.start);
+        let mut event_order: Vec<usize> = (0..world.events.len()).collect();
+        event_order.sort_by_key(|&i| world.events[i].drive_tick(&world.drive));
+        Ok(Drive {
+            method,
+            seed,
+            geometries: vec![ev.segments().clone()],
+            ev,
+            movers: world
+                .movers
+                .iter()
+                .map(|m| MoverState {
+                    cells: m.cells.clone(),
+                    moves: 0,
+                })
+                .collect(),
+            pending: Vec::new(),
+            next_event: 0,
+            event_order,
+            tick: 0,
+            robot,
+            // Before the first plan: the straight line, not to be followed.
+            plan: vec![robot, world.center(world.target)],
+            next: 1,
+            plan_feasible: false,
+            previous: None,
+            travelled: vec![robot],
+            length: 0.0,
+            replannings: Vec::new(),
+            blocked_ticks: 0,
+            first_blocked: None,
+            clearance: f64::INFINITY,
+            end: None,
+            cancel: None,
+            deadline: None,
+            world,
+        })
+    }
+
+    /// Stop at the next tick (and within a solver iteration) once `flag`
+    /// is set.
+    pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Drive {
+        self.cancel = Some(flag);
+        self
+    }
+
+    /// Stop once `deadline` has passed.
+    pub fn with_deadline(mut self, deadline: Option<Instant>) -> Drive {
+        self.deadline = deadline;
+        self
+    }
+
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The next tick to run (the number of ticks run so far).
+    pub fn tick(&self) -> u32 {
+        self.tick
+    }
+
+    /// The map as it is now: obstacles moved by events and movers.
+    pub fn world(&self) -> &Map {
+        &self.world
+    }
+
+    pub fn robot(&self) -> Point {
+        self.robot
+    }
+
+    /// The current plan: the robot's position when it was made, its
+    /// waypoints, the target.
+    pub fn plan(&self) -> &[Point] {
+        &self.plan
+    }
+
+    /// The rest of the current plan: the robot's position, the waypoints
+    /// not yet passed, the target.
+    pub fn rest(&self) -> Vec<Point> {
+        let mut pts = vec![self.robot];
+        pts.extend_from_slice(&self.plan[self.next.min(self.plan.len())..]);
+        pts
+    }
+
+    /// The plan before the current one.
+    pub fn previous_plan(&self) -> Option<&[Point]> {
+        self.previous.as_deref()
+    }
+
+    /// Every point the robot has been at the end of a tick or passed as a
+    /// waypoint, from the start.
+    pub fn travelled(&self) -> &[Point] {
+        &self.travelled
+    }
+
+    /// Every search so far.
+    pub fn replannings(&self) -> &[Replanning] {
+        &self.replannings
+    }
+
+    /// How the drive ended, once it has.
+    pub fn end(&self) -> Option<End> {
+        self.end
+    }
+
+    /// The cells of each mover's block now.
+    pub fn mover_cells(&self) -> impl Iterator<Item = &[Cell]> {
+        self.movers.iter().map(|m| m.cells.as_slice())
+    }
+
+    /// The cell holding the robot (the one rule, `geometry::cell_of`).
+    fn robot_cell(&self) -> Cell {
+        self.world.cell_of_point(&self.robot)
+    }
+
+    /// Run one tick: the world changes, a replan if due, the move
+    /// (docs/model.md, drives). None once the drive has ended.
+    pub fn step(&mut self) -> Option<TickReport> {
+        if self.end.is_some() {
+            return None;
+        }
+        if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+            self.end = Some(End::Cancelled);
+            return None;
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.end = Some(End::TimeLimit);
+            return None;
+        }
+        if self.tick >= self.world.drive.max_ticks {
+            self.end = Some(End::MaxTicks);
+            return None;
+        }
+        let t = self.tick;
+        let changed = self.change_world(t);
+        if changed {
+            self.refresh_geometry();
+        }
+        let rest = self.rest();
+        let blocked = t > 0 && !self.feasible(&rest);
+        if t > 0 {
+            // A blocked plan that the world clears again is followed again.
+            self.plan_feasible = !blocked;
+        }
+        if blocked && self.first_blocked.is_none() {
+            self.first_blocked = Some(t);
+        }
+        let due = match self.world.drive.replan {
+            _ if t == 0 || blocked => true,
+            Replan::Blocked => false,
+            Replan::Every => true,
+            Replan::Ticks(n) => t.is_multiple_of(n),
+        };
+        let replanning = if due {
+            let r = self.replan(t, blocked, &rest);
+            if self.end.is_some() {
+                return None;
+            }
+            Some(r)
+        } else {
+            None
+        };
+        let waited = !self.plan_feasible;
+        if waited {
+            self.blocked_ticks += 1;
+            let here = self.robot;
+            self.note_clearance(&here, &here);
+        } else {
+            self.advance();
+        }
+        let arrived = self.next >= self.plan.len();
+        self.tick += 1;
+        if arrived {
+            self.end = Some(End::Arrived);
+        }
+        Some(TickReport {
+            tick: t,
+            changed,
+            replanning,
+            waited,
+            robot: self.robot,
+            arrived,
+        })
+    }
+
+    /// Step 1 of a tick: the events due, then the movers due, in file
+    /// order. A change that would put an obstacle off the grid, onto
+    /// another obstacle (movers), the target or the robot's cell waits and
+    /// is tried again at the next due tick. True if the obstacles changed.
+    fn change_world(&mut self, t: u32) -> bool {
+        let mut changed = false;
+        // The robot's cell stands in for the start: `Map::apply` keeps
+        // obstacles off start and target.
+        self.world.start = self.robot_cell();
+        while let Some(&i) = self.event_order.get(self.next_event) {
+            if self.world.events[i].drive_tick(&self.world.drive) > u64::from(t) {
+                break;
+            }
+            self.pending.push(i);
+            self.next_event += 1;
+        }
+        self.pending.sort_unstable();
+        let pending = std::mem::take(&mut self.pending);
+        for i in pending {
+            let change = self.world.events[i].change.clone();
+            if self.world.apply(&change).is_ok() {
+                changed = true;
+            } else {
+                self.pending.push(i);
+            }
+        }
+        for k in 0..self.movers.len() {
+            let spec = &self.world.movers[k];
+            if !spec.due(t) {
+                continue;
+            }
+            let Some((dx, dy)) = spec.offset(self.movers[k].moves) else {
+                continue;
+            };
+            let from = self.movers[k].cells.clone();
+            let to: Option<Vec<Cell>> = from
+                .iter()
+                .map(|c| {
+                    let col = usize::try_from(c.col as i64 + i64::from(dx)).ok()?;
+                    let row = usize::try_from(c.row as i64 + i64::from(dy)).ok()?;
+                    let cell = Cell::new(col, row);
+                    let ok = self.world.contains(cell)
+                        && (!self.world.is_obstacle(cell) || from.contains(&cell));
+                    ok.then_some(cell)
+                })
+                .collect();
+            let Some(to) = to else {
+                continue;
+            };
+            if self.world.apply(&Change::Move { from, to: to.clone() }).is_ok() {
+                self.movers[k].cells = to;
+                self.movers[k].moves += 1;
+                changed |= dx != 0 || dy != 0;
+            }
+        }
+        changed
+    }
+
+    /// A new evaluator for the changed world, on a geometry seen before
+    /// when there is one.
+    fn refresh_geometry(&mut self) {
+        let segments = match self.geometries.iter().position(|g| g.fits(&self.world)) {
+            Some(i) => {
+                let g = self.geometries.remove(i);
+                self.geometries.push(g.clone());
+                g
+            }
+            None => {
+                let g = Segments::of(&self.world);
+                if self.geometries.len() == GEOMETRIES_KEPT {
+                    self.geometries.remove(0);
+                }
+                self.geometries.push(g.clone());
+                g
+            }
+        };
+        self.ev = Evaluator::with_segments(&self.world, segments);
+    }
+
+    /// Section 4 feasibility of a polyline on the current world: no point
+    /// inside an obstacle and no segment crossing one.
+    fn feasible(&self, pts: &[Point]) -> bool {
+        pts.iter().all(|p| !self.ev.inside_obstacle(p))
+            && pts
+                .windows(2)
+                .all(|s| !self.ev.segment_info(&s[0], &s[1]).crosses)
+    }
+
+    /// The rest of the plan as a decision vector of m waypoints: the
+    /// waypoints not yet passed, then the target repeated (zero-length
+    /// segments add nothing, so its objective is the rest's).
+    fn warm_start(&self, rest: &[Point]) -> Vec<f64> {
+        let m = self.world.planner.waypoints;
+        let target = self.world.center(self.world.target);
+        let inner = rest.get(1..rest.len().saturating_sub(1)).unwrap_or(&[]);
+        inner
+            .iter()
+            .copied()
+            .chain(std::iter::repeat(target))
+            .take(m)
+            .flat_map(|p| [p.x, p.y])
+            .collect()
+    }
+
+    /// Step 2 of a tick: search from the robot's position, warm-started
+    /// from the rest of the plan, and take the new plan when the rest is
+    /// blocked or when it is better by more than the margin.
+    fn replan(&mut self, t: u32, blocked: bool, rest: &[Point]) -> Replanning {
+        let current = (t > 0).then(|| self.ev.breakdown_of_points(rest.to_vec()).objective);
+        let world = &self.world;
+        let (points, objective, feasible, time) = match self.method {
+            Method::Solver(algorithm) => {
+                let options = PlanOptions {
+                    seed: tick_seed(self.seed, t),
+                    warm_start: (t > 0).then(|| self.warm_start(rest)),
+                    budget: Budget {
+                        time_limit: self
+                            .deadline
+                            .map(|d| d.saturating_duration_since(Instant::now())),
+                        ..Budget::default()
+                    },
+                    cancel: self.cancel.clone(),
+                };
+                let run = planning::plan_from(
+                    &mut self.ev,
+                    world,
+                    self.robot,
+                    algorithm,
+                    &options,
+                    &mut NoObserver,
+                );
+                match run.stop {
+                    Stop::Cancelled => self.end = Some(End::Cancelled),
+                    Stop::TimeLimit => self.end = Some(End::TimeLimit),
+                    _ => {}
+                }
+                let b = run.breakdown;
+                (Some(b.points), b.objective, b.feasible, run.elapsed)
+            }
+            Method::Exact => {
+                let began = Instant::now();
+                let found = optimum::exact_from(
+                    world,
+                    self.ev.segments().clone(),
+                    self.robot,
+                    self.deadline,
+                );
+                let time = began.elapsed();
+                match found {
+                    Ok(Some(opt)) => {
+                        let b = opt.breakdown;
+                        (Some(b.points), b.objective, b.feasible, time)
+                    }
+                    Ok(None) => (None, f64::INFINITY, false, time),
+                    Err(_) => {
+                        self.end = Some(End::TimeLimit);
+                        (None, f64::INFINITY, false, time)
+                    }
+                }
+            }
+        };
+        let margin = self.world.drive.margin;
+        let better = |cur: f64| cur - objective > margin * cur.abs();
+        let adopted = points.is_some() && (t == 0 || blocked || current.is_some_and(better));
+        if adopted && let Some(points) = points {
+            let old = std::mem::replace(&mut self.plan, points);
+            if t > 0 {
+                self.previous = Some(old);
+            }
+            self.next = 1;
+            self.plan_feasible = feasible;
+        } else if blocked {
+            self.plan_feasible = false;
+        }
+        let r = Replanning {
+            tick: t,
+            blocked,
+            adopted,
+            objective,
+            current,
+            feasible,
+            time_us: time.as_secs_f64() * 1e6,
+        };
+        self.replannings.push(r.clone());
+        r
+    }
+
+    /// Step 3 of a tick: travel `speed` along the plan, passing waypoints.
+    fn advance(&mut self) {
+        let mut budget = self.world.drive.speed;
+        while self.next < self.plan.len() {
+            let goal = self.plan[self.next];
+            let from = self.robot;
+            let d = (goal - from).norm();
+            if d <= budget {
+                budget -= d;
+                self.robot = goal;
+                self.next += 1;
+                self.length += d;
+                self.note_clearance(&from, &goal);
+                if d > 0.0 {
+                    self.travelled.push(goal);
+                }
+            } else {
+                let to = from + (goal - from) * (budget / d);
+                self.robot = to;
+                self.length += budget;
+                self.note_clearance(&from, &to);
+                self.travelled.push(to);
+                return;
+            }
+        }
+    }
+
+    /// Fold the clearance of one piece of travel on the current world into
+    /// the least clearance.
+    fn note_clearance(&mut self, a: &Point, b: &Point) {
+        for c in self.world.obstacles() {
+            let d = geometry::segment_square_distance(a, b, &Square::cell(c.col, c.row));
+            self.clearance = self.clearance.min(d);
+        }
+    }
+
+    /// Run every remaining tick.
+    pub fn run(&mut self) {
+        while self.step().is_some() {}
+    }
+
+    /// What the drive reports (docs/model.md, drives).
+    pub fn report(&self) -> DriveReport {
+        let mut times: Vec<f64> = self.replannings.iter().map(|r| r.time_us).collect();
+        times.sort_by(f64::total_cmp);
+        DriveReport {
+            method: self.method,
+            end: self.end,
+            arrived: (self.end == Some(End::Arrived)).then(|| self.tick.saturating_sub(1)),
+            ticks: self.tick,
+            length: self.length,
+            replans: self.replannings.iter().filter(|r| r.tick > 0).count(),
+            adopted: self
+                .replannings
+                .iter()
+                .filter(|r| r.tick > 0 && r.adopted)
+                .count(),
+            plan_time_median_us: median(&times),
+            plan_time_worst_us: times.last().copied().unwrap_or(f64::NAN),
+            blocked_ticks: self.blocked_ticks,
+            first_blocked: self.first_blocked,
+            clearance: self.clearance,
+            first_objective: self.replannings.first().map(|r| r.objective),
+            last_objective: self
+                .replannings
+                .iter()
+                .rev()
+                .find(|r| r.adopted)
+                .map(|r| r.objective),
+            first_time_us: self.replannings.first().map(|r| r.time_us),
+            travelled: self.travelled.clone(),
+            replannings: self.replannings.clone(),
+        }
+    }
+}
+
+/// The median of sorted values (NaN when there are none).
+fn median(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => sorted[n / 2],
+        _ => (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0,
+    }
+}
+
+fn option_finite<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(x) if x.is_finite() => s.serialize_f64(*x),
+        _ => s.serialize_none(),
+    }
+}
+
+fn finite_or_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else {
+        s.serialize_none()
+    }
+}
+
+fn points_as_pairs<S: Serializer>(pts: &[Point], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(pts.iter().map(|p| [p.x, p.y]))
+}
+
+/// What one drive reports.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DriveReport {
+    pub method: Method,
+    pub end: Option<End>,
+    /// The tick in which the robot reached the target.
+    pub arrived: Option<u32>,
+    /// Ticks run.
+    pub ticks: u32,
+    /// Length of the path travelled.
+    pub length: f64,
+    /// Searches after tick 0.
+    pub replans: usize,
+    /// Searches after tick 0 whose plan was taken.
+    pub adopted: usize,
+    /// Planner time per search (tick 0 included), median and worst.
+    #[serde(serialize_with = "finite_or_null")]
+    pub plan_time_median_us: f64,
+    #[serde(serialize_with = "finite_or_null")]
+    pub plan_time_worst_us: f64,
+    /// Ticks the robot waited because its plan was infeasible.
+    pub blocked_ticks: u32,
+    /// The first tick at which the rest of a plan was blocked.
+    pub first_blocked: Option<u32>,
+    /// Least distance between the path travelled and the obstacles as they
+    /// were at each tick (null with no obstacles).
+    #[serde(serialize_with = "finite_or_null")]
+    pub clearance: f64,
+    /// Objective of the plan made at tick 0.
+    #[serde(serialize_with = "option_finite")]
+    pub first_objective: Option<f64>,
+    /// Objective of the last plan taken, from where it was made.
+    #[serde(serialize_with = "option_finite")]
+    pub last_objective: Option<f64>,
+    pub first_time_us: Option<f64>,
+    /// The path travelled, as points.
+    #[serde(serialize_with = "points_as_pairs")]
+    pub travelled: Vec<Point>,
+    pub replannings: Vec<Replanning>,
+}
+
+impl DriveReport {
+    /// The report without its measured times: what two drives with the same
+    /// map, settings and seed agree on.
+    pub fn without_times(&self) -> DriveReport {
+        let mut r = self.clone();
+        r.plan_time_median_us = 0.0;
+        r.plan_time_worst_us = 0.0;
+        r.first_time_us = None;
+        r.replannings.iter_mut().for_each(|p| p.time_us = 0.0);
+        r
+    }
+}
+
+/// Drives of several planners on one map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Drives {
+    pub map: String,
+    pub seed: u64,
+    pub speed: f64,
+    pub replan: String,
+    pub margin: f64,
+    pub max_ticks: u32,
+    pub reports: Vec<DriveReport>,
+}
+
+/// Drive `map` with each method, one after another, with the same seed.
+/// Stops early (the reports so far, the last one unfinished) when `cancel`
+/// is set or `deadline` passes.
+pub fn run_all(
+    map: &Map,
+    methods: &[Method],
+    seed: u64,
+    cancel: Option<Arc<AtomicBool>>,
+    deadline: Option<Instant>,
+) -> Result<Drives, DriveError> {
+    let mut reports = Vec::new();
+    for &method in methods {
+        let mut drive = Drive::new(map, method, seed)?.with_deadline(deadline);
+        if let Some(c) = &cancel {
+            drive = drive.with_cancel(c.clone());
+        }
+        drive.run();
+        reports.push(drive.report());
+        if matches!(drive.end(), Some(End::Cancelled | End::TimeLimit)) {
+            break;
+        }
+    }
+    Ok(Drives {
+        map: map.name.clone(),
+        seed,
+        speed: map.drive.speed,
+        replan: map.drive.replan.to_string(),
+        margin: map.drive.margin,
+        max_ticks: map.drive.max_ticks,
+        reports,
+    })
+}
+
+fn secs(us: Option<f64>) -> String {
+    match us {
+        Some(v) if v.is_finite() => format!("{:.6}", v / 1e6),
+        _ => "-".into(),
+    }
+}
+
+fn num(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:.4}"),
+        _ => "-".into(),
+    }
+}
+
+impl Drives {
+    /// The layout of the paper's Table 1 (objective and time of the first
+    /// plan and of the last plan taken), extended with the drive figures.
+    pub fn markdown(&self) -> String {
+        let mut s = String::from(
+            "| Algorithms | Objective function of the first plan | Objective function of the last plan | Time for the first plan (sec) | Arrived (tick) | Ticks | Length travelled | Replans (taken) | Plan time median (sec) | Plan time worst (sec) | Blocked ticks | Least clearance |\n",
+        );
+        s.push_str(&"|---".repeat(12));
+        s.push_str("|\n");
+        for r in &self.reports {
+            let arrived = match (r.arrived, r.end) {
+                (Some(t), _) => t.to_string(),
+                (None, Some(e)) => format!("no ({})", e.name()),
+                (None, None) => "no".into(),
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {:.4} | {} ({}) | {} | {} | {} | {} |",
+                r.method.label(),
+                num(r.first_objective),
+                num(r.last_objective),
+                secs(r.first_time_us),
+                arrived,
+                r.ticks,
+                r.length,
+                r.replans,
+                r.adopted,
+                secs(Some(r.plan_time_median_us)),
+                secs(Some(r.plan_time_worst_us)),
+                r.blocked_ticks,
+                num(Some(r.clearance)),
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\nMap: {}; seed {}; speed {} cells per tick; replan {}; margin {}; at most {} ticks.",
+            self.map, self.seed, self.speed, self.replan, self.margin, self.max_ticks
+        );
+        s
+    }
+}
