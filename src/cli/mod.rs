@@ -24,7 +24,7 @@ pub mod progress;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// Map to open: a TOML file or a built-in name (initial, modified, ztype).
+    /// Map to open: a TOML file or a built-in name (initial, modified, ztype, patrol, gates).
     #[arg(long, global = false, value_name = "MAP")]
     pub map: Option<String>,
     /// Draw paths with ASCII characters, for fonts without Braille.
@@ -155,7 +155,7 @@ pub struct TuiArgs {
 /// The map argument shared by every subcommand.
 #[derive(Args, Debug, Clone, Default)]
 pub struct MapArg {
-    /// A TOML map file, or a built-in map: initial, modified, ztype
+    /// A TOML map file, or a built-in map: initial, modified, ztype, patrol, gates
     /// [default: initial].
     #[arg(long, value_name = "MAP")]
     pub map: Option<String>,
@@ -240,7 +240,7 @@ pub fn load_map(spec: &str) -> Result<Map, Failure> {
         let hint = if !spec.contains(['/', '.'])
             && e.file.as_deref() == Some(std::path::Path::new(spec))
         {
-            " (built-in maps: initial, modified, ztype)"
+            " (built-in maps: initial, modified, ztype, patrol, gates)"
         } else {
             ""
         };
