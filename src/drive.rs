@@ -171,6 +171,9 @@ pub struct Drive {
     /// Index in `plan` of the next point to reach.
     next: usize,
     plan_feasible: bool,
+    /// A planner has given a plan (the exact reference gives none while
+    /// no feasible path exists).
+    has_plan: bool,
     previous: Option<Vec<Point>>,
     travelled: Vec<Point>,
     length: f64,
@@ -244,6 +247,7 @@ impl Drive {
             plan: vec![robot, world.center(world.target)],
             next: 1,
             plan_feasible: false,
+            has_plan: false,
             previous: None,
             travelled: vec![robot],
             length: 0.0,
@@ -340,7 +344,11 @@ impl Drive {
         if self.end.is_some() {
             return None;
         }
-        if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+        if self
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+        {
             self.end = Some(End::Cancelled);
             return None;
         }
@@ -358,7 +366,7 @@ impl Drive {
             self.refresh_geometry();
         }
         let rest = self.rest();
-        let blocked = t > 0 && !self.feasible(&rest);
+        let blocked = t > 0 && !(self.has_plan && self.feasible(&rest));
         if t > 0 {
             // A blocked plan that the world clears again is followed again.
             self.plan_feasible = !blocked;
@@ -453,7 +461,14 @@ impl Drive {
             let Some(to) = to else {
                 continue;
             };
-            if self.world.apply(&Change::Move { from, to: to.clone() }).is_ok() {
+            if self
+                .world
+                .apply(&Change::Move {
+                    from,
+                    to: to.clone(),
+                })
+                .is_ok()
+            {
                 self.movers[k].cells = to;
                 self.movers[k].moves += 1;
                 changed |= dx != 0 || dy != 0;
@@ -575,6 +590,7 @@ impl Drive {
             }
             self.next = 1;
             self.plan_feasible = feasible;
+            self.has_plan = true;
         } else if blocked {
             self.plan_feasible = false;
         }

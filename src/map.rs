@@ -166,8 +166,10 @@ pub struct Event {
 impl Event {
     /// The tick at which a drive applies this event.
     pub fn drive_tick(&self, drive: &DriveSettings) -> u64 {
-        self.tick
-            .map_or(u64::from(self.step) * u64::from(drive.event_ticks), u64::from)
+        self.tick.map_or(
+            u64::from(self.step) * u64::from(drive.event_ticks),
+            u64::from,
+        )
     }
 }
 

@@ -76,11 +76,7 @@ pub fn drive(args: &DriveArgs, limit: &Limit) -> CliResult {
     let drives = drive::run_all(&map, &methods, args.seed, None, limit.deadline)
         .map_err(|e| Failure::input(e.to_string()))?;
     drop(progress);
-    if drives
-        .reports
-        .iter()
-        .any(|r| r.end == Some(End::TimeLimit))
-    {
+    if drives.reports.iter().any(|r| r.end == Some(End::TimeLimit)) {
         return Err(Failure {
             message: limit.reached("the drive"),
             code: 1,
@@ -108,10 +104,7 @@ fn print_plain(d: &Drives) -> CliResult {
     for r in &d.reports {
         let arrived = match r.arrived {
             Some(t) => format!("arrived at tick {t}"),
-            None => format!(
-                "not arrived ({})",
-                r.end.map_or("unfinished", End::name)
-            ),
+            None => format!("not arrived ({})", r.end.map_or("unfinished", End::name)),
         };
         let first_blocked = match r.first_blocked {
             Some(t) => format!("first blocked at tick {t}"),

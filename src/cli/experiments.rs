@@ -78,7 +78,11 @@ impl SolverArgs {
 }
 
 /// Load the map with the planner and solver overrides applied.
-pub(super) fn load(map: &MapArg, overrides: &Overrides, solvers: &SolverArgs) -> Result<Map, Failure> {
+pub(super) fn load(
+    map: &MapArg,
+    overrides: &Overrides,
+    solvers: &SolverArgs,
+) -> Result<Map, Failure> {
     let mut m = load_map_with(map.spec(), overrides)?;
     solvers.apply(&mut m)?;
     Ok(m)

@@ -11,8 +11,8 @@ use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use super::{
-    Cell, Change, DriveSettings, Event, MAX_SIDE, MAX_SPEED, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE, Map,
-    Mode, Mover, Planner, Repeat, Replan, Weights,
+    Cell, Change, DriveSettings, Event, MAX_SIDE, MAX_SPEED, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE,
+    Map, Mode, Mover, Planner, Repeat, Replan, Weights,
 };
 use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 
@@ -548,7 +548,10 @@ fn parse_mover(map: &Map, m: &Spanned<RawMover>) -> Result<Mover, Failure> {
     let raw = m.get_ref();
     let bad = |msg: String| MapErrorKind::Mover(msg);
     if raw.cells.get_ref().is_empty() {
-        return Err((bad("cells must list at least one obstacle cell".into()), at(&raw.cells)));
+        return Err((
+            bad("cells must list at least one obstacle cell".into()),
+            at(&raw.cells),
+        ));
     }
     let mut cells = Vec::new();
     for n in raw.cells.get_ref() {
