@@ -811,6 +811,53 @@ pub fn run_all(
     })
 }
 
+/// A map's drive in words, one line each: the `[drive]` settings, the
+/// events with their ticks, the movers (for `show` and help pages).
+pub fn describe(map: &Map) -> Vec<String> {
+    let d = &map.drive;
+    let replan = match d.replan {
+        Replan::Blocked => "when the rest of the plan is blocked".to_string(),
+        Replan::Every => "every tick".to_string(),
+        Replan::Ticks(n) => format!("every {n} ticks and whenever blocked"),
+    };
+    let mut out = vec![format!(
+        "drive: {} cells per tick, replan {replan}, margin {}, at most {} ticks",
+        d.speed, d.margin, d.max_ticks
+    )];
+    let numbers = |cells: &[Cell]| {
+        cells
+            .iter()
+            .map(|c| map.number(*c).to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for e in &map.events {
+        let what = match &e.change {
+            Change::Move { from, to } => format!("{} move to {}", numbers(from), numbers(to)),
+            Change::Add(c) => format!("obstacles added at {}", numbers(c)),
+            Change::Remove(c) => format!("obstacles removed at {}", numbers(c)),
+        };
+        out.push(format!(
+            "event at tick {} (scenario step {}): {what}",
+            e.drive_tick(d),
+            e.step
+        ));
+    }
+    for (i, m) in map.movers.iter().enumerate() {
+        let steps: Vec<String> = m.steps.iter().map(|(x, y)| format!("({x},{y})")).collect();
+        out.push(format!(
+            "mover {}: cells {}, offsets {}, every {} tick(s) from tick {}, {}",
+            i + 1,
+            numbers(&m.cells),
+            steps.join(" "),
+            m.every,
+            m.first,
+            m.repeat.name()
+        ));
+    }
+    out
+}
+
 fn secs(us: Option<f64>) -> String {
     match us {
         Some(v) if v.is_finite() => format!("{:.6}", v / 1e6),

@@ -330,6 +330,9 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
     Ok(())
 }
 
+/// How a scenario differs from a drive, printed with its results.
+const SCENARIO_NOT_A_DRIVE: &str = "A scenario plans from the start at each event step (Table 1); the robot does not move. `evopath drive` moves it along its plan in ticks while obstacles move and replans from where it is.";
+
 pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
     let algorithms = args.algo.algorithms();
@@ -357,6 +360,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     }
     if args.markdown {
         out!("{}", sc.markdown());
+        outln!("\n{SCENARIO_NOT_A_DRIVE}");
         return Ok(());
     }
     outln!(
@@ -365,6 +369,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
         args.seed,
         if args.cold { ", cold" } else { "" }
     );
+    outln!("{SCENARIO_NOT_A_DRIVE}");
     for r in &sc.results {
         outln!(
             "step {:<2} {:<4} objective {:>11.6} feasible {:<3} time {:>9.1} us  evaluations {}",

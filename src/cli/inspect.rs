@@ -171,6 +171,14 @@ pub fn show(args: &ShowArgs) -> CliResult {
     } else {
         out!("{}", map.picture());
     }
+    if !map.description.is_empty() {
+        outln!("{}", map.description);
+    }
+    if !map.events.is_empty() || !map.movers.is_empty() {
+        for line in evopath::drive::describe(&map) {
+            outln!("{line}");
+        }
+    }
     Ok(())
 }
 
