@@ -624,6 +624,9 @@ impl Drive {
                     self.travelled.push(goal);
                 }
             } else {
+                if budget <= 0.0 {
+                    return;
+                }
                 let to = from + (goal - from) * (budget / d);
                 self.robot = to;
                 self.length += budget;

@@ -289,3 +289,151 @@ fn readme_commands_work_as_shown() {
     }
     assert!(ran >= 12, "only {ran} README commands found");
 }
+
+#[test]
+fn drive_json_has_every_figure_and_the_path_travelled() {
+    let v = json(&evopath(&[
+        "drive", "--map", "initial", "--algo", "all", "--json",
+    ]));
+    assert_eq!(v["map"], "Initial environment");
+    assert_eq!(v["replan"], "blocked");
+    let reports = v["reports"].as_array().unwrap();
+    let methods: Vec<&str> = reports
+        .iter()
+        .map(|r| r["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["ps", "ga", "pso", "exact"]);
+    for r in reports {
+        for key in [
+            "end",
+            "arrived",
+            "ticks",
+            "length",
+            "replans",
+            "adopted",
+            "plan_time_median_us",
+            "plan_time_worst_us",
+            "blocked_ticks",
+            "first_blocked",
+            "clearance",
+            "travelled",
+            "replannings",
+        ] {
+            assert!(r.get(key).is_some(), "missing {key}: {r}");
+        }
+        assert_eq!(r["end"], "arrived");
+        assert_eq!(r["first_blocked"], 10);
+        let path = r["travelled"].as_array().unwrap();
+        assert_eq!(path[0], serde_json::json!([0.5, 0.5]));
+        assert_eq!(*path.last().unwrap(), serde_json::json!([9.5, 9.5]));
+        // The length travelled is the length of the points given.
+        let pts: Vec<(f64, f64)> = path
+            .iter()
+            .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect();
+        let sum: f64 = pts
+            .windows(2)
+            .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+            .sum();
+        assert!((sum - r["length"].as_f64().unwrap()).abs() < 1e-9);
+    }
+    // The same seed gives the same drive.
+    let again = json(&evopath(&[
+        "drive", "--map", "initial", "--algo", "pso", "--json",
+    ]));
+    assert_eq!(again["reports"][0]["travelled"], reports[2]["travelled"]);
+}
+
+#[test]
+fn drive_markdown_is_table_1_extended_with_the_drive_figures() {
+    let o = evopath(&["drive", "--map", "gates", "--algo", "exact", "--markdown"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    for col in [
+        "| Algorithms |",
+        "Objective function of the first plan",
+        "Arrived (tick)",
+        "Length travelled",
+        "Replans (taken)",
+        "Plan time median (sec)",
+        "Plan time worst (sec)",
+        "Blocked ticks",
+        "Least clearance",
+    ] {
+        assert!(header.contains(col), "{col} missing: {header}");
+    }
+    assert!(lines.next().unwrap().starts_with("|---|"));
+    let row = lines.next().unwrap();
+    assert!(row.starts_with("| Exact optimum (reference) |"), "{row}");
+    // The gate is shut for ticks 0..=5.
+    assert_eq!(row.split('|').nth(11).unwrap().trim(), "6", "{row}");
+    assert!(text.contains("Map: Gates; seed 1;"));
+}
+
+#[test]
+fn drive_refuses_bad_tables_and_options_with_one_line() {
+    let dir = std::env::temp_dir().join(format!("evopath-cli-drive-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = "name = \"d\"\nwidth = 4\nheight = 4\nobstacles = [6]\nstart = 1\ntarget = 16\n";
+    let cases = [
+        (
+            "speed.toml",
+            "[drive]\nspeed = -1\n",
+            "speed.toml:8:9: [drive]: speed",
+        ),
+        (
+            "replan.toml",
+            "[drive]\nreplan = \"never\"\n",
+            "replan.toml:8:10: [drive]: replan",
+        ),
+        (
+            "mover.toml",
+            "[[movers]]\ncells = [6, 9]\nsteps = [[1, 0]]\n",
+            "mover.toml:8:13: [[movers]]: cell 9 is not an obstacle",
+        ),
+        (
+            "repeat.toml",
+            "[[movers]]\ncells = [6]\nsteps = [[1, 0]]\nrepeat = \"sometimes\"\n",
+            "repeat.toml:10:10: [[movers]]: repeat",
+        ),
+        (
+            "unknown.toml",
+            "[[movers]]\ncells = [6]\nsteps = [[1, 0]]\nspeed = 2\n",
+            "unknown.toml:10:1:",
+        ),
+    ];
+    for (name, table, needle) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, format!("{base}{table}")).unwrap();
+        assert_refused(
+            &evopath(&["drive", "--map", path.to_str().unwrap()]),
+            needle,
+        );
+    }
+    assert_refused(
+        &evopath(&["drive", "--replan", "0"]),
+        "--replan: replan must be",
+    );
+    assert_refused(
+        &evopath(&["drive", "--algo", "exact", "--mode", "continuous"]),
+        "cell mode",
+    );
+    assert_refused(
+        &evopath(&["drive", "--set", "drive.margin=-1"]),
+        "margin must be a fraction",
+    );
+}
+
+#[test]
+fn scenario_and_show_speak_of_drives() {
+    let o = evopath(&["scenario", "--map", "initial", "--algo", "ps"]);
+    assert!(stdout(&o).contains("`evopath drive` moves it along its plan"));
+    let o = evopath(&["show", "--map", "patrol"]);
+    let text = stdout(&o);
+    assert!(text.contains("mover 1: cells 41, 42, 51, 52"), "{text}");
+    assert!(text.contains("drive: 0.5 cells per tick"), "{text}");
+    let o = evopath(&["show", "--map", "initial"]);
+    assert!(stdout(&o).contains("event at tick 10 (scenario step 1): 62, 72 move to 58, 68"));
+}
