@@ -14,7 +14,7 @@ use serde::{Serialize, Serializer};
 
 use crate::geometry::{self, Point, Square};
 use crate::map::{Cell, Change, Map, Mode, Replan};
-use crate::objective::{Evaluator, Segments};
+use crate::objective::{Evaluator, Segments, finite_or_null, points_as_pairs};
 use crate::optimum::{self, OptimumError};
 use crate::planning;
 use crate::solver::{Algorithm, Budget, NoObserver, PlanOptions, Stop};
@@ -186,8 +186,11 @@ pub struct Drive {
     deadline: Option<Instant>,
 }
 
-/// Geometries kept for reuse by one drive.
+/// Geometries kept for reuse by one drive, on maps of at most
+/// [`GEOMETRIES_KEPT_CELLS`] cells (a table there is at most 2 MB); larger
+/// maps keep only the current one.
 const GEOMETRIES_KEPT: usize = 8;
+const GEOMETRIES_KEPT_CELLS: usize = 256;
 
 /// The seed of the replan at tick `t`: the drive's seed at tick 0 (so the
 /// first plan is the plan of `run` with that seed), mixed with t after.
@@ -488,7 +491,12 @@ impl Drive {
             }
             None => {
                 let g = Segments::of(&self.world);
-                if self.geometries.len() == GEOMETRIES_KEPT {
+                let keep = if self.world.cells() <= GEOMETRIES_KEPT_CELLS {
+                    GEOMETRIES_KEPT
+                } else {
+                    1
+                };
+                while self.geometries.len() >= keep {
                     self.geometries.remove(0);
                 }
                 self.geometries.push(g.clone());
@@ -701,18 +709,6 @@ fn option_finite<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error
         Some(x) if x.is_finite() => s.serialize_f64(*x),
         _ => s.serialize_none(),
     }
-}
-
-fn finite_or_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-    if v.is_finite() {
-        s.serialize_f64(*v)
-    } else {
-        s.serialize_none()
-    }
-}
-
-fn points_as_pairs<S: Serializer>(pts: &[Point], s: S) -> Result<S::Ok, S::Error> {
-    s.collect_seq(pts.iter().map(|p| [p.x, p.y]))
 }
 
 /// What one drive reports.

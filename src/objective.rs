@@ -32,7 +32,8 @@ pub struct Breakdown {
     pub cells: Option<Vec<usize>>,
 }
 
-fn finite_or_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+/// A float as JSON, null when not finite (an infinite clearance).
+pub(crate) fn finite_or_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
     if v.is_finite() {
         s.serialize_f64(*v)
     } else {
@@ -40,7 +41,8 @@ fn finite_or_null<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
     }
 }
 
-fn points_as_pairs<S: Serializer>(pts: &[Point], s: S) -> Result<S::Ok, S::Error> {
+/// Points as JSON `[x, y]` pairs.
+pub(crate) fn points_as_pairs<S: Serializer>(pts: &[Point], s: S) -> Result<S::Ok, S::Error> {
     s.collect_seq(pts.iter().map(|p| [p.x, p.y]))
 }
 
