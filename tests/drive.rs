@@ -457,6 +457,11 @@ fn drive_tables_load_save_and_refuse_bad_values_with_a_position() {
         let back = Map::from_toml(&map.to_toml(), None).unwrap();
         assert_eq!(back, map, "{name}");
     }
+    // A mover whose block an edit erased is not saved: the file loads.
+    let mut edited = Map::builtin("patrol").unwrap();
+    edited.set_obstacle(edited.cell(41).unwrap(), false);
+    let back = Map::from_toml(&edited.to_toml(), None).unwrap();
+    assert!(back.movers.is_empty());
     let base = "name = \"x\"\nwidth = 4\nheight = 4\nobstacles = [6]\nstart = 1\ntarget = 16\n";
     let cases = [
         ("[drive]\nspeed = 0\n", "speed", (9, 9)),

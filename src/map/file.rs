@@ -828,9 +828,13 @@ pub(super) fn write(map: &Map) -> String {
         max_ticks: d.max_ticks,
         event_ticks: d.event_ticks,
     };
+    // A mover whose block an edit has erased (a cell no longer an
+    // obstacle) is gone from the map: it is not written, so that the file
+    // loads.
     let movers = map
         .movers
         .iter()
+        .filter(|m| m.cells.iter().all(|c| map.is_obstacle(*c)))
         .map(|m| MoverOut {
             cells: numbers(&m.cells),
             steps: m.steps.iter().map(|&(dx, dy)| [dx, dy]).collect(),
