@@ -512,3 +512,25 @@ fn drive_tables_load_save_and_refuse_bad_values_with_a_position() {
         );
     }
 }
+
+#[test]
+fn drive_settings_change_through_set_keys_and_saving_keeps_the_file_layout() {
+    let text = evopath::map::builtin_text("patrol").unwrap();
+    let map = Map::builtin("patrol").unwrap();
+    let faster = map.with_setting("drive.speed", "1.5").unwrap();
+    assert_eq!(faster.drive.speed, 1.5);
+    let every = map.with_setting("replan", "every").unwrap();
+    assert_eq!(every.drive.replan, Replan::Every);
+    let n = map.with_setting("drive.replan", "4").unwrap();
+    assert_eq!(n.drive.replan, Replan::Ticks(4));
+    assert_eq!(n.setting("drive.replan").as_deref(), Some("4"));
+    assert!(map.with_setting("drive.speed", "0").is_err());
+    let saved = faster.to_toml_over(text);
+    assert!(saved.contains("speed = 1.5"), "{saved}");
+    // The layout of the file stays: the picture and the movers as written.
+    assert!(
+        saved.contains("[[movers]]\ncells = [41, 42, 51, 52]"),
+        "{saved}"
+    );
+    assert_eq!(Map::from_toml(&saved, None).unwrap(), faster);
+}

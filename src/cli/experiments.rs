@@ -48,7 +48,8 @@ pub struct SolverArgs {
     pub plain: bool,
     /// Change one setting of the map, KEY=VALUE with a map-file key:
     /// an objective or planner key (alpha, gamma, waypoints, mode, ...) or a
-    /// solver's (ps.restarts, ga.population, ga.encoding, pso.swarm, ...).
+    /// solver's (ps.restarts, ga.population, ga.encoding, pso.swarm, ...),
+    /// or a `[drive]` key (drive.speed, drive.margin, ...).
     /// Repeatable; later ones win.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
