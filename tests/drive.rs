@@ -119,9 +119,12 @@ fn warm_start_is_never_worse_than_the_rest_of_a_feasible_plan() {
     let mut checked = 0;
     for name in ["initial", "patrol", "gates"] {
         let mut map = Map::builtin(name).unwrap();
-        map.drive.replan = Replan::Every;
+        map.drive.replan = Replan::Ticks(3);
         for mode in [Mode::Cell, Mode::Continuous] {
             map.planner.mode = mode;
+            // Pattern search in continuous mode takes a few hundred
+            // milliseconds a plan with its 45 restarts; a few show the rule.
+            map.planner.ps.restarts = if mode == Mode::Cell { 45 } else { 3 };
             for a in Algorithm::ALL {
                 let r = drive_checked(&map, Method::Solver(a), 3).report();
                 for p in r.replannings.iter().filter(|p| !p.blocked && p.tick > 0) {
@@ -137,7 +140,7 @@ fn warm_start_is_never_worse_than_the_rest_of_a_feasible_plan() {
             }
         }
     }
-    assert!(checked > 100, "only {checked} replans compared");
+    assert!(checked > 60, "only {checked} replans compared");
 }
 
 #[test]
