@@ -144,7 +144,7 @@ pub struct TickReport {
     pub arrived: bool,
 }
 
-/// A mover's block as it is now.
+/// A mover's block at the current tick.
 #[derive(Clone, Debug)]
 struct MoverState {
     cells: Vec<Cell>,
@@ -291,7 +291,7 @@ impl Drive {
         self.tick
     }
 
-    /// The map as it is now: obstacles moved by events and movers.
+    /// The map at the current tick: obstacles moved by events and movers.
     pub fn world(&self) -> &Map {
         &self.world
     }
@@ -335,7 +335,7 @@ impl Drive {
         self.end
     }
 
-    /// The cells of each mover's block now.
+    /// The cells of each mover's block at the current tick.
     pub fn mover_cells(&self) -> impl Iterator<Item = &[Cell]> {
         self.movers.iter().map(|m| m.cells.as_slice())
     }

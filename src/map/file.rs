@@ -828,7 +828,7 @@ pub(super) fn write(map: &Map) -> String {
         max_ticks: d.max_ticks,
         event_ticks: d.event_ticks,
     };
-    // A mover whose block an edit has erased (a cell no longer an
+    // A mover whose block an edit has erased (a cell that is not an
     // obstacle) is gone from the map: it is not written, so that the file
     // loads.
     let movers = map
