@@ -186,6 +186,9 @@ pub struct Drive {
     first_blocked: Option<u32>,
     clearance: f64,
     end: Option<End>,
+    /// The obstacles were edited between ticks: the next tick counts it as
+    /// a change of the world.
+    edited: bool,
     cancel: Option<Arc<AtomicBool>>,
     deadline: Option<Instant>,
 }
@@ -263,6 +266,7 @@ impl Drive {
             first_blocked: None,
             clearance: f64::INFINITY,
             end: None,
+            edited: false,
             cancel: None,
             deadline: None,
             world,
@@ -335,6 +339,40 @@ impl Drive {
         self.end
     }
 
+    /// Take the obstacles of `edited` (a map of the same size) between
+    /// ticks, as an edit during a drive: the next tick counts it as a change
+    /// of the world, so the rest of the plan is checked and replanned per
+    /// the policy. The cell holding the robot and the target stay free
+    /// (nothing is put on the robot); false if that refused an obstacle of
+    /// `edited`, or if the sizes differ (then nothing changes).
+    pub fn edit_obstacles(&mut self, edited: &Map) -> bool {
+        if (edited.width(), edited.height()) != (self.world.width(), self.world.height()) {
+            return false;
+        }
+        let robot = self.robot_cell();
+        let mut all = true;
+        for i in 0..self.world.cells() {
+            let c = self.world.cell_at(i);
+            let want = edited.is_obstacle(c);
+            if want && (c == robot || c == self.world.target) {
+                all = false;
+                continue;
+            }
+            if want != self.world.is_obstacle(c) {
+                // The robot's cell stands in for the start (see
+                // `change_world`); it is never made an obstacle here.
+                let start = std::mem::replace(&mut self.world.start, robot);
+                self.world.set_obstacle(c, want);
+                self.world.start = start;
+                self.edited = true;
+            }
+        }
+        if self.edited {
+            self.refresh_geometry();
+        }
+        all
+    }
+
     /// The cells of each mover's block at the current tick.
     pub fn mover_cells(&self) -> impl Iterator<Item = &[Cell]> {
         self.movers.iter().map(|m| m.cells.as_slice())
@@ -368,7 +406,7 @@ impl Drive {
             return None;
         }
         let t = self.tick;
-        let changed = self.change_world(t);
+        let changed = self.change_world(t) | std::mem::take(&mut self.edited);
         if changed {
             self.refresh_geometry();
         }

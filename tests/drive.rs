@@ -537,3 +537,32 @@ fn drive_settings_change_through_set_keys_and_saving_keeps_the_file_layout() {
     );
     assert_eq!(Map::from_toml(&saved, None).unwrap(), faster);
 }
+
+#[test]
+fn an_edit_during_a_drive_is_a_world_change_at_the_next_tick() {
+    let map = Map::initial();
+    let mut d = Drive::new(&map, Method::Exact, 1).unwrap();
+    for _ in 0..3 {
+        d.step().unwrap();
+    }
+    // Block the robot's next waypoint the robot's next waypoint and try to put an obstacle on
+    // the robot's own cell.
+    let next = d.rest()[1];
+    let mut edited = d.world().clone();
+    let robot_cell = d.world().cell_of_point(&d.robot());
+    edited.set_obstacle(d.world().cell_of_point(&next), true);
+    edited.set_start(Cell::new(9, 0));
+    edited.set_obstacle(robot_cell, true);
+    assert!(!d.edit_obstacles(&edited), "the robot's cell was refused");
+    assert!(!d.world().is_obstacle(robot_cell));
+    assert!(d.world().is_obstacle(d.world().cell_of_point(&next)));
+    let tick = d.step().unwrap();
+    assert!(tick.changed);
+    let replan = tick.replanning.unwrap();
+    assert!(replan.blocked && replan.adopted && replan.feasible);
+    let other_size = Map::new(5, 5).unwrap();
+    assert!(!d.edit_obstacles(&other_size));
+    d.run();
+    assert_eq!(d.end(), Some(End::Arrived));
+    assert!(!inside(d.world(), &d.robot()));
+}
