@@ -545,7 +545,7 @@ fn an_edit_during_a_drive_is_a_world_change_at_the_next_tick() {
     for _ in 0..3 {
         d.step().unwrap();
     }
-    // Block the robot's next waypoint the robot's next waypoint and try to put an obstacle on
+    // Block the robot's next waypoint and try to put an obstacle on
     // the robot's own cell.
     let next = d.rest()[1];
     let mut edited = d.world().clone();
