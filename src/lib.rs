@@ -15,8 +15,9 @@
 //!    segment geometry that evaluators on one map share.
 //! 5. `optimum` (the exact minimum in cell mode) and `planning` (a map, its
 //!    objective and a solver bound into one run).
-//! 6. `experiment` (many seeds, the paper's Table 2) and `scenario`
-//!    (replanning through a map's events, Table 1).
+//! 6. `experiment` (many seeds, the paper's Table 2), `scenario`
+//!    (replanning through a map's events, Table 1) and `drive` (a robot
+//!    that moves along its plan in ticks while obstacles move, and replans).
 //! 7. `suite`: generated families of maps with their exact optima, every
 //!    solver over seeds on each; `figure`: maps and paths as SVG.
 //! 8. `report`: the paper's experiment section, its tables and figures.
@@ -24,6 +25,7 @@
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
 
+pub mod drive;
 pub mod experiment;
 pub mod figure;
 pub mod geometry;

@@ -27,6 +27,7 @@ fn dispatch(args: &Cli) -> cli::CliResult {
         Some(Command::Run(a)) => cli::experiments::run(a, &limit),
         Some(Command::Compare(a)) => cli::experiments::compare(a, &limit),
         Some(Command::Scenario(a)) => cli::experiments::scenario(a, &limit),
+        Some(Command::Drive(a)) => cli::drive::drive(a, &limit),
         Some(Command::Plot(a)) => cli::plot::plot(a, &limit),
         Some(Command::Report(a)) => cli::report::report(a, &limit),
         Some(Command::Suite(a)) => cli::suite::suite(a, &limit),

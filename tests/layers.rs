@@ -18,6 +18,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("optimum", 4),
     ("planning", 4),
     ("experiment", 5),
+    ("drive", 5),
     ("scenario", 5),
     ("suite", 6),
     ("figure", 6),

@@ -48,7 +48,8 @@ pub struct SolverArgs {
     pub plain: bool,
     /// Change one setting of the map, KEY=VALUE with a map-file key:
     /// an objective or planner key (alpha, gamma, waypoints, mode, ...) or a
-    /// solver's (ps.restarts, ga.population, ga.encoding, pso.swarm, ...).
+    /// solver's (ps.restarts, ga.population, ga.encoding, pso.swarm, ...),
+    /// or a `[drive]` key (drive.speed, drive.margin, ...).
     /// Repeatable; later ones win.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -78,7 +79,11 @@ impl SolverArgs {
 }
 
 /// Load the map with the planner and solver overrides applied.
-fn load(map: &MapArg, overrides: &Overrides, solvers: &SolverArgs) -> Result<Map, Failure> {
+pub(super) fn load(
+    map: &MapArg,
+    overrides: &Overrides,
+    solvers: &SolverArgs,
+) -> Result<Map, Failure> {
     let mut m = load_map_with(map.spec(), overrides)?;
     solvers.apply(&mut m)?;
     Ok(m)
@@ -326,6 +331,9 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
     Ok(())
 }
 
+/// How a scenario differs from a drive, printed with its results.
+const SCENARIO_NOT_A_DRIVE: &str = "A scenario plans from the start at each event step (Table 1); the robot does not move. `evopath drive` moves it along its plan in ticks while obstacles move and replans from where it is.";
+
 pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
     let algorithms = args.algo.algorithms();
@@ -353,6 +361,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     }
     if args.markdown {
         out!("{}", sc.markdown());
+        outln!("\n{SCENARIO_NOT_A_DRIVE}");
         return Ok(());
     }
     outln!(
@@ -361,6 +370,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
         args.seed,
         if args.cold { ", cold" } else { "" }
     );
+    outln!("{SCENARIO_NOT_A_DRIVE}");
     for r in &sc.results {
         outln!(
             "step {:<2} {:<4} objective {:>11.6} feasible {:<3} time {:>9.3} ms  evaluations {}",

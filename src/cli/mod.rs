@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use evopath::map::{Map, Mode, Smoothness};
 use evopath::solver::Ranking;
 
+pub mod drive;
 pub mod experiments;
 pub mod import;
 pub mod inspect;
@@ -26,7 +27,7 @@ pub mod suite;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// Map to open: a TOML file or a built-in name (initial, modified, ztype).
+    /// Map to open: a TOML file or a built-in name (initial, modified, ztype, patrol, gates).
     #[arg(long, global = false, value_name = "MAP")]
     pub map: Option<String>,
     /// Draw paths with ASCII characters, for fonts without Braille.
@@ -65,6 +66,7 @@ impl Cli {
             Some(Command::Run(a)) => &mut a.map,
             Some(Command::Compare(a)) => &mut a.map,
             Some(Command::Scenario(a)) => &mut a.map,
+            Some(Command::Drive(a)) => &mut a.map,
             Some(Command::Plot(a)) => &mut a.map,
             Some(Command::Tui(a)) => &mut a.map,
             Some(Command::Report(_)) => {
@@ -144,6 +146,10 @@ pub enum Command {
     /// Replan through the map's events, warm-started (Table 1).
     #[command(allow_negative_numbers = true)]
     Scenario(experiments::ScenarioArgs),
+    /// Drive a robot along each planner's plan while obstacles move,
+    /// replanning from where it is (ticks; the dynamic environment).
+    #[command(allow_negative_numbers = true)]
+    Drive(drive::DriveArgs),
     /// Draw a map with its paths as an SVG figure.
     #[command(allow_negative_numbers = true)]
     Plot(plot::PlotArgs),
@@ -171,7 +177,7 @@ pub struct TuiArgs {
 /// The map argument shared by every subcommand.
 #[derive(Args, Debug, Clone, Default)]
 pub struct MapArg {
-    /// A TOML map file, or a built-in map: initial, modified, ztype
+    /// A TOML map file, or a built-in map: initial, modified, ztype, patrol, gates
     /// [default: initial].
     #[arg(long, value_name = "MAP")]
     pub map: Option<String>,
@@ -256,7 +262,7 @@ pub fn load_map(spec: &str) -> Result<Map, Failure> {
         let hint = if !spec.contains(['/', '.'])
             && e.file.as_deref() == Some(std::path::Path::new(spec))
         {
-            " (built-in maps: initial, modified, ztype)"
+            " (built-in maps: initial, modified, ztype, patrol, gates)"
         } else {
             ""
         };
