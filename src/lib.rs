@@ -4,7 +4,9 @@
 //! based on Evolutionary Methods".
 //!
 //! The engine has no terminal dependency. It is a stack: each module uses
-//! only the ones above it in this list (a test, `tests/layers.rs`, keeps it so).
+//! only the ones above it in this list (a test, `tests/layers.rs`, keeps it
+//! so), and the folders of `src/` follow it: `base/` (1), `solver/` (2),
+//! `map/` (3), `objective.rs` (4), `plan/` (5), `study/` (6 to 8).
 //!
 //! 1. `geometry`: points, squares, inside / crosses / clearance; `text`:
 //!    file text made safe to print.
@@ -25,19 +27,17 @@
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
 
-pub mod drive;
-pub mod experiment;
-pub mod figure;
-pub mod geometry;
+mod base;
 pub mod map;
-pub(crate) mod number;
 pub mod objective;
-pub mod optimum;
-pub mod planning;
-pub mod report;
-pub mod scenario;
+mod plan;
 pub mod solver;
-pub mod suite;
-pub mod text;
+mod study;
 #[cfg(feature = "tui")]
 pub mod tui;
+
+// Each module by its own name, wherever its folder puts it.
+pub(crate) use base::number;
+pub use base::{geometry, text};
+pub use plan::{optimum, planning};
+pub use study::{drive, experiment, figure, report, scenario, suite};

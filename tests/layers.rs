@@ -48,6 +48,15 @@ fn level(unit: &str) -> Option<u32> {
 /// The unit a module path belongs to.
 fn unit(path: &[String]) -> String {
     match path {
+        // The layer folders: a module keeps its own name (lib.rs re-exports
+        // it so), and the folder's mod.rs only declares them.
+        [folder, rest @ ..] if ["base", "plan", "study"].contains(&folder.as_str()) => {
+            if rest.is_empty() {
+                "crate".into()
+            } else {
+                unit(rest)
+            }
+        }
         [t, u, l, ..] if t == "tui" && u == "ui" && l == "layout" => "tui::ui::layout".into(),
         [t, u, ..] if t == "tui" => format!("tui::{u}"),
         [first, ..] => first.clone(),
@@ -182,6 +191,10 @@ fn every_module_uses_only_the_ones_below_it() {
         let first = rel.iter().next().unwrap().to_string_lossy().into_owned();
         // The binary (main.rs and the CLI) sits on top of everything.
         if first == "main.rs" || first == "cli" || first == "lib.rs" {
+            continue;
+        }
+        // A layer folder's mod.rs only declares the modules in it.
+        if module_of(&rel).len() == 1 && ["base", "plan", "study"].contains(&first.as_str()) {
             continue;
         }
         let code = std::fs::read_to_string(&f).unwrap();
