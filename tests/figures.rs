@@ -173,6 +173,23 @@ fn plot_never_replaces_a_file_unasked() {
         "nowhere.toml",
     );
     assert!(!dir.join("x.svg").exists());
+    assert_refused(
+        &evopath(&["plot", "--map", "initial", "--out", dir.to_str().unwrap()]),
+        "is a folder: give --out a file name",
+    );
+    let missing = dir.join("no-such-folder").join("x.svg");
+    assert_refused(
+        &evopath(&[
+            "plot",
+            "--map",
+            "initial",
+            "--algo",
+            "ps",
+            "--out",
+            missing.to_str().unwrap(),
+        ]),
+        "no new file can be made in the folder",
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

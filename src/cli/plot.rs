@@ -43,6 +43,12 @@ pub struct PlotArgs {
 }
 
 pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
+    if args.out.is_dir() {
+        return Err(Failure::input(format!(
+            "{} is a folder: give --out a file name, such as figure.svg",
+            args.out.display()
+        )));
+    }
     if !args.force && std::fs::symlink_metadata(&args.out).is_ok() {
         return Err(Failure::input(format!(
             "{} exists: pass --force to replace it, or choose another --out",

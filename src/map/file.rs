@@ -889,7 +889,22 @@ pub fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
         let mode = existing.as_ref().map_or(0o666, |p| p.mode() & 0o7777);
         builder.permissions(std::fs::Permissions::from_mode(mode));
     }
-    let mut tmp = builder.tempfile_in(&dir)?;
+    // The temporary file's own name means nothing to the user: say which
+    // folder could not take a new file, and why.
+    let mut tmp = builder.tempfile_in(&dir).map_err(|e| {
+        let why = match e.kind() {
+            std::io::ErrorKind::NotFound => "it does not exist".to_string(),
+            std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+            _ => std::io::Error::from(e.kind()).to_string(),
+        };
+        std::io::Error::new(
+            e.kind(),
+            format!(
+                "no new file can be made in the folder {}: {why}",
+                dir.display()
+            ),
+        )
+    })?;
     tmp.write_all(contents.as_bytes())?;
     if let Some(permissions) = existing {
         tmp.as_file().set_permissions(permissions)?;

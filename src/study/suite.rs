@@ -537,9 +537,11 @@ pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> 
         })
         .collect();
     let Some(cases) = cases.into_iter().collect::<Option<Vec<Case>>>() else {
+        // In runs, as every experiment counts them.
+        let per_map = spec.algorithms.len() * spec.seeds as usize;
         return Err(OutOfTime {
-            done: done.load(Ordering::Relaxed),
-            total,
+            done: done.load(Ordering::Relaxed) * per_map,
+            total: total * per_map,
         });
     };
     Ok(summarize(spec, cases))
