@@ -111,14 +111,14 @@ fn print_plain(d: &Drives) -> CliResult {
             None => "never blocked".into(),
         };
         outln!(
-            "{:<5} {arrived}; {} ticks, travelled {:.4}, {} replans ({} taken), plan time median {:.1} us worst {:.1} us, {} blocked ticks, least clearance {}, {first_blocked}",
+            "{:<5} {arrived}; {} ticks, travelled {:.4}, {} replans ({} taken), plan time median {:.3} ms worst {:.3} ms, {} blocked ticks, least clearance {}, {first_blocked}",
             r.method.name(),
             r.ticks,
             r.length,
             r.replans,
             r.adopted,
-            r.plan_time_median_us,
-            r.plan_time_worst_us,
+            r.plan_time_median_us / 1e3,
+            r.plan_time_worst_us / 1e3,
             r.blocked_ticks,
             if r.clearance.is_finite() {
                 format!("{:.4}", r.clearance)

@@ -134,11 +134,16 @@ pub fn buffer_svg(buffer: &Buffer) -> Result<String, String> {
                 let bold = cell.modifier.contains(Modifier::BOLD);
                 let start = x;
                 let mut word = String::new();
+                // ASCII words in one element; any other glyph (box lines,
+                // Braille) alone at its cell, since fonts differ in how
+                // wide they draw them.
                 while x < area.right() {
                     let c = &buffer[(x, y)];
+                    let ascii = c.symbol().is_ascii();
                     if c.symbol().trim().is_empty()
                         || colours(c).0 != fg
                         || c.modifier.contains(Modifier::BOLD) != bold
+                        || (!word.is_empty() && (!ascii || !word.is_ascii()))
                     {
                         break;
                     }
@@ -146,7 +151,9 @@ pub fn buffer_svg(buffer: &Buffer) -> Result<String, String> {
                     x += 1;
                 }
                 let (x0, y0) = at(start, y);
-                let style = ("monospace", f64::from(CELL.1) * 0.8)
+                // A monospace glyph advances 0.6 em: one cell a glyph, so
+                // that a word ends where its cells end.
+                let style = ("monospace", f64::from(CELL.0) / 0.6)
                     .into_font()
                     .style(if bold {
                         FontStyle::Bold
