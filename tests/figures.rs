@@ -210,6 +210,7 @@ fn a_small_figure_is_stable() {
         }],
         optimum: Some(&opt.breakdown),
         numbers: true,
+        trails: Vec::new(),
     };
     let svg = figure::path_svg(&fig).unwrap();
     assert_eq!(
@@ -239,8 +240,8 @@ fn a_report_links_every_figure_and_each_figure_holds_its_curves() {
     let svgs: Vec<&evopath::report::ReportFile> = files[1..].iter().collect();
     assert_eq!(
         svgs.len(),
-        3 * 4 + 3 + 3 + 3,
-        "paths, dynamic, convergence, success"
+        3 * 4 + 3 + 3 + 3 + 3,
+        "paths, dynamic, drives, convergence, success"
     );
     for f in &svgs {
         assert!(f.name.ends_with(".svg"), "{}", f.name);
@@ -295,6 +296,20 @@ fn a_report_links_every_figure_and_each_figure_holds_its_curves() {
     ] {
         assert!(words.iter().any(|t| t == label), "{label} in {words:?}");
     }
+    // A drive: the path travelled (a point a tick) and its new plan marked.
+    let doc = get("drive-ga.svg");
+    let stroke = hex(figure::solver_rgb(Algorithm::Ga));
+    assert!(
+        polylines(&doc).iter().any(|(s, k)| *s == stroke && *k > 20),
+        "the path travelled"
+    );
+    let words = texts(&doc);
+    assert!(
+        words
+            .iter()
+            .any(|t| t.contains("arrived at tick 29") && t.contains("1 new plan (tick 10)")),
+        "{words:?}"
+    );
     assert!(
         texts(&get("dynamic-ps.svg"))
             .iter()

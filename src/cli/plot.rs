@@ -100,6 +100,7 @@ pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
             .collect(),
         optimum: optimum.as_ref().map(|o| &o.breakdown),
         numbers: args.numbers,
+        trails: Vec::new(),
     };
     let svg = figure::path_svg(&fig).map_err(|e| Failure {
         message: e.to_string(),

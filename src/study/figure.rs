@@ -62,6 +62,19 @@ pub struct PathFigure<'a> {
     pub optimum: Option<&'a Breakdown>,
     /// The paper's cell numbers in the corner of each cell.
     pub numbers: bool,
+    /// Paths a robot travelled (drives), drawn over the plans.
+    pub trails: Vec<Trail>,
+}
+
+/// The path a robot travelled in a drive, and where it replanned.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trail {
+    pub algorithm: Algorithm,
+    pub points: Vec<Point>,
+    /// Where the robot was when it took a new plan.
+    pub replans: Vec<Point>,
+    /// The caption's line for it.
+    pub caption: String,
 }
 
 /// A figure could not be drawn.
@@ -118,7 +131,7 @@ pub fn panels_svg(figures: &[PathFigure<'_>]) -> Result<String, FigureError> {
 fn panel_size(f: &PathFigure<'_>) -> ((u32, u32), u32, u32) {
     let (w, h) = (f.map.width(), f.map.height());
     let cell = (640 / w.max(h)).clamp(4, 56) as u32;
-    let lines = f.paths.len() + usize::from(f.optimum.is_some());
+    let lines = f.paths.len() + f.trails.len() + usize::from(f.optimum.is_some());
     let caption = 12 + 20 * lines as u32;
     let width = (cell * w as u32 + 90).max(560);
     ((width, cell * h as u32 + 100 + caption), cell, caption)
@@ -237,6 +250,22 @@ fn draw_grid(
         }
         .map_err(fail)?;
     }
+    for t in &f.trails {
+        let c = colour(t.algorithm);
+        let points: Vec<(f64, f64)> = t.points.iter().map(xy).collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(points, c.stroke_width(4))))
+            .map_err(fail)?;
+        // Replans: a black-ringed square where the robot took a new plan.
+        let r = mark + 2;
+        chart
+            .draw_series(t.replans.iter().map(|p| {
+                EmptyElement::at((p.x, p.y))
+                    + Rectangle::new([(-r, -r), (r, r)], WHITE.filled())
+                    + Rectangle::new([(-r, -r), (r, r)], BLACK.stroke_width(2))
+            }))
+            .map_err(fail)?;
+    }
     // The optimum on top: dashes over a solver's path say it found it.
     if let Some(opt) = f.optimum {
         let points: Vec<(f64, f64)> = opt.points.iter().map(xy).collect();
@@ -269,6 +298,10 @@ fn draw_caption(
         let a = d.algorithm;
         let text = format!("{} {}: {}", solver_glyph(a), a.label(), terms(d.breakdown));
         line(text, &colour(a), y)?;
+        y += 20;
+    }
+    for t in &f.trails {
+        line(t.caption.clone(), &colour(t.algorithm), y)?;
         y += 20;
     }
     if let Some(opt) = f.optimum {

@@ -6,6 +6,7 @@
 
 use std::fmt::Write as _;
 
+use crate::drive::{Drive, End, Method};
 use crate::experiment::{SUCCESS_TOLERANCE, quantile};
 use crate::figure::{self, Band, Drawn, FigureError, LineChart, PathFigure};
 use crate::map::Map;
@@ -215,6 +216,7 @@ fn path_figure<'a>(
         paths,
         optimum,
         numbers: true,
+        trails: Vec::new(),
     }
 }
 
@@ -318,6 +320,77 @@ pub fn build(spec: &mut ReportSpec<'_>) -> Result<Vec<ReportFile>, ReportError> 
             contents: figure::panels_svg(&panels)?,
         });
         let _ = writeln!(md, "![{} before and after the move]({name})\n", a.label());
+    }
+    // Drives: the robot moves while the obstacle moves (at tick 10).
+    let _ = writeln!(
+        md,
+        "## A drive on the initial environment (seed 1)\n\nThe robot travels along its plan, half a cell a tick; at tick 10 the obstacle moves (the same change), the rest of the plan is blocked and the robot replans from where it is. The thick line is the path travelled, a ringed square each place where it took a new plan; the map is the world after the move.\n"
+    );
+    for a in Algorithm::ALL {
+        let Ok(drive) = Drive::new(initial, Method::Solver(a), 1) else {
+            continue;
+        };
+        let mut drive = drive.with_deadline(spec.watch.deadline);
+        let mut replans = Vec::new();
+        let mut before = drive.robot();
+        while let Some(t) = drive.step() {
+            if t.replanning
+                .as_ref()
+                .is_some_and(|r| r.adopted && r.tick > 0)
+            {
+                replans.push(before);
+            }
+            before = t.robot;
+        }
+        if matches!(drive.end(), Some(End::TimeLimit | End::Cancelled)) {
+            return Err(OutOfTime { done: 0, total: 3 }.into());
+        }
+        let r = drive.report();
+        let ticks: Vec<String> = r
+            .replannings
+            .iter()
+            .filter(|p| p.adopted && p.tick > 0)
+            .map(|p| p.tick.to_string())
+            .collect();
+        let caption = format!(
+            "{} {}: travelled {:.4} in {} ticks, {}; {} new plan{} (tick{} {}), {} blocked ticks",
+            figure::solver_glyph(a),
+            a.label(),
+            r.length,
+            r.ticks,
+            r.arrived.map_or("did not arrive".to_string(), |t| format!(
+                "arrived at tick {t}"
+            )),
+            ticks.len(),
+            if ticks.len() == 1 { "" } else { "s" },
+            if ticks.len() == 1 { "" } else { "s" },
+            if ticks.is_empty() {
+                "none".to_string()
+            } else {
+                ticks.join(", ")
+            },
+            r.blocked_ticks
+        );
+        // The world after the move, with start and target where they were
+        // (the drive's own world has its start at the robot).
+        let mut fig = path_figure(
+            &after,
+            format!("drive: {} (seed 1)", a.label()),
+            Vec::new(),
+            None,
+        );
+        fig.trails.push(figure::Trail {
+            algorithm: a,
+            points: drive.travelled().to_vec(),
+            replans,
+            caption,
+        });
+        let name = format!("drive-{a}.svg");
+        files.push(ReportFile {
+            name: name.clone(),
+            contents: figure::path_svg(&fig)?,
+        });
+        let _ = writeln!(md, "![{} driving]({name})\n", a.label());
     }
     // Table 1 with the paper's values.
     let _ = writeln!(
