@@ -334,6 +334,21 @@ impl Drive {
         &self.replannings
     }
 
+    /// Ticks the robot waited because its plan was infeasible.
+    pub fn blocked_ticks(&self) -> u32 {
+        self.blocked_ticks
+    }
+
+    /// Length of the path travelled so far.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// The robot waited in the last tick: its plan is infeasible.
+    pub fn waiting(&self) -> bool {
+        self.tick > 0 && !self.plan_feasible
+    }
+
     /// How the drive ended, once it has.
     pub fn end(&self) -> Option<End> {
         self.end

@@ -32,6 +32,7 @@ const LEVELS: &[(&str, u32)] = &[
     ("tui::export", 10),
     ("tui::recovery", 10),
     ("tui::worker", 10),
+    ("tui::drive", 10),
     ("tui::keys", 11),
     ("tui::events", 11),
     ("tui::ui::layout", 11),

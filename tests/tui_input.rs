@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use evopath::map::{Cell, Map, Source};
 use evopath::solver::Budget;
+use evopath::tui::drive::Clock;
 use evopath::tui::{self, App, Options, Script, worker};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -39,6 +40,7 @@ fn session_at(map: Map, source: Source) -> Session {
         offer_recovery: matches!(source, Source::File(_)),
         // Pictures of the screen (`x`) go to a folder of these tests.
         export_dir: export_dir(),
+        clock: Clock::Ticks,
         ..Options::default()
     };
     let (app, script) = tui::scripted(map, source, options);
@@ -715,6 +717,7 @@ fn the_picker_opens_a_typed_path_completed_with_tab_and_remembers_it() {
         },
         offer_recovery: false,
         recent: Some(recent.clone()),
+        clock: Clock::Ticks,
         ..Options::default()
     };
     let (app, script) = tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
@@ -964,6 +967,7 @@ fn opening_a_file_loads_in_the_background() {
             ..Budget::default()
         },
         offer_recovery: false,
+        clock: Clock::Ticks,
         ..Options::default()
     };
     let (mut app, mut script) =
@@ -1022,4 +1026,118 @@ fn x_exports_the_screen_as_svg_and_never_over_a_file() {
     // The message of the export is on the next frame, not in the picture.
     assert!(s.screen().contains("wrote"), "{}", s.screen());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn g_plays_and_pauses_the_drive_and_dot_runs_one_tick() {
+    let mut s = session(Map::initial());
+    s.ch('g');
+    s.run();
+    let d = s.app.drive.as_ref().expect("g starts a drive");
+    assert!(d.playing);
+    assert_eq!(d.ticks, 0, "no tick before the clock's");
+    s.script.tick();
+    s.script.tick();
+    s.run();
+    assert_eq!(s.app.drive.as_ref().map(|d| d.ticks), Some(2));
+    s.ch('g');
+    s.script.tick();
+    s.run();
+    let d = s.app.drive.as_ref().expect("still there");
+    assert!(!d.playing, "g pauses");
+    assert_eq!(d.ticks, 2, "a paused drive ignores the clock");
+    s.ch('.');
+    s.run();
+    let d = s.app.drive.as_ref().expect("still there");
+    assert_eq!(d.ticks, 3);
+    assert!(!d.playing);
+    // Each pane's robot left S along its plan.
+    for drive in d.drives() {
+        assert!(drive.length() > 0.0, "{} moved", drive.method());
+        assert_eq!(drive.tick(), 3);
+    }
+    assert!(s.screen().contains("tick 3"));
+}
+
+#[test]
+fn plus_and_minus_change_the_speed_and_capital_g_goes_back_to_tick_0() {
+    let mut s = session(Map::initial());
+    s.ch('.').ch('.');
+    s.run();
+    let speed = |s: &Session| s.app.drive.as_ref().map(|d| d.ticks_per_second());
+    assert_eq!(speed(&s), Some(4));
+    s.ch('+').ch('+');
+    s.run();
+    assert_eq!(speed(&s), Some(16));
+    s.ch('-');
+    s.run();
+    assert_eq!(speed(&s), Some(8));
+    s.ch('=');
+    s.run();
+    assert_eq!(speed(&s), Some(16), "= is + without shift");
+    s.key(KeyCode::Char('G'), KeyModifiers::SHIFT);
+    s.run();
+    let d = s.app.drive.as_ref().expect("G keeps the drive");
+    assert_eq!(d.ticks, 0);
+    assert!(
+        d.drives()
+            .iter()
+            .all(|x| x.tick() == 0 && x.length() == 0.0)
+    );
+    assert_eq!(d.ticks_per_second(), 16, "the speed stays");
+    s.key(KeyCode::Esc, KeyModifiers::NONE);
+    s.run();
+    assert!(s.app.drive.is_none(), "Esc stops the drive");
+    assert!(s.screen().contains("drive stopped"));
+}
+
+#[test]
+fn an_edit_during_a_drive_reaches_every_world_at_the_next_tick() {
+    let mut s = session(Map::initial());
+    for _ in 0..3 {
+        s.ch('.');
+    }
+    s.run();
+    let at = s.cell(4, 5); // cell 55, free
+    s.down(at).up(at);
+    s.run();
+    let d = s.app.drive.as_ref().expect("the drive goes on");
+    assert_eq!(d.ticks, 3, "an edit keeps the tick");
+    let c = Cell::new(4, 5);
+    assert!(d.drives().iter().all(|x| x.world().is_obstacle(c)));
+    // Moving the start is not an obstacle edit: the drive starts again.
+    s.ch('l');
+    s.ch('s');
+    s.run();
+    assert_eq!(s.app.drive.as_ref().map(|d| d.ticks), Some(0));
+    assert!(s.screen().contains("the drive starts again at tick 0"));
+}
+
+#[test]
+fn the_animation_pauses_steps_and_changes_speed() {
+    let mut s = session(Map::initial());
+    s.ch('a');
+    s.run();
+    assert_eq!(s.app.animation, Some(0));
+    let fps = s.app.animation_frames_per_second();
+    s.ch('+');
+    s.run();
+    assert!(s.app.animation_frames_per_second() > fps);
+    s.ch('g');
+    s.script.tick();
+    s.run();
+    assert!(s.app.animation_paused);
+    assert_eq!(
+        s.app.animation,
+        Some(0),
+        "paused: the clock does not move it"
+    );
+    s.ch('.').ch('.');
+    s.run();
+    assert_eq!(s.app.animation, Some(2), ". steps one iteration");
+    s.ch('g');
+    s.script.tick();
+    s.run();
+    assert_eq!(s.app.animation, Some(3), "g resumes");
+    assert!(s.app.drive.is_none(), "the keys went to the animation");
 }

@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use evopath::map::{Map, Source};
 use evopath::solver::Budget;
+use evopath::tui::drive::Clock;
 use evopath::tui::{self, Options, worker};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -30,7 +31,7 @@ impl Rng {
 /// Every key but the ones that quit or write files.
 const KEYS: &[char] = &[
     '?', 'h', 'j', 'k', 'l', ' ', 'm', 's', 't', 'u', 'c', 'r', '[', ']', 'v', 'n', 'a', 'e', 'p',
-    'o', 'x', '1', '+', '-', 'y',
+    'g', '.', 'G', 'o', 'x', '1', '+', '-', 'y',
 ];
 
 fn random_event(rng: &mut Rng, size: (u16, u16)) -> Event {
@@ -90,6 +91,7 @@ fn random_events_never_panic() {
         },
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
         offer_recovery: false,
+        clock: Clock::Ticks,
         ..Options::default()
     };
     for seed in [1u64, 2] {

@@ -11,6 +11,7 @@ use std::time::Duration;
 
 use evopath::map::{Cell, Map, Source};
 use evopath::solver::Budget;
+use evopath::tui::drive::Clock;
 use evopath::tui::{self, App, Options, Script, worker};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -32,6 +33,9 @@ fn options() -> Options {
         seed: 1,
         // A recovery file left in the working folder must not change a frame.
         offer_recovery: false,
+        // Every tick of the script is one tick of a drive or one frame of
+        // the animation: frames at fixed ticks, never the wall clock.
+        clock: Clock::Ticks,
         ..Options::default()
     }
 }
@@ -530,5 +534,89 @@ fn animation_frame() {
     }
     let screen = s.masked();
     assert!(screen.contains('•'), "candidates are drawn");
+    insta::assert_snapshot!(screen);
+}
+
+#[test]
+fn drive_at_tick_0() {
+    // G puts a robot on S in every pane, nothing planned yet; the moving
+    // block of the patrol map is shaded apart from the fixed obstacles.
+    let mut s = Shot::builtin("patrol", 120, 40);
+    s.run(vec![key('G')]);
+    let d = s.app.drive.as_ref().expect("G starts a drive");
+    assert_eq!(d.ticks, 0);
+    assert!(!d.playing);
+    let screen = s.masked();
+    assert_eq!(
+        screen.matches('@').count(),
+        4,
+        "one robot a pane, one in the legend"
+    );
+    assert!(screen.contains("tick 0 · at the start"));
+    insta::assert_snapshot!(screen);
+}
+
+#[test]
+fn drive_mid_way_after_a_replan() {
+    // The initial map's event at tick 10 moves the block at 62, 72 onto
+    // 58, 68: each robot replans from where it is; its old plan stays,
+    // dimmed, beside the new one and the path travelled.
+    let mut s = Shot::builtin("initial", 120, 40);
+    let mut keys = vec![key('G')];
+    keys.extend(std::iter::repeat_n(key('.'), 12));
+    s.run(keys);
+    let d = s.app.drive.as_ref().expect("a drive");
+    assert_eq!(d.ticks, 12);
+    for drive in d.drives() {
+        assert!(
+            drive
+                .replannings()
+                .iter()
+                .any(|r| r.tick == 10 && r.adopted),
+            "{} replanned at the event",
+            drive.method()
+        );
+        assert!(drive.previous_plan().is_some());
+        assert!(drive.end().is_none());
+    }
+    let screen = s.masked();
+    assert!(screen.contains("tick 12 · driving"));
+    insta::assert_snapshot!(screen);
+}
+
+#[test]
+fn drive_arrived() {
+    // g plays; each tick of the script is one tick of the drive until all
+    // three robots are on T and the drive pauses itself.
+    let mut s = Shot::builtin("initial", 120, 40);
+    s.script.push(key('g'));
+    for _ in 0..40 {
+        s.script.tick();
+    }
+    s.run(vec![]);
+    let d = s.app.drive.as_ref().expect("a drive");
+    assert!(d.ended() && !d.playing);
+    let screen = s.masked();
+    assert_eq!(
+        screen.matches("arrived at tick 29").count(),
+        9,
+        "in each pane, table row and the status line"
+    );
+    insta::assert_snapshot!(screen);
+}
+
+#[test]
+fn animation_paused_at_a_fixed_iteration() {
+    // a, then g pauses and . steps: the panes hold the frame, with its
+    // iteration and best so far in the titles.
+    let mut s = Shot::builtin("initial", 120, 40);
+    s.run(vec![key('a'), key('g'), key('.'), key('.'), key('.')]);
+    s.script.tick();
+    s.run(vec![]);
+    assert_eq!(s.app.animation, Some(3), "paused: ticks do not move it on");
+    assert!(s.app.animation_paused);
+    let screen = s.masked();
+    assert!(screen.contains("paused · iteration"));
+    assert!(screen.contains("best "));
     insta::assert_snapshot!(screen);
 }

@@ -37,6 +37,15 @@ pub enum Action {
     ToggleOverlay,
     ToggleNumbers,
     Animate,
+    /// Start or pause the drive (or the animation while it plays).
+    Play,
+    /// One tick of the drive (or one frame of the animation).
+    Step,
+    /// Faster / slower: ticks (or frames) per second.
+    Faster,
+    Slower,
+    /// The drive back to tick 0.
+    ResetDrive,
     PlayEvents,
     Params,
     Open,

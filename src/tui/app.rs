@@ -16,6 +16,7 @@ mod panels;
 
 use super::action::Focus;
 use super::action::{Action, Pointer};
+use super::drive::{self as driving, Clock, Drives, Follow};
 use super::edit::{self, History, Snapshot};
 use super::events::LoopEvent;
 use super::picker;
@@ -47,6 +48,8 @@ pub struct Options {
     pub message_time: Duration,
     /// Where `x` writes its pictures of the screen.
     pub export_dir: PathBuf,
+    /// What moves drives and the animation on (tests: every loop tick).
+    pub clock: Clock,
 }
 
 impl Default for Options {
@@ -63,6 +66,7 @@ impl Default for Options {
             recent: None,
             message_time: MESSAGE_TIME,
             export_dir: PathBuf::from("."),
+            clock: Clock::Wall,
         }
     }
 }
@@ -200,8 +204,21 @@ pub struct App {
     /// The message that replaces the current one once every solver has
     /// answered (an event step's "replanning" becomes "replanned").
     after_planning: Option<String>,
-    /// The animation's frame index, while it plays.
+    /// The animation's frame index, while it is on.
     pub animation: Option<usize>,
+    /// The animation waits on its frame (`g` resumes, `.` steps).
+    pub animation_paused: bool,
+    /// The animation's speed, an index into [`ANIMATION_SPEEDS`].
+    pub animation_speed: usize,
+    /// When the animation last moved on.
+    animation_at: Instant,
+    /// The drives of the panes, once `g`, `.` or `G` started them.
+    pub drive: Option<Drives>,
+    /// The speed the next drive starts at (an index into
+    /// [`driving::SPEEDS`]).
+    drive_speed: usize,
+    /// When the drives last ran a tick.
+    drive_at: Instant,
     pub theme: Theme,
     pub options: Options,
     /// The layout of the last frame, for input.
@@ -219,8 +236,16 @@ pub struct App {
     export: bool,
 }
 
-/// Pause between animation frames.
-pub const ANIMATION_TICK: Duration = Duration::from_millis(80);
+/// The animation's speeds, in frames (recorded iterations) per second.
+pub const ANIMATION_SPEEDS: [u32; 7] = [1, 2, 4, 8, 12, 25, 50];
+
+/// The speed the animation starts at: 12 frames a second.
+pub const ANIMATION_SPEED: usize = 4;
+
+/// The pause between two ticks at `per_second`.
+fn period(per_second: u32) -> Duration {
+    Duration::from_secs(1) / per_second.max(1)
+}
 
 /// How long a status message stays by default.
 pub const MESSAGE_TIME: Duration = Duration::from_secs(5);
@@ -262,6 +287,12 @@ impl App {
             coalesce: None,
             after_planning: None,
             animation: None,
+            animation_paused: false,
+            animation_speed: ANIMATION_SPEED,
+            animation_at: Instant::now(),
+            drive: None,
+            drive_speed: driving::DEFAULT_SPEED,
+            drive_at: Instant::now(),
             theme: Theme::new(options.color, options.ascii),
             options,
             screen: Screen::default(),
@@ -356,14 +387,43 @@ impl App {
     }
 
     /// How long the loop may wait for input before a tick: the next
-    /// animation frame, or when the status message expires.
+    /// animation frame, the next tick of the drive, or when the status
+    /// message expires, whichever comes first.
     pub fn tick(&self) -> Option<Duration> {
-        if self.animation.is_some() {
-            return Some(ANIMATION_TICK);
-        }
-        self.shown
+        let animation = self.animation_playing().then(|| {
+            self.animation_period()
+                .saturating_sub(self.animation_at.elapsed())
+        });
+        let drive = self
+            .drive
             .as_ref()
-            .map(|(_, at)| self.options.message_time.saturating_sub(at.elapsed()))
+            .filter(|d| d.playing && !d.stepping)
+            .map(|d| period(d.ticks_per_second()).saturating_sub(self.drive_at.elapsed()));
+        let message = self
+            .shown
+            .as_ref()
+            .map(|(_, at)| self.options.message_time.saturating_sub(at.elapsed()));
+        [animation, drive, message].into_iter().flatten().min()
+    }
+
+    /// The animation is on and not paused.
+    pub fn animation_playing(&self) -> bool {
+        self.animation.is_some() && !self.animation_paused
+    }
+
+    pub fn animation_frames_per_second(&self) -> u32 {
+        ANIMATION_SPEEDS[self.animation_speed.min(ANIMATION_SPEEDS.len() - 1)]
+    }
+
+    fn animation_period(&self) -> Duration {
+        period(self.animation_frames_per_second())
+    }
+
+    /// Whether a tick of the loop is the time for the next step of what
+    /// plays, last moved at `at`, every `every` (always, with
+    /// [`Clock::Ticks`]).
+    fn due(&self, at: Instant, every: Duration) -> bool {
+        self.options.clock == Clock::Ticks || at.elapsed() + Duration::from_millis(1) >= every
     }
 
     /// True once after `x`: the frame just drawn is to be exported.
@@ -460,6 +520,7 @@ impl App {
     pub fn replan(&mut self, warm: bool) {
         self.generation += 1;
         self.animation = None;
+        self.follow_drive();
         let map = Arc::new(self.map.clone());
         if !self.segments.fits(&map) {
             self.segments = Segments::of(&map);
@@ -539,19 +600,203 @@ impl App {
         }
     }
 
-    /// Advance the animation; true if the screen changed.
+    /// Advance the animation and the drive when they are due; true if the
+    /// screen changed.
     pub fn on_tick(&mut self) -> bool {
-        let expired = self.expire_status();
-        let Some(i) = self.animation else {
-            return expired;
-        };
+        let mut changed = self.expire_status();
+        if self.animation_playing() && self.due(self.animation_at, self.animation_period()) {
+            self.next_frame();
+            changed = true;
+        }
+        let drive_due = self.drive.as_ref().is_some_and(|d| {
+            d.playing && !d.stepping && self.due(self.drive_at, period(d.ticks_per_second()))
+        });
+        if drive_due {
+            self.drive_tick();
+            changed = true;
+        }
+        changed
+    }
+
+    /// The animation's next frame; it ends after the last one.
+    fn next_frame(&mut self) {
+        self.animation_at = Instant::now();
+        let Some(i) = self.animation else { return };
         if i + 1 >= self.frames() {
             self.animation = None;
             self.status = Some("animation done".into());
         } else {
             self.animation = Some(i + 1);
         }
+    }
+
+    /// Run one tick of the drives: here when planning is synchronous, else
+    /// in a thread of its own, so that the screen never waits for the
+    /// tick's replans ([`App::drove`] takes the answer).
+    fn drive_tick(&mut self) {
+        self.drive_at = Instant::now();
+        let Some(d) = &mut self.drive else { return };
+        if d.ended() || d.stepping {
+            return;
+        }
+        if let Some(tx) = &self.loads {
+            let (generation, mut work) = d.detach();
+            let tx = tx.clone();
+            // Named like the planner threads: a panic there leaves the
+            // terminal alone and comes back as a failed tick.
+            let spawned = std::thread::Builder::new()
+                .name("plan-drive".into())
+                .spawn(move || {
+                    let ok = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        driving::step_all(&mut work)
+                    }))
+                    .is_ok();
+                    let answer = if ok { work } else { Vec::new() };
+                    let _ = tx.send(LoopEvent::Drove(generation, answer));
+                });
+            if spawned.is_ok() {
+                return;
+            }
+            d.stepping = false;
+        }
+        d.step();
+        self.drive_stepped();
+    }
+
+    /// A tick computed off the UI thread; true if the screen changed.
+    pub fn drove(&mut self, generation: u64, drives: Vec<crate::drive::Drive>) -> bool {
+        let Some(d) = &mut self.drive else {
+            return false;
+        };
+        if generation != d.generation {
+            return false;
+        }
+        if drives.is_empty() {
+            self.drive = None;
+            self.status = Some("the drive stopped: a planner failed during the tick".into());
+            return true;
+        }
+        d.stepped(generation, drives);
+        self.drive_stepped();
         true
+    }
+
+    /// After a tick: once every robot has arrived (or stopped), say how.
+    fn drive_stepped(&mut self) {
+        if let Some(d) = &mut self.drive
+            && d.ended()
+            && d.playing
+        {
+            d.playing = false;
+            self.status = Some(format!("drive done: {}", d.summary()));
+        }
+    }
+
+    /// The drives follow a change of the map or the seed: an obstacle edit
+    /// is a world change at their next tick, anything else starts them
+    /// again at tick 0.
+    fn follow_drive(&mut self) {
+        let Some(d) = &mut self.drive else { return };
+        let ticks = d.ticks;
+        match d.follow(&self.map, self.seed) {
+            Follow::Edited(false) => {
+                self.status = Some(
+                    "edited during the drive; an obstacle on a robot or a target was left out"
+                        .into(),
+                )
+            }
+            Follow::Restarted if ticks > 0 => {
+                self.status = Some("the map changed: the drive starts again at tick 0".into())
+            }
+            _ => {}
+        }
+    }
+
+    /// `g`: start or pause the drive, or pause and resume the animation.
+    fn play(&mut self) {
+        if self.animation.is_some() {
+            self.animation_paused = !self.animation_paused;
+            self.animation_at = Instant::now();
+            self.status = Some(if self.animation_paused {
+                "animation paused: . one iteration, g resumes, Esc stops".into()
+            } else {
+                format!(
+                    "animation: {} frames a second (+ - change it)",
+                    self.animation_frames_per_second()
+                )
+            });
+            return;
+        }
+        let restart = self.drive.as_ref().is_none_or(|d| d.ended());
+        if restart {
+            self.drive = Some(Drives::new(&self.map, self.seed, self.drive_speed));
+        }
+        let Some(d) = &mut self.drive else { return };
+        d.playing = !d.playing;
+        // The first tick comes at once; then one at the chosen speed.
+        self.drive_at = Instant::now() - period(d.ticks_per_second());
+        self.status = Some(if d.playing {
+            format!(
+                "drive: {} ticks a second (g pauses, . one tick, + - speed, G back to tick 0, Esc stops)",
+                d.ticks_per_second()
+            )
+        } else {
+            format!(
+                "drive paused after {} ticks: g resumes, . one tick",
+                d.ticks
+            )
+        });
+    }
+
+    /// `.`: one tick of the drive, or one frame of the animation (paused).
+    fn step_once(&mut self) {
+        if self.animation.is_some() {
+            self.animation_paused = true;
+            self.next_frame();
+            return;
+        }
+        let d = self
+            .drive
+            .get_or_insert_with(|| Drives::new(&self.map, self.seed, self.drive_speed));
+        d.playing = false;
+        if d.ended() {
+            self.status = Some(format!("drive done: {} (G: back to tick 0)", d.summary()));
+        } else if d.stepping {
+            self.status = Some("the tick is still being planned".into());
+        } else {
+            self.drive_tick();
+        }
+    }
+
+    /// `+` / `-`: the speed of the animation while it is on, else of the
+    /// drive.
+    fn change_speed(&mut self, up: bool) {
+        if self.animation.is_some() {
+            let n = ANIMATION_SPEEDS.len() - 1;
+            self.animation_speed = if up {
+                (self.animation_speed + 1).min(n)
+            } else {
+                self.animation_speed.saturating_sub(1)
+            };
+            self.status = Some(format!(
+                "animation: {} frames a second",
+                self.animation_frames_per_second()
+            ));
+            return;
+        }
+        let n = driving::SPEEDS.len() - 1;
+        self.drive_speed = if up {
+            (self.drive_speed + 1).min(n)
+        } else {
+            self.drive_speed.saturating_sub(1)
+        };
+        if let Some(d) = &mut self.drive {
+            d.speed = self.drive_speed;
+        }
+        self.status = Some(format!(
+            "drive: {} ticks a second",
+            driving::SPEEDS[self.drive_speed]
+        ));
     }
 
     pub fn update(&mut self, action: Action) {
@@ -658,6 +903,9 @@ impl App {
                 if self.animation.take().is_some() {
                     done.push("animation stopped");
                 }
+                if self.drive.take().is_some() {
+                    done.push("drive stopped");
+                }
                 if self.carry.take().is_some() {
                     done.push("block put back");
                 }
@@ -700,7 +948,22 @@ impl App {
                     self.status = Some("nothing to animate: no iterations were recorded".into());
                 } else {
                     self.animation = Some(0);
+                    self.animation_paused = false;
+                    self.animation_at = Instant::now();
+                    if let Some(d) = &mut self.drive {
+                        d.playing = false;
+                    }
+                    self.status =
+                        Some("animation: g pauses, . one iteration, + - speed, Esc stops".into());
                 }
+            }
+            Action::Play => self.play(),
+            Action::Step => self.step_once(),
+            Action::Faster => self.change_speed(true),
+            Action::Slower => self.change_speed(false),
+            Action::ResetDrive => {
+                self.drive = Some(Drives::new(&self.map, self.seed, self.drive_speed));
+                self.status = Some("drive at tick 0: g plays, . one tick".into());
             }
             Action::PlayEvents => self.play_events(),
             Action::Params => {
@@ -899,6 +1162,7 @@ impl App {
                 self.carry = None;
                 self.drag = None;
                 self.slots = Default::default();
+                self.drive = None;
                 self.clamp_cursor();
                 self.replan(false);
                 self.status = Some(format!("opened {}", self.map.name));

@@ -4,6 +4,7 @@
 use ratatui::crossterm::event::Event;
 
 use super::worker;
+use crate::drive::Drive;
 use crate::map::{Map, Source};
 
 /// Everything the loop reacts to, on one channel (ratatui demo2, bottom).
@@ -16,4 +17,7 @@ pub enum LoopEvent {
     Signal(i32),
     /// A map file loaded in the background (see `App::open`).
     Opened(Source, Box<Result<Map, String>>),
+    /// A tick of the drives computed off the UI thread, with the generation
+    /// of the drives it started from.
+    Drove(u64, Vec<Drive>),
 }

@@ -24,6 +24,7 @@ use crate::map::{Map, Source};
 
 pub mod action;
 pub mod app;
+pub mod drive;
 pub mod edit;
 pub mod events;
 pub mod export;
@@ -115,6 +116,7 @@ fn handle<B: Backend, S: EventSource<B>>(
             app.opened(source, *loaded);
             true
         }
+        LoopEvent::Drove(generation, drives) => app.drove(generation, drives),
     }
 }
 

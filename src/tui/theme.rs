@@ -228,4 +228,82 @@ impl Theme {
     pub fn best_mark(&self) -> &'static str {
         "*"
     }
+
+    /// A drive's robot.
+    pub fn robot(&self) -> char {
+        '@'
+    }
+
+    pub fn robot_style(&self, a: Algorithm) -> Style {
+        if self.color {
+            Style::default()
+                .fg(Color::Black)
+                .bg(self.solver_color(a))
+                .add_modifier(Modifier::BOLD)
+        } else {
+            Style::default().add_modifier(Modifier::BOLD | Modifier::REVERSED)
+        }
+    }
+
+    /// The path a robot has travelled: dots, so that it reads without
+    /// colour too.
+    pub fn trail_marker(&self) -> Marker {
+        if self.ascii {
+            Marker::Custom(':')
+        } else {
+            Marker::Dot
+        }
+    }
+
+    pub fn trail_color(&self) -> Color {
+        if self.color {
+            Color::White
+        } else {
+            Color::Reset
+        }
+    }
+
+    pub fn trail_sample(&self) -> &'static str {
+        if self.ascii { "::" } else { "••" }
+    }
+
+    /// The plan before the current one, dimmed.
+    pub fn previous_marker(&self) -> Marker {
+        if self.ascii {
+            Marker::Custom(',')
+        } else {
+            Marker::Braille
+        }
+    }
+
+    pub fn previous_color(&self) -> Color {
+        if self.color {
+            Color::DarkGray
+        } else {
+            Color::Reset
+        }
+    }
+
+    pub fn previous_sample(&self) -> &'static str {
+        if self.ascii { ",," } else { "⠒⠒" }
+    }
+
+    /// An obstacle that moves on its own during a drive.
+    pub fn mover(&self) -> Style {
+        if self.color {
+            Style::default().bg(Color::Gray).fg(Color::Black)
+        } else {
+            Style::default()
+        }
+    }
+
+    pub fn mover_fill(&self) -> char {
+        if self.ascii {
+            '='
+        } else if self.color {
+            ' '
+        } else {
+            '▓'
+        }
+    }
 }

@@ -8,6 +8,7 @@ use ratatui::style::Style;
 use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Line};
 
+use crate::drive::Drive;
 use crate::geometry::Point;
 use crate::map::{Cell, Map, Mode};
 use crate::objective::{decode_path, decode_waypoint};
@@ -37,8 +38,29 @@ fn centre(r: Rect) -> Position {
 }
 
 impl MapView<'_> {
-    /// The path each solver shows now: its result, or the animated frame.
+    /// `a`'s drive, while the drives are on.
+    fn drive(&self, a: Algorithm) -> Option<&Drive> {
+        self.app.drive.as_ref().and_then(|d| d.drive(a))
+    }
+
+    /// The obstacles on screen: the map, or during a drive the world of
+    /// the first solver shown (events, movers and edits at its tick).
+    fn world(&self) -> &Map {
+        self.algorithms
+            .first()
+            .and_then(|a| self.drive(*a))
+            .map_or(&self.app.map, |d| d.world())
+    }
+
+    /// The path each solver shows now: its result, the animated frame, or
+    /// during a drive the rest of its plan from the robot.
     fn path(&self, a: Algorithm) -> Option<Vec<Point>> {
+        if self.app.drive.is_some() {
+            return self
+                .drive(a)
+                .filter(|d| !d.replannings().is_empty())
+                .map(|d| d.rest());
+        }
         let slot = &self.app.slots[a as usize];
         if let (Some(i), Some(last)) = (self.app.animation, slot.frames.len().checked_sub(1)) {
             return slot
@@ -52,6 +74,9 @@ impl MapView<'_> {
     /// Whether `a`'s path on screen is infeasible (its final result; the
     /// animation's frames are not judged).
     fn infeasible(&self, a: Algorithm) -> bool {
+        if self.app.drive.is_some() {
+            return self.drive(a).is_some_and(|d| d.waiting());
+        }
         let slot = &self.app.slots[a as usize];
         self.app.animation.is_none() && slot.run.as_ref().is_some_and(|r| !r.breakdown.feasible)
     }
@@ -66,19 +91,26 @@ impl MapView<'_> {
         let (app, g) = (self.app, &self.grid);
         let theme = &app.theme;
         let numbers = self.digits().is_some();
+        let world = self.world();
+        let movers: Vec<Cell> = self
+            .algorithms
+            .first()
+            .and_then(|a| self.drive(*a))
+            .map(|d| d.mover_cells().flatten().copied().collect())
+            .unwrap_or_default();
         for i in 0..app.map.cells() {
             let cell = app.map.cell_at(i);
             let r = g.rect(cell);
-            if app.map.is_obstacle(cell) {
-                buf.set_style(r, theme.obstacle());
+            if world.is_obstacle(cell) {
+                let (style, fill) = if movers.contains(&cell) {
+                    (theme.mover(), theme.mover_fill())
+                } else {
+                    (theme.obstacle(), theme.obstacle_fill())
+                };
+                buf.set_style(r, style);
                 for y in r.top()..r.bottom() {
                     for x in r.left()..r.right() {
-                        put(
-                            buf,
-                            Position::new(x, y),
-                            theme.obstacle_fill(),
-                            theme.obstacle(),
-                        );
+                        put(buf, Position::new(x, y), fill, style);
                     }
                 }
             } else if !numbers {
@@ -102,7 +134,7 @@ impl MapView<'_> {
             }
             let r = g.rect(cell);
             let text = format!("{:>w$}", app.map.number(cell), w = usize::from(g.cw));
-            let style = if app.map.is_obstacle(cell) {
+            let style = if self.world().is_obstacle(cell) {
                 theme.obstacle()
             } else {
                 theme.number()
@@ -127,10 +159,39 @@ impl MapView<'_> {
             .filter_map(|a| self.path(*a).map(|p| (*a, p, self.infeasible(*a))))
             .collect();
         let theme = app.theme;
+        // During a drive, under the plans: each previous plan dimmed, then
+        // the path travelled.
+        let drives: Vec<(Option<Vec<Point>>, Vec<Point>)> = self
+            .algorithms
+            .iter()
+            .filter_map(|a| self.drive(*a))
+            .map(|d| {
+                (
+                    d.previous_plan().map(<[Point]>::to_vec),
+                    d.travelled().to_vec(),
+                )
+            })
+            .collect();
         let canvas = Canvas::default()
             .x_bounds([0.0, app.map.width() as f64])
             .y_bounds([0.0, app.map.height() as f64])
             .paint(|ctx| {
+                for (previous, travelled) in &drives {
+                    if let Some(pts) = previous {
+                        ctx.marker(theme.previous_marker());
+                        for w in pts.windows(2) {
+                            let c = theme.previous_color();
+                            ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
+                        }
+                        ctx.layer();
+                    }
+                    ctx.marker(theme.trail_marker());
+                    for w in travelled.windows(2) {
+                        let c = theme.trail_color();
+                        ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
+                    }
+                    ctx.layer();
+                }
                 for (a, pts, bad) in &paths {
                     if *bad {
                         // Dashes in the warning colour: unmistakable with or
@@ -301,6 +362,13 @@ impl MapView<'_> {
                 ('T', theme.target())
             };
             put(buf, centre(g.rect(c)), ch, style.patch(theme.ghost()));
+        }
+        for a in self.algorithms {
+            if let Some(d) = self.drive(*a)
+                && let Some(pos) = g.position(d.robot().x, d.robot().y)
+            {
+                put(buf, pos, theme.robot(), theme.robot_style(*a));
+            }
         }
         if app.drag.is_none() {
             buf.set_style(g.rect(clamp(&app.map, app.cursor)), theme.cursor());

@@ -17,10 +17,17 @@ pub struct Legend {
     pub candidates: bool,
     /// An infeasible path is on screen.
     pub infeasible: bool,
+    /// A drive is on screen: Some(whether obstacles move on their own).
+    pub drive: Option<bool>,
 }
 
 /// The items: a sample drawn as on the grid, and what it means.
-pub fn items(theme: &Theme, candidates: bool, infeasible: bool) -> Vec<Vec<(String, Style)>> {
+pub fn items(
+    theme: &Theme,
+    candidates: bool,
+    infeasible: bool,
+    drive: Option<bool>,
+) -> Vec<Vec<(String, Style)>> {
     let fill = theme.obstacle_fill().to_string().repeat(2);
     let mut items = vec![
         vec![
@@ -51,6 +58,32 @@ pub fn items(theme: &Theme, candidates: bool, infeasible: bool) -> Vec<Vec<(Stri
     }
     waypoints.push(("waypoints".into(), theme.key_text()));
     items.push(waypoints);
+    if let Some(movers) = drive {
+        items.push(vec![
+            (theme.robot().to_string(), theme.robot_style(Algorithm::Ps)),
+            (" robot".into(), theme.key_text()),
+        ]);
+        if movers {
+            items.push(vec![
+                (theme.mover_fill().to_string().repeat(2), theme.mover()),
+                (" moving obstacle".into(), theme.key_text()),
+            ]);
+        }
+        items.push(vec![
+            (
+                theme.trail_sample().into(),
+                Style::default().fg(theme.trail_color()),
+            ),
+            (" travelled".into(), theme.key_text()),
+        ]);
+        items.push(vec![
+            (
+                theme.previous_sample().into(),
+                Style::default().fg(theme.previous_color()),
+            ),
+            (" previous plan".into(), theme.key_text()),
+        ]);
+    }
     if candidates {
         items.push(vec![
             (theme.candidate().to_string(), theme.key_text()),
@@ -65,7 +98,7 @@ impl Widget for &Legend {
         let width = usize::from(area.width);
         let mut lines: Vec<Vec<Span>> = vec![Vec::new()];
         let mut used = 0;
-        for item in items(&self.theme, self.candidates, self.infeasible) {
+        for item in items(&self.theme, self.candidates, self.infeasible, self.drive) {
             let w: usize = item.iter().map(|(t, _)| t.chars().count()).sum::<usize>() + 2;
             if used + w > width {
                 if lines.len() >= usize::from(area.height) {

@@ -10,6 +10,7 @@ use layout::View;
 
 pub mod chart;
 pub mod dialog;
+pub mod drives;
 pub mod grid;
 pub mod help;
 pub mod keybar;
@@ -125,7 +126,11 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             }
         }
     }
-    frame.render_widget(&readout::Readout { app }, screen.readout);
+    if app.drive.is_some() {
+        frame.render_widget(&drives::DriveReadout { app }, screen.readout);
+    } else {
+        frame.render_widget(&readout::Readout { app }, screen.readout);
+    }
     if let Some(chart) = screen.chart {
         frame.render_widget(&chart::Convergence { app }, chart);
     } else if let Some(spare) = screen.spare {
@@ -149,6 +154,7 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             theme: app.theme,
             candidates: app.animation.is_some(),
             infeasible,
+            drive: app.drive.as_ref().map(|_| !app.map.movers.is_empty()),
         },
         screen.legend,
     );

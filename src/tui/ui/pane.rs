@@ -24,6 +24,7 @@ impl Widget for &Pane<'_> {
         let mut title = vec![Span::raw(" ")];
         let infeasible = |a: &Algorithm| {
             app.animation.is_none()
+                && app.drive.is_none()
                 && app.slots[*a as usize]
                     .run
                     .as_ref()
@@ -54,7 +55,24 @@ impl Widget for &Pane<'_> {
             .algorithms
             .iter()
             .find_map(|a| app.slots[*a as usize].error.as_deref());
-        let right = if let Some(e) = failed {
+        let right = if let Some(drives) = &app.drive {
+            // The drive's clock, and where a single solver's robot stands.
+            let mut text = format!(" tick {}", drives.ticks);
+            let mut style = theme.planning();
+            if let [a] = self.algorithms
+                && let Some(d) = drives.drive(*a)
+            {
+                text.push_str(&format!(" · {}", super::super::drive::state(d)));
+                if d.waiting() {
+                    style = theme.warning();
+                }
+            }
+            if drives.stepping {
+                text.push_str(theme.ellipsis());
+            }
+            text.push(' ');
+            Span::styled(text, style)
+        } else if let Some(e) = failed {
             Span::styled(format!(" {e} "), theme.warning())
         } else if planning {
             Span::styled(format!(" planning{} ", theme.ellipsis()), theme.planning())
@@ -67,9 +85,25 @@ impl Widget for &Pane<'_> {
                 }
                 _ => None,
             };
-            let text = match frame {
-                Some(f) => format!(" iteration {} ", f.iteration),
-                None => " animating ".to_string(),
+            let paused = if app.animation_paused {
+                "paused · "
+            } else {
+                ""
+            };
+            let text = match (frame, self.algorithms) {
+                (Some(f), [a]) => {
+                    // The best so far at this frame: the chart's curve up to
+                    // the frame's evaluations.
+                    let best = app.slots[*a as usize]
+                        .curve
+                        .iter()
+                        .take_while(|b| b.evaluations <= f.evaluations)
+                        .last()
+                        .map(|b| format!(" · best {:.3}", b.objective))
+                        .unwrap_or_default();
+                    format!(" {paused}iteration {}{best} ", f.iteration)
+                }
+                _ => format!(" {paused}animating "),
             };
             Span::styled(text, theme.planning())
         } else {

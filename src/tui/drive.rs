@@ -1,0 +1,252 @@
+//! Drives in the TUI (docs/model.md, drives): one drive a solver on the open
+//! map, all three stepped together a tick at a time, at a speed in ticks per
+//! second. Edits of the map during a drive reach every drive's world as a
+//! change at its next tick.
+
+use crate::drive::{Drive, End, Method};
+use crate::map::Map;
+use crate::solver::Algorithm;
+
+/// The speeds `+` and `-` choose from, in ticks per second.
+pub const SPEEDS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
+
+/// The speed a drive starts at (an index into [`SPEEDS`]): 4 ticks a second.
+pub const DEFAULT_SPEED: usize = 2;
+
+/// What moves the TUI's simulated time on. The loop sends a tick when the
+/// next one is due; with `Wall` a tick that comes early (for a status
+/// message) waits for its time, with `Ticks` every tick of the loop is one
+/// tick of the drive or one frame of the animation (tests render fixed ticks
+/// that way, never the wall clock).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    Wall,
+    Ticks,
+}
+
+/// The three drives of the panes (PS, GA, PSO) and how they play.
+#[derive(Clone, Debug)]
+pub struct Drives {
+    drives: Vec<Drive>,
+    /// Ticks run so far (a drive that has ended stops counting its own).
+    pub ticks: u32,
+    pub playing: bool,
+    /// An index into [`SPEEDS`].
+    pub speed: usize,
+    /// A tick is being computed off the UI thread.
+    pub stepping: bool,
+    /// Bumped whenever the drives change under a tick being computed (an
+    /// edit, a reset), so that its answer is dropped.
+    pub generation: u64,
+    /// The map as the drives have it: the one they started on, with the
+    /// edits made since.
+    base: Map,
+    seed: u64,
+}
+
+/// What [`Drives::follow`] did with a changed map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Follow {
+    /// Nothing the drives see changed.
+    Same,
+    /// Obstacles were edited; false if one was refused on a robot or a
+    /// target.
+    Edited(bool),
+    /// Something other than obstacles changed (size, start, target,
+    /// settings, seed): the drives start again at tick 0.
+    Restarted,
+}
+
+impl Drives {
+    /// Drives of PS, GA and PSO on `map` at tick 0 (paused).
+    pub fn new(map: &Map, seed: u64, speed: usize) -> Drives {
+        let drives = Algorithm::ALL
+            .iter()
+            .filter_map(|a| Drive::new(map, Method::Solver(*a), seed).ok())
+            .collect();
+        Drives {
+            drives,
+            ticks: 0,
+            playing: false,
+            speed: speed.min(SPEEDS.len() - 1),
+            stepping: false,
+            generation: 0,
+            base: map.clone(),
+            seed,
+        }
+    }
+
+    /// The drive of `a`'s pane.
+    pub fn drive(&self, a: Algorithm) -> Option<&Drive> {
+        self.drives.iter().find(|d| d.method() == Method::Solver(a))
+    }
+
+    pub fn drives(&self) -> &[Drive] {
+        &self.drives
+    }
+
+    /// Every drive has ended.
+    pub fn ended(&self) -> bool {
+        self.drives.iter().all(|d| d.end().is_some())
+    }
+
+    pub fn ticks_per_second(&self) -> u32 {
+        SPEEDS[self.speed.min(SPEEDS.len() - 1)]
+    }
+
+    /// One step faster (`up`) or slower; false at the end of the range.
+    pub fn change_speed(&mut self, up: bool) -> bool {
+        let next = if up {
+            (self.speed + 1).min(SPEEDS.len() - 1)
+        } else {
+            self.speed.saturating_sub(1)
+        };
+        let changed = next != self.speed;
+        self.speed = next;
+        changed
+    }
+
+    /// Run one tick of every drive that has not ended, here.
+    pub fn step(&mut self) {
+        step_all(&mut self.drives);
+        self.ticks += 1;
+    }
+
+    /// The drives, for a tick computed elsewhere ([`step_all`]); hand the
+    /// answer to [`Drives::stepped`].
+    pub fn detach(&mut self) -> (u64, Vec<Drive>) {
+        self.stepping = true;
+        (self.generation, self.drives.clone())
+    }
+
+    /// A tick computed elsewhere; false (and dropped) if the drives changed
+    /// in the meantime.
+    pub fn stepped(&mut self, generation: u64, drives: Vec<Drive>) -> bool {
+        if generation != self.generation {
+            return false;
+        }
+        self.stepping = false;
+        self.drives = drives;
+        self.ticks += 1;
+        true
+    }
+
+    /// Follow the open map after a change: obstacle edits go to every
+    /// drive's world (a world change at its next tick); any other change
+    /// starts the drives again at tick 0 on the new map.
+    pub fn follow(&mut self, map: &Map, seed: u64) -> Follow {
+        if *map == self.base && seed == self.seed {
+            return Follow::Same;
+        }
+        let mut obstacles_only = self.base.clone();
+        let changed: Vec<_> = (0..map.cells())
+            .map(|i| map.cell_at(i))
+            .filter(|c| {
+                map.width() == self.base.width()
+                    && map.height() == self.base.height()
+                    && map.is_obstacle(*c) != self.base.is_obstacle(*c)
+            })
+            .collect();
+        for c in &changed {
+            obstacles_only.set_obstacle(*c, map.is_obstacle(*c));
+        }
+        let restart = seed != self.seed || obstacles_only != *map || self.ticks == 0;
+        self.generation += 1;
+        self.stepping = false;
+        if restart {
+            let (playing, speed) = (self.playing && self.ticks == 0, self.speed);
+            *self = Drives {
+                generation: self.generation,
+                ..Drives::new(map, seed, speed)
+            };
+            self.playing = playing;
+            return Follow::Restarted;
+        }
+        let mut all = true;
+        for d in &mut self.drives {
+            let mut world = d.world().clone();
+            for c in &changed {
+                world.set_obstacle(*c, map.is_obstacle(*c));
+            }
+            all &= d.edit_obstacles(&world);
+        }
+        self.base = map.clone();
+        Follow::Edited(all)
+    }
+
+    /// One line on how the drives stand, for the status line once they end.
+    pub fn summary(&self) -> String {
+        let parts: Vec<String> = self
+            .drives
+            .iter()
+            .map(|d| format!("{} {}", d.method().name().to_uppercase(), state(d)))
+            .collect();
+        parts.join(", ")
+    }
+}
+
+/// Run one tick of every drive that has not ended.
+pub fn step_all(drives: &mut [Drive]) {
+    for d in drives {
+        d.step();
+    }
+}
+
+/// Where a drive stands: "arrived at tick N", "blocked: waiting", ...
+pub fn state(d: &Drive) -> String {
+    match d.end() {
+        Some(End::Arrived) => format!("arrived at tick {}", d.tick().saturating_sub(1)),
+        Some(End::MaxTicks) => format!("stopped at {} ticks", d.tick()),
+        Some(e) => e.name().to_string(),
+        None if d.waiting() => "blocked: waiting".into(),
+        None if d.tick() == 0 => "at the start".into(),
+        None => "driving".into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edits_reach_every_drive_and_other_changes_restart() {
+        let map = Map::builtin("patrol").expect("built-in");
+        let mut d = Drives::new(&map, 1, DEFAULT_SPEED);
+        assert_eq!(d.drives().len(), 3);
+        d.step();
+        d.step();
+        let mut edited = map.clone();
+        let c = edited.cell_at(55);
+        assert!(!edited.is_obstacle(c));
+        edited.set_obstacle(c, true);
+        assert_eq!(d.follow(&edited, 1), Follow::Edited(true));
+        assert!(d.drives().iter().all(|x| x.world().is_obstacle(c)));
+        assert_eq!(d.ticks, 2);
+        assert_eq!(d.follow(&edited, 1), Follow::Same);
+        assert_eq!(d.follow(&edited, 2), Follow::Restarted);
+        assert_eq!(d.ticks, 0);
+    }
+
+    #[test]
+    fn a_stale_tick_is_dropped() {
+        let map = Map::initial();
+        let mut d = Drives::new(&map, 1, DEFAULT_SPEED);
+        let (generation, mut work) = d.detach();
+        step_all(&mut work);
+        let mut edited = map.clone();
+        edited.clear_obstacles();
+        d.follow(&edited, 1);
+        assert!(!d.stepped(generation, work));
+        assert_eq!(d.ticks, 0);
+    }
+
+    #[test]
+    fn speed_stays_in_range() {
+        let mut d = Drives::new(&Map::initial(), 1, 0);
+        assert!(!d.change_speed(false));
+        for _ in 0..20 {
+            d.change_speed(true);
+        }
+        assert_eq!(d.ticks_per_second(), *SPEEDS.last().unwrap_or(&0));
+    }
+}
