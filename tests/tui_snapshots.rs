@@ -616,7 +616,7 @@ fn animation_paused_at_a_fixed_iteration() {
     assert_eq!(s.app.animation, Some(3), "paused: ticks do not move it on");
     assert!(s.app.animation_paused);
     let screen = s.masked();
-    assert!(screen.contains("paused · iteration"));
-    assert!(screen.contains("best "));
+    assert!(screen.contains("results at the animation's frame, paused"));
+    assert!(screen.contains(" iteration 3 · best "));
     insta::assert_snapshot!(screen);
 }

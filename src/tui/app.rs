@@ -206,6 +206,9 @@ pub struct App {
     after_planning: Option<String>,
     /// The animation's frame index, while it is on.
     pub animation: Option<usize>,
+    /// The path of each solver's animation frame, evaluated (the results
+    /// table follows the frame).
+    pub animated: [Option<Breakdown>; 3],
     /// The animation waits on its frame (`g` resumes, `.` steps).
     pub animation_paused: bool,
     /// The animation's speed, an index into [`ANIMATION_SPEEDS`].
@@ -287,6 +290,7 @@ impl App {
             coalesce: None,
             after_planning: None,
             animation: None,
+            animated: Default::default(),
             animation_paused: false,
             animation_speed: ANIMATION_SPEED,
             animation_at: Instant::now(),
@@ -626,7 +630,26 @@ impl App {
             self.animation = None;
             self.status = Some("animation done".into());
         } else {
-            self.animation = Some(i + 1);
+            self.show_frame(i + 1);
+        }
+    }
+
+    /// Each solver's recorded frame at animation index `i` (its last one
+    /// when it recorded fewer).
+    pub fn frame_of(&self, a: Algorithm) -> Option<&Frame> {
+        let i = self.animation?;
+        let frames = &self.slots[a as usize].frames;
+        frames.get(i.min(frames.len().checked_sub(1)?))
+    }
+
+    /// Put the animation on frame `i` and evaluate each solver's best path
+    /// of that frame for the results table.
+    fn show_frame(&mut self, i: usize) {
+        self.animation = Some(i);
+        let mut ev = crate::objective::Evaluator::with_segments(&self.map, self.segments.clone());
+        for a in Algorithm::ALL {
+            let b = self.frame_of(a).map(|f| f.best.clone());
+            self.animated[a as usize] = b.map(|z| ev.breakdown(&z));
         }
     }
 
@@ -947,7 +970,7 @@ impl App {
                 } else if self.frames() == 0 {
                     self.status = Some("nothing to animate: no iterations were recorded".into());
                 } else {
-                    self.animation = Some(0);
+                    self.show_frame(0);
                     self.animation_paused = false;
                     self.animation_at = Instant::now();
                     if let Some(d) = &mut self.drive {

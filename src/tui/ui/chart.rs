@@ -124,9 +124,15 @@ impl Widget for &Convergence<'_> {
             .iter()
             .zip(&app.slots)
             .filter_map(|(a, s)| {
-                s.run
-                    .as_ref()
-                    .map(|r| Curve::of(*a, &s.curve, r.evaluations))
+                s.run.as_ref().map(|r| match app.frame_of(*a) {
+                    // During the animation the curve grows with the frame
+                    // on the whole run's axis.
+                    Some(f) => {
+                        let n = s.curve.partition_point(|b| b.evaluations <= f.evaluations);
+                        Curve::of(*a, &s.curve[..n], r.evaluations)
+                    }
+                    None => Curve::of(*a, &s.curve, r.evaluations),
+                })
             })
             .collect();
         let optimum = match &app.optimum {

@@ -5,15 +5,19 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
+use crate::map::{DriveSettings, Map};
+
 use super::super::keys::{KEYS, MOUSE, PANELS};
 use super::super::theme::Theme;
 use super::legend;
 
-pub struct Help {
+pub struct Help<'a> {
     pub theme: Theme,
     pub scroll: u16,
     /// The minimum terminal size for the current map.
     pub min_size: (u16, u16),
+    /// The open map, described at the top.
+    pub map: &'a Map,
 }
 
 /// What the screen shows, for newcomers (one paragraph, wrapped to the
@@ -24,10 +28,33 @@ const LOOKING_AT: &str = "Three panes plan the same map with pattern search (PS)
     crosses obstacles. Cells are numbered as in the paper, 1 at the bottom left (n shows the \
     numbers); the status line names the cell under the mouse or the cursor. The results table \
     compares the three with the exact optimum; the chart shows each solver's best feasible \
-    objective so far against evaluations.";
+    objective so far against evaluations. g drives: each pane's robot (@) follows its solver's \
+    plan a tick at a time while obstacles move (events, movers, your edits), and replans from \
+    where it is when its plan is blocked; the dots are the path travelled, the dim line the plan \
+    before the current one.";
+
+/// Whether a map describes a drive of its own: a `[drive]` table, movers,
+/// or events at ticks.
+pub fn has_drive(map: &Map) -> bool {
+    !map.movers.is_empty()
+        || map.drive != DriveSettings::default()
+        || map.events.iter().any(|e| e.tick.is_some())
+}
+
+/// The open map in words, and its drive when it has one.
+pub fn map_lines(map: &Map) -> Vec<String> {
+    let mut out = Vec::new();
+    if !map.description.trim().is_empty() {
+        out.push(map.description.trim().to_string());
+    }
+    if has_drive(map) {
+        out.extend(crate::drive::describe(map));
+    }
+    out
+}
 
 /// The help page's lines.
-pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
+pub fn lines(theme: &Theme, min_size: (u16, u16), map: &Map) -> Vec<Line<'static>> {
     let row = |k: &str, h: &str| {
         Line::from(vec![
             Span::styled(format!("  {k:<16}"), theme.key()),
@@ -43,6 +70,16 @@ pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
         legend.push(Span::raw(" "));
     }
     out.push(Line::from(legend));
+    out.push(Line::raw(""));
+    out.push(Line::styled(
+        format!("This map: {}", map.name),
+        theme.header(),
+    ));
+    let about = map_lines(map);
+    if about.is_empty() {
+        out.push(Line::raw("(no description)"));
+    }
+    out.extend(about.into_iter().map(Line::raw));
     out.push(Line::raw(""));
     out.push(Line::styled("Keys", theme.header()));
     out.extend(KEYS.iter().map(|b| row(b.keys, b.help)));
@@ -67,10 +104,10 @@ pub fn lines(theme: &Theme, min_size: (u16, u16)) -> Vec<Line<'static>> {
     out
 }
 
-impl Widget for &Help {
+impl Widget for &Help<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
-        let lines = lines(&self.theme, self.min_size);
+        let lines = lines(&self.theme, self.min_size, self.map);
         let visible = area.height.saturating_sub(2);
         let total = u16::try_from(lines.len()).unwrap_or(u16::MAX);
         let scroll = self.scroll.min(total.saturating_sub(visible));

@@ -187,6 +187,7 @@ fn modal(frame: &mut Frame, app: &App, body: Rect, panel: Rect) {
                 theme,
                 scroll: *scroll,
                 min_size: layout::min_size(&app.map),
+                map: &app.map,
             },
             help_area(body),
         ),

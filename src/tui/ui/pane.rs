@@ -101,9 +101,9 @@ impl Widget for &Pane<'_> {
                         .last()
                         .map(|b| format!(" · best {:.3}", b.objective))
                         .unwrap_or_default();
-                    format!(" {paused}iteration {}{best} ", f.iteration)
+                    format!(" iteration {}{best} ", f.iteration)
                 }
-                _ => format!(" {paused}animating "),
+                _ => " animating ".to_string(),
             };
             Span::styled(text, theme.planning())
         } else {

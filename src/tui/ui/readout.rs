@@ -82,19 +82,27 @@ impl Widget for &Readout<'_> {
             }
         }
         let runs: Vec<_> = app.slots.iter().map(|s| s.run.as_ref()).collect();
-        let best = runs
-            .iter()
-            .flatten()
-            .map(|r| r.breakdown.objective)
+        let shown = |k: usize| match (&app.animated[k], app.animation) {
+            (Some(b), Some(_)) => Some(b.objective),
+            _ => runs[k].map(|r| r.breakdown.objective),
+        };
+        let best = (0..runs.len())
+            .filter_map(shown)
             .fold(f64::INFINITY, f64::min);
         let fastest = runs.iter().flatten().map(|r| app.elapsed(r)).min();
         let mut rows = Vec::new();
         for (a, slot) in Algorithm::ALL.iter().zip(&app.slots) {
             let name = format!("{} {}", theme.glyph(*a), a.name().to_uppercase());
             let mut cells: Vec<(String, Style)> = vec![(name, theme.solver(*a))];
+            // During the animation the row is the frame's: its best path,
+            // evaluations and iteration.
+            let frame = app.frame_of(*a);
             match &slot.run {
                 Some(run) => {
-                    let b = &run.breakdown;
+                    let b = match &app.animated[*a as usize] {
+                        Some(b) if frame.is_some() => b,
+                        _ => &run.breakdown,
+                    };
                     let mark = |on: bool| if on { theme.best_mark() } else { "" };
                     let [obj, len, smooth, safety, feas] = terms(b);
                     let is_best = b.objective == best;
@@ -120,9 +128,18 @@ impl Widget for &Readout<'_> {
                         format!("{}{}", millis(t), mark(is_fast)),
                         if is_fast { theme.best() } else { plain },
                     ));
-                    cells.push((run.evaluations.to_string(), plain));
-                    cells.push((run.iterations.to_string(), plain));
-                    let stop = if slot.planning {
+                    let (evals, iters) = frame.map_or((run.evaluations, run.iterations), |f| {
+                        (f.evaluations, f.iteration)
+                    });
+                    cells.push((evals.to_string(), plain));
+                    cells.push((iters.to_string(), plain));
+                    let stop = if frame.is_some() {
+                        let i = frame.map_or(0, |f| f.iteration);
+                        (
+                            format!("iteration {i} of {}", run.iterations),
+                            theme.planning(),
+                        )
+                    } else if slot.planning {
                         (format!("planning{wait}"), theme.planning())
                     } else if let Some(e) = &slot.error {
                         (e.clone(), theme.warning())
@@ -183,7 +200,11 @@ impl Widget for &Readout<'_> {
             .block(
                 Block::bordered()
                     .border_style(theme.border())
-                    .title(" results (* best objective, fastest time; gap to the exact optimum) "),
+                    .title(match (app.animation, app.animation_paused) {
+                        (Some(_), true) => " results at the animation's frame, paused (* best objective; gap to the exact optimum) ",
+                        (Some(_), false) => " results at the animation's frame (* best objective; gap to the exact optimum) ",
+                        (None, _) => " results (* best objective, fastest time; gap to the exact optimum) ",
+                    }),
             );
         Widget::render(table, area, buf);
         if let Optimum::NotDefined(why) = &app.optimum {
