@@ -620,3 +620,25 @@ fn animation_paused_at_a_fixed_iteration() {
     assert!(screen.contains(" iteration 3 · best "));
     insta::assert_snapshot!(screen);
 }
+
+#[test]
+fn a_blocked_robot_waits_at_80x24() {
+    // The gates map closes the robots' way for a while: step until one
+    // waits, at the smallest terminal. The pane titles shorten to fit.
+    let mut s = Shot::builtin("gates", 80, 24);
+    s.run(vec![key('G')]);
+    let mut waiting = false;
+    for _ in 0..40 {
+        s.run(vec![key('.')]);
+        let d = s.app.drive.as_ref().expect("a drive");
+        if d.drives().iter().any(|x| x.waiting()) {
+            waiting = true;
+            break;
+        }
+    }
+    assert!(waiting, "a robot waits on the gates map");
+    let screen = s.masked();
+    assert!(screen.contains("blocked: waiting"));
+    assert!(screen.contains("o PS") && screen.contains("x GA") && screen.contains("+ PSO"));
+    insta::assert_snapshot!(screen);
+}

@@ -204,6 +204,17 @@ pub fn state(d: &Drive) -> String {
     }
 }
 
+/// [`state`] in a word or two, for a narrow pane.
+pub fn short_state(d: &Drive) -> String {
+    match d.end() {
+        Some(End::Arrived) => format!("arrived {}", d.tick().saturating_sub(1)),
+        Some(End::MaxTicks) => "stopped".into(),
+        Some(e) => e.name().to_string(),
+        None if d.waiting() => "waiting".into(),
+        None => format!("tick {}", d.tick()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

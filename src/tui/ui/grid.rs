@@ -364,8 +364,17 @@ impl MapView<'_> {
             put(buf, centre(g.rect(c)), ch, style.patch(theme.ghost()));
         }
         for a in self.algorithms {
+            // On a cell's centre the robot sits where S and T do.
+            let at = |p: Point| {
+                let c = app.map.cell_of_point(&p);
+                if (p - app.map.center(c)).norm() < 1e-9 {
+                    Some(centre(g.rect(c)))
+                } else {
+                    g.position(p.x, p.y)
+                }
+            };
             if let Some(d) = self.drive(*a)
-                && let Some(pos) = g.position(d.robot().x, d.robot().y)
+                && let Some(pos) = at(d.robot())
             {
                 put(buf, pos, theme.robot(), theme.robot_style(*a));
             }

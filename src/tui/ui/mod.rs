@@ -144,11 +144,14 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
         );
     }
-    let infeasible = app
-        .slots
-        .iter()
-        .filter_map(|s| s.run.as_ref())
-        .any(|r| !r.breakdown.feasible);
+    let infeasible = match &app.drive {
+        Some(d) => d.drives().iter().any(|x| x.waiting()),
+        None => app
+            .slots
+            .iter()
+            .filter_map(|s| s.run.as_ref())
+            .any(|r| !r.breakdown.feasible),
+    };
     frame.render_widget(
         &legend::Legend {
             theme: app.theme,

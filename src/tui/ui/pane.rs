@@ -56,21 +56,36 @@ impl Widget for &Pane<'_> {
             .iter()
             .find_map(|a| app.slots[*a as usize].error.as_deref());
         let right = if let Some(drives) = &app.drive {
-            // The drive's clock, and where a single solver's robot stands.
-            let mut text = format!(" tick {}", drives.ticks);
+            // The drive's clock, and where a single solver's robot stands;
+            // as much of it as fits beside the solver's name.
+            let tick = format!("tick {}", drives.ticks);
+            let wait = if drives.stepping {
+                theme.ellipsis()
+            } else {
+                ""
+            };
             let mut style = theme.planning();
+            let mut texts = Vec::new();
             if let [a] = self.algorithms
                 && let Some(d) = drives.drive(*a)
             {
-                text.push_str(&format!(" · {}", super::super::drive::state(d)));
+                let state = super::super::drive::state(d);
+                texts.push(format!(" {tick} · {state}{wait} "));
+                texts.push(format!(" {state}{wait} "));
+                texts.push(format!(" {}{wait} ", super::super::drive::short_state(d)));
                 if d.waiting() {
                     style = theme.warning();
                 }
             }
-            if drives.stepping {
-                text.push_str(theme.ellipsis());
-            }
-            text.push(' ');
+            texts.push(format!(" {tick}{wait} "));
+            let used: usize = title.iter().map(|s| s.content.chars().count()).sum();
+            let room = usize::from(area.width).saturating_sub(used + 3);
+            let text = texts
+                .iter()
+                .find(|t| t.chars().count() <= room)
+                .or(texts.last())
+                .cloned()
+                .unwrap_or_default();
             Span::styled(text, style)
         } else if let Some(e) = failed {
             Span::styled(format!(" {e} "), theme.warning())
@@ -84,11 +99,6 @@ impl Widget for &Pane<'_> {
                     frames.get(i.min(frames.len().saturating_sub(1)))
                 }
                 _ => None,
-            };
-            let paused = if app.animation_paused {
-                "paused · "
-            } else {
-                ""
             };
             let text = match (frame, self.algorithms) {
                 (Some(f), [a]) => {
