@@ -1111,6 +1111,13 @@ fn an_edit_during_a_drive_reaches_every_world_at_the_next_tick() {
     s.run();
     assert_eq!(s.app.drive.as_ref().map(|d| d.ticks), Some(0));
     assert!(s.screen().contains("the drive starts again at tick 0"));
+    s.ch(']');
+    s.run();
+    assert_eq!(
+        s.app.drive.as_ref().map(|d| d.ticks),
+        Some(0),
+        "a new seed too"
+    );
 }
 
 #[test]
@@ -1140,4 +1147,44 @@ fn the_animation_pauses_steps_and_changes_speed() {
     s.run();
     assert_eq!(s.app.animation, Some(3), "g resumes");
     assert!(s.app.drive.is_none(), "the keys went to the animation");
+}
+
+#[test]
+fn a_drive_tick_runs_off_the_ui_thread() {
+    let options = Options {
+        color: false,
+        planner: worker::Mode::Threads,
+        budget: Budget {
+            max_evaluations: Some(500),
+            ..Budget::default()
+        },
+        offer_recovery: false,
+        clock: Clock::Ticks,
+        ..Options::default()
+    };
+    let (mut app, mut script) =
+        tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
+    let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
+        Ok(t) => t,
+        Err(e) => match e {},
+    };
+    script.push(Event::Key(KeyEvent::new(
+        KeyCode::Char('.'),
+        KeyModifiers::NONE,
+    )));
+    if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
+        match e {}
+    }
+    // The key returned at once; the tick's replans come back as an event.
+    let until = std::time::Instant::now() + Duration::from_secs(30);
+    while app.drive.as_ref().is_some_and(|d| d.ticks == 0) && std::time::Instant::now() < until {
+        if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
+            match e {}
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let d = app.drive.as_ref().expect("a drive");
+    assert_eq!(d.ticks, 1);
+    assert!(!d.stepping);
+    assert!(d.drives().iter().all(|x| x.tick() == 1 && x.length() > 0.0));
 }

@@ -729,7 +729,8 @@ impl App {
                 )
             }
             Follow::Restarted if ticks > 0 => {
-                self.status = Some("the map changed: the drive starts again at tick 0".into())
+                self.status =
+                    Some("the map or the seed changed: the drive starts again at tick 0".into())
             }
             _ => {}
         }
