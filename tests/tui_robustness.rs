@@ -91,6 +91,10 @@ fn random_events_never_panic() {
         },
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
         offer_recovery: false,
+        // `x` among the random keys writes pictures of the screen: to a
+        // folder of this test, never the working folder.
+        export_dir: std::env::temp_dir()
+            .join(format!("evopath-fuzz-export-{}", std::process::id())),
         clock: Clock::Ticks,
         ..Options::default()
     };
