@@ -17,14 +17,18 @@ pub struct StatusLine<'a> {
 }
 
 /// What is in `cell`: free, obstacle, S, T, and whose waypoints.
+/// During a drive: the obstacles of PS's world at its tick, and each
+/// solver's waypoints not yet passed.
 pub fn contents(app: &App, cell: Cell) -> String {
     let map = &app.map;
+    let drive = |a: Algorithm| app.drive.as_ref().and_then(|d| d.drive(a));
+    let world = drive(Algorithm::Ps).map_or(map, |d| d.world());
     let mut what = vec![
         if cell == map.start {
             "start S"
         } else if cell == map.target {
             "target T"
-        } else if map.is_obstacle(cell) {
+        } else if world.is_obstacle(cell) {
             "obstacle"
         } else {
             "free"
@@ -34,15 +38,20 @@ pub fn contents(app: &App, cell: Cell) -> String {
     let owners: Vec<String> = Algorithm::ALL
         .iter()
         .zip(&app.slots)
-        .filter(|(_, s)| {
-            s.run.as_ref().is_some_and(|r| {
-                let pts = &r.breakdown.points;
-                let inner = pts.len().saturating_sub(1);
-                pts.iter()
-                    .take(inner)
-                    .skip(1)
-                    .any(|p| map.cell_of_point(p) == cell)
-            })
+        .filter(|(a, s)| {
+            let pts = match (&app.drive, drive(**a)) {
+                (Some(_), Some(d)) if !d.replannings().is_empty() => d.rest(),
+                (Some(_), _) => return false,
+                (None, _) => match &s.run {
+                    Some(r) => r.breakdown.points.clone(),
+                    None => return false,
+                },
+            };
+            let inner = pts.len().saturating_sub(1);
+            pts.iter()
+                .take(inner)
+                .skip(1)
+                .any(|p| map.cell_of_point(p) == cell)
         })
         .map(|(a, _)| a.name().to_uppercase())
         .collect();
