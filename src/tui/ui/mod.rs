@@ -10,6 +10,7 @@ use layout::View;
 
 pub mod chart;
 pub mod dialog;
+pub mod drives;
 pub mod grid;
 pub mod help;
 pub mod keybar;
@@ -125,7 +126,11 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             }
         }
     }
-    frame.render_widget(&readout::Readout { app }, screen.readout);
+    if app.drive.is_some() {
+        frame.render_widget(&drives::DriveReadout { app }, screen.readout);
+    } else {
+        frame.render_widget(&readout::Readout { app }, screen.readout);
+    }
     if let Some(chart) = screen.chart {
         frame.render_widget(&chart::Convergence { app }, chart);
     } else if let Some(spare) = screen.spare {
@@ -139,16 +144,20 @@ pub fn render(frame: &mut Frame, app: &App, screen: &Screen) {
             Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
         );
     }
-    let infeasible = app
-        .slots
-        .iter()
-        .filter_map(|s| s.run.as_ref())
-        .any(|r| !r.breakdown.feasible);
+    let infeasible = match &app.drive {
+        Some(d) => d.drives().iter().any(|x| x.waiting()),
+        None => app
+            .slots
+            .iter()
+            .filter_map(|s| s.run.as_ref())
+            .any(|r| !r.breakdown.feasible),
+    };
     frame.render_widget(
         &legend::Legend {
             theme: app.theme,
             candidates: app.animation.is_some(),
             infeasible,
+            drive: app.drive.as_ref().map(|_| !app.map.movers.is_empty()),
         },
         screen.legend,
     );
@@ -181,6 +190,7 @@ fn modal(frame: &mut Frame, app: &App, body: Rect, panel: Rect) {
                 theme,
                 scroll: *scroll,
                 min_size: layout::min_size(&app.map),
+                map: &app.map,
             },
             help_area(body),
         ),

@@ -24,6 +24,7 @@ impl Widget for &Pane<'_> {
         let mut title = vec![Span::raw(" ")];
         let infeasible = |a: &Algorithm| {
             app.animation.is_none()
+                && app.drive.is_none()
                 && app.slots[*a as usize]
                     .run
                     .as_ref()
@@ -54,7 +55,39 @@ impl Widget for &Pane<'_> {
             .algorithms
             .iter()
             .find_map(|a| app.slots[*a as usize].error.as_deref());
-        let right = if let Some(e) = failed {
+        let right = if let Some(drives) = &app.drive {
+            // The drive's clock, and where a single solver's robot stands;
+            // as much of it as fits beside the solver's name.
+            let tick = format!("tick {}", drives.ticks);
+            let wait = if drives.stepping {
+                theme.ellipsis()
+            } else {
+                ""
+            };
+            let mut style = theme.planning();
+            let mut texts = Vec::new();
+            if let [a] = self.algorithms
+                && let Some(d) = drives.drive(*a)
+            {
+                let state = super::super::drive::state(d);
+                texts.push(format!(" {tick} · {state}{wait} "));
+                texts.push(format!(" {state}{wait} "));
+                texts.push(format!(" {}{wait} ", super::super::drive::short_state(d)));
+                if d.waiting() {
+                    style = theme.warning();
+                }
+            }
+            texts.push(format!(" {tick}{wait} "));
+            let used: usize = title.iter().map(|s| s.content.chars().count()).sum();
+            let room = usize::from(area.width).saturating_sub(used + 3);
+            let text = texts
+                .iter()
+                .find(|t| t.chars().count() <= room)
+                .or(texts.last())
+                .cloned()
+                .unwrap_or_default();
+            Span::styled(text, style)
+        } else if let Some(e) = failed {
             Span::styled(format!(" {e} "), theme.warning())
         } else if planning {
             Span::styled(format!(" planning{} ", theme.ellipsis()), theme.planning())
@@ -67,9 +100,20 @@ impl Widget for &Pane<'_> {
                 }
                 _ => None,
             };
-            let text = match frame {
-                Some(f) => format!(" iteration {} ", f.iteration),
-                None => " animating ".to_string(),
+            let text = match (frame, self.algorithms) {
+                (Some(f), [a]) => {
+                    // The best so far at this frame: the chart's curve up to
+                    // the frame's evaluations.
+                    let best = app.slots[*a as usize]
+                        .curve
+                        .iter()
+                        .take_while(|b| b.evaluations <= f.evaluations)
+                        .last()
+                        .map(|b| format!(" · best {:.3}", b.objective))
+                        .unwrap_or_default();
+                    format!(" iteration {}{best} ", f.iteration)
+                }
+                _ => " animating ".to_string(),
             };
             Span::styled(text, theme.planning())
         } else {
