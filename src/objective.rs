@@ -479,7 +479,7 @@ impl Evaluator {
     /// The cost of a decision vector: the section 5 objective and the
     /// violation used for guided ranking. Does not allocate.
     pub fn cost(&mut self, z: &[f64]) -> Cost {
-        if self.cached && self.weights.smoothness == Smoothness::Heading {
+        if self.cached {
             return self.cost_cached(z);
         }
         self.decode_into_buffer(z);
@@ -490,10 +490,21 @@ impl Evaluator {
     }
 
     /// True when [`WaypointMoves`] is available: cell mode with the pair
-    /// cache and the heading smoothness, where a move changes two segment
-    /// terms and nothing else.
+    /// cache, where a move changes two segment terms (and, with the turn
+    /// smoothness, the turning angles at the moved waypoint and its two
+    /// neighbours).
     fn moves_available(&self) -> bool {
-        self.cached && self.weights.smoothness == Smoothness::Heading
+        self.cached
+    }
+
+    /// The smoothness of finished segment sums: the heading sum, or the
+    /// turning angles of the path through `points` (start, waypoints,
+    /// target), taken in path order as [`turn_smoothness`] takes them.
+    fn smoothness_of(&self, t: &Totals, points: impl Iterator<Item = Point>) -> f64 {
+        match self.weights.smoothness {
+            Smoothness::Heading => t.heading,
+            Smoothness::Turn => turn_smoothness_of(points),
+        }
     }
 
     /// The cell index (row * width + col) that holds (x, y).
@@ -527,11 +538,23 @@ impl Evaluator {
             };
             t.add(info);
         }
-        t.finish(t.heading);
+        let cells = st.cells.iter().enumerate().map(|(i, &c)| match replaced {
+            Some((j, new, _, _)) if j == i => new,
+            _ => c,
+        });
+        let smoothness = self.smoothness_of(&t, self.path_through(cells));
+        t.finish(smoothness);
         self.cost_of(&t)
     }
 
-    /// Cell mode with the pair cache and heading smoothness: the same sums
+    /// Start, the centres of `cells`, target.
+    fn path_through(&self, cells: impl Iterator<Item = usize>) -> impl Iterator<Item = Point> {
+        std::iter::once(self.start)
+            .chain(cells.map(|c| self.index_center(c)))
+            .chain(std::iter::once(self.target))
+    }
+
+    /// Cell mode with the pair cache: the same sums
     /// as [`Evaluator::totals`], in the same order, from cell indices alone.
     fn cost_cached(&mut self, z: &[f64]) -> Cost {
         let mut t = Totals::default();
@@ -551,7 +574,17 @@ impl Evaluator {
         }
         let prev = prev.unwrap_or_else(|| self.index_of(&self.start));
         t.add(&self.cell_segment(prev, target));
-        t.finish(t.heading);
+        let smoothness = match self.weights.smoothness {
+            Smoothness::Heading => t.heading,
+            Smoothness::Turn => {
+                let cells = z
+                    .chunks_exact(2)
+                    .take(self.waypoints)
+                    .map(|pair| self.cell_index(pair[0], pair[1]));
+                turn_smoothness_of(self.path_through(cells))
+            }
+        };
+        t.finish(smoothness);
         self.cost_of(&t)
     }
 
@@ -606,10 +639,7 @@ impl Evaluator {
             };
             t.add(&info);
         }
-        let smoothness = match self.weights.smoothness {
-            Smoothness::Heading => t.heading,
-            Smoothness::Turn => turn_smoothness(pts),
-        };
+        let smoothness = self.smoothness_of(&t, pts.iter().copied());
         t.finish(smoothness);
         t
     }
@@ -636,17 +666,26 @@ impl Evaluator {
 /// The "turn" smoothness: sum of absolute turning angles between consecutive
 /// non-zero-length segments.
 pub fn turn_smoothness(pts: &[Point]) -> f64 {
+    turn_smoothness_of(pts.iter().copied())
+}
+
+/// [`turn_smoothness`] of the path through `points`, in their order (every
+/// evaluation of the turn smoothness sums here, so all agree to the bit).
+fn turn_smoothness_of(points: impl Iterator<Item = Point>) -> f64 {
     let mut total = 0.0;
     let mut prev: Option<nalgebra::Vector2<f64>> = None;
-    for seg in pts.windows(2) {
-        let d = seg[1] - seg[0];
-        if d.x == 0.0 && d.y == 0.0 {
-            continue;
+    let mut last: Option<Point> = None;
+    for p in points {
+        if let Some(a) = last {
+            let d = p - a;
+            if !(d.x == 0.0 && d.y == 0.0) {
+                if let Some(u) = prev {
+                    total += geometry::turn_angle(&u, &d);
+                }
+                prev = Some(d);
+            }
         }
-        if let Some(u) = prev {
-            total += geometry::turn_angle(&u, &d);
-        }
-        prev = Some(d);
+        last = Some(p);
     }
     total
 }
@@ -717,8 +756,9 @@ impl Problem for Evaluator {
     }
 }
 
-/// Single-waypoint moves in cell mode with the heading smoothness: each
-/// probe looks up the two segments that meet at the moved waypoint.
+/// Single-waypoint moves in cell mode: each probe looks up the two segments
+/// that meet at the moved waypoint (and sums the turning angles again with
+/// the turn smoothness).
 impl WaypointMoves for Evaluator {
     fn load(&mut self, z: &[f64]) -> Cost {
         let m = self.waypoints;

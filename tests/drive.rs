@@ -389,9 +389,12 @@ fn planning_from_an_off_centre_point_agrees_with_brute_force() {
 #[test]
 fn waypoint_probes_from_an_off_centre_point_equal_full_evaluations() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    for _ in 0..20 {
+    for round in 0..40 {
         let mut map = random_map(&mut rng, 6, 6, 0.2);
         map.planner.waypoints = 3;
+        if round % 2 == 1 {
+            map.objective.smoothness = evopath::map::Smoothness::Turn;
+        }
         let from = off_centre_point(&mut rng, &map);
         let mut ev = Evaluator::new(&map);
         ev.set_start(from);

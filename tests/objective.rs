@@ -267,15 +267,19 @@ fn prepared_pairs_change_no_cost() {
     }
 }
 
-/// A map case in cell mode with the heading smoothness (where single-waypoint
-/// moves are offered), a starting vector and a sequence of moves.
+/// A map case in cell mode (where single-waypoint moves are offered) with
+/// either smoothness, a starting vector and a sequence of moves.
 /// Moves of one waypoint: (waypoint, x, y, commit afterwards).
 type Moves = Vec<(usize, f64, f64, bool)>;
 
 fn arb_moves() -> impl Strategy<Value = (Map, Vec<f64>, Moves)> {
-    arb_case().prop_flat_map(|(mut map, z)| {
+    (arb_case(), any::<bool>()).prop_flat_map(|((mut map, z), turn)| {
         map.planner.mode = Mode::Cell;
-        map.objective.smoothness = Smoothness::Heading;
+        map.objective.smoothness = if turn {
+            Smoothness::Turn
+        } else {
+            Smoothness::Heading
+        };
         let (w, h) = (map.width() as f64, map.height() as f64);
         let m = map.planner.waypoints;
         let moves = proptest::collection::vec((0..m, 0.0..=w, 0.0..=h, any::<bool>()), 1..12);
@@ -284,10 +288,12 @@ fn arb_moves() -> impl Strategy<Value = (Map, Vec<f64>, Moves)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig::with_cases(300))]
 
     /// Every probe costs exactly what evaluating the moved vector costs,
-    /// through any sequence of probes and commits.
+    /// through any sequence of probes and commits, with either smoothness
+    /// (the turn smoothness changes the angles at the moved waypoint and
+    /// its neighbours).
     #[test]
     fn waypoint_probes_equal_full_evaluation((map, z, moves) in arb_moves()) {
         use evopath::solver::Problem;
@@ -352,8 +358,9 @@ fn moves_are_offered_only_where_they_are_exact() {
     let mut map = Map::builtin("initial").unwrap();
     assert!(Evaluator::new(&map).waypoint_moves().is_some());
     map.objective.smoothness = Smoothness::Turn;
+    assert!(Evaluator::new(&map).waypoint_moves().is_some());
+    map.planner.mode = Mode::Continuous;
     assert!(Evaluator::new(&map).waypoint_moves().is_none());
     map.objective.smoothness = Smoothness::Heading;
-    map.planner.mode = Mode::Continuous;
     assert!(Evaluator::new(&map).waypoint_moves().is_none());
 }

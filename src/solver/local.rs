@@ -7,10 +7,10 @@
 //! max(|dx|, |dy|) <= radius. The anywhere moves put one waypoint at any
 //! cell centre. A descent takes the first improving move of a random order
 //! until none improves, so it ends at a local minimum of its moves. It runs
-//! only where the problem offers [`super::WaypointMoves`] (cell mode with
-//! the heading smoothness, maps up to 1024 cells), so that each probe
-//! recomputes just the two segments at the moved waypoint; elsewhere the
-//! solvers run without it.
+//! only where the problem offers [`super::WaypointMoves`] (cell mode, maps
+//! up to 1024 cells), so that each probe recomputes just the two segments
+//! at the moved waypoint (and the turning angles next to it); elsewhere
+//! the solvers run without it.
 //!
 //! Why it is there: on the built-in maps the optima sit exactly at the
 //! safety margin, and most of their one-cell neighbours pay the safety or

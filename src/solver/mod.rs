@@ -50,7 +50,7 @@ pub trait Problem {
         false
     }
     /// Fast single-waypoint moves, where the problem offers them (cell
-    /// mode with the heading smoothness).
+    /// mode on maps of at most 1024 cells).
     fn waypoint_moves(&mut self) -> Option<&mut dyn WaypointMoves> {
         None
     }
