@@ -144,8 +144,8 @@ impl GeometryKey {
 #[derive(Debug)]
 pub struct Segments {
     key: GeometryKey,
-    /// Index a * cells + b; empty when the map has no table (continuous
-    /// mode, or more than [`CACHE_MAX_CELLS`] cells).
+    /// Index a * cells + b; empty when the map has no table (more than
+    /// [`CACHE_MAX_CELLS`] cells).
     entries: Vec<[AtomicU64; 4]>,
     /// Set once every pair of free cells is filled.
     prepared: OnceLock<()>,
@@ -156,8 +156,8 @@ pub struct Segments {
 const FILLED: u64 = 1;
 
 impl Segments {
-    /// The segment geometry of `map`: a table of every pair of cells in
-    /// cell mode on maps of at most [`CACHE_MAX_CELLS`] cells.
+    /// The segment geometry of `map`: a table of every pair of cells on maps
+    /// of at most [`CACHE_MAX_CELLS`] cells.
     pub fn of(map: &Map) -> Arc<Segments> {
         let cells = map.cells();
         let entries = if Segments::wants_table(map) {
@@ -174,8 +174,11 @@ impl Segments {
         })
     }
 
+    /// Maps of at most [`CACHE_MAX_CELLS`] cells have a table, in either
+    /// mode: a continuous-mode run searches the cell centres first
+    /// (`cells_first`), and only cell-mode evaluators read the table.
     fn wants_table(map: &Map) -> bool {
-        map.planner.mode == Mode::Cell && map.cells() <= CACHE_MAX_CELLS
+        map.cells() <= CACHE_MAX_CELLS
     }
 
     /// True if this is the geometry of `map`, with a table where `map`

@@ -41,13 +41,17 @@ fn compare_summarizes_every_solver_against_the_optimum() {
 }
 
 #[test]
-fn continuous_mode_has_no_success_rate() {
+fn continuous_mode_has_no_success_rate_but_a_reference() {
     let mut m = map("initial");
     m.planner.mode = evopath::map::Mode::Continuous;
     let e = experiment::compare(&m, &[Algorithm::Pso], 2);
     assert_eq!(e.optimum, None);
     assert_eq!(e.summaries[0].successes, None);
-    assert!(e.markdown().contains("n/a"));
+    assert!(e.reference.is_some());
+    assert!(
+        e.markdown()
+            .contains("not defined (continuous mode); cell-mode optimum")
+    );
 }
 
 #[test]

@@ -181,6 +181,8 @@ fn a_run_cut_by_the_time_limit_says_so() {
         "16",
         "--algo",
         "ps",
+        "--set",
+        "ps.cells_first=false",
         "--time-limit",
         "0.3",
         "--json",

@@ -288,16 +288,22 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         out!("{}", e.markdown());
         return Ok(());
     }
-    let opt = e
-        .optimum
-        .map_or("n/a (continuous mode)".to_string(), |o| format!("{o:.6}"));
+    let opt = match (e.optimum, e.reference) {
+        (Some(o), _) => format!("exact optimum {o:.6}"),
+        (None, Some(r)) => format!(
+            "continuous mode: cell-mode optimum {:.6}, refined {:.6}; success = at or below the cell-mode optimum",
+            r.cell_optimum, r.refined
+        ),
+        (None, None) => "exact optimum n/a (continuous mode)".to_string(),
+    };
+    outln!("{}: seeds 1..={}, {opt}", map.name, args.seeds);
+    let gap_header = if e.reference.is_some() {
+        format!(" {:>13}", "gap refined")
+    } else {
+        String::new()
+    };
     outln!(
-        "{}: seeds 1..={}, exact optimum {opt}",
-        map.name,
-        args.seeds
-    );
-    outln!(
-        "{:<5} {:>10} {:>10} {:>10} {:>8} {:>10} {:>9} {:>10} {:>19} {:>7}",
+        "{:<5} {:>10} {:>10} {:>10} {:>8} {:>10} {:>9} {:>10} {:>19} {:>7}{gap_header}",
         "algo",
         "best",
         "median",
@@ -312,9 +318,13 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
     for s in &e.summaries {
         let success = s
             .successes
+            .or(s.at_or_below_cell)
             .map_or("n/a".to_string(), |k| format!("{k}/{}", s.runs));
+        let gap = s
+            .gap_to_refined_median
+            .map_or(String::new(), |g| format!(" {:>12.3}%", percent(g)));
         outln!(
-            "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.3} {:>9.3}-{:<9.3} {:>7.0}",
+            "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.3} {:>9.3}-{:<9.3} {:>7.0}{gap}",
             s.algorithm.name(),
             s.objective.best,
             s.objective.median,
@@ -329,6 +339,12 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         );
     }
     Ok(())
+}
+
+/// A share as a percentage, with -0.000 shown as 0.000.
+fn percent(share: f64) -> f64 {
+    let p = share * 100.0;
+    if p.abs() < 5e-4 { 0.0 } else { p }
 }
 
 /// How a scenario differs from a drive, printed with its results.

@@ -7,13 +7,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Point;
-use crate::map::Map;
+use crate::map::{Map, Mode};
 use crate::objective::{Breakdown, Evaluator};
 use std::time::Duration;
 
 use crate::solver::{
-    Algorithm, Budget, Controls, Genetic, Observer, PatternSearch, PlanOptions, Problem, Solver,
-    Stop, Swarm, TracePoint, drive, hybrid,
+    Algorithm, Budget, Controls, Genetic, Iteration, Observer, Outcome, PatternSearch, PlanOptions,
+    Problem, Refine, Solver, Stop, Swarm, TracePoint, drive, hybrid,
 };
 
 /// The result of one run on a map.
@@ -87,6 +87,9 @@ pub fn plan_from(
         .warm_start
         .clone()
         .filter(|z| z.len() == dim && z.iter().all(|v| v.is_finite()));
+    if map.planner.mode == Mode::Continuous && cells_first(map, algorithm) {
+        return plan_cells_first(ev, map, start, algorithm, warm, options, observer);
+    }
     let mut solver: Box<dyn Solver> = match algorithm {
         Algorithm::Ps => Box::new(PatternSearch::new(
             &map.planner.ps,
@@ -123,6 +126,140 @@ pub fn plan_from(
         elapsed: out.elapsed,
         stop: out.stop,
         trace: out.trace,
+    }
+}
+
+/// True when `algorithm`'s settings on `map` ask for a cell phase before a
+/// continuous refinement (`cells_first`, continuous mode only).
+fn cells_first(map: &Map, algorithm: Algorithm) -> bool {
+    match algorithm {
+        Algorithm::Ps => map.planner.ps.cells_first,
+        Algorithm::Ga => map.planner.ga.cells_first,
+        Algorithm::Pso => map.planner.pso.cells_first,
+    }
+}
+
+/// A continuous-mode run in two phases (docs/solvers.md, continuous mode):
+/// `algorithm` on the cell centres (the map in cell mode, with its probes
+/// and descents), then [`Refine`] over the continuous coordinates from the
+/// better of that result and the warm start. One run: the evaluations,
+/// iterations, time and trace add up, the observer sees the second phase's
+/// iterations after the first's, and the budget covers both. A first phase
+/// cut by the time limit, the cancel flag or the budget is the result.
+fn plan_cells_first(
+    ev: &mut Evaluator,
+    map: &Map,
+    start: Point,
+    algorithm: Algorithm,
+    warm: Option<Vec<f64>>,
+    options: &PlanOptions,
+    observer: &mut dyn Observer,
+) -> Run {
+    let mut cells = map.clone();
+    cells.planner.mode = Mode::Cell;
+    let mut cell_ev = Evaluator::with_segments(&cells, ev.segments().clone());
+    let first = plan_from(&mut cell_ev, &cells, start, algorithm, options, observer);
+    let budget = options.budget;
+    let left = Budget {
+        max_iterations: budget
+            .max_iterations
+            .map(|n| n.saturating_sub(first.iterations)),
+        max_evaluations: budget
+            .max_evaluations
+            .map(|n| n.saturating_sub(first.evaluations)),
+        time_limit: budget.time_limit.map(|t| t.saturating_sub(first.elapsed)),
+    };
+    let cut = matches!(first.stop, Stop::Cancelled | Stop::TimeLimit)
+        || left.max_iterations == Some(0)
+        || left.max_evaluations == Some(0)
+        || left.time_limit == Some(Duration::ZERO);
+    if cut {
+        let breakdown = ev.breakdown(&first.best);
+        return Run { breakdown, ..first };
+    }
+    let from = std::iter::once(first.best.clone()).chain(warm).collect();
+    let mut shifted = Shifted {
+        inner: observer,
+        iterations: first.iterations,
+        evaluations: first.evaluations,
+    };
+    let controls = Controls {
+        budget: left,
+        ranking: map.planner.ranking,
+        cancel: options.cancel.as_deref(),
+    };
+    let out = refine(ev, from, &controls, options.seed, &mut shifted);
+    let mut trace = first.trace;
+    trace.extend(out.trace.iter().map(|p| TracePoint {
+        iteration: p.iteration + first.iterations,
+        evaluations: p.evaluations + first.evaluations,
+        best: p.best,
+    }));
+    Run {
+        algorithm,
+        breakdown: ev.breakdown(&out.best),
+        best: out.best,
+        iterations: first.iterations + out.iterations,
+        evaluations: first.evaluations + out.evaluations,
+        elapsed: first.elapsed + out.elapsed,
+        stop: out.stop,
+        trace,
+    }
+}
+
+/// [`Refine`] on `ev` from the best of `from`, with its own random stream
+/// of `seed` (the first phase of a run uses stream 0).
+fn refine(
+    ev: &mut Evaluator,
+    from: Vec<Vec<f64>>,
+    controls: &Controls<'_>,
+    seed: u64,
+    observer: &mut dyn Observer,
+) -> Outcome {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    let mut search = Refine::new(controls.ranking, from);
+    drive(&mut search, ev, controls, observer, &mut rng)
+}
+
+/// The path of `z` refined over the continuous coordinates of `map` (the
+/// map as given, in continuous mode): [`Refine`] from `z` with the default
+/// limits and seed 0. Never ranked worse than `z`; the refined reference
+/// beside the exact cell optimum.
+pub fn refined(map: &Map, z: &[f64]) -> Breakdown {
+    let mut continuous = map.clone();
+    continuous.planner.mode = Mode::Continuous;
+    let mut ev = Evaluator::new(&continuous);
+    let controls = Controls {
+        budget: Budget::default(),
+        ranking: map.planner.ranking,
+        cancel: None,
+    };
+    let out = refine(
+        &mut ev,
+        vec![z.to_vec()],
+        &controls,
+        0,
+        &mut crate::solver::NoObserver,
+    );
+    ev.breakdown(&out.best)
+}
+
+/// An observer that sees a later phase's iterations after `iterations`
+/// iterations and `evaluations` evaluations of an earlier one.
+struct Shifted<'a> {
+    inner: &'a mut dyn Observer,
+    iterations: usize,
+    evaluations: usize,
+}
+
+impl Observer for Shifted<'_> {
+    fn observe(&mut self, it: &Iteration<'_>) {
+        self.inner.observe(&Iteration {
+            iteration: it.iteration + self.iterations,
+            evaluations: it.evaluations + self.evaluations,
+            ..*it
+        });
     }
 }
 

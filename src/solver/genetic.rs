@@ -99,6 +99,11 @@ pub struct GaSettings {
     /// When the memetic step finds a new best, descend from it once more
     /// with moves that also put one waypoint at any cell (cell mode).
     pub polish: bool,
+    /// In continuous mode, search the cell centres first (as in cell mode,
+    /// with the local descents), then refine the best over the continuous
+    /// coordinates with a pattern search on a shrinking mesh. No effect in
+    /// cell mode. An extension, not in the paper.
+    pub cells_first: bool,
 }
 
 impl Default for GaSettings {
@@ -124,13 +129,14 @@ impl Default for GaSettings {
             local_search: 7,
             local_radius: 3,
             polish: true,
+            cells_first: true,
         }
     }
 }
 
 impl GaSettings {
-    /// The paper's GA without our extensions: no local search, polish or
-    /// restarts; 100 generations, stop after 30 without a better best.
+    /// The paper's GA without our extensions: no local search, polish,
+    /// restarts or cell phase; 100 generations, stop after 30 without a better best.
     pub fn plain() -> Self {
         GaSettings {
             generations: 100,
@@ -138,6 +144,7 @@ impl GaSettings {
             restarts: 0,
             local_search: 0,
             polish: false,
+            cells_first: false,
             ..GaSettings::default()
         }
     }

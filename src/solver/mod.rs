@@ -19,6 +19,7 @@ mod local;
 mod memo;
 mod operators;
 pub mod pattern_search;
+pub mod refine;
 pub mod swarm;
 
 pub use cost::{Cost, Ranking};
@@ -26,6 +27,7 @@ pub use driver::{Controls, Outcome, Solver, drive};
 
 pub use genetic::{Encoding, GaSettings, Genetic, Selection};
 pub use pattern_search::{PatternSearch, PollOrder, PsSettings};
+pub use refine::Refine;
 pub use swarm::{PsoSettings, Swarm};
 
 /// What a solver minimizes: a box-bounded decision vector and its [`Cost`].

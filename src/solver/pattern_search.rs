@@ -95,6 +95,11 @@ pub struct PsSettings {
     pub iterations_per_variable: usize,
     /// Evaluations of one local search, per variable (MATLAB: 2000).
     pub evaluations_per_variable: usize,
+    /// In continuous mode, search the cell centres first (as in cell mode,
+    /// with the local descents), then refine the best over the continuous
+    /// coordinates with a pattern search on a shrinking mesh. No effect in
+    /// cell mode. An extension, not in the paper.
+    pub cells_first: bool,
 }
 
 impl Default for PsSettings {
@@ -116,19 +121,21 @@ impl Default for PsSettings {
             perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
+            cells_first: true,
         }
     }
 }
 
 impl PsSettings {
     /// The paper's method as MATLAB runs it: one local search, the 2N poll
-    /// in MATLAB's consecutive order, no polish.
+    /// in MATLAB's consecutive order, no polish, no cell phase.
     pub fn plain() -> Self {
         PsSettings {
             restarts: 0,
             diagonals: false,
             poll_order: PollOrder::Consecutive,
             polish_radius: 0,
+            cells_first: false,
             ..PsSettings::default()
         }
     }

@@ -55,6 +55,11 @@ pub struct PsoSettings {
     /// When the memetic step finds a new global best, descend from it once
     /// more with moves that also put one waypoint at any cell (cell mode).
     pub polish: bool,
+    /// In continuous mode, search the cell centres first (as in cell mode,
+    /// with the local descents), then refine the best over the continuous
+    /// coordinates with a pattern search on a shrinking mesh. No effect in
+    /// cell mode. An extension, not in the paper.
+    pub cells_first: bool,
 }
 
 impl Default for PsoSettings {
@@ -73,6 +78,7 @@ impl Default for PsoSettings {
             local_search: 6,
             local_radius: 2,
             polish: true,
+            cells_first: true,
         }
     }
 }
@@ -88,6 +94,7 @@ impl PsoSettings {
             restarts: 0,
             local_search: 0,
             polish: false,
+            cells_first: false,
             ..PsoSettings::default()
         }
     }

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::map::Map;
+use crate::map::{Map, Mode};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum;
 use crate::planning::{self, OutOfTime, Run, Watch};
@@ -88,6 +88,59 @@ pub struct Summary {
     pub time_p90_us: f64,
     pub evaluations_median: f64,
     pub iterations_median: f64,
+    /// Continuous mode: runs that returned a feasible path at or below the
+    /// cell-mode exact optimum (within [`SUCCESS_TOLERANCE`]).
+    pub at_or_below_cell: Option<usize>,
+    /// Continuous mode: median of (objective - refined) / refined over the
+    /// runs, against the refined reference ([`Reference`]).
+    pub gap_to_refined_median: Option<f64>,
+}
+
+/// What continuous-mode results are measured against: the exact optimum
+/// of the map in cell mode (cell centres are points of the continuous
+/// space, so a good continuous solver reaches it or goes below), and that
+/// optimum refined over the continuous coordinates
+/// ([`planning::refined`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Reference {
+    pub cell_optimum: f64,
+    pub refined: f64,
+}
+
+impl Reference {
+    /// The reference of a continuous-mode `map` (None in cell mode, or when
+    /// the map in cell mode has no exact optimum, or `deadline` passes).
+    pub fn of(map: &Map, deadline: Option<Instant>) -> Option<Reference> {
+        if map.planner.mode != Mode::Continuous {
+            return None;
+        }
+        let mut cells = map.clone();
+        cells.planner.mode = Mode::Cell;
+        let best = optimum::exact_until(&cells, deadline).ok()??;
+        let refined = planning::refined(map, &best.z);
+        Some(Reference {
+            cell_optimum: best.breakdown.objective,
+            refined: refined.objective,
+        })
+    }
+
+    /// `summary` of `runs` measured against this reference.
+    pub fn measure(&self, summary: &mut Summary, runs: &[Run]) {
+        let below = runs
+            .iter()
+            .filter(|r| {
+                r.breakdown.feasible
+                    && r.breakdown.objective <= self.cell_optimum + SUCCESS_TOLERANCE
+            })
+            .count();
+        let mut gaps: Vec<f64> = runs
+            .iter()
+            .map(|r| (r.breakdown.objective - self.refined) / self.refined)
+            .collect();
+        gaps.sort_by(f64::total_cmp);
+        summary.at_or_below_cell = Some(below);
+        summary.gap_to_refined_median = Some(quantile(&gaps, 0.5));
+    }
 }
 
 /// Summarize runs of one algorithm against an optional exact optimum.
@@ -117,6 +170,8 @@ pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Su
         time_p90_us: quantile(&times, 0.9),
         evaluations_median: quantile(&evals, 0.5),
         iterations_median: quantile(&iters, 0.5),
+        at_or_below_cell: None,
+        gap_to_refined_median: None,
     }
 }
 
@@ -125,8 +180,10 @@ pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Su
 pub struct Experiment {
     pub map: String,
     pub seeds: u64,
-    /// The exact optimum's objective (cell mode, heading smoothness).
+    /// The exact optimum's objective (cell mode).
     pub optimum: Option<f64>,
+    /// Continuous mode: the cell-mode optimum and its refinement.
+    pub reference: Option<Reference>,
     pub summaries: Vec<Summary>,
 }
 
@@ -172,6 +229,10 @@ pub fn compare_watched(
     let segments = Segments::of(map);
     let optimum = exact_objective_until(map, &segments, watch.deadline)
         .map_err(|_| OutOfTime { done: 0, total })?;
+    let reference = Reference::of(map, watch.deadline);
+    if watch.deadline.is_some_and(|d| Instant::now() >= d) {
+        return Err(OutOfTime { done: 0, total });
+    }
     watch.ticked();
     let mut ev = Evaluator::with_segments(map, segments);
     let mut done = 0;
@@ -188,12 +249,17 @@ pub fn compare_watched(
             done += 1;
             watch.ticked();
         }
-        summaries.push(summarize(a, &runs, optimum));
+        let mut summary = summarize(a, &runs, optimum);
+        if let Some(r) = &reference {
+            r.measure(&mut summary, &runs);
+        }
+        summaries.push(summary);
     }
     Ok(Experiment {
         map: map.name.clone(),
         seeds,
         optimum,
+        reference,
         summaries,
     })
 }
@@ -209,8 +275,13 @@ impl Experiment {
         );
         let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
         for m in &self.summaries {
-            let success = match (m.successes, m.success_rate) {
-                (Some(k), Some(r)) => format!("{k}/{} ({:.0}%)", m.runs, r * 100.0),
+            let success = match (m.successes, m.success_rate, m.at_or_below_cell) {
+                (Some(k), Some(r), _) => format!("{k}/{} ({:.0}%)", m.runs, r * 100.0),
+                (_, _, Some(k)) => format!(
+                    "{k}/{} at or below the cell optimum; gap to refined {:.2}%",
+                    m.runs,
+                    m.gap_to_refined_median.unwrap_or(f64::NAN) * 100.0 + 0.0
+                ),
                 _ => "n/a".to_string(),
             };
             let _ = writeln!(
@@ -230,11 +301,14 @@ impl Experiment {
             );
         }
         let _ = writeln!(s);
-        let opt = self
-            .optimum
-            .map_or("not defined (continuous mode)".to_string(), |o| {
-                format!("{o:.6}")
-            });
+        let opt = match (self.optimum, self.reference) {
+            (Some(o), _) => format!("{o:.6}"),
+            (None, Some(r)) => format!(
+                "not defined (continuous mode); cell-mode optimum {:.6}, refined {:.6}",
+                r.cell_optimum, r.refined
+            ),
+            (None, None) => "not defined (continuous mode)".to_string(),
+        };
         let _ = writeln!(
             s,
             "Map: {}; seeds 1..={}; objective and time are medians; exact optimum: {opt}.",

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::experiment::{SUCCESS_TOLERANCE, quantile};
-use crate::map::{Cell, Map};
+use crate::map::{Cell, Map, Mode};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
 use crate::planning::{self, OutOfTime};
@@ -443,10 +443,12 @@ pub struct RunResult {
     pub seed: u64,
     pub objective: f64,
     pub feasible: bool,
-    /// Reached the exact optimum (within [`SUCCESS_TOLERANCE`]); None when
-    /// the map has no feasible path.
+    /// Reached the exact optimum (within [`SUCCESS_TOLERANCE`]); in
+    /// continuous mode, a feasible path at or below the cell-mode optimum.
+    /// None when the map has no feasible path.
     pub success: Option<bool>,
-    /// (objective - optimum) / optimum, for feasible runs on maps with one.
+    /// (objective - optimum) / optimum, for feasible runs on maps with one;
+    /// in continuous mode against the refined optimum.
     pub gap: Option<f64>,
     pub evaluations: usize,
     pub time_ms: f64,
@@ -460,8 +462,12 @@ pub struct Case {
     pub height: usize,
     pub waypoints: usize,
     pub obstacles: usize,
-    /// The exact optimum's objective; None when no feasible path exists.
+    /// The exact optimum's objective (in continuous mode, of the map in
+    /// cell mode); None when no feasible path exists.
     pub optimum: Option<f64>,
+    /// Continuous mode: the exact optimum refined over the continuous
+    /// coordinates, what the gaps are measured against.
+    pub refined: Option<f64>,
     pub exact_ms: f64,
     pub runs: Vec<RunResult>,
 }
@@ -491,6 +497,8 @@ pub struct SolverSummary {
 pub struct Suite {
     pub family: Family,
     pub suite_seed: u64,
+    /// How the maps' waypoints decode (every map of a suite has the same).
+    pub mode: Mode,
     pub maps: usize,
     pub seeds: u64,
     /// Maps with a feasible path (the others count for no solver).
@@ -544,21 +552,32 @@ pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> 
             total: total * per_map,
         });
     };
-    Ok(summarize(spec, cases))
+    let mode = maps.first().map_or(Mode::Cell, |g| g.map.planner.mode);
+    Ok(summarize(spec, mode, cases))
 }
 
 /// One map: None if the deadline cut it short.
 fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
     let map = &g.map;
     let clock = Instant::now();
-    let optimum = match optimum::exact_with(map, g.segments.clone(), spec.deadline) {
-        Ok(found) => found.map(|o| o.breakdown.objective),
+    // In continuous mode the ground truth is the optimum of the map in cell
+    // mode (its cell centres are continuous points), and its refinement.
+    let continuous = map.planner.mode == Mode::Continuous;
+    let mut cells = map.clone();
+    cells.planner.mode = Mode::Cell;
+    let found = match optimum::exact_with(&cells, g.segments.clone(), spec.deadline) {
+        Ok(found) => found,
         Err(OptimumError::TimeLimit) => return None,
-        // Outside the exact search's scope (continuous mode, a large map
-        // with the turn smoothness): no ground truth.
+        // Outside the exact search's scope (a large map with the turn
+        // smoothness): no ground truth.
         Err(_) => None,
     };
     let exact_ms = clock.elapsed().as_secs_f64() * 1e3;
+    let refined = found
+        .as_ref()
+        .filter(|_| continuous)
+        .map(|o| planning::refined(map, &o.z).objective);
+    let optimum = found.map(|o| o.breakdown.objective);
     let mut ev = Evaluator::with_segments(map, g.segments.clone());
     let mut runs = Vec::with_capacity(spec.algorithms.len() * spec.seeds as usize);
     for &algorithm in spec.algorithms {
@@ -578,13 +597,18 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
                 return None;
             }
             let b = &run.breakdown;
+            let success = optimum.map(|o| match refined {
+                Some(_) => b.feasible && b.objective <= o + SUCCESS_TOLERANCE,
+                None => (b.objective - o).abs() <= SUCCESS_TOLERANCE,
+            });
             runs.push(RunResult {
                 algorithm,
                 seed,
                 objective: b.objective,
                 feasible: b.feasible,
-                success: optimum.map(|o| (b.objective - o).abs() <= SUCCESS_TOLERANCE),
-                gap: optimum
+                success,
+                gap: refined
+                    .or(optimum)
                     .filter(|_| b.feasible)
                     .map(|o| (b.objective - o) / o.abs().max(f64::MIN_POSITIVE)),
                 evaluations: run.evaluations,
@@ -599,6 +623,7 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
         waypoints: map.planner.waypoints,
         obstacles: map.obstacles().count(),
         optimum,
+        refined,
         exact_ms,
         runs,
     })
@@ -609,7 +634,7 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-fn summarize(spec: &SuiteRun<'_>, cases: Vec<Case>) -> Suite {
+fn summarize(spec: &SuiteRun<'_>, mode: Mode, cases: Vec<Case>) -> Suite {
     let exact = sorted(cases.iter().map(|c| c.exact_ms).collect());
     let summaries = spec
         .algorithms
@@ -652,6 +677,7 @@ fn summarize(spec: &SuiteRun<'_>, cases: Vec<Case>) -> Suite {
     Suite {
         family: spec.family,
         suite_seed: spec.suite_seed,
+        mode,
         maps: cases.len(),
         seeds: spec.seeds,
         solvable: cases.iter().filter(|c| c.optimum.is_some()).count(),
@@ -677,6 +703,9 @@ impl Suite {
             self.exact_median_ms,
             self.exact_worst_ms
         );
+        if self.mode == Mode::Continuous {
+            out.push_str("Continuous mode: success is a feasible path at or below the exact optimum of the map in cell mode; gaps are against that optimum refined over the continuous coordinates.\n\n");
+        }
         out.push_str("| solver | runs | success | feasible | gap median | gap worst | evaluations median (p10-p90) | time median (p90) ms |\n");
         out.push_str("|---|---|---|---|---|---|---|---|\n");
         for s in &self.summaries {

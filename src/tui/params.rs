@@ -265,6 +265,13 @@ pub const PARAMS: &[Param] = &[
         check: ps_ok,
     },
     Param {
+        key: "ps.cells_first",
+        help: "search cell centres first, then refine (continuous mode)",
+        show: |m| on_off(m.planner.ps.cells_first),
+        step: |m, _| toggle(&mut m.planner.ps.cells_first),
+        check: ps_ok,
+    },
+    Param {
         key: "ga.population",
         help: "individuals per generation",
         show: |m| m.planner.ga.population.to_string(),
@@ -388,6 +395,13 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
+        key: "ga.cells_first",
+        help: "search cell centres first, then refine (continuous mode)",
+        show: |m| on_off(m.planner.ga.cells_first),
+        step: |m, _| toggle(&mut m.planner.ga.cells_first),
+        check: ga_ok,
+    },
+    Param {
         key: "pso.swarm",
         help: "particles",
         show: |m| m.planner.pso.swarm.to_string(),
@@ -462,6 +476,13 @@ pub const PARAMS: &[Param] = &[
         help: "descend from each new best, moving waypoints anywhere",
         show: |m| on_off(m.planner.pso.polish),
         step: |m, _| toggle(&mut m.planner.pso.polish),
+        check: pso_ok,
+    },
+    Param {
+        key: "pso.cells_first",
+        help: "search cell centres first, then refine (continuous mode)",
+        show: |m| on_off(m.planner.pso.cells_first),
+        step: |m, _| toggle(&mut m.planner.pso.cells_first),
         check: pso_ok,
     },
 ];
