@@ -320,9 +320,9 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
             .successes
             .or(s.at_or_below_cell)
             .map_or("n/a".to_string(), |k| format!("{k}/{}", s.runs));
-        let gap = s
-            .gap_to_refined_median
-            .map_or(String::new(), |g| format!(" {:>12.3}%", percent(g)));
+        let gap = s.gap_to_refined_median.map_or(String::new(), |g| {
+            format!(" {:>12.3}%", experiment::percentage(g, 3))
+        });
         outln!(
             "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.3} {:>9.3}-{:<9.3} {:>7.0}{gap}",
             s.algorithm.name(),
@@ -339,12 +339,6 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         );
     }
     Ok(())
-}
-
-/// A share as a percentage, with -0.000 shown as 0.000.
-fn percent(share: f64) -> f64 {
-    let p = share * 100.0;
-    if p.abs() < 5e-4 { 0.0 } else { p }
 }
 
 /// How a scenario differs from a drive, printed with its results.

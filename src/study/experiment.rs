@@ -58,6 +58,17 @@ impl Stats {
     }
 }
 
+/// `share` (0.01 = 1%) as a percentage shown to `decimals` places, with a
+/// value that would show as -0.00 shown as 0.00.
+pub fn percentage(share: f64, decimals: i32) -> f64 {
+    let p = share * 100.0;
+    if p.abs() < 0.5 * 10f64.powi(-decimals) {
+        0.0
+    } else {
+        p
+    }
+}
+
 /// The q-quantile of sorted values, by linear interpolation.
 pub fn quantile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
@@ -280,7 +291,7 @@ impl Experiment {
                 (_, _, Some(k)) => format!(
                     "{k}/{} at or below the cell optimum; gap to refined {:.2}%",
                     m.runs,
-                    m.gap_to_refined_median.unwrap_or(f64::NAN) * 100.0 + 0.0
+                    percentage(m.gap_to_refined_median.unwrap_or(f64::NAN), 2)
                 ),
                 _ => "n/a".to_string(),
             };
