@@ -642,3 +642,20 @@ fn a_blocked_robot_waits_at_80x24() {
     assert!(screen.contains("o PS") && screen.contains("x GA") && screen.contains("+ PSO"));
     insta::assert_snapshot!(screen);
 }
+
+#[test]
+fn continuous_mode_measures_against_the_refined_cell_optimum() {
+    let mut map = Map::initial();
+    map.planner.mode = evopath::map::Mode::Continuous;
+    let shot = Shot::new(map, 120, 40, options());
+    let readout = shot.region(shot.app.screen.readout);
+    assert!(
+        readout.contains("gap to the refined cell optimum"),
+        "{readout}"
+    );
+    assert!(readout.contains("\"│ref. "), "{readout}");
+    assert!(readout.contains("cell opt. refined"), "{readout}");
+    // The reference row is feasible and at or below every solver's cell
+    // phase: a number, not "n/a".
+    assert!(!readout.contains("n/a"), "{readout}");
+}

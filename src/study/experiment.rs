@@ -8,7 +8,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::map::{Map, Mode};
-use crate::objective::{Evaluator, Segments};
+use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum;
 use crate::planning::{self, OutOfTime, Run, Watch};
 use crate::solver::{Algorithm, NoObserver};
@@ -125,12 +125,9 @@ impl Reference {
         if map.planner.mode != Mode::Continuous {
             return None;
         }
-        let mut cells = map.clone();
-        cells.planner.mode = Mode::Cell;
-        let best = optimum::exact_until(&cells, deadline).ok()??;
-        let refined = planning::refined(map, &best.z);
+        let (cell_optimum, refined) = refined_optimum(map, Segments::of(map), deadline).ok()??;
         Some(Reference {
-            cell_optimum: best.breakdown.objective,
+            cell_optimum,
             refined: refined.objective,
         })
     }
@@ -152,6 +149,23 @@ impl Reference {
         summary.at_or_below_cell = Some(below);
         summary.gap_to_refined_median = Some(quantile(&gaps, 0.5));
     }
+}
+
+/// The exact optimum of `map` taken in cell mode (its objective), and that
+/// optimum's path refined over the continuous coordinates
+/// ([`planning::refined`]); `Ok(None)` when no path is feasible.
+pub fn refined_optimum(
+    map: &Map,
+    segments: Arc<Segments>,
+    deadline: Option<Instant>,
+) -> Result<Option<(f64, Breakdown)>, optimum::OptimumError> {
+    let mut cells = map.clone();
+    cells.planner.mode = Mode::Cell;
+    let Some(best) = optimum::exact_with(&cells, segments, deadline)? else {
+        return Ok(None);
+    };
+    let refined = planning::refined(map, &best.z);
+    Ok(Some((best.breakdown.objective, refined)))
 }
 
 /// Summarize runs of one algorithm against an optional exact optimum.

@@ -157,14 +157,27 @@ pub struct Slot {
     pub error: Option<String>,
 }
 
-/// The exact optimum of the current map.
+/// What the solvers are measured against on the current map: the exact
+/// optimum, or in continuous mode the exact cell-mode optimum refined over
+/// the continuous coordinates (the refined reference, docs/model.md).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Optimum {
     Pending,
     /// `None`: no feasible path.
     Ready(Option<Box<Breakdown>>),
-    /// Why it is not defined (continuous mode, turn smoothness, size).
+    /// Why it is not defined (turn smoothness, size).
     NotDefined(String),
+}
+
+impl App {
+    /// The name of the reference row and line: "exact", or "refined" in
+    /// continuous mode.
+    pub fn reference_name(&self) -> &'static str {
+        match self.map.planner.mode {
+            crate::map::Mode::Cell => "exact",
+            crate::map::Mode::Continuous => "refined",
+        }
+    }
 }
 
 pub struct App {

@@ -15,7 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread;
 
-use crate::map::Map;
+use crate::experiment;
+use crate::map::{self, Map};
 use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum;
 use crate::planning::{self, Run};
@@ -220,18 +221,21 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
                 curve: rec.curve,
             }
         }
-        Lane::Optimum => Outcome::Optimum(
-            optimum::exact_with(
-                &job.map,
-                job.segments.clone(),
-                job.budget.time_limit.map(|t| std::time::Instant::now() + t),
-            )
-            .map(|o| o.map(|o| Box::new(o.breakdown)))
+        Lane::Optimum => Outcome::Optimum({
+            let deadline = job.budget.time_limit.map(|t| std::time::Instant::now() + t);
+            // In continuous mode, the reference: the cell optimum refined.
+            if job.map.planner.mode == map::Mode::Continuous {
+                experiment::refined_optimum(&job.map, job.segments.clone(), deadline)
+                    .map(|o| o.map(|(_, refined)| Box::new(refined)))
+            } else {
+                optimum::exact_with(&job.map, job.segments.clone(), deadline)
+                    .map(|o| o.map(|o| Box::new(o.breakdown)))
+            }
             .map_err(|e| match e {
                 optimum::OptimumError::TimeLimit => "not found within the time limit".to_string(),
                 e => e.to_string(),
-            }),
-        ),
+            })
+        }),
     };
     catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|_| {
         // An evaluator caught in a panic may hold half-written state.

@@ -162,7 +162,11 @@ impl Widget for &Convergence<'_> {
             })
             .collect();
         if optimum.is_some() {
-            legend.push(Span::styled(" ─ optimum ", theme.optimum()));
+            let name = match app.reference_name() {
+                "exact" => "optimum",
+                other => other,
+            };
+            legend.push(Span::styled(format!(" ─ {name} "), theme.optimum()));
         }
         let block = Block::bordered()
             .border_style(theme.border())
@@ -204,7 +208,13 @@ impl Widget for &Convergence<'_> {
                     ),
                 }
             })
-            .chain(optimum.map(|o| (format!("optimum {}", value(o)), theme.optimum(), Some(o))))
+            .chain(optimum.map(|o| {
+                let name = match app.reference_name() {
+                    "exact" => "optimum",
+                    other => other,
+                };
+                (format!("{name} {}", value(o)), theme.optimum(), Some(o))
+            }))
             .collect();
         // Where the labels need more than a third of the width, they shrink
         // to the solver's glyph and the value.

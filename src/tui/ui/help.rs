@@ -27,7 +27,8 @@ const LOOKING_AT: &str = "Three panes plan the same map with pattern search (PS)
     best path from S to T through its waypoints (o x +); a dashed red path is infeasible: it \
     crosses obstacles. Cells are numbered as in the paper, 1 at the bottom left (n shows the \
     numbers); the status line names the cell under the mouse or the cursor. The results table \
-    compares the three with the exact optimum; the chart shows each solver's best feasible \
+    compares the three with the exact optimum (in continuous mode, with the cell optimum refined \
+    off the centres); the chart shows each solver's best feasible \
     objective so far against evaluations. g drives: each pane's robot (@) follows its solver's \
     plan a tick at a time while obstacles move (events, movers, your edits), and replans from \
     where it is when its plan is blocked; the dots are the path travelled, the dim line the plan \

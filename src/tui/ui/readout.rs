@@ -162,11 +162,16 @@ impl Widget for &Readout<'_> {
             rows.push(cells);
         }
         let style = theme.optimum();
-        let mut opt: Vec<(String, Style)> = vec![("exact".into(), style)];
+        // The row's name fits the solver column (6 wide).
+        let (name, what) = match app.reference_name() {
+            "exact" => ("exact", "optimum (sec. 6)"),
+            _ => ("ref.", "cell opt. refined"),
+        };
+        let mut opt: Vec<(String, Style)> = vec![(name.into(), style)];
         match &app.optimum {
             Optimum::Ready(Some(b)) => {
                 opt.extend(terms(b).into_iter().map(|t| (t, style)));
-                opt.extend(["-", "-", "-", "optimum (sec. 6)"].map(|t| (t.to_string(), style)));
+                opt.extend(["-", "-", "-", what].map(|t| (t.to_string(), style)));
                 opt.push((gap(b.objective, &app.optimum, wait), style));
             }
             Optimum::Ready(None) => {
@@ -200,11 +205,23 @@ impl Widget for &Readout<'_> {
             .block(
                 Block::bordered()
                     .border_style(theme.border())
-                    .title(match (app.animation, app.animation_paused) {
-                        (Some(_), true) => " results at the animation's frame, paused (* best objective; gap to the exact optimum) ",
-                        (Some(_), false) => " results at the animation's frame (* best objective; gap to the exact optimum) ",
-                        (None, _) => " results (* best objective, fastest time; gap to the exact optimum) ",
-                    }),
+                    .title(format!(
+                        " results{} (* best objective{}; gap to the {}) ",
+                        match (app.animation, app.animation_paused) {
+                            (Some(_), true) => " at the animation's frame, paused",
+                            (Some(_), false) => " at the animation's frame",
+                            (None, _) => "",
+                        },
+                        if app.animation.is_some() {
+                            ""
+                        } else {
+                            ", fastest time"
+                        },
+                        match app.reference_name() {
+                            "exact" => "exact optimum",
+                            _ => "refined cell optimum",
+                        }
+                    )),
             );
         Widget::render(table, area, buf);
         if let Optimum::NotDefined(why) = &app.optimum {
