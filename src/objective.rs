@@ -807,6 +807,117 @@ impl WaypointMoves for Evaluator {
         Some(self.move_cost(Some((waypoint, new, &into, &out))))
     }
 
+    fn best_within(
+        &mut self,
+        radius: usize,
+        max_lookups: usize,
+    ) -> Option<(Option<Vec<f64>>, usize)> {
+        if self.weights.smoothness != Smoothness::Heading || self.moves.cells.is_empty() {
+            return None;
+        }
+        let (w, h, r) = (self.width, self.height, radius);
+        // The free cells of each waypoint's window.
+        let layers: Vec<Vec<usize>> = self
+            .moves
+            .cells
+            .iter()
+            .map(|&c| {
+                let (col, row) = (c % w, c / w);
+                let rows = row.saturating_sub(r)..=(row + r).min(h - 1);
+                rows.flat_map(|y| {
+                    (col.saturating_sub(r)..=(col + r).min(w - 1)).map(move |x| y * w + x)
+                })
+                .filter(|&i| !self.obstacle[i])
+                .collect()
+            })
+            .collect();
+        if layers.iter().any(Vec::is_empty) {
+            return Some((None, 0));
+        }
+        let lookups = layers[0].len()
+            + layers
+                .windows(2)
+                .map(|p| p[0].len() * p[1].len())
+                .sum::<usize>()
+            + layers[layers.len() - 1].len();
+        if lookups > max_lookups {
+            return None;
+        }
+        let wt = self.weights;
+        // Each segment's share of the objective, or None when it makes the
+        // path infeasible; `close` decides the safety term.
+        let term = |s: &SegmentInfo| {
+            (!s.crosses).then_some((wt.alpha * s.length + wt.beta * s.heading, s.close))
+        };
+        // Two programmes at once: over paths that keep clearance k on every
+        // segment (no safety term), and over all feasible paths (which pay
+        // gamma C at most once). The best is the smaller of the two.
+        const NONE: f64 = f64::INFINITY;
+        let mut best: Vec<[f64; 2]> = layers[0]
+            .iter()
+            .map(|&c| match term(&self.start_segment(c)) {
+                Some((t, close)) => [if close { NONE } else { t }, t],
+                None => [NONE; 2],
+            })
+            .collect();
+        let mut back: Vec<Vec<[usize; 2]>> = Vec::with_capacity(layers.len());
+        back.push(vec![[0; 2]; layers[0].len()]);
+        for j in 1..layers.len() {
+            let mut next = vec![[NONE; 2]; layers[j].len()];
+            let mut from = vec![[0usize; 2]; layers[j].len()];
+            for (i, &b) in layers[j].iter().enumerate() {
+                for (k, &a) in layers[j - 1].iter().enumerate() {
+                    let Some((t, close)) = term(&self.cell_segment(a, b)) else {
+                        continue;
+                    };
+                    if !close && best[k][0] + t < next[i][0] {
+                        next[i][0] = best[k][0] + t;
+                        from[i][0] = k;
+                    }
+                    if best[k][1] + t < next[i][1] {
+                        next[i][1] = best[k][1] + t;
+                        from[i][1] = k;
+                    }
+                }
+            }
+            best = next;
+            back.push(from);
+        }
+        let target = self.moves.ends.1;
+        let safety = wt.gamma * wt.c;
+        let mut end: Option<(f64, usize, usize)> = None;
+        for (i, &a) in layers[layers.len() - 1].iter().enumerate() {
+            let Some((t, close)) = term(&self.cell_segment(a, target)) else {
+                continue;
+            };
+            for (which, extra) in [(0, 0.0), (1, safety)] {
+                if which == 0 && close {
+                    continue;
+                }
+                let total = best[i][which] + t + extra;
+                if total.is_finite() && end.is_none_or(|e| total < e.0) {
+                    end = Some((total, i, which));
+                }
+            }
+        }
+        let Some((_, mut i, which)) = end else {
+            return Some((None, lookups));
+        };
+        let mut cells = vec![0; layers.len()];
+        for j in (0..layers.len()).rev() {
+            cells[j] = layers[j][i];
+            i = back[j][i][which];
+        }
+        let z = cells
+            .iter()
+            .flat_map(|&c| {
+                let p = self.index_center(c);
+                [p.x, p.y]
+            })
+            .collect();
+        Some((Some(z), lookups))
+    }
+
     fn key(&self) -> Option<u64> {
         let cells = (self.width * self.height) as u64;
         let mut key: u64 = 0;

@@ -364,3 +364,101 @@ fn moves_are_offered_only_where_they_are_exact() {
     map.objective.smoothness = Smoothness::Heading;
     assert!(Evaluator::new(&map).waypoint_moves().is_none());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    /// The window move's dynamic programme finds the best feasible point of
+    /// its window: the same objective as trying every tuple of free cells
+    /// within `radius` of the current waypoints, and none when no tuple is
+    /// feasible. Only with the heading smoothness.
+    #[test]
+    fn the_window_move_is_the_best_of_its_window((map, z) in arb_case(), radius in 0usize..3) {
+        use evopath::solver::Problem;
+        let mut map = map;
+        map.planner.mode = Mode::Cell;
+        let turn = map.objective.smoothness == Smoothness::Turn;
+        let mut ev = Evaluator::new(&map);
+        let mut full = Evaluator::new(&map);
+        let moves = ev.waypoint_moves().expect("cell mode offers moves");
+        moves.load(&z);
+        let found = moves.best_within(radius, usize::MAX);
+        if turn {
+            prop_assert!(found.is_none(), "no window move with the turn smoothness");
+            return Ok(());
+        }
+        // Every tuple of free cells in the windows, by brute force.
+        let (w, h) = (map.width(), map.height());
+        let windows: Vec<Vec<(usize, usize)>> = z
+            .chunks_exact(2)
+            .map(|p| {
+                let (col, row) = ((p[0] as usize).min(w - 1), (p[1] as usize).min(h - 1));
+                let mut cells = Vec::new();
+                for y in row.saturating_sub(radius)..=(row + radius).min(h - 1) {
+                    for x in col.saturating_sub(radius)..=(col + radius).min(w - 1) {
+                        if !map.is_obstacle(Cell::new(x, y)) {
+                            cells.push((x, y));
+                        }
+                    }
+                }
+                cells
+            })
+            .collect();
+        let mut best: Option<f64> = None;
+        let mut index = vec![0usize; windows.len()];
+        if windows.iter().all(|c| !c.is_empty()) {
+            loop {
+                let v: Vec<f64> = index
+                    .iter()
+                    .zip(&windows)
+                    .flat_map(|(&i, c)| [c[i].0 as f64 + 0.5, c[i].1 as f64 + 0.5])
+                    .collect();
+                let b = full.breakdown(&v);
+                if b.feasible && best.is_none_or(|f| b.objective < f) {
+                    best = Some(b.objective);
+                }
+                // The next tuple (an odometer over the windows).
+                let mut j = 0;
+                while j < index.len() {
+                    index[j] += 1;
+                    if index[j] < windows[j].len() {
+                        break;
+                    }
+                    index[j] = 0;
+                    j += 1;
+                }
+                if j == index.len() {
+                    break;
+                }
+            }
+        }
+        match (found.expect("offered with the heading smoothness"), best) {
+            ((None, _), None) => {}
+            ((Some(v), lookups), Some(f)) => {
+                let b = full.breakdown(&v);
+                prop_assert!(b.feasible);
+                prop_assert!((b.objective - f).abs() <= 1e-9, "{} against {}", b.objective, f);
+                prop_assert!(lookups > 0);
+            }
+            (found, best) => prop_assert!(false, "window move {:?}, brute force {:?}", found, best),
+        }
+    }
+}
+
+#[test]
+fn the_window_move_stays_within_its_lookup_limit() {
+    use evopath::solver::Problem;
+    let map = Map::builtin("ztype").unwrap();
+    let mut ev = Evaluator::new(&map);
+    let z = [6.5, 2.5, 6.5, 4.5, 4.5, 5.5, 4.5, 7.5];
+    let moves = ev.waypoint_moves().unwrap();
+    moves.load(&z);
+    let (Some(v), lookups) = moves.best_within(3, usize::MAX).unwrap() else {
+        panic!("the Z-type map's window holds feasible points")
+    };
+    assert!(moves.best_within(3, lookups - 1).is_none());
+    assert_eq!(moves.best_within(3, lookups).map(|r| r.1), Some(lookups));
+    // From the trap 1 27 47 55 75 100 the window reaches the optimum.
+    let cells = Evaluator::new(&map).breakdown(&v).cells;
+    assert_eq!(cells, Some(vec![1, 4, 38, 64, 98, 100]));
+}

@@ -490,12 +490,14 @@ fn the_chart_before_any_feasible_path() {
 
 #[test]
 fn the_chart_shows_the_gap_of_ps_on_the_ztype_map() {
-    // Seed 16: PS ends at 22.253 (+1.47%), GA at the optimum 21.931.
+    // Seed 16 without the window move: PS ends at 22.253 (+1.47%), GA at
+    // the optimum 21.931.
     let opts = Options {
         seed: 16,
         ..options()
     };
-    let map = Map::builtin("ztype").unwrap_or_else(Map::initial);
+    let mut map = Map::builtin("ztype").unwrap_or_else(Map::initial);
+    map.planner.ps.window = 0;
     let s = Shot::new(map, 120, 40, opts);
     let Some(chart) = s.app.screen.chart else {
         panic!("a chart at 120 x 40")
@@ -521,7 +523,17 @@ fn animation_frame() {
     // The real runs' recorded frames, a few ticks into the animation: each
     // pane shows its solver's best path so far and its candidates (PS poll
     // points, GA population, PSO swarm) at that iteration.
-    let mut s = Shot::builtin("initial", 120, 40);
+    // A budget that leaves every solver a few iterations after its window
+    // moves (each costs up to a few thousand evaluations).
+    let opts = Options {
+        budget: Budget {
+            max_evaluations: Some(8000),
+            ..Budget::default()
+        },
+        ..options()
+    };
+    let map = Map::builtin("initial").unwrap_or_else(Map::initial);
+    let mut s = Shot::new(map, 120, 40, opts);
     s.script.push(key('a'));
     for _ in 0..2 {
         s.script.tick();
@@ -529,7 +541,14 @@ fn animation_frame() {
     s.run(vec![]);
     assert_eq!(s.app.animation, Some(2));
     for slot in &s.app.slots {
-        assert!(slot.frames.len() > 2, "{} frames", slot.frames.len());
+        assert!(
+            slot.frames.len() > 2,
+            "{} frames: {:?}",
+            slot.frames.len(),
+            slot.run
+                .as_ref()
+                .map(|r| (r.algorithm, r.iterations, r.evaluations))
+        );
         assert!(slot.frames.iter().all(|f| !f.candidates.is_empty()));
     }
     let screen = s.masked();

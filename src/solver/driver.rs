@@ -174,6 +174,43 @@ impl Moves<'_, '_> {
         }
     }
 
+    /// A window move ([`super::WaypointMoves::best_within`]) from the
+    /// current point `z` (cost `fz`): the best point with every waypoint
+    /// within `radius` cells of `z`'s. It counts one evaluation per two
+    /// segment lookups (as a probe looks up two) and one for the point it
+    /// proposes, and runs only if the budget allows all of them. When that
+    /// point ranks before `fz` it becomes the current point and `z` and
+    /// `fz` are updated.
+    pub(crate) fn window(&mut self, radius: usize, z: &mut [f64], fz: &mut Cost) -> Window {
+        let c = &mut *self.counted;
+        let left = c.limit.saturating_sub(c.evaluations);
+        // Two lookups an evaluation, and one evaluation for the result.
+        let max_lookups = left.saturating_sub(1).saturating_mul(2);
+        let Some(m) = c.inner.waypoint_moves() else {
+            return Window::NotTried;
+        };
+        let Some((found, lookups)) = m.best_within(radius, max_lookups) else {
+            return Window::NotTried;
+        };
+        let Some(w) = found else {
+            c.evaluations += lookups.div_ceil(2);
+            return Window::Stays;
+        };
+        c.evaluations += lookups.div_ceil(2) + 1;
+        let cost = m.load(&w);
+        c.best.offer(&w, cost);
+        if cost.better(fz, c.best.ranking) {
+            z.copy_from_slice(&w);
+            *fz = cost;
+            c.moves_at.copy_from_slice(&w);
+            Window::Moved
+        } else {
+            // Back to the current point (its cost is known: not counted).
+            m.load(&c.moves_at);
+            Window::Stays
+        }
+    }
+
     /// The packed cells of the current point.
     pub(crate) fn key(&mut self) -> Option<u64> {
         self.counted.inner.waypoint_moves()?.key()
@@ -183,6 +220,17 @@ impl Moves<'_, '_> {
     pub(crate) fn exhausted(&self) -> bool {
         self.counted.exhausted()
     }
+}
+
+/// What a window move did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Window {
+    /// A better point of the window is now the current point.
+    Moved,
+    /// The current point is the best of its window.
+    Stays,
+    /// Not offered, or over the budget.
+    NotTried,
 }
 
 /// Puts waypoint `w` of `z` at (x, y) (a lone last coordinate takes x).

@@ -99,6 +99,12 @@ pub struct GaSettings {
     /// When the memetic step finds a new best, descend from it once more
     /// with moves that also put one waypoint at any cell (cell mode).
     pub polish: bool,
+    /// Reach of the window move that ends each polish (`polish`): every
+    /// waypoint at once within this many cells, the best feasible point of
+    /// that window by dynamic programming over the waypoints. Only with the
+    /// heading smoothness (whose terms but safety are sums over segments).
+    /// 0 turns it off. An extension, not in the paper.
+    pub window: usize,
     /// In continuous mode, search the cell centres first (as in cell mode,
     /// with the local descents), then refine the best over the continuous
     /// coordinates with a pattern search on a shrinking mesh. No effect in
@@ -129,6 +135,7 @@ impl Default for GaSettings {
             local_search: 7,
             local_radius: 3,
             polish: true,
+            window: 3,
             cells_first: true,
         }
     }
@@ -144,6 +151,7 @@ impl GaSettings {
             restarts: 0,
             local_search: 0,
             polish: false,
+            window: 0,
             cells_first: false,
             ..GaSettings::default()
         }
@@ -172,6 +180,7 @@ impl GaSettings {
             self.population,
         )?;
         check_count("local_radius", self.local_radius, 1, 10)?;
+        check_count("window", self.window, 0, 10)?;
         Ok(())
     }
 
@@ -236,7 +245,7 @@ impl Genetic {
             picked: Vec::with_capacity(p),
             stall: 0,
             restarts_done: 0,
-            descent: Descent::default(),
+            descent: Descent::with_window(settings.window),
         }
     }
 

@@ -23,7 +23,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::Problem;
-use super::driver::{Counted, Moves, floor, snap_to_cells};
+use super::driver::{Counted, Moves, Window, floor, snap_to_cells};
 use super::{Cost, Ranking};
 
 /// Evaluations per variable that a solver's default evaluation limit allows
@@ -59,9 +59,13 @@ pub(crate) struct Descent {
     dim: usize,
     radius: usize,
     /// Cell tuples (packed) known to be local minima of the near moves
-    /// (index 0) and of the near and anywhere moves (1). A descent that
-    /// reaches one skips the passes that cannot improve it.
-    minima: [FxHashSet<u64>; 2],
+    /// (index 0), of the near and anywhere moves (1), and of those and the
+    /// window move (2). A descent that reaches one skips the passes that
+    /// cannot improve it.
+    minima: [FxHashSet<u64>; 3],
+    /// Reach of the window move that ends a descent with anywhere moves
+    /// (every waypoint at once, within this many cells); 0: none.
+    pub(crate) window: usize,
 }
 
 /// The first and last unit cell of a coordinate bounded to [lo, hi].
@@ -102,6 +106,15 @@ enum Pass {
 }
 
 impl Descent {
+    /// A descent whose anywhere passes end with a window move of `window`
+    /// cells (0: none).
+    pub(crate) fn with_window(window: usize) -> Descent {
+        Descent {
+            window,
+            ..Descent::default()
+        }
+    }
+
     /// The move lists for `dim` variables in the box; `jumps` (the anywhere
     /// moves) only when `anywhere` and there are at most
     /// [`ANYWHERE_MAX_MOVES`] of them. The memory of minima belongs to one
@@ -225,21 +238,36 @@ impl Descent {
         rng: &mut ChaCha8Rng,
     ) -> bool {
         let mut moved = false;
+        let deepest = match (anywhere, self.window) {
+            (false, _) => 0,
+            (true, 0) => 1,
+            (true, _) => 2,
+        };
         loop {
             let here = problem.key();
             let known = |set: &FxHashSet<u64>| here.is_some_and(|k| set.contains(&k));
-            if known(&self.minima[usize::from(anywhere)]) {
+            if known(&self.minima[deepest]) {
                 return moved;
             }
             let mut improved =
                 !known(&self.minima[0]) && self.pass(Pass::Near, problem, (z, fz), ranking, rng);
             if !improved && !problem.exhausted() {
                 self.remember(0, here);
-                if anywhere {
+                if anywhere && !known(&self.minima[1]) {
                     improved = self.pass(Pass::Anywhere, problem, (z, fz), ranking, rng);
                     if !improved && !problem.exhausted() {
                         self.remember(1, here);
                     }
+                }
+                if !improved && deepest == 2 && !problem.exhausted() {
+                    improved = match problem.window(self.window, z, fz) {
+                        Window::Moved => true,
+                        Window::Stays => {
+                            self.remember(2, here);
+                            false
+                        }
+                        Window::NotTried => false,
+                    };
                 }
             }
             if !improved {

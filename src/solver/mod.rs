@@ -75,6 +75,23 @@ pub trait WaypointMoves {
     /// The current point's tuple of cells packed into one number, if it
     /// fits in 64 bits: equal keys, equal cells.
     fn key(&self) -> Option<u64>;
+    /// A window move: the point whose every waypoint lies in a free cell
+    /// within `radius` cells (in x and in y) of the current point's that
+    /// minimizes the objective among the feasible ones, found by dynamic
+    /// programming over the waypoints where every term but safety is a sum
+    /// over segments (None inside when the window holds no feasible
+    /// point), with the number of segment terms it looked up. None when the
+    /// problem has no such decomposition or when it would take more than
+    /// `max_lookups` lookups (nothing is computed then). The current point
+    /// stays; the result's cost is not given (evaluate it to compare, as
+    /// sums in another order can differ in the last bit).
+    fn best_within(
+        &mut self,
+        _radius: usize,
+        _max_lookups: usize,
+    ) -> Option<(Option<Vec<f64>>, usize)> {
+        None
+    }
 }
 
 /// The paper's three methods.

@@ -95,6 +95,12 @@ pub struct PsSettings {
     pub iterations_per_variable: usize,
     /// Evaluations of one local search, per variable (MATLAB: 2000).
     pub evaluations_per_variable: usize,
+    /// Reach of the window move that ends each polish (`polish_radius > 0`): every
+    /// waypoint at once within this many cells, the best feasible point of
+    /// that window by dynamic programming over the waypoints. Only with the
+    /// heading smoothness (whose terms but safety are sums over segments).
+    /// 0 turns it off. An extension, not in the paper.
+    pub window: usize,
     /// In continuous mode, search the cell centres first (as in cell mode,
     /// with the local descents), then refine the best over the continuous
     /// coordinates with a pattern search on a shrinking mesh. No effect in
@@ -121,6 +127,7 @@ impl Default for PsSettings {
             perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
+            window: 3,
             cells_first: true,
         }
     }
@@ -135,6 +142,7 @@ impl PsSettings {
             diagonals: false,
             poll_order: PollOrder::Consecutive,
             polish_radius: 0,
+            window: 0,
             cells_first: false,
             ..PsSettings::default()
         }
@@ -145,6 +153,7 @@ impl PsSettings {
         check_count("restarts", self.restarts, 0, 100_000)?;
         check_count("poll_radius", self.poll_radius, 1, 10)?;
         check_count("polish_radius", self.polish_radius, 0, 10)?;
+        check_count("window", self.window, 0, 10)?;
         check_count("perturb", self.perturb, 0, 1_000)?;
         check_range("initial_mesh", self.initial_mesh, 1e-12, 1e12)?;
         check_range("expansion", self.expansion, 1.0, 1e3)?;
@@ -233,7 +242,7 @@ impl PatternSearch {
             local_start_evaluations: 0,
             pending_restart: false,
             ends: Vec::new(),
-            descent: Default::default(),
+            descent: super::local::Descent::with_window(settings.window),
         }
     }
 

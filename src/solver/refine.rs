@@ -37,6 +37,7 @@ impl Refine {
             poll_radius: 1,
             poll_order: PollOrder::Random,
             initial_mesh: REFINE_INITIAL_MESH,
+            window: 0,
             cells_first: false,
             ..PsSettings::default()
         }

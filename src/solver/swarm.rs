@@ -55,6 +55,12 @@ pub struct PsoSettings {
     /// When the memetic step finds a new global best, descend from it once
     /// more with moves that also put one waypoint at any cell (cell mode).
     pub polish: bool,
+    /// Reach of the window move that ends each polish (`polish`): every
+    /// waypoint at once within this many cells, the best feasible point of
+    /// that window by dynamic programming over the waypoints. Only with the
+    /// heading smoothness (whose terms but safety are sums over segments).
+    /// 0 turns it off. An extension, not in the paper.
+    pub window: usize,
     /// In continuous mode, search the cell centres first (as in cell mode,
     /// with the local descents), then refine the best over the continuous
     /// coordinates with a pattern search on a shrinking mesh. No effect in
@@ -78,6 +84,7 @@ impl Default for PsoSettings {
             local_search: 6,
             local_radius: 2,
             polish: true,
+            window: 3,
             cells_first: true,
         }
     }
@@ -94,6 +101,7 @@ impl PsoSettings {
             restarts: 0,
             local_search: 0,
             polish: false,
+            window: 0,
             cells_first: false,
             ..PsoSettings::default()
         }
@@ -111,6 +119,7 @@ impl PsoSettings {
         check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
         check_at_most("local_search", self.local_search, "swarm", self.swarm)?;
         check_count("local_radius", self.local_radius, 1, 10)?;
+        check_count("window", self.window, 0, 10)?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
             return Err(format!(
                 "velocity_clamp must be a number in (0, 1], got {}",
@@ -171,7 +180,7 @@ impl Swarm {
             stall: 0,
             restarts_done: 0,
             xcost: vec![super::driver::REFUSED; n],
-            descent: Descent::default(),
+            descent: Descent::with_window(settings.window),
             ranked: Vec::new(),
         }
     }

@@ -265,6 +265,13 @@ pub const PARAMS: &[Param] = &[
         check: ps_ok,
     },
     Param {
+        key: "ps.window",
+        help: "cells of the window move ending each polish; 0 = off",
+        show: |m| m.planner.ps.window.to_string(),
+        step: |m, d| count(&mut m.planner.ps.window, d, 1),
+        check: ps_ok,
+    },
+    Param {
         key: "ps.cells_first",
         help: "search cell centres first, then refine (continuous mode)",
         show: |m| on_off(m.planner.ps.cells_first),
@@ -395,6 +402,13 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
+        key: "ga.window",
+        help: "cells of the window move ending each polish; 0 = off",
+        show: |m| m.planner.ga.window.to_string(),
+        step: |m, d| count(&mut m.planner.ga.window, d, 1),
+        check: ga_ok,
+    },
+    Param {
         key: "ga.cells_first",
         help: "search cell centres first, then refine (continuous mode)",
         show: |m| on_off(m.planner.ga.cells_first),
@@ -476,6 +490,13 @@ pub const PARAMS: &[Param] = &[
         help: "descend from each new best, moving waypoints anywhere",
         show: |m| on_off(m.planner.pso.polish),
         step: |m, _| toggle(&mut m.planner.pso.polish),
+        check: pso_ok,
+    },
+    Param {
+        key: "pso.window",
+        help: "cells of the window move ending each polish; 0 = off",
+        show: |m| m.planner.pso.window.to_string(),
+        step: |m, d| count(&mut m.planner.pso.window, d, 1),
         check: pso_ok,
     },
     Param {
