@@ -223,8 +223,8 @@ fn map_successes(name: &str, a: Algorithm) -> usize {
 
 // Floors: the counts measured with the default settings over seeds 1..=30
 // (deterministic, so any change to a solver that loses a success shows).
-// GA and PSO reach 27 of 30 or more everywhere; PS on the Z map does not (see
-// docs/solvers.md for why).
+// Every solver reaches 30 of 30 everywhere (PS on the Z map through the
+// window move; docs/solvers.md).
 #[test]
 fn solvers_on_the_initial_environment() {
     assert!(map_successes("initial", Algorithm::Ps) >= FLOOR_PS[0]);
@@ -246,9 +246,9 @@ fn solvers_on_the_ztype_environment() {
     assert!(map_successes("ztype", Algorithm::Pso) >= FLOOR_PSO[2]);
 }
 
-const FLOOR_PS: [usize; 3] = [30, 28, 3];
-const FLOOR_GA: [usize; 3] = [30, 30, 29];
-const FLOOR_PSO: [usize; 3] = [30, 30, 29];
+const FLOOR_PS: [usize; 3] = [30, 30, 30];
+const FLOOR_GA: [usize; 3] = [30, 30, 30];
+const FLOOR_PSO: [usize; 3] = [30, 30, 30];
 
 fn without_time(mut r: Run) -> Run {
     r.elapsed = std::time::Duration::ZERO;

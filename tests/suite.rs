@@ -138,10 +138,7 @@ fn a_suite_is_deterministic_and_keeps_its_success_floors() {
     // Floors a little under what the defaults reach on these 12 maps
     // (`evopath suite --maps 12 --seeds 2`).
     for s in &a.summaries {
-        let floor = match s.algorithm {
-            Algorithm::Ps => 0.85,
-            Algorithm::Ga | Algorithm::Pso => 0.95,
-        };
+        let floor = 0.95;
         assert!(
             s.success_rate >= floor,
             "{}: success {} below {floor}",
