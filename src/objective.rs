@@ -60,6 +60,16 @@ pub struct SegmentInfo {
     pub inside_length: f64,
 }
 
+/// Of the two segments between two cell centres, a to b and b to a: whether
+/// they cross an obstacle (both do or neither), and whether each comes
+/// closer than k (see [`Evaluator::centre_pair_flags`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PairFlags {
+    pub crosses: bool,
+    pub close_ab: bool,
+    pub close_ba: bool,
+}
+
 /// Evaluates paths on one map. Owns a copy of what it needs, so it can move
 /// to another thread, and reuses its buffers so that [`Evaluator::cost`]
 /// does not allocate.
@@ -144,11 +154,76 @@ impl GeometryKey {
 #[derive(Debug)]
 pub struct Segments {
     key: GeometryKey,
-    /// Index a * cells + b; empty when the map has no table (continuous
-    /// mode, or more than [`CACHE_MAX_CELLS`] cells).
-    entries: Vec<[AtomicU64; 4]>,
+    /// The map has a table: cell mode, at most [`CACHE_MAX_CELLS`] cells.
+    table: bool,
+    /// Index a * cells + b; allocated when the first entry is stored.
+    entries: OnceLock<Box<[[AtomicU64; 4]]>>,
     /// Set once every pair of free cells is filled.
     prepared: OnceLock<()>,
+    /// Which cells have an obstacle within k, for the segments between
+    /// cell centres; built on first use, None when k is too large for it.
+    near: OnceLock<Option<Near>>,
+}
+
+/// For the segments between cell centres: which obstacle cells can be
+/// closer than k to a segment through a cell. A point of cell C is at least
+/// `gap(C, Q)` from the square Q, the distance between the two squares
+/// (sqrt(max(|dcol| - 1, 0)^2 + max(|drow| - 1, 0)^2)), so only the
+/// obstacles at the offsets whose gap is at most k (with a little slack)
+/// need a clearance test.
+#[derive(Debug)]
+struct Near {
+    /// The offsets (dcol, drow) whose gap is at most k + [`NEAR_SLACK`].
+    offsets: Vec<(isize, isize)>,
+    /// Per cell: some obstacle cell lies at one of the offsets.
+    near: Vec<bool>,
+}
+
+/// How much farther than k an obstacle cell may be and still be tested:
+/// far more than any rounding of the distances tested, so that no obstacle
+/// whose computed clearance is below k is skipped.
+const NEAR_SLACK: f64 = 1e-7;
+
+/// The largest offset [`Near`] takes (k below about 15 cells); with a
+/// larger k the segments are measured by scanning the band of width k.
+const NEAR_MAX_REACH: isize = 16;
+
+impl Near {
+    fn of(key: &GeometryKey) -> Option<Near> {
+        let k = f64::from_bits(key.k);
+        if !(k > 0.0) {
+            return None;
+        }
+        let reach = (k + NEAR_SLACK).floor() + 1.0;
+        if reach > NEAR_MAX_REACH as f64 {
+            return None;
+        }
+        let reach = reach as isize;
+        let limit = (k + NEAR_SLACK) * (k + NEAR_SLACK);
+        let mut offsets = Vec::new();
+        for dr in -reach..=reach {
+            for dc in -reach..=reach {
+                let gx = (dc.abs() - 1).max(0) as f64;
+                let gy = (dr.abs() - 1).max(0) as f64;
+                if gx * gx + gy * gy <= limit {
+                    offsets.push((dc, dr));
+                }
+            }
+        }
+        let (w, h) = (key.width as isize, key.height as isize);
+        let near = (0..key.width * key.height)
+            .map(|i| {
+                let (c, r) = ((i % key.width) as isize, (i / key.width) as isize);
+                offsets.iter().any(|&(dc, dr)| {
+                    let (qc, qr) = (c + dc, r + dr);
+                    (0..w).contains(&qc)
+                        && (0..h).contains(&qr)
+                        && key.obstacle[(qr * w + qc) as usize]
+                })
+            })
+            .collect();
+        Some(Near { offsets, near })
+    }
 }
 
 /// Flags in the fourth word of an entry: bit 0 filled, bit 1 close, bit 2
@@ -159,18 +234,12 @@ impl Segments {
     /// The segment geometry of `map`: a table of every pair of cells in
     /// cell mode on maps of at most [`CACHE_MAX_CELLS`] cells.
     pub fn of(map: &Map) -> Arc<Segments> {
-        let cells = map.cells();
-        let entries = if Segments::wants_table(map) {
-            std::iter::repeat_with(Default::default)
-                .take(cells * cells)
-                .collect()
-        } else {
-            Vec::new()
-        };
         Arc::new(Segments {
             key: GeometryKey::of(map),
-            entries,
+            table: Segments::wants_table(map),
+            entries: OnceLock::new(),
             prepared: OnceLock::new(),
+            near: OnceLock::new(),
         })
     }
 
@@ -181,16 +250,20 @@ impl Segments {
     /// True if this is the geometry of `map`, with a table where `map`
     /// would have one: the one test of whether a geometry can be reused.
     pub fn fits(&self, map: &Map) -> bool {
-        self.key.matches(map) && self.entries.is_empty() != Segments::wants_table(map)
+        self.key.matches(map) && self.table == Segments::wants_table(map)
+    }
+
+    fn near(&self) -> Option<&Near> {
+        self.near.get_or_init(|| Near::of(&self.key)).as_ref()
     }
 
     fn has_table(&self) -> bool {
-        !self.entries.is_empty()
+        self.table
     }
 
     #[inline]
     fn get(&self, i: usize) -> Option<SegmentInfo> {
-        let e = self.entries.get(i)?;
+        let e = self.entries.get()?.get(i)?;
         let f = e[3].load(AtomicOrdering::Acquire);
         (f & FILLED != 0).then(|| SegmentInfo {
             length: f64::from_bits(e[0].load(AtomicOrdering::Relaxed)),
@@ -205,7 +278,16 @@ impl Segments {
     /// store the same values, and the flags go last, so a reader sees a
     /// whole entry or none.
     fn set(&self, i: usize, info: &SegmentInfo) {
-        let Some(e) = self.entries.get(i) else {
+        if !self.table {
+            return;
+        }
+        let entries = self.entries.get_or_init(|| {
+            let cells = self.key.width * self.key.height;
+            std::iter::repeat_with(Default::default)
+                .take(cells * cells)
+                .collect()
+        });
+        let Some(e) = entries.get(i) else {
             return;
         };
         let f = FILLED | (u64::from(info.close) << 1) | (u64::from(info.crosses) << 2);
@@ -330,6 +412,15 @@ impl Evaluator {
         }
     }
 
+    /// [`Evaluator::start_segment`] that stores nothing in the segment
+    /// table ([`Evaluator::cell_segment_once`]).
+    pub fn start_segment_once(&self, b: usize) -> SegmentInfo {
+        match self.from_start.get(b) {
+            Some(info) => *info,
+            None => self.cell_segment_once(self.index_of(&self.start), b),
+        }
+    }
+
     /// The segment geometry this evaluator uses (to share with others on
     /// the same map).
     pub fn segments(&self) -> &Arc<Segments> {
@@ -401,8 +492,24 @@ impl Evaluator {
     }
 
     /// Length, heading, safety and crossing of one segment, from the obstacle
-    /// cells near it.
+    /// cells near it: between two cell centres by walking the grid
+    /// ([`Evaluator::centre_segment_info`]), otherwise by scanning the band
+    /// of width k around it. Both give the same values to the bit.
     pub fn segment_info(&self, a: &Point, b: &Point) -> SegmentInfo {
+        if self.is_centre(a)
+            && self.is_centre(b)
+            && let Some(info) = self.centre_segment_info(self.index_of(a), self.index_of(b))
+        {
+            return info;
+        }
+        self.scanned_segment_info(a, b)
+    }
+
+    /// [`Evaluator::segment_info`] by scanning every cell within k of the
+    /// segment (with a little slack) and testing the obstacle cells among
+    /// them: crossing, touching, or the least distance against k. Works for
+    /// any two points.
+    pub fn scanned_segment_info(&self, a: &Point, b: &Point) -> SegmentInfo {
         let mut info = SegmentInfo {
             length: (b - a).norm(),
             heading: geometry::heading(a, b),
@@ -436,6 +543,170 @@ impl Evaluator {
         info
     }
 
+    /// The segment between the centres of cells `a` and `b` (indices
+    /// row * width + col), as [`Evaluator::scanned_segment_info`] gives it,
+    /// from the cells the segment passes through
+    /// ([`geometry::centre_segment_cells`]): it crosses an obstacle exactly
+    /// when one of them is an obstacle (the lengths inside are added in
+    /// the order of the cell numbers, as the scan adds them), and
+    /// otherwise it is close exactly when an obstacle cell near one of them
+    /// ([`Near`]) is closer than k. None when that does not apply (a
+    /// segment through very many obstacle cells, or a very large k), and
+    /// the band is scanned instead.
+    fn centre_segment_info(&self, a: usize, b: usize) -> Option<SegmentInfo> {
+        let (pa, pb) = (self.index_center(a), self.index_center(b));
+        let mut info = SegmentInfo {
+            length: (pb - pa).norm(),
+            heading: geometry::heading(&pa, &pb),
+            ..SegmentInfo::default()
+        };
+        if !self.any_obstacle {
+            return Some(info);
+        }
+        let mut hit = [0usize; 64];
+        let mut hits = 0;
+        let walked = geometry::centre_segment_cells(self.cell_pos(a), self.cell_pos(b), |c, r| {
+            let i = r * self.width + c;
+            if self.obstacle[i] {
+                if hits == hit.len() {
+                    return false;
+                }
+                hit[hits] = i;
+                hits += 1;
+            }
+            true
+        });
+        if !walked {
+            return None;
+        }
+        let k = self.weights.k;
+        if hits > 0 {
+            let hit = &mut hit[..hits];
+            hit.sort_unstable();
+            info.crosses = true;
+            // Meeting an obstacle is distance 0.
+            info.close = k > 0.0;
+            for &i in hit.iter() {
+                let sq = Square::cell(i % self.width, i / self.width);
+                match geometry::contact(&pa, &pb, &sq) {
+                    Contact::Crosses(inside) => info.inside_length += inside,
+                    Contact::Apart | Contact::Touches => {
+                        debug_assert!(false, "{pa:?}-{pb:?} walks through {sq:?}");
+                        return None;
+                    }
+                }
+            }
+            return Some(info);
+        }
+        if k > 0.0 {
+            info.close = self.close_between_centres(a, b, false)?.0;
+        }
+        Some(info)
+    }
+
+    /// (col, row) of the cell with index `i`.
+    fn cell_pos(&self, i: usize) -> (usize, usize) {
+        (i % self.width, i / self.width)
+    }
+
+    /// For a segment between the centres of cells `a` and `b` that crosses
+    /// no obstacle, with k > 0: whether some obstacle cell is closer than k
+    /// to it, measured from a to b and (when `both`) from b to a, each as
+    /// the scan measures it ([`geometry::segment_square_distance`]). Only
+    /// the obstacles near the cells the segment passes through are
+    /// measured, and of those only the ones whose square comes within
+    /// k of the segment's line (an exact integer test). None without a
+    /// [`Near`] table.
+    fn close_between_centres(&self, a: usize, b: usize, both: bool) -> Option<(bool, bool)> {
+        let near = self.segments.near()?;
+        let k = self.weights.k;
+        let (pa, pb) = (self.index_center(a), self.index_center(b));
+        let ((ac, ar), (bc, br)) = (self.cell_pos(a), self.cell_pos(b));
+        let (ac, ar) = (ac as i64, ar as i64);
+        let (dx, dy) = (bc as i64 - ac, br as i64 - ar);
+        // The square Q at offset (qc - ac, qr - ar) is at least
+        // (|s| - (|dx| + |dy|) / 2) / |d| from the line, s the cross
+        // product of d = (dx, dy) with the offset. Doubled, to stay integer.
+        let line = dx != 0 || dy != 0;
+        let bound = 2.0 * (k + NEAR_SLACK) * ((dx * dx + dy * dy) as f64).sqrt();
+        let spread = dx.abs() + dy.abs();
+        let (w, h) = (self.width as isize, self.height as isize);
+        let (mut ab, mut ba) = (false, !both);
+        // The obstacles measured last: neighbouring cells of the walk share
+        // most of theirs, and a second measurement gives the same answer.
+        let mut measured = [usize::MAX; 16];
+        let mut slot = 0;
+        geometry::centre_segment_cells(self.cell_pos(a), self.cell_pos(b), |c, r| {
+            if !near.near[r * self.width + c] {
+                return true;
+            }
+            for &(dc, dr) in &near.offsets {
+                let (qc, qr) = (c as isize + dc, r as isize + dr);
+                if !((0..w).contains(&qc) && (0..h).contains(&qr)) {
+                    continue;
+                }
+                let q = (qr * w + qc) as usize;
+                if !self.obstacle[q] || measured.contains(&q) {
+                    continue;
+                }
+                measured[slot] = q;
+                slot = (slot + 1) % measured.len();
+                if line {
+                    let s = dx * (qr as i64 - ar) - dy * (qc as i64 - ac);
+                    if (2 * s.abs() - spread) as f64 > bound {
+                        continue;
+                    }
+                }
+                let sq = Square::cell(qc as usize, qr as usize);
+                ab = ab || geometry::segment_square_distance(&pa, &pb, &sq) < k;
+                ba = ba || geometry::segment_square_distance(&pb, &pa, &sq) < k;
+                if ab && ba {
+                    return false;
+                }
+            }
+            true
+        });
+        Some((ab, both && ba))
+    }
+
+    /// What the exact search needs of the segments between the centres of
+    /// cells `a` and `b`, both ways, without the rest of their geometry:
+    /// the same values as `cell_segment(a, b).crosses`,
+    /// `cell_segment(a, b).close` and `cell_segment(b, a).close`.
+    pub fn centre_pair_flags(&self, a: usize, b: usize) -> PairFlags {
+        let k = self.weights.k;
+        let none = PairFlags::default();
+        if !self.any_obstacle {
+            return none;
+        }
+        let crosses =
+            !geometry::centre_segment_cells(self.cell_pos(a), self.cell_pos(b), |c, r| {
+                !self.obstacle[r * self.width + c]
+            });
+        if crosses {
+            return PairFlags {
+                crosses,
+                close_ab: k > 0.0,
+                close_ba: k > 0.0,
+            };
+        }
+        if !(k > 0.0) {
+            return none;
+        }
+        let (close_ab, close_ba) = self.close_between_centres(a, b, true).unwrap_or_else(|| {
+            let (pa, pb) = (self.index_center(a), self.index_center(b));
+            (
+                self.scanned_segment_info(&pa, &pb).close,
+                self.scanned_segment_info(&pb, &pa).close,
+            )
+        });
+        PairFlags {
+            crosses,
+            close_ab,
+            close_ba,
+        }
+    }
+
     /// Fill the pair cache for every pair of free cells, so that the
     /// solvers' timed runs do not include the map's one-off segment geometry.
     /// Does nothing without a cache or on maps of more than
@@ -465,11 +736,24 @@ impl Evaluator {
         if let Some(info) = self.segments.get(a * cells + b) {
             return info;
         }
-        let pa = self.index_center(a);
-        let pb = self.index_center(b);
-        let info = self.segment_info(&pa, &pb);
+        let info = self.computed_cell_segment(a, b);
         self.segments.set(a * cells + b, &info);
         info
+    }
+
+    /// [`Evaluator::cell_segment`] that stores nothing in the segment
+    /// table: for a caller that needs the segment once.
+    pub fn cell_segment_once(&self, a: usize, b: usize) -> SegmentInfo {
+        let cells = self.width * self.height;
+        self.segments
+            .get(a * cells + b)
+            .unwrap_or_else(|| self.computed_cell_segment(a, b))
+    }
+
+    fn computed_cell_segment(&self, a: usize, b: usize) -> SegmentInfo {
+        self.centre_segment_info(a, b).unwrap_or_else(|| {
+            self.scanned_segment_info(&self.index_center(a), &self.index_center(b))
+        })
     }
 
     fn index_center(&self, i: usize) -> Point {

@@ -238,6 +238,64 @@ pub fn cells_near_segment(
     }
 }
 
+/// The cells (col, row) whose open interior the segment between the centres
+/// of cells `a` and `b` meets, found by walking the grid in exact integer
+/// arithmetic: for each column between the two, the rows that the segment's
+/// piece in that column passes through. A segment through a grid corner
+/// meets only the two cells it enters and leaves there, not the two it
+/// touches; `a == b` gives the one cell. Every point of the segment lies in
+/// the closed square of a visited cell. Calls `visit` for each cell, in no
+/// particular order, until it returns false; returns false if it stopped.
+pub fn centre_segment_cells(
+    a: (usize, usize),
+    b: (usize, usize),
+    mut visit: impl FnMut(usize, usize) -> bool,
+) -> bool {
+    // The walk goes left to right; the set of cells does not depend on it.
+    let (a, b) = if b.0 < a.0 { (b, a) } else { (a, b) };
+    let (ac, ar) = (a.0 as i64, a.1 as i64);
+    let (bc, br) = (b.0 as i64, b.1 as i64);
+    let (dx, dy) = (bc - ac, br - ar);
+    if dx == 0 {
+        return (ar.min(br)..=ar.max(br)).all(|r| visit(ac as usize, r as usize));
+    }
+    if dy == 0 {
+        return (ac..=bc).all(|c| visit(c as usize, ar as usize));
+    }
+    // Heights are measured in units of 1 / (4 dx) of a cell, in which the
+    // segment rises 4 |dy| per column (2 |dy| in the half columns of its
+    // two ends) and starts half-way up its row: every height on a column
+    // line is an integer. The walk keeps the row and the height within it
+    // at the start of each column's piece, and visits the rows that the
+    // piece's open interval of heights meets (rows mirrored when dy < 0).
+    let unit = 4 * dx;
+    let (rise, step) = (4 * dy.abs(), dy.signum());
+    let mut row = ar;
+    let mut pos = 2 * dx;
+    for c in ac..=bc {
+        let mut top = pos + if c == ac || c == bc { rise / 2 } else { rise };
+        if !visit(c as usize, row as usize) {
+            return false;
+        }
+        while top > unit {
+            row += step;
+            top -= unit;
+            if !visit(c as usize, row as usize) {
+                return false;
+            }
+        }
+        // A piece that ends on a row line starts the next column's piece
+        // at the bottom of the row above it.
+        if top == unit {
+            row += step;
+            pos = 0;
+        } else {
+            pos = top;
+        }
+    }
+    true
+}
+
 /// Clamp a (possibly negative or huge) index to 0..n, or None if n == 0.
 fn clamp_index(v: f64, n: usize) -> Option<usize> {
     if n == 0 || v.is_nan() {
@@ -368,6 +426,44 @@ mod tests {
         assert_eq!(heading(&p(0.0, 0.0), &p(2.0, 0.0)), 0.0);
         assert!((heading(&p(1.0, 1.0), &p(0.0, 2.0)) - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
         assert!((heading(&p(0.0, 0.0), &p(2.0, 1.0)) - 0.5f64.atan()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_walk_between_centres_visits_exactly_the_cells_the_segment_crosses() {
+        // Every pair of centres of a 9 x 7 grid, against clipping each cell.
+        let (w, h) = (9, 7);
+        let centre = |c: usize, r: usize| p(c as f64 + 0.5, r as f64 + 0.5);
+        for a in 0..w * h {
+            for b in 0..w * h {
+                let (ca, cb) = ((a % w, a / w), (b % w, b / w));
+                let mut walked = vec![0; w * h];
+                assert!(centre_segment_cells(ca, cb, |c, r| {
+                    walked[r * w + c] += 1;
+                    true
+                }));
+                let (pa, pb) = (centre(ca.0, ca.1), centre(cb.0, cb.1));
+                for i in 0..w * h {
+                    let crosses = matches!(
+                        contact(&pa, &pb, &Square::cell(i % w, i / w)),
+                        Contact::Crosses(_)
+                    );
+                    assert_eq!(
+                        walked[i],
+                        usize::from(crosses),
+                        "{ca:?}-{cb:?} at ({}, {})",
+                        i % w,
+                        i / w
+                    );
+                }
+            }
+        }
+        // A walk stops when asked to.
+        let mut seen = 0;
+        assert!(!centre_segment_cells((0, 0), (8, 6), |_, _| {
+            seen += 1;
+            seen < 3
+        }));
+        assert_eq!(seen, 3);
     }
 
     #[test]

@@ -164,59 +164,99 @@ pub fn exact_from(
 
     // cost[flag][cell] of the best partial path ending at `cell` after the
     // current layer; parent[layer][flag][cell] = (previous cell, its flag).
+    // The first layer leaves the start point, which may lie off the cell
+    // centres: its segments come from the evaluator. Every later step is
+    // between cell centres: its length and heading depend only on the
+    // offset between the cells, and whether it crosses or comes close is
+    // looked up in `pairs`, filled as the search needs it.
     const NONE: usize = usize::MAX;
     let mut cost = [vec![f64::INFINITY; n], vec![f64::INFINITY; n]];
-    cost[0][start] = 0.0;
-    let mut sources = vec![(start, 0usize)];
     let mut parents: Vec<[Vec<(usize, usize)>; 2]> = Vec::with_capacity(m);
-    for layer in 0..m {
+    if late(deadline) {
+        return Err(OptimumError::TimeLimit);
+    }
+    if m == 0 {
+        cost[0][start] = 0.0;
+    } else {
+        let mut parent = [vec![(NONE, 0); n], vec![(NONE, 0); n]];
+        for &b in &free {
+            let seg = ev.start_segment_once(b);
+            if seg.crosses {
+                continue;
+            }
+            let f = usize::from(seg.close);
+            // From cost 0 at the start (0 + x is x: the terms are not -0).
+            let c = w.alpha * seg.length + w.beta * seg.heading;
+            if c < cost[f][b] {
+                cost[f][b] = c;
+                parent[f][b] = (start, 0);
+            }
+        }
+        parents.push(parent);
+    }
+    let steps = Steps::new(map, &w);
+    let mut pairs = Pairs::new(n);
+    // Each later layer relaxes from every reached state (a, fa). A state
+    // (f, b) keeps the cheapest step into it, and among equal ones the one
+    // from the first source in the order (flag, cell): flag 0 before
+    // flag 1, each in cell order.
+    let order = |a: usize, fa: usize| fa * n + a;
+    for _ in 1..m {
         let mut next = [vec![f64::INFINITY; n], vec![f64::INFINITY; n]];
         let mut parent = [vec![(NONE, 0); n], vec![(NONE, 0); n]];
-        for (i, &(a, fa)) in sources.iter().enumerate() {
+        for (i, &a) in free.iter().enumerate() {
             if i % 64 == 0 && late(deadline) {
                 return Err(OptimumError::TimeLimit);
             }
-            let base = cost[fa][a];
+            let base = [cost[0][a], cost[1][a]];
+            if !base[0].is_finite() && !base[1].is_finite() {
+                continue;
+            }
+            pairs.fill_row(&ev, &free, a);
+            let row = pairs.row(a);
             for &b in &free {
-                // The first layer leaves the start point, which may lie
-                // off the cell centres.
-                let seg = if layer == 0 {
-                    ev.start_segment(b)
-                } else {
-                    ev.cell_segment(a, b)
-                };
-                if seg.crosses {
+                let flags = row[b];
+                if flags & CROSSES != 0 {
                     continue;
                 }
-                let f = fa | usize::from(seg.close);
-                let c = base + w.alpha * seg.length + w.beta * seg.heading;
-                if c < next[f][b] {
-                    next[f][b] = c;
-                    parent[f][b] = (a, fa);
+                let close = usize::from(flags & CLOSE != 0);
+                let (al, bh) = steps.of(a, b);
+                for fa in 0..2 {
+                    if !base[fa].is_finite() {
+                        continue;
+                    }
+                    let f = fa | close;
+                    let c = base[fa] + al + bh;
+                    let cur = next[f][b];
+                    if c < cur || (c == cur && order(a, fa) < order(parent[f][b].0, parent[f][b].1))
+                    {
+                        next[f][b] = c;
+                        parent[f][b] = (a, fa);
+                    }
                 }
             }
         }
-        sources = (0..2)
-            .flat_map(|f| free.iter().map(move |&b| (b, f)))
-            .filter(|&(b, f)| next[f][b].is_finite())
-            .collect();
         cost = next;
         parents.push(parent);
     }
     let safety = w.gamma * w.c;
     let mut best: Option<(f64, usize, usize)> = None;
-    for &(a, fa) in &sources {
-        let seg = ev.cell_segment(a, target);
-        if seg.crosses {
-            continue;
-        }
-        let f = fa | usize::from(seg.close);
-        let total = cost[fa][a]
-            + w.alpha * seg.length
-            + w.beta * seg.heading
-            + if f == 1 { safety } else { 0.0 };
-        if best.is_none_or(|(b, _, _)| total < b) {
-            best = Some((total, a, fa));
+    let ends = if m == 0 { vec![start] } else { free.clone() };
+    for fa in 0..2 {
+        for &a in &ends {
+            if !cost[fa][a].is_finite() {
+                continue;
+            }
+            let flags = pairs.get(&ev, a, target);
+            if flags & CROSSES != 0 {
+                continue;
+            }
+            let f = fa | usize::from(flags & CLOSE != 0);
+            let (al, bh) = steps.of(a, target);
+            let total = cost[fa][a] + al + bh + if f == 1 { safety } else { 0.0 };
+            if best.is_none_or(|(b, _, _)| total < b) {
+                best = Some((total, a, fa));
+            }
         }
     }
     let Some((_, mut cell, mut flag)) = best else {
@@ -228,6 +268,94 @@ pub fn exact_from(
         (cell, flag) = parents[layer][flag][cell];
     }
     Ok(Some(Optimum::of(&mut ev, waypoints)))
+}
+
+/// Flags of a pair of cells in [`Pairs`]: bit 0 filled, bit 1 crosses,
+/// bit 2 close.
+const FILLED: u8 = 1;
+const CROSSES: u8 = 2;
+const CLOSE: u8 = 4;
+
+/// Whether the segment between the centres of two free cells crosses an
+/// obstacle and whether it comes closer than k, for every ordered pair the
+/// search has needed: one byte per pair, both directions of a pair filled
+/// at once ([`Evaluator::centre_pair_flags`]).
+struct Pairs {
+    n: usize,
+    flags: Vec<u8>,
+}
+
+impl Pairs {
+    fn new(n: usize) -> Self {
+        Pairs {
+            n,
+            flags: vec![0; n * n],
+        }
+    }
+
+    fn fill(&mut self, ev: &Evaluator, a: usize, b: usize) {
+        let p = ev.centre_pair_flags(a, b);
+        let bits = |close: bool| {
+            FILLED | if p.crosses { CROSSES } else { 0 } | if close { CLOSE } else { 0 }
+        };
+        self.flags[a * self.n + b] = bits(p.close_ab);
+        self.flags[b * self.n + a] = bits(p.close_ba);
+    }
+
+    /// Fill the pairs from cell `a` to every free cell.
+    fn fill_row(&mut self, ev: &Evaluator, free: &[usize], a: usize) {
+        for &b in free {
+            if self.flags[a * self.n + b] & FILLED == 0 {
+                self.fill(ev, a, b);
+            }
+        }
+    }
+
+    /// The pairs from cell `a`, indexed by the other cell (filled for the
+    /// free cells after [`Pairs::fill_row`]).
+    fn row(&self, a: usize) -> &[u8] {
+        &self.flags[a * self.n..(a + 1) * self.n]
+    }
+
+    fn get(&mut self, ev: &Evaluator, a: usize, b: usize) -> u8 {
+        if self.flags[a * self.n + b] & FILLED == 0 {
+            self.fill(ev, a, b);
+        }
+        self.flags[a * self.n + b]
+    }
+}
+
+/// The weighted length and heading of a step between two cell centres,
+/// alpha * length and beta * |theta|, by the offset between the cells: the
+/// same numbers as from the step's segment info (the difference of two
+/// centres is exact, and neither term depends on its sign).
+struct Steps {
+    width: usize,
+    terms: Vec<(f64, f64)>,
+}
+
+impl Steps {
+    fn new(map: &Map, w: &crate::map::Weights) -> Self {
+        let (cols, rows) = (map.width(), map.height());
+        let origin = Point::new(0.5, 0.5);
+        let terms = (0..rows)
+            .flat_map(|dy| (0..cols).map(move |dx| (dx, dy)))
+            .map(|(dx, dy)| {
+                let p = Point::new(dx as f64 + 0.5, dy as f64 + 0.5);
+                let length = (p - origin).norm();
+                let heading = crate::geometry::heading(&origin, &p);
+                (w.alpha * length, w.beta * heading)
+            })
+            .collect();
+        Steps { width: cols, terms }
+    }
+
+    #[inline]
+    fn of(&self, a: usize, b: usize) -> (f64, f64) {
+        let dx = (a % self.width).abs_diff(b % self.width);
+        let dy = (a / self.width).abs_diff(b / self.width);
+        self.terms[dy * self.width + dx]
+    }
 }
 
 /// The exact optimum with the turn smoothness: the turn at a point depends
