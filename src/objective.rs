@@ -191,7 +191,7 @@ const NEAR_MAX_REACH: isize = 16;
 impl Near {
     fn of(key: &GeometryKey) -> Option<Near> {
         let k = f64::from_bits(key.k);
-        if !(k > 0.0) {
+        if k.is_nan() || k <= 0.0 {
             return None;
         }
         let reach = (k + NEAR_SLACK).floor() + 1.0;
@@ -690,7 +690,7 @@ impl Evaluator {
                 close_ba: k > 0.0,
             };
         }
-        if !(k > 0.0) {
+        if k.is_nan() || k <= 0.0 {
             return none;
         }
         let (close_ab, close_ba) = self.close_between_centres(a, b, true).unwrap_or_else(|| {
@@ -914,10 +914,11 @@ impl Evaluator {
         let cached = self.cached;
         for seg in pts.windows(2) {
             // A point off the cell centres (a drive's robot) has no entry in
-            // the table: its segments are computed.
+            // the table: its segments are computed. A breakdown is a one-off:
+            // it reads the table but does not fill it.
             let info = if cached && self.is_centre(&seg[0]) && self.is_centre(&seg[1]) {
                 let (a, b) = (self.index_of(&seg[0]), self.index_of(&seg[1]));
-                self.cell_segment(a, b)
+                self.cell_segment_once(a, b)
             } else {
                 self.segment_info(&seg[0], &seg[1])
             };

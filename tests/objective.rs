@@ -364,3 +364,201 @@ fn moves_are_offered_only_where_they_are_exact() {
     map.objective.smoothness = Smoothness::Heading;
     assert!(Evaluator::new(&map).waypoint_moves().is_none());
 }
+
+// The segment geometry between cell centres is found by walking the grid
+// and measuring only the obstacles near the walk; everything else by
+// scanning a band around the segment. Both must give what testing every
+// obstacle cell gives, to the bit.
+
+/// The segment info of a-b from every obstacle cell, in cell-number order:
+/// crossing and the length inside from clipping, close when some cell's
+/// distance is below k (0 for one it meets).
+fn brute_segment(map: &Map, a: &Point, b: &Point) -> evopath::objective::SegmentInfo {
+    use evopath::geometry::{self, Contact};
+    let k = map.objective.k;
+    let mut info = evopath::objective::SegmentInfo {
+        length: (b - a).norm(),
+        heading: geometry::heading(a, b),
+        ..Default::default()
+    };
+    for i in 0..map.cells() {
+        let c = map.cell_at(i);
+        if !map.is_obstacle(c) {
+            continue;
+        }
+        let sq = Square::cell(c.col, c.row);
+        if let Contact::Crosses(inside) = geometry::contact(a, b, &sq) {
+            info.crosses = true;
+            info.inside_length += inside;
+        }
+        info.close |= geometry::segment_square_distance(a, b, &sq) < k;
+    }
+    info
+}
+
+/// The two infos agree to the bit.
+fn same_info(x: &evopath::objective::SegmentInfo, y: &evopath::objective::SegmentInfo) -> bool {
+    x.length.to_bits() == y.length.to_bits()
+        && x.heading.to_bits() == y.heading.to_bits()
+        && x.inside_length.to_bits() == y.inside_length.to_bits()
+        && x.close == y.close
+        && x.crosses == y.crosses
+}
+
+/// A random map of `w` x `h` with about `density` of its cells blocked and
+/// safety margin `k`, in cell mode.
+fn seeded_map(seed: u64, w: usize, h: usize, density: f64, k: f64) -> Map {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut map = Map::new(w, h).unwrap();
+    map.start = Cell::new(0, 0);
+    map.target = Cell::new(w - 1, h - 1);
+    for i in 1..map.cells() - 1 {
+        if rng.random::<f64>() < density {
+            map.set_obstacle(map.cell_at(i), true);
+        }
+    }
+    map.objective.k = k;
+    map
+}
+
+/// Margins that matter: none, below, at and above half a cell (the
+/// distance from a centre to its cell's edge), a cell and more, and one
+/// beyond the reach of the per-cell table (scanned instead).
+const MARGINS: [f64; 8] = [
+    0.0,
+    0.25,
+    0.5,
+    std::f64::consts::FRAC_1_SQRT_2,
+    1.0,
+    1.5,
+    2.5,
+    20.0,
+];
+
+fn centre(map: &Map, i: usize) -> Point {
+    map.center(map.cell_at(i))
+}
+
+/// Every pair of centres of one map: the walk, the table and the exact
+/// search's flags against every obstacle.
+fn check_every_pair(map: &Map) {
+    check_pairs_from(map, 1);
+}
+
+/// [`check_every_pair`] from every `step`-th cell to every cell.
+fn check_pairs_from(map: &Map, step: usize) {
+    let ev = Evaluator::new(map);
+    let n = map.cells();
+    for a in (0..n).step_by(step) {
+        for b in 0..n {
+            let (pa, pb) = (centre(map, a), centre(map, b));
+            let want = brute_segment(map, &pa, &pb);
+            let got = ev.segment_info(&pa, &pb);
+            assert!(
+                same_info(&got, &want),
+                "{pa:?}-{pb:?} k {}: {got:?} vs {want:?}",
+                map.objective.k
+            );
+            let cached = ev.cell_segment(a, b);
+            assert!(same_info(&cached, &want), "{pa:?}-{pb:?}: table {cached:?}");
+            let once = ev.cell_segment_once(a, b);
+            assert!(same_info(&once, &want), "{pa:?}-{pb:?}: once {once:?}");
+            let flags = ev.centre_pair_flags(a, b);
+            let back = brute_segment(map, &pb, &pa);
+            assert_eq!(
+                (flags.crosses, flags.close_ab, flags.close_ba),
+                (want.crosses, want.close, back.close),
+                "{pa:?}-{pb:?} k {}",
+                map.objective.k
+            );
+        }
+    }
+}
+
+#[test]
+fn every_segment_between_centres_agrees_with_testing_every_obstacle() {
+    let mut seed = 0;
+    for (w, h) in [(12, 9), (16, 16)] {
+        for density in [0.05, 0.2, 0.45] {
+            for k in MARGINS {
+                seed += 1;
+                check_every_pair(&seeded_map(seed, w, h, density, k));
+            }
+        }
+    }
+}
+
+#[test]
+fn every_segment_between_centres_of_a_32_x_32_map_agrees() {
+    // The size the exact search is timed on, with its default margin: the
+    // segments from every third cell.
+    check_pairs_from(&seeded_map(99, 32, 32, 0.1, 0.5), 3);
+}
+
+/// A random map (sides 2..=24) with any margin, and two cells on it.
+fn arb_centre_pair() -> impl Strategy<Value = (Map, usize, usize)> {
+    (
+        2usize..=24,
+        2usize..=24,
+        any::<u64>(),
+        0.0f64..0.6,
+        prop_oneof![proptest::sample::select(MARGINS.to_vec()), 0.0f64..4.0],
+    )
+        .prop_flat_map(|(w, h, seed, density, k)| {
+            let map = seeded_map(seed, w, h, density, k);
+            let n = map.cells();
+            (Just(map), 0..n, 0..n)
+        })
+}
+
+/// A random map and two points on a quarter-cell lattice (cell corners,
+/// edge midpoints, centres and between) or anywhere.
+fn arb_point_pair() -> impl Strategy<Value = (Map, Point, Point)> {
+    (
+        2usize..=12,
+        2usize..=12,
+        any::<u64>(),
+        0.0f64..0.6,
+        prop_oneof![proptest::sample::select(MARGINS.to_vec()), 0.0f64..3.0],
+    )
+        .prop_flat_map(|(w, h, seed, density, k)| {
+            let map = seeded_map(seed, w, h, density, k);
+            let (wf, hf) = (w as f64, h as f64);
+            let point = prop_oneof![
+                (0..=4 * w, 0..=4 * h)
+                    .prop_map(|(x, y)| Point::new(x as f64 / 4.0, y as f64 / 4.0)),
+                (0.0..=wf, 0.0..=hf).prop_map(|(x, y)| Point::new(x, y)),
+            ];
+            (Just(map), point.clone(), point)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, .. ProptestConfig::default() })]
+
+    #[test]
+    fn a_segment_between_centres_agrees_with_testing_every_obstacle((map, a, b) in arb_centre_pair()) {
+        let ev = Evaluator::new(&map);
+        let (pa, pb) = (centre(&map, a), centre(&map, b));
+        let want = brute_segment(&map, &pa, &pb);
+        let got = ev.segment_info(&pa, &pb);
+        prop_assert!(same_info(&got, &want), "{:?} vs {:?}", got, want);
+        prop_assert!(same_info(&ev.cell_segment(a, b), &want));
+        let flags = ev.centre_pair_flags(a, b);
+        let back = brute_segment(&map, &pb, &pa);
+        prop_assert_eq!(
+            (flags.crosses, flags.close_ab, flags.close_ba),
+            (want.crosses, want.close, back.close)
+        );
+    }
+
+    #[test]
+    fn a_segment_between_any_points_agrees_with_testing_every_obstacle((map, a, b) in arb_point_pair()) {
+        let ev = Evaluator::new(&map);
+        let want = brute_segment(&map, &a, &b);
+        let got = ev.segment_info(&a, &b);
+        prop_assert!(same_info(&got, &want), "{:?}-{:?}: {:?} vs {:?}", a, b, got, want);
+        prop_assert!(same_info(&ev.scanned_segment_info(&a, &b), &want));
+    }
+}

@@ -442,13 +442,13 @@ mod tests {
                     true
                 }));
                 let (pa, pb) = (centre(ca.0, ca.1), centre(cb.0, cb.1));
-                for i in 0..w * h {
+                for (i, &visits) in walked.iter().enumerate() {
                     let crosses = matches!(
                         contact(&pa, &pb, &Square::cell(i % w, i / w)),
                         Contact::Crosses(_)
                     );
                     assert_eq!(
-                        walked[i],
+                        visits,
                         usize::from(crosses),
                         "{ca:?}-{cb:?} at ({}, {})",
                         i % w,

@@ -196,12 +196,32 @@ pub fn exact_from(
     }
     let steps = Steps::new(map, &w);
     let mut pairs = Pairs::new(n);
+    let safety = w.gamma * w.c;
+    // Branch and bound. A path with j < m waypoints, completed to the
+    // target, is an m-tuple too (its last waypoint repeated: zero-length
+    // steps add exactly 0, and the repeated point's own closeness is taken
+    // in), so after each layer `bound` is the cost of a path the search
+    // would find, at least the optimum. A partial path that costs c at
+    // cell b still needs alpha * |b - target| (the triangle inequality),
+    // and gamma * C if it is already close; where that exceeds the bound
+    // (by more than rounding), no path through it is optimal or ties the
+    // optimum, and the step is not taken. That leaves the optimal paths,
+    // their costs and the choice among equal ones as they are.
+    let to_target: Vec<f64> = (0..n).map(|b| steps.of(b, target).0).collect();
+    let mut bound = f64::INFINITY;
     // Each later layer relaxes from every reached state (a, fa). A state
     // (f, b) keeps the cheapest step into it, and among equal ones the one
     // from the first source in the order (flag, cell): flag 0 before
     // flag 1, each in cell order.
     let order = |a: usize, fa: usize| fa * n + a;
     for _ in 1..m {
+        bound = bound.min(completed(
+            &ev, &mut pairs, &steps, &free, &cost, target, safety,
+        ));
+        let limit = bound + 1e-9 * bound.abs().max(1.0);
+        let needs = |c: f64, b: usize, fa: usize| {
+            c + to_target[b] + if fa == 1 { safety } else { 0.0 } <= limit
+        };
         let mut next = [vec![f64::INFINITY; n], vec![f64::INFINITY; n]];
         let mut parent = [vec![(NONE, 0); n], vec![(NONE, 0); n]];
         for (i, &a) in free.iter().enumerate() {
@@ -209,24 +229,28 @@ pub fn exact_from(
                 return Err(OptimumError::TimeLimit);
             }
             let base = [cost[0][a], cost[1][a]];
-            if !base[0].is_finite() && !base[1].is_finite() {
+            let live = [0, 1].map(|fa| base[fa].is_finite() && needs(base[fa], a, fa));
+            if !live[0] && !live[1] {
                 continue;
             }
-            pairs.fill_row(&ev, &free, a);
-            let row = pairs.row(a);
             for &b in &free {
-                let flags = row[b];
+                let (al, bh) = steps.of(a, b);
+                let c = [base[0] + al + bh, base[1] + al + bh];
+                let take = [0, 1].map(|fa| live[fa] && needs(c[fa], b, fa));
+                if !take[0] && !take[1] {
+                    continue;
+                }
+                let flags = pairs.get(&ev, a, b);
                 if flags & CROSSES != 0 {
                     continue;
                 }
                 let close = usize::from(flags & CLOSE != 0);
-                let (al, bh) = steps.of(a, b);
                 for fa in 0..2 {
-                    if !base[fa].is_finite() {
+                    if !take[fa] {
                         continue;
                     }
                     let f = fa | close;
-                    let c = base[fa] + al + bh;
+                    let c = c[fa];
                     let cur = next[f][b];
                     if c < cur || (c == cur && order(a, fa) < order(parent[f][b].0, parent[f][b].1))
                     {
@@ -239,12 +263,11 @@ pub fn exact_from(
         cost = next;
         parents.push(parent);
     }
-    let safety = w.gamma * w.c;
     let mut best: Option<(f64, usize, usize)> = None;
     let ends = if m == 0 { vec![start] } else { free.clone() };
-    for fa in 0..2 {
+    for (fa, cost) in cost.iter().enumerate() {
         for &a in &ends {
-            if !cost[fa][a].is_finite() {
+            if !cost[a].is_finite() {
                 continue;
             }
             let flags = pairs.get(&ev, a, target);
@@ -253,7 +276,7 @@ pub fn exact_from(
             }
             let f = fa | usize::from(flags & CLOSE != 0);
             let (al, bh) = steps.of(a, target);
-            let total = cost[fa][a] + al + bh + if f == 1 { safety } else { 0.0 };
+            let total = cost[a] + al + bh + if f == 1 { safety } else { 0.0 };
             if best.is_none_or(|(b, _, _)| total < b) {
                 best = Some((total, a, fa));
             }
@@ -268,6 +291,37 @@ pub fn exact_from(
         (cell, flag) = parents[layer][flag][cell];
     }
     Ok(Some(Optimum::of(&mut ev, waypoints)))
+}
+
+/// The least cost of the partial paths `cost` (per flag and cell) completed
+/// straight to the target, each with its last waypoint repeated up to m:
+/// the cost the search gives that m-tuple (a repeated point adds exactly 0
+/// but is close when its cell centre is), or infinity if none completes.
+fn completed(
+    ev: &Evaluator,
+    pairs: &mut Pairs,
+    steps: &Steps,
+    free: &[usize],
+    cost: &[Vec<f64>; 2],
+    target: usize,
+    safety: f64,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    for (fa, cost) in cost.iter().enumerate() {
+        for &a in free {
+            if !cost[a].is_finite() {
+                continue;
+            }
+            let last = pairs.get(ev, a, target);
+            if last & CROSSES != 0 {
+                continue;
+            }
+            let f = fa | usize::from((last | pairs.get(ev, a, a)) & CLOSE != 0);
+            let (al, bh) = steps.of(a, target);
+            best = best.min(cost[a] + al + bh + if f == 1 { safety } else { 0.0 });
+        }
+    }
+    best
 }
 
 /// Flags of a pair of cells in [`Pairs`]: bit 0 filled, bit 1 crosses,
@@ -300,21 +354,6 @@ impl Pairs {
         };
         self.flags[a * self.n + b] = bits(p.close_ab);
         self.flags[b * self.n + a] = bits(p.close_ba);
-    }
-
-    /// Fill the pairs from cell `a` to every free cell.
-    fn fill_row(&mut self, ev: &Evaluator, free: &[usize], a: usize) {
-        for &b in free {
-            if self.flags[a * self.n + b] & FILLED == 0 {
-                self.fill(ev, a, b);
-            }
-        }
-    }
-
-    /// The pairs from cell `a`, indexed by the other cell (filled for the
-    /// free cells after [`Pairs::fill_row`]).
-    fn row(&self, a: usize) -> &[u8] {
-        &self.flags[a * self.n..(a + 1) * self.n]
     }
 
     fn get(&mut self, ev: &Evaluator, a: usize, b: usize) -> u8 {

@@ -1,0 +1,56 @@
+//! Milliseconds per exact optimum (cell mode, heading smoothness, the map's
+//! m) on maps of about 32 x 32 cells: a generated maze and a generated room
+//! map of the benchmark suite, and the Moving AI 32 x 32 random map with the
+//! first problem of its scenario file, where the shared data is present.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use evopath::map::Map;
+use evopath::map::movingai;
+use evopath::optimum;
+use evopath::suite::{Family, generate};
+
+fn bench_map(c: &mut Criterion, name: &str, map: &Map) {
+    c.bench_function(&format!("exact/{name}"), |b| {
+        b.iter(|| black_box(optimum::exact(black_box(map)).expect("exact optimum")))
+    });
+}
+
+fn generated(c: &mut Criterion) {
+    // Suite seed 1: maze 1 is 30 x 31 cells, room map 12 is 30 x 28.
+    for (family, index) in [(Family::Mazes, 1), (Family::Rooms, 12)] {
+        let g = generate(family, 1, index);
+        bench_map(c, &g.map.name, &g.map);
+    }
+}
+
+fn moving_ai(c: &mut Criterion) {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/movingai");
+    let name = "random-32-32-10";
+    let (Ok(text), Ok(scen)) = (
+        std::fs::read_to_string(format!("{dir}/{name}.map")),
+        std::fs::read_to_string(format!("{dir}/{name}-even-1.scen")),
+    ) else {
+        eprintln!("{dir}/{name} not found: skipping the Moving AI benchmark");
+        return;
+    };
+    let (Ok(mut map), Ok(problems)) = (
+        movingai::parse_map(&text, name),
+        movingai::parse_scen(&scen),
+    ) else {
+        return;
+    };
+    if movingai::apply_problem(&mut map, &format!("{name}.map"), &problems[0]).is_err() {
+        return;
+    }
+    bench_map(c, name, &map);
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(4));
+    targets = generated, moving_ai
+}
+criterion_main!(benches);
