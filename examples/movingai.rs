@@ -19,9 +19,8 @@ use evopath::experiment::{SUCCESS_TOLERANCE, quantile};
 use evopath::map::movingai;
 use evopath::objective::{Evaluator, Segments};
 use evopath::optimum;
-use evopath::planning::plan_with;
+use evopath::planning::{fewest_links, plan_with};
 use evopath::solver::{Algorithm, NoObserver, PlanOptions};
-use evopath::suite::fewest_links;
 
 fn scenario_of(dir: &Path, name: &str) -> Option<std::path::PathBuf> {
     [format!("{name}-even-1.scen"), format!("{name}.map.scen")]

@@ -69,7 +69,7 @@ fn fewest_links_is_where_a_feasible_path_begins() {
     // none does: the exact optimum is the judge.
     let mut checked = 0;
     for g in suite::generate_all(Family::Paper, 3, 30) {
-        let Some(links) = suite::fewest_links(&g.map, &g.segments) else {
+        let Some(links) = evopath::planning::fewest_links(&g.map, &g.segments) else {
             assert_eq!(optimum::exact(&g.map).unwrap(), None, "{}", g.map.name);
             continue;
         };
@@ -91,7 +91,7 @@ fn fewest_links_is_where_a_feasible_path_begins() {
 fn the_larger_families_admit_a_feasible_path() {
     for family in [Family::Mazes, Family::Rooms] {
         let g = suite::generate(family, 1, 0);
-        let links = suite::fewest_links(&g.map, &g.segments).expect("connected");
+        let links = evopath::planning::fewest_links(&g.map, &g.segments).expect("connected");
         assert_eq!(g.map.planner.waypoints, links.clamp(2, 16), "{family}");
         let found = optimum::exact_with(&g.map, g.segments.clone(), None).unwrap();
         assert!(found.is_some_and(|o| o.breakdown.feasible), "{family}");
@@ -233,4 +233,59 @@ fn bad_counts_are_refused() {
         &evopath(&["--map", "ztype", "suite"]),
         "--map does not apply to suite",
     );
+}
+
+#[test]
+fn a_fewest_links_path_crosses_nothing_and_has_the_fewest_segments() {
+    use evopath::objective::Evaluator;
+    use evopath::planning::{fewest_links, fewest_links_path};
+    for family in [Family::Mazes, Family::Rooms, Family::Paper] {
+        for i in 0..4 {
+            let g = suite::generate(family, 3, i);
+            let Some(path) = fewest_links_path(&g.map, &g.segments) else {
+                assert_eq!(fewest_links(&g.map, &g.segments), None);
+                continue;
+            };
+            assert_eq!(path.first(), Some(&g.map.start));
+            assert_eq!(path.last(), Some(&g.map.target));
+            assert_eq!(Some(path.len() - 1), fewest_links(&g.map, &g.segments));
+            let ev = Evaluator::with_segments(&g.map, g.segments.clone());
+            for pair in path.windows(2) {
+                let (a, b) = (g.map.center(pair[0]), g.map.center(pair[1]));
+                assert!(!ev.segment_info(&a, &b).crosses, "{family} {i}: {pair:?}");
+                assert!(!g.map.is_obstacle(pair[1]));
+            }
+        }
+    }
+}
+
+#[test]
+fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
+    use evopath::planning::{self, links_start};
+    use evopath::solver::{NoObserver, PlanOptions};
+    // Mazes: without the start, some runs end with no feasible path.
+    let g = suite::generate(Family::Mazes, 1, 0);
+    let start = g.map.center(g.map.start);
+    let z = links_start(&g.map, &g.segments, start).expect("m admits the path");
+    assert_eq!(z.len(), 2 * g.map.planner.waypoints);
+    let mut ev = evopath::objective::Evaluator::new(&g.map);
+    let seeded = ev.breakdown(&z);
+    assert!(seeded.feasible);
+    for a in Algorithm::ALL {
+        for seed in 1..=2 {
+            let options = PlanOptions {
+                seed,
+                ..PlanOptions::default()
+            };
+            let run = planning::plan(&g.map, a, &options, &mut NoObserver);
+            assert!(run.breakdown.feasible, "{a} seed {seed}");
+            assert!(
+                run.breakdown.objective <= seeded.objective,
+                "{a} seed {seed}"
+            );
+        }
+    }
+    // From an off-centre point (a drive's replanning) there is none.
+    let off = evopath::geometry::Point::new(start.x + 0.25, start.y);
+    assert_eq!(links_start(&g.map, &g.segments, off), None);
 }

@@ -490,14 +490,24 @@ fn the_chart_before_any_feasible_path() {
 
 #[test]
 fn the_chart_shows_the_gap_of_ps_on_the_ztype_map() {
-    // Seed 16 without the window move: PS ends at 22.253 (+1.47%), GA at
-    // the optimum 21.931.
+    // Seed 16 without the window move and the fewest-links start: PS ends
+    // at 22.253 (+1.47%), GA at the optimum 21.931.
     let opts = Options {
         seed: 16,
         ..options()
     };
     let mut map = Map::builtin("ztype").unwrap_or_else(Map::initial);
-    map.planner.ps.window = 0;
+    for (window, links) in [
+        (&mut map.planner.ps.window, &mut map.planner.ps.links_start),
+        (&mut map.planner.ga.window, &mut map.planner.ga.links_start),
+        (
+            &mut map.planner.pso.window,
+            &mut map.planner.pso.links_start,
+        ),
+    ] {
+        *window = 0;
+        *links = false;
+    }
     let s = Shot::new(map, 120, 40, opts);
     let Some(chart) = s.app.screen.chart else {
         panic!("a chart at 120 x 40")

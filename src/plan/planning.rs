@@ -6,9 +6,11 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use std::sync::Arc;
+
 use crate::geometry::Point;
-use crate::map::{Map, Mode};
-use crate::objective::{Breakdown, Evaluator};
+use crate::map::{Cell, Map, Mode};
+use crate::objective::{Breakdown, Evaluator, Segments};
 use std::time::Duration;
 
 use crate::solver::{
@@ -87,6 +89,15 @@ pub fn plan_from(
         .warm_start
         .clone()
         .filter(|z| z.len() == dim && z.iter().all(|v| v.is_finite()));
+    let from_links = match algorithm {
+        Algorithm::Ps => map.planner.ps.links_start,
+        Algorithm::Ga => map.planner.ga.links_start,
+        Algorithm::Pso => map.planner.pso.links_start,
+    };
+    let warm = warm.or_else(|| {
+        (from_links && map.cells() <= LINKS_START_MAX_CELLS)
+            .then(|| links_start(map, ev.segments(), start))?
+    });
     if map.planner.mode == Mode::Continuous && cells_first(map, algorithm) {
         return plan_cells_first(ev, map, start, algorithm, warm, options, observer);
     }
@@ -261,6 +272,88 @@ impl Observer for Shifted<'_> {
             ..*it
         });
     }
+}
+
+/// The fewest segments of a feasible path from start to target through
+/// free cell centres (a breadth-first search over segments that cross no
+/// obstacle); None if there is none. Fills `segments` on the way.
+pub fn fewest_links(map: &Map, segments: &Arc<Segments>) -> Option<usize> {
+    fewest_links_path(map, segments).map(|p| p.len() - 1)
+}
+
+/// A path with the fewest segments from start to target through free cell
+/// centres, whose segments cross no obstacle (it may come closer than k):
+/// the cells from start to target, both included; None if there is none.
+/// Of the paths with the fewest segments, the one the breadth-first search
+/// meets first (cells in number order).
+pub fn fewest_links_path(map: &Map, segments: &Arc<Segments>) -> Option<Vec<Cell>> {
+    let ev = Evaluator::with_segments(map, segments.clone());
+    let index = |c: Cell| c.row * map.width() + c.col;
+    let (s, t) = (index(map.start), index(map.target));
+    let mut parent = vec![usize::MAX; map.cells()];
+    let mut unseen: Vec<usize> = (0..map.cells())
+        .filter(|&i| i != s && !map.is_obstacle(map.cell_at(i)))
+        .collect();
+    let mut frontier = vec![s];
+    while !frontier.is_empty() && parent[t] == usize::MAX {
+        let mut next = Vec::new();
+        unseen.retain(
+            |&b| match frontier.iter().find(|&&a| !ev.cell_segment(a, b).crosses) {
+                Some(&a) => {
+                    parent[b] = a;
+                    next.push(b);
+                    false
+                }
+                None => true,
+            },
+        );
+        frontier = next;
+    }
+    if parent[t] == usize::MAX {
+        return None;
+    }
+    let mut path = vec![t];
+    while let Some(&last) = path.last()
+        && last != s
+    {
+        path.push(parent[last]);
+    }
+    path.reverse();
+    Some(path.into_iter().map(|i| map.cell_at(i)).collect())
+}
+
+/// The largest map on which a run without a warm start searches for a
+/// fewest-links path to start from (`links_start`): the search looks up
+/// up to cells^2 segments.
+pub const LINKS_START_MAX_CELLS: usize = 1024;
+
+/// A decision vector through the cells of a fewest-links path (see
+/// [`fewest_links_path`]) with the map's m waypoints: its inner cells, the
+/// last one repeated where m is larger; None when that path needs more than
+/// m waypoints, or when the paths do not start at the start cell's centre.
+pub fn links_start(map: &Map, segments: &Arc<Segments>, start: Point) -> Option<Vec<f64>> {
+    if start != map.center(map.start) {
+        return None;
+    }
+    let path = fewest_links_path(map, segments)?;
+    let inner = &path[1..path.len() - 1];
+    let m = map.planner.waypoints;
+    if inner.len() > m {
+        return None;
+    }
+    let last = inner.last().copied().unwrap_or(map.start);
+    Some(
+        inner
+            .iter()
+            .copied()
+            .chain(std::iter::repeat(last))
+            .take(m)
+            .flat_map(|c| {
+                let p = map.center(c);
+                [p.x, p.y]
+            })
+            .collect(),
+    )
 }
 
 /// The m waypoints evenly spaced on the segment from start to target centre.

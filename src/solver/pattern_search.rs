@@ -101,6 +101,11 @@ pub struct PsSettings {
     /// heading smoothness (whose terms but safety are sums over segments).
     /// 0 turns it off. An extension, not in the paper.
     pub window: usize,
+    /// Without a warm start, start from a path with the fewest segments
+    /// that cross no obstacle, found by a breadth-first search over the
+    /// segments between free cell centres, when it fits in m waypoints:
+    /// the initial point. Maps of at most 1024 cells. An extension, not in the paper.
+    pub links_start: bool,
     /// In continuous mode, search the cell centres first (as in cell mode,
     /// with the local descents), then refine the best over the continuous
     /// coordinates with a pattern search on a shrinking mesh. No effect in
@@ -128,6 +133,7 @@ impl Default for PsSettings {
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
             window: 3,
+            links_start: true,
             cells_first: true,
         }
     }
@@ -143,6 +149,7 @@ impl PsSettings {
             poll_order: PollOrder::Consecutive,
             polish_radius: 0,
             window: 0,
+            links_start: false,
             cells_first: false,
             ..PsSettings::default()
         }

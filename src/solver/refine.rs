@@ -38,6 +38,7 @@ impl Refine {
             poll_order: PollOrder::Random,
             initial_mesh: REFINE_INITIAL_MESH,
             window: 0,
+            links_start: false,
             cells_first: false,
             ..PsSettings::default()
         }

@@ -61,6 +61,11 @@ pub struct PsoSettings {
     /// heading smoothness (whose terms but safety are sums over segments).
     /// 0 turns it off. An extension, not in the paper.
     pub window: usize,
+    /// Without a warm start, start from a path with the fewest segments
+    /// that cross no obstacle, found by a breadth-first search over the
+    /// segments between free cell centres, when it fits in m waypoints:
+    /// the first particle. Maps of at most 1024 cells. An extension, not in the paper.
+    pub links_start: bool,
     /// In continuous mode, search the cell centres first (as in cell mode,
     /// with the local descents), then refine the best over the continuous
     /// coordinates with a pattern search on a shrinking mesh. No effect in
@@ -85,6 +90,7 @@ impl Default for PsoSettings {
             local_radius: 2,
             polish: true,
             window: 3,
+            links_start: true,
             cells_first: true,
         }
     }
@@ -102,6 +108,7 @@ impl PsoSettings {
             local_search: 0,
             polish: false,
             window: 0,
+            links_start: false,
             cells_first: false,
             ..PsoSettings::default()
         }

@@ -24,7 +24,7 @@ use crate::experiment::{SUCCESS_TOLERANCE, quantile};
 use crate::map::{Cell, Map, Mode};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
-use crate::planning::{self, OutOfTime};
+use crate::planning::{self, OutOfTime, fewest_links};
 use crate::solver::{Algorithm, Budget, NoObserver, PlanOptions, Stop};
 
 /// A family of generated maps.
@@ -404,36 +404,6 @@ fn with_fewest_links(rng: &mut ChaCha8Rng, draw: fn(&mut ChaCha8Rng) -> Map) -> 
         let segments = Segments::of(&map);
         Generated { map, segments }
     })
-}
-
-/// The fewest segments of a feasible path from start to target through
-/// free cell centres (a breadth-first search over segments that cross no
-/// obstacle); None if there is none. Fills `segments` on the way.
-pub fn fewest_links(map: &Map, segments: &Arc<Segments>) -> Option<usize> {
-    let ev = Evaluator::with_segments(map, segments.clone());
-    let index = |c: Cell| c.row * map.width() + c.col;
-    let (s, t) = (index(map.start), index(map.target));
-    let mut unseen: Vec<usize> = (0..map.cells())
-        .filter(|&i| i != s && !map.is_obstacle(map.cell_at(i)))
-        .collect();
-    let mut frontier = vec![s];
-    let mut links = 0;
-    while !frontier.is_empty() {
-        links += 1;
-        let mut next = Vec::new();
-        unseen.retain(|&b| {
-            let reached = frontier.iter().any(|&a| !ev.cell_segment(a, b).crosses);
-            if reached {
-                next.push(b);
-            }
-            !reached
-        });
-        if next.contains(&t) {
-            return Some(links);
-        }
-        frontier = next;
-    }
-    None
 }
 
 /// What one solver run on one map gave.

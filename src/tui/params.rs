@@ -272,6 +272,13 @@ pub const PARAMS: &[Param] = &[
         check: ps_ok,
     },
     Param {
+        key: "ps.links_start",
+        help: "start from a fewest-segments path when there is no warm start",
+        show: |m| on_off(m.planner.ps.links_start),
+        step: |m, _| toggle(&mut m.planner.ps.links_start),
+        check: ps_ok,
+    },
+    Param {
         key: "ps.cells_first",
         help: "search cell centres first, then refine (continuous mode)",
         show: |m| on_off(m.planner.ps.cells_first),
@@ -409,6 +416,13 @@ pub const PARAMS: &[Param] = &[
         check: ga_ok,
     },
     Param {
+        key: "ga.links_start",
+        help: "start from a fewest-segments path when there is no warm start",
+        show: |m| on_off(m.planner.ga.links_start),
+        step: |m, _| toggle(&mut m.planner.ga.links_start),
+        check: ga_ok,
+    },
+    Param {
         key: "ga.cells_first",
         help: "search cell centres first, then refine (continuous mode)",
         show: |m| on_off(m.planner.ga.cells_first),
@@ -497,6 +511,13 @@ pub const PARAMS: &[Param] = &[
         help: "cells of the window move ending each polish; 0 = off",
         show: |m| m.planner.pso.window.to_string(),
         step: |m, d| count(&mut m.planner.pso.window, d, 1),
+        check: pso_ok,
+    },
+    Param {
+        key: "pso.links_start",
+        help: "start from a fewest-segments path when there is no warm start",
+        show: |m| on_off(m.planner.pso.links_start),
+        step: |m, _| toggle(&mut m.planner.pso.links_start),
         check: pso_ok,
     },
     Param {
