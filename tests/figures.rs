@@ -351,3 +351,35 @@ fn the_report_command_writes_a_folder_and_keeps_an_old_one() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The README's figure is what `plot` draws today: regenerate it with
+/// `target/release/evopath plot --map initial --numbers --out
+/// assets/initial-paths.svg --force` when the solvers or the drawing change.
+#[test]
+fn the_readme_figure_is_not_stale() {
+    let committed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/initial-paths.svg"
+    ))
+    .expect("assets/initial-paths.svg is committed");
+    let dir = scratch("readme-figure");
+    let out = dir.join("initial-paths.svg");
+    let o = evopath(&[
+        "plot",
+        "--map",
+        "initial",
+        "--numbers",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let fresh = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        fresh == committed,
+        "assets/initial-paths.svg is stale: regenerate it with `target/release/evopath plot --map initial --numbers --out assets/initial-paths.svg --force`"
+    );
+    assert!(
+        include_str!("../README.md").contains("](assets/initial-paths.svg)"),
+        "the README shows the figure"
+    );
+}

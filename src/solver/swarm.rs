@@ -272,7 +272,15 @@ impl Swarm {
 impl Solver for Swarm {
     fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
         let warm = self.warm.take();
+        let warmed = warm.is_some();
         self.scatter(problem, rng, warm);
+        // A warm start (a previous plan, a fewest-links path) is often the
+        // best particle for many iterations, and the swarm's moves do not
+        // refine it: polish it once at the start.
+        if warmed && self.settings.polish && problem.has_moves() {
+            self.descent
+                .polish(problem, self.settings.local_radius, rng);
+        }
     }
 
     fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
