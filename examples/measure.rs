@@ -9,7 +9,8 @@
 //! Each seed runs `REPS` times (environment, default 3) and keeps the least
 //! elapsed time, which filters out preemption on a shared machine. Runs on
 //! a map share one evaluator (as `evopath compare` does); `COLD=1` gives
-//! every run a fresh one (as `plan` does).
+//! every run a fresh one (as `plan` does). `BUDGETS=1000,10000` also prints
+//! how many runs hold the exact optimum after each number of evaluations.
 
 use evopath::experiment::{exact_objective, summarize};
 use evopath::map::Map;
@@ -98,6 +99,28 @@ fn main() -> Result<(), String> {
                     },
                     evals.iter().max().unwrap()
                 );
+            }
+            if let (Ok(list), Some(o)) = (std::env::var("BUDGETS"), opt) {
+                // Success at each budget: the runs whose best so far is the
+                // exact optimum after that many evaluations (a run cut at a
+                // budget is the same run up to it).
+                let shares: Vec<String> = list
+                    .split(',')
+                    .filter_map(|b| b.trim().parse::<usize>().ok())
+                    .map(|budget| {
+                        let hits = runs
+                            .iter()
+                            .filter(|r| {
+                                r.trace
+                                    .iter()
+                                    .take_while(|t| t.evaluations <= budget)
+                                    .any(|t| t.best <= o + 1e-9)
+                            })
+                            .count();
+                        format!("{budget}:{hits}")
+                    })
+                    .collect();
+                println!("{name:8} {:4} success at budgets {}", a.name(), shares.join(" "));
             }
             let s = summarize(a, &runs, opt);
             println!(
