@@ -120,7 +120,11 @@ fn main() -> Result<(), String> {
                         format!("{budget}:{hits}")
                     })
                     .collect();
-                println!("{name:8} {:4} success at budgets {}", a.name(), shares.join(" "));
+                println!(
+                    "{name:8} {:4} success at budgets {}",
+                    a.name(),
+                    shares.join(" ")
+                );
             }
             let s = summarize(a, &runs, opt);
             println!(
