@@ -301,3 +301,30 @@ fn turn_probes_let_every_solver_reach_the_optimum_on_the_paper_maps() {
         }
     }
 }
+
+#[test]
+fn without_cells_first_the_refinement_is_the_polish() {
+    let mut map = builtin("initial", Mode::Continuous);
+    map.planner.ps.cells_first = false;
+    map.planner.ga.cells_first = false;
+    map.planner.pso.cells_first = false;
+    let mut bare = map.clone();
+    bare.planner.ps.polish_radius = 0;
+    bare.planner.ga.polish = false;
+    bare.planner.pso.polish = false;
+    for a in Algorithm::ALL {
+        let direct = planning::plan(&bare, a, &opts(3), &mut NoObserver);
+        let polished = planning::plan(&map, a, &opts(3), &mut NoObserver);
+        // The same first phase (no probes in continuous mode), then more.
+        assert_eq!(
+            polished.trace[..direct.trace.len()],
+            direct.trace[..],
+            "{a}: the first phase differs"
+        );
+        assert!(polished.evaluations > direct.evaluations, "{a}");
+        assert!(
+            polished.breakdown.objective <= direct.breakdown.objective,
+            "{a}"
+        );
+    }
+}

@@ -84,7 +84,6 @@ pub fn plan_from(
     }
     ev.set_start(start);
     let dim = ev.dim();
-    let ranking = map.planner.ranking;
     let warm = options
         .warm_start
         .clone()
@@ -98,9 +97,33 @@ pub fn plan_from(
         (from_links && map.cells() <= LINKS_START_MAX_CELLS)
             .then(|| links_start(map, ev.segments(), start))?
     });
-    if map.planner.mode == Mode::Continuous && cells_first(map, algorithm) {
-        return plan_cells_first(ev, map, start, algorithm, warm, options, observer);
+    let continuous = map.planner.mode == Mode::Continuous;
+    if continuous && cells_first(map, algorithm) {
+        let mut cells = map.clone();
+        cells.planner.mode = Mode::Cell;
+        let mut cell_ev = Evaluator::with_segments(&cells, ev.segments().clone());
+        let first = plan_from(&mut cell_ev, &cells, start, algorithm, options, observer);
+        return refine_after(ev, map, first, warm, options, observer);
     }
+    let first = run_solver(ev, map, start, algorithm, warm.clone(), options, observer);
+    if continuous && polishes(map, algorithm) {
+        return refine_after(ev, map, first, warm, options, observer);
+    }
+    first
+}
+
+/// One run of `algorithm` on `ev` as it is (no second phase).
+fn run_solver(
+    ev: &mut Evaluator,
+    map: &Map,
+    start: Point,
+    algorithm: Algorithm,
+    warm: Option<Vec<f64>>,
+    options: &PlanOptions,
+    observer: &mut dyn Observer,
+) -> Run {
+    let dim = ev.dim();
+    let ranking = map.planner.ranking;
     let mut solver: Box<dyn Solver> = match algorithm {
         Algorithm::Ps => Box::new(PatternSearch::new(
             &map.planner.ps,
@@ -150,26 +173,33 @@ fn cells_first(map: &Map, algorithm: Algorithm) -> bool {
     }
 }
 
-/// A continuous-mode run in two phases (docs/solvers.md, continuous mode):
-/// `algorithm` on the cell centres (the map in cell mode, with its probes
-/// and descents), then [`Refine`] over the continuous coordinates from the
-/// better of that result and the warm start. One run: the evaluations,
-/// iterations, time and trace add up, the observer sees the second phase's
-/// iterations after the first's, and the budget covers both. A first phase
-/// cut by the time limit, the cancel flag or the budget is the result.
-fn plan_cells_first(
+/// True when `algorithm`'s polish is on (PS's `polish_radius`, the GA's and
+/// PSO's `polish`): in continuous mode the refinement is its polish.
+fn polishes(map: &Map, algorithm: Algorithm) -> bool {
+    match algorithm {
+        Algorithm::Ps => map.planner.ps.polish_radius > 0,
+        Algorithm::Ga => map.planner.ga.polish,
+        Algorithm::Pso => map.planner.pso.polish,
+    }
+}
+
+/// The second phase of a continuous-mode run (docs/solvers.md, continuous
+/// mode): [`Refine`] over the continuous coordinates of `ev` from the better
+/// of the first phase's result and the warm start. The first phase is the
+/// solver on the cell centres (`cells_first`) or on the continuous
+/// coordinates. One run: the evaluations, iterations, time and trace add
+/// up, the observer sees the second phase's iterations after the first's,
+/// and the budget covers both. A first phase cut by the time limit, the
+/// cancel flag or the budget is the result.
+fn refine_after(
     ev: &mut Evaluator,
     map: &Map,
-    start: Point,
-    algorithm: Algorithm,
+    first: Run,
     warm: Option<Vec<f64>>,
     options: &PlanOptions,
     observer: &mut dyn Observer,
 ) -> Run {
-    let mut cells = map.clone();
-    cells.planner.mode = Mode::Cell;
-    let mut cell_ev = Evaluator::with_segments(&cells, ev.segments().clone());
-    let first = plan_from(&mut cell_ev, &cells, start, algorithm, options, observer);
+    let algorithm = first.algorithm;
     let budget = options.budget;
     let left = Budget {
         max_iterations: budget
