@@ -616,7 +616,8 @@ fn drive_mid_way_after_a_replan() {
 #[test]
 fn drive_arrived() {
     // g plays; each tick of the script is one tick of the drive until all
-    // three robots are on T and the drive pauses itself.
+    // three robots (and the exact planner's, in the table) are on T and the
+    // drive pauses itself.
     let mut s = Shot::builtin("initial", 120, 40);
     s.script.push(key('g'));
     for _ in 0..40 {
@@ -628,8 +629,8 @@ fn drive_arrived() {
     let screen = s.masked();
     assert_eq!(
         screen.matches("arrived at tick 29").count(),
-        9,
-        "in each pane, table row and the status line"
+        11,
+        "in each pane, each table row (the exact one too) and the status line"
     );
     insta::assert_snapshot!(screen);
 }

@@ -24,7 +24,8 @@ pub enum Clock {
     Ticks,
 }
 
-/// The three drives of the panes (PS, GA, PSO) and how they play.
+/// The three drives of the panes (PS, GA, PSO), the exact planner's drive
+/// as a reference (where the exact search is defined), and how they play.
 #[derive(Clone, Debug)]
 pub struct Drives {
     drives: Vec<Drive>,
@@ -58,11 +59,14 @@ pub enum Follow {
 }
 
 impl Drives {
-    /// Drives of PS, GA and PSO on `map` at tick 0 (paused).
+    /// Drives of PS, GA and PSO on `map` at tick 0 (paused), and of the
+    /// exact planner where it is defined (cell mode, small enough maps).
     pub fn new(map: &Map, seed: u64, speed: usize) -> Drives {
         let drives = Algorithm::ALL
             .iter()
-            .filter_map(|a| Drive::new(map, Method::Solver(*a), seed).ok())
+            .map(|a| Method::Solver(*a))
+            .chain([Method::Exact])
+            .filter_map(|m| Drive::new(map, m, seed).ok())
             .collect();
         Drives {
             drives,
@@ -79,6 +83,11 @@ impl Drives {
     /// The drive of `a`'s pane.
     pub fn drive(&self, a: Algorithm) -> Option<&Drive> {
         self.drives.iter().find(|d| d.method() == Method::Solver(a))
+    }
+
+    /// The exact planner's drive, where the exact search is defined.
+    pub fn exact(&self) -> Option<&Drive> {
+        self.drives.iter().find(|d| d.method() == Method::Exact)
     }
 
     pub fn drives(&self) -> &[Drive] {
@@ -223,7 +232,12 @@ mod tests {
     fn edits_reach_every_drive_and_other_changes_restart() {
         let map = Map::builtin("patrol").expect("built-in");
         let mut d = Drives::new(&map, 1, DEFAULT_SPEED);
-        assert_eq!(d.drives().len(), 3);
+        assert_eq!(d.drives().len(), 4, "PS, GA, PSO and the exact planner");
+        assert!(d.exact().is_some());
+        let mut continuous = map.clone();
+        continuous.planner.mode = crate::map::Mode::Continuous;
+        let c = Drives::new(&continuous, 1, DEFAULT_SPEED);
+        assert_eq!(c.drives().len(), 3, "no exact planner in continuous mode");
         d.step();
         d.step();
         let mut edited = map.clone();

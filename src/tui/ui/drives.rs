@@ -1,6 +1,8 @@
-//! The readout during a drive: one row a solver with its tick, length
-//! travelled, replans, the last and the worst planning time, blocked ticks
-//! and where its robot stands (docs/model.md, drives).
+//! The readout during a drive: one row a solver, and one for the exact
+//! planner's drive where it is defined (a reference robot, not drawn in the
+//! panes), with its tick, length travelled, replans, the last and the worst
+//! planning time, blocked ticks and where its robot stands (docs/model.md,
+//! drives).
 
 use std::time::Duration;
 
@@ -45,8 +47,11 @@ impl Widget for &DriveReadout<'_> {
             millis(d)
         };
         let mut rows = Vec::new();
-        for a in Algorithm::ALL {
-            let Some(d) = drives.drive(a) else { continue };
+        let lanes = Algorithm::ALL
+            .into_iter()
+            .filter_map(|a| drives.drive(a).map(|d| (Some(a), d)))
+            .chain(drives.exact().map(|d| (None, d)));
+        for (a, d) in lanes {
             let plans = d.replannings();
             let last = plans.last().map_or("-".into(), |r| time(r.time_us));
             let worst = plans
@@ -56,11 +61,15 @@ impl Widget for &DriveReadout<'_> {
                 .map_or("-".into(), time);
             let plain = Style::default();
             let now = if d.waiting() { theme.warning() } else { plain };
-            let cells = [
-                (
+            let name = match a {
+                Some(a) => (
                     format!("{} {}", theme.glyph(a), a.name().to_uppercase()),
                     theme.solver(a),
                 ),
+                None => ("exact".to_string(), theme.optimum()),
+            };
+            let cells = [
+                name,
                 (d.tick().to_string(), plain),
                 (format!("{:.3}", d.length()), plain),
                 (
