@@ -154,8 +154,6 @@ impl GeometryKey {
 #[derive(Debug)]
 pub struct Segments {
     key: GeometryKey,
-    /// The map has a table: at most [`CACHE_MAX_CELLS`] cells (either mode).
-    table: bool,
     /// Index a * cells + b; allocated when the first entry is stored.
     entries: OnceLock<Box<[[AtomicU64; 4]]>>,
     /// Set once every pair of free cells is filled.
@@ -236,32 +234,27 @@ impl Segments {
     pub fn of(map: &Map) -> Arc<Segments> {
         Arc::new(Segments {
             key: GeometryKey::of(map),
-            table: Segments::wants_table(map),
             entries: OnceLock::new(),
             prepared: OnceLock::new(),
             near: OnceLock::new(),
         })
     }
 
-    /// Maps of at most [`CACHE_MAX_CELLS`] cells have a table, in either
-    /// mode: a continuous-mode run searches the cell centres first
-    /// (`cells_first`), and only cell-mode evaluators read the table.
-    fn wants_table(map: &Map) -> bool {
-        map.cells() <= CACHE_MAX_CELLS
-    }
-
-    /// True if this is the geometry of `map`, with a table where `map`
-    /// would have one: the one test of whether a geometry can be reused.
+    /// True if this is the geometry of `map`: the one test of whether a
+    /// geometry can be reused.
     pub fn fits(&self, map: &Map) -> bool {
-        self.key.matches(map) && self.table == Segments::wants_table(map)
+        self.key.matches(map)
     }
 
     fn near(&self) -> Option<&Near> {
         self.near.get_or_init(|| Near::of(&self.key)).as_ref()
     }
 
+    /// Maps of at most [`CACHE_MAX_CELLS`] cells have a table, in either
+    /// mode: a continuous-mode run searches the cell centres first
+    /// (`cells_first`), and only cell-mode evaluators read the table.
     fn has_table(&self) -> bool {
-        self.table
+        self.key.width * self.key.height <= CACHE_MAX_CELLS
     }
 
     #[inline]
@@ -281,7 +274,7 @@ impl Segments {
     /// store the same values, and the flags go last, so a reader sees a
     /// whole entry or none.
     fn set(&self, i: usize, info: &SegmentInfo) {
-        if !self.table {
+        if !self.has_table() {
             return;
         }
         let entries = self.entries.get_or_init(|| {
@@ -861,16 +854,13 @@ impl Evaluator {
         }
         let prev = prev.unwrap_or_else(|| self.index_of(&self.start));
         t.add(&self.cell_segment(prev, target));
-        let smoothness = match self.weights.smoothness {
-            Smoothness::Heading => t.heading,
-            Smoothness::Turn => {
-                let cells = z
-                    .chunks_exact(2)
-                    .take(self.waypoints)
-                    .map(|pair| self.cell_index(pair[0], pair[1]));
-                turn_smoothness_of(self.path_through(cells))
-            }
-        };
+        // The heading smoothness is already in `t`; the iterator of cells is
+        // read only for the turn smoothness.
+        let cells = z
+            .chunks_exact(2)
+            .take(self.waypoints)
+            .map(|pair| self.cell_index(pair[0], pair[1]));
+        let smoothness = self.smoothness_of(&t, self.path_through(cells));
         t.finish(smoothness);
         self.cost_of(&t)
     }

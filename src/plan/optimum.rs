@@ -131,6 +131,22 @@ pub fn exact_with(
     exact_from(map, segments, map.center(map.start), deadline)
 }
 
+/// Whether the exact search takes `map`: cell mode, at most [`MAX_CELLS`]
+/// cells, and at most [`MAX_CELLS_TURN`] with the turn smoothness; the
+/// error says why not.
+pub fn defined_for(map: &Map) -> Result<(), OptimumError> {
+    if map.planner.mode != Mode::Cell {
+        return Err(OptimumError::NotCellMode(map.planner.mode));
+    }
+    if map.cells() > MAX_CELLS {
+        return Err(OptimumError::TooLarge(map.cells()));
+    }
+    if map.objective.smoothness == Smoothness::Turn && map.cells() > MAX_CELLS_TURN {
+        return Err(OptimumError::TooLargeForTurn(map.cells()));
+    }
+    Ok(())
+}
+
 /// [`exact_with`] with the paths starting at the point `from` (any point of
 /// the map, not necessarily a cell centre): a drive's reference replanning
 /// from wherever the robot is (docs/model.md, drives).
@@ -140,16 +156,8 @@ pub fn exact_from(
     from: Point,
     deadline: Option<Instant>,
 ) -> Result<Option<Optimum>, OptimumError> {
-    if map.planner.mode != Mode::Cell {
-        return Err(OptimumError::NotCellMode(map.planner.mode));
-    }
-    if map.cells() > MAX_CELLS {
-        return Err(OptimumError::TooLarge(map.cells()));
-    }
+    defined_for(map)?;
     if map.objective.smoothness == Smoothness::Turn {
-        if map.cells() > MAX_CELLS_TURN {
-            return Err(OptimumError::TooLargeForTurn(map.cells()));
-        }
         return exact_turn(map, segments, from, deadline);
     }
     let Setup {

@@ -88,17 +88,13 @@ pub fn plan_from(
         .warm_start
         .clone()
         .filter(|z| z.len() == dim && z.iter().all(|v| v.is_finite()));
-    let from_links = match algorithm {
-        Algorithm::Ps => map.planner.ps.links_start,
-        Algorithm::Ga => map.planner.ga.links_start,
-        Algorithm::Pso => map.planner.pso.links_start,
-    };
+    let switches = Switches::of(map, algorithm);
     let warm = warm.or_else(|| {
-        (from_links && map.cells() <= LINKS_START_MAX_CELLS)
+        (switches.links_start && map.cells() <= LINKS_START_MAX_CELLS)
             .then(|| links_start(map, ev.segments(), start))?
     });
     let continuous = map.planner.mode == Mode::Continuous;
-    if continuous && cells_first(map, algorithm) {
+    if continuous && switches.cells_first {
         let mut cells = map.clone();
         cells.planner.mode = Mode::Cell;
         let mut cell_ev = Evaluator::with_segments(&cells, ev.segments().clone());
@@ -106,7 +102,7 @@ pub fn plan_from(
         return refine_after(ev, map, first, warm, options, observer);
     }
     let first = run_solver(ev, map, start, algorithm, warm.clone(), options, observer);
-    if continuous && polishes(map, algorithm) {
+    if continuous && switches.polish {
         return refine_after(ev, map, first, warm, options, observer);
     }
     first
@@ -133,11 +129,7 @@ fn run_solver(
         Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, warm)),
         Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, warm)),
     };
-    let hybrid = match algorithm {
-        Algorithm::Ps => false,
-        Algorithm::Ga => map.planner.ga.hybrid,
-        Algorithm::Pso => map.planner.pso.hybrid,
-    };
+    let hybrid = Switches::of(map, algorithm).hybrid;
     let controls = Controls {
         budget: options.budget,
         ranking,
@@ -163,23 +155,41 @@ fn run_solver(
     }
 }
 
-/// True when `algorithm`'s settings on `map` ask for a cell phase before a
-/// continuous refinement (`cells_first`, continuous mode only).
-fn cells_first(map: &Map, algorithm: Algorithm) -> bool {
-    match algorithm {
-        Algorithm::Ps => map.planner.ps.cells_first,
-        Algorithm::Ga => map.planner.ga.cells_first,
-        Algorithm::Pso => map.planner.pso.cells_first,
-    }
+/// The extensions that planning (not the solver) carries out, as
+/// `algorithm`'s settings on `map` switch them: the fewest-links start, the
+/// cell phase and the refinement of continuous mode (the refinement is the
+/// solver's polish: PS's `polish_radius > 0`, the GA's and PSO's `polish`),
+/// and MATLAB's hybrid (GA and PSO only).
+struct Switches {
+    links_start: bool,
+    cells_first: bool,
+    polish: bool,
+    hybrid: bool,
 }
 
-/// True when `algorithm`'s polish is on (PS's `polish_radius`, the GA's and
-/// PSO's `polish`): in continuous mode the refinement is its polish.
-fn polishes(map: &Map, algorithm: Algorithm) -> bool {
-    match algorithm {
-        Algorithm::Ps => map.planner.ps.polish_radius > 0,
-        Algorithm::Ga => map.planner.ga.polish,
-        Algorithm::Pso => map.planner.pso.polish,
+impl Switches {
+    fn of(map: &Map, algorithm: Algorithm) -> Switches {
+        let p = &map.planner;
+        match algorithm {
+            Algorithm::Ps => Switches {
+                links_start: p.ps.links_start,
+                cells_first: p.ps.cells_first,
+                polish: p.ps.polish_radius > 0,
+                hybrid: false,
+            },
+            Algorithm::Ga => Switches {
+                links_start: p.ga.links_start,
+                cells_first: p.ga.cells_first,
+                polish: p.ga.polish,
+                hybrid: p.ga.hybrid,
+            },
+            Algorithm::Pso => Switches {
+                links_start: p.pso.links_start,
+                cells_first: p.pso.cells_first,
+                polish: p.pso.polish,
+                hybrid: p.pso.hybrid,
+            },
+        }
     }
 }
 

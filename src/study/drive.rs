@@ -17,7 +17,7 @@ use report::option_finite;
 pub use report::{DriveReport, Drives, describe, run_all};
 
 use crate::geometry::{self, Point, Square};
-use crate::map::{Cell, Change, Map, Mode, Replan};
+use crate::map::{Cell, Change, Map, Replan};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
 use crate::planning;
@@ -218,17 +218,7 @@ impl Drive {
     /// until the first [`Drive::step`].
     pub fn new(map: &Map, method: Method, seed: u64) -> Result<Drive, DriveError> {
         if method == Method::Exact {
-            if map.planner.mode != Mode::Cell {
-                return Err(OptimumError::NotCellMode(map.planner.mode).into());
-            }
-            if map.cells() > optimum::MAX_CELLS {
-                return Err(OptimumError::TooLarge(map.cells()).into());
-            }
-            if map.objective.smoothness == crate::map::Smoothness::Turn
-                && map.cells() > optimum::MAX_CELLS_TURN
-            {
-                return Err(OptimumError::TooLargeForTurn(map.cells()).into());
-            }
+            optimum::defined_for(map)?;
         }
         let world = map.clone();
         let ev = Evaluator::new(&world);

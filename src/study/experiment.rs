@@ -122,10 +122,19 @@ impl Reference {
     /// The reference of a continuous-mode `map` (None in cell mode, or when
     /// the map in cell mode has no exact optimum, or `deadline` passes).
     pub fn of(map: &Map, deadline: Option<Instant>) -> Option<Reference> {
+        Reference::with_segments(map, &Segments::of(map), deadline)
+    }
+
+    /// [`Reference::of`] on the segment geometry `segments` of `map`.
+    fn with_segments(
+        map: &Map,
+        segments: &Arc<Segments>,
+        deadline: Option<Instant>,
+    ) -> Option<Reference> {
         if map.planner.mode != Mode::Continuous {
             return None;
         }
-        let (cell_optimum, refined) = refined_optimum(map, Segments::of(map), deadline).ok()??;
+        let (cell_optimum, refined) = refined_optimum(map, segments.clone(), deadline).ok()??;
         Some(Reference {
             cell_optimum,
             refined: refined.objective,
@@ -254,7 +263,7 @@ pub fn compare_watched(
     let segments = Segments::of(map);
     let optimum = exact_objective_until(map, &segments, watch.deadline)
         .map_err(|_| OutOfTime { done: 0, total })?;
-    let reference = Reference::of(map, watch.deadline);
+    let reference = Reference::with_segments(map, &segments, watch.deadline);
     if watch.deadline.is_some_and(|d| Instant::now() >= d) {
         return Err(OutOfTime { done: 0, total });
     }

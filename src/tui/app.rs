@@ -170,13 +170,10 @@ pub enum Optimum {
 }
 
 impl App {
-    /// The name of the reference row and line: "exact", or "refined" in
-    /// continuous mode.
-    pub fn reference_name(&self) -> &'static str {
-        match self.map.planner.mode {
-            crate::map::Mode::Cell => "exact",
-            crate::map::Mode::Continuous => "refined",
-        }
+    /// True when the solvers are measured against the refined reference
+    /// (continuous mode), false against the exact optimum.
+    pub fn refined_reference(&self) -> bool {
+        self.map.planner.mode == crate::map::Mode::Continuous
     }
 }
 

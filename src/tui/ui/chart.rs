@@ -161,12 +161,15 @@ impl Widget for &Convergence<'_> {
                 )
             })
             .collect();
+        // The reference line's name: the exact optimum, or in continuous
+        // mode the cell optimum refined.
+        let reference = if app.refined_reference() {
+            "refined"
+        } else {
+            "optimum"
+        };
         if optimum.is_some() {
-            let name = match app.reference_name() {
-                "exact" => "optimum",
-                other => other,
-            };
-            legend.push(Span::styled(format!(" ─ {name} "), theme.optimum()));
+            legend.push(Span::styled(format!(" ─ {reference} "), theme.optimum()));
         }
         let block = Block::bordered()
             .border_style(theme.border())
@@ -209,11 +212,11 @@ impl Widget for &Convergence<'_> {
                 }
             })
             .chain(optimum.map(|o| {
-                let name = match app.reference_name() {
-                    "exact" => "optimum",
-                    other => other,
-                };
-                (format!("{name} {}", value(o)), theme.optimum(), Some(o))
+                (
+                    format!("{reference} {}", value(o)),
+                    theme.optimum(),
+                    Some(o),
+                )
             }))
             .collect();
         // Where the labels need more than a third of the width, they shrink

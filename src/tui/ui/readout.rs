@@ -163,9 +163,10 @@ impl Widget for &Readout<'_> {
         }
         let style = theme.optimum();
         // The row's name fits the solver column (6 wide).
-        let (name, what) = match app.reference_name() {
-            "exact" => ("exact", "optimum (sec. 6)"),
-            _ => ("ref.", "cell opt. refined"),
+        let (name, what) = if app.refined_reference() {
+            ("ref.", "cell opt. refined")
+        } else {
+            ("exact", "optimum (sec. 6)")
         };
         let mut opt: Vec<(String, Style)> = vec![(name.into(), style)];
         match &app.optimum {
@@ -217,9 +218,10 @@ impl Widget for &Readout<'_> {
                         } else {
                             ", fastest time"
                         },
-                        match app.reference_name() {
-                            "exact" => "exact optimum",
-                            _ => "refined cell optimum",
+                        if app.refined_reference() {
+                            "refined cell optimum"
+                        } else {
+                            "exact optimum"
                         }
                     )),
             );
