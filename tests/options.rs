@@ -3,6 +3,8 @@
 //! refinement over the continuous coordinates), measured against the exact
 //! optimum and the refined reference.
 
+mod common;
+
 use std::cell::RefCell;
 
 use proptest::prelude::*;
@@ -15,7 +17,9 @@ use evopath::objective::Evaluator;
 use evopath::optimum;
 use evopath::planning;
 use evopath::solver::{Algorithm, Budget, Iteration, NoObserver, PlanOptions};
-use evopath::suite::{self, Family, SuiteRun};
+use evopath::suite;
+
+use common::small_suite;
 
 fn opts(seed: u64) -> PlanOptions {
     PlanOptions {
@@ -213,24 +217,6 @@ fn compare_in_continuous_mode_counts_runs_at_or_below_the_cell_optimum() {
     let e = experiment::compare(&builtin("modified", Mode::Cell), &[Algorithm::Pso], 1);
     assert!(e.reference.is_none());
     assert_eq!(e.summaries[0].at_or_below_cell, None);
-}
-
-/// The first 12 maps of the `paper` suite with one option changed, two
-/// seeds per solver.
-fn small_suite(change: impl Fn(&mut Map)) -> suite::Suite {
-    let mut maps = suite::generate_all(Family::Paper, 1, 12);
-    for g in &mut maps {
-        change(&mut g.map);
-    }
-    let spec = SuiteRun {
-        family: Family::Paper,
-        suite_seed: 1,
-        algorithms: &Algorithm::ALL,
-        seeds: 2,
-        deadline: None,
-        tick: &|| {},
-    };
-    suite::run(&maps, &spec).unwrap()
 }
 
 /// Floors a little under what the defaults reach on these maps

@@ -5,12 +5,12 @@
 
 mod common;
 
-use common::{assert_refused, evopath, scratch, stdout};
+use common::{assert_refused, evopath, scratch, small_suite, stdout};
 
 use evopath::map::Map;
 use evopath::optimum;
 use evopath::solver::Algorithm;
-use evopath::suite::{self, Family, SuiteRun};
+use evopath::suite::{self, Family};
 
 #[test]
 fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
@@ -98,22 +98,9 @@ fn the_larger_families_admit_a_feasible_path() {
     }
 }
 
-fn small_suite() -> suite::Suite {
-    let maps = suite::generate_all(Family::Paper, 1, 12);
-    let spec = SuiteRun {
-        family: Family::Paper,
-        suite_seed: 1,
-        algorithms: &Algorithm::ALL,
-        seeds: 2,
-        deadline: None,
-        tick: &|| {},
-    };
-    suite::run(&maps, &spec).unwrap()
-}
-
 #[test]
 fn a_suite_is_deterministic_and_keeps_its_success_floors() {
-    let (a, b) = (small_suite(), small_suite());
+    let (a, b) = (small_suite(|_| {}), small_suite(|_| {}));
     type Runs = Vec<(f64, usize)>;
     let strip = |s: &suite::Suite| -> Vec<(String, Option<f64>, Runs)> {
         s.cases
