@@ -1,43 +1,5 @@
-//! evopath: mobile robot path planning on a numbered grid with pattern search,
-//! a genetic algorithm and particle swarm optimization, after Fetanat, Haghzad
-//! and Bagheri Shouraki, "Optimization of Dynamic Mobile Robot Path Planning
-//! based on Evolutionary Methods".
-//!
-//! The engine has no terminal dependency. It is a stack: each module uses
-//! only the ones above it in this list (a test, `tests/layers.rs`, keeps it
-//! so), and the folders of `src/` follow it: `base/` (1), `solver/` (2),
-//! `map/` (3), `objective.rs` (4), `plan/` (5), `study/` (6 to 8).
-//!
-//! 1. `geometry`: points, squares, inside / crosses / clearance; `text`:
-//!    file text made safe to print.
-//! 2. `solver`: box-bounded minimisation with PS, GA and PSO, the driver
-//!    that runs them, costs and rankings; it knows nothing of maps.
-//! 3. `map`: the grid, the paper's cell numbers, TOML files, Moving AI import.
-//! 4. `objective`: a map's objective (eq. 1-5) as a solver problem, and the
-//!    segment geometry that evaluators on one map share.
-//! 5. `optimum` (the exact minimum in cell mode) and `planning` (a map, its
-//!    objective and a solver bound into one run).
-//! 6. `experiment` (many seeds, the paper's Table 2), `scenario`
-//!    (replanning through a map's events, Table 1) and `drive` (a robot
-//!    that moves along its plan in ticks while obstacles move, and replans).
-//! 7. `suite`: generated families of maps with their exact optima, every
-//!    solver over seeds on each; `figure`: maps and paths as SVG.
-//! 8. `report`: the paper's experiment section, its tables and figures.
-//!
-//! The TUI (`tui`, behind the `tui` feature) and the command line (the
-//! binary) sit on top.
+//! evopath's interactive view (the TUI) over the engine, `evopath-engine`.
+//! The command line is the binary's (`src/main.rs`, `src/cli/`).
 
-mod base;
-pub mod map;
-pub mod objective;
-mod plan;
-pub mod solver;
-mod study;
 #[cfg(feature = "tui")]
 pub mod tui;
-
-// Each module by its own name, wherever its folder puts it.
-pub(crate) use base::number;
-pub use base::{geometry, text};
-pub use plan::{optimum, planning};
-pub use study::{drive, experiment, figure, report, scenario, suite};

@@ -45,14 +45,14 @@ fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
     {
         use std::io::IsTerminal;
         if std::io::stdout().is_terminal() {
-            let source = match evopath::map::Map::builtin(spec) {
-                Some(_) => evopath::map::Source::Builtin(spec.to_string()),
-                None => evopath::map::Source::File(spec.into()),
+            let source = match evopath_engine::map::Map::builtin(spec) {
+                Some(_) => evopath_engine::map::Source::Builtin(spec.to_string()),
+                None => evopath_engine::map::Source::File(spec.into()),
             };
             let options = evopath::tui::Options {
                 ascii,
                 color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
-                budget: evopath::solver::Budget {
+                budget: evopath_engine::solver::Budget {
                     time_limit: (limit.seconds > 0.0)
                         .then(|| std::time::Duration::from_secs_f64(limit.seconds)),
                     ..Default::default()
@@ -89,15 +89,15 @@ fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
 }
 
 /// The map and its exact optimum, as text.
-fn print_view(map: &evopath::map::Map, limit: &Limit) -> cli::CliResult {
+fn print_view(map: &evopath_engine::map::Map, limit: &Limit) -> cli::CliResult {
     out!("{}", map.picture());
-    match evopath::optimum::exact_until(map, limit.deadline) {
+    match evopath_engine::optimum::exact_until(map, limit.deadline) {
         Ok(Some(opt)) => {
             outln!("exact optimum with m = {}:", map.planner.waypoints);
             out!("{}", cli::inspect::describe(map, &opt.breakdown));
         }
         Ok(None) => outln!("no feasible path"),
-        Err(evopath::optimum::OptimumError::TimeLimit) => {
+        Err(evopath_engine::optimum::OptimumError::TimeLimit) => {
             return Err(Failure {
                 message: limit.reached("the exact optimum"),
                 code: 1,

@@ -6,7 +6,7 @@ use common::{assert_refused, evopath, stderr, stdout};
 
 use std::process::Output;
 
-use evopath::map::Map;
+use evopath_engine::map::Map;
 
 fn json(o: &Output) -> serde_json::Value {
     assert!(o.status.success(), "failed: {}", stderr(o));
@@ -63,7 +63,7 @@ fn optimum_matches_the_engine() {
     for name in ["initial", "modified", "ztype"] {
         let v = json(&evopath(&["optimum", "--map", name, "--json"]));
         let map = Map::builtin(name).unwrap();
-        let opt = evopath::optimum::exact(&map).unwrap().unwrap();
+        let opt = evopath_engine::optimum::exact(&map).unwrap().unwrap();
         assert_eq!(v["objective"].as_f64().unwrap(), opt.breakdown.objective);
         assert_eq!(v["feasible"], true);
         assert_eq!(

@@ -2,10 +2,10 @@
 
 use std::process::Command;
 
-use evopath::experiment::{self, Stats};
-use evopath::map::Map;
-use evopath::scenario;
-use evopath::solver::Algorithm;
+use evopath_engine::experiment::{self, Stats};
+use evopath_engine::map::Map;
+use evopath_engine::scenario;
+use evopath_engine::solver::Algorithm;
 
 fn map(name: &str) -> Map {
     Map::builtin(name).expect("built-in map")
@@ -43,7 +43,7 @@ fn compare_summarizes_every_solver_against_the_optimum() {
 #[test]
 fn continuous_mode_has_no_success_rate_but_a_reference() {
     let mut m = map("initial");
-    m.planner.mode = evopath::map::Mode::Continuous;
+    m.planner.mode = evopath_engine::map::Mode::Continuous;
     let e = experiment::compare(&m, &[Algorithm::Pso], 2);
     assert_eq!(e.optimum, None);
     assert_eq!(e.summaries[0].successes, None);
@@ -69,7 +69,7 @@ fn scenario_on_the_initial_map_ends_on_the_modified_obstacles() {
         assert!(!first.warm && second.warm, "{a}");
         assert!(second.breakdown.feasible, "{a}");
         // The replanned path is judged on the modified map.
-        let again = evopath::objective::Evaluator::new(&map("modified"))
+        let again = evopath_engine::objective::Evaluator::new(&map("modified"))
             .breakdown_of_points(second.breakdown.points.clone());
         assert_eq!(again.objective, second.objective, "{a}");
     }
@@ -83,14 +83,14 @@ fn cold_scenario_does_not_warm_start() {
     let sc = scenario::run(&map("initial"), &[Algorithm::Ps], 2, true).expect("events apply");
     assert!(sc.results.iter().all(|r| !r.warm));
     // Cold replanning at step 1 is the same as planning on the modified map.
-    let direct = evopath::planning::plan(
+    let direct = evopath_engine::planning::plan(
         &map("modified"),
         Algorithm::Ps,
-        &evopath::solver::PlanOptions {
+        &evopath_engine::solver::PlanOptions {
             seed: 2,
             ..Default::default()
         },
-        &mut evopath::solver::NoObserver,
+        &mut evopath_engine::solver::NoObserver,
     );
     assert_eq!(
         sc.result(Algorithm::Ps, 1).map(|r| r.objective),

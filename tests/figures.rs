@@ -7,10 +7,10 @@ mod common;
 
 use common::{assert_refused, evopath, scratch, stdout};
 
-use evopath::figure::{self, Drawn, PathFigure};
-use evopath::map::Map;
-use evopath::optimum;
-use evopath::solver::Algorithm;
+use evopath_engine::figure::{self, Drawn, PathFigure};
+use evopath_engine::map::Map;
+use evopath_engine::optimum;
+use evopath_engine::solver::Algorithm;
 
 fn hex((r, g, b): (u8, u8, u8)) -> String {
     format!("#{r:02X}{g:02X}{b:02X}")
@@ -221,15 +221,15 @@ fn a_small_figure_is_stable() {
     insta::assert_snapshot!(svg);
 }
 
-fn report(seeds: u64) -> Vec<evopath::report::ReportFile> {
-    let mut spec = evopath::report::ReportSpec {
+fn report(seeds: u64) -> Vec<evopath_engine::report::ReportFile> {
+    let mut spec = evopath_engine::report::ReportSpec {
         seeds,
         command: "evopath report --out DIR".into(),
         version: "test".into(),
         machine: "a test".into(),
         watch: Default::default(),
     };
-    evopath::report::build(&mut spec).unwrap()
+    evopath_engine::report::build(&mut spec).unwrap()
 }
 
 #[test]
@@ -237,7 +237,7 @@ fn a_report_links_every_figure_and_each_figure_holds_its_curves() {
     let files = report(2);
     assert_eq!(files[0].name, "README.md");
     let readme = &files[0].contents;
-    let svgs: Vec<&evopath::report::ReportFile> = files[1..].iter().collect();
+    let svgs: Vec<&evopath_engine::report::ReportFile> = files[1..].iter().collect();
     assert_eq!(
         svgs.len(),
         3 * 4 + 3 + 3 + 3 + 3,

@@ -6,7 +6,7 @@ mod common;
 
 use common::{assert_refused, evopath, scratch, stderr, write};
 
-use evopath::map::Map;
+use evopath_engine::map::Map;
 
 const RANDOM: &str = "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n";
 

@@ -82,7 +82,7 @@ fn scratch(tag: &str) -> PathBuf {
 fn end_by(signal: &str, number: i32, edit: bool) {
     let dir = scratch(signal);
     let map = dir.join("z.toml");
-    std::fs::write(&map, evopath::map::BUILTIN[2].1).unwrap();
+    std::fs::write(&map, evopath_engine::map::BUILTIN[2].1).unwrap();
     let tmux = Tmux::new(signal);
     let script = format!(
         "cd {} && {} --map z.toml; echo EXIT=$?; stty -a; echo STTY-END; sleep 30",
@@ -146,14 +146,14 @@ fn end_by(signal: &str, number: i32, edit: bool) {
             screen.contains("unsaved edits written to z.toml.recover"),
             "{signal}: {screen}"
         );
-        let recovered = evopath::map::Map::load(&recovery).unwrap();
-        assert_ne!(Some(recovered), evopath::map::Map::builtin("ztype"));
+        let recovered = evopath_engine::map::Map::load(&recovery).unwrap();
+        assert_ne!(Some(recovered), evopath_engine::map::Map::builtin("ztype"));
     } else {
         assert!(!recovery.exists());
     }
     assert_eq!(
         std::fs::read_to_string(&map).unwrap(),
-        evopath::map::BUILTIN[2].1,
+        evopath_engine::map::BUILTIN[2].1,
         "{signal}: the map file is untouched"
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -7,10 +7,10 @@ mod common;
 
 use common::{assert_refused, evopath, scratch, small_suite, stdout};
 
-use evopath::map::Map;
-use evopath::optimum;
-use evopath::solver::Algorithm;
-use evopath::suite::{self, Family};
+use evopath_engine::map::Map;
+use evopath_engine::optimum;
+use evopath_engine::solver::Algorithm;
+use evopath_engine::suite::{self, Family};
 
 #[test]
 fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
@@ -69,7 +69,7 @@ fn fewest_links_is_where_a_feasible_path_begins() {
     // none does: the exact optimum is the judge.
     let mut checked = 0;
     for g in suite::generate_all(Family::Paper, 3, 30) {
-        let Some(links) = evopath::planning::fewest_links(&g.map, &g.segments) else {
+        let Some(links) = evopath_engine::planning::fewest_links(&g.map, &g.segments) else {
             assert_eq!(optimum::exact(&g.map).unwrap(), None, "{}", g.map.name);
             continue;
         };
@@ -91,7 +91,7 @@ fn fewest_links_is_where_a_feasible_path_begins() {
 fn the_larger_families_admit_a_feasible_path() {
     for family in [Family::Mazes, Family::Rooms] {
         let g = suite::generate(family, 1, 0);
-        let links = evopath::planning::fewest_links(&g.map, &g.segments).expect("connected");
+        let links = evopath_engine::planning::fewest_links(&g.map, &g.segments).expect("connected");
         assert_eq!(g.map.planner.waypoints, links.clamp(2, 16), "{family}");
         let found = optimum::exact_with(&g.map, g.segments.clone(), None).unwrap();
         assert!(found.is_some_and(|o| o.breakdown.feasible), "{family}");
@@ -224,8 +224,8 @@ fn bad_counts_are_refused() {
 
 #[test]
 fn a_fewest_links_path_crosses_nothing_and_has_the_fewest_segments() {
-    use evopath::objective::Evaluator;
-    use evopath::planning::{fewest_links, fewest_links_path};
+    use evopath_engine::objective::Evaluator;
+    use evopath_engine::planning::{fewest_links, fewest_links_path};
     for family in [Family::Mazes, Family::Rooms, Family::Paper] {
         for i in 0..4 {
             let g = suite::generate(family, 3, i);
@@ -248,14 +248,14 @@ fn a_fewest_links_path_crosses_nothing_and_has_the_fewest_segments() {
 
 #[test]
 fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
-    use evopath::planning::{self, links_start};
-    use evopath::solver::{NoObserver, PlanOptions};
+    use evopath_engine::planning::{self, links_start};
+    use evopath_engine::solver::{NoObserver, PlanOptions};
     // Mazes: without the start, some runs end with no feasible path.
     let g = suite::generate(Family::Mazes, 1, 0);
     let start = g.map.center(g.map.start);
     let z = links_start(&g.map, &g.segments, start).expect("m admits the path");
     assert_eq!(z.len(), 2 * g.map.planner.waypoints);
-    let mut ev = evopath::objective::Evaluator::new(&g.map);
+    let mut ev = evopath_engine::objective::Evaluator::new(&g.map);
     let seeded = ev.breakdown(&z);
     assert!(seeded.feasible);
     for a in Algorithm::ALL {
@@ -273,6 +273,6 @@ fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
         }
     }
     // From an off-centre point (a drive's replanning) there is none.
-    let off = evopath::geometry::Point::new(start.x + 0.25, start.y);
+    let off = evopath_engine::geometry::Point::new(start.x + 0.25, start.y);
     assert_eq!(links_start(&g.map, &g.segments, off), None);
 }

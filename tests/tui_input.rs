@@ -3,10 +3,10 @@
 
 use std::time::Duration;
 
-use evopath::map::{Cell, Map, Source};
-use evopath::solver::Budget;
 use evopath::tui::drive::Clock;
 use evopath::tui::{self, App, Options, Script, worker};
+use evopath_engine::map::{Cell, Map, Source};
+use evopath_engine::solver::Budget;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
@@ -508,7 +508,7 @@ fn a_typed_value_sets_the_setting_and_a_bad_one_is_refused() {
     s.run();
     assert_eq!(
         s.app.map.planner.mode,
-        evopath::map::Mode::Continuous,
+        evopath_engine::map::Mode::Continuous,
         "{:?}",
         s.app.status
     );
@@ -867,7 +867,7 @@ fn an_empty_name_or_a_folder_is_not_saved() {
 fn a_signal_ends_the_loop_and_the_edits_recover_next_time() {
     let dir = scratch("recover");
     let file = dir.join("z.toml");
-    std::fs::write(&file, evopath::map::BUILTIN[2].1).unwrap();
+    std::fs::write(&file, evopath_engine::map::BUILTIN[2].1).unwrap();
     let source = Source::File(file.clone());
     let mut s = session_at(Map::load(&file).unwrap(), source.clone());
     let at = s.cell(0, 9);
@@ -958,7 +958,7 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
 fn opening_a_file_loads_in_the_background() {
     let dir = scratch("background");
     let file = dir.join("z.toml");
-    std::fs::write(&file, evopath::map::BUILTIN[2].1).unwrap();
+    std::fs::write(&file, evopath_engine::map::BUILTIN[2].1).unwrap();
     let options = Options {
         color: false,
         planner: worker::Mode::Threads,

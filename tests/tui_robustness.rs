@@ -3,10 +3,10 @@
 
 use std::time::Duration;
 
-use evopath::map::{Map, Source};
-use evopath::solver::Budget;
 use evopath::tui::drive::Clock;
 use evopath::tui::{self, Options, worker};
+use evopath_engine::map::{Map, Source};
+use evopath_engine::solver::Budget;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{

@@ -9,10 +9,10 @@
 
 use std::time::Duration;
 
-use evopath::map::{Cell, Map, Source};
-use evopath::solver::Budget;
 use evopath::tui::drive::Clock;
 use evopath::tui::{self, App, Options, Script, worker};
+use evopath_engine::map::{Cell, Map, Source};
+use evopath_engine::solver::Budget;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
@@ -676,7 +676,7 @@ fn a_blocked_robot_waits_at_80x24() {
 #[test]
 fn continuous_mode_measures_against_the_refined_cell_optimum() {
     let mut map = Map::initial();
-    map.planner.mode = evopath::map::Mode::Continuous;
+    map.planner.mode = evopath_engine::map::Mode::Continuous;
     let shot = Shot::new(map, 120, 40, options());
     let readout = shot.region(shot.app.screen.readout);
     assert!(

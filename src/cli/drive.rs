@@ -3,9 +3,9 @@
 
 use clap::{Args, ValueEnum};
 
-use evopath::drive::{self, Drives, End, Method};
-use evopath::map::Replan;
-use evopath::solver::Algorithm;
+use evopath_engine::drive::{self, Drives, End, Method};
+use evopath_engine::map::Replan;
+use evopath_engine::solver::Algorithm;
 
 use super::experiments::{SolverArgs, load};
 use super::output::{out, outln};

@@ -4,12 +4,12 @@
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use evopath::experiment;
-use evopath::map::Map;
-use evopath::objective::Breakdown;
-use evopath::planning;
-use evopath::scenario;
-use evopath::solver::{self, Algorithm};
+use evopath_engine::experiment;
+use evopath_engine::map::Map;
+use evopath_engine::objective::Breakdown;
+use evopath_engine::planning;
+use evopath_engine::scenario;
+use evopath_engine::solver::{self, Algorithm};
 
 use super::output::{out, outln};
 use super::progress::Progress;

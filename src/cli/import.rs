@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use evopath::map::movingai;
+use evopath_engine::map::movingai;
 
 use super::output::out;
 use super::{CliResult, Failure};

@@ -2,10 +2,10 @@
 
 use clap::Args;
 
-use evopath::geometry::Point;
-use evopath::map::{MAX_WAYPOINTS, Map, Mode};
-use evopath::objective::{Breakdown, Evaluator};
-use evopath::optimum;
+use evopath_engine::geometry::Point;
+use evopath_engine::map::{MAX_WAYPOINTS, Map, Mode};
+use evopath_engine::objective::{Breakdown, Evaluator};
+use evopath_engine::optimum;
 
 use super::output::{out, outln};
 use super::{CliResult, Failure, Limit, MapArg, ModeArg, SmoothnessArg, load_map, print_json};
@@ -175,7 +175,7 @@ pub fn show(args: &ShowArgs) -> CliResult {
         outln!("{}", map.description);
     }
     if !map.events.is_empty() || !map.movers.is_empty() {
-        for line in evopath::drive::describe(&map) {
+        for line in evopath_engine::drive::describe(&map) {
             outln!("{line}");
         }
     }

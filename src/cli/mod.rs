@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use evopath::map::{Map, Mode, Smoothness};
-use evopath::solver::Ranking;
+use evopath_engine::map::{Map, Mode, Smoothness};
+use evopath_engine::solver::Ranking;
 
 pub mod drive;
 pub mod experiments;
@@ -279,10 +279,10 @@ pub fn load_map_with(spec: &str, o: &Overrides) -> Result<Map, Failure> {
 
 pub fn apply_overrides(map: &mut Map, o: &Overrides) -> CliResult {
     if let Some(m) = o.waypoints {
-        if !(1..=evopath::map::MAX_WAYPOINTS).contains(&m) {
+        if !(1..=evopath_engine::map::MAX_WAYPOINTS).contains(&m) {
             return Err(Failure::input(format!(
                 "--waypoints must be 1..={}, got {m}",
-                evopath::map::MAX_WAYPOINTS
+                evopath_engine::map::MAX_WAYPOINTS
             )));
         }
         map.planner.waypoints = m;

@@ -11,7 +11,7 @@ use super::Failure;
 /// SIGPIPE reports (128 + 13).
 pub const BROKEN_PIPE: i32 = 141;
 
-pub use evopath::text::{escape_controls, one_line};
+pub use evopath_engine::text::{escape_controls, one_line};
 
 /// The failure for a write to stdout that did not go through.
 pub fn write_failure(e: &io::Error) -> Failure {

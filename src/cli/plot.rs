@@ -4,11 +4,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use evopath::figure::{self, Drawn, PathFigure};
-use evopath::map;
-use evopath::optimum;
-use evopath::planning;
-use evopath::solver::NoObserver;
+use evopath_engine::figure::{self, Drawn, PathFigure};
+use evopath_engine::map;
+use evopath_engine::optimum;
+use evopath_engine::planning;
+use evopath_engine::solver::NoObserver;
 
 use super::experiments::{AlgoArg, SolverArgs};
 use super::output::note;

@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use evopath::map;
-use evopath::planning::Watch;
-use evopath::report::{self, ReportSpec};
+use evopath_engine::map;
+use evopath_engine::planning::Watch;
+use evopath_engine::report::{self, ReportSpec};
 
 use super::output::note;
 use super::progress::Progress;

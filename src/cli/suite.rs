@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use evopath::suite::{self, Family, Generated, SuiteRun};
+use evopath_engine::suite::{self, Family, Generated, SuiteRun};
 
 use super::experiments::{AlgoArg, SolverArgs};
 use super::output::{note, out, outln};

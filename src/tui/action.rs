@@ -1,6 +1,6 @@
 //! What the user asked for: the vocabulary between input and app.
 
-use crate::map::Cell;
+use evopath_engine::map::Cell;
 
 /// A mouse button that edits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -6,10 +6,10 @@ use std::sync::Arc;
 use std::sync::mpsc::Sender;
 use std::time::{Duration, Instant};
 
-use crate::map::{Cell, Map, Source};
-use crate::objective::{Breakdown, Segments};
-use crate::planning::Run;
-use crate::solver::{Algorithm, Budget};
+use evopath_engine::map::{Cell, Map, Source};
+use evopath_engine::objective::{Breakdown, Segments};
+use evopath_engine::planning::Run;
+use evopath_engine::solver::{Algorithm, Budget};
 
 mod gesture;
 mod panels;
@@ -173,7 +173,7 @@ impl App {
     /// True when the solvers are measured against the refined reference
     /// (continuous mode), false against the exact optimum.
     pub fn refined_reference(&self) -> bool {
-        self.map.planner.mode == crate::map::Mode::Continuous
+        self.map.planner.mode == evopath_engine::map::Mode::Continuous
     }
 }
 
@@ -450,7 +450,9 @@ impl App {
     pub fn exported(&mut self, svg: Result<String, String>) {
         let path = super::export::free_name(&self.options.export_dir, &self.map.file_stem());
         self.status = Some(
-            match svg.and_then(|s| crate::map::save_atomic(&path, &s).map_err(|e| e.to_string())) {
+            match svg.and_then(|s| {
+                evopath_engine::map::save_atomic(&path, &s).map_err(|e| e.to_string())
+            }) {
                 Ok(()) => format!("wrote {}", path.display()),
                 Err(e) => format!("cannot export the screen to {}: {e}", path.display()),
             },
@@ -560,7 +562,7 @@ impl App {
         if !self
             .optimum_map
             .as_deref()
-            .is_some_and(|m| crate::optimum::same_problem(m, &map))
+            .is_some_and(|m| evopath_engine::optimum::same_problem(m, &map))
         {
             self.optimum_generation += 1;
             self.optimum = Optimum::Pending;
@@ -656,7 +658,8 @@ impl App {
     /// of that frame for the results table.
     fn show_frame(&mut self, i: usize) {
         self.animation = Some(i);
-        let mut ev = crate::objective::Evaluator::with_segments(&self.map, self.segments.clone());
+        let mut ev =
+            evopath_engine::objective::Evaluator::with_segments(&self.map, self.segments.clone());
         for a in Algorithm::ALL {
             let b = self.frame_of(a).map(|f| f.best.clone());
             self.animated[a as usize] = b.map(|z| ev.breakdown(&z));
@@ -697,7 +700,7 @@ impl App {
     }
 
     /// A tick computed off the UI thread; true if the screen changed.
-    pub fn drove(&mut self, generation: u64, drives: Vec<crate::drive::Drive>) -> bool {
+    pub fn drove(&mut self, generation: u64, drives: Vec<evopath_engine::drive::Drive>) -> bool {
         let Some(d) = &mut self.drive else {
             return false;
         };

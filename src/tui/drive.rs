@@ -3,9 +3,9 @@
 //! second. Edits of the map during a drive reach every drive's world as a
 //! change at its next tick.
 
-use crate::drive::{Drive, End, Method};
-use crate::map::Map;
-use crate::solver::Algorithm;
+use evopath_engine::drive::{Drive, End, Method};
+use evopath_engine::map::Map;
+use evopath_engine::solver::Algorithm;
 
 /// The speeds `+` and `-` choose from, in ticks per second.
 pub const SPEEDS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
@@ -235,7 +235,7 @@ mod tests {
         assert_eq!(d.drives().len(), 4, "PS, GA, PSO and the exact planner");
         assert!(d.exact().is_some());
         let mut continuous = map.clone();
-        continuous.planner.mode = crate::map::Mode::Continuous;
+        continuous.planner.mode = evopath_engine::map::Mode::Continuous;
         let c = Drives::new(&continuous, 1, DEFAULT_SPEED);
         assert_eq!(c.drives().len(), 3, "no exact planner in continuous mode");
         d.step();

@@ -1,7 +1,7 @@
 //! Map edits the TUI offers: connected obstacle blocks, moving them, cells
 //! along a drag, and the undo history.
 
-use crate::map::{Cell, Change, Map};
+use evopath_engine::map::{Cell, Change, Map};
 
 /// The 4-connected block of obstacle cells that contains `cell` (empty if
 /// `cell` is not an obstacle), in cell-number order.

@@ -4,8 +4,8 @@
 use ratatui::crossterm::event::Event;
 
 use super::worker;
-use crate::drive::Drive;
-use crate::map::{Map, Source};
+use evopath_engine::drive::Drive;
+use evopath_engine::map::{Map, Source};
 
 /// Everything the loop reacts to, on one channel (ratatui demo2, bottom).
 #[derive(Debug)]

@@ -20,7 +20,7 @@ use ratatui::backend::{Backend, TestBackend};
 use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event};
 use ratatui::crossterm::execute;
 
-use crate::map::{Map, Source};
+use evopath_engine::map::{Map, Source};
 
 pub mod action;
 pub mod app;

@@ -2,10 +2,10 @@
 //! how to step it and how to check the result. Solver settings are rows like
 //! any other: add a line here.
 
-use crate::map::{MAX_WAYPOINTS, Map, Mode, Smoothness};
-use crate::solver::Ranking;
-use crate::solver::pattern_search::RestartFrom;
-use crate::solver::{Encoding, Selection};
+use evopath_engine::map::{MAX_WAYPOINTS, Map, Mode, Smoothness};
+use evopath_engine::solver::Ranking;
+use evopath_engine::solver::pattern_search::RestartFrom;
+use evopath_engine::solver::{Encoding, Selection};
 
 /// One adjustable setting of the map.
 pub struct Param {
@@ -29,7 +29,7 @@ fn clean(v: f64) -> f64 {
 /// A weight: snapped to multiples of `step`, never below zero.
 fn weight(v: &mut f64, dir: i32, step: f64) -> bool {
     let next = clean(((*v + f64::from(dir) * step) / step).round() * step).max(0.0);
-    if next == *v || !(0.0..=crate::map::MAX_WEIGHT).contains(&next) {
+    if next == *v || !(0.0..=evopath_engine::map::MAX_WEIGHT).contains(&next) {
         return false;
     }
     *v = next;
@@ -548,7 +548,7 @@ mod tests {
 
     #[test]
     fn every_row_accepts_the_builtin_maps() {
-        for (name, _) in crate::map::BUILTIN {
+        for (name, _) in evopath_engine::map::BUILTIN {
             let Some(m) = Map::builtin(name) else {
                 panic!("no built-in map {name}");
             };

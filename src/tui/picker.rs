@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::map::{BUILTIN, Source};
+use evopath_engine::map::{BUILTIN, Source};
 
 /// How many recent files are kept.
 pub const RECENT: usize = 10;

@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use crate::map::{Map, Source};
+use evopath_engine::map::{Map, Source};
 
 /// The recovery file of a map from `source`.
 pub fn path_for(source: &Source) -> PathBuf {

@@ -6,7 +6,7 @@
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 
-use crate::solver::Algorithm;
+use evopath_engine::solver::Algorithm;
 
 /// Colours on or off, Braille or ASCII lines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -15,12 +15,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread;
 
-use crate::experiment;
-use crate::map::{self, Map};
-use crate::objective::{Breakdown, Evaluator, Segments};
-use crate::optimum;
-use crate::planning::{self, Run};
-use crate::solver::{Algorithm, Budget, Candidates, Iteration, PlanOptions};
+use evopath_engine::experiment;
+use evopath_engine::map::{self, Map};
+use evopath_engine::objective::{Breakdown, Evaluator, Segments};
+use evopath_engine::optimum;
+use evopath_engine::planning::{self, Run};
+use evopath_engine::solver::{Algorithm, Budget, Candidates, Iteration, PlanOptions};
 
 /// Threads, or plan synchronously in the caller (tests).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -415,7 +415,7 @@ mod tests {
                 &map,
                 Algorithm::Ps,
                 &options,
-                &mut crate::solver::NoObserver,
+                &mut evopath_engine::solver::NoObserver,
             );
             assert_eq!(
                 (&run.best, &run.breakdown, run.evaluations),

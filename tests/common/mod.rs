@@ -57,22 +57,8 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
     p.display().to_string()
 }
 
-/// The first 12 maps of the `paper` suite (suite seed 1) with `change` made
-/// to each, every solver over seeds 1..=2: the small fixed sub-suite the
-/// success floors are checked on.
-pub fn small_suite(change: impl Fn(&mut evopath::map::Map)) -> evopath::suite::Suite {
-    use evopath::suite::{self, Family, SuiteRun};
-    let mut maps = suite::generate_all(Family::Paper, 1, 12);
-    for g in &mut maps {
-        change(&mut g.map);
-    }
-    let spec = SuiteRun {
-        family: Family::Paper,
-        suite_seed: 1,
-        algorithms: &evopath::solver::Algorithm::ALL,
-        seeds: 2,
-        deadline: None,
-        tick: &|| {},
-    };
-    suite::run(&maps, &spec).expect("no deadline")
-}
+/// The engine's test support (random maps, the small sub-suite, ...).
+#[path = "../../engine/tests/support/mod.rs"]
+pub mod engine;
+#[allow(unused_imports)]
+pub use engine::small_suite;

@@ -2,7 +2,7 @@
 //! start or target. A gesture is locked to the pane it started in; leaving
 //! the grid pauses it and releasing off the grid ends it cleanly.
 
-use crate::map::Cell;
+use evopath_engine::map::Cell;
 
 use super::super::action::{Button, Hit, Pointer};
 use super::super::edit;

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::map::{Map, Source};
+use evopath_engine::map::{Map, Source};
 
 use super::super::action::Action;
 use super::super::params::PARAMS;

@@ -15,7 +15,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment};
 use ratatui::widgets::{Block, Paragraph, Widget};
 
-use crate::solver::Algorithm;
+use evopath_engine::solver::Algorithm;
 
 use super::super::app::{App, Optimum};
 use super::super::worker::Best;

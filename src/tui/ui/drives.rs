@@ -11,7 +11,7 @@ use ratatui::layout::{Constraint, Rect};
 use ratatui::style::Style;
 use ratatui::widgets::{Block, Cell, Row, Table, Widget};
 
-use crate::solver::Algorithm;
+use evopath_engine::solver::Algorithm;
 
 use super::super::app::App;
 use super::super::drive::{SPEEDS, state};

@@ -8,11 +8,11 @@ use ratatui::style::Style;
 use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Line};
 
-use crate::drive::Drive;
-use crate::geometry::Point;
-use crate::map::{Cell, Map, Mode};
-use crate::objective::{decode_path, decode_waypoint};
-use crate::solver::Algorithm;
+use evopath_engine::drive::Drive;
+use evopath_engine::geometry::Point;
+use evopath_engine::map::{Cell, Map, Mode};
+use evopath_engine::objective::{decode_path, decode_waypoint};
+use evopath_engine::solver::Algorithm;
 
 use super::super::app::App;
 use super::layout::Grid;

@@ -5,7 +5,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
-use crate::map::{DriveSettings, Map};
+use evopath_engine::map::{DriveSettings, Map};
 
 use super::super::keys::{KEYS, MOUSE, PANELS};
 use super::super::theme::Theme;
@@ -49,7 +49,7 @@ pub fn map_lines(map: &Map) -> Vec<String> {
         out.push(map.description.trim().to_string());
     }
     if has_drive(map) {
-        out.extend(crate::drive::describe(map));
+        out.extend(evopath_engine::drive::describe(map));
     }
     out
 }

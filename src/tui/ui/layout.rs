@@ -3,7 +3,7 @@
 
 use ratatui::layout::{Constraint, Layout, Position, Rect};
 
-use crate::map::{Cell, Map};
+use evopath_engine::map::{Cell, Map};
 
 /// Three panes side by side, or all paths on one grid (the paper's Fig. 10).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,7 +7,7 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::solver::Algorithm;
+use evopath_engine::solver::Algorithm;
 
 use super::super::theme::Theme;
 

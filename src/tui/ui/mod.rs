@@ -3,7 +3,7 @@
 use ratatui::Frame;
 use ratatui::layout::Rect;
 
-use crate::solver::Algorithm;
+use evopath_engine::solver::Algorithm;
 
 use super::app::{App, Modal, Question};
 use layout::View;

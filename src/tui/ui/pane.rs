@@ -5,7 +5,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Widget};
 
-use crate::solver::Algorithm;
+use evopath_engine::solver::Algorithm;
 
 use super::super::app::App;
 use super::grid::MapView;

@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 
-use crate::map::Map;
+use evopath_engine::map::Map;
 
 use super::super::params::PARAMS;
 use super::super::theme::Theme;

@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 
-use crate::map::Source;
+use evopath_engine::map::Source;
 
 use super::super::picker::{label, matching};
 use super::super::theme::Theme;

@@ -9,8 +9,8 @@ use ratatui::style::Style;
 use ratatui::text::Text;
 use ratatui::widgets::{Block, Cell, Row, Table, Widget};
 
-use crate::objective::Breakdown;
-use crate::solver::Algorithm;
+use evopath_engine::objective::Breakdown;
+use evopath_engine::solver::Algorithm;
 
 use super::super::app::{App, Optimum};
 

@@ -7,8 +7,8 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::map::Cell;
-use crate::solver::Algorithm;
+use evopath_engine::map::Cell;
+use evopath_engine::solver::Algorithm;
 
 use super::super::app::App;
 

@@ -204,7 +204,7 @@ fn every_module_uses_only_the_ones_below_it() {
         }
         checked += 1;
     }
-    assert!(checked > 30, "only {checked} files read");
+    assert!(checked > 20, "only {checked} files read");
     assert!(
         bad.is_empty(),
         "uses that go up the stack:\n{}",

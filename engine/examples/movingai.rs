@@ -15,12 +15,12 @@
 use std::path::Path;
 use std::time::Instant;
 
-use evopath::experiment::{SUCCESS_TOLERANCE, quantile};
-use evopath::map::movingai;
-use evopath::objective::{Evaluator, Segments};
-use evopath::optimum;
-use evopath::planning::{fewest_links, plan_with};
-use evopath::solver::{Algorithm, NoObserver, PlanOptions};
+use evopath_engine::experiment::{SUCCESS_TOLERANCE, quantile};
+use evopath_engine::map::movingai;
+use evopath_engine::objective::{Evaluator, Segments};
+use evopath_engine::optimum;
+use evopath_engine::planning::{fewest_links, plan_with};
+use evopath_engine::solver::{Algorithm, NoObserver, PlanOptions};
 
 fn scenario_of(dir: &Path, name: &str) -> Option<std::path::PathBuf> {
     [format!("{name}-even-1.scen"), format!("{name}.map.scen")]

@@ -9,14 +9,14 @@
 
 use std::path::Path;
 
-use evopath::map::Map;
+use evopath_engine::map::Map;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
 const MAPS: [&str; 3] = [
-    include_str!("../maps/initial.toml"),
-    include_str!("../maps/modified.toml"),
-    include_str!("../maps/ztype.toml"),
+    include_str!("../../maps/initial.toml"),
+    include_str!("../../maps/modified.toml"),
+    include_str!("../../maps/ztype.toml"),
 ];
 
 /// Cases per property: enough to reach every mutation kind on every map

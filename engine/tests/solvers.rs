@@ -8,14 +8,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use evopath::map::{Map, Mode};
-use evopath::optimum;
-use evopath::planning::{self, Run};
-use evopath::solver::{
+use evopath_engine::map::{Map, Mode};
+use evopath_engine::optimum;
+use evopath_engine::planning::{self, Run};
+use evopath_engine::solver::{
     Algorithm, Budget, Candidates, Encoding, GaSettings, Genetic, Iteration, NoObserver, Outcome,
     PatternSearch, PlanOptions, Problem, PsSettings, PsoSettings, Solver, Stop, Swarm, drive,
 };
-use evopath::solver::{Controls, Cost, Ranking};
+use evopath_engine::solver::{Controls, Cost, Ranking};
 
 /// A box-bounded test function.
 struct Function {
@@ -440,7 +440,7 @@ fn literal_ranking_follows_the_plain_objective_and_guided_ranking_feasibility() 
         assert!(!lit.breakdown.feasible, "{a}: {:?}", lit.breakdown.cells);
         assert!(lit.breakdown.objective < best_feasible, "{a}");
         // The reported breakdown is the objective of the returned vector.
-        let again = evopath::objective::Evaluator::new(&literal).breakdown(&lit.best);
+        let again = evopath_engine::objective::Evaluator::new(&literal).breakdown(&lit.best);
         assert_eq!(lit.breakdown.objective, again.objective, "{a}");
         assert_eq!(
             lit.trace.last().map(|t| t.best),
@@ -492,7 +492,7 @@ fn a_kept_evaluator_of_another_map_is_replaced() {
     // modified map's run.
     let (initial, modified) = (map("initial"), map("modified"));
     for a in Algorithm::ALL {
-        let mut ev = evopath::objective::Evaluator::new(&initial);
+        let mut ev = evopath_engine::objective::Evaluator::new(&initial);
         assert!(ev.made_for(&initial) && !ev.made_for(&modified));
         let kept = without_time(planning::plan_with(
             &mut ev,
@@ -507,15 +507,15 @@ fn a_kept_evaluator_of_another_map_is_replaced() {
     }
     let mut other = map("initial");
     other.planner.waypoints = 2;
-    assert!(!evopath::objective::Evaluator::new(&initial).made_for(&other));
+    assert!(!evopath_engine::objective::Evaluator::new(&initial).made_for(&other));
     other = map("initial");
     other.objective.gamma = 5.0;
-    assert!(!evopath::objective::Evaluator::new(&initial).made_for(&other));
+    assert!(!evopath_engine::objective::Evaluator::new(&initial).made_for(&other));
 }
 
 /// An evaluator that records the cost of every evaluation and probe.
 struct Recording {
-    ev: evopath::objective::Evaluator,
+    ev: evopath_engine::objective::Evaluator,
     seen: Vec<(Vec<f64>, Cost)>,
     here: Vec<f64>,
     probed: Vec<f64>,
@@ -524,7 +524,7 @@ struct Recording {
 impl Recording {
     fn new(map: &Map) -> Self {
         Recording {
-            ev: evopath::objective::Evaluator::new(map),
+            ev: evopath_engine::objective::Evaluator::new(map),
             seen: Vec::new(),
             here: Vec::new(),
             probed: Vec::new(),
@@ -554,13 +554,13 @@ impl Problem for Recording {
     fn cell_constant(&self) -> bool {
         self.ev.cell_constant()
     }
-    fn waypoint_moves(&mut self) -> Option<&mut dyn evopath::solver::WaypointMoves> {
+    fn waypoint_moves(&mut self) -> Option<&mut dyn evopath_engine::solver::WaypointMoves> {
         self.ev.waypoint_moves()?;
         Some(self)
     }
 }
 
-impl evopath::solver::WaypointMoves for Recording {
+impl evopath_engine::solver::WaypointMoves for Recording {
     fn load(&mut self, z: &[f64]) -> Cost {
         self.here = z.to_vec();
         self.ev.load(z)

@@ -11,8 +11,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-use evopath::drive::{Drive, Method};
-use evopath::map::{Map, Replan};
+use evopath_engine::drive::{Drive, Method};
+use evopath_engine::map::{Map, Replan};
 
 /// The drive of `map` by `method` after `ticks` ticks.
 fn drive_at(map: &Map, method: Method, ticks: u32) -> Drive {

@@ -5,7 +5,7 @@
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 
-use evopath::map::{Cell, Map};
+use evopath_engine::map::{Cell, Map};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("evopath-save-{}-{name}", std::process::id()));
@@ -151,7 +151,7 @@ fn comments_and_layout_stay_where_nothing_changed() {
     assert!(text.contains("obstacles = [6, 7, 8]"), "{text}");
     assert!(text.contains("alpha = 2"), "{text}");
     // The picture form keeps its comments too.
-    let builtin = evopath::map::BUILTIN[0].1;
+    let builtin = evopath_engine::map::BUILTIN[0].1;
     let mut b = Map::initial();
     b.planner.waypoints = 3;
     let text = b.to_toml_over(builtin);
@@ -166,7 +166,7 @@ fn comments_and_layout_stay_where_nothing_changed() {
 
 #[test]
 fn dropped_events_leave_the_file_without_them() {
-    let original = evopath::map::BUILTIN[0].1;
+    let original = evopath_engine::map::BUILTIN[0].1;
     let mut m = Map::initial();
     assert!(!m.events.is_empty());
     m.events.clear();

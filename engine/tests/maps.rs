@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use evopath::map::{Cell, Change, Map, MapErrorKind, Mode, Smoothness};
+use evopath_engine::map::{Cell, Change, Map, MapErrorKind, Mode, Smoothness};
 
-fn parse(text: &str) -> Result<Map, evopath::map::MapError> {
+fn parse(text: &str) -> Result<Map, evopath_engine::map::MapError> {
     Map::from_toml(text, Some(Path::new("bad.toml")))
 }
 
@@ -24,7 +24,7 @@ fn builtin_maps_match_model_section_7() {
     );
     assert_eq!(
         initial.events,
-        vec![evopath::map::Event {
+        vec![evopath_engine::map::Event {
             step: 1,
             tick: Some(INITIAL_EVENT_TICK),
             change: Change::Move {
@@ -57,8 +57,12 @@ fn applying_initial_events_gives_modified_obstacles() {
 
 #[test]
 fn built_in_files_on_disk_are_the_embedded_ones() {
-    for (name, text) in evopath::map::BUILTIN {
-        let on_disk = std::fs::read_to_string(format!("maps/{name}.toml")).unwrap();
+    for (name, text) in evopath_engine::map::BUILTIN {
+        let on_disk = std::fs::read_to_string(format!(
+            "{}/../maps/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
         assert_eq!(on_disk, text, "maps/{name}.toml");
     }
 }
@@ -66,7 +70,7 @@ fn built_in_files_on_disk_are_the_embedded_ones() {
 #[test]
 fn save_then_load_gives_the_same_map() {
     let dir = tempdir("roundtrip");
-    for (name, _) in evopath::map::BUILTIN {
+    for (name, _) in evopath_engine::map::BUILTIN {
         let mut map = Map::builtin(name).unwrap();
         map.objective.gamma = 12.5;
         map.objective.smoothness = Smoothness::Turn;
@@ -373,7 +377,7 @@ mod never_panics {
     use super::*;
     use proptest::prelude::*;
 
-    const INITIAL: &str = include_str!("../maps/initial.toml");
+    const INITIAL: &str = include_str!("../../maps/initial.toml");
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 500, .. ProptestConfig::default() })]

@@ -5,9 +5,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use evopath::map::{Map, Mode};
-use evopath::objective::Evaluator;
-use evopath::solver::Problem;
+use evopath_engine::map::{Map, Mode};
+use evopath_engine::objective::Evaluator;
+use evopath_engine::solver::Problem;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -82,7 +82,7 @@ fn large_map(c: &mut Criterion) {
         eprintln!("{path} not found: skipping the large-map benchmark");
         return;
     };
-    let Ok(mut map) = evopath::map::movingai::parse_map(&text, "Berlin_0_256") else {
+    let Ok(mut map) = evopath_engine::map::movingai::parse_map(&text, "Berlin_0_256") else {
         return;
     };
     for mode in [Mode::Cell, Mode::Continuous] {

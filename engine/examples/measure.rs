@@ -12,11 +12,11 @@
 //! every run a fresh one (as `plan` does). `BUDGETS=1000,10000` also prints
 //! how many runs hold the exact optimum after each number of evaluations.
 
-use evopath::experiment::{exact_objective, summarize};
-use evopath::map::Map;
-use evopath::objective::Evaluator;
-use evopath::planning::{plan, plan_with};
-use evopath::solver::{Algorithm, NoObserver, PlanOptions};
+use evopath_engine::experiment::{exact_objective, summarize};
+use evopath_engine::map::Map;
+use evopath_engine::objective::Evaluator;
+use evopath_engine::planning::{plan, plan_with};
+use evopath_engine::solver::{Algorithm, NoObserver, PlanOptions};
 
 /// Apply `key=value` through the map-file keys (`evopath --set` uses the same).
 fn set(map: &mut Map, kv: &str) -> Result<(), String> {

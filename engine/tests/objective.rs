@@ -1,12 +1,12 @@
 //! The objective (docs/model.md, paths and the decision vector, objective): hand-checked values, geometry edge
 //! cases through the whole objective, and properties over random maps.
 
-use evopath::geometry::{Point, Square};
-use evopath::map::{Cell, Map, Mode, Smoothness};
-use evopath::objective::Evaluator;
+use evopath_engine::geometry::{Point, Square};
+use evopath_engine::map::{Cell, Map, Mode, Smoothness};
+use evopath_engine::objective::Evaluator;
 use proptest::prelude::*;
 
-fn eval(map: &Map, points: &[(f64, f64)]) -> evopath::objective::Breakdown {
+fn eval(map: &Map, points: &[(f64, f64)]) -> evopath_engine::objective::Breakdown {
     let mut map = map.clone();
     map.planner.waypoints = points.len();
     let z: Vec<f64> = points.iter().flat_map(|&(x, y)| [x, y]).collect();
@@ -296,7 +296,7 @@ proptest! {
     /// its neighbours).
     #[test]
     fn waypoint_probes_equal_full_evaluation((map, z, moves) in arb_moves()) {
-        use evopath::solver::Problem;
+        use evopath_engine::solver::Problem;
         let mut ev = Evaluator::new(&map);
         let mut full = Evaluator::new(&map);
         let mut current = z.clone();
@@ -339,7 +339,7 @@ proptest! {
 
 #[test]
 fn moves_are_offered_up_to_1024_cells() {
-    use evopath::solver::Problem;
+    use evopath_engine::solver::Problem;
     for (w, h, offered) in [(32, 32, true), (33, 32, false), (2, 2, true)] {
         let mut map = Map::new(w, h).unwrap();
         map.start = Cell::new(0, 0);
@@ -354,7 +354,7 @@ fn moves_are_offered_up_to_1024_cells() {
 
 #[test]
 fn moves_are_offered_only_where_they_are_exact() {
-    use evopath::solver::Problem;
+    use evopath_engine::solver::Problem;
     let mut map = Map::builtin("initial").unwrap();
     assert!(Evaluator::new(&map).waypoint_moves().is_some());
     map.objective.smoothness = Smoothness::Turn;
@@ -374,7 +374,7 @@ proptest! {
     /// feasible. Only with the heading smoothness.
     #[test]
     fn the_window_move_is_the_best_of_its_window((map, z) in arb_case(), radius in 0usize..3) {
-        use evopath::solver::Problem;
+        use evopath_engine::solver::Problem;
         let mut map = map;
         map.planner.mode = Mode::Cell;
         let turn = map.objective.smoothness == Smoothness::Turn;
@@ -453,10 +453,10 @@ proptest! {
 /// The segment info of a-b from every obstacle cell, in cell-number order:
 /// crossing and the length inside from clipping, close when some cell's
 /// distance is below k (0 for one it meets).
-fn brute_segment(map: &Map, a: &Point, b: &Point) -> evopath::objective::SegmentInfo {
-    use evopath::geometry::{self, Contact};
+fn brute_segment(map: &Map, a: &Point, b: &Point) -> evopath_engine::objective::SegmentInfo {
+    use evopath_engine::geometry::{self, Contact};
     let k = map.objective.k;
-    let mut info = evopath::objective::SegmentInfo {
+    let mut info = evopath_engine::objective::SegmentInfo {
         length: (b - a).norm(),
         heading: geometry::heading(a, b),
         ..Default::default()
@@ -477,7 +477,10 @@ fn brute_segment(map: &Map, a: &Point, b: &Point) -> evopath::objective::Segment
 }
 
 /// The two infos agree to the bit.
-fn same_info(x: &evopath::objective::SegmentInfo, y: &evopath::objective::SegmentInfo) -> bool {
+fn same_info(
+    x: &evopath_engine::objective::SegmentInfo,
+    y: &evopath_engine::objective::SegmentInfo,
+) -> bool {
     x.length.to_bits() == y.length.to_bits()
         && x.heading.to_bits() == y.heading.to_bits()
         && x.inside_length.to_bits() == y.inside_length.to_bits()
@@ -558,7 +561,7 @@ fn check_pairs_from(map: &Map, step: usize) {
 
 #[test]
 fn the_window_move_stays_within_its_lookup_limit() {
-    use evopath::solver::Problem;
+    use evopath_engine::solver::Problem;
     let map = Map::builtin("ztype").unwrap();
     let mut ev = Evaluator::new(&map);
     let z = [6.5, 2.5, 6.5, 4.5, 4.5, 5.5, 4.5, 7.5];

@@ -6,10 +6,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-use evopath::map::Map;
-use evopath::objective::Evaluator;
-use evopath::planning;
-use evopath::solver::{Algorithm, NoObserver, PlanOptions};
+use evopath_engine::map::Map;
+use evopath_engine::objective::Evaluator;
+use evopath_engine::planning;
+use evopath_engine::solver::{Algorithm, NoObserver, PlanOptions};
 
 fn solvers(c: &mut Criterion) {
     for name in ["initial", "modified", "ztype"] {

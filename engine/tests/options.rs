@@ -3,7 +3,7 @@
 //! refinement over the continuous coordinates), measured against the exact
 //! optimum and the refined reference.
 
-mod common;
+mod support;
 
 use std::cell::RefCell;
 
@@ -11,15 +11,15 @@ use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use evopath::experiment::{self, SUCCESS_TOLERANCE};
-use evopath::map::{Cell, Map, Mode, Smoothness};
-use evopath::objective::Evaluator;
-use evopath::optimum;
-use evopath::planning;
-use evopath::solver::{Algorithm, Budget, Iteration, NoObserver, PlanOptions};
-use evopath::suite;
+use evopath_engine::experiment::{self, SUCCESS_TOLERANCE};
+use evopath_engine::map::{Cell, Map, Mode, Smoothness};
+use evopath_engine::objective::Evaluator;
+use evopath_engine::optimum;
+use evopath_engine::planning;
+use evopath_engine::solver::{Algorithm, Budget, Iteration, NoObserver, PlanOptions};
+use evopath_engine::suite;
 
-use common::small_suite;
+use support::small_suite;
 
 fn opts(seed: u64) -> PlanOptions {
     PlanOptions {

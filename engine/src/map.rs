@@ -195,11 +195,11 @@ pub struct Map {
 /// The built-in maps, by name: the paper's environments and two maps made
 /// for drives (docs/model.md, built-in maps).
 pub const BUILTIN: [(&str, &str); 5] = [
-    ("initial", include_str!("../maps/initial.toml")),
-    ("modified", include_str!("../maps/modified.toml")),
-    ("ztype", include_str!("../maps/ztype.toml")),
-    ("patrol", include_str!("../maps/patrol.toml")),
-    ("gates", include_str!("../maps/gates.toml")),
+    ("initial", include_str!("../../maps/initial.toml")),
+    ("modified", include_str!("../../maps/modified.toml")),
+    ("ztype", include_str!("../../maps/ztype.toml")),
+    ("patrol", include_str!("../../maps/patrol.toml")),
+    ("gates", include_str!("../../maps/gates.toml")),
 ];
 
 impl Map {

@@ -9,12 +9,12 @@ use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use evopath::drive::{self, Drive, End, Method};
-use evopath::geometry::{Point, Square};
-use evopath::map::{Cell, Map, Mode, Mover, Repeat, Replan, Smoothness};
-use evopath::objective::Evaluator;
-use evopath::optimum;
-use evopath::solver::{Algorithm, Problem};
+use evopath_engine::drive::{self, Drive, End, Method};
+use evopath_engine::geometry::{Point, Square};
+use evopath_engine::map::{Cell, Map, Mode, Mover, Repeat, Replan, Smoothness};
+use evopath_engine::objective::Evaluator;
+use evopath_engine::optimum;
+use evopath_engine::solver::{Algorithm, Problem};
 
 /// True if `p` lies in the open interior of an obstacle cell of `map`.
 fn inside(map: &Map, p: &Point) -> bool {
@@ -100,14 +100,14 @@ fn the_first_plan_is_the_plan_of_the_same_seed() {
     for a in Algorithm::ALL {
         let mut d = Drive::new(&map, Method::Solver(a), 5).unwrap();
         d.step().unwrap();
-        let run = evopath::planning::plan(
+        let run = evopath_engine::planning::plan(
             &map,
             a,
-            &evopath::solver::PlanOptions {
+            &evopath_engine::solver::PlanOptions {
                 seed: 5,
                 ..Default::default()
             },
-            &mut evopath::solver::NoObserver,
+            &mut evopath_engine::solver::NoObserver,
         );
         assert_eq!(d.previous_plan(), None);
         assert_eq!(d.plan(), &run.breakdown.points[..], "{a}");
@@ -364,7 +364,7 @@ fn planning_from_an_off_centre_point_agrees_with_brute_force() {
             map.objective.k = [0.0, 0.5, 1.1][round % 3];
             let from = off_centre_point(&mut rng, &map);
             let (bf, bf_feasible) = brute_force_from(&map, from);
-            let segments = evopath::objective::Segments::of(&map);
+            let segments = evopath_engine::objective::Segments::of(&map);
             match optimum::exact_from(&map, segments, from, None).unwrap() {
                 Some(opt) => {
                     assert!(
@@ -393,7 +393,7 @@ fn waypoint_probes_from_an_off_centre_point_equal_full_evaluations() {
         let mut map = random_map(&mut rng, 6, 6, 0.2);
         map.planner.waypoints = 3;
         if round % 2 == 1 {
-            map.objective.smoothness = evopath::map::Smoothness::Turn;
+            map.objective.smoothness = evopath_engine::map::Smoothness::Turn;
         }
         let from = off_centre_point(&mut rng, &map);
         let mut ev = Evaluator::new(&map);
@@ -521,7 +521,7 @@ fn drive_tables_load_save_and_refuse_bad_values_with_a_position() {
 
 #[test]
 fn drive_settings_change_through_set_keys_and_saving_keeps_the_file_layout() {
-    let text = evopath::map::builtin_text("patrol").unwrap();
+    let text = evopath_engine::map::builtin_text("patrol").unwrap();
     let map = Map::builtin("patrol").unwrap();
     let faster = map.with_setting("drive.speed", "1.5").unwrap();
     assert_eq!(faster.drive.speed, 1.5);

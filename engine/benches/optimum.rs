@@ -7,10 +7,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use evopath::map::Map;
-use evopath::map::movingai;
-use evopath::optimum;
-use evopath::suite::{Family, generate};
+use evopath_engine::map::Map;
+use evopath_engine::map::movingai;
+use evopath_engine::optimum;
+use evopath_engine::suite::{Family, generate};
 
 fn bench_map(c: &mut Criterion, name: &str, map: &Map) {
     c.bench_function(&format!("exact/{name}"), |b| {

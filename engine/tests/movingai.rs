@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use evopath::map::Map;
-use evopath::map::movingai::{apply_problem, parse_map, parse_scen};
-use evopath::objective::Evaluator;
+use evopath_engine::map::Map;
+use evopath_engine::map::movingai::{apply_problem, parse_map, parse_scen};
+use evopath_engine::objective::Evaluator;
 
 fn data_dir() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/movingai");
@@ -37,7 +37,7 @@ fn check_map(text: &str, name: &str, scen: Option<&str>) -> Map {
     assert_eq!(back, map, "{name}");
     // The objective runs on it.
     let mut ev = Evaluator::new(&map);
-    let z = evopath::planning::straight_line(&map);
+    let z = evopath_engine::planning::straight_line(&map);
     assert!(ev.cost(&z).objective.is_finite());
     map
 }

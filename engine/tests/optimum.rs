@@ -6,11 +6,11 @@
 //! lengths by offset, and walks sources cell by cell; it must return the
 //! same waypoints and the same objective to the bit.
 
-use evopath::geometry::Point;
-use evopath::map::{Cell, Map};
-use evopath::objective::{Evaluator, Segments};
-use evopath::optimum::{self, Optimum};
-use evopath::suite::{Family, generate};
+use evopath_engine::geometry::Point;
+use evopath_engine::map::{Cell, Map};
+use evopath_engine::objective::{Evaluator, Segments};
+use evopath_engine::optimum::{self, Optimum};
+use evopath_engine::suite::{Family, generate};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -13,12 +13,12 @@
 //! move in a random order (`any`: the best), ranking feasible first, then by
 //! violation, then by objective (docs/model.md, rankings).
 
-use evopath::experiment::exact_objective;
-use evopath::map::Map;
+use evopath_engine::experiment::exact_objective;
+use evopath_engine::map::Map;
 use std::cell::RefCell;
 
-use evopath::objective::Evaluator;
-use evopath::solver::{Cost, Ranking};
+use evopath_engine::objective::Evaluator;
+use evopath_engine::solver::{Cost, Ranking};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
