@@ -52,11 +52,8 @@ fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
             let options = evopath::tui::Options {
                 ascii,
                 color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
-                budget: evopath_engine::solver::Budget {
-                    time_limit: (limit.seconds > 0.0)
-                        .then(|| std::time::Duration::from_secs_f64(limit.seconds)),
-                    ..Default::default()
-                },
+                time_limit: (limit.seconds > 0.0)
+                    .then(|| std::time::Duration::from_secs_f64(limit.seconds)),
                 ..Default::default()
             };
             return match evopath::tui::run(map, source, options) {

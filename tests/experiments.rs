@@ -86,7 +86,7 @@ fn cold_scenario_does_not_warm_start() {
     let direct = evopath_engine::planning::plan(
         &map("modified"),
         Algorithm::Ps,
-        &evopath_engine::solver::PlanOptions {
+        &evopath_engine::solver::RunConfig {
             seed: 2,
             ..Default::default()
         },

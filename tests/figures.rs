@@ -222,14 +222,14 @@ fn a_small_figure_is_stable() {
 }
 
 fn report(seeds: u64) -> Vec<evopath_engine::report::ReportFile> {
-    let mut spec = evopath_engine::report::ReportSpec {
+    let spec = evopath_engine::report::ReportSpec {
         seeds,
         command: "evopath report --out DIR".into(),
         version: "test".into(),
         machine: "a test".into(),
-        watch: Default::default(),
+        config: Default::default(),
     };
-    evopath_engine::report::build(&mut spec).unwrap()
+    evopath_engine::report::build(&spec).unwrap()
 }
 
 #[test]

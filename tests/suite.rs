@@ -249,7 +249,7 @@ fn a_fewest_links_path_crosses_nothing_and_has_the_fewest_segments() {
 #[test]
 fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
     use evopath_engine::planning::{self, links_start};
-    use evopath_engine::solver::{NoObserver, PlanOptions};
+    use evopath_engine::solver::{NoObserver, RunConfig};
     // Mazes: without the start, some runs end with no feasible path.
     let g = suite::generate(Family::Mazes, 1, 0);
     let start = g.map.center(g.map.start);
@@ -260,9 +260,9 @@ fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
     assert!(seeded.feasible);
     for a in Algorithm::ALL {
         for seed in 1..=2 {
-            let options = PlanOptions {
+            let options = RunConfig {
                 seed,
-                ..PlanOptions::default()
+                ..RunConfig::default()
             };
             let run = planning::plan(&g.map, a, &options, &mut NoObserver);
             assert!(run.breakdown.feasible, "{a} seed {seed}");

@@ -6,7 +6,7 @@ use std::time::Duration;
 use evopath::tui::drive::Clock;
 use evopath::tui::{self, App, Options, Script, worker};
 use evopath_engine::map::{Cell, Map, Source};
-use evopath_engine::solver::Budget;
+use evopath_engine::solver::RunConfig;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
@@ -31,9 +31,9 @@ fn session_at(map: Map, source: Source) -> Session {
         color: false,
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(2000),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         // Built-in maps would look for a recovery file in the working folder;
         // the files these tests use are their own.
@@ -711,9 +711,9 @@ fn the_picker_opens_a_typed_path_completed_with_tab_and_remembers_it() {
     let options = Options {
         color: false,
         planner: worker::Mode::Sync,
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(2000),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         offer_recovery: false,
         recent: Some(recent.clone()),
@@ -962,9 +962,9 @@ fn opening_a_file_loads_in_the_background() {
     let options = Options {
         color: false,
         planner: worker::Mode::Threads,
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(500),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         offer_recovery: false,
         clock: Clock::Ticks,
@@ -1154,9 +1154,9 @@ fn a_drive_tick_runs_off_the_ui_thread() {
     let options = Options {
         color: false,
         planner: worker::Mode::Threads,
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(500),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         offer_recovery: false,
         clock: Clock::Ticks,

@@ -6,7 +6,7 @@ use std::time::Duration;
 use evopath::tui::drive::Clock;
 use evopath::tui::{self, Options, worker};
 use evopath_engine::map::{Map, Source};
-use evopath_engine::solver::Budget;
+use evopath_engine::solver::RunConfig;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
@@ -85,9 +85,9 @@ fn random_events_never_panic() {
         color: true,
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(200),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
         offer_recovery: false,

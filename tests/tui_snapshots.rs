@@ -12,7 +12,7 @@ use std::time::Duration;
 use evopath::tui::drive::Clock;
 use evopath::tui::{self, App, Options, Script, worker};
 use evopath_engine::map::{Cell, Map, Source};
-use evopath_engine::solver::Budget;
+use evopath_engine::solver::RunConfig;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
@@ -26,9 +26,9 @@ fn options() -> Options {
         color: false,
         planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_micros(1234)),
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(2000),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         seed: 1,
         // A recovery file left in the working folder must not change a frame.
@@ -536,9 +536,9 @@ fn animation_frame() {
     // A budget that leaves every solver a few iterations after its window
     // moves (each costs up to a few thousand evaluations).
     let opts = Options {
-        budget: Budget {
+        limits: RunConfig {
             max_evaluations: Some(8000),
-            ..Budget::default()
+            ..RunConfig::default()
         },
         ..options()
     };

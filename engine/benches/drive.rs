@@ -13,10 +13,11 @@ use std::hint::black_box;
 
 use evopath_engine::drive::{Drive, Method};
 use evopath_engine::map::{Map, Replan};
+use evopath_engine::solver::RunConfig;
 
 /// The drive of `map` by `method` after `ticks` ticks.
 fn drive_at(map: &Map, method: Method, ticks: u32) -> Drive {
-    let mut d = Drive::new(map, method, 1).expect("the built-in maps drive");
+    let mut d = Drive::new(map, method, RunConfig::seeded(1)).expect("the built-in maps drive");
     for _ in 0..ticks {
         d.step();
     }

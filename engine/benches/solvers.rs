@@ -9,7 +9,7 @@ use std::hint::black_box;
 use evopath_engine::map::Map;
 use evopath_engine::objective::Evaluator;
 use evopath_engine::planning;
-use evopath_engine::solver::{Algorithm, NoObserver, PlanOptions};
+use evopath_engine::solver::{Algorithm, NoObserver, RunConfig};
 
 fn solvers(c: &mut Criterion) {
     for name in ["initial", "modified", "ztype"] {
@@ -21,9 +21,9 @@ fn solvers(c: &mut Criterion) {
             c.bench_function(&format!("cold/{}/{name}", a.name()), |b| {
                 b.iter(|| {
                     seed += 1;
-                    let options = PlanOptions {
+                    let options = RunConfig {
                         seed,
-                        ..PlanOptions::default()
+                        ..RunConfig::default()
                     };
                     black_box(planning::plan(
                         black_box(&map),
@@ -37,9 +37,9 @@ fn solvers(c: &mut Criterion) {
             c.bench_function(&format!("warm/{}/{name}", a.name()), |b| {
                 b.iter(|| {
                     seed += 1;
-                    let options = PlanOptions {
+                    let options = RunConfig {
                         seed,
-                        ..PlanOptions::default()
+                        ..RunConfig::default()
                     };
                     black_box(planning::plan_with(
                         &mut ev,

@@ -16,7 +16,7 @@ use evopath_engine::experiment::{exact_objective, summarize};
 use evopath_engine::map::Map;
 use evopath_engine::objective::Evaluator;
 use evopath_engine::planning::{plan, plan_with};
-use evopath_engine::solver::{Algorithm, NoObserver, PlanOptions};
+use evopath_engine::solver::{Algorithm, NoObserver, RunConfig};
 
 /// Apply `key=value` through the map-file keys (`evopath --set` uses the same).
 fn set(map: &mut Map, kv: &str) -> Result<(), String> {
@@ -53,7 +53,7 @@ fn main() -> Result<(), String> {
                 .unwrap_or(1);
             let runs: Vec<_> = (first..first + seeds)
                 .map(|seed| {
-                    let o = PlanOptions {
+                    let o = RunConfig {
                         seed,
                         ..Default::default()
                     };

@@ -20,7 +20,7 @@ use evopath_engine::map::movingai;
 use evopath_engine::objective::{Evaluator, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::{fewest_links, plan_with};
-use evopath_engine::solver::{Algorithm, NoObserver, PlanOptions};
+use evopath_engine::solver::{Algorithm, NoObserver, RunConfig};
 
 fn scenario_of(dir: &Path, name: &str) -> Option<std::path::PathBuf> {
     [format!("{name}-even-1.scen"), format!("{name}.map.scen")]
@@ -91,9 +91,9 @@ fn main() -> Result<(), String> {
                 let mut ms = Vec::new();
                 let mut hits = 0;
                 for seed in 1..=seeds {
-                    let options = PlanOptions {
+                    let options = RunConfig {
                         seed,
-                        ..PlanOptions::default()
+                        ..RunConfig::default()
                     };
                     let run = plan_with(&mut ev, &map, a, &options, &mut NoObserver);
                     ms.push(run.elapsed.as_secs_f64() * 1e3);

@@ -10,7 +10,7 @@ use serde::{Serialize, Serializer};
 
 use crate::geometry::{self, Contact, Point, Square};
 use crate::map::{Map, Mode, Smoothness, Weights};
-use crate::solver::{Cost, Problem, WaypointMoves};
+use crate::solver::{Cost, Problem, Ranking, WaypointMoves};
 
 /// A path and every term of its objective (docs/model.md, objective).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -81,6 +81,7 @@ pub struct Evaluator {
     any_obstacle: bool,
     weights: Weights,
     mode: Mode,
+    ranking: Ranking,
     waypoints: usize,
     /// P_1: the start cell's centre, or any point a drive replans from.
     start: Point,
@@ -334,6 +335,7 @@ impl Evaluator {
             obstacle,
             weights: map.objective,
             mode: map.planner.mode,
+            ranking: map.planner.ranking,
             waypoints: m,
             start: map.center(map.start),
             from_start: Vec::new(),
@@ -348,15 +350,10 @@ impl Evaluator {
     }
 
     /// True if this evaluator is what `Evaluator::new(map)` would make:
-    /// the same geometry, start, target, weights, mode and waypoint count
-    /// (its buffers aside).
+    /// the same geometry, start, target, weights, mode, ranking and
+    /// waypoint count (its buffers aside).
     pub fn made_for(&self, map: &Map) -> bool {
-        self.waypoints == map.planner.waypoints
-            && self.mode == map.planner.mode
-            && self.weights == map.objective
-            && self.start == map.center(map.start)
-            && self.target == map.center(map.target)
-            && self.segments.fits(map)
+        self.start == map.center(map.start) && self.made_for_any_start(map)
     }
 
     /// True if this evaluator is what `Evaluator::new(map)` would make, but
@@ -364,6 +361,7 @@ impl Evaluator {
     pub fn made_for_any_start(&self, map: &Map) -> bool {
         self.waypoints == map.planner.waypoints
             && self.mode == map.planner.mode
+            && self.ranking == map.planner.ranking
             && self.weights == map.objective
             && self.target == map.center(map.target)
             && self.segments.fits(map)
@@ -1024,6 +1022,9 @@ impl Problem for Evaluator {
     }
     fn cell_constant(&self) -> bool {
         self.mode == Mode::Cell
+    }
+    fn ranking(&self) -> Ranking {
+        self.ranking
     }
     fn waypoint_moves(&mut self) -> Option<&mut dyn WaypointMoves> {
         if self.moves_available() {

@@ -14,7 +14,7 @@ use evopath_engine::geometry::{Point, Square};
 use evopath_engine::map::{Cell, Map, Mode, Mover, Repeat, Replan, Smoothness};
 use evopath_engine::objective::Evaluator;
 use evopath_engine::optimum;
-use evopath_engine::solver::{Algorithm, Problem};
+use evopath_engine::solver::{Algorithm, Problem, RunConfig};
 
 /// True if `p` lies in the open interior of an obstacle cell of `map`.
 fn inside(map: &Map, p: &Point) -> bool {
@@ -25,7 +25,7 @@ fn inside(map: &Map, p: &Point) -> bool {
 /// Drive to the end, checking after every tick that the robot is not
 /// inside an obstacle of the world as it is then.
 fn drive_checked(map: &Map, method: Method, seed: u64) -> Drive {
-    let mut d = Drive::new(map, method, seed).unwrap();
+    let mut d = Drive::new(map, method, RunConfig::seeded(seed)).unwrap();
     while let Some(tick) = d.step() {
         assert!(
             !inside(d.world(), &tick.robot),
@@ -98,12 +98,12 @@ fn a_drive_is_deterministic_for_map_settings_and_seed() {
 fn the_first_plan_is_the_plan_of_the_same_seed() {
     let map = Map::builtin("patrol").unwrap();
     for a in Algorithm::ALL {
-        let mut d = Drive::new(&map, Method::Solver(a), 5).unwrap();
+        let mut d = Drive::new(&map, Method::Solver(a), RunConfig::seeded(5)).unwrap();
         d.step().unwrap();
         let run = evopath_engine::planning::plan(
             &map,
             a,
-            &evopath_engine::solver::PlanOptions {
+            &evopath_engine::solver::RunConfig {
                 seed: 5,
                 ..Default::default()
             },
@@ -187,7 +187,7 @@ fn movers_follow_their_repeat_rule_and_wait_for_the_robot_target_and_obstacles()
         &[],
     );
     map.drive.speed = 0.1;
-    let mut d = Drive::new(&map, Method::Exact, 1).unwrap();
+    let mut d = Drive::new(&map, Method::Exact, RunConfig::seeded(1)).unwrap();
     let mut cols = Vec::new();
     for _ in 0..7 {
         d.step().unwrap();
@@ -207,7 +207,7 @@ fn movers_follow_their_repeat_rule_and_wait_for_the_robot_target_and_obstacles()
         },
         &[Cell::new(2, 2)],
     );
-    let mut d = Drive::new(&blocked, Method::Exact, 1).unwrap();
+    let mut d = Drive::new(&blocked, Method::Exact, RunConfig::seeded(1)).unwrap();
     for _ in 0..3 {
         d.step().unwrap();
         assert_eq!(d.mover_cells().next().unwrap(), &[Cell::new(1, 2)]);
@@ -224,7 +224,7 @@ fn movers_follow_their_repeat_rule_and_wait_for_the_robot_target_and_obstacles()
         },
         &[],
     );
-    let mut d = Drive::new(&at_target, Method::Exact, 1).unwrap();
+    let mut d = Drive::new(&at_target, Method::Exact, RunConfig::seeded(1)).unwrap();
     d.step().unwrap();
     assert_eq!(d.mover_cells().next().unwrap(), &[Cell::new(4, 2)]);
 
@@ -241,7 +241,7 @@ fn movers_follow_their_repeat_rule_and_wait_for_the_robot_target_and_obstacles()
         &[],
     );
     onto_robot.drive.speed = 0.25;
-    let mut d = Drive::new(&onto_robot, Method::Exact, 1).unwrap();
+    let mut d = Drive::new(&onto_robot, Method::Exact, RunConfig::seeded(1)).unwrap();
     let mut waited = 0;
     while d.step().is_some() {
         let robot_cell = d.world().cell_of_point(&d.robot());
@@ -260,7 +260,7 @@ fn events_happen_at_their_tick_or_at_step_times_event_ticks() {
     let mut map = Map::initial();
     map.events[0].tick = None;
     map.drive.event_ticks = 4;
-    let mut d = Drive::new(&map, Method::Exact, 1).unwrap();
+    let mut d = Drive::new(&map, Method::Exact, RunConfig::seeded(1)).unwrap();
     for t in 0..6 {
         let tick = d.step().unwrap();
         assert_eq!(tick.changed, t == 4, "tick {t}");
@@ -272,9 +272,11 @@ fn events_happen_at_their_tick_or_at_step_times_event_ticks() {
 #[test]
 fn a_cancelled_drive_stops_before_the_next_tick() {
     let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let mut d = Drive::new(&Map::initial(), Method::Solver(Algorithm::Ps), 1)
-        .unwrap()
-        .with_cancel(flag.clone());
+    let config = RunConfig {
+        cancel: Some(flag.clone()),
+        ..RunConfig::seeded(1)
+    };
+    let mut d = Drive::new(&Map::initial(), Method::Solver(Algorithm::Ps), config).unwrap();
     d.step().unwrap();
     flag.store(true, std::sync::atomic::Ordering::Relaxed);
     assert!(d.step().is_none());
@@ -286,8 +288,8 @@ fn a_cancelled_drive_stops_before_the_next_tick() {
 fn the_exact_reference_refuses_continuous_mode() {
     let mut map = Map::initial();
     map.planner.mode = Mode::Continuous;
-    assert!(Drive::new(&map, Method::Exact, 1).is_err());
-    assert!(drive::run_all(&map, &[Method::Exact], 1, None, None).is_err());
+    assert!(Drive::new(&map, Method::Exact, RunConfig::seeded(1)).is_err());
+    assert!(drive::run_all(&map, &[Method::Exact], &RunConfig::seeded(1)).is_err());
 }
 
 /// A random small map with about `density` of its cells blocked.
@@ -440,7 +442,7 @@ proptest! {
             });
         }
         let method = [Method::Exact, Method::Solver(Algorithm::Ps)][(seed % 2) as usize];
-        let mut d = Drive::new(&map, method, seed).unwrap();
+        let mut d = Drive::new(&map, method, RunConfig::seeded(seed)).unwrap();
         let mut last = d.robot();
         while let Some(tick) = d.step() {
             prop_assert!(!inside(d.world(), &tick.robot), "inside at tick {}", tick.tick);
@@ -544,7 +546,7 @@ fn drive_settings_change_through_set_keys_and_saving_keeps_the_file_layout() {
 #[test]
 fn an_edit_during_a_drive_is_a_world_change_at_the_next_tick() {
     let map = Map::initial();
-    let mut d = Drive::new(&map, Method::Exact, 1).unwrap();
+    let mut d = Drive::new(&map, Method::Exact, RunConfig::seeded(1)).unwrap();
     for _ in 0..3 {
         d.step().unwrap();
     }

@@ -16,15 +16,15 @@ use evopath_engine::map::{Cell, Map, Mode, Smoothness};
 use evopath_engine::objective::Evaluator;
 use evopath_engine::optimum;
 use evopath_engine::planning;
-use evopath_engine::solver::{Algorithm, Budget, Iteration, NoObserver, PlanOptions};
+use evopath_engine::solver::{Algorithm, Iteration, NoObserver, RunConfig};
 use evopath_engine::suite;
 
 use support::small_suite;
 
-fn opts(seed: u64) -> PlanOptions {
-    PlanOptions {
+fn opts(seed: u64) -> RunConfig {
+    RunConfig {
         seed,
-        ..PlanOptions::default()
+        ..RunConfig::default()
     }
 }
 
@@ -139,13 +139,10 @@ fn a_continuous_run_ends_at_or_below_its_cell_phase() {
 fn a_budget_covers_both_phases() {
     let map = builtin("initial", Mode::Continuous);
     for limit in [500, 5_000, 30_000] {
-        let options = PlanOptions {
+        let options = RunConfig {
             seed: 1,
-            budget: Budget {
-                max_evaluations: Some(limit),
-                ..Budget::default()
-            },
-            ..PlanOptions::default()
+            max_evaluations: Some(limit),
+            ..RunConfig::default()
         };
         for a in Algorithm::ALL {
             let run = planning::plan(&map, a, &options, &mut NoObserver);

@@ -12,10 +12,10 @@ use evopath_engine::map::{Map, Mode};
 use evopath_engine::optimum;
 use evopath_engine::planning::{self, Run};
 use evopath_engine::solver::{
-    Algorithm, Budget, Candidates, Encoding, GaSettings, Genetic, Iteration, NoObserver, Outcome,
-    PatternSearch, PlanOptions, Problem, PsSettings, PsoSettings, Solver, Stop, Swarm, drive,
+    Algorithm, Candidates, Encoding, GaSettings, Genetic, Iteration, NoObserver, Outcome,
+    PatternSearch, Problem, PsSettings, PsoSettings, RunConfig, Solver, Stop, Swarm, execute,
 };
-use evopath_engine::solver::{Controls, Cost, Ranking};
+use evopath_engine::solver::{Cost, Ranking};
 
 /// A box-bounded test function.
 struct Function {
@@ -72,7 +72,7 @@ fn solve(kind: Algorithm, problem: &mut Function, seed: u64) -> Outcome {
                 ..PsSettings::default()
             };
             let start: Vec<f64> = problem.upper.iter().map(|u| 0.7 * u).collect();
-            Box::new(PatternSearch::new(&settings, Ranking::Guided, start))
+            Box::new(PatternSearch::new(&settings, start))
         }
         Algorithm::Ga => {
             let settings = GaSettings {
@@ -84,7 +84,7 @@ fn solve(kind: Algorithm, problem: &mut Function, seed: u64) -> Outcome {
                 stall: 60,
                 ..GaSettings::default()
             };
-            Box::new(Genetic::new(&settings, Ranking::Guided, dim, None))
+            Box::new(Genetic::new(&settings, dim, None))
         }
         Algorithm::Pso => {
             let settings = PsoSettings {
@@ -92,16 +92,12 @@ fn solve(kind: Algorithm, problem: &mut Function, seed: u64) -> Outcome {
                 stall: 80,
                 ..PsoSettings::default()
             };
-            Box::new(Swarm::new(&settings, Ranking::Guided, dim, None))
+            Box::new(Swarm::new(&settings, dim, None))
         }
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let controls = Controls {
-        budget: Budget::default(),
-        ranking: Ranking::Guided,
-        cancel: None,
-    };
-    drive(
+    let controls = RunConfig::default();
+    execute(
         solver.as_mut(),
         problem,
         &controls,
@@ -193,10 +189,10 @@ fn solvers_escape_rastrigin_local_minima() {
     }
 }
 
-fn opts(seed: u64) -> PlanOptions {
-    PlanOptions {
+fn opts(seed: u64) -> RunConfig {
+    RunConfig {
         seed,
-        ..PlanOptions::default()
+        ..RunConfig::default()
     }
 }
 
@@ -275,11 +271,8 @@ fn evaluation_budget_is_respected() {
         for limit in [1, 7, 50, 333] {
             let mut m = map("initial");
             m.planner.mode = Mode::Continuous;
-            let options = PlanOptions {
-                budget: Budget {
-                    max_evaluations: Some(limit),
-                    ..Budget::default()
-                },
+            let options = RunConfig {
+                max_evaluations: Some(limit),
                 ..opts(3)
             };
             let run = planning::plan(&m, a, &options, &mut NoObserver);
@@ -298,11 +291,8 @@ fn evaluation_budget_is_respected_in_cell_mode() {
     // In cell mode the descents' probes count too.
     for a in Algorithm::ALL {
         for limit in [1, 7, 50, 333, 5000] {
-            let options = PlanOptions {
-                budget: Budget {
-                    max_evaluations: Some(limit),
-                    ..Budget::default()
-                },
+            let options = RunConfig {
+                max_evaluations: Some(limit),
                 ..opts(3)
             };
             let run = planning::plan(&map("ztype"), a, &options, &mut NoObserver);
@@ -320,11 +310,8 @@ fn evaluation_budget_is_respected_in_cell_mode() {
 #[test]
 fn iteration_budget_is_respected() {
     for a in Algorithm::ALL {
-        let options = PlanOptions {
-            budget: Budget {
-                max_iterations: Some(5),
-                ..Budget::default()
-            },
+        let options = RunConfig {
+            max_iterations: Some(5),
             ..opts(3)
         };
         let run = planning::plan(&map("ztype"), a, &options, &mut NoObserver);
@@ -338,7 +325,7 @@ fn iteration_budget_is_respected() {
 fn cancel_stops_within_one_iteration() {
     for a in Algorithm::ALL {
         let flag = Arc::new(AtomicBool::new(false));
-        let options = PlanOptions {
+        let options = RunConfig {
             cancel: Some(flag.clone()),
             ..opts(1)
         };
@@ -393,11 +380,8 @@ fn warm_start_never_returns_worse() {
         let m = map(name);
         let opt = optimum::exact(&m).expect("cell mode").expect("feasible");
         // A feasible but poor path: the result of a 3-iteration PS run.
-        let short = PlanOptions {
-            budget: Budget {
-                max_iterations: Some(3),
-                ..Budget::default()
-            },
+        let short = RunConfig {
+            max_iterations: Some(3),
             ..opts(5)
         };
         let poor = planning::plan(&m, Algorithm::Ga, &short, &mut NoObserver);
@@ -406,7 +390,7 @@ fn warm_start_never_returns_worse() {
                 (&opt.z, opt.breakdown.objective),
                 (&poor.best, poor.breakdown.objective),
             ] {
-                let options = PlanOptions {
+                let options = RunConfig {
                     warm_start: Some(z.clone()),
                     ..opts(9)
                 };
@@ -554,6 +538,9 @@ impl Problem for Recording {
     fn cell_constant(&self) -> bool {
         self.ev.cell_constant()
     }
+    fn ranking(&self) -> Ranking {
+        self.ev.ranking()
+    }
     fn waypoint_moves(&mut self) -> Option<&mut dyn evopath_engine::solver::WaypointMoves> {
         self.ev.waypoint_moves()?;
         Some(self)
@@ -584,15 +571,13 @@ impl evopath_engine::solver::WaypointMoves for Recording {
 
 /// Each of the three memetic solvers, with a map's settings.
 fn map_solver(map: &Map, algorithm: Algorithm, dim: usize) -> Box<dyn Solver> {
-    let ranking = map.planner.ranking;
     match algorithm {
         Algorithm::Ps => Box::new(PatternSearch::new(
             &map.planner.ps,
-            ranking,
             planning::straight_line(map),
         )),
-        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, None)),
-        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, None)),
+        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, dim, None)),
+        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, dim, None)),
     }
 }
 
@@ -608,23 +593,19 @@ fn a_run_returns_the_best_of_every_evaluation_and_probe() {
                 let mut problem = Recording::new(&map);
                 let dim = problem.dim();
                 let mut solver = map_solver(&map, algorithm, dim);
-                let controls = Controls {
-                    budget: Budget {
-                        max_evaluations: Some(3000),
-                        ..Budget::default()
-                    },
-                    ranking: map.planner.ranking,
-                    cancel: None,
+                let controls = RunConfig {
+                    max_evaluations: Some(3000),
+                    ..RunConfig::default()
                 };
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                let out = drive(
+                let out = execute(
                     solver.as_mut(),
                     &mut problem,
                     &controls,
                     &mut NoObserver,
                     &mut rng,
                 );
-                let (z, c) = problem.best(controls.ranking).cloned().unwrap();
+                let (z, c) = problem.best(map.planner.ranking).cloned().unwrap();
                 assert!(
                     problem.seen.len() >= out.evaluations,
                     "{name} {algorithm} {seed}: every counted evaluation reached the problem"
@@ -657,9 +638,9 @@ fn a_hybrid_continues_the_global_run_and_is_never_worse() {
             let mut hybrid = plain.clone();
             hybrid.planner.ga.hybrid = true;
             hybrid.planner.pso.hybrid = true;
-            let options = PlanOptions {
+            let options = RunConfig {
                 seed,
-                ..PlanOptions::default()
+                ..RunConfig::default()
             };
             let alone = planning::plan(&plain, algorithm, &options, &mut NoObserver);
             let both = planning::plan(&hybrid, algorithm, &options, &mut NoObserver);

@@ -9,7 +9,7 @@ use evopath_engine::solver::Algorithm;
 
 use super::experiments::{SolverArgs, load};
 use super::output::{out, outln};
-use super::progress::Progress;
+use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, MapArg, Overrides, print_json};
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -71,9 +71,9 @@ pub fn drive(args: &DriveArgs, limit: &Limit) -> CliResult {
             .map_err(|e| Failure::input(format!("--replan: {e}")))?;
     }
     let methods = args.algo.methods();
-    let progress = Progress::start("driving", None);
+    let progress = StatusBar::start("driving", None);
     progress.message(format!("{} planners on {}", methods.len(), map.name));
-    let drives = drive::run_all(&map, &methods, args.seed, None, limit.deadline)
+    let drives = drive::run_all(&map, &methods, &limit.config(None).for_run(args.seed, None))
         .map_err(|e| Failure::input(e.to_string()))?;
     drop(progress);
     if drives.reports.iter().any(|r| r.end == Some(End::TimeLimit)) {

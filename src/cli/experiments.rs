@@ -12,7 +12,7 @@ use evopath_engine::scenario;
 use evopath_engine::solver::{self, Algorithm};
 
 use super::output::{out, outln};
-use super::progress::Progress;
+use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with, map_label, print_json};
 
 /// The most seeds `compare` takes.
@@ -175,17 +175,14 @@ struct RunResult<'a> {
 
 pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
-    let watch = planning::Watch {
-        deadline: limit.deadline,
-        tick: None,
-    };
-    let progress = Progress::start("planning", None);
+    let config = limit.config(None);
+    let progress = StatusBar::start("planning", None);
     let runs: Vec<planning::Run> = args
         .algo
         .algorithms()
         .into_iter()
         .map(|a| {
-            let options = watch.options(args.seed, None);
+            let options = config.for_run(args.seed, None);
             let mut observer = |it: &solver::Iteration<'_>| {
                 if it.iteration.is_multiple_of(16) {
                     progress.message(format!(
@@ -267,18 +264,12 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
     }
     let map = load(&args.map, &args.overrides, &args.solvers)?;
     let algorithms = args.algo.algorithms();
-    let progress = Progress::start("compare", Some(1 + args.seeds * algorithms.len() as u64));
-    let mut tick = || progress.inc();
-    let mut watch = planning::Watch {
-        deadline: limit.deadline,
-        tick: Some(&mut tick),
-    };
+    let progress = StatusBar::start("compare", Some(1 + args.seeds * algorithms.len() as u64));
+    let config = limit.config(Some(&progress));
     let e =
-        experiment::compare_watched(&map, &algorithms, args.seeds, &mut watch).map_err(|e| {
-            Failure {
-                message: format!("{}: {e}", limit.reached("compare")),
-                code: 1,
-            }
+        experiment::compare_with(&map, &algorithms, args.seeds, &config).map_err(|e| Failure {
+            message: format!("{}: {e}", limit.reached("compare")),
+            code: 1,
         })?;
     drop(progress);
     if args.json {
@@ -347,24 +338,18 @@ const SCENARIO_NOT_A_DRIVE: &str = "A scenario plans from the start at each even
 pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
     let algorithms = args.algo.algorithms();
-    let progress = Progress::start(
+    let progress = StatusBar::start(
         "scenario",
         Some(algorithms.len() as u64 * (u64::from(map.last_step()) + 1)),
     );
-    let mut tick = || progress.inc();
-    let mut watch = planning::Watch {
-        deadline: limit.deadline,
-        tick: Some(&mut tick),
-    };
-    let sc = scenario::run_watched(&map, &algorithms, args.seed, args.cold, &mut watch).map_err(
-        |e| match e {
-            scenario::ScenarioError::Event(_) => Failure::input(e.to_string()),
-            scenario::ScenarioError::OutOfTime(t) => Failure {
-                message: format!("{}: {t}", limit.reached("scenario")),
-                code: 1,
-            },
+    let config = limit.config(Some(&progress)).for_run(args.seed, None);
+    let sc = scenario::run_with(&map, &algorithms, args.cold, &config).map_err(|e| match e {
+        scenario::ScenarioError::Event(_) => Failure::input(e.to_string()),
+        scenario::ScenarioError::OutOfTime(t) => Failure {
+            message: format!("{}: {t}", limit.reached("scenario")),
+            code: 1,
         },
-    )?;
+    })?;
     drop(progress);
     if args.json {
         return print_json(&sc);

@@ -122,7 +122,7 @@ pub fn optimum(args: &OptimumArgs, limit: &Limit) -> CliResult {
     if let Some(s) = args.smoothness {
         map.objective.smoothness = s.into();
     }
-    let progress = super::progress::Progress::start("exact optimum", None);
+    let progress = super::progress::StatusBar::start("exact optimum", None);
     let found = optimum::exact_until(&map, limit.deadline).map_err(|e| match e {
         optimum::OptimumError::TimeLimit => Failure {
             message: limit.reached("the exact optimum"),

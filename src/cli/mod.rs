@@ -118,6 +118,16 @@ impl Limit {
         }
     }
 
+    /// The run configuration of a command: this deadline, and a step of
+    /// `bar` after each run of a study.
+    pub fn config(&self, bar: Option<&progress::StatusBar>) -> evopath_engine::solver::RunConfig {
+        evopath_engine::solver::RunConfig {
+            deadline: self.deadline,
+            progress: bar.map(progress::StatusBar::hook),
+            ..Default::default()
+        }
+    }
+
     /// What to tell the user when the limit cut something short.
     pub fn reached(&self, what: &str) -> String {
         format!(

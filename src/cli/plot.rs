@@ -57,17 +57,14 @@ pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
     }
     let mut m = load_map_with(args.map.spec(), &args.overrides)?;
     args.solvers.apply(&mut m)?;
-    let watch = planning::Watch {
-        deadline: limit.deadline,
-        tick: None,
-    };
+    let config = limit.config(None);
     let runs: Vec<planning::Run> = args
         .algo
         .algorithms()
         .into_iter()
-        .map(|a| planning::plan(&m, a, &watch.options(args.seed, None), &mut NoObserver))
+        .map(|a| planning::plan(&m, a, &config.for_run(args.seed, None), &mut NoObserver))
         .collect();
-    if runs.iter().any(|r| watch.late(r)) {
+    if runs.iter().any(planning::Run::out_of_time) {
         return Err(Failure {
             message: limit.reached("plot"),
             code: 1,

@@ -12,15 +12,15 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 /// How long work runs before its bar appears.
 const SHOW_AFTER: Duration = Duration::from_secs(1);
 
-pub struct Progress {
+pub struct StatusBar {
     bar: ProgressBar,
     done: Arc<AtomicBool>,
 }
 
-impl Progress {
+impl StatusBar {
     /// A bar for `total` steps (a spinner when `total` is None) labelled
     /// `what`; hidden until a second has passed.
-    pub fn start(what: &str, total: Option<u64>) -> Progress {
+    pub fn start(what: &str, total: Option<u64>) -> StatusBar {
         let bar = ProgressBar::with_draw_target(total, ProgressDrawTarget::hidden());
         let template = if total.is_some() {
             "{spinner} {prefix} [{bar:30}] {pos}/{len} {elapsed}"
@@ -44,12 +44,13 @@ impl Progress {
                     }
                 });
         }
-        Progress { bar, done }
+        StatusBar { bar, done }
     }
 
-    /// One step done.
-    pub fn inc(&self) {
-        self.bar.inc(1);
+    /// A step of the bar for each run of a study (the engine calls it).
+    pub fn hook(&self) -> evopath_engine::solver::Progress {
+        let bar = self.bar.clone();
+        evopath_engine::solver::Progress(Arc::new(move || bar.inc(1)))
     }
 
     /// A short note beside the spinner.
@@ -58,7 +59,7 @@ impl Progress {
     }
 }
 
-impl Drop for Progress {
+impl Drop for StatusBar {
     fn drop(&mut self) {
         self.done.store(true, Ordering::Relaxed);
         self.bar.finish_and_clear();

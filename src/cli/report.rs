@@ -5,11 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 
 use evopath_engine::map;
-use evopath_engine::planning::Watch;
 use evopath_engine::report::{self, ReportSpec};
 
 use super::output::note;
-use super::progress::Progress;
+use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit};
 
 /// The most seeds a report takes.
@@ -61,19 +60,15 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
             readme.display()
         )));
     }
-    let progress = Progress::start("report", Some(3 * (1 + 3 * args.seeds) + 3));
-    let mut tick = || progress.inc();
-    let mut spec = ReportSpec {
+    let progress = StatusBar::start("report", Some(3 * (1 + 3 * args.seeds) + 3));
+    let spec = ReportSpec {
         seeds: args.seeds,
         command: format!("evopath report --out DIR --seeds {}", args.seeds),
         version: env!("CARGO_PKG_VERSION").into(),
         machine: machine(),
-        watch: Watch {
-            deadline: limit.deadline,
-            tick: Some(&mut tick),
-        },
+        config: limit.config(Some(&progress)),
     };
-    let files = report::build(&mut spec).map_err(|e| match e {
+    let files = report::build(&spec).map_err(|e| match e {
         report::ReportError::OutOfTime(t) => Failure {
             message: format!("{}: {t}", limit.reached("report")),
             code: 1,

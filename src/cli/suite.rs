@@ -8,7 +8,7 @@ use evopath_engine::suite::{self, Family, Generated, SuiteRun};
 
 use super::experiments::{AlgoArg, SolverArgs};
 use super::output::{note, out, outln};
-use super::progress::Progress;
+use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, print_json};
 
 /// The most maps and seeds a suite takes.
@@ -81,7 +81,7 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
         )));
     }
     let mut maps: Vec<Generated> = {
-        let _progress = Progress::start("generating maps", None);
+        let _progress = StatusBar::start("generating maps", None);
         suite::generate_all(family, args.suite_seed, count)
     };
     for g in &mut maps {
@@ -91,15 +91,13 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
         save(dir, &maps, args.force)?;
     }
     let algorithms = args.algo.algorithms();
-    let progress = Progress::start("suite", Some(count as u64));
-    let tick = || progress.inc();
+    let progress = StatusBar::start("suite", Some(count as u64));
     let spec = SuiteRun {
         family,
         suite_seed: args.suite_seed,
         algorithms: &algorithms,
         seeds: args.seeds,
-        deadline: limit.deadline,
-        tick: &tick,
+        config: limit.config(Some(&progress)),
     };
     let result = suite::run(&maps, &spec).map_err(|e| Failure {
         message: format!("{}: {e}", limit.reached("suite")),

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use evopath_engine::map::{Cell, Map, Source};
 use evopath_engine::objective::{Breakdown, Segments};
 use evopath_engine::planning::Run;
-use evopath_engine::solver::{Algorithm, Budget};
+use evopath_engine::solver::{Algorithm, RunConfig};
 
 mod gesture;
 mod panels;
@@ -35,8 +35,11 @@ pub struct Options {
     pub planner: worker::Mode,
     /// Show this run time instead of the measured one (reproducible frames).
     pub fixed_elapsed: Option<Duration>,
-    /// Limits for every run.
-    pub budget: Budget,
+    /// Limits for every run (iterations, evaluations; the seed and warm
+    /// start are the TUI's own).
+    pub limits: RunConfig,
+    /// The most time each replan may take.
+    pub time_limit: Option<Duration>,
     pub seed: u64,
     /// Where the map picker looks for `*.toml` and built-in maps are saved.
     pub maps_dir: PathBuf,
@@ -59,7 +62,8 @@ impl Default for Options {
             color: true,
             planner: worker::Mode::Threads,
             fixed_elapsed: None,
-            budget: Budget::default(),
+            limits: RunConfig::default(),
+            time_limit: None,
             seed: 1,
             maps_dir: PathBuf::from("maps"),
             offer_recovery: true,
@@ -556,7 +560,8 @@ impl App {
                 segments: self.segments.clone(),
                 seed: self.seed,
                 warm_start,
-                budget: self.options.budget,
+                limits: self.options.limits.clone(),
+                time_limit: self.options.time_limit,
             });
         }
         if !self
@@ -574,7 +579,8 @@ impl App {
                 segments: self.segments.clone(),
                 seed: 0,
                 warm_start: None,
-                budget: self.options.budget,
+                limits: self.options.limits.clone(),
+                time_limit: self.options.time_limit,
             });
         }
     }

@@ -5,7 +5,7 @@
 
 use evopath_engine::drive::{Drive, End, Method};
 use evopath_engine::map::Map;
-use evopath_engine::solver::Algorithm;
+use evopath_engine::solver::{Algorithm, RunConfig};
 
 /// The speeds `+` and `-` choose from, in ticks per second.
 pub const SPEEDS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
@@ -66,7 +66,7 @@ impl Drives {
             .iter()
             .map(|a| Method::Solver(*a))
             .chain([Method::Exact])
-            .filter_map(|m| Drive::new(map, m, seed).ok())
+            .filter_map(|m| Drive::new(map, m, RunConfig::seeded(seed)).ok())
             .collect();
         Drives {
             drives,

@@ -20,7 +20,7 @@ use evopath_engine::map::{self, Map};
 use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::{self, Run};
-use evopath_engine::solver::{Algorithm, Budget, Candidates, Iteration, PlanOptions};
+use evopath_engine::solver::{Algorithm, Candidates, Iteration, RunConfig};
 
 /// Threads, or plan synchronously in the caller (tests).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,7 +64,10 @@ pub struct Job {
     pub segments: Arc<Segments>,
     pub seed: u64,
     pub warm_start: Option<Vec<f64>>,
-    pub budget: Budget,
+    /// The limits of the run (its seed and warm start are the fields
+    /// above; the deadline is set when the lane starts it).
+    pub limits: RunConfig,
+    pub time_limit: Option<std::time::Duration>,
 }
 
 /// One iteration of a recorded run, for the animation.
@@ -206,12 +209,13 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
     let work = || match job.lane {
         Lane::Solver(algorithm) => {
             let mut rec = Recorder::new();
-            let options = PlanOptions {
+            let options = RunConfig {
                 seed: job.seed,
                 warm_start: job.warm_start.clone(),
-                budget: job.budget,
                 cancel,
-            };
+                ..job.limits.clone()
+            }
+            .within(job.time_limit);
             let mut observer = |it: &Iteration<'_>| rec.observe(it);
             let ev = kept.evaluator(&job.map, &job.segments);
             let run = planning::plan_with(ev, &job.map, algorithm, &options, &mut observer);
@@ -222,7 +226,7 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
             }
         }
         Lane::Optimum => Outcome::Optimum({
-            let deadline = job.budget.time_limit.map(|t| std::time::Instant::now() + t);
+            let deadline = job.time_limit.map(|t| std::time::Instant::now() + t);
             // In continuous mode, the reference: the cell optimum refined.
             if job.map.planner.mode == map::Mode::Continuous {
                 experiment::refined_optimum(&job.map, job.segments.clone(), deadline)
@@ -402,15 +406,13 @@ mod tests {
                 segments: Segments::of(&map),
                 seed: 7,
                 warm_start: None,
-                budget: Budget::default(),
+                limits: RunConfig::default(),
+                time_limit: None,
             };
             let Outcome::Run { run, .. } = compute(&job, None, &mut kept) else {
                 panic!("no run");
             };
-            let options = PlanOptions {
-                seed: 7,
-                ..PlanOptions::default()
-            };
+            let options = RunConfig::seeded(7);
             let fresh = planning::plan(
                 &map,
                 Algorithm::Ps,
@@ -439,7 +441,8 @@ mod tests {
                     segments: Segments::of(&map),
                     seed: 1,
                     warm_start: None,
-                    budget: Budget::default(),
+                    limits: RunConfig::default(),
+                    time_limit: None,
                 });
             }
         }

@@ -1,21 +1,19 @@
 //! Planning on a map: binds a map, its objective and one of the solvers
-//! (`plan`, `Run`), and runs plans under a deadline (`Watch`).
+//! into one run (`plan`, `Run`), with the fewest-links start, the cell
+//! phase and the refinement of continuous mode.
 
-use std::time::Instant;
+use std::sync::Arc;
+use std::time::Duration;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use std::sync::Arc;
-
 use crate::geometry::Point;
 use crate::map::{Cell, Map, Mode};
 use crate::objective::{Breakdown, Evaluator, Segments};
-use std::time::Duration;
-
 use crate::solver::{
-    Algorithm, Budget, Controls, Genetic, Iteration, Observer, Outcome, PatternSearch, PlanOptions,
-    Problem, Refine, Solver, Stop, Swarm, TracePoint, drive, hybrid,
+    Algorithm, Executor, Genetic, NoObserver, Observer, Outcome, PatternSearch, Problem, Refine,
+    RunConfig, Solver, Stop, Swarm, TracePoint, hybrid,
 };
 
 /// The result of one run on a map.
@@ -35,10 +33,19 @@ pub struct Run {
     pub trace: Vec<TracePoint>,
 }
 
+impl Run {
+    /// True when the configuration's deadline cut the run short. A run that
+    /// ended by itself counts, even if the deadline passed as it finished;
+    /// one started after the deadline has no time left and stops at once.
+    pub fn out_of_time(&self) -> bool {
+        self.stop == Stop::TimeLimit
+    }
+}
+
 /// Run `algorithm` on `map` with the map's planner settings
 /// (`planner.ps`, `planner.ga`, `planner.pso`, `planner.ranking`).
 ///
-/// Randomness comes only from a `ChaCha8Rng` seeded with `options.seed`: the
+/// Randomness comes only from a `ChaCha8Rng` seeded with `config.seed`: the
 /// same map, settings and seed give the same `Run` except `elapsed`. A warm
 /// start of the wrong length (another waypoint count) is ignored; a right
 /// one becomes PS's initial point, GA's first individual or PSO's first
@@ -46,112 +53,160 @@ pub struct Run {
 pub fn plan(
     map: &Map,
     algorithm: Algorithm,
-    options: &PlanOptions,
+    config: &RunConfig,
     observer: &mut dyn Observer,
 ) -> Run {
-    plan_with(&mut Evaluator::new(map), map, algorithm, options, observer)
+    plan_with(&mut Evaluator::new(map), map, algorithm, config, observer)
 }
 
 /// [`plan`] with an evaluator made by `Evaluator::new(map)` and kept between
 /// runs: in cell mode it caches the geometry of every segment between cell
 /// centres it has seen, so later runs on the same map skip that work (the
 /// results are the same as with a fresh evaluator). An evaluator made for
-/// another map (or other weights, mode or waypoint count) is replaced by a
-/// new one for `map` first.
+/// another map (or other weights, mode, ranking or waypoint count) is
+/// replaced by a new one for `map` first.
 pub fn plan_with(
     ev: &mut Evaluator,
     map: &Map,
     algorithm: Algorithm,
-    options: &PlanOptions,
+    config: &RunConfig,
     observer: &mut dyn Observer,
 ) -> Run {
-    plan_from(ev, map, map.center(map.start), algorithm, options, observer)
+    plan_from(ev, map, map.center(map.start), algorithm, config, observer)
 }
 
 /// [`plan_with`] from the point `start` instead of the start cell's centre:
 /// a drive's replanning from wherever the robot is (docs/model.md, drives).
 /// The paths are `start`, the map's m waypoints, the target.
+///
+/// One run on one executor, in up to three phases: in continuous mode with
+/// `cells_first` the solver first searches the cell centres (a cell-mode
+/// evaluator on the same geometry); with `hybrid` a pattern search follows
+/// the global solver; in continuous mode the refinement ([`Refine`]) ends
+/// the run (docs/solvers.md, continuous mode). The run's time covers all of
+/// it, the fewest-links start included.
 pub fn plan_from(
     ev: &mut Evaluator,
     map: &Map,
     start: Point,
     algorithm: Algorithm,
-    options: &PlanOptions,
+    config: &RunConfig,
     observer: &mut dyn Observer,
 ) -> Run {
     if !ev.made_for_any_start(map) {
         *ev = Evaluator::with_segments(map, ev.segments().clone());
     }
     ev.set_start(start);
-    let dim = ev.dim();
-    let warm = options
-        .warm_start
-        .clone()
-        .filter(|z| z.len() == dim && z.iter().all(|v| v.is_finite()));
     let switches = Switches::of(map, algorithm);
-    let warm = warm.or_else(|| {
-        (switches.links_start && map.cells() <= LINKS_START_MAX_CELLS)
-            .then(|| links_start(map, ev.segments(), start))?
-    });
     let continuous = map.planner.mode == Mode::Continuous;
-    if continuous && switches.cells_first {
+    let segments = ev.segments();
+    let mut cell_phase = (continuous && switches.cells_first).then(|| {
         let mut cells = map.clone();
         cells.planner.mode = Mode::Cell;
-        let mut cell_ev = Evaluator::with_segments(&cells, ev.segments().clone());
-        let first = plan_from(&mut cell_ev, &cells, start, algorithm, options, observer);
-        return refine_after(ev, map, first, warm, options, observer);
+        let mut cell_ev = Evaluator::with_segments(&cells, segments.clone());
+        cell_ev.set_start(start);
+        cell_ev
+    });
+    let refine = continuous && (switches.cells_first || switches.polish);
+    let warm = config
+        .warm_start
+        .clone()
+        .filter(|z| z.len() == ev.dim() && z.iter().all(|v| v.is_finite()));
+    let phases = Phases {
+        map,
+        start,
+        algorithm,
+        switches,
+        warm,
+        refine,
+        config,
+    };
+    let outcome = match &mut cell_phase {
+        Some(cell_ev) => phases.run(cell_ev, Some(&mut *ev), observer),
+        None => phases.run(ev, None, observer),
+    };
+    let breakdown = ev.breakdown(&outcome.best);
+    Run {
+        algorithm,
+        best: outcome.best,
+        breakdown,
+        iterations: outcome.iterations,
+        evaluations: outcome.evaluations,
+        elapsed: outcome.elapsed,
+        stop: outcome.stop,
+        trace: outcome.trace,
     }
-    let first = run_solver(ev, map, start, algorithm, warm.clone(), options, observer);
-    if continuous && switches.polish {
-        return refine_after(ev, map, first, warm, options, observer);
-    }
-    first
 }
 
-/// One run of `algorithm` on `ev` as it is (no second phase).
-fn run_solver(
-    ev: &mut Evaluator,
+/// The phases of one run (see [`plan_from`]).
+struct Phases<'a> {
+    map: &'a Map,
+    start: Point,
+    algorithm: Algorithm,
+    switches: Switches,
+    /// The configuration's warm start, where it fits.
+    warm: Option<Vec<f64>>,
+    /// A continuous refinement ends the run.
+    refine: bool,
+    config: &'a RunConfig,
+}
+
+impl Phases<'_> {
+    /// The solver on `first` (and the pattern search after it with
+    /// `hybrid`), then the refinement on `then` (or on `first` again).
+    fn run<'p>(
+        self,
+        first: &'p mut Evaluator,
+        then: Option<&'p mut Evaluator>,
+        observer: &mut dyn Observer,
+    ) -> Outcome {
+        let (map, config) = (self.map, self.config);
+        let dim = first.dim();
+        let segments = first.segments().clone();
+        let mut executor = Executor::new(first, config, observer);
+        let warm = self.warm.or_else(|| {
+            (self.switches.links_start && map.cells() <= LINKS_START_MAX_CELLS)
+                .then(|| links_start(map, &segments, self.start))?
+        });
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let mut solver = solver_for(map, self.start, self.algorithm, warm.clone());
+        let mut stop = if self.switches.hybrid {
+            let ps = &map.planner.ps;
+            hybrid::execute_hybrid(solver.as_mut(), ps, &mut executor, dim, &mut rng)
+        } else {
+            let until = executor.limits_for(solver.as_ref());
+            executor.phase(solver.as_mut(), until, &mut rng)
+        };
+        if self.refine && executor.spent().is_none() {
+            let from = std::iter::once(executor.best().0.to_vec())
+                .chain(warm)
+                .collect();
+            match then {
+                Some(next) => executor.switch_to(next),
+                None => executor.renew(),
+            }
+            stop = refine_phase(&mut executor, from, config.seed);
+        }
+        executor.finish(stop)
+    }
+}
+
+/// The solver of `algorithm` with `map`'s settings, from `warm` (PS from
+/// the straight line without one).
+fn solver_for(
     map: &Map,
     start: Point,
     algorithm: Algorithm,
     warm: Option<Vec<f64>>,
-    options: &PlanOptions,
-    observer: &mut dyn Observer,
-) -> Run {
-    let dim = ev.dim();
-    let ranking = map.planner.ranking;
-    let mut solver: Box<dyn Solver> = match algorithm {
+) -> Box<dyn Solver> {
+    let dim = 2 * map.planner.waypoints;
+    match algorithm {
         Algorithm::Ps => Box::new(PatternSearch::new(
             &map.planner.ps,
-            ranking,
             warm.unwrap_or_else(|| straight_line_from(map, start)),
         )),
-        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, ranking, dim, warm)),
-        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, ranking, dim, warm)),
-    };
-    let hybrid = Switches::of(map, algorithm).hybrid;
-    let controls = Controls {
-        budget: options.budget,
-        ranking,
-        cancel: options.cancel.as_deref(),
-    };
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let out = if hybrid {
-        let ps = &map.planner.ps;
-        hybrid::drive_hybrid(solver.as_mut(), ps, ev, &controls, observer, &mut rng)
-    } else {
-        drive(solver.as_mut(), ev, &controls, observer, &mut rng)
-    };
-    let breakdown = ev.breakdown(&out.best);
-    Run {
-        algorithm,
-        best: out.best,
-        breakdown,
-        iterations: out.iterations,
-        evaluations: out.evaluations,
-        elapsed: out.elapsed,
-        stop: out.stop,
-        trace: out.trace,
+        Algorithm::Ga => Box::new(Genetic::new(&map.planner.ga, dim, warm)),
+        Algorithm::Pso => Box::new(Swarm::new(&map.planner.pso, dim, warm)),
     }
 }
 
@@ -193,84 +248,15 @@ impl Switches {
     }
 }
 
-/// The second phase of a continuous-mode run (docs/solvers.md, continuous
-/// mode): [`Refine`] over the continuous coordinates of `ev` from the better
-/// of the first phase's result and the warm start. The first phase is the
-/// solver on the cell centres (`cells_first`) or on the continuous
-/// coordinates. One run: the evaluations, iterations, time and trace add
-/// up, the observer sees the second phase's iterations after the first's,
-/// and the budget covers both. A first phase cut by the time limit, the
-/// cancel flag or the budget is the result.
-fn refine_after(
-    ev: &mut Evaluator,
-    map: &Map,
-    first: Run,
-    warm: Option<Vec<f64>>,
-    options: &PlanOptions,
-    observer: &mut dyn Observer,
-) -> Run {
-    let algorithm = first.algorithm;
-    let budget = options.budget;
-    let left = Budget {
-        max_iterations: budget
-            .max_iterations
-            .map(|n| n.saturating_sub(first.iterations)),
-        max_evaluations: budget
-            .max_evaluations
-            .map(|n| n.saturating_sub(first.evaluations)),
-        time_limit: budget.time_limit.map(|t| t.saturating_sub(first.elapsed)),
-    };
-    let cut = matches!(first.stop, Stop::Cancelled | Stop::TimeLimit)
-        || left.max_iterations == Some(0)
-        || left.max_evaluations == Some(0)
-        || left.time_limit == Some(Duration::ZERO);
-    if cut {
-        let breakdown = ev.breakdown(&first.best);
-        return Run { breakdown, ..first };
-    }
-    let from = std::iter::once(first.best.clone()).chain(warm).collect();
-    let mut shifted = Shifted {
-        inner: observer,
-        iterations: first.iterations,
-        evaluations: first.evaluations,
-    };
-    let controls = Controls {
-        budget: left,
-        ranking: map.planner.ranking,
-        cancel: options.cancel.as_deref(),
-    };
-    let out = refine(ev, from, &controls, options.seed, &mut shifted);
-    let mut trace = first.trace;
-    trace.extend(out.trace.iter().map(|p| TracePoint {
-        iteration: p.iteration + first.iterations,
-        evaluations: p.evaluations + first.evaluations,
-        best: p.best,
-    }));
-    Run {
-        algorithm,
-        breakdown: ev.breakdown(&out.best),
-        best: out.best,
-        iterations: first.iterations + out.iterations,
-        evaluations: first.evaluations + out.evaluations,
-        elapsed: first.elapsed + out.elapsed,
-        stop: out.stop,
-        trace,
-    }
-}
-
-/// [`Refine`] on `ev` from the best of `from`, with its own random stream
-/// of `seed` (the first phase of a run uses stream 0).
-fn refine(
-    ev: &mut Evaluator,
-    from: Vec<Vec<f64>>,
-    controls: &Controls<'_>,
-    seed: u64,
-    observer: &mut dyn Observer,
-) -> Outcome {
+/// The refinement as the last phase of a run on `executor`: [`Refine`]
+/// from the best of `from` with its own random stream of `seed` (the run's
+/// first phases use stream 0), within its own limits.
+fn refine_phase(executor: &mut Executor<'_, '_>, from: Vec<Vec<f64>>, seed: u64) -> Stop {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1);
-    let mut search = Refine::new(controls.ranking, from);
-    drive(&mut search, ev, controls, observer, &mut rng)
+    let mut search = Refine::new(from);
+    let until = executor.limits_for(&search);
+    executor.phase(&mut search, until, &mut rng)
 }
 
 /// The path of `z` refined over the continuous coordinates of `map` (the
@@ -281,37 +267,13 @@ pub fn refined(map: &Map, z: &[f64]) -> Breakdown {
     let mut continuous = map.clone();
     continuous.planner.mode = Mode::Continuous;
     let mut ev = Evaluator::new(&continuous);
-    let controls = Controls {
-        budget: Budget::default(),
-        ranking: map.planner.ranking,
-        cancel: None,
+    let outcome = {
+        let mut observer = NoObserver;
+        let mut executor = Executor::new(&mut ev, &RunConfig::default(), &mut observer);
+        let stop = refine_phase(&mut executor, vec![z.to_vec()], 0);
+        executor.finish(stop)
     };
-    let out = refine(
-        &mut ev,
-        vec![z.to_vec()],
-        &controls,
-        0,
-        &mut crate::solver::NoObserver,
-    );
-    ev.breakdown(&out.best)
-}
-
-/// An observer that sees a later phase's iterations after `iterations`
-/// iterations and `evaluations` evaluations of an earlier one.
-struct Shifted<'a> {
-    inner: &'a mut dyn Observer,
-    iterations: usize,
-    evaluations: usize,
-}
-
-impl Observer for Shifted<'_> {
-    fn observe(&mut self, it: &Iteration<'_>) {
-        self.inner.observe(&Iteration {
-            iteration: it.iteration + self.iterations,
-            evaluations: it.evaluations + self.evaluations,
-            ..*it
-        });
-    }
+    ev.breakdown(&outcome.best)
 }
 
 /// The fewest segments of a feasible path from start to target through
@@ -411,46 +373,6 @@ pub fn straight_line_from(map: &Map, a: Point) -> Vec<f64> {
             [a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t]
         })
         .collect()
-}
-
-/// What a long experiment takes from its caller: a deadline, and a call
-/// after each run (for a progress bar).
-#[derive(Default)]
-pub struct Watch<'a> {
-    /// Runs stop here; the experiment then fails with [`OutOfTime`].
-    pub deadline: Option<Instant>,
-    /// Called once after every solver run and after the exact optimum.
-    pub tick: Option<&'a mut dyn FnMut()>,
-}
-
-impl Watch<'_> {
-    /// Options for one run: its seed and warm start, limited to the time left.
-    pub fn options(&self, seed: u64, warm_start: Option<Vec<f64>>) -> PlanOptions {
-        PlanOptions {
-            seed,
-            warm_start,
-            budget: Budget {
-                time_limit: self
-                    .deadline
-                    .map(|d| d.saturating_duration_since(Instant::now())),
-                ..Budget::default()
-            },
-            ..PlanOptions::default()
-        }
-    }
-
-    /// True when the deadline cut `run` short. A run that ended by itself
-    /// counts, even if the deadline passed as it finished; one started
-    /// after the deadline has no time left and stops at once.
-    pub fn late(&self, run: &Run) -> bool {
-        run.stop == Stop::TimeLimit
-    }
-
-    pub fn ticked(&mut self) {
-        if let Some(t) = self.tick.as_mut() {
-            t();
-        }
-    }
 }
 
 /// An experiment that reached its deadline: `done` of `total` runs had

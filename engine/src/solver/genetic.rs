@@ -6,27 +6,14 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Solver, clamp_into, floor};
+use super::bounds::{clamp_into, floor};
+use super::counted::{Counted, REFUSED};
+use super::executor::Solver;
 use super::local::{Descent, descent_allowance};
-use super::operators::{self, Coding};
+use super::operators::{self, Coding, Encoding};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
 use crate::number::{check_at_most, check_count, check_range};
-
-/// How a chromosome encodes the decision vector.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Encoding {
-    /// `bits` plain binary bits per coordinate (the paper).
-    #[default]
-    Binary,
-    /// `bits` Gray-coded bits per coordinate: neighbouring values differ in
-    /// one bit.
-    Gray,
-    /// Real-coded genes with SBX crossover and polynomial mutation (Deb and
-    /// Agrawal). An extension: not in the paper.
-    Real,
-}
 
 /// How parents are chosen.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -229,22 +216,17 @@ pub struct Genetic {
 
 impl Genetic {
     /// A GA over `dim` variables; a warm start becomes individual 0.
-    pub fn new(
-        settings: &GaSettings,
-        ranking: Ranking,
-        dim: usize,
-        warm: Option<Vec<f64>>,
-    ) -> Self {
+    pub fn new(settings: &GaSettings, dim: usize, warm: Option<Vec<f64>>) -> Self {
         let p = settings.population;
         Genetic {
             settings: settings.clone(),
-            ranking,
+            ranking: Ranking::default(),
             warm,
             coding: Coding::new(settings.encoding, settings.bits),
             genes: vec![vec![0; dim]; p],
             decoded: vec![vec![0.0; dim]; p],
-            costs: vec![super::driver::REFUSED; p],
-            next_costs: vec![super::driver::REFUSED; p],
+            costs: vec![REFUSED; p],
+            next_costs: vec![REFUSED; p],
             next_genes: vec![vec![0; dim]; p],
             next_decoded: vec![vec![0.0; dim]; p],
             order: (0..p).collect(),
@@ -359,6 +341,7 @@ impl Genetic {
 
 impl Solver for Genetic {
     fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
+        self.ranking = problem.ranking();
         let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
         if let Some(w) = self.warm.take() {
             let mut w = w;

@@ -4,45 +4,45 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use super::driver::{Controls, Driver, Limits, Outcome, Solver};
+use super::Stop;
+use super::executor::{Executor, Solver};
 use super::pattern_search::{PatternSearch, PsSettings};
-use super::{Observer, Problem};
 
 /// `global`, then one pattern search with `settings` (restarts ignored)
-/// from the best point: two drives in a row over one counted problem.
+/// from the best point: two phases of one run on `executor`. The reason
+/// the run stopped.
 ///
 /// The global phase ends when the global solver stops by itself (stall) or
 /// uses up its own default iterations or evaluations; the pattern search
 /// then runs with its own per-search limits (`iterations_per_variable`,
-/// `evaluations_per_variable`). The budget, when it leaves a limit open,
+/// `evaluations_per_variable`). A configuration that leaves a limit open
 /// allows the sum of the two. The result is never worse than the global
 /// phase's best: the search starts there.
-pub fn drive_hybrid(
+pub fn execute_hybrid(
     global: &mut dyn Solver,
     settings: &PsSettings,
-    problem: &mut dyn Problem,
-    controls: &Controls<'_>,
-    observer: &mut dyn Observer,
+    executor: &mut Executor<'_, '_>,
+    dim: usize,
     rng: &mut ChaCha8Rng,
-) -> Outcome {
+) -> Stop {
     let settings = PsSettings {
         restarts: 0,
         ..settings.clone()
     };
-    let dim = problem.dim();
     let (gi, ge) = global.default_limits(dim);
-    let defaults = (
-        gi.saturating_add(settings.iterations_per_variable.saturating_mul(dim)),
-        ge.saturating_add(settings.evaluations_per_variable.saturating_mul(dim)),
+    let local_limits = (
+        settings.iterations_per_variable.saturating_mul(dim),
+        settings.evaluations_per_variable.saturating_mul(dim),
     );
-    let limits = Limits::new(&controls.budget, defaults);
-    let mut driver = Driver::new(problem, limits, controls, observer);
-    driver.start(global, rng);
-    if let Some(stop) = driver.run_phase(global, (gi, ge), rng) {
-        return driver.finish(stop);
+    // Both phases count from the start of the run.
+    let (ri, re) = executor.limits_with((
+        gi.saturating_add(local_limits.0),
+        ge.saturating_add(local_limits.1),
+    ));
+    executor.phase(global, (gi.min(ri), ge.min(re)), rng);
+    if let Some(stop) = executor.spent() {
+        return stop;
     }
-    let mut local = PatternSearch::new(&settings, controls.ranking, driver.best().0.to_vec());
-    driver.start(&mut local, rng);
-    let stop = driver.run(&mut local, rng);
-    driver.finish(stop)
+    let mut local = PatternSearch::new(&settings, executor.best().0.to_vec());
+    executor.phase(&mut local, (ri, re), rng)
 }

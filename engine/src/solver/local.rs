@@ -23,7 +23,8 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::Problem;
-use super::driver::{Counted, Moves, Window, floor, snap_to_cells};
+use super::bounds::{floor, snap_to_cells};
+use super::counted::{Counted, Moves, Window};
 use super::{Cost, Ranking};
 
 /// Evaluations per variable that a solver's default evaluation limit allows
@@ -404,7 +405,7 @@ mod tests {
                 let mut z = random_point(&mut rng, &ev);
                 let start = check.cost(&z);
                 let mut fz = start;
-                let mut counted = Counted::new(&mut ev, usize::MAX, Ranking::Guided);
+                let mut counted = Counted::new(&mut ev, usize::MAX);
                 descent.run(&mut counted, (&mut z, &mut fz), 2, anywhere, &mut rng);
                 assert_eq!(fz, check.cost(&z), "the cost kept is the point's");
                 assert!(!start.better(&fz, Ranking::Guided), "never worse");
@@ -435,7 +436,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let mut z = ev.upper().to_vec();
         let mut fz = check.cost(&z);
-        let mut counted = Counted::new(&mut ev, usize::MAX, Ranking::Guided);
+        let mut counted = Counted::new(&mut ev, usize::MAX);
         let mut descent = Descent::default();
         let moved = descent.run(&mut counted, (&mut z, &mut fz), 2, false, &mut rng);
         assert!(moved);
@@ -453,7 +454,7 @@ mod tests {
         for limit in [0, 1, 9, 40] {
             let mut z = random_point(&mut rng, &ev);
             let mut fz = ev.cost(&z);
-            let mut counted = Counted::new(&mut ev, limit, Ranking::Guided);
+            let mut counted = Counted::new(&mut ev, limit);
             let mut descent = Descent::default();
             descent.run(&mut counted, (&mut z, &mut fz), 3, true, &mut rng);
             assert!(counted.evaluations() <= limit, "{limit}");

@@ -5,7 +5,7 @@
 use rustc_hash::FxHashMap;
 
 use super::Cost;
-use super::driver::floor;
+use super::bounds::floor;
 
 /// Costs by cell tuple, the tuple packed into one integer in mixed radix.
 pub(crate) struct CellMemo {

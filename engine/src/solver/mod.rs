@@ -1,18 +1,23 @@
-//! The three solvers of the paper (section III) and the driver that runs them.
+//! The three solvers of the paper (section III) and the executor that runs
+//! them.
 //!
-//! A solver only knows how to take one step over a [`Problem`]; the driver owns
-//! the loop, the budget, the cancel flag and the observer (as argmin's executor does).
+//! A solver only knows how to take one step over a [`Problem`]; the
+//! executor owns the loop, the limits, the cancel flag, the deadline and the
+//! observer (as argmin's executor does). Inside this layer the files use
+//! each other in one direction: `bounds` and `cost` at the bottom, then
+//! `memo`, `counted` (the problem as a run sees it), `executor`, `local`
+//! (the descent), `operators`, and the solvers on top.
 
 use std::fmt;
 use std::str::FromStr;
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-use std::time::Duration;
 
 use serde::Serialize;
 
+pub mod bounds;
+mod config;
 mod cost;
-pub mod driver;
+mod counted;
+pub mod executor;
 pub mod genetic;
 pub mod hybrid;
 mod local;
@@ -22,10 +27,13 @@ pub mod pattern_search;
 pub mod refine;
 pub mod swarm;
 
+pub use config::{Progress, RunConfig};
 pub use cost::{Cost, Ranking};
-pub use driver::{Controls, Outcome, Solver, drive};
+pub use counted::{Counted, REFUSED, WATCH_EVERY};
+pub use executor::{Executor, Outcome, Solver, execute};
 
-pub use genetic::{Encoding, GaSettings, Genetic, Selection};
+pub use genetic::{GaSettings, Genetic, Selection};
+pub use operators::Encoding;
 pub use pattern_search::{PatternSearch, PollOrder, PsSettings};
 pub use refine::Refine;
 pub use swarm::{PsoSettings, Swarm};
@@ -50,6 +58,11 @@ pub trait Problem {
     /// Solvers may then search cell centres only.
     fn cell_constant(&self) -> bool {
         false
+    }
+    /// How the candidates of this problem are ranked (docs/model.md,
+    /// rankings): the solvers compare by it.
+    fn ranking(&self) -> Ranking {
+        Ranking::Guided
     }
     /// Fast single-waypoint moves, where the problem offers them (cell
     /// mode on maps of at most 1024 cells).
@@ -179,14 +192,6 @@ impl fmt::Display for Stop {
     }
 }
 
-/// Limits on one run; `None` leaves the solver's own default.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Budget {
-    pub max_iterations: Option<usize>,
-    pub max_evaluations: Option<usize>,
-    pub time_limit: Option<Duration>,
-}
-
 /// The best objective after one iteration.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TracePoint {
@@ -239,16 +244,4 @@ pub struct NoObserver;
 
 impl Observer for NoObserver {
     fn observe(&mut self, _: &Iteration<'_>) {}
-}
-
-/// How to run one solver on a map.
-#[derive(Clone, Debug, Default)]
-pub struct PlanOptions {
-    pub seed: u64,
-    /// A decision vector to start from (replanning after a map change).
-    pub warm_start: Option<Vec<f64>>,
-    /// Overrides of the solver's default limits.
-    pub budget: Budget,
-    /// Set to true from another thread to stop the run within an iteration.
-    pub cancel: Option<Arc<AtomicBool>>,
 }

@@ -7,8 +7,23 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use super::genetic::Encoding;
 use super::{Cost, Ranking};
+use serde::{Deserialize, Serialize};
+
+/// How a chromosome encodes the decision vector.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Encoding {
+    /// `bits` plain binary bits per coordinate (the paper).
+    #[default]
+    Binary,
+    /// `bits` Gray-coded bits per coordinate: neighbouring values differ in
+    /// one bit.
+    Gray,
+    /// Real-coded genes with SBX crossover and polynomial mutation (Deb and
+    /// Agrawal). An extension: not in the paper.
+    Real,
+}
 
 /// Encodes decision vectors as chromosomes and applies the variation
 /// operators. With binary and Gray coding each coordinate is one word of

@@ -7,7 +7,9 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Solver, clamp_into, snap_to_cells};
+use super::bounds::{clamp_into, snap_to_cells};
+use super::counted::{Counted, REFUSED};
+use super::executor::Solver;
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
 use crate::number::{check_count, check_range};
@@ -229,14 +231,14 @@ pub struct PatternSearch {
 impl PatternSearch {
     /// A search starting at `initial` (step 1: the straight line or a warm
     /// start), then at random points for the restarts.
-    pub fn new(settings: &PsSettings, ranking: Ranking, initial: Vec<f64>) -> Self {
+    pub fn new(settings: &PsSettings, initial: Vec<f64>) -> Self {
         PatternSearch {
             settings: settings.clone(),
-            ranking,
+            ranking: Ranking::default(),
             x: initial.clone(),
             initial,
             cells: false,
-            fx: super::driver::REFUSED,
+            fx: REFUSED,
             mesh: settings.initial_mesh,
             poll: Vec::new(),
             directions: Vec::new(),
@@ -405,6 +407,7 @@ fn poll_directions(n: usize, diagonals: bool, radius: usize) -> Vec<Direction> {
 
 impl Solver for PatternSearch {
     fn start(&mut self, problem: &mut Counted<'_>, _rng: &mut ChaCha8Rng) {
+        self.ranking = problem.ranking();
         self.cells = problem.cell_constant();
         // An initial point of the wrong length is cut or padded with the
         // middle of the box, so that every buffer matches the problem.

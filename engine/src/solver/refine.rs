@@ -9,9 +9,10 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use super::driver::{Counted, Solver};
+use super::counted::Counted;
+use super::executor::Solver;
 use super::pattern_search::{PatternSearch, PollOrder, PsSettings};
-use super::{Candidates, Problem, Ranking, Stop};
+use super::{Candidates, Problem, Stop};
 
 /// Mesh size of the refinement's first poll, in cells: half a cell, since
 /// it starts at a point that no one-cell move improves.
@@ -22,7 +23,6 @@ pub const REFINE_INITIAL_MESH: f64 = 0.5;
 pub struct Refine {
     from: Vec<Vec<f64>>,
     search: PatternSearch,
-    ranking: Ranking,
 }
 
 impl Refine {
@@ -46,12 +46,11 @@ impl Refine {
 
     /// A refinement from the best of `from` (points of another length are
     /// left out).
-    pub fn new(ranking: Ranking, from: Vec<Vec<f64>>) -> Self {
+    pub fn new(from: Vec<Vec<f64>>) -> Self {
         let first = from.first().cloned().unwrap_or_default();
         Refine {
-            search: PatternSearch::new(&Refine::settings(), ranking, first),
+            search: PatternSearch::new(&Refine::settings(), first),
             from,
-            ranking,
         }
     }
 }
@@ -63,7 +62,7 @@ impl Solver for Refine {
             problem.cost(z);
         }
         let best = problem.best().0.to_vec();
-        self.search = PatternSearch::new(&Refine::settings(), self.ranking, best);
+        self.search = PatternSearch::new(&Refine::settings(), best);
         self.search.start(problem, rng);
     }
 

@@ -4,7 +4,9 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::driver::{Counted, Solver, clamp_into};
+use super::bounds::clamp_into;
+use super::counted::{Counted, REFUSED};
+use super::executor::Solver;
 use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
@@ -169,24 +171,19 @@ pub struct Swarm {
 
 impl Swarm {
     /// A swarm over `dim` variables; a warm start becomes particle 0.
-    pub fn new(
-        settings: &PsoSettings,
-        ranking: Ranking,
-        dim: usize,
-        warm: Option<Vec<f64>>,
-    ) -> Self {
+    pub fn new(settings: &PsoSettings, dim: usize, warm: Option<Vec<f64>>) -> Self {
         let n = settings.swarm;
         Swarm {
             settings: settings.clone(),
-            ranking,
+            ranking: Ranking::default(),
             warm,
             x: vec![vec![0.0; dim]; n],
             v: vec![vec![0.0; dim]; n],
             pbest: vec![vec![0.0; dim]; n],
-            pcost: vec![super::driver::REFUSED; n],
+            pcost: vec![REFUSED; n],
             stall: 0,
             restarts_done: 0,
-            xcost: vec![super::driver::REFUSED; n],
+            xcost: vec![REFUSED; n],
             descent: Descent::with_window(settings.window),
             ranked: Vec::new(),
         }
@@ -271,6 +268,7 @@ impl Swarm {
 
 impl Solver for Swarm {
     fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
+        self.ranking = problem.ranking();
         let warm = self.warm.take();
         let warmed = warm.is_some();
         self.scatter(problem, rng, warm);

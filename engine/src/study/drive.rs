@@ -7,7 +7,7 @@
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+
 use std::time::Instant;
 
 use serde::{Serialize, Serializer};
@@ -21,7 +21,7 @@ use crate::map::{Cell, Change, Map, Replan};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
 use crate::planning;
-use crate::solver::{Algorithm, Budget, NoObserver, PlanOptions, Stop};
+use crate::solver::{Algorithm, NoObserver, RunConfig, Stop};
 
 /// What plans a drive: one of the paper's solvers, or the exact optimum
 /// (cell mode) as the reference.
@@ -156,7 +156,9 @@ struct MoverState {
 #[derive(Clone, Debug)]
 pub struct Drive {
     method: Method,
-    seed: u64,
+    /// The drive's seed, deadline and cancel flag (each replan runs with
+    /// them, its seed mixed with the tick).
+    config: RunConfig,
     world: Map,
     ev: Evaluator,
     /// Recent segment geometries, reused when a block returns to where it
@@ -189,8 +191,6 @@ pub struct Drive {
     /// The obstacles were edited between ticks: the next tick counts it as
     /// a change of the world.
     edited: bool,
-    cancel: Option<Arc<AtomicBool>>,
-    deadline: Option<Instant>,
 }
 
 /// Geometries kept for reuse by one drive, on maps of at most
@@ -214,9 +214,11 @@ pub fn tick_seed(seed: u64, t: u32) -> u64 {
 
 impl Drive {
     /// A drive on `map` with its `[drive]` settings, movers and events,
-    /// planned by `method` with the randomness of `seed`. Nothing runs
-    /// until the first [`Drive::step`].
-    pub fn new(map: &Map, method: Method, seed: u64) -> Result<Drive, DriveError> {
+    /// planned by `method` with the randomness of `config.seed`, ending at
+    /// its deadline or when its cancel flag is set (at the next tick, and
+    /// within a solver iteration). Nothing runs until the first
+    /// [`Drive::step`].
+    pub fn new(map: &Map, method: Method, config: RunConfig) -> Result<Drive, DriveError> {
         if method == Method::Exact {
             optimum::defined_for(map)?;
         }
@@ -227,7 +229,7 @@ impl Drive {
         event_order.sort_by_key(|&i| world.events[i].drive_tick(&world.drive));
         Ok(Drive {
             method,
-            seed,
+            config,
             geometries: vec![ev.segments().clone()],
             ev,
             movers: world
@@ -257,23 +259,8 @@ impl Drive {
             clearance: f64::INFINITY,
             end: None,
             edited: false,
-            cancel: None,
-            deadline: None,
             world,
         })
-    }
-
-    /// Stop at the next tick (and within a solver iteration) once `flag`
-    /// is set.
-    pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Drive {
-        self.cancel = Some(flag);
-        self
-    }
-
-    /// Stop once `deadline` has passed.
-    pub fn with_deadline(mut self, deadline: Option<Instant>) -> Drive {
-        self.deadline = deadline;
-        self
     }
 
     pub fn method(&self) -> Method {
@@ -394,15 +381,11 @@ impl Drive {
         if self.end.is_some() {
             return None;
         }
-        if self
-            .cancel
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-        {
+        if self.config.cancelled() {
             self.end = Some(End::Cancelled);
             return None;
         }
-        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if self.config.deadline.is_some_and(|d| Instant::now() >= d) {
             self.end = Some(End::TimeLimit);
             return None;
         }
@@ -586,17 +569,10 @@ impl Drive {
         let world = &self.world;
         let (points, objective, feasible, time) = match self.method {
             Method::Solver(algorithm) => {
-                let options = PlanOptions {
-                    seed: tick_seed(self.seed, t),
-                    warm_start: (t > 0).then(|| self.warm_start(rest)),
-                    budget: Budget {
-                        time_limit: self
-                            .deadline
-                            .map(|d| d.saturating_duration_since(Instant::now())),
-                        ..Budget::default()
-                    },
-                    cancel: self.cancel.clone(),
-                };
+                let options = self.config.for_run(
+                    tick_seed(self.config.seed, t),
+                    (t > 0).then(|| self.warm_start(rest)),
+                );
                 let run = planning::plan_from(
                     &mut self.ev,
                     world,
@@ -619,7 +595,7 @@ impl Drive {
                     world,
                     self.ev.segments().clone(),
                     self.robot,
-                    self.deadline,
+                    self.config.deadline,
                 );
                 let time = began.elapsed();
                 match found {

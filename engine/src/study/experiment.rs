@@ -10,8 +10,8 @@ use serde::Serialize;
 use crate::map::{Map, Mode};
 use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum;
-use crate::planning::{self, OutOfTime, Run, Watch};
-use crate::solver::{Algorithm, NoObserver};
+use crate::planning::{self, OutOfTime, Run};
+use crate::solver::{Algorithm, NoObserver, RunConfig};
 
 /// A run succeeds when its objective is within this of the exact optimum.
 pub const SUCCESS_TOLERANCE: f64 = 1e-9;
@@ -245,43 +245,44 @@ fn exact_objective_until(
 /// The runs share one evaluator, so only the first pays for computing the
 /// segment geometry of the cells it visits (see [`planning::plan_with`]).
 pub fn compare(map: &Map, algorithms: &[Algorithm], seeds: u64) -> Experiment {
-    match compare_watched(map, algorithms, seeds, &mut Watch::default()) {
+    match compare_with(map, algorithms, seeds, &RunConfig::default()) {
         Ok(e) => e,
         Err(_) => unreachable!("without a deadline no run stops at a time limit"),
     }
 }
 
-/// [`compare`] under a [`Watch`]: fails once its deadline passes.
-pub fn compare_watched(
+/// [`compare`] held by `config` (its seed and warm start are not used):
+/// fails once its deadline passes.
+pub fn compare_with(
     map: &Map,
     algorithms: &[Algorithm],
     seeds: u64,
-    watch: &mut Watch<'_>,
+    config: &RunConfig,
 ) -> Result<Experiment, OutOfTime> {
     let total = algorithms.len() * seeds as usize;
     // One segment geometry for the exact optimum and every run.
     let segments = Segments::of(map);
-    let optimum = exact_objective_until(map, &segments, watch.deadline)
+    let optimum = exact_objective_until(map, &segments, config.deadline)
         .map_err(|_| OutOfTime { done: 0, total })?;
-    let reference = Reference::with_segments(map, &segments, watch.deadline);
-    if watch.deadline.is_some_and(|d| Instant::now() >= d) {
+    let reference = Reference::with_segments(map, &segments, config.deadline);
+    if config.ended() {
         return Err(OutOfTime { done: 0, total });
     }
-    watch.ticked();
+    config.ticked();
     let mut ev = Evaluator::with_segments(map, segments);
     let mut done = 0;
     let mut summaries = Vec::with_capacity(algorithms.len());
     for &a in algorithms {
         let mut runs: Vec<Run> = Vec::with_capacity(seeds as usize);
         for seed in 1..=seeds {
-            let options = watch.options(seed, None);
-            let run = planning::plan_with(&mut ev, map, a, &options, &mut NoObserver);
-            if watch.late(&run) {
+            let run_config = config.for_run(seed, None);
+            let run = planning::plan_with(&mut ev, map, a, &run_config, &mut NoObserver);
+            if run.out_of_time() {
                 return Err(OutOfTime { done, total });
             }
             runs.push(run);
             done += 1;
-            watch.ticked();
+            config.ticked();
         }
         let mut summary = summarize(a, &runs, optimum);
         if let Some(r) = &reference {

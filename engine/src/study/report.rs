@@ -12,9 +12,9 @@ use crate::figure::{self, Band, Drawn, FigureError, LineChart, PathFigure};
 use crate::map::Map;
 use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
-use crate::planning::{self, OutOfTime, Run, Watch};
+use crate::planning::{self, OutOfTime, Run};
 use crate::scenario::{self, ScenarioError};
-use crate::solver::{Algorithm, NoObserver, TracePoint};
+use crate::solver::{Algorithm, NoObserver, RunConfig, TracePoint};
 
 /// One file of a report.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,7 +24,7 @@ pub struct ReportFile {
 }
 
 /// What a report is made with.
-pub struct ReportSpec<'a> {
+pub struct ReportSpec {
     /// Seeds 1..=seeds per solver and map.
     pub seeds: u64,
     /// The command line that makes it, the program's version and the
@@ -32,7 +32,8 @@ pub struct ReportSpec<'a> {
     pub command: String,
     pub version: String,
     pub machine: String,
-    pub watch: Watch<'a>,
+    /// The deadline and the progress of the whole report.
+    pub config: RunConfig,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -71,16 +72,16 @@ struct Study {
     runs: Vec<(Algorithm, Vec<Run>)>,
 }
 
-fn study(key: &'static str, seeds: u64, watch: &mut Watch<'_>) -> Result<Study, ReportError> {
+fn study(key: &'static str, seeds: u64, config: &RunConfig) -> Result<Study, ReportError> {
     let map = Map::builtin(key).ok_or(ReportError::Map(key))?;
     let total = Algorithm::ALL.len() * seeds as usize;
     let segments = Segments::of(&map);
-    let optimum = match optimum::exact_with(&map, segments.clone(), watch.deadline) {
+    let optimum = match optimum::exact_with(&map, segments.clone(), config.deadline) {
         Ok(found) => found,
         Err(OptimumError::TimeLimit) => return Err(OutOfTime { done: 0, total }.into()),
         Err(_) => None,
     };
-    watch.ticked();
+    config.ticked();
     let mut ev = Evaluator::with_segments(&map, segments);
     let mut runs = Vec::new();
     let mut done = 0;
@@ -91,15 +92,15 @@ fn study(key: &'static str, seeds: u64, watch: &mut Watch<'_>) -> Result<Study, 
                 &mut ev,
                 &map,
                 a,
-                &watch.options(seed, None),
+                &config.for_run(seed, None),
                 &mut NoObserver,
             );
-            if watch.late(&run) {
+            if run.out_of_time() {
                 return Err(OutOfTime { done, total }.into());
             }
             of.push(run);
             done += 1;
-            watch.ticked();
+            config.ticked();
         }
         runs.push((a, of));
     }
@@ -221,12 +222,12 @@ fn path_figure<'a>(
 }
 
 /// The report's files, README.md first.
-pub fn build(spec: &mut ReportSpec<'_>) -> Result<Vec<ReportFile>, ReportError> {
+pub fn build(spec: &ReportSpec) -> Result<Vec<ReportFile>, ReportError> {
     let seeds = spec.seeds;
     let mut files = Vec::new();
     let mut studies = Vec::new();
     for key in ["initial", "modified", "ztype"] {
-        studies.push(study(key, seeds, &mut spec.watch)?);
+        studies.push(study(key, seeds, &spec.config)?);
     }
     let mut md = String::new();
     let _ = writeln!(md, "# The paper's experiments, reproduced by evopath\n");
@@ -273,12 +274,16 @@ pub fn build(spec: &mut ReportSpec<'_>) -> Result<Vec<ReportFile>, ReportError> 
     }
     // The dynamic environment: plan, move the obstacle, replan warm.
     let initial = &studies[0].map;
-    let sc = scenario::run_watched(initial, &Algorithm::ALL, 1, false, &mut spec.watch).map_err(
-        |e| match e {
-            ScenarioError::OutOfTime(t) => ReportError::OutOfTime(t),
-            ScenarioError::Event(k) => ReportError::Scenario(k.to_string()),
-        },
-    )?;
+    let sc = scenario::run_with(
+        initial,
+        &Algorithm::ALL,
+        false,
+        &spec.config.for_run(1, None),
+    )
+    .map_err(|e| match e {
+        ScenarioError::OutOfTime(t) => ReportError::OutOfTime(t),
+        ScenarioError::Event(k) => ReportError::Scenario(k.to_string()),
+    })?;
     let mut after = initial.clone();
     after
         .apply_step(1)
@@ -327,10 +332,10 @@ pub fn build(spec: &mut ReportSpec<'_>) -> Result<Vec<ReportFile>, ReportError> 
         "## A drive on the initial environment (seed 1)\n\nThe robot travels along its plan, half a cell a tick; at tick 10 the obstacle moves (the same change), the rest of the plan is blocked and the robot replans from where it is. The thick line is the path travelled, a ringed square each place where it took a new plan; the map is the world after the move.\n"
     );
     for a in Algorithm::ALL {
-        let Ok(drive) = Drive::new(initial, Method::Solver(a), 1) else {
+        let Ok(mut drive) = Drive::new(initial, Method::Solver(a), spec.config.for_run(1, None))
+        else {
             continue;
         };
-        let mut drive = drive.with_deadline(spec.watch.deadline);
         let mut replans = Vec::new();
         let mut before = drive.robot();
         while let Some(t) = drive.step() {

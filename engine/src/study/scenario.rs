@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use crate::map::{Map, MapErrorKind};
 use crate::objective::Breakdown;
-use crate::planning::{self, OutOfTime, Watch};
-use crate::solver::{Algorithm, NoObserver};
+use crate::planning::{self, OutOfTime};
+use crate::solver::{Algorithm, NoObserver, RunConfig};
 
 /// One solver's plan at one step.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -55,7 +55,7 @@ pub fn run(
     seed: u64,
     cold: bool,
 ) -> Result<Scenario, MapErrorKind> {
-    run_watched(map, algorithms, seed, cold, &mut Watch::default()).map_err(|e| match e {
+    run_with(map, algorithms, cold, &RunConfig::seeded(seed)).map_err(|e| match e {
         ScenarioError::Event(k) => k,
         ScenarioError::OutOfTime(_) => {
             unreachable!("without a deadline no run stops at a time limit")
@@ -63,14 +63,15 @@ pub fn run(
     })
 }
 
-/// [`run`] under a [`Watch`]: fails once its deadline passes.
-pub fn run_watched(
+/// [`run`] held by `config` (with its seed): fails once its deadline
+/// passes.
+pub fn run_with(
     map: &Map,
     algorithms: &[Algorithm],
-    seed: u64,
     cold: bool,
-    watch: &mut Watch<'_>,
+    config: &RunConfig,
 ) -> Result<Scenario, ScenarioError> {
+    let seed = config.seed;
     let mut current = map.clone();
     let last = map.last_step();
     let total = algorithms.len() * (last as usize + 1);
@@ -85,9 +86,10 @@ pub fn run_watched(
         steps.push(step);
         obstacles.push(current.obstacle_numbers());
         for (k, &algorithm) in algorithms.iter().enumerate() {
-            let options = watch.options(seed, if cold { None } else { previous[k].take() });
-            let run = planning::plan(&current, algorithm, &options, &mut NoObserver);
-            if watch.late(&run) {
+            let warm = if cold { None } else { previous[k].take() };
+            let run_config = config.for_run(seed, warm);
+            let run = planning::plan(&current, algorithm, &run_config, &mut NoObserver);
+            if run.out_of_time() {
                 return Err(OutOfTime {
                     done: results.len(),
                     total,
@@ -101,11 +103,11 @@ pub fn run_watched(
                 time_us: run.elapsed.as_secs_f64() * 1e6,
                 iterations: run.iterations,
                 evaluations: run.evaluations,
-                warm: options.warm_start.is_some(),
+                warm: run_config.warm_start.is_some(),
                 breakdown: run.breakdown,
             });
             previous[k] = Some(run.best);
-            watch.ticked();
+            config.ticked();
         }
     }
     Ok(Scenario {

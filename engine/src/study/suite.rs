@@ -25,7 +25,7 @@ use crate::map::{Cell, Map, Mode};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
 use crate::planning::{self, OutOfTime, fewest_links};
-use crate::solver::{Algorithm, Budget, NoObserver, PlanOptions, Stop};
+use crate::solver::{Algorithm, NoObserver, RunConfig, Stop};
 
 /// A family of generated maps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -485,10 +485,9 @@ pub struct SuiteRun<'a> {
     pub suite_seed: u64,
     pub algorithms: &'a [Algorithm],
     pub seeds: u64,
-    /// Everything stops here; the suite then fails with [`OutOfTime`].
-    pub deadline: Option<Instant>,
-    /// Called after each map is done (from any thread).
-    pub tick: &'a (dyn Fn() + Sync),
+    /// The deadline (the suite then fails with [`OutOfTime`]) and the
+    /// progress, called after each map is done (from any thread).
+    pub config: RunConfig,
 }
 
 /// The exact optimum and every solver over seeds 1..=seeds on each map,
@@ -507,7 +506,7 @@ pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> 
             match &case {
                 Some(_) => {
                     done.fetch_add(1, Ordering::Relaxed);
-                    (spec.tick)();
+                    spec.config.ticked();
                 }
                 None => late.store(true, Ordering::Relaxed),
             }
@@ -535,7 +534,7 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
     let continuous = map.planner.mode == Mode::Continuous;
     let mut cells = map.clone();
     cells.planner.mode = Mode::Cell;
-    let found = match optimum::exact_with(&cells, g.segments.clone(), spec.deadline) {
+    let found = match optimum::exact_with(&cells, g.segments.clone(), spec.config.deadline) {
         Ok(found) => found,
         Err(OptimumError::TimeLimit) => return None,
         // Outside the exact search's scope (a large map with the turn
@@ -552,17 +551,8 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
     let mut runs = Vec::with_capacity(spec.algorithms.len() * spec.seeds as usize);
     for &algorithm in spec.algorithms {
         for seed in 1..=spec.seeds {
-            let options = PlanOptions {
-                seed,
-                budget: Budget {
-                    time_limit: spec
-                        .deadline
-                        .map(|d| d.saturating_duration_since(Instant::now())),
-                    ..Budget::default()
-                },
-                ..PlanOptions::default()
-            };
-            let run = planning::plan_with(&mut ev, map, algorithm, &options, &mut NoObserver);
+            let run_config = spec.config.for_run(seed, None);
+            let run = planning::plan_with(&mut ev, map, algorithm, &run_config, &mut NoObserver);
             if run.stop == Stop::TimeLimit {
                 return None;
             }

@@ -16,8 +16,7 @@ pub fn small_suite(change: impl Fn(&mut evopath_engine::map::Map)) -> evopath_en
         suite_seed: 1,
         algorithms: &evopath_engine::solver::Algorithm::ALL,
         seeds: 2,
-        deadline: None,
-        tick: &|| {},
+        config: evopath_engine::solver::RunConfig::default(),
     };
     suite::run(&maps, &spec).expect("no deadline")
 }

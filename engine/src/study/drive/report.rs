@@ -3,9 +3,6 @@
 //! a map's drive in words.
 
 use std::fmt::Write as _;
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-use std::time::Instant;
 
 use serde::{Serialize, Serializer};
 
@@ -13,6 +10,7 @@ use super::{Drive, DriveError, End, Method, Replanning};
 use crate::geometry::Point;
 use crate::map::{Cell, Change, Map, Replan};
 use crate::objective::{finite_or_null, points_as_pairs};
+use crate::solver::RunConfig;
 
 impl Drive {
     /// What the drive reports (docs/model.md, drives).
@@ -133,22 +131,14 @@ pub struct Drives {
     pub reports: Vec<DriveReport>,
 }
 
-/// Drive `map` with each method, one after another, with the same seed.
-/// Stops early (the reports so far, the last one unfinished) when `cancel`
-/// is set or `deadline` passes.
-pub fn run_all(
-    map: &Map,
-    methods: &[Method],
-    seed: u64,
-    cancel: Option<Arc<AtomicBool>>,
-    deadline: Option<Instant>,
-) -> Result<Drives, DriveError> {
+/// Drive `map` with each method, one after another, with the same seed
+/// (`config.seed`). Stops early (the reports so far, the last one
+/// unfinished) when the cancel flag is set or the deadline passes.
+pub fn run_all(map: &Map, methods: &[Method], config: &RunConfig) -> Result<Drives, DriveError> {
+    let seed = config.seed;
     let mut reports = Vec::new();
     for &method in methods {
-        let mut drive = Drive::new(map, method, seed)?.with_deadline(deadline);
-        if let Some(c) = &cancel {
-            drive = drive.with_cancel(c.clone());
-        }
+        let mut drive = Drive::new(map, method, config.clone())?;
         drive.run();
         reports.push(drive.report());
         if matches!(drive.end(), Some(End::Cancelled | End::TimeLimit)) {
