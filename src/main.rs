@@ -88,7 +88,11 @@ fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
 /// The map and its exact optimum, as text.
 fn print_view(map: &evopath_engine::map::Map, limit: &Limit) -> cli::CliResult {
     out!("{}", map.picture());
-    match evopath_engine::optimum::exact_until(map, limit.deadline) {
+    match evopath_engine::optimum::exact_with(
+        map,
+        evopath_engine::objective::Segments::of(map),
+        &limit.config(None),
+    ) {
         Ok(Some(opt)) => {
             outln!("exact optimum with m = {}:", map.planner.waypoints);
             out!("{}", cli::inspect::describe(map, &opt.breakdown));

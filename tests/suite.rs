@@ -93,7 +93,12 @@ fn the_larger_families_admit_a_feasible_path() {
         let g = suite::generate(family, 1, 0);
         let links = evopath_engine::planning::fewest_links(&g.map, &g.segments).expect("connected");
         assert_eq!(g.map.planner.waypoints, links.clamp(2, 16), "{family}");
-        let found = optimum::exact_with(&g.map, g.segments.clone(), None).unwrap();
+        let found = optimum::exact_with(
+            &g.map,
+            g.segments.clone(),
+            &evopath_engine::solver::RunConfig::default(),
+        )
+        .unwrap();
         assert!(found.is_some_and(|o| o.breakdown.feasible), "{family}");
     }
 }

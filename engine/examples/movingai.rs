@@ -79,8 +79,12 @@ fn main() -> Result<(), String> {
             };
             map.planner.waypoints = links.saturating_sub(1).clamp(1, 16);
             let clock = Instant::now();
-            let found = optimum::exact_with(&map, segments.clone(), None)
-                .map_err(|e| format!("{name} problem {}: {e}", i + 1))?;
+            let found = optimum::exact_with(
+                &map,
+                segments.clone(),
+                &evopath_engine::solver::RunConfig::default(),
+            )
+            .map_err(|e| format!("{name} problem {}: {e}", i + 1))?;
             let exact_ms = clock.elapsed().as_secs_f64() * 1e3;
             let Some(best) = found else { continue };
             let target = best.breakdown.objective;

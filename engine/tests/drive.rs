@@ -367,7 +367,14 @@ fn planning_from_an_off_centre_point_agrees_with_brute_force() {
             let from = off_centre_point(&mut rng, &map);
             let (bf, bf_feasible) = brute_force_from(&map, from);
             let segments = evopath_engine::objective::Segments::of(&map);
-            match optimum::exact_from(&map, segments, from, None).unwrap() {
+            match optimum::exact_from(
+                &map,
+                segments,
+                from,
+                &evopath_engine::solver::RunConfig::default(),
+            )
+            .unwrap()
+            {
                 Some(opt) => {
                     assert!(
                         bf_feasible,

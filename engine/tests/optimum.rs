@@ -87,7 +87,13 @@ fn reference(map: &Map, from: Point) -> Option<(Vec<Cell>, f64)> {
 /// path exactly when the reference has one, and then the same waypoints
 /// (so the same breakdown, to the bit). True if there was a path.
 fn check(map: &Map, from: Point, what: &str) -> bool {
-    let got = optimum::exact_from(map, Segments::of(map), from, None).unwrap();
+    let got = optimum::exact_from(
+        map,
+        Segments::of(map),
+        from,
+        &evopath_engine::solver::RunConfig::default(),
+    )
+    .unwrap();
     let want = reference(map, from);
     match (got, want) {
         (None, None) => false,

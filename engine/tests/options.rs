@@ -177,11 +177,14 @@ fn without_cells_first_the_solvers_search_the_continuous_coordinates() {
 fn the_refined_reference_is_at_or_below_the_cell_optimum() {
     for name in ["initial", "modified", "ztype"] {
         let map = builtin(name, Mode::Continuous);
-        let r = experiment::Reference::of(&map, None).expect("a feasible path exists");
+        let r =
+            experiment::Reference::of(&map, &RunConfig::default()).expect("a feasible path exists");
         let cell = optimum::exact(&builtin(name, Mode::Cell)).unwrap().unwrap();
         assert_eq!(r.cell_optimum, cell.breakdown.objective, "{name}");
         assert!(r.refined <= r.cell_optimum, "{name}");
-        assert!(experiment::Reference::of(&builtin(name, Mode::Cell), None).is_none());
+        assert!(
+            experiment::Reference::of(&builtin(name, Mode::Cell), &RunConfig::default()).is_none()
+        );
     }
 }
 

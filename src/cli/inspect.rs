@@ -4,7 +4,7 @@ use clap::Args;
 
 use evopath_engine::geometry::Point;
 use evopath_engine::map::{MAX_WAYPOINTS, Map, Mode};
-use evopath_engine::objective::{Breakdown, Evaluator};
+use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 
 use super::output::{out, outln};
@@ -123,13 +123,15 @@ pub fn optimum(args: &OptimumArgs, limit: &Limit) -> CliResult {
         map.objective.smoothness = s.into();
     }
     let progress = super::progress::StatusBar::start("exact optimum", None);
-    let found = optimum::exact_until(&map, limit.deadline).map_err(|e| match e {
-        optimum::OptimumError::TimeLimit => Failure {
-            message: limit.reached("the exact optimum"),
-            code: 1,
+    let found = optimum::exact_with(&map, Segments::of(&map), &limit.config(None)).map_err(
+        |e| match e {
+            optimum::OptimumError::TimeLimit => Failure {
+                message: limit.reached("the exact optimum"),
+                code: 1,
+            },
+            e => Failure::input(e.to_string()),
         },
-        e => Failure::input(e.to_string()),
-    })?;
+    )?;
     drop(progress);
     match (found, args.json) {
         (Some(opt), true) => print_json(&opt.breakdown),

@@ -6,6 +6,7 @@ use clap::Args;
 
 use evopath_engine::figure::{self, Drawn, PathFigure};
 use evopath_engine::map;
+use evopath_engine::objective::Segments;
 use evopath_engine::optimum;
 use evopath_engine::planning;
 use evopath_engine::solver::NoObserver;
@@ -73,7 +74,7 @@ pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
     let optimum = if args.no_optimum {
         None
     } else {
-        match optimum::exact_until(&m, limit.deadline) {
+        match optimum::exact_with(&m, Segments::of(&m), &limit.config(None)) {
             Ok(found) => found,
             Err(optimum::OptimumError::TimeLimit) => {
                 return Err(Failure {

@@ -212,7 +212,7 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
             let options = RunConfig {
                 seed: job.seed,
                 warm_start: job.warm_start.clone(),
-                cancel,
+                cancel: cancel.clone(),
                 ..job.limits.clone()
             }
             .within(job.time_limit);
@@ -226,13 +226,17 @@ pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> O
             }
         }
         Lane::Optimum => Outcome::Optimum({
-            let deadline = job.time_limit.map(|t| std::time::Instant::now() + t);
+            let config = RunConfig {
+                cancel: cancel.clone(),
+                ..RunConfig::default()
+            }
+            .within(job.time_limit);
             // In continuous mode, the reference: the cell optimum refined.
             if job.map.planner.mode == map::Mode::Continuous {
-                experiment::refined_optimum(&job.map, job.segments.clone(), deadline)
+                experiment::refined_optimum(&job.map, job.segments.clone(), &config)
                     .map(|o| o.map(|(_, refined)| Box::new(refined)))
             } else {
-                optimum::exact_with(&job.map, job.segments.clone(), deadline)
+                optimum::exact_with(&job.map, job.segments.clone(), &config)
                     .map(|o| o.map(|o| Box::new(o.breakdown)))
             }
             .map_err(|e| match e {

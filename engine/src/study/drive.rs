@@ -595,7 +595,7 @@ impl Drive {
                     world,
                     self.ev.segments().clone(),
                     self.robot,
-                    self.config.deadline,
+                    &self.config,
                 );
                 let time = began.elapsed();
                 match found {
@@ -604,8 +604,11 @@ impl Drive {
                         (Some(b.points), b.objective, b.feasible, time)
                     }
                     Ok(None) => (None, f64::INFINITY, false, time),
-                    Err(_) => {
-                        self.end = Some(End::TimeLimit);
+                    Err(e) => {
+                        self.end = Some(match e {
+                            OptimumError::Cancelled => End::Cancelled,
+                            _ => End::TimeLimit,
+                        });
                         (None, f64::INFINITY, false, time)
                     }
                 }

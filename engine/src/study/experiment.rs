@@ -3,7 +3,6 @@
 
 use std::fmt::Write as _;
 use std::sync::Arc;
-use std::time::Instant;
 
 use serde::Serialize;
 
@@ -120,21 +119,18 @@ pub struct Reference {
 
 impl Reference {
     /// The reference of a continuous-mode `map` (None in cell mode, or when
-    /// the map in cell mode has no exact optimum, or `deadline` passes).
-    pub fn of(map: &Map, deadline: Option<Instant>) -> Option<Reference> {
-        Reference::with_segments(map, &Segments::of(map), deadline)
+    /// the map in cell mode has no exact optimum, or the configuration
+    /// ends it).
+    pub fn of(map: &Map, config: &RunConfig) -> Option<Reference> {
+        Reference::with_segments(map, &Segments::of(map), config)
     }
 
     /// [`Reference::of`] on the segment geometry `segments` of `map`.
-    fn with_segments(
-        map: &Map,
-        segments: &Arc<Segments>,
-        deadline: Option<Instant>,
-    ) -> Option<Reference> {
+    fn with_segments(map: &Map, segments: &Arc<Segments>, config: &RunConfig) -> Option<Reference> {
         if map.planner.mode != Mode::Continuous {
             return None;
         }
-        let (cell_optimum, refined) = refined_optimum(map, segments.clone(), deadline).ok()??;
+        let (cell_optimum, refined) = refined_optimum(map, segments.clone(), config).ok()??;
         Some(Reference {
             cell_optimum,
             refined: refined.objective,
@@ -166,11 +162,11 @@ impl Reference {
 pub fn refined_optimum(
     map: &Map,
     segments: Arc<Segments>,
-    deadline: Option<Instant>,
+    config: &RunConfig,
 ) -> Result<Option<(f64, Breakdown)>, optimum::OptimumError> {
     let mut cells = map.clone();
     cells.planner.mode = Mode::Cell;
-    let Some(best) = optimum::exact_with(&cells, segments, deadline)? else {
+    let Some(best) = optimum::exact_with(&cells, segments, config)? else {
         return Ok(None);
     };
     let refined = planning::refined(map, &best.z);
@@ -223,19 +219,19 @@ pub struct Experiment {
 
 /// The exact optimum's objective, when it is defined for this map.
 pub fn exact_objective(map: &Map) -> Option<f64> {
-    exact_objective_until(map, &Segments::of(map), None).unwrap_or(None)
+    exact_objective_until(map, &Segments::of(map), &RunConfig::default()).unwrap_or(None)
 }
 
-/// [`exact_objective`] that gives up with `TimeLimit` once `deadline` has
-/// passed (where the optimum is not defined, `Ok(None)`).
+/// [`exact_objective`] held by `config`: it fails once the configuration
+/// ends it (where the optimum is not defined, `Ok(None)`).
 fn exact_objective_until(
     map: &Map,
     segments: &Arc<Segments>,
-    deadline: Option<Instant>,
+    config: &RunConfig,
 ) -> Result<Option<f64>, optimum::OptimumError> {
-    match optimum::exact_with(map, segments.clone(), deadline) {
+    match optimum::exact_with(map, segments.clone(), config) {
         Ok(found) => Ok(found.map(|o| o.breakdown.objective)),
-        Err(e @ optimum::OptimumError::TimeLimit) => Err(e),
+        Err(e @ (optimum::OptimumError::TimeLimit | optimum::OptimumError::Cancelled)) => Err(e),
         Err(_) => Ok(None),
     }
 }
@@ -262,9 +258,9 @@ pub fn compare_with(
     let total = algorithms.len() * seeds as usize;
     // One segment geometry for the exact optimum and every run.
     let segments = Segments::of(map);
-    let optimum = exact_objective_until(map, &segments, config.deadline)
-        .map_err(|_| OutOfTime { done: 0, total })?;
-    let reference = Reference::with_segments(map, &segments, config.deadline);
+    let optimum =
+        exact_objective_until(map, &segments, config).map_err(|_| OutOfTime { done: 0, total })?;
+    let reference = Reference::with_segments(map, &segments, config);
     if config.ended() {
         return Err(OutOfTime { done: 0, total });
     }

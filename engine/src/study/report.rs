@@ -76,9 +76,11 @@ fn study(key: &'static str, seeds: u64, config: &RunConfig) -> Result<Study, Rep
     let map = Map::builtin(key).ok_or(ReportError::Map(key))?;
     let total = Algorithm::ALL.len() * seeds as usize;
     let segments = Segments::of(&map);
-    let optimum = match optimum::exact_with(&map, segments.clone(), config.deadline) {
+    let optimum = match optimum::exact_with(&map, segments.clone(), config) {
         Ok(found) => found,
-        Err(OptimumError::TimeLimit) => return Err(OutOfTime { done: 0, total }.into()),
+        Err(OptimumError::TimeLimit | OptimumError::Cancelled) => {
+            return Err(OutOfTime { done: 0, total }.into());
+        }
         Err(_) => None,
     };
     config.ticked();

@@ -534,9 +534,9 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
     let continuous = map.planner.mode == Mode::Continuous;
     let mut cells = map.clone();
     cells.planner.mode = Mode::Cell;
-    let found = match optimum::exact_with(&cells, g.segments.clone(), spec.config.deadline) {
+    let found = match optimum::exact_with(&cells, g.segments.clone(), &spec.config) {
         Ok(found) => found,
-        Err(OptimumError::TimeLimit) => return None,
+        Err(OptimumError::TimeLimit | OptimumError::Cancelled) => return None,
         // Outside the exact search's scope (a large map with the turn
         // smoothness): no ground truth.
         Err(_) => None,
