@@ -35,7 +35,7 @@ pub mod solver;
 mod study;
 
 // Each module by its own name, wherever its folder puts it.
-pub(crate) use base::number;
-pub use base::{geometry, text};
+pub use base::number;
+pub use base::{geometry, save, text};
 pub use plan::{optimum, planning};
 pub use study::{drive, experiment, figure, report, scenario, suite};

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use evopath_engine::figure::{self, Drawn, PathFigure};
-use evopath_engine::map;
+use evopath_engine::save::save_atomic;
 use evopath_engine::objective::Segments;
 use evopath_engine::optimum;
 use evopath_engine::planning;
@@ -104,7 +104,7 @@ pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
         message: e.to_string(),
         code: 1,
     })?;
-    map::save_atomic(&args.out, &svg)
+    save_atomic(&args.out, &svg)
         .map_err(|e| Failure::input(format!("{}: cannot write: {e}", args.out.display())))?;
     note(&format!("wrote {}", args.out.display()));
     Ok(())

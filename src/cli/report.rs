@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use evopath_engine::map;
+use evopath_engine::save::save_atomic;
 use evopath_engine::report::{self, ReportSpec};
 
 use super::output::note;
@@ -90,7 +90,7 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
     // a figure that is not there.
     for f in files.iter().skip(1).chain(files.first()) {
         let path = args.out.join(&f.name);
-        map::save_atomic(&path, &f.contents)
+        save_atomic(&path, &f.contents)
             .map_err(|e| Failure::input(format!("{}: cannot write: {e}", path.display())))?;
     }
     note(&format!(

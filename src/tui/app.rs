@@ -455,7 +455,7 @@ impl App {
         let path = super::export::free_name(&self.options.export_dir, &self.map.file_stem());
         self.status = Some(
             match svg.and_then(|s| {
-                evopath_engine::map::save_atomic(&path, &s).map_err(|e| e.to_string())
+                evopath_engine::save::save_atomic(&path, &s).map_err(|e| e.to_string())
             }) {
                 Ok(()) => format!("wrote {}", path.display()),
                 Err(e) => format!("cannot export the screen to {}: {e}", path.display()),

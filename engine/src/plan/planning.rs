@@ -224,26 +224,13 @@ struct Switches {
 
 impl Switches {
     fn of(map: &Map, algorithm: Algorithm) -> Switches {
-        let p = &map.planner;
-        match algorithm {
-            Algorithm::Ps => Switches {
-                links_start: p.ps.links_start,
-                cells_first: p.ps.cells_first,
-                polish: p.ps.polish_radius > 0,
-                hybrid: false,
-            },
-            Algorithm::Ga => Switches {
-                links_start: p.ga.links_start,
-                cells_first: p.ga.cells_first,
-                polish: p.ga.polish,
-                hybrid: p.ga.hybrid,
-            },
-            Algorithm::Pso => Switches {
-                links_start: p.pso.links_start,
-                cells_first: p.pso.cells_first,
-                polish: p.pso.polish,
-                hybrid: p.pso.hybrid,
-            },
+        let s = map.planner.solver(algorithm);
+        let ext = s.extensions();
+        Switches {
+            links_start: ext.links_start,
+            cells_first: ext.cells_first,
+            polish: ext.polish,
+            hybrid: s.global().is_some_and(|g| g.hybrid),
         }
     }
 }

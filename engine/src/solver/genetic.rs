@@ -6,6 +6,8 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::extensions::{Extensions, GlobalExtensions, HasExtensions};
+
 use super::bounds::{clamp_into, floor};
 use super::counted::{Counted, REFUSED};
 use super::executor::Solver;
@@ -13,7 +15,7 @@ use super::local::{Descent, descent_allowance};
 use super::operators::{self, Coding, Encoding};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
-use crate::number::{check_at_most, check_count, check_range};
+use crate::number::{SettingError, check_at_most, check_count, check_range};
 
 /// How parents are chosen.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -29,7 +31,7 @@ pub enum Selection {
 
 /// Settings (the `[planner.ga]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct GaSettings {
     /// Individuals per generation.
     pub population: usize,
@@ -58,10 +60,6 @@ pub struct GaSettings {
     pub sbx_eta: f64,
     /// Distribution index of polynomial mutation (real coding).
     pub mutation_eta: f64,
-    /// When the global search ends, run one pattern search (the map's
-    /// `[planner.ps]` settings without restarts) from its best point:
-    /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
-    pub hybrid: bool,
     /// Probability that a child (crossover or mutation) also gets one
     /// waypoint redrawn: the coordinate pair (2j, 2j+1) of a random j set to
     /// uniformly random bits. An extension, not in the paper: a move bit
@@ -72,36 +70,12 @@ pub struct GaSettings {
     /// random, the others are the best with `restart_perturb` coordinates
     /// redrawn. An extension against premature convergence, not in the paper.
     pub restarts: usize,
-    /// Coordinates redrawn in the re-seeded individuals made from the best.
-    pub restart_perturb: usize,
-    /// Each generation, this many new children drawn at random are
-    /// improved by a local descent (one waypoint moved by up to
-    /// `local_radius` cells at a time, first improvement) and written back
-    /// into their chromosomes: a memetic GA. 0 is the plain GA. Only in
-    /// cell mode with the heading smoothness on maps up to 1024 cells
-    /// (where a probe is incremental). An extension, not in the paper.
-    pub local_search: usize,
-    /// Reach of the local descent, in cells (unit steps) per coordinate.
-    pub local_radius: usize,
-    /// When the memetic step finds a new best, descend from it once more
-    /// with moves that also put one waypoint at any cell (cell mode).
-    pub polish: bool,
-    /// Reach of the window move that ends each polish (`polish`): every
-    /// waypoint at once within this many cells, the best feasible point of
-    /// that window by dynamic programming over the waypoints. Only with the
-    /// heading smoothness (whose terms but safety are sums over segments).
-    /// 0 turns it off. An extension, not in the paper.
-    pub window: usize,
-    /// Without a warm start, start from a path with the fewest segments
-    /// that cross no obstacle, found by a breadth-first search over the
-    /// segments between free cell centres, when it fits in m waypoints:
-    /// the first individual. Maps of at most 1024 cells. An extension, not in the paper.
-    pub links_start: bool,
-    /// In continuous mode, search the cell centres first (as in cell mode,
-    /// with the local descents), then refine the best over the continuous
-    /// coordinates with a pattern search on a shrinking mesh. No effect in
-    /// cell mode. An extension, not in the paper.
-    pub cells_first: bool,
+    /// The extensions all three solvers share ([`Extensions`]).
+    #[serde(flatten)]
+    pub ext: Extensions,
+    /// The extensions of the GA and PSO ([`GlobalExtensions`]).
+    #[serde(flatten)]
+    pub global: GlobalExtensions,
 }
 
 impl Default for GaSettings {
@@ -120,17 +94,36 @@ impl Default for GaSettings {
             mutate_crossover_children: true,
             sbx_eta: 15.0,
             mutation_eta: 20.0,
-            hybrid: false,
             waypoint_mutation: 0.0,
             restarts: 10,
-            restart_perturb: 2,
-            local_search: 7,
-            local_radius: 3,
-            polish: true,
-            window: 3,
-            links_start: true,
-            cells_first: true,
+            ext: Extensions {
+                polish: true,
+                local_radius: 3,
+                window: 3,
+                links_start: true,
+                cells_first: true,
+                restart_perturb: 2,
+            },
+            global: GlobalExtensions {
+                local_search: 7,
+                hybrid: false,
+            },
         }
+    }
+}
+
+impl HasExtensions for GaSettings {
+    fn extensions(&self) -> &Extensions {
+        &self.ext
+    }
+    fn extensions_mut(&mut self) -> &mut Extensions {
+        &mut self.ext
+    }
+    fn global(&self) -> Option<&GlobalExtensions> {
+        Some(&self.global)
+    }
+    fn global_mut(&mut self) -> Option<&mut GlobalExtensions> {
+        Some(&mut self.global)
     }
 }
 
@@ -142,17 +135,14 @@ impl GaSettings {
             generations: 100,
             stall: 30,
             restarts: 0,
-            local_search: 0,
-            polish: false,
-            window: 0,
-            links_start: false,
-            cells_first: false,
+            ext: GaSettings::default().ext.plain(),
+            global: GaSettings::default().global.plain(),
             ..GaSettings::default()
         }
     }
 
     /// Checks every value; the error names the bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SettingError> {
         check_count("population", self.population, 2, 100_000)?;
         check_count("generations", self.generations, 1, 10_000_000)?;
         check_count("stall", self.stall, 1, 10_000_000)?;
@@ -166,15 +156,13 @@ impl GaSettings {
         check_range("mutation_eta", self.mutation_eta, 0.0, 1e6)?;
         check_range("waypoint_mutation", self.waypoint_mutation, 0.0, 1.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
-        check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
         check_at_most(
             "local_search",
-            self.local_search,
+            self.global.local_search,
             "population",
             self.population,
         )?;
-        check_count("local_radius", self.local_radius, 1, 10)?;
-        check_count("window", self.window, 0, 10)?;
+        self.ext.validate()?;
         Ok(())
     }
 
@@ -234,7 +222,7 @@ impl Genetic {
             picked: Vec::with_capacity(p),
             stall: 0,
             restarts_done: 0,
-            descent: Descent::with_window(settings.window),
+            descent: Descent::with_window(settings.ext.window),
         }
     }
 
@@ -262,7 +250,7 @@ impl Genetic {
                 let best = problem.best().0.to_vec();
                 self.coding
                     .encode(&best, &lo, &hi, &mut self.genes[i], &mut self.decoded[i]);
-                for _ in 0..self.settings.restart_perturb.min(dim) {
+                for _ in 0..self.settings.ext.restart_perturb.min(dim) {
                     let c = rng.random_range(0..dim);
                     self.coding.redraw(
                         rng,
@@ -291,7 +279,7 @@ impl Genetic {
         elites: usize,
     ) -> bool {
         let p = self.genes.len();
-        let count = self.settings.local_search.min(p - elites);
+        let count = self.settings.global.local_search.min(p - elites);
         if count == 0 || !problem.has_moves() {
             return false;
         }
@@ -310,7 +298,7 @@ impl Genetic {
             let moved = self.descent.run(
                 problem,
                 (&mut self.decoded[i], &mut self.costs[i]),
-                self.settings.local_radius,
+                self.settings.ext.local_radius,
                 false,
                 rng,
             );
@@ -331,9 +319,9 @@ impl Genetic {
                 }
             }
         }
-        if self.settings.polish && problem.best().1.better(&before, ranking) {
+        if self.settings.ext.polish && problem.best().1.better(&before, ranking) {
             self.descent
-                .polish(problem, self.settings.local_radius, rng);
+                .polish(problem, self.settings.ext.local_radius, rng);
         }
         problem.best().1.better(&before, ranking)
     }
@@ -481,7 +469,7 @@ impl Solver for Genetic {
         let s = &self.settings;
         let per_generation = s
             .population
-            .saturating_add(descent_allowance(s.local_search, dim));
+            .saturating_add(descent_allowance(s.global.local_search, dim));
         (
             s.generations,
             per_generation

@@ -18,6 +18,7 @@ mod config;
 mod cost;
 mod counted;
 pub mod executor;
+pub mod extensions;
 pub mod genetic;
 pub mod hybrid;
 mod local;
@@ -31,6 +32,7 @@ pub use config::{Progress, RunConfig};
 pub use cost::{Cost, Ranking};
 pub use counted::{Counted, REFUSED, WATCH_EVERY};
 pub use executor::{Executor, Outcome, Solver, execute};
+pub use extensions::{EXTENSIONS, Extensions, GlobalExtensions, HasExtensions};
 
 pub use genetic::{GaSettings, Genetic, Selection};
 pub use operators::Encoding;

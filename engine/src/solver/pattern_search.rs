@@ -7,12 +7,14 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::extensions::{Extensions, HasExtensions};
+
 use super::bounds::{clamp_into, snap_to_cells};
 use super::counted::{Counted, REFUSED};
 use super::executor::Solver;
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
-use crate::number::{check_count, check_range};
+use crate::number::{SettingError, check_count, check_range};
 
 /// Where the restarts of pattern search begin.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,7 +49,7 @@ pub enum PollOrder {
 
 /// Settings (the `[planner.ps]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct PsSettings {
     /// Extra local searches from random initial points after the first one
     /// (PS is local; the best of all searches is returned).
@@ -81,38 +83,17 @@ pub struct PsSettings {
     /// Step 8: stop when a successful poll changed the objective by less.
     pub function_tolerance: f64,
     /// Where restarts begin: uniformly random points, the best point so
-    /// far with `perturb` of its coordinates redrawn at random (iterated
+    /// far with `restart_perturb` of its coordinates redrawn at random (iterated
     /// local search), or between the best and an earlier end (relinking).
     /// An extension.
     pub restart_from: RestartFrom,
-    /// After each local search, a variable neighbourhood descent from its
-    /// end: one waypoint moved by up to this many cells, and when that
-    /// finds nothing one waypoint put at any cell: the GPS "search step" on
-    /// the cell mesh, so only in cell mode with the heading smoothness on
-    /// maps up to 1024 cells. 0 turns it off. An extension.
-    pub polish_radius: usize,
-    /// Coordinates redrawn per restart from the best point.
-    pub perturb: usize,
     /// Iterations of one local search, per variable (MATLAB: 100).
     pub iterations_per_variable: usize,
     /// Evaluations of one local search, per variable (MATLAB: 2000).
     pub evaluations_per_variable: usize,
-    /// Reach of the window move that ends each polish (`polish_radius > 0`): every
-    /// waypoint at once within this many cells, the best feasible point of
-    /// that window by dynamic programming over the waypoints. Only with the
-    /// heading smoothness (whose terms but safety are sums over segments).
-    /// 0 turns it off. An extension, not in the paper.
-    pub window: usize,
-    /// Without a warm start, start from a path with the fewest segments
-    /// that cross no obstacle, found by a breadth-first search over the
-    /// segments between free cell centres, when it fits in m waypoints:
-    /// the initial point. Maps of at most 1024 cells. An extension, not in the paper.
-    pub links_start: bool,
-    /// In continuous mode, search the cell centres first (as in cell mode,
-    /// with the local descents), then refine the best over the continuous
-    /// coordinates with a pattern search on a shrinking mesh. No effect in
-    /// cell mode. An extension, not in the paper.
-    pub cells_first: bool,
+    /// The extensions all three solvers share ([`Extensions`]).
+    #[serde(flatten)]
+    pub ext: Extensions,
 }
 
 impl Default for PsSettings {
@@ -130,14 +111,26 @@ impl Default for PsSettings {
             step_tolerance: 1e-6,
             function_tolerance: 1e-6,
             restart_from: RestartFrom::Relink,
-            polish_radius: 2,
-            perturb: 2,
             iterations_per_variable: 100,
             evaluations_per_variable: 2000,
-            window: 3,
-            links_start: true,
-            cells_first: true,
+            ext: Extensions {
+                polish: true,
+                local_radius: 2,
+                window: 3,
+                links_start: true,
+                cells_first: true,
+                restart_perturb: 2,
+            },
         }
+    }
+}
+
+impl HasExtensions for PsSettings {
+    fn extensions(&self) -> &Extensions {
+        &self.ext
+    }
+    fn extensions_mut(&mut self) -> &mut Extensions {
+        &mut self.ext
     }
 }
 
@@ -149,28 +142,24 @@ impl PsSettings {
             restarts: 0,
             diagonals: false,
             poll_order: PollOrder::Consecutive,
-            polish_radius: 0,
-            window: 0,
-            links_start: false,
-            cells_first: false,
+            ext: PsSettings::default().ext.plain(),
             ..PsSettings::default()
         }
     }
 
     /// Checks every value; the error names the bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SettingError> {
         check_count("restarts", self.restarts, 0, 100_000)?;
         check_count("poll_radius", self.poll_radius, 1, 10)?;
-        check_count("polish_radius", self.polish_radius, 0, 10)?;
-        check_count("window", self.window, 0, 10)?;
-        check_count("perturb", self.perturb, 0, 1_000)?;
+        self.ext.validate()?;
         check_range("initial_mesh", self.initial_mesh, 1e-12, 1e12)?;
         check_range("expansion", self.expansion, 1.0, 1e3)?;
         if !(self.contraction > 0.0 && self.contraction < 1.0) {
-            return Err(format!(
-                "contraction must be a number strictly between 0 and 1, got {}",
-                self.contraction
-            ));
+            return Err(SettingError::Within {
+                name: "contraction",
+                within: "strictly between 0 and 1",
+                got: self.contraction,
+            });
         }
         check_range("mesh_tolerance", self.mesh_tolerance, 0.0, 1e12)?;
         check_range("step_tolerance", self.step_tolerance, 0.0, 1e12)?;
@@ -251,7 +240,7 @@ impl PatternSearch {
             local_start_evaluations: 0,
             pending_restart: false,
             ends: Vec::new(),
-            descent: super::local::Descent::with_window(settings.window),
+            descent: super::local::Descent::with_window(settings.ext.window),
         }
     }
 
@@ -455,7 +444,7 @@ impl Solver for PatternSearch {
                 }
                 RestartFrom::Best => {
                     self.x.copy_from_slice(problem.best().0);
-                    for _ in 0..self.settings.perturb.min(n) {
+                    for _ in 0..self.settings.ext.restart_perturb.min(n) {
                         let i = rng.random_range(0..n);
                         let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
                         self.x[i] = lo + (hi - lo) * rng.random::<f64>();
@@ -484,11 +473,11 @@ impl Solver for PatternSearch {
             self.mesh *= self.settings.contraction;
         }
         let stop = self.local_stop(problem, success)?;
-        if self.settings.polish_radius > 0 {
+        if self.settings.ext.polish {
             // The search step of GPS on the cell mesh: each waypoint within
-            // `polish_radius` cells, then anywhere.
+            // `local_radius` cells, then anywhere.
             let mut c = self.fx;
-            let radius = self.settings.polish_radius;
+            let radius = self.settings.ext.local_radius;
             self.descent
                 .run(problem, (&mut self.x, &mut c), radius, true, rng);
             self.fx = c;

@@ -31,15 +31,12 @@ impl Refine {
     pub fn settings() -> PsSettings {
         PsSettings {
             restarts: 0,
-            polish_radius: 0,
             complete_poll: false,
             diagonals: true,
             poll_radius: 1,
             poll_order: PollOrder::Random,
             initial_mesh: REFINE_INITIAL_MESH,
-            window: 0,
-            links_start: false,
-            cells_first: false,
+            ext: PsSettings::default().ext.plain(),
             ..PsSettings::default()
         }
     }

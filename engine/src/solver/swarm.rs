@@ -4,17 +4,19 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::extensions::{Extensions, GlobalExtensions, HasExtensions};
+
 use super::bounds::clamp_into;
 use super::counted::{Counted, REFUSED};
 use super::executor::Solver;
 use super::local::{Descent, descent_allowance};
 use super::{Candidates, Problem, Stop};
 use super::{Cost, Ranking};
-use crate::number::{check_at_most, check_count, check_range};
+use crate::number::{SettingError, check_at_most, check_count, check_range};
 
 /// Settings (the `[planner.pso]` table).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
 pub struct PsoSettings {
     /// Particles in the swarm.
     pub swarm: usize,
@@ -35,44 +37,12 @@ pub struct PsoSettings {
     pub c2: f64,
     /// Largest speed per coordinate, as a fraction of its range.
     pub velocity_clamp: f64,
-    /// When the global search ends, run one pattern search (the map's
-    /// `[planner.ps]` settings without restarts) from its best point:
-    /// MATLAB's `HybridFcn = @patternsearch`. An extension: not in the paper.
-    pub hybrid: bool,
-    /// On a re-scattering, every second particle starts at the global best
-    /// with this many coordinates redrawn uniformly and zero speed, the
-    /// others uniformly at random; 0 scatters all at random. An extension,
-    /// not in the paper (like the pattern search's restarts from the best).
-    pub restart_perturb: usize,
-    /// Each iteration, this many of the particles that are at their
-    /// personal best in it (the best first) are improved further by a local
-    /// descent (one waypoint moved by up to `local_radius` cells at a time,
-    /// first improvement); the particle moves there and remembers it. 0 is
-    /// the plain PSO. Only in cell mode with the heading smoothness on maps
-    /// up to 1024 cells (where a probe is incremental). An extension (a
-    /// memetic PSO), not in the paper.
-    pub local_search: usize,
-    /// Reach of the local descent, in cells (unit steps) per coordinate.
-    pub local_radius: usize,
-    /// When the memetic step finds a new global best, descend from it once
-    /// more with moves that also put one waypoint at any cell (cell mode).
-    pub polish: bool,
-    /// Reach of the window move that ends each polish (`polish`): every
-    /// waypoint at once within this many cells, the best feasible point of
-    /// that window by dynamic programming over the waypoints. Only with the
-    /// heading smoothness (whose terms but safety are sums over segments).
-    /// 0 turns it off. An extension, not in the paper.
-    pub window: usize,
-    /// Without a warm start, start from a path with the fewest segments
-    /// that cross no obstacle, found by a breadth-first search over the
-    /// segments between free cell centres, when it fits in m waypoints:
-    /// the first particle. Maps of at most 1024 cells. An extension, not in the paper.
-    pub links_start: bool,
-    /// In continuous mode, search the cell centres first (as in cell mode,
-    /// with the local descents), then refine the best over the continuous
-    /// coordinates with a pattern search on a shrinking mesh. No effect in
-    /// cell mode. An extension, not in the paper.
-    pub cells_first: bool,
+    /// The extensions all three solvers share ([`Extensions`]).
+    #[serde(flatten)]
+    pub ext: Extensions,
+    /// The extensions of the GA and PSO ([`GlobalExtensions`]).
+    #[serde(flatten)]
+    pub global: GlobalExtensions,
 }
 
 impl Default for PsoSettings {
@@ -86,15 +56,34 @@ impl Default for PsoSettings {
             c1: 1.49618,
             c2: 1.49618,
             velocity_clamp: 0.2,
-            hybrid: false,
-            restart_perturb: 0,
-            local_search: 6,
-            local_radius: 2,
-            polish: true,
-            window: 3,
-            links_start: true,
-            cells_first: true,
+            ext: Extensions {
+                polish: true,
+                local_radius: 2,
+                window: 3,
+                links_start: true,
+                cells_first: true,
+                restart_perturb: 0,
+            },
+            global: GlobalExtensions {
+                local_search: 6,
+                hybrid: false,
+            },
         }
+    }
+}
+
+impl HasExtensions for PsoSettings {
+    fn extensions(&self) -> &Extensions {
+        &self.ext
+    }
+    fn extensions_mut(&mut self) -> &mut Extensions {
+        &mut self.ext
+    }
+    fn global(&self) -> Option<&GlobalExtensions> {
+        Some(&self.global)
+    }
+    fn global_mut(&mut self) -> Option<&mut GlobalExtensions> {
+        Some(&mut self.global)
     }
 }
 
@@ -107,17 +96,14 @@ impl PsoSettings {
         PsoSettings {
             stall: 20,
             restarts: 0,
-            local_search: 0,
-            polish: false,
-            window: 0,
-            links_start: false,
-            cells_first: false,
+            ext: PsoSettings::default().ext.plain(),
+            global: PsoSettings::default().global.plain(),
             ..PsoSettings::default()
         }
     }
 
     /// Checks every value; the error names the bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SettingError> {
         check_count("swarm", self.swarm, 1, 100_000)?;
         check_count("iterations", self.iterations, 1, 10_000_000)?;
         check_count("stall", self.stall, 1, 10_000_000)?;
@@ -125,15 +111,14 @@ impl PsoSettings {
         check_range("c1", self.c1, 0.0, 10.0)?;
         check_range("c2", self.c2, 0.0, 10.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
-        check_count("restart_perturb", self.restart_perturb, 0, 1_000_000)?;
-        check_at_most("local_search", self.local_search, "swarm", self.swarm)?;
-        check_count("local_radius", self.local_radius, 1, 10)?;
-        check_count("window", self.window, 0, 10)?;
+        check_at_most("local_search", self.global.local_search, "swarm", self.swarm)?;
+        self.ext.validate()?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
-            return Err(format!(
-                "velocity_clamp must be a number in (0, 1], got {}",
-                self.velocity_clamp
-            ));
+            return Err(SettingError::Within {
+                name: "velocity_clamp",
+                within: "in (0, 1]",
+                got: self.velocity_clamp,
+            });
         }
         Ok(())
     }
@@ -184,7 +169,7 @@ impl Swarm {
             stall: 0,
             restarts_done: 0,
             xcost: vec![REFUSED; n],
-            descent: Descent::with_window(settings.window),
+            descent: Descent::with_window(settings.ext.window),
             ranked: Vec::new(),
         }
     }
@@ -205,7 +190,7 @@ impl Swarm {
             clamp_into(&mut w, &lo, &hi);
             self.x[0].copy_from_slice(&w);
         }
-        let perturb = self.settings.restart_perturb.min(lo.len());
+        let perturb = self.settings.ext.restart_perturb.min(lo.len());
         if self.restarts_done > 0 && perturb > 0 {
             for i in (1..self.x.len()).step_by(2) {
                 self.x[i].copy_from_slice(problem.best().0);
@@ -232,7 +217,7 @@ impl Swarm {
     /// that found a new global best, a descent from it that may also put one
     /// waypoint at any cell (`polish`). True if it found a new global best.
     fn improve_particles(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> bool {
-        if self.settings.local_search == 0 || !problem.has_moves() {
+        if self.settings.global.local_search == 0 || !problem.has_moves() {
             return false;
         }
         let ranking = self.ranking;
@@ -243,13 +228,13 @@ impl Swarm {
             .extend((0..self.x.len()).filter(|&i| costs[i] == pcost[i]));
         self.ranked
             .sort_unstable_by(|&a, &b| costs[a].compare(&costs[b], ranking).then(a.cmp(&b)));
-        let count = self.settings.local_search.min(self.ranked.len());
+        let count = self.settings.global.local_search.min(self.ranked.len());
         for k in 0..count {
             let i = self.ranked[k];
             let moved = self.descent.run(
                 problem,
                 (&mut self.x[i], &mut self.xcost[i]),
-                self.settings.local_radius,
+                self.settings.ext.local_radius,
                 false,
                 rng,
             );
@@ -258,9 +243,9 @@ impl Swarm {
                 self.pbest[i].copy_from_slice(&self.x[i]);
             }
         }
-        if self.settings.polish && problem.best().1.better(&before, ranking) {
+        if self.settings.ext.polish && problem.best().1.better(&before, ranking) {
             self.descent
-                .polish(problem, self.settings.local_radius, rng);
+                .polish(problem, self.settings.ext.local_radius, rng);
         }
         problem.best().1.better(&before, ranking)
     }
@@ -275,9 +260,9 @@ impl Solver for Swarm {
         // A warm start (a previous plan, a fewest-links path) is often the
         // best particle for many iterations, and the swarm's moves do not
         // refine it: polish it once at the start.
-        if warmed && self.settings.polish && problem.has_moves() {
+        if warmed && self.settings.ext.polish && problem.has_moves() {
             self.descent
-                .polish(problem, self.settings.local_radius, rng);
+                .polish(problem, self.settings.ext.local_radius, rng);
         }
     }
 
@@ -343,7 +328,7 @@ impl Solver for Swarm {
         let s = &self.settings;
         let per_iteration = s
             .swarm
-            .saturating_add(descent_allowance(s.local_search, dim));
+            .saturating_add(descent_allowance(s.global.local_search, dim));
         (
             s.iterations,
             per_iteration

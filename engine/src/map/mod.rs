@@ -9,14 +9,14 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point;
-use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
+use crate::solver::{Algorithm, GaSettings, HasExtensions, PsSettings, PsoSettings, Ranking};
 
 mod drive;
 mod file;
 pub mod movingai;
 
 pub use drive::{DriveSettings, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
-pub use file::{MAX_WEIGHT, MapError, MapErrorKind, save_atomic};
+pub use file::{MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS};
 
 /// Smallest and largest width or height of a map.
 pub const MIN_SIDE: usize = 2;
@@ -141,6 +141,26 @@ impl Default for Planner {
     }
 }
 
+impl Planner {
+    /// The settings of `algorithm`, as the extensions they share see them.
+    pub fn solver(&self, algorithm: Algorithm) -> &dyn HasExtensions {
+        match algorithm {
+            Algorithm::Ps => &self.ps,
+            Algorithm::Ga => &self.ga,
+            Algorithm::Pso => &self.pso,
+        }
+    }
+
+    /// [`Planner::solver`], to change them.
+    pub fn solver_mut(&mut self, algorithm: Algorithm) -> &mut dyn HasExtensions {
+        match algorithm {
+            Algorithm::Ps => &mut self.ps,
+            Algorithm::Ga => &mut self.ga,
+            Algorithm::Pso => &mut self.pso,
+        }
+    }
+}
+
 /// One change of a dynamic environment.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Change {
@@ -195,11 +215,11 @@ pub struct Map {
 /// The built-in maps, by name: the paper's environments and two maps made
 /// for drives (docs/model.md, built-in maps).
 pub const BUILTIN: [(&str, &str); 5] = [
-    ("initial", include_str!("../../maps/initial.toml")),
-    ("modified", include_str!("../../maps/modified.toml")),
-    ("ztype", include_str!("../../maps/ztype.toml")),
-    ("patrol", include_str!("../../maps/patrol.toml")),
-    ("gates", include_str!("../../maps/gates.toml")),
+    ("initial", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/initial.toml"))),
+    ("modified", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/modified.toml"))),
+    ("ztype", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/ztype.toml"))),
+    ("patrol", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/patrol.toml"))),
+    ("gates", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/gates.toml"))),
 ];
 
 impl Map {
@@ -304,7 +324,7 @@ impl Map {
     }
 
     fn save_text(&self, path: &Path, text: &str) -> Result<(), MapError> {
-        file::save_atomic(path, text).map_err(|e| MapError {
+        crate::save::save_atomic(path, text).map_err(|e| MapError {
             file: Some(path.to_path_buf()),
             position: None,
             kind: MapErrorKind::Io {
