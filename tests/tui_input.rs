@@ -1,24 +1,21 @@
 //! Editing through the real loop: mouse gestures and keys, checked against
 //! the resulting map, and undo/redo back to the start.
 
+mod common;
+
 use std::time::Duration;
 
-use evopath::tui::drive::Clock;
-use evopath::tui::{self, App, Options, Script, worker};
+use common::tui::{Session, scratch};
+use evopath::tui::action::Focus;
+use evopath::tui::popups::{Popup, Question};
+use evopath::tui::worker::Threading;
+use evopath::tui::{self, Options};
 use evopath_engine::map::{Cell, Map, Source};
 use evopath_engine::solver::Budget;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
-    Event, KeyCode, KeyEvent, KeyEventKind, KeyEventState, KeyModifiers, MouseButton, MouseEvent,
+    Event, KeyCode, KeyEvent, KeyEventKind, KeyEventState, KeyModifiers, MouseButton,
     MouseEventKind,
 };
-
-struct Session {
-    app: App,
-    script: Script,
-    terminal: Terminal<TestBackend>,
-}
 
 fn session(map: Map) -> Session {
     session_at(map, Source::Builtin("initial".into()))
@@ -28,79 +25,23 @@ fn session_at(map: Map, source: Source) -> Session {
     // These tests are about editing: a small fixed budget keeps each of the
     // many replans short (the solvers' quality is tested in solvers.rs).
     let options = Options {
-        color: false,
-        planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
-        budget: Budget {
-            max_evaluations: Some(2000),
-            ..Budget::default()
-        },
         // Built-in maps would look for a recovery file in the working folder;
         // the files these tests use are their own.
         offer_recovery: matches!(source, Source::File(_)),
-        // Pictures of the screen (`x`) go to a folder of these tests.
-        export_dir: export_dir(),
-        clock: Clock::Ticks,
-        ..Options::default()
+        ..common::tui::options()
     };
-    let (app, script) = tui::scripted(map, source, options);
-    let terminal = match Terminal::new(TestBackend::new(120, 40)) {
-        Ok(t) => t,
-        Err(e) => match e {},
-    };
-    let mut s = Session {
-        app,
-        script,
-        terminal,
-    };
-    s.run();
-    s
+    Session::start(map, source, options, (120, 40))
 }
 
-impl Session {
-    fn run(&mut self) {
-        if let Err(e) = tui::run_loop(&mut self.terminal, &mut self.app, &mut self.script) {
-            match e {}
-        }
-    }
+trait Editing {
+    fn numbers(&self) -> Vec<usize>;
+    fn undo_all(&mut self);
+}
 
-    fn cell(&self, col: usize, row: usize) -> (u16, u16) {
-        let g = self.app.screen.grids[0];
-        let r = g.rect(Cell::new(col, row));
-        (r.x, r.y)
-    }
-
-    fn mouse(&mut self, kind: MouseEventKind, (column, row): (u16, u16)) -> &mut Self {
-        self.script.push(Event::Mouse(MouseEvent {
-            kind,
-            column,
-            row,
-            modifiers: KeyModifiers::NONE,
-        }));
-        self
-    }
-
-    fn down(&mut self, at: (u16, u16)) -> &mut Self {
-        self.mouse(MouseEventKind::Down(MouseButton::Left), at)
-    }
-    fn drag(&mut self, at: (u16, u16)) -> &mut Self {
-        self.mouse(MouseEventKind::Drag(MouseButton::Left), at)
-    }
-    fn up(&mut self, at: (u16, u16)) -> &mut Self {
-        self.mouse(MouseEventKind::Up(MouseButton::Left), at)
-    }
-
-    fn key(&mut self, code: KeyCode, modifiers: KeyModifiers) -> &mut Self {
-        self.script.push(Event::Key(KeyEvent::new(code, modifiers)));
-        self
-    }
-
-    fn ch(&mut self, c: char) -> &mut Self {
-        self.key(KeyCode::Char(c), KeyModifiers::NONE)
-    }
-
+impl Editing for Session {
     fn numbers(&self) -> Vec<usize> {
-        self.app.map.obstacle_numbers()
+        self.map().obstacle_numbers()
     }
 
     fn undo_all(&mut self) {
@@ -109,14 +50,6 @@ impl Session {
         }
         self.run();
     }
-
-    fn screen(&self) -> String {
-        self.terminal.backend().to_string()
-    }
-}
-
-fn export_dir() -> std::path::PathBuf {
-    std::env::temp_dir().join(format!("evopath-tui-export-{}", std::process::id()))
 }
 
 fn initial() -> Vec<usize> {
@@ -130,7 +63,7 @@ fn click_places_and_removes_an_obstacle() {
     s.down(at).up(at);
     s.run();
     assert!(s.numbers().contains(&55));
-    assert!(s.app.dirty());
+    assert!(s.dirty());
     s.down(at).up(at);
     s.run();
     assert_eq!(s.numbers(), initial());
@@ -195,12 +128,7 @@ fn a_block_that_does_not_fit_snaps_back() {
     s.down(from).drag(to).up(to);
     s.run();
     assert_eq!(s.numbers(), initial());
-    assert!(
-        s.app
-            .status
-            .as_deref()
-            .is_some_and(|m| m.contains("snapped back"))
-    );
+    assert!(s.status().is_some_and(|m| m.contains("snapped back")));
 }
 
 #[test]
@@ -211,14 +139,14 @@ fn releasing_off_the_grid_ends_the_drag_cleanly() {
     s.down(from).drag(mid).drag((119, 39)).up((119, 39));
     s.run();
     assert_eq!(s.numbers(), initial());
-    assert!(s.app.drag.is_none());
+    assert!(s.app.editor().drag().is_none());
     // Painting that leaves the grid keeps what it painted.
     let a = s.cell(4, 5);
     let b = s.cell(6, 5);
     s.down(a).drag(b).drag((0, 39)).up((0, 39));
     s.run();
     assert!(s.numbers().contains(&55) && s.numbers().contains(&57));
-    assert!(s.app.drag.is_none());
+    assert!(s.app.editor().drag().is_none());
 }
 
 #[test]
@@ -227,19 +155,19 @@ fn dragging_start_and_target_moves_them() {
     let (start, to) = (s.cell(0, 0), s.cell(2, 0));
     s.down(start).drag(to).up(to);
     s.run();
-    assert_eq!(s.app.map.start, Cell::new(2, 0));
+    assert_eq!(s.map().start, Cell::new(2, 0));
     // Onto an obstacle (12 = col 1, row 1): snapped back.
     let (start, wall) = (s.cell(2, 0), s.cell(1, 1));
     s.down(start).drag(wall).up(wall);
     s.run();
-    assert_eq!(s.app.map.start, Cell::new(2, 0));
+    assert_eq!(s.map().start, Cell::new(2, 0));
     let (target, to) = (s.cell(9, 9), s.cell(9, 8));
     s.down(target).drag(to).up(to);
     s.run();
-    assert_eq!(s.app.map.target, Cell::new(9, 8));
+    assert_eq!(s.map().target, Cell::new(9, 8));
     s.undo_all();
-    assert_eq!(s.app.map, Map::initial());
-    assert!(!s.app.dirty());
+    assert_eq!(*s.map(), Map::initial());
+    assert!(!s.dirty());
 }
 
 #[test]
@@ -264,23 +192,23 @@ fn keys_edit_and_undo_back_to_the_start() {
     // Start and target at the cursor (cell 58 is now an obstacle: refused).
     s.ch('s');
     s.run();
-    assert_eq!(s.app.map.start, Cell::new(0, 0));
+    assert_eq!(s.map().start, Cell::new(0, 0));
     s.ch('h').ch('s').ch('k').ch('k').ch('k').ch('t');
     s.run();
-    assert_eq!(s.app.map.start, Cell::new(6, 5));
-    assert_eq!(s.app.map.target, Cell::new(6, 8));
+    assert_eq!(s.map().start, Cell::new(6, 5));
+    assert_eq!(s.map().target, Cell::new(6, 8));
     s.ch('c');
     s.run();
     assert!(s.numbers().is_empty());
     s.undo_all();
-    assert_eq!(s.app.map, Map::initial());
+    assert_eq!(*s.map(), Map::initial());
     // Redo replays every edit.
     for _ in 0..10 {
         s.key(KeyCode::Char('r'), KeyModifiers::CONTROL);
     }
     s.run();
     assert!(s.numbers().is_empty());
-    assert_eq!(s.app.map.target, Cell::new(6, 8));
+    assert_eq!(s.map().target, Cell::new(6, 8));
 }
 
 #[test]
@@ -338,7 +266,7 @@ fn esc_never_quits_from_any_mode() {
     esc(&mut s);
     s.run();
     assert!(!s.app.should_quit());
-    assert_eq!(s.app.animation, None, "Esc stops the animation");
+    assert_eq!(s.app.animation().frame(), None, "Esc stops the animation");
     // Help, parameters (and a value being typed), picker.
     for open in ['?', 'p', 'o'] {
         s.ch(open);
@@ -360,7 +288,7 @@ fn esc_never_quits_from_any_mode() {
     esc(&mut s);
     s.run();
     assert!(!s.app.should_quit());
-    assert!(s.app.carry.is_none());
+    assert!(s.app.editor().carry().is_none());
     assert_eq!(s.numbers(), initial());
     // The save-as name, then the unsaved-changes question.
     s.ch(' ').ch('w');
@@ -370,15 +298,15 @@ fn esc_never_quits_from_any_mode() {
     esc(&mut s);
     s.run();
     assert!(!s.app.should_quit());
-    assert!(s.app.dirty());
-    assert_eq!(s.app.focus(), evopath::tui::action::Focus::Main);
+    assert!(s.dirty());
+    assert_eq!(s.app.focus(), Focus::Main);
 }
 
 #[test]
 fn the_too_small_screen_takes_only_resize_v_help_and_quit() {
     let mut s = session(Map::initial());
-    let before = s.app.map.clone();
-    let seed = s.app.seed;
+    let before = s.map().clone();
+    let seed = s.app.planning().seed();
     s.script.push(Event::Resize(50, 16));
     for c in [
         ' ', 'c', 'm', 's', 't', 'u', 'r', ']', 'e', 'p', 'o', 'w', 'n', 'a', 'h', 'k',
@@ -390,16 +318,16 @@ fn the_too_small_screen_takes_only_resize_v_help_and_quit() {
         .key(KeyCode::Char('r'), KeyModifiers::CONTROL);
     s.down((10, 10)).up((10, 10));
     s.run();
-    assert!(s.app.screen.too_small.is_some());
-    assert_eq!(s.app.map, before);
-    assert_eq!(s.app.seed, seed);
-    assert_eq!(s.app.focus(), evopath::tui::action::Focus::Main);
-    assert!(!s.app.numbers && s.app.animation.is_none());
+    assert!(s.app.screen().too_small.is_some());
+    assert_eq!(*s.map(), before);
+    assert_eq!(s.app.planning().seed(), seed);
+    assert_eq!(s.app.focus(), Focus::Main);
+    assert!(!s.app.editor().numbers() && s.app.animation().frame().is_none());
     assert!(s.screen().contains("terminal too small"));
     // ? opens the help there, any key closes it.
     s.ch('?');
     s.run();
-    assert_eq!(s.app.focus(), evopath::tui::action::Focus::Help);
+    assert_eq!(s.app.focus(), Focus::Help);
     assert!(s.screen().contains("help"));
     s.ch('x');
     // v: the overlay needs less room (66 x 22 would be the panes').
@@ -408,10 +336,10 @@ fn the_too_small_screen_takes_only_resize_v_help_and_quit() {
     assert!(s.screen().contains("press v"), "{}", s.screen());
     s.ch('v');
     s.run();
-    assert!(s.app.screen.too_small.is_none(), "{}", s.screen());
+    assert!(s.app.screen().too_small.is_none(), "{}", s.screen());
     s.ch('v');
     s.run();
-    assert!(s.app.screen.too_small.is_some());
+    assert!(s.app.screen().too_small.is_some());
     s.ch('q');
     s.run();
     assert!(s.app.should_quit());
@@ -420,8 +348,8 @@ fn the_too_small_screen_takes_only_resize_v_help_and_quit() {
 #[test]
 fn one_undo_step_per_setting_change() {
     let mut s = session(Map::initial());
-    let beta = s.app.map.objective.beta;
-    let gamma = s.app.map.objective.gamma;
+    let beta = s.map().objective.beta;
+    let gamma = s.map().objective.gamma;
     // beta is row 2: 30 presses up, then 3 down, are one step.
     s.ch('p').key(KeyCode::Down, KeyModifiers::NONE);
     for _ in 0..30 {
@@ -437,19 +365,19 @@ fn one_undo_step_per_setting_change() {
         .key(KeyCode::Right, KeyModifiers::NONE)
         .key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
-    let raised = s.app.map.objective.beta;
+    let raised = s.map().objective.beta;
     assert!((raised - (beta + 2.8)).abs() < 1e-9, "{raised}");
-    assert!(s.app.map.objective.gamma > gamma);
+    assert!(s.map().objective.gamma > gamma);
     s.ch('u');
     s.run();
-    assert!((s.app.map.objective.beta - (beta + 2.7)).abs() < 1e-9);
+    assert!((s.map().objective.beta - (beta + 2.7)).abs() < 1e-9);
     s.ch('u');
     s.run();
-    assert_eq!(s.app.map.objective.gamma, gamma);
+    assert_eq!(s.map().objective.gamma, gamma);
     s.ch('u');
     s.run();
-    assert_eq!(s.app.map.objective.beta, beta);
-    assert_eq!(s.app.map, Map::initial());
+    assert_eq!(s.map().objective.beta, beta);
+    assert_eq!(*s.map(), Map::initial());
 }
 
 #[test]
@@ -472,23 +400,16 @@ fn a_typed_value_sets_the_setting_and_a_bad_one_is_refused() {
     s.ch('1').ch('x').key(KeyCode::Enter, KeyModifiers::NONE);
     s.run();
     assert!(
-        s.app
-            .status
-            .as_deref()
-            .is_some_and(|m| m.contains("ga.population")),
+        s.status().is_some_and(|m| m.contains("ga.population")),
         "{:?}",
-        s.app.status
+        s.status()
     );
-    assert_eq!(
-        s.app.focus(),
-        evopath::tui::action::Focus::Text,
-        "the entry stays open"
-    );
+    assert_eq!(s.app.focus(), Focus::Text, "the entry stays open");
     s.key(KeyCode::Backspace, KeyModifiers::NONE)
         .ch('7')
         .key(KeyCode::Enter, KeyModifiers::NONE);
     s.run();
-    assert_eq!(s.app.map.planner.ga.population, 17);
+    assert_eq!(s.map().planner.ga.population, 17);
     // A word is read as a string: the mode.
     let Some(mode) = tui::params::PARAMS.iter().position(|p| p.key == "mode") else {
         panic!("no mode row");
@@ -507,15 +428,15 @@ fn a_typed_value_sets_the_setting_and_a_bad_one_is_refused() {
         .key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
     assert_eq!(
-        s.app.map.planner.mode,
+        s.map().planner.mode,
         evopath_engine::map::Mode::Continuous,
         "{:?}",
-        s.app.status
+        s.status()
     );
     // The panel opens again on the row it was left at.
     s.ch('p');
     s.run();
-    assert!(matches!(s.app.modal, tui::app::Modal::Params { selected, .. } if selected == mode));
+    assert!(matches!(s.app.popups().open(), Some(Popup::Params(p)) if p.selected() == mode));
 }
 
 #[test]
@@ -525,19 +446,14 @@ fn the_event_step_gives_the_modified_map() {
     s.run();
     let modified = Map::builtin("modified").map(|m| m.obstacle_numbers());
     assert_eq!(Some(s.numbers()), modified);
-    assert_eq!(s.app.step, 1);
+    assert_eq!(s.app.document().step(), 1);
     s.ch('e');
     s.run();
-    assert!(
-        s.app
-            .status
-            .as_deref()
-            .is_some_and(|m| m.contains("played"))
-    );
+    assert!(s.status().is_some_and(|m| m.contains("played")));
     s.ch('u');
     s.run();
     assert_eq!(s.numbers(), initial());
-    assert_eq!(s.app.step, 0);
+    assert_eq!(s.app.document().step(), 0);
 }
 
 #[test]
@@ -551,11 +467,11 @@ fn parameters_change_the_map_and_undo() {
     s.key(KeyCode::Right, KeyModifiers::NONE)
         .key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
-    assert_eq!(s.app.map.planner.waypoints, 4);
+    assert_eq!(s.map().planner.waypoints, 4);
     assert!(s.screen().contains("m 4"));
     s.ch('u');
     s.run();
-    assert_eq!(s.app.map.planner.waypoints, 3);
+    assert_eq!(s.map().planner.waypoints, 3);
 }
 
 #[test]
@@ -567,46 +483,42 @@ fn a_solver_setting_changes_the_map_and_reruns() {
     else {
         panic!("no GA population row");
     };
-    let population = s.app.map.planner.ga.population;
-    let generation = s.app.generation();
+    let population = s.map().planner.ga.population;
+    let generation = s.app.planning().generation();
     s.ch('p');
     for _ in 0..row {
         s.key(KeyCode::Down, KeyModifiers::NONE);
     }
     s.key(KeyCode::Right, KeyModifiers::NONE);
     s.run();
-    assert_eq!(s.app.map.planner.ga.population, population + 10);
-    assert_eq!(s.app.generation(), generation + 1, "one rerun");
-    assert!(s.app.slots.iter().all(|slot| !slot.planning));
+    assert_eq!(s.map().planner.ga.population, population + 10);
+    assert_eq!(s.app.planning().generation(), generation + 1, "one rerun");
+    assert!(s.app.planning().answers().iter().all(|slot| !slot.planning));
     // Down past the smallest population: refused by GaSettings::validate,
     // with a status line, and the last good value stays.
     for _ in 0..(population / 10 + 12) {
         s.key(KeyCode::Left, KeyModifiers::NONE);
     }
     s.run();
-    let last = s.app.map.planner.ga.population;
+    let last = s.map().planner.ga.population;
+    assert!(last < 20 && s.map().planner.ga.validate().is_ok(), "{last}");
     assert!(
-        last < 20 && s.app.map.planner.ga.validate().is_ok(),
-        "{last}"
-    );
-    assert!(
-        s.app
-            .status
-            .as_deref()
+        s.status()
             .is_some_and(|m| m.starts_with("ga.population: ") && m.contains("must be")),
         "{:?}",
-        s.app.status
+        s.status()
     );
     assert!(s.screen().contains("ga.population: "));
     // The presses on one row are one undo step.
     s.key(KeyCode::Esc, KeyModifiers::NONE).ch('u');
     s.run();
-    assert_eq!(s.app.map.planner.ga.population, population);
+    assert_eq!(s.map().planner.ga.population, population);
 }
 
 #[test]
 fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
-    let dir = std::env::temp_dir().join(format!("evopath-tui-{}", std::process::id()));
+    let scratch = scratch();
+    let dir = scratch.path();
     let mut s = session(Map::initial());
     s.ch('c').ch('w');
     s.run();
@@ -628,13 +540,8 @@ fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
     );
     s.ch('y');
     s.run();
-    assert!(
-        s.app
-            .status
-            .as_deref()
-            .is_some_and(|m| m.contains("save failed"))
-    );
-    assert!(s.app.dirty() && s.numbers().is_empty());
+    assert!(s.status().is_some_and(|m| m.contains("save failed")));
+    assert!(s.dirty() && s.numbers().is_empty());
     // Now a good one.
     s.ch('w');
     for _ in 0..200 {
@@ -646,10 +553,9 @@ fn saving_a_builtin_asks_for_a_name_and_a_failed_save_keeps_the_edits() {
     }
     s.key(KeyCode::Enter, KeyModifiers::NONE).ch('y');
     s.run();
-    assert!(!s.app.dirty(), "{:?}", s.app.status);
+    assert!(!s.dirty(), "{:?}", s.status());
     let saved = Map::load(&dir.join("cleared.toml")).map(|m| m.obstacle_numbers());
     assert_eq!(saved.map_err(|e| e.to_string()), Ok(Vec::new()));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -660,7 +566,7 @@ fn the_picker_opens_a_builtin_map() {
         .key(KeyCode::Down, KeyModifiers::NONE)
         .key(KeyCode::Enter, KeyModifiers::NONE);
     s.run();
-    assert_eq!(Some(s.app.map.clone()), Map::builtin("ztype"));
+    assert_eq!(Some(s.map().clone()), Map::builtin("ztype"));
 }
 
 #[test]
@@ -672,17 +578,19 @@ fn the_picker_starts_on_the_open_map_and_takes_the_mouse() {
     let mut s = session_at(map, Source::File(path.clone()));
     s.ch('o');
     s.run();
-    let tui::app::Modal::Picker {
-        entries, selected, ..
-    } = s.app.modal.clone()
-    else {
+    let Some(Popup::Picker(p)) = s.app.popups().open() else {
         panic!("the picker is open")
     };
-    assert!(s.app.is_open(&entries[selected]), "{:?}", entries[selected]);
+    let (entries, selected) = (p.entries().to_vec(), p.selected());
+    assert!(
+        s.app.document().is_open(&entries[selected]),
+        "{:?}",
+        entries[selected]
+    );
     assert!(s.screen().contains("(open)"));
     // A click on "initial (built-in)" (the first entry) chooses it, a
     // second click opens it.
-    let Some((rows, first)) = s.app.screen.list else {
+    let Some((rows, first)) = s.app.screen().list else {
         panic!("the picker's list is laid out")
     };
     assert_eq!(first, 0);
@@ -690,18 +598,22 @@ fn the_picker_starts_on_the_open_map_and_takes_the_mouse() {
     s.down(at).up(at);
     s.run();
     assert!(matches!(
-        s.app.modal,
-        tui::app::Modal::Picker { selected: 0, .. }
+        s.app.popups().open(),
+        Some(Popup::Picker(p)) if p.selected() == 0
     ));
     s.down(at).up(at);
     s.run();
-    assert_eq!(s.app.source, Source::Builtin("initial".into()));
-    assert_eq!(s.app.map, Map::initial());
+    assert_eq!(
+        *s.app.document().source(),
+        Source::Builtin("initial".into())
+    );
+    assert_eq!(*s.map(), Map::initial());
 }
 
 #[test]
 fn the_picker_opens_a_typed_path_completed_with_tab_and_remembers_it() {
-    let dir = scratch("picker");
+    let scratch = scratch();
+    let dir = scratch.path();
     let file = dir.join("mymap.toml");
     let Some(ztype) = Map::builtin("ztype") else {
         panic!("the built-in ztype map")
@@ -709,24 +621,11 @@ fn the_picker_opens_a_typed_path_completed_with_tab_and_remembers_it() {
     ztype.save(&file).unwrap();
     let recent = dir.join("state/recent");
     let options = Options {
-        color: false,
-        planner: worker::Mode::Sync,
-        budget: Budget {
-            max_evaluations: Some(2000),
-            ..Budget::default()
-        },
-        offer_recovery: false,
         recent: Some(recent.clone()),
-        clock: Clock::Ticks,
-        ..Options::default()
+        ..common::tui::options()
     };
-    let (app, script) = tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
-    let Ok(terminal) = Terminal::new(TestBackend::new(120, 40));
-    let mut s = Session {
-        app,
-        script,
-        terminal,
-    };
+    let initial = Source::Builtin("initial".into());
+    let mut s = Session::start(Map::initial(), initial, options, (120, 40));
     s.ch('o');
     // Letters type (q and o do not close the picker); Tab completes.
     for c in format!("{}/my", dir.display()).chars() {
@@ -734,27 +633,27 @@ fn the_picker_opens_a_typed_path_completed_with_tab_and_remembers_it() {
     }
     s.key(KeyCode::Tab, KeyModifiers::NONE);
     s.run();
-    let tui::app::Modal::Picker { text, .. } = s.app.modal.clone() else {
+    let Some(Popup::Picker(p)) = s.app.popups().open() else {
         panic!("the picker is open")
     };
-    assert_eq!(text, file.display().to_string());
+    assert_eq!(p.text(), file.display().to_string());
     assert!(s.screen().contains("nothing matches"), "{}", s.screen());
     s.key(KeyCode::Enter, KeyModifiers::NONE);
     s.run();
-    assert_eq!(s.app.source, Source::File(file.clone()));
-    assert_eq!(s.app.map.name, ztype.name);
+    assert_eq!(*s.app.document().source(), Source::File(file.clone()));
+    assert_eq!(s.map().name, ztype.name);
     // Next time the picker lists it among the recent files.
     s.ch('o');
     s.run();
-    let tui::app::Modal::Picker { entries, .. } = s.app.modal.clone() else {
+    let Some(Popup::Picker(p)) = s.app.popups().open() else {
         panic!("the picker is open")
     };
+    let entries = p.entries();
     let listed = entries.iter().any(|e| {
         matches!(e, Source::File(p)
         if std::fs::canonicalize(p).ok() == std::fs::canonicalize(&file).ok())
     });
     assert!(listed, "{entries:?}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Type `text` into the save-as box, replacing what it proposes.
@@ -770,16 +669,10 @@ fn save_as(s: &mut Session, text: &str) {
     s.run();
 }
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("evopath-tui-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 #[test]
 fn saving_over_another_file_asks_first_naming_it() {
-    let dir = scratch("overwrite");
+    let scratch = scratch();
+    let dir = scratch.path();
     let mine = dir.join("mine.toml");
     std::fs::write(&mine, "# hand-written\n").unwrap();
     let mut s = session(Map::builtin("ztype").unwrap());
@@ -791,22 +684,22 @@ fn saving_over_another_file_asks_first_naming_it() {
     s.ch('n');
     s.run();
     assert_eq!(std::fs::read_to_string(&mine).unwrap(), "# hand-written\n");
-    assert!(s.app.dirty());
+    assert!(s.dirty());
     save_as(&mut s, &mine.display().to_string());
     s.ch('y');
     s.run();
-    assert!(!s.app.dirty(), "{:?}", s.app.status);
-    assert_eq!(Map::load(&mine).unwrap(), s.app.map);
+    assert!(!s.dirty(), "{:?}", s.status());
+    assert_eq!(Map::load(&mine).unwrap(), *s.map());
     // Now it is this map's own file: `w` saves without asking.
     s.down(at).up(at).ch('w');
     s.run();
-    assert!(!s.app.dirty(), "{:?}", s.app.status);
-    let _ = std::fs::remove_dir_all(&dir);
+    assert!(!s.dirty(), "{:?}", s.status());
 }
 
 #[test]
 fn dropping_events_is_asked_and_names_them() {
-    let dir = scratch("events");
+    let scratch = scratch();
+    let dir = scratch.path();
     let mut s = session(Map::initial());
     s.ch('c');
     save_as(&mut s, &dir.join("cleared.toml").display().to_string());
@@ -814,58 +707,50 @@ fn dropping_events_is_asked_and_names_them() {
     assert!(screen.contains("save without events?"), "{screen}");
     assert!(
         matches!(
-            &s.app.modal,
-            tui::app::Modal::Question(tui::app::Question::DropEvents { what, .. })
+            s.app.popups().open(),
+            Some(Popup::Question(Question::DropEvents { what, .. }))
                 if what == "1 event at step 1"
         ),
         "{:?}",
-        s.app.modal
+        s.app.popups().open()
     );
     s.ch('n');
     s.run();
     assert!(!dir.join("cleared.toml").exists());
-    assert!(s.app.dirty() && !s.app.map.events.is_empty());
-    let _ = std::fs::remove_dir_all(&dir);
+    assert!(s.dirty() && !s.map().events.is_empty());
 }
 
 #[test]
 fn an_empty_name_or_a_folder_is_not_saved() {
-    let dir = scratch("names");
+    let scratch = scratch();
+    let dir = scratch.path();
     let mut s = session(Map::builtin("ztype").unwrap());
     let at = s.cell(0, 9);
     s.down(at).up(at);
     save_as(&mut s, "   ");
     assert!(s.screen().contains("save as"), "the box stays open");
-    assert!(
-        s.app
-            .status
-            .as_deref()
-            .is_some_and(|m| m.contains("type a file name"))
-    );
+    assert!(s.status().is_some_and(|m| m.contains("type a file name")));
     s.key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
     save_as(&mut s, &format!("{}/", dir.display()));
     assert!(
-        s.app
-            .status
-            .as_deref()
-            .is_some_and(|m| m.contains("is a folder")),
+        s.status().is_some_and(|m| m.contains("is a folder")),
         "{:?}",
-        s.app.status
+        s.status()
     );
     s.key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
     assert!(
-        std::fs::read_dir(&dir).unwrap().next().is_none(),
+        std::fs::read_dir(dir).unwrap().next().is_none(),
         "nothing written"
     );
-    assert!(s.app.dirty());
-    let _ = std::fs::remove_dir_all(&dir);
+    assert!(s.dirty());
 }
 
 #[test]
 fn a_signal_ends_the_loop_and_the_edits_recover_next_time() {
-    let dir = scratch("recover");
+    let scratch = scratch();
+    let dir = scratch.path();
     let file = dir.join("z.toml");
     std::fs::write(&file, evopath_engine::map::BUILTIN[2].1).unwrap();
     let source = Source::File(file.clone());
@@ -877,8 +762,8 @@ fn a_signal_ends_the_loop_and_the_edits_recover_next_time() {
     s.run();
     assert!(s.app.should_quit());
     assert_eq!(s.app.signalled(), Some(15));
-    assert!(s.app.dirty());
-    let edited = s.app.map.clone();
+    assert!(s.dirty());
+    let edited = s.map().clone();
     let path = tui::recovery::write(&edited, &source).unwrap();
     assert_eq!(path, dir.join("z.toml.recover"));
     assert_eq!(
@@ -893,30 +778,41 @@ fn a_signal_ends_the_loop_and_the_edits_recover_next_time() {
     s.ch('n');
     s.run();
     assert!(path.exists());
-    assert!(!s.app.dirty());
+    assert!(!s.dirty());
     // `y` opens the edits as unsaved changes; saving removes the file.
     let mut s = session_at(Map::load(&file).unwrap(), source);
     s.ch('y');
     s.run();
-    assert_eq!(s.app.map, edited);
-    assert!(s.app.dirty());
+    assert_eq!(*s.map(), edited);
+    assert!(s.dirty());
     s.ch('w');
     s.run();
-    assert!(!s.app.dirty(), "{:?}", s.app.status);
+    assert!(!s.dirty(), "{:?}", s.status());
     assert_eq!(Map::load(&file).unwrap(), edited);
     assert!(!path.exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
     let mut s = session(Map::initial());
-    assert_eq!((s.app.geometries, s.app.optimum_requests()), (1, 1));
+    assert_eq!(
+        (
+            s.app.planning().geometries(),
+            s.app.planning().optimum_requests()
+        ),
+        (1, 1)
+    );
     // An edit: one new geometry for all four lanes, one new optimum.
     let at = s.cell(4, 5);
     s.down(at).up(at);
     s.run();
-    assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 2));
+    assert_eq!(
+        (
+            s.app.planning().geometries(),
+            s.app.planning().optimum_requests()
+        ),
+        (2, 2)
+    );
     // A solver setting and a new seed: the same geometry, the same optimum.
     let Some(row) = tui::params::PARAMS
         .iter()
@@ -932,8 +828,14 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
         .key(KeyCode::Esc, KeyModifiers::NONE)
         .ch('r');
     s.run();
-    assert!(s.app.generation() >= 4, "the solvers reran");
-    assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 2));
+    assert!(s.app.planning().generation() >= 4, "the solvers reran");
+    assert_eq!(
+        (
+            s.app.planning().geometries(),
+            s.app.planning().optimum_requests()
+        ),
+        (2, 2)
+    );
     // A weight: the same geometry (k unchanged), a new optimum. The panel
     // opens on the row it was left at.
     let Some(alpha) = tui::params::PARAMS.iter().position(|p| p.key == "alpha") else {
@@ -947,64 +849,67 @@ fn one_geometry_per_map_version_and_no_optimum_rerun_for_solver_settings() {
     s.key(KeyCode::Right, KeyModifiers::NONE)
         .key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
-    assert_eq!((s.app.geometries, s.app.optimum_requests()), (2, 3));
+    assert_eq!(
+        (
+            s.app.planning().geometries(),
+            s.app.planning().optimum_requests()
+        ),
+        (2, 3)
+    );
     // Undo back to the first map: a new version again.
     s.undo_all();
-    assert_eq!(s.app.map, Map::initial());
-    assert_eq!(s.app.geometries, 3);
+    assert_eq!(*s.map(), Map::initial());
+    assert_eq!(s.app.planning().geometries(), 3);
 }
 
-#[test]
-fn opening_a_file_loads_in_the_background() {
-    let dir = scratch("background");
-    let file = dir.join("z.toml");
-    std::fs::write(&file, evopath_engine::map::BUILTIN[2].1).unwrap();
-    let options = Options {
-        color: false,
-        planner: worker::Mode::Threads,
+/// Options with the worker's lanes in threads, as on a real terminal.
+fn threaded() -> Options {
+    Options {
+        threading: Threading::Threads,
         budget: Budget {
             max_evaluations: Some(500),
             ..Budget::default()
         },
-        offer_recovery: false,
-        clock: Clock::Ticks,
-        ..Options::default()
-    };
-    let (mut app, mut script) =
-        tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
-    let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
-        Ok(t) => t,
-        Err(e) => match e {},
-    };
-    app.open(Source::File(file.clone()));
+        ..common::tui::options()
+    }
+}
+
+#[test]
+fn opening_a_file_loads_in_the_background() {
+    let scratch = scratch();
+    let dir = scratch.path();
+    let file = dir.join("z.toml");
+    std::fs::write(&file, evopath_engine::map::BUILTIN[2].1).unwrap();
+    let initial = Source::Builtin("initial".into());
+    let mut s = Session::start(Map::initial(), initial, threaded(), (120, 40));
+    s.app.open(Source::File(file.clone()));
     // The loop goes on while the file loads; the map changes when it arrives.
-    assert_eq!(app.opening, Some(Source::File(file.clone())));
-    assert_eq!(app.map, Map::initial());
+    assert_eq!(
+        s.app.document().opening(),
+        Some(&Source::File(file.clone()))
+    );
+    assert_eq!(*s.map(), Map::initial());
     let until = std::time::Instant::now() + Duration::from_secs(20);
-    while app.opening.is_some() && std::time::Instant::now() < until {
-        if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-            match e {}
-        }
+    while s.app.document().opening().is_some() && std::time::Instant::now() < until {
+        s.run();
         std::thread::sleep(Duration::from_millis(10));
     }
-    assert_eq!(Some(app.map.clone()), Map::builtin("ztype"));
-    assert_eq!(app.source, Source::File(file));
-    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(Some(s.map().clone()), Map::builtin("ztype"));
+    assert_eq!(*s.app.document().source(), Source::File(file));
 }
 
 #[test]
 fn x_exports_the_screen_as_svg_and_never_over_a_file() {
-    let dir = export_dir();
-    let _ = std::fs::remove_dir_all(&dir);
+    let mut s = session(Map::initial());
+    let dir = s.dir.path().join("export");
     std::fs::create_dir_all(&dir).unwrap();
     let first = dir.join("initial-environment-screen-1.svg");
     std::fs::write(&first, "mine").unwrap();
-    let mut s = session(Map::initial());
     s.ch('x');
     s.run();
     let second = dir.join("initial-environment-screen-2.svg");
     assert_eq!(
-        s.app.status.as_deref(),
+        s.status(),
         Some(format!("wrote {}", second.display()).as_str())
     );
     assert_eq!(std::fs::read_to_string(&first).unwrap(), "mine");
@@ -1025,7 +930,6 @@ fn x_exports_the_screen_as_svg_and_never_over_a_file() {
     assert_eq!(root.attribute("height"), Some("720"), "40 rows of 18 px");
     // The message of the export is on the next frame, not in the picture.
     assert!(s.screen().contains("wrote"), "{}", s.screen());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -1033,22 +937,22 @@ fn g_plays_and_pauses_the_drive_and_dot_runs_one_tick() {
     let mut s = session(Map::initial());
     s.ch('g');
     s.run();
-    let d = s.app.drive.as_ref().expect("g starts a drive");
+    let d = s.app.drive().robots().expect("g starts a drive");
     assert!(d.playing);
     assert_eq!(d.ticks, 0, "no tick before the clock's");
     s.script.tick();
     s.script.tick();
     s.run();
-    assert_eq!(s.app.drive.as_ref().map(|d| d.ticks), Some(2));
+    assert_eq!(s.app.drive().robots().map(|d| d.ticks), Some(2));
     s.ch('g');
     s.script.tick();
     s.run();
-    let d = s.app.drive.as_ref().expect("still there");
+    let d = s.app.drive().robots().expect("still there");
     assert!(!d.playing, "g pauses");
     assert_eq!(d.ticks, 2, "a paused drive ignores the clock");
     s.ch('.');
     s.run();
-    let d = s.app.drive.as_ref().expect("still there");
+    let d = s.app.drive().robots().expect("still there");
     assert_eq!(d.ticks, 3);
     assert!(!d.playing);
     // Each pane's robot left S along its plan.
@@ -1064,7 +968,7 @@ fn plus_and_minus_change_the_speed_and_capital_g_goes_back_to_tick_0() {
     let mut s = session(Map::initial());
     s.ch('.').ch('.');
     s.run();
-    let speed = |s: &Session| s.app.drive.as_ref().map(|d| d.ticks_per_second());
+    let speed = |s: &Session| s.app.drive().robots().map(|d| d.ticks_per_second());
     assert_eq!(speed(&s), Some(4));
     s.ch('+').ch('+');
     s.run();
@@ -1077,7 +981,7 @@ fn plus_and_minus_change_the_speed_and_capital_g_goes_back_to_tick_0() {
     assert_eq!(speed(&s), Some(16), "= is + without shift");
     s.key(KeyCode::Char('G'), KeyModifiers::SHIFT);
     s.run();
-    let d = s.app.drive.as_ref().expect("G keeps the drive");
+    let d = s.app.drive().robots().expect("G keeps the drive");
     assert_eq!(d.ticks, 0);
     assert!(
         d.drives()
@@ -1087,7 +991,7 @@ fn plus_and_minus_change_the_speed_and_capital_g_goes_back_to_tick_0() {
     assert_eq!(d.ticks_per_second(), 16, "the speed stays");
     s.key(KeyCode::Esc, KeyModifiers::NONE);
     s.run();
-    assert!(s.app.drive.is_none(), "Esc stops the drive");
+    assert!(s.app.drive().robots().is_none(), "Esc stops the drive");
     assert!(s.screen().contains("drive stopped"));
 }
 
@@ -1101,7 +1005,7 @@ fn an_edit_during_a_drive_reaches_every_world_at_the_next_tick() {
     let at = s.cell(4, 5); // cell 55, free
     s.down(at).up(at);
     s.run();
-    let d = s.app.drive.as_ref().expect("the drive goes on");
+    let d = s.app.drive().robots().expect("the drive goes on");
     assert_eq!(d.ticks, 3, "an edit keeps the tick");
     let c = Cell::new(4, 5);
     assert!(d.drives().iter().all(|x| x.world().is_obstacle(c)));
@@ -1109,12 +1013,12 @@ fn an_edit_during_a_drive_reaches_every_world_at_the_next_tick() {
     s.ch('l');
     s.ch('s');
     s.run();
-    assert_eq!(s.app.drive.as_ref().map(|d| d.ticks), Some(0));
+    assert_eq!(s.app.drive().robots().map(|d| d.ticks), Some(0));
     assert!(s.screen().contains("the drive starts again at tick 0"));
     s.ch(']');
     s.run();
     assert_eq!(
-        s.app.drive.as_ref().map(|d| d.ticks),
+        s.app.drive().robots().map(|d| d.ticks),
         Some(0),
         "a new seed too"
     );
@@ -1125,65 +1029,46 @@ fn the_animation_pauses_steps_and_changes_speed() {
     let mut s = session(Map::initial());
     s.ch('a');
     s.run();
-    assert_eq!(s.app.animation, Some(0));
-    let fps = s.app.animation_frames_per_second();
+    assert_eq!(s.app.animation().frame(), Some(0));
+    let fps = s.app.animation().frames_per_second();
     s.ch('+');
     s.run();
-    assert!(s.app.animation_frames_per_second() > fps);
+    assert!(s.app.animation().frames_per_second() > fps);
     s.ch('g');
     s.script.tick();
     s.run();
-    assert!(s.app.animation_paused);
+    assert!(s.app.animation().paused());
     assert_eq!(
-        s.app.animation,
+        s.app.animation().frame(),
         Some(0),
         "paused: the clock does not move it"
     );
     s.ch('.').ch('.');
     s.run();
-    assert_eq!(s.app.animation, Some(2), ". steps one iteration");
+    assert_eq!(s.app.animation().frame(), Some(2), ". steps one iteration");
     s.ch('g');
     s.script.tick();
     s.run();
-    assert_eq!(s.app.animation, Some(3), "g resumes");
-    assert!(s.app.drive.is_none(), "the keys went to the animation");
+    assert_eq!(s.app.animation().frame(), Some(3), "g resumes");
+    assert!(
+        s.app.drive().robots().is_none(),
+        "the keys went to the animation"
+    );
 }
 
 #[test]
 fn a_drive_tick_runs_off_the_ui_thread() {
-    let options = Options {
-        color: false,
-        planner: worker::Mode::Threads,
-        budget: Budget {
-            max_evaluations: Some(500),
-            ..Budget::default()
-        },
-        offer_recovery: false,
-        clock: Clock::Ticks,
-        ..Options::default()
-    };
-    let (mut app, mut script) =
-        tui::scripted(Map::initial(), Source::Builtin("initial".into()), options);
-    let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
-        Ok(t) => t,
-        Err(e) => match e {},
-    };
-    script.push(Event::Key(KeyEvent::new(
-        KeyCode::Char('.'),
-        KeyModifiers::NONE,
-    )));
-    if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-        match e {}
-    }
+    let initial = Source::Builtin("initial".into());
+    let mut s = Session::start(Map::initial(), initial, threaded(), (120, 40));
+    s.ch('.').run();
     // The key returned at once; the tick's replans come back as an event.
     let until = std::time::Instant::now() + Duration::from_secs(30);
-    while app.drive.as_ref().is_some_and(|d| d.ticks == 0) && std::time::Instant::now() < until {
-        if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-            match e {}
-        }
+    while s.app.drive().robots().is_some_and(|d| d.ticks == 0) && std::time::Instant::now() < until
+    {
+        s.run();
         std::thread::sleep(Duration::from_millis(10));
     }
-    let d = app.drive.as_ref().expect("a drive");
+    let d = s.app.drive().robots().expect("a drive");
     assert_eq!(d.ticks, 1);
     assert!(!d.stepping);
     assert!(d.drives().iter().all(|x| x.tick() == 1 && x.length() > 0.0));

@@ -1,14 +1,14 @@
 //! Thousands of random events (keys, clicks, drags, resizes down to 1 x 1)
 //! through the real loop on a `TestBackend`: nothing panics.
 
+mod common;
+
 use std::time::Duration;
 
-use evopath::tui::drive::Clock;
-use evopath::tui::{self, Options, worker};
+use common::tui::Session;
+use evopath::tui::Options;
 use evopath_engine::map::{Map, Source};
 use evopath_engine::solver::Budget;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
@@ -81,50 +81,37 @@ fn random_event(rng: &mut Rng, size: (u16, u16)) -> Event {
 
 #[test]
 fn random_events_never_panic() {
+    // `x` among the random keys writes pictures of the screen: to the
+    // session's own folder, never the working folder (the harness sees to
+    // it).
     let options = Options {
         color: true,
-        planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
         budget: Budget {
             max_evaluations: Some(200),
             ..Budget::default()
         },
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
-        offer_recovery: false,
-        // `x` among the random keys writes pictures of the screen: to a
-        // folder of this test, never the working folder.
-        export_dir: std::env::temp_dir()
-            .join(format!("evopath-fuzz-export-{}", std::process::id())),
-        clock: Clock::Ticks,
-        ..Options::default()
+        ..common::tui::options()
     };
     for seed in [1u64, 2] {
         let mut rng = Rng(0x9E37_79B9 ^ seed.wrapping_mul(0x1234_5678_9ABC));
-        let (mut app, mut script) = tui::scripted(
-            Map::initial(),
-            Source::Builtin("initial".into()),
-            options.clone(),
-        );
-        let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
-            Ok(t) => t,
-            Err(e) => match e {},
-        };
+        let initial = Source::Builtin("initial".into());
+        let mut s = Session::start(Map::initial(), initial, options.clone(), (120, 40));
         let mut size = (120u16, 40u16);
         for _ in 0..1500 {
             let e = random_event(&mut rng, size);
             if let Event::Resize(w, h) = e {
                 size = (w, h);
             }
-            script.push(e);
+            s.push(e);
             if rng.below(10) == 0 {
-                script.tick();
+                s.tick();
             }
             // Run the loop a little at a time so every event is drawn.
-            if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-                match e {}
-            }
-            assert!(!app.should_quit(), "no quitting key is in the mix");
+            s.run();
+            assert!(!s.app.should_quit(), "no quitting key is in the mix");
         }
-        assert!(app.map.width() >= 2);
+        assert!(s.map().width() >= 2);
     }
 }

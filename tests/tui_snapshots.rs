@@ -7,127 +7,39 @@
 //! the results rewrites only the chart snapshots. Regenerate with
 //! `INSTA_UPDATE=always cargo test --test tui_snapshots` and review the diff.
 
+mod common;
+
 use std::time::Duration;
 
-use evopath::tui::drive::Clock;
-use evopath::tui::{self, App, Options, Script, worker};
+use common::tui::{Session, code, key, mouse, options, show};
+use evopath::tui::{self, Options};
 use evopath_engine::map::{Cell, Map, Source};
 use evopath_engine::solver::Budget;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{
-    Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
-};
+use ratatui::crossterm::event::{Event, KeyCode, MouseButton, MouseEventKind};
 use ratatui::layout::Rect;
 
-fn options() -> Options {
-    Options {
-        ascii: false,
-        color: false,
-        planner: worker::Mode::Sync,
-        fixed_elapsed: Some(Duration::from_micros(1234)),
-        budget: Budget {
-            max_evaluations: Some(2000),
-            ..Budget::default()
-        },
-        seed: 1,
-        // A recovery file left in the working folder must not change a frame.
-        offer_recovery: false,
-        // Every tick of the script is one tick of a drive or one frame of
-        // the animation: frames at fixed ticks, never the wall clock.
-        clock: Clock::Ticks,
-        ..Options::default()
-    }
+/// The app on a test terminal, on the initial map's source.
+fn shot(map: Map, w: u16, h: u16, opts: Options) -> Session {
+    Session::start(map, Source::Builtin("initial".into()), opts, (w, h))
 }
 
-fn key(c: char) -> Event {
-    Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE))
-}
-
-fn code(c: KeyCode) -> Event {
-    Event::Key(KeyEvent::new(c, KeyModifiers::NONE))
-}
-
-fn mouse(kind: MouseEventKind, column: u16, row: u16) -> Event {
-    Event::Mouse(MouseEvent {
-        kind,
-        column,
-        row,
-        modifiers: KeyModifiers::NONE,
-    })
-}
-
-/// An app on a test terminal, fed by a script.
-struct Shot {
-    app: App,
-    script: Script,
-    terminal: Terminal<TestBackend>,
-}
-
-impl Shot {
-    fn new(map: Map, w: u16, h: u16, opts: Options) -> Shot {
-        let (app, script) = tui::scripted(map, Source::Builtin("initial".into()), opts);
-        let terminal = match Terminal::new(TestBackend::new(w, h)) {
-            Ok(t) => t,
-            Err(e) => match e {},
-        };
-        let mut s = Shot {
-            app,
-            script,
-            terminal,
-        };
-        s.run(vec![]);
-        s
-    }
-
-    fn builtin(name: &str, w: u16, h: u16) -> Shot {
-        Shot::new(
-            Map::builtin(name).unwrap_or_else(Map::initial),
-            w,
-            h,
-            options(),
-        )
-    }
-
-    fn run(&mut self, events: Vec<Event>) -> &mut Self {
-        for e in events {
-            self.script.push(e);
-        }
-        if let Err(e) = tui::run_loop(&mut self.terminal, &mut self.app, &mut self.script) {
-            match e {}
-        }
-        self
-    }
-
-    /// The screen's rows, one string of cells each.
-    fn rows(&self) -> Vec<Vec<String>> {
-        let buf = self.terminal.backend().buffer();
-        let a = buf.area;
-        (a.top()..a.bottom())
-            .map(|y| {
-                (a.left()..a.right())
-                    .map(|x| buf[(x, y)].symbol().to_string())
-                    .collect()
-            })
-            .collect()
-    }
-
-    /// The rows of `r`, each quoted (trailing spaces stay visible).
-    fn region(&self, r: Rect) -> String {
-        show(&self.rows(), r)
-    }
-
+trait Masked {
     /// The whole screen with the counts of evaluations and iterations in
     /// the results table masked, and the chart's inside left out.
+    fn masked(&self) -> String;
+    /// [`Masked::masked`], but what is drawn over the chart in `keep` (a
+    /// panel) stays.
+    fn masked_around(&self, keep: Option<Rect>) -> String;
+}
+
+impl Masked for Session {
     fn masked(&self) -> String {
         self.masked_around(None)
     }
 
-    /// [`Shot::masked`], but what is drawn over the chart in `keep` (a
-    /// panel) stays.
     fn masked_around(&self, keep: Option<Rect>) -> String {
         let mut rows = self.rows();
-        let s = &self.app.screen;
+        let s = self.app.screen();
         if s.too_small.is_none() {
             let header = usize::from(s.readout.y) + 1;
             let text: String = rows[header].concat();
@@ -169,24 +81,8 @@ impl Shot {
     }
 }
 
-fn show(rows: &[Vec<String>], r: Rect) -> String {
-    rows.iter()
-        .skip(usize::from(r.y))
-        .take(usize::from(r.height))
-        .map(|row| {
-            let line: String = row
-                .iter()
-                .skip(usize::from(r.x))
-                .take(usize::from(r.width))
-                .map(String::as_str)
-                .collect();
-            format!("\"{line}\"\n")
-        })
-        .collect()
-}
-
 fn frame(map: &str, w: u16, h: u16, events: Vec<Event>) -> String {
-    Shot::builtin(map, w, h).run(events).masked()
+    Session::builtin(map, (w, h)).events(events).masked()
 }
 
 /// The initial map with its start walled in: no path is feasible.
@@ -210,8 +106,8 @@ fn default_screen_80x24() {
 
 #[test]
 fn default_screen_200x50_shares_the_height() {
-    let s = Shot::builtin("initial", 200, 50);
-    let chart = s.app.screen.chart.map_or(0, |c| c.height);
+    let s = Session::builtin("initial", (200, 50));
+    let chart = s.app.screen().chart.map_or(0, |c| c.height);
     assert!(chart >= 12, "the chart has {chart} rows");
     insta::assert_snapshot!(s.masked());
 }
@@ -223,7 +119,7 @@ fn ascii_screen_120x40() {
         ..options()
     };
     let map = Map::builtin("ztype").unwrap_or_else(Map::initial);
-    insta::assert_snapshot!(Shot::new(map, 120, 40, opts).masked());
+    insta::assert_snapshot!(shot(map, 120, 40, opts).masked());
 }
 
 #[test]
@@ -233,10 +129,10 @@ fn overlay_view() {
 
 #[test]
 fn help_page() {
-    let s = Shot::builtin("initial", 120, 40);
-    let area = s.app.screen.area;
+    let s = Session::builtin("initial", (120, 40));
+    let area = s.app.screen().area;
     let mut s = s;
-    s.run(vec![key('?')]);
+    s.events(vec![key('?')]);
     let help = tui::ui::help_area(tui::ui::body(area));
     let screen = s.masked_around(Some(help));
     assert!(screen.contains("What you are looking at"), "{screen}");
@@ -256,11 +152,11 @@ fn parameters_panel() {
 
 #[test]
 fn parameters_panel_at_80x24_leaves_the_results_visible() {
-    let mut s = Shot::builtin("initial", 80, 24);
+    let mut s = Session::builtin("initial", (80, 24));
     // Far down the list: the panel scrolls and says where it is.
     let mut events = vec![key('p')];
     events.extend(std::iter::repeat_n(code(KeyCode::Down), 20));
-    s.run(events);
+    s.events(events);
     let screen = s.masked();
     assert!(screen.contains("results"), "{screen}");
     assert!(screen.contains("o PS") && screen.contains("exact"));
@@ -277,10 +173,10 @@ fn a_typed_parameter_value() {
 
 #[test]
 fn the_picker_with_a_typed_path() {
-    let mut s = Shot::builtin("initial", 120, 40);
-    s.run("omaps/z".chars().map(key).collect());
-    let picker = |s: &Shot| {
-        let Some((rows, _)) = s.app.screen.list else {
+    let mut s = Session::builtin("initial", (120, 40));
+    s.events("omaps/z".chars().map(key).collect());
+    let picker = |s: &Session| {
+        let Some((rows, _)) = s.app.screen().list else {
             panic!("the picker is open")
         };
         s.region(Rect::new(
@@ -293,7 +189,7 @@ fn the_picker_with_a_typed_path() {
     let typed = picker(&s);
     assert!(typed.contains("path or filter: maps/z_"), "{typed}");
     assert!(typed.contains("maps/ztype.toml") && !typed.contains("maps/initial.toml"));
-    s.run(vec![code(KeyCode::Tab)]);
+    s.events(vec![code(KeyCode::Tab)]);
     let completed = picker(&s);
     assert!(
         completed.contains("path or filter: maps/ztype.toml_"),
@@ -304,9 +200,9 @@ fn the_picker_with_a_typed_path() {
 
 #[test]
 fn the_picker_lists_every_source_and_marks_the_open_map() {
-    let mut s = Shot::builtin("initial", 120, 40);
-    s.run(vec![key('o')]);
-    let Some((rows, _)) = s.app.screen.list else {
+    let mut s = Session::builtin("initial", (120, 40));
+    s.events(vec![key('o')]);
+    let Some((rows, _)) = s.app.screen().list else {
         panic!("the picker is open")
     };
     let screen = s.region(Rect::new(
@@ -322,11 +218,11 @@ fn the_picker_lists_every_source_and_marks_the_open_map() {
 
 #[test]
 fn cell_numbers_under_a_path() {
-    let mut s = Shot::builtin("initial", 120, 40);
-    s.run(vec![key('n')]);
+    let mut s = Session::builtin("initial", (120, 40));
+    s.events(vec![key('n')]);
     let rows = s.rows();
-    let map = &s.app.map;
-    let g = s.app.screen.grids[0];
+    let map = s.map();
+    let g = s.app.screen().grids[0];
     // Every number reads whole in its cell, paths and waypoints or not.
     for i in 0..map.cells() {
         let c = map.cell_at(i);
@@ -343,7 +239,7 @@ fn cell_numbers_under_a_path() {
         let n = map.number(c).to_string();
         assert!(text.ends_with(&n), "cell {n} reads {text:?}");
     }
-    insta::assert_snapshot!(s.region(s.app.screen.panes[0]));
+    insta::assert_snapshot!(s.region(s.app.screen().panes[0]));
 }
 
 #[test]
@@ -390,34 +286,34 @@ fn dynamic_step_applied() {
 
 #[test]
 fn status_line_with_a_cursor_readout() {
-    let mut s = Shot::builtin("initial", 120, 40);
+    let mut s = Session::builtin("initial", (120, 40));
     // The cursor two right and one up: cell 13, an obstacle; then the
     // mouse over the obstacle cell 62 (col 1, row 6) in the GA pane.
-    s.run(vec![key('l'), key('l'), key('k')]);
-    let status = s.app.screen.status;
+    s.events(vec![key('l'), key('l'), key('k')]);
+    let status = s.app.screen().status;
     let cursor = s.region(status);
     assert!(
         cursor.contains("cursor: cell 13 (col 2, row 1) obstacle"),
         "{cursor}"
     );
-    let r = s.app.screen.grids[1].rect(Cell::new(1, 6));
-    s.run(vec![mouse(MouseEventKind::Moved, r.x, r.y)]);
+    let r = s.app.screen().grids[1].rect(Cell::new(1, 6));
+    s.events(vec![mouse(MouseEventKind::Moved, r.x, r.y)]);
     let hover = s.region(status);
     assert!(
         hover.contains("mouse: cell 62 (col 1, row 6) obstacle"),
         "{hover}"
     );
     // A waypoint names its solvers.
-    let Some(w) = s.app.slots[0]
+    let Some(w) = s.app.planning().answers()[0]
         .run
         .as_ref()
         .and_then(|r| r.breakdown.points.get(1).copied())
     else {
         panic!("a PS path")
     };
-    let c = s.app.map.cell_of_point(&w);
-    let r = s.app.screen.grids[0].rect(c);
-    s.run(vec![mouse(MouseEventKind::Moved, r.x, r.y)]);
+    let c = s.map().cell_of_point(&w);
+    let r = s.app.screen().grids[0].rect(c);
+    s.events(vec![mouse(MouseEventKind::Moved, r.x, r.y)]);
     let waypoint = s.region(status);
     assert!(waypoint.contains("waypoint of PS"), "{waypoint}");
     insta::assert_snapshot!(format!("{cursor}{hover}{waypoint}"));
@@ -429,19 +325,19 @@ fn a_message_has_its_own_line_and_expires() {
         message_time: Duration::ZERO,
         ..options()
     };
-    let mut s = Shot::new(Map::initial(), 120, 40, opts);
-    s.run(vec![key('e')]);
-    let status = s.app.screen.status;
+    let mut s = shot(Map::initial(), 120, 40, opts);
+    s.events(vec![key('e')]);
+    let status = s.app.screen().status;
     let shown = s.region(status);
     // Once every solver has answered, "replanning" says it is done.
     assert!(shown.contains("event step 1 of 1: replanned"), "{shown}");
-    let title = s.region(s.app.screen.title);
+    let title = s.region(s.app.screen().title);
     assert!(
         title.contains("step 1/1"),
         "the title keeps its fields: {title}"
     );
     s.script.tick();
-    s.run(vec![]);
+    s.events(vec![]);
     let after = s.region(status);
     assert!(!after.contains("event step"), "{after}");
     assert!(after.contains("cursor: cell 1"), "{after}");
@@ -451,35 +347,36 @@ fn a_message_has_its_own_line_and_expires() {
 #[test]
 fn a_long_message_ends_in_an_ellipsis() {
     // Cell numbers of a 100-cell map need 3 columns; these cells have 2.
-    let mut s = Shot::builtin("initial", 66, 22);
-    s.run(vec![key('n')]);
-    let line = s.region(s.app.screen.status);
+    let mut s = Session::builtin("initial", (66, 22));
+    s.events(vec![key('n')]);
+    let line = s.region(s.app.screen().status);
     assert!(line.contains('…'), "{line}");
     insta::assert_snapshot!(line);
 }
 
 #[test]
 fn an_infeasible_path() {
-    let s = Shot::new(walled_in(), 120, 40, options());
+    let s = shot(walled_in(), 120, 40, options());
     assert!(
         s.app
-            .slots
+            .planning()
+            .answers()
             .iter()
             .all(|slot| slot.run.as_ref().is_some_and(|r| !r.breakdown.feasible))
     );
-    let r = s.app.screen.panes[0];
+    let r = s.app.screen().panes[0];
     let top = Rect::new(0, r.y, 120, r.height);
     let panes = s.region(top);
     assert!(panes.contains("INFEASIBLE: crosses obstacles"), "{panes}");
-    let legend = s.region(s.app.screen.legend);
+    let legend = s.region(s.app.screen().legend);
     assert!(legend.contains("infeasible path"), "{legend}");
     insta::assert_snapshot!(format!("{panes}{legend}"));
 }
 
 #[test]
 fn the_chart_before_any_feasible_path() {
-    let s = Shot::new(walled_in(), 120, 40, options());
-    let Some(chart) = s.app.screen.chart else {
+    let s = shot(walled_in(), 120, 40, options());
+    let Some(chart) = s.app.screen().chart else {
         panic!("a chart at 120 x 40")
     };
     let text = s.region(chart);
@@ -508,8 +405,8 @@ fn the_chart_shows_the_gap_of_ps_on_the_ztype_map() {
         *window = 0;
         *links = false;
     }
-    let s = Shot::new(map, 120, 40, opts);
-    let Some(chart) = s.app.screen.chart else {
+    let s = shot(map, 120, 40, opts);
+    let Some(chart) = s.app.screen().chart else {
         panic!("a chart at 120 x 40")
     };
     let text = s.region(chart);
@@ -543,14 +440,14 @@ fn animation_frame() {
         ..options()
     };
     let map = Map::builtin("initial").unwrap_or_else(Map::initial);
-    let mut s = Shot::new(map, 120, 40, opts);
+    let mut s = shot(map, 120, 40, opts);
     s.script.push(key('a'));
     for _ in 0..2 {
         s.script.tick();
     }
-    s.run(vec![]);
-    assert_eq!(s.app.animation, Some(2));
-    for slot in &s.app.slots {
+    s.events(vec![]);
+    assert_eq!(s.app.animation().frame(), Some(2));
+    for slot in s.app.planning().answers() {
         assert!(
             slot.frames.len() > 2,
             "{} frames: {:?}",
@@ -570,9 +467,9 @@ fn animation_frame() {
 fn drive_at_tick_0() {
     // G puts a robot on S in every pane, nothing planned yet; the moving
     // block of the patrol map is shaded apart from the fixed obstacles.
-    let mut s = Shot::builtin("patrol", 120, 40);
-    s.run(vec![key('G')]);
-    let d = s.app.drive.as_ref().expect("G starts a drive");
+    let mut s = Session::builtin("patrol", (120, 40));
+    s.events(vec![key('G')]);
+    let d = s.app.drive().robots().expect("G starts a drive");
     assert_eq!(d.ticks, 0);
     assert!(!d.playing);
     let screen = s.masked();
@@ -590,11 +487,11 @@ fn drive_mid_way_after_a_replan() {
     // The initial map's event at tick 10 moves the block at 62, 72 onto
     // 58, 68: each robot replans from where it is; its old plan stays,
     // dimmed, beside the new one and the path travelled.
-    let mut s = Shot::builtin("initial", 120, 40);
+    let mut s = Session::builtin("initial", (120, 40));
     let mut keys = vec![key('G')];
     keys.extend(std::iter::repeat_n(key('.'), 12));
-    s.run(keys);
-    let d = s.app.drive.as_ref().expect("a drive");
+    s.events(keys);
+    let d = s.app.drive().robots().expect("a drive");
     assert_eq!(d.ticks, 12);
     for drive in d.drives() {
         assert!(
@@ -618,13 +515,13 @@ fn drive_arrived() {
     // g plays; each tick of the script is one tick of the drive until all
     // three robots (and the exact planner's, in the table) are on T and the
     // drive pauses itself.
-    let mut s = Shot::builtin("initial", 120, 40);
+    let mut s = Session::builtin("initial", (120, 40));
     s.script.push(key('g'));
     for _ in 0..40 {
         s.script.tick();
     }
-    s.run(vec![]);
-    let d = s.app.drive.as_ref().expect("a drive");
+    s.events(vec![]);
+    let d = s.app.drive().robots().expect("a drive");
     assert!(d.ended() && !d.playing);
     let screen = s.masked();
     assert_eq!(
@@ -639,12 +536,16 @@ fn drive_arrived() {
 fn animation_paused_at_a_fixed_iteration() {
     // a, then g pauses and . steps: the panes hold the frame, with its
     // iteration and best so far in the titles.
-    let mut s = Shot::builtin("initial", 120, 40);
-    s.run(vec![key('a'), key('g'), key('.'), key('.'), key('.')]);
+    let mut s = Session::builtin("initial", (120, 40));
+    s.events(vec![key('a'), key('g'), key('.'), key('.'), key('.')]);
     s.script.tick();
-    s.run(vec![]);
-    assert_eq!(s.app.animation, Some(3), "paused: ticks do not move it on");
-    assert!(s.app.animation_paused);
+    s.events(vec![]);
+    assert_eq!(
+        s.app.animation().frame(),
+        Some(3),
+        "paused: ticks do not move it on"
+    );
+    assert!(s.app.animation().paused());
     let screen = s.masked();
     assert!(screen.contains("results at the animation's frame, paused"));
     assert!(screen.contains(" iteration 3 · best "));
@@ -655,12 +556,12 @@ fn animation_paused_at_a_fixed_iteration() {
 fn a_blocked_robot_waits_at_80x24() {
     // The gates map closes the robots' way for a while: step until one
     // waits, at the smallest terminal. The pane titles shorten to fit.
-    let mut s = Shot::builtin("gates", 80, 24);
-    s.run(vec![key('G')]);
+    let mut s = Session::builtin("gates", (80, 24));
+    s.events(vec![key('G')]);
     let mut waiting = false;
     for _ in 0..40 {
-        s.run(vec![key('.')]);
-        let d = s.app.drive.as_ref().expect("a drive");
+        s.events(vec![key('.')]);
+        let d = s.app.drive().robots().expect("a drive");
         if d.drives().iter().any(|x| x.waiting()) {
             waiting = true;
             break;
@@ -677,8 +578,8 @@ fn a_blocked_robot_waits_at_80x24() {
 fn continuous_mode_measures_against_the_refined_cell_optimum() {
     let mut map = Map::initial();
     map.planner.mode = evopath_engine::map::Mode::Continuous;
-    let shot = Shot::new(map, 120, 40, options());
-    let readout = shot.region(shot.app.screen.readout);
+    let shot = shot(map, 120, 40, options());
+    let readout = shot.region(shot.app.screen().readout);
     assert!(
         readout.contains("gap to the refined cell optimum"),
         "{readout}"

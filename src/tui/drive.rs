@@ -1,11 +1,24 @@
-//! Drives in the TUI (docs/model.md, drives): one drive a solver on the open
-//! map, all three stepped together a tick at a time, at a speed in ticks per
-//! second. Edits of the map during a drive reach every drive's world as a
-//! change at its next tick.
+//! The drive control (docs/model.md, drives): `g` plays and pauses the
+//! robots of the panes, `.` runs one tick, `+` and `-` change the speed and
+//! `G` goes back to tick 0. Each tick is computed by the worker's drive
+//! lane, so keys and redraws never wait for its replans; the tick carries a
+//! generation, and a tick computed for robots that have changed since (an
+//! edit, a reset, Esc) is dropped.
 
-use evopath_engine::drive::{Drive, End, Method};
+use std::time::{Duration, Instant};
+
+use evopath_engine::drive::Drive;
 use evopath_engine::map::Map;
-use evopath_engine::solver::Algorithm;
+
+mod robots;
+
+pub use robots::{Follow, Robots, short_state, state, step_all};
+
+use super::action::Action;
+use super::clock::{Clock, period};
+use super::component::{EventState, Part, Queue, Request};
+use super::keys::{self, Binding};
+use super::worker::{Job, LanePanic, Work, Worker};
 
 /// The speeds `+` and `-` choose from, in ticks per second.
 pub const SPEEDS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
@@ -13,265 +26,255 @@ pub const SPEEDS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
 /// The speed a drive starts at (an index into [`SPEEDS`]): 4 ticks a second.
 pub const DEFAULT_SPEED: usize = 2;
 
-/// What moves the TUI's simulated time on. The loop sends a tick when the
-/// next one is due; with `Wall` a tick that comes early (for a status
-/// message) waits for its time, with `Ticks` every tick of the loop is one
-/// tick of the drive or one frame of the animation (tests render fixed ticks
-/// that way, never the wall clock).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Clock {
-    Wall,
-    Ticks,
+/// The robots, once `g`, `.` or `G` started them, and their clock.
+pub struct DriveControl {
+    robots: Option<Robots>,
+    /// The speed the next drive starts at (an index into [`SPEEDS`]).
+    speed: usize,
+    /// When the robots last ran a tick.
+    at: Instant,
+    /// Bumped whenever the robots change under a tick being computed, so
+    /// that its answer is dropped.
+    generation: u64,
 }
 
-/// The three drives of the panes (PS, GA, PSO), the exact planner's drive
-/// as a reference (where the exact search is defined), and how they play.
-#[derive(Clone, Debug)]
-pub struct Drives {
-    drives: Vec<Drive>,
-    /// Ticks run so far (a drive that has ended stops counting its own).
-    pub ticks: u32,
-    pub playing: bool,
-    /// An index into [`SPEEDS`].
-    pub speed: usize,
-    /// A tick is being computed off the UI thread.
-    pub stepping: bool,
-    /// Bumped whenever the drives change under a tick being computed (an
-    /// edit, a reset), so that its answer is dropped.
-    pub generation: u64,
-    /// The map as the drives have it: the one they started on, with the
-    /// edits made since.
-    base: Map,
-    seed: u64,
-}
-
-/// What [`Drives::follow`] did with a changed map.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Follow {
-    /// Nothing the drives see changed.
-    Same,
-    /// Obstacles were edited; false if one was refused on a robot or a
-    /// target.
-    Edited(bool),
-    /// Something other than obstacles changed (size, start, target,
-    /// settings, seed): the drives start again at tick 0.
-    Restarted,
-}
-
-impl Drives {
-    /// Drives of PS, GA and PSO on `map` at tick 0 (paused), and of the
-    /// exact planner where it is defined (cell mode, small enough maps).
-    pub fn new(map: &Map, seed: u64, speed: usize) -> Drives {
-        let drives = Algorithm::ALL
-            .iter()
-            .map(|a| Method::Solver(*a))
-            .chain([Method::Exact])
-            .filter_map(|m| Drive::new(map, m, seed).ok())
-            .collect();
-        Drives {
-            drives,
-            ticks: 0,
-            playing: false,
-            speed: speed.min(SPEEDS.len() - 1),
-            stepping: false,
+impl Default for DriveControl {
+    fn default() -> Self {
+        DriveControl {
+            robots: None,
+            speed: DEFAULT_SPEED,
+            at: Instant::now(),
             generation: 0,
-            base: map.clone(),
-            seed,
+        }
+    }
+}
+
+impl DriveControl {
+    pub fn robots(&self) -> Option<&Robots> {
+        self.robots.as_ref()
+    }
+
+    /// The keys of the drive, from the key table.
+    pub fn commands() -> impl Iterator<Item = &'static Binding> {
+        keys::commands_of(Part::Drive)
+    }
+
+    /// `g`, `.`, `+`, `-` and `G` on `map` with the solvers' `seed`.
+    pub fn event(
+        &mut self,
+        action: Action,
+        (map, seed): (&Map, u64),
+        worker: &mut Worker,
+        q: &mut Queue,
+    ) -> EventState {
+        match action {
+            Action::Play => self.play(map, seed, q),
+            Action::Step => self.step_once(map, seed, worker, q),
+            Action::Faster => self.change_speed(true, q),
+            Action::Slower => self.change_speed(false, q),
+            Action::ResetDrive => {
+                self.start(map, seed);
+                q.push(Request::Say("drive at tick 0: g plays, . one tick".into()));
+            }
+            _ => return EventState::NotConsumed,
+        }
+        EventState::Consumed
+    }
+
+    /// New robots at tick 0, paused.
+    fn start(&mut self, map: &Map, seed: u64) -> &mut Robots {
+        self.generation += 1;
+        self.robots.insert(Robots::new(map, seed, self.speed))
+    }
+
+    /// Esc: the robots go; what was stopped, if anything.
+    pub fn cancel(&mut self) -> Option<&'static str> {
+        self.generation += 1;
+        self.robots.take().map(|_| "drive stopped")
+    }
+
+    /// Stop the clock (the animation takes the screen).
+    pub fn pause(&mut self) {
+        if let Some(d) = &mut self.robots {
+            d.playing = false;
         }
     }
 
-    /// The drive of `a`'s pane.
-    pub fn drive(&self, a: Algorithm) -> Option<&Drive> {
-        self.drives.iter().find(|d| d.method() == Method::Solver(a))
+    /// How long until the next tick is due, while the drive plays.
+    pub fn wait(&self) -> Option<Duration> {
+        self.robots
+            .as_ref()
+            .filter(|d| d.playing && !d.stepping)
+            .map(|d| period(d.ticks_per_second()).saturating_sub(self.at.elapsed()))
     }
 
-    /// The exact planner's drive, where the exact search is defined.
-    pub fn exact(&self) -> Option<&Drive> {
-        self.drives.iter().find(|d| d.method() == Method::Exact)
+    /// A tick of the loop: ask for the robots' next tick when it is due;
+    /// true if one was asked for.
+    pub fn on_tick(&mut self, clock: Clock, worker: &mut Worker) -> bool {
+        let due = self.robots.as_ref().is_some_and(|d| {
+            d.playing && !d.stepping && clock.due(self.at, period(d.ticks_per_second()))
+        });
+        if due {
+            self.tick(worker);
+        }
+        due
     }
 
-    pub fn drives(&self) -> &[Drive] {
-        &self.drives
-    }
-
-    /// Every drive has ended.
-    pub fn ended(&self) -> bool {
-        self.drives.iter().all(|d| d.end().is_some())
-    }
-
-    pub fn ticks_per_second(&self) -> u32 {
-        SPEEDS[self.speed.min(SPEEDS.len() - 1)]
-    }
-
-    /// One step faster (`up`) or slower; false at the end of the range.
-    pub fn change_speed(&mut self, up: bool) -> bool {
-        let next = if up {
-            (self.speed + 1).min(SPEEDS.len() - 1)
+    /// `g`: start or pause the drive.
+    fn play(&mut self, map: &Map, seed: u64, q: &mut Queue) {
+        if self.robots.as_ref().is_none_or(Robots::ended) {
+            self.start(map, seed);
+        }
+        let Some(d) = &mut self.robots else { return };
+        d.playing = !d.playing;
+        // The first tick comes at once; then one at the chosen speed.
+        self.at = Instant::now() - period(d.ticks_per_second());
+        q.push(Request::Say(if d.playing {
+            format!(
+                "drive: {} ticks a second (g pauses, . one tick, + - speed, G back to tick 0, Esc stops)",
+                d.ticks_per_second()
+            )
         } else {
-            self.speed.saturating_sub(1)
+            format!(
+                "drive paused after {} ticks: g resumes, . one tick",
+                d.ticks
+            )
+        }));
+    }
+
+    /// `.`: one tick of the drive, paused.
+    fn step_once(&mut self, map: &Map, seed: u64, worker: &mut Worker, q: &mut Queue) {
+        if self.robots.is_none() {
+            self.start(map, seed);
+        }
+        let Some(d) = &mut self.robots else { return };
+        d.playing = false;
+        if d.ended() {
+            q.push(Request::Say(format!(
+                "drive done: {} (G: back to tick 0)",
+                d.summary()
+            )));
+        } else if d.stepping {
+            q.push(Request::Say("the tick is still being planned".into()));
+        } else {
+            self.tick(worker);
+        }
+    }
+
+    /// Ask the worker for one tick of the robots.
+    fn tick(&mut self, worker: &mut Worker) {
+        self.at = Instant::now();
+        let Some(d) = &mut self.robots else { return };
+        if d.ended() || d.stepping {
+            return;
+        }
+        worker.request(Job {
+            generation: self.generation,
+            work: Work::Drive(d.detach()),
+        });
+    }
+
+    /// A tick from the worker; true if the screen changed. A tick for
+    /// robots that changed since it was asked for is dropped.
+    pub fn drove(
+        &mut self,
+        generation: u64,
+        result: Result<Vec<Drive>, LanePanic>,
+        q: &mut Queue,
+    ) -> bool {
+        let Some(d) = &mut self.robots else {
+            return false;
         };
-        let changed = next != self.speed;
-        self.speed = next;
-        changed
-    }
-
-    /// Run one tick of every drive that has not ended, here.
-    pub fn step(&mut self) {
-        step_all(&mut self.drives);
-        self.ticks += 1;
-    }
-
-    /// The drives, for a tick computed elsewhere ([`step_all`]); hand the
-    /// answer to [`Drives::stepped`].
-    pub fn detach(&mut self) -> (u64, Vec<Drive>) {
-        self.stepping = true;
-        (self.generation, self.drives.clone())
-    }
-
-    /// A tick computed elsewhere; false (and dropped) if the drives changed
-    /// in the meantime.
-    pub fn stepped(&mut self, generation: u64, drives: Vec<Drive>) -> bool {
-        if generation != self.generation {
+        if generation != self.generation || !d.stepping {
             return false;
         }
-        self.stepping = false;
-        self.drives = drives;
-        self.ticks += 1;
+        match result {
+            Ok(drives) => {
+                d.stepped(drives);
+                // Once every robot has arrived (or stopped), say how.
+                if d.ended() && d.playing {
+                    d.playing = false;
+                    q.push(Request::Say(format!("drive done: {}", d.summary())));
+                }
+            }
+            Err(p) => {
+                self.cancel();
+                q.push(Request::Say(format!(
+                    "the drive stopped: a planner failed during the tick: {p}"
+                )));
+            }
+        }
         true
     }
 
-    /// Follow the open map after a change: obstacle edits go to every
-    /// drive's world (a world change at its next tick); any other change
-    /// starts the drives again at tick 0 on the new map.
-    pub fn follow(&mut self, map: &Map, seed: u64) -> Follow {
-        if *map == self.base && seed == self.seed {
-            return Follow::Same;
+    /// `+` / `-`: the speed of the drive.
+    fn change_speed(&mut self, up: bool, q: &mut Queue) {
+        let n = SPEEDS.len() - 1;
+        self.speed = if up {
+            (self.speed + 1).min(n)
+        } else {
+            self.speed.saturating_sub(1)
+        };
+        if let Some(d) = &mut self.robots {
+            d.speed = self.speed;
         }
-        let mut obstacles_only = self.base.clone();
-        let changed: Vec<_> = (0..map.cells())
-            .map(|i| map.cell_at(i))
-            .filter(|c| {
-                map.width() == self.base.width()
-                    && map.height() == self.base.height()
-                    && map.is_obstacle(*c) != self.base.is_obstacle(*c)
-            })
-            .collect();
-        for c in &changed {
-            obstacles_only.set_obstacle(*c, map.is_obstacle(*c));
-        }
-        let restart = seed != self.seed || obstacles_only != *map || self.ticks == 0;
-        self.generation += 1;
-        self.stepping = false;
-        if restart {
-            let (playing, speed) = (self.playing && self.ticks == 0, self.speed);
-            *self = Drives {
-                generation: self.generation,
-                ..Drives::new(map, seed, speed)
-            };
-            self.playing = playing;
-            return Follow::Restarted;
-        }
-        let mut all = true;
-        for d in &mut self.drives {
-            let mut world = d.world().clone();
-            for c in &changed {
-                world.set_obstacle(*c, map.is_obstacle(*c));
-            }
-            all &= d.edit_obstacles(&world);
-        }
-        self.base = map.clone();
-        Follow::Edited(all)
+        q.push(Request::Say(format!(
+            "drive: {} ticks a second",
+            SPEEDS[self.speed]
+        )));
     }
 
-    /// One line on how the drives stand, for the status line once they end.
-    pub fn summary(&self) -> String {
-        let parts: Vec<String> = self
-            .drives
-            .iter()
-            .map(|d| format!("{} {}", d.method().name().to_uppercase(), state(d)))
-            .collect();
-        parts.join(", ")
+    /// The robots follow a change of the map or the seed: an obstacle edit
+    /// is a world change at their next tick, anything else starts them
+    /// again at tick 0.
+    pub fn follow(&mut self, map: &Map, seed: u64, q: &mut Queue) {
+        let Some(d) = &mut self.robots else { return };
+        let ticks = d.ticks;
+        let followed = d.follow(map, seed);
+        if followed != Follow::Same {
+            self.generation += 1;
+        }
+        match followed {
+            Follow::Edited(false) => q.push(Request::Say(
+                "edited during the drive; an obstacle on a robot or a target was left out".into(),
+            )),
+            Follow::Restarted if ticks > 0 => q.push(Request::Say(
+                "the map or the seed changed: the drive starts again at tick 0".into(),
+            )),
+            _ => {}
+        }
     }
-}
 
-/// Run one tick of every drive that has not ended.
-pub fn step_all(drives: &mut [Drive]) {
-    for d in drives {
-        d.step();
-    }
-}
-
-/// Where a drive stands: "arrived at tick N", "blocked: waiting", ...
-pub fn state(d: &Drive) -> String {
-    match d.end() {
-        Some(End::Arrived) => format!("arrived at tick {}", d.tick().saturating_sub(1)),
-        Some(End::MaxTicks) => format!("stopped at {} ticks", d.tick()),
-        Some(e) => e.name().to_string(),
-        None if d.waiting() => "blocked: waiting".into(),
-        None if d.tick() == 0 => "at the start".into(),
-        None => "driving".into(),
-    }
-}
-
-/// [`state`] in a word or two, for a narrow pane.
-pub fn short_state(d: &Drive) -> String {
-    match d.end() {
-        Some(End::Arrived) => format!("arrived {}", d.tick().saturating_sub(1)),
-        Some(End::MaxTicks) => "stopped".into(),
-        Some(e) => e.name().to_string(),
-        None if d.waiting() => "waiting".into(),
-        None => format!("tick {}", d.tick()),
+    /// Another map is open: the robots go.
+    pub fn stop(&mut self) {
+        self.cancel();
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn edits_reach_every_drive_and_other_changes_restart() {
-        let map = Map::builtin("patrol").expect("built-in");
-        let mut d = Drives::new(&map, 1, DEFAULT_SPEED);
-        assert_eq!(d.drives().len(), 4, "PS, GA, PSO and the exact planner");
-        assert!(d.exact().is_some());
-        let mut continuous = map.clone();
-        continuous.planner.mode = evopath_engine::map::Mode::Continuous;
-        let c = Drives::new(&continuous, 1, DEFAULT_SPEED);
-        assert_eq!(c.drives().len(), 3, "no exact planner in continuous mode");
-        d.step();
-        d.step();
-        let mut edited = map.clone();
-        let c = edited.cell_at(55);
-        assert!(!edited.is_obstacle(c));
-        edited.set_obstacle(c, true);
-        assert_eq!(d.follow(&edited, 1), Follow::Edited(true));
-        assert!(d.drives().iter().all(|x| x.world().is_obstacle(c)));
-        assert_eq!(d.ticks, 2);
-        assert_eq!(d.follow(&edited, 1), Follow::Same);
-        assert_eq!(d.follow(&edited, 2), Follow::Restarted);
-        assert_eq!(d.ticks, 0);
-    }
+    use crate::tui::worker::{Answer, Computed, Threading};
+    use std::sync::{Arc, mpsc};
 
     #[test]
     fn a_stale_tick_is_dropped() {
+        let (tx, rx) = mpsc::channel::<Answer>();
+        let mut worker = Worker::new(Threading::Sync, Arc::new(move |a| tx.send(a).is_ok()));
         let map = Map::initial();
-        let mut d = Drives::new(&map, 1, DEFAULT_SPEED);
-        let (generation, mut work) = d.detach();
-        step_all(&mut work);
+        let mut control = DriveControl::default();
+        let mut q = Queue::new();
+        control.event(Action::Step, (&map, 1), &mut worker, &mut q);
+        let Ok(answer) = rx.try_recv() else {
+            panic!("the tick was computed")
+        };
         let mut edited = map.clone();
         edited.clear_obstacles();
-        d.follow(&edited, 1);
-        assert!(!d.stepped(generation, work));
-        assert_eq!(d.ticks, 0);
-    }
-
-    #[test]
-    fn speed_stays_in_range() {
-        let mut d = Drives::new(&Map::initial(), 1, 0);
-        assert!(!d.change_speed(false));
-        for _ in 0..20 {
-            d.change_speed(true);
-        }
-        assert_eq!(d.ticks_per_second(), *SPEEDS.last().unwrap_or(&0));
+        control.follow(&edited, 1, &mut q);
+        let Ok(Computed::Drove(drives)) = answer.result else {
+            panic!("a tick")
+        };
+        assert!(!control.drove(answer.generation, Ok(drives), &mut q));
+        assert_eq!(control.robots().map(|d| d.ticks), Some(0));
     }
 }

@@ -1,9 +1,12 @@
 //! The key table: one source for the key bar, the help page, the README
-//! section and the key handling itself (as gitui's `commands()` does).
+//! section and the key handling itself (as gitui's `commands()` does). Each
+//! line of the main screen's table names the part that answers it; each
+//! popup has a table of its own.
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use super::action::{Action, Focus};
+use super::component::Part;
 
 /// A key with or without Ctrl.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,8 +45,11 @@ pub struct Binding {
     pub help: &'static str,
     /// Its short name in the key bar; empty when it is not in the bar.
     pub bar: &'static str,
+    /// The part that answers it (the popups for the keys inside them).
+    pub part: Part,
 }
 
+/// A line of a popup's table.
 const fn bind(
     chords: &'static [Chord],
     keys: &'static str,
@@ -57,178 +63,274 @@ const fn bind(
         action,
         help,
         bar,
+        part: Part::Popups,
     }
+}
+
+/// A line of the main screen's table, answered by `part`.
+const fn on(part: Part, b: Binding) -> Binding {
+    Binding { part, ..b }
 }
 
 /// The keys of the main screen, in the order the help page lists them.
 pub const KEYS: &[Binding] = &[
-    bind(&[ch('?')], "?", Action::Help, "help: this page", "help"),
-    bind(
-        &[ch('q'), ctrl('c')],
-        "q Ctrl-c",
-        Action::Quit,
-        "quit (asks first when there are unsaved changes: y quits)",
-        "quit",
+    on(
+        Part::Popups,
+        bind(&[ch('?')], "?", Action::Help, "help: this page", "help"),
     ),
-    bind(
-        &[code(KeyCode::Esc)],
-        "Esc",
-        Action::Cancel,
-        "stop the animation or the drive, put a carried block back (never quits)",
-        "",
+    on(
+        Part::Shell,
+        bind(
+            &[ch('q'), ctrl('c')],
+            "q Ctrl-c",
+            Action::Quit,
+            "quit (asks first when there are unsaved changes: y quits)",
+            "quit",
+        ),
     ),
-    bind(
-        &[code(KeyCode::Left), ch('h')],
-        "← h",
-        Action::Cursor(-1, 0),
-        "move the cursor left",
-        "",
+    on(
+        Part::Shell,
+        bind(
+            &[code(KeyCode::Esc)],
+            "Esc",
+            Action::Cancel,
+            "stop the animation or the drive, put a carried block back (never quits)",
+            "",
+        ),
     ),
-    bind(
-        &[code(KeyCode::Down), ch('j')],
-        "↓ j",
-        Action::Cursor(0, -1),
-        "move the cursor down",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[code(KeyCode::Left), ch('h')],
+            "← h",
+            Action::Cursor(-1, 0),
+            "move the cursor left",
+            "",
+        ),
     ),
-    bind(
-        &[code(KeyCode::Up), ch('k')],
-        "↑ k",
-        Action::Cursor(0, 1),
-        "move the cursor up",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[code(KeyCode::Down), ch('j')],
+            "↓ j",
+            Action::Cursor(0, -1),
+            "move the cursor down",
+            "",
+        ),
     ),
-    bind(
-        &[code(KeyCode::Right), ch('l')],
-        "→ l",
-        Action::Cursor(1, 0),
-        "move the cursor right",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[code(KeyCode::Up), ch('k')],
+            "↑ k",
+            Action::Cursor(0, 1),
+            "move the cursor up",
+            "",
+        ),
     ),
-    bind(
-        &[ch(' ')],
-        "space",
-        Action::ToggleObstacle,
-        "toggle an obstacle at the cursor",
-        "obstacle",
+    on(
+        Part::Editor,
+        bind(
+            &[code(KeyCode::Right), ch('l')],
+            "→ l",
+            Action::Cursor(1, 0),
+            "move the cursor right",
+            "",
+        ),
     ),
-    bind(
-        &[ch('m')],
-        "m",
-        Action::Carry,
-        "pick up the obstacle block at the cursor / drop it",
-        "move",
+    on(
+        Part::Editor,
+        bind(
+            &[ch(' ')],
+            "space",
+            Action::ToggleObstacle,
+            "toggle an obstacle at the cursor",
+            "obstacle",
+        ),
     ),
-    bind(
-        &[ch('s')],
-        "s",
-        Action::PutStart,
-        "put the start at the cursor",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[ch('m')],
+            "m",
+            Action::Carry,
+            "pick up the obstacle block at the cursor / drop it",
+            "move",
+        ),
     ),
-    bind(
-        &[ch('t')],
-        "t",
-        Action::PutTarget,
-        "put the target at the cursor",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[ch('s')],
+            "s",
+            Action::PutStart,
+            "put the start at the cursor",
+            "",
+        ),
     ),
-    bind(&[ch('u')], "u", Action::Undo, "undo the last edit", "undo"),
-    bind(&[ctrl('r')], "Ctrl-r", Action::Redo, "redo", ""),
-    bind(&[ch('c')], "c", Action::Clear, "clear all obstacles", ""),
-    bind(
-        &[ch('r')],
-        "r",
-        Action::Rerun,
-        "rerun all solvers with a new seed",
-        "rerun",
+    on(
+        Part::Editor,
+        bind(
+            &[ch('t')],
+            "t",
+            Action::PutTarget,
+            "put the target at the cursor",
+            "",
+        ),
     ),
-    bind(&[ch('[')], "[", Action::SeedDown, "previous seed", ""),
-    bind(&[ch(']')], "]", Action::SeedUp, "next seed", ""),
-    bind(
-        &[ch('v')],
-        "v",
-        Action::ToggleOverlay,
-        "toggle the overlay view (all paths on one grid)",
-        "overlay",
+    on(
+        Part::Document,
+        bind(&[ch('u')], "u", Action::Undo, "undo the last edit", "undo"),
     ),
-    bind(
-        &[ch('n')],
-        "n",
-        Action::ToggleNumbers,
-        "show the paper's cell numbers (when cells are wide enough)",
-        "",
+    on(
+        Part::Document,
+        bind(&[ctrl('r')], "Ctrl-r", Action::Redo, "redo", ""),
     ),
-    bind(
-        &[ch('a')],
-        "a",
-        Action::Animate,
-        "animate the searches (replay of the recorded runs; g . + - control it)",
-        "animate",
+    on(
+        Part::Document,
+        bind(&[ch('c')], "c", Action::Clear, "clear all obstacles", ""),
     ),
-    bind(
-        &[ch('e')],
-        "e",
-        Action::PlayEvents,
-        "play the next event step of the dynamic map and replan warm-started",
-        "events",
+    on(
+        Part::Planning,
+        bind(
+            &[ch('r')],
+            "r",
+            Action::Rerun,
+            "rerun all solvers with a new seed",
+            "rerun",
+        ),
     ),
-    bind(
-        &[ch('g')],
-        "g",
-        Action::Play,
-        "drive: start / pause; each pane's robot follows its plan while obstacles move, and replans (pauses the animation while it plays)",
-        "drive",
+    on(
+        Part::Planning,
+        bind(&[ch('[')], "[", Action::SeedDown, "previous seed", ""),
     ),
-    bind(
-        &[ch('.')],
-        ".",
-        Action::Step,
-        "one tick of the drive (one iteration of the animation while it plays)",
-        "",
+    on(
+        Part::Planning,
+        bind(&[ch(']')], "]", Action::SeedUp, "next seed", ""),
     ),
-    bind(
-        &[ch('+'), ch('=')],
-        "+ =",
-        Action::Faster,
-        "faster: more ticks (or animation frames) per second",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[ch('v')],
+            "v",
+            Action::ToggleOverlay,
+            "toggle the overlay view (all paths on one grid)",
+            "overlay",
+        ),
     ),
-    bind(
-        &[ch('-')],
-        "-",
-        Action::Slower,
-        "slower: fewer ticks (or animation frames) per second",
-        "",
+    on(
+        Part::Editor,
+        bind(
+            &[ch('n')],
+            "n",
+            Action::ToggleNumbers,
+            "show the paper's cell numbers (when cells are wide enough)",
+            "",
+        ),
     ),
-    bind(
-        &[ch('G')],
-        "G",
-        Action::ResetDrive,
-        "the drive back to tick 0 (paused)",
-        "",
+    on(
+        Part::Animation,
+        bind(
+            &[ch('a')],
+            "a",
+            Action::Animate,
+            "animate the searches (replay of the recorded runs; g . + - control it)",
+            "animate",
+        ),
     ),
-    bind(
-        &[ch('p')],
-        "p",
-        Action::Params,
-        "parameters: weights, waypoints, mode, ranking, solver settings",
-        "params",
+    on(
+        Part::Document,
+        bind(
+            &[ch('e')],
+            "e",
+            Action::PlayEvents,
+            "play the next event step of the dynamic map and replan warm-started",
+            "events",
+        ),
     ),
-    bind(&[ch('o')], "o", Action::Open, "open another map", "open"),
-    bind(
-        &[ch('x')],
-        "x",
-        Action::Export,
-        "export the screen as an SVG picture (MAP-screen-N.svg, never over a file)",
-        "",
+    on(
+        Part::Drive,
+        bind(
+            &[ch('g')],
+            "g",
+            Action::Play,
+            "drive: start / pause; each pane's robot follows its plan while obstacles move, and replans (pauses the animation while it plays)",
+            "drive",
+        ),
     ),
-    bind(
-        &[ch('w')],
-        "w",
-        Action::Save,
-        "save the map (asks for a name for a built-in map)",
-        "save",
+    on(
+        Part::Drive,
+        bind(
+            &[ch('.')],
+            ".",
+            Action::Step,
+            "one tick of the drive (one iteration of the animation while it plays)",
+            "",
+        ),
+    ),
+    on(
+        Part::Drive,
+        bind(
+            &[ch('+'), ch('=')],
+            "+ =",
+            Action::Faster,
+            "faster: more ticks (or animation frames) per second",
+            "",
+        ),
+    ),
+    on(
+        Part::Drive,
+        bind(
+            &[ch('-')],
+            "-",
+            Action::Slower,
+            "slower: fewer ticks (or animation frames) per second",
+            "",
+        ),
+    ),
+    on(
+        Part::Drive,
+        bind(
+            &[ch('G')],
+            "G",
+            Action::ResetDrive,
+            "the drive back to tick 0 (paused)",
+            "",
+        ),
+    ),
+    on(
+        Part::Popups,
+        bind(
+            &[ch('p')],
+            "p",
+            Action::Params,
+            "parameters: weights, waypoints, mode, ranking, solver settings",
+            "params",
+        ),
+    ),
+    on(
+        Part::Popups,
+        bind(&[ch('o')], "o", Action::Open, "open another map", "open"),
+    ),
+    on(
+        Part::Shell,
+        bind(
+            &[ch('x')],
+            "x",
+            Action::Export,
+            "export the screen as an SVG picture (MAP-screen-N.svg, never over a file)",
+            "",
+        ),
+    ),
+    on(
+        Part::Document,
+        bind(
+            &[ch('w')],
+            "w",
+            Action::Save,
+            "save the map (asks for a name for a built-in map)",
+            "save",
+        ),
     ),
 ];
 
@@ -453,6 +555,11 @@ pub const PANELS: &[Panel] = &[
     },
 ];
 
+/// The lines of the main screen's table that `part` answers.
+pub fn commands_of(part: Part) -> impl Iterator<Item = &'static Binding> {
+    KEYS.iter().filter(move |b| b.part == part)
+}
+
 /// The key table of what has the focus.
 pub fn table(focus: Focus) -> &'static [Binding] {
     match focus {
@@ -483,7 +590,8 @@ pub fn lookup(key: &KeyEvent) -> Action {
 }
 
 /// The action of a key in a table: its binding, else the table's binding
-/// for every other key, else nothing. Up and down share a binding.
+/// for every other key (with `Action::Type`, the key's character), else
+/// nothing.
 pub fn lookup_in(table: &[Binding], key: &KeyEvent) -> Action {
     let found = table
         .iter()

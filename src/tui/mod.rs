@@ -1,11 +1,17 @@
 //! The interactive view: three panes (PS | GA | PSO) over the same map, the
 //! readout table, the convergence chart, live replanning while you edit.
 //!
-//! A thin shell over the engine: `app` holds the state and
-//! `update(Action)`, `input` turns terminal events into actions, `ui` draws,
-//! `worker` plans in background threads. The loop is generic over the
-//! ratatui `Backend`, so tests run it on a `TestBackend` with a scripted
-//! event source and synchronous planning.
+//! A thin shell over the engine, in parts that each own their state, keys
+//! and drawing (gitui's components, `component.rs`): the `document` (the
+//! map, its file and undo history), `planning` (the solvers' answers and
+//! the optimum), the `animation`, the `drive` control, the `editor` (cursor,
+//! gestures, view), the `status` line and the `popups` (help, parameters,
+//! picker, file name, questions). `app` routes actions between them;
+//! `input` turns terminal events into actions (through the one key table of
+//! `keys`), `ui` holds the widgets, and `worker` runs all background work in
+//! single-slot lanes. The loop is generic over the ratatui `Backend`, so
+//! tests run it on a `TestBackend` with a scripted event source and
+//! synchronous work.
 
 use std::collections::VecDeque;
 use std::io::{self, stdout};
@@ -23,16 +29,24 @@ use ratatui::crossterm::execute;
 use evopath_engine::map::{Map, Source};
 
 pub mod action;
+pub mod animation;
 pub mod app;
+pub mod clock;
+pub mod component;
+pub mod document;
 pub mod drive;
 pub mod edit;
+pub mod editor;
 pub mod events;
 pub mod export;
 pub mod input;
 pub mod keys;
 pub mod params;
 pub mod picker;
+pub mod planning;
+pub mod popups;
 pub mod recovery;
+pub mod status;
 pub mod theme;
 pub mod ui;
 pub mod worker;
@@ -69,14 +83,13 @@ pub trait EventSource<B: Backend> {
 fn draw<B: Backend>(terminal: &mut Terminal<B>, app: &mut App) -> Result<(), B::Error> {
     let mut screen = None;
     let frame = terminal.draw(|f| {
-        let mut s = ui::layout::compute(f.area(), &app.map, app.view);
-        s.list = ui::picker_list(f.area(), app);
-        ui::render(f, app, &s);
+        let s = app.layout(f.area());
+        app.draw(f, &s);
         screen = Some(s);
     })?;
     let export = app.take_export().then(|| export::buffer_svg(frame.buffer));
     if let Some(s) = screen {
-        app.screen = s;
+        app.set_screen(s);
     }
     if let Some(svg) = export {
         // The picture is of the frame just drawn; the next says where it went.
@@ -99,24 +112,16 @@ fn handle<B: Backend, S: EventSource<B>>(
                 source.resized(terminal, w, h);
                 return true;
             }
-            let action = input::action(&e, &app.screen, app.focus());
+            let action = input::action(&e, app.screen(), app.focus());
             app.update(action);
             action != action::Action::Nothing
         }
-        LoopEvent::Planned(p) => {
-            app.planned(*p);
-            true
-        }
+        LoopEvent::Answer(answer) => app.answered(*answer),
         LoopEvent::Tick => app.on_tick(),
         LoopEvent::Signal(s) => {
             app.signal(s);
             true
         }
-        LoopEvent::Opened(source, loaded) => {
-            app.opened(source, *loaded);
-            true
-        }
-        LoopEvent::Drove(generation, drives) => app.drove(generation, drives),
     }
 }
 
@@ -199,16 +204,14 @@ pub fn restore_terminal() {
     let _ = disable_raw_mode();
 }
 
-/// A panic restores the terminal before its message is printed. Panics in
-/// the planner threads are caught there and shown in their pane, so they
-/// leave the terminal alone.
+/// A panic restores the terminal before its message is printed. A panic
+/// in a job of the worker is caught there and shown in its pane
+/// (`worker::guard` notes its place here too), so it leaves the terminal
+/// alone.
 fn install_panic_hook() {
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        if thread::current()
-            .name()
-            .is_some_and(|n| n.starts_with("plan-"))
-        {
+        if worker::guard::record(info) {
             return;
         }
         restore_terminal();
@@ -288,13 +291,14 @@ pub fn run(map: Map, source: Source, mut options: Options) -> io::Result<Exit> {
         None => Exit::Quit,
         Some(signal) => Exit::Signal {
             signal,
-            recovery: app.dirty().then(|| recovery::write(&app.map, &app.source)),
+            recovery: (app.document().dirty())
+                .then(|| recovery::write(app.document().map(), app.document().source())),
         },
     })
 }
 
-/// A scripted event source for tests: planner answers first, then the
-/// script, then the end.
+/// A scripted event source for tests: the worker's answers first, then
+/// the script, then the end.
 pub struct Script {
     rx: Receiver<LoopEvent>,
     pub events: VecDeque<LoopEvent>,

@@ -1,47 +1,66 @@
-//! Planning off the UI thread: one lane per solver plus one for the exact
-//! optimum. Each lane is a single-slot job (gitui's `AsyncSingleJob`): a new
-//! request replaces the waiting one and cancels the running one through the
-//! engine's cancel flag, so during a drag the newest map wins. Results carry
-//! the generation of their request; the app drops stale ones.
+//! All background work, off the UI thread: one lane per solver, one for
+//! the exact optimum (or in continuous mode the refined reference), one for
+//! the ticks of the robots' drive and one for reading map files. Each lane
+//! is a single-slot job (gitui's `AsyncSingleJob`): a new request replaces
+//! the waiting one and cancels the running one through the engine's cancel
+//! flag where the work has one, so during a drag the newest map wins.
+//! Answers carry the generation of their request; the app drops stale
+//! ones. A panic in a job is caught with its message and place
+//! ([`guard`]) and comes back as the lane's answer.
 //!
 //! Each solver lane keeps its [`Evaluator`] while the map stays the same
 //! (obstacles, weights and planner settings alike), so reruns with another
 //! seed, or a warm start, reuse the segment geometry it has cached.
 //!
-//! `Mode::Sync` plans inside `request` instead, for reproducible tests.
+//! This file is the only one of the TUI that calls the engine's planners;
+//! the rest asks for [`Work`] and reads [`Answer`]s.
+//!
+//! `Threading::Sync` runs each job inside `request` instead, for
+//! reproducible tests; its answer still arrives through the loop's channel.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread;
 
+use evopath_engine::drive::Drive;
 use evopath_engine::experiment;
-use evopath_engine::map::{self, Map};
+use evopath_engine::map::{self, Map, Source};
 use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::{self, Run};
-use evopath_engine::solver::{Algorithm, Budget, Candidates, Iteration, PlanOptions};
+use evopath_engine::solver::{Algorithm, Budget, Iteration, PlanOptions};
 
-/// Threads, or plan synchronously in the caller (tests).
+pub mod guard;
+mod record;
+
+pub use guard::LanePanic;
+use record::Recorder;
+pub use record::{AnimationFrame, Best};
+
+/// Lanes in threads, or each job run in the caller (tests).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
+pub enum Threading {
     Threads,
     Sync,
 }
 
-/// Which computation a lane runs.
+/// Which lane a job runs in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lane {
     Solver(Algorithm),
     Optimum,
+    Drive,
+    Load,
 }
 
 impl Lane {
-    pub const ALL: [Lane; 4] = [
+    pub const ALL: [Lane; 6] = [
         Lane::Solver(Algorithm::Ps),
         Lane::Solver(Algorithm::Ga),
         Lane::Solver(Algorithm::Pso),
         Lane::Optimum,
+        Lane::Drive,
+        Lane::Load,
     ];
 
     fn index(self) -> usize {
@@ -50,6 +69,60 @@ impl Lane {
             Lane::Solver(Algorithm::Ga) => 1,
             Lane::Solver(Algorithm::Pso) => 2,
             Lane::Optimum => 3,
+            Lane::Drive => 4,
+            Lane::Load => 5,
+        }
+    }
+
+    fn thread_name(self) -> String {
+        match self {
+            Lane::Solver(a) => format!("lane-{}", a.name()),
+            Lane::Optimum => "lane-optimum".into(),
+            Lane::Drive => "lane-drive".into(),
+            Lane::Load => "lane-load".into(),
+        }
+    }
+}
+
+/// One solver's run on a map, recorded for the animation and the chart.
+#[derive(Clone, Debug)]
+pub struct SolveJob {
+    pub algorithm: Algorithm,
+    pub map: Arc<Map>,
+    /// The segment geometry of `map`, computed once for all lanes.
+    pub segments: Arc<Segments>,
+    pub seed: u64,
+    pub warm_start: Option<Vec<f64>>,
+    pub budget: Budget,
+    /// Test hook: the run's observer panics at its first iteration, so that
+    /// a planner's panic can be tested through the real lanes.
+    #[doc(hidden)]
+    pub panic_in_run: bool,
+}
+
+/// What a job computes.
+#[derive(Clone, Debug)]
+pub enum Work {
+    Solve(SolveJob),
+    /// The exact optimum, or in continuous mode the refined reference.
+    Optimum {
+        map: Arc<Map>,
+        segments: Arc<Segments>,
+        budget: Budget,
+    },
+    /// One tick of the robots' drives.
+    Drive(Vec<Drive>),
+    /// Read a map file.
+    Load(Source),
+}
+
+impl Work {
+    pub fn lane(&self) -> Lane {
+        match self {
+            Work::Solve(job) => Lane::Solver(job.algorithm),
+            Work::Optimum { .. } => Lane::Optimum,
+            Work::Drive(_) => Lane::Drive,
+            Work::Load(_) => Lane::Load,
         }
     }
 }
@@ -58,126 +131,33 @@ impl Lane {
 #[derive(Clone, Debug)]
 pub struct Job {
     pub generation: u64,
-    pub lane: Lane,
-    pub map: Arc<Map>,
-    /// The segment geometry of `map`, computed once for all lanes.
-    pub segments: Arc<Segments>,
-    pub seed: u64,
-    pub warm_start: Option<Vec<f64>>,
-    pub budget: Budget,
+    pub work: Work,
 }
 
-/// One iteration of a recorded run, for the animation.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Frame {
-    pub iteration: usize,
-    pub evaluations: usize,
-    /// The best decision vector so far.
-    pub best: Vec<f64>,
-    /// The coordinates of the candidates the solver looked at (poll points
-    /// with their centre, the population, or the swarm's positions), one
-    /// candidate after another: x, y pairs, as in a decision vector. Flat,
-    /// so that recording a frame is one allocation, not one a candidate.
-    pub candidates: Vec<f64>,
-}
-
-/// What a lane computed.
+/// What a job computed.
 #[derive(Clone, Debug)]
-pub enum Outcome {
+pub enum Computed {
     Run {
         run: Box<Run>,
-        frames: Vec<Frame>,
+        frames: Vec<AnimationFrame>,
         /// The best so far each time it changed, for the chart.
         curve: Vec<Best>,
     },
     /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
-    /// reason it is not defined (continuous mode, turn smoothness, size).
+    /// reason it is not defined (turn smoothness, size, time limit).
     Optimum(Result<Option<Box<Breakdown>>, String>),
-    /// The computation panicked; the message says so.
-    Failed(String),
+    /// The drives one tick on.
+    Drove(Vec<Drive>),
+    /// The map read from a source.
+    Loaded(Source, Box<Result<Map, String>>),
 }
 
-/// A finished job.
+/// A finished job; `Err` when it panicked.
 #[derive(Clone, Debug)]
-pub struct Planned {
+pub struct Answer {
     pub generation: u64,
     pub lane: Lane,
-    pub outcome: Outcome,
-}
-
-/// The best so far after an iteration: the convergence chart's data,
-/// with feasibility, so that the chart keeps the infeasible phase (ranked
-/// by violation first, its objective may rise) off the objective scale.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Best {
-    pub evaluations: usize,
-    pub objective: f64,
-    pub feasible: bool,
-}
-
-/// Frames kept per run (at 80 ms a frame, 16 s of animation at most);
-/// longer runs keep every second frame, then every fourth, and so on. Every
-/// rerun records, so this also bounds what recording costs a live replan.
-const MAX_FRAMES: usize = 200;
-
-struct Recorder {
-    frames: Vec<Frame>,
-    curve: Vec<Best>,
-    stride: usize,
-    seen: usize,
-}
-
-impl Recorder {
-    fn new() -> Self {
-        Recorder {
-            frames: Vec::with_capacity(MAX_FRAMES),
-            curve: Vec::new(),
-            stride: 1,
-            seen: 0,
-        }
-    }
-
-    fn observe(&mut self, it: &Iteration<'_>) {
-        let best = Best {
-            evaluations: it.evaluations,
-            objective: it.best_cost.objective,
-            feasible: it.best_cost.feasible(),
-        };
-        let changed = self
-            .curve
-            .last()
-            .is_none_or(|b| (b.objective, b.feasible) != (best.objective, best.feasible));
-        if changed {
-            self.curve.push(best);
-        }
-        self.seen += 1;
-        if !(self.seen - 1).is_multiple_of(self.stride) {
-            return;
-        }
-        let candidates = match it.candidates {
-            Candidates::Poll { center, points, .. } => {
-                let mut all = Vec::with_capacity(center.len() * (points.len() + 1));
-                all.extend_from_slice(center);
-                points.iter().for_each(|p| all.extend_from_slice(p));
-                all
-            }
-            Candidates::Population(p) | Candidates::Swarm { positions: p, .. } => p.concat(),
-        };
-        self.frames.push(Frame {
-            iteration: it.iteration,
-            evaluations: it.evaluations,
-            best: it.best.to_vec(),
-            candidates,
-        });
-        if self.frames.len() >= MAX_FRAMES {
-            let mut i = 0;
-            self.frames.retain(|_| {
-                i += 1;
-                i % 2 == 1
-            });
-            self.stride *= 2;
-        }
-    }
+    pub result: Result<Computed, LanePanic>,
 }
 
 /// A lane's evaluator, kept while the maps it plans on have its geometry,
@@ -201,99 +181,132 @@ impl Kept {
     }
 }
 
-/// Run one job to its outcome, with the lane's kept evaluator.
-pub fn compute(job: &Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Outcome {
-    let work = || match job.lane {
-        Lane::Solver(algorithm) => {
-            let mut rec = Recorder::new();
-            let options = PlanOptions {
-                seed: job.seed,
-                warm_start: job.warm_start.clone(),
-                budget: job.budget,
-                cancel,
-            };
-            let mut observer = |it: &Iteration<'_>| rec.observe(it);
-            let ev = kept.evaluator(&job.map, &job.segments);
-            let run = planning::plan_with(ev, &job.map, algorithm, &options, &mut observer);
-            Outcome::Run {
-                run: Box::new(run),
-                frames: rec.frames,
-                curve: rec.curve,
-            }
-        }
-        Lane::Optimum => Outcome::Optimum({
-            let deadline = job.budget.time_limit.map(|t| std::time::Instant::now() + t);
-            // In continuous mode, the reference: the cell optimum refined.
-            if job.map.planner.mode == map::Mode::Continuous {
-                experiment::refined_optimum(&job.map, job.segments.clone(), deadline)
-                    .map(|o| o.map(|(_, refined)| Box::new(refined)))
-            } else {
-                optimum::exact_with(&job.map, job.segments.clone(), deadline)
-                    .map(|o| o.map(|o| Box::new(o.breakdown)))
-            }
-            .map_err(|e| match e {
-                optimum::OptimumError::TimeLimit => "not found within the time limit".to_string(),
-                e => e.to_string(),
-            })
-        }),
+/// A solver's run, recorded.
+fn solve(job: &SolveJob, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Computed {
+    let mut rec = Recorder::new();
+    let options = PlanOptions {
+        seed: job.seed,
+        warm_start: job.warm_start.clone(),
+        budget: job.budget,
+        cancel,
     };
-    catch_unwind(AssertUnwindSafe(work)).unwrap_or_else(|_| {
-        // An evaluator caught in a panic may hold half-written state.
-        kept.0 = None;
-        let what = match job.lane {
-            Lane::Solver(a) => a.name(),
-            Lane::Optimum => "the optimum",
-        };
-        Outcome::Failed(format!("{what} failed (panicked)"))
-    })
+    let mut observer = |it: &Iteration<'_>| {
+        if job.panic_in_run {
+            panic!("injected panic in the observer (test hook)");
+        }
+        rec.observe(it);
+    };
+    let ev = kept.evaluator(&job.map, &job.segments);
+    let run = planning::plan_with(ev, &job.map, job.algorithm, &options, &mut observer);
+    Computed::Run {
+        run: Box::new(run),
+        frames: rec.frames,
+        curve: rec.curve,
+    }
 }
 
+/// The exact optimum, or in continuous mode the cell optimum refined.
+fn optimum_of(map: &Map, segments: &Arc<Segments>, budget: &Budget) -> Computed {
+    let deadline = budget.time_limit.map(|t| std::time::Instant::now() + t);
+    let found = if map.planner.mode == map::Mode::Continuous {
+        experiment::refined_optimum(map, segments.clone(), deadline)
+            .map(|o| o.map(|(_, refined)| Box::new(refined)))
+    } else {
+        optimum::exact_with(map, segments.clone(), deadline)
+            .map(|o| o.map(|o| Box::new(o.breakdown)))
+    };
+    Computed::Optimum(found.map_err(|e| match e {
+        optimum::OptimumError::TimeLimit => "not found within the time limit".to_string(),
+        e => e.to_string(),
+    }))
+}
+
+/// Run one job to its answer, with the lane's kept evaluator; a panic
+/// comes back as the answer's error.
+pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Answer {
+    let lane = job.work.lane();
+    let result = guard::catching(|| match job.work {
+        Work::Solve(solve_job) => solve(&solve_job, cancel, kept),
+        Work::Optimum {
+            map,
+            segments,
+            budget,
+        } => optimum_of(&map, &segments, &budget),
+        Work::Drive(mut drives) => {
+            super::drive::step_all(&mut drives);
+            Computed::Drove(drives)
+        }
+        Work::Load(source) => {
+            let loaded = source.load();
+            Computed::Loaded(source, Box::new(loaded))
+        }
+    });
+    if result.is_err() {
+        // An evaluator caught in a panic may hold half-written state.
+        kept.0 = None;
+    }
+    Answer {
+        generation: job.generation,
+        lane,
+        result,
+    }
+}
+
+/// A lane's single slot: the job waiting, the cancel flag of the one
+/// running, and whether the worker is gone.
 #[derive(Default)]
-struct Slot {
+struct LaneSlot {
     next: Option<Job>,
     running: Option<Arc<AtomicBool>>,
     shutdown: bool,
 }
 
-type Shared = Arc<(Mutex<Slot>, Condvar)>;
+type Shared = Arc<(Mutex<LaneSlot>, Condvar)>;
 
 /// Where the worker sends its answers; false once nobody listens (the
 /// loop has ended).
-pub type Notify = Arc<dyn Fn(Planned) -> bool + Send + Sync>;
+pub type Notify = Arc<dyn Fn(Answer) -> bool + Send + Sync>;
 
-/// The planner: four single-slot lanes.
+/// The worker: six single-slot lanes.
 pub struct Worker {
-    mode: Mode,
+    threading: Threading,
     notify: Notify,
     lanes: Vec<Shared>,
     /// The evaluators of synchronous planning, one a lane.
-    kept: [Kept; 4],
+    kept: [Kept; 6],
 }
 
 impl Worker {
-    pub fn new(mode: Mode, notify: Notify) -> Self {
+    pub fn new(threading: Threading, notify: Notify) -> Self {
+        guard::install();
+        let sync = |notify| Worker {
+            threading: Threading::Sync,
+            notify,
+            lanes: Vec::new(),
+            kept: Default::default(),
+        };
+        if threading == Threading::Sync {
+            return sync(notify);
+        }
         let mut lanes = Vec::new();
-        if mode == Mode::Threads {
-            for lane in Lane::ALL {
-                let shared: Shared = Arc::default();
-                let (s, lane_notify) = (shared.clone(), notify.clone());
-                let spawned = thread::Builder::new()
-                    .name(format!("plan-{}", lane.index()))
-                    .spawn(move || lane_loop(&s, &*lane_notify));
-                if spawned.is_err() {
-                    // No threads: fall back to planning in the caller.
-                    return Worker {
-                        mode: Mode::Sync,
-                        notify,
-                        lanes: Vec::new(),
-                        kept: Default::default(),
-                    };
+        for lane in Lane::ALL {
+            let shared: Shared = Arc::default();
+            let (s, lane_notify) = (shared.clone(), notify.clone());
+            let spawned = thread::Builder::new()
+                .name(lane.thread_name())
+                .spawn(move || lane_loop(&s, &*lane_notify));
+            if spawned.is_err() {
+                // No threads: fall back to working in the caller (the
+                // lanes spawned so far end with the dropped slots).
+                for s in &lanes {
+                    shut(s);
                 }
-                lanes.push(shared);
+                return sync(notify);
             }
+            lanes.push(shared);
         }
         Worker {
-            mode,
+            threading,
             notify,
             lanes,
             kept: Default::default(),
@@ -303,8 +316,9 @@ impl Worker {
     /// Ask for a job; it replaces whatever its lane was waiting to do and
     /// cancels what the lane is running.
     pub fn request(&mut self, job: Job) {
-        match (self.mode, self.lanes.get(job.lane.index())) {
-            (Mode::Threads, Some(shared)) => {
+        let lane = job.work.lane().index();
+        match (self.threading, self.lanes.get(lane)) {
+            (Threading::Threads, Some(shared)) => {
                 let (lock, cv) = &**shared;
                 let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
                 if let Some(c) = &slot.running {
@@ -314,34 +328,33 @@ impl Worker {
                 cv.notify_one();
             }
             _ => {
-                let outcome = compute(&job, None, &mut self.kept[job.lane.index()]);
+                let answer = compute(job, None, &mut self.kept[lane]);
                 // The receiver is gone only when the loop has ended.
-                let _ = (self.notify)(Planned {
-                    generation: job.generation,
-                    lane: job.lane,
-                    outcome,
-                });
+                let _ = (self.notify)(answer);
             }
         }
     }
+}
+
+/// Tell a lane's thread to end, cancelling what it runs.
+fn shut(shared: &Shared) {
+    let (lock, cv) = &**shared;
+    let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
+    slot.shutdown = true;
+    slot.next = None;
+    if let Some(c) = &slot.running {
+        c.store(true, Ordering::Relaxed);
+    }
+    cv.notify_one();
 }
 
 impl Drop for Worker {
     fn drop(&mut self) {
-        for shared in &self.lanes {
-            let (lock, cv) = &**shared;
-            let mut slot = lock.lock().unwrap_or_else(PoisonError::into_inner);
-            slot.shutdown = true;
-            slot.next = None;
-            if let Some(c) = &slot.running {
-                c.store(true, Ordering::Relaxed);
-            }
-            cv.notify_one();
-        }
+        self.lanes.iter().for_each(shut);
     }
 }
 
-fn lane_loop(shared: &Shared, notify: &(dyn Fn(Planned) -> bool + Send + Sync)) {
+fn lane_loop(shared: &Shared, notify: &(dyn Fn(Answer) -> bool + Send + Sync)) {
     let (lock, cv) = &**shared;
     let mut kept = Kept::default();
     loop {
@@ -359,14 +372,9 @@ fn lane_loop(shared: &Shared, notify: &(dyn Fn(Planned) -> bool + Send + Sync)) 
                 slot = cv.wait(slot).unwrap_or_else(PoisonError::into_inner);
             }
         };
-        let outcome = compute(&job, Some(cancel), &mut kept);
+        let answer = compute(job, Some(cancel), &mut kept);
         lock.lock().unwrap_or_else(PoisonError::into_inner).running = None;
-        let planned = Planned {
-            generation: job.generation,
-            lane: job.lane,
-            outcome,
-        };
-        if !notify(planned) {
+        if !notify(answer) {
             return;
         }
     }
@@ -377,6 +385,18 @@ mod tests {
     use super::*;
     use std::sync::mpsc;
     use std::time::Duration;
+
+    fn solve_job(map: &Arc<Map>, seed: u64) -> SolveJob {
+        SolveJob {
+            algorithm: Algorithm::Ps,
+            map: map.clone(),
+            segments: Segments::of(map),
+            seed,
+            warm_start: None,
+            budget: Budget::default(),
+            panic_in_run: false,
+        }
+    }
 
     #[test]
     fn a_kept_evaluator_gives_fresh_results_and_follows_the_map() {
@@ -397,14 +417,9 @@ mod tests {
         for (i, map) in maps.into_iter().enumerate() {
             let job = Job {
                 generation: 1,
-                lane: Lane::Solver(Algorithm::Ps),
-                map: map.clone(),
-                segments: Segments::of(&map),
-                seed: 7,
-                warm_start: None,
-                budget: Budget::default(),
+                work: Work::Solve(solve_job(&map, 7)),
             };
-            let Outcome::Run { run, .. } = compute(&job, None, &mut kept) else {
+            let Ok(Computed::Run { run, .. }) = compute(job, None, &mut kept).result else {
                 panic!("no run");
             };
             let options = PlanOptions {
@@ -428,27 +443,59 @@ mod tests {
     #[test]
     fn threads_answer_every_lane_with_the_newest_generation() {
         let (tx, rx) = mpsc::channel();
-        let mut w = Worker::new(Mode::Threads, Arc::new(move |p| tx.send(p).is_ok()));
+        let mut w = Worker::new(Threading::Threads, Arc::new(move |p| tx.send(p).is_ok()));
         let map = Arc::new(Map::initial());
+        let drives = super::super::drive::Robots::new(&map, 1, 0).detach();
         for generation in 1..=5 {
             for lane in Lane::ALL {
-                w.request(Job {
-                    generation,
-                    lane,
-                    map: map.clone(),
-                    segments: Segments::of(&map),
-                    seed: 1,
-                    warm_start: None,
-                    budget: Budget::default(),
-                });
+                let work = match lane {
+                    Lane::Solver(algorithm) => Work::Solve(SolveJob {
+                        algorithm,
+                        ..solve_job(&map, 1)
+                    }),
+                    Lane::Optimum => Work::Optimum {
+                        map: map.clone(),
+                        segments: Segments::of(&map),
+                        budget: Budget::default(),
+                    },
+                    Lane::Drive => Work::Drive(drives.clone()),
+                    Lane::Load => Work::Load(Source::Builtin("initial".into())),
+                };
+                w.request(Job { generation, work });
             }
         }
-        let mut newest = [0u64; 4];
+        let mut newest = [0u64; 6];
         while newest.iter().any(|g| *g < 5) {
             match rx.recv_timeout(Duration::from_secs(60)) {
-                Ok(p) => newest[p.lane.index()] = p.generation,
+                Ok(a) => {
+                    assert!(a.result.is_ok(), "{:?}", a.result.err());
+                    newest[a.lane.index()] = a.generation;
+                }
                 Err(e) => panic!("no answer: {e}"),
             }
         }
+    }
+
+    #[test]
+    fn a_panicking_run_answers_with_its_message_and_place() {
+        let map = Arc::new(Map::initial());
+        let work = Work::Solve(SolveJob {
+            panic_in_run: true,
+            ..solve_job(&map, 1)
+        });
+        let answer = compute(
+            Job {
+                generation: 3,
+                work,
+            },
+            None,
+            &mut Kept::default(),
+        );
+        let Err(p) = answer.result else {
+            panic!("the run panicked")
+        };
+        assert_eq!(p.message, "injected panic in the observer (test hook)");
+        let at = p.location.unwrap_or_default();
+        assert!(at.starts_with("src/tui/worker.rs:"), "{at}");
     }
 }

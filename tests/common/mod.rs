@@ -1,5 +1,6 @@
 //! Helpers shared by the tests that run the real binary: run it, read what
-//! it printed, check a refusal, and make a scratch folder. Each test file
+//! it printed, check a refusal, and make a scratch folder; and the TUI's
+//! harness (`tui.rs`: the real loop on a test terminal). Each test file
 //! uses some of them.
 #![allow(dead_code)]
 
@@ -56,6 +57,10 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
     std::fs::write(&p, text).expect("write");
     p.display().to_string()
 }
+
+/// The TUI's harness.
+#[cfg(feature = "tui")]
+pub mod tui;
 
 /// The engine's test support (random maps, the small sub-suite, ...).
 #[path = "../../engine/tests/support/mod.rs"]

@@ -1,5 +1,6 @@
 //! The convergence chart: each solver's best feasible objective so far, as
-//! steps, against evaluations on a log axis, over the exact optimum.
+//! steps, against evaluations on a log axis, over the exact optimum (in
+//! continuous mode the refined reference).
 //!
 //! The y-range is the feasible phase near its end (earlier, higher values
 //! enter from the top), so that a gap of a few percent spans several rows.
@@ -17,12 +18,22 @@ use ratatui::widgets::{Block, Paragraph, Widget};
 
 use evopath_engine::solver::Algorithm;
 
-use super::super::app::{App, Optimum};
+use super::super::animation::Animation;
+use super::super::planning::Planning;
+use super::super::theme::Theme;
 use super::super::worker::Best;
 
 pub struct Convergence<'a> {
-    pub app: &'a App,
+    pub planning: &'a Planning,
+    pub animation: &'a Animation,
+    pub theme: Theme,
+    /// Measured against the refined reference (continuous mode).
+    pub refined: bool,
 }
+
+/// An end label: its text, style and the value it labels (none: no
+/// feasible path yet).
+type Label = (String, Style, Option<f64>);
 
 /// One solver's curve, ready to draw.
 struct Curve {
@@ -116,33 +127,37 @@ fn write(buf: &mut Buffer, x: u16, y: u16, text: &str, style: Style, right: u16)
     }
 }
 
-impl Widget for &Convergence<'_> {
-    fn render(self, area: Rect, buf: &mut Buffer) {
-        let app = self.app;
-        let theme = &app.theme;
-        let curves: Vec<Curve> = Algorithm::ALL
+impl Convergence<'_> {
+    /// Each solver's curve; during the animation it grows with the frame
+    /// on the whole run's axis.
+    fn curves(&self) -> Vec<Curve> {
+        Algorithm::ALL
             .iter()
-            .zip(&app.slots)
+            .zip(self.planning.answers())
             .filter_map(|(a, s)| {
-                s.run.as_ref().map(|r| match app.frame_of(*a) {
-                    // During the animation the curve grows with the frame
-                    // on the whole run's axis.
-                    Some(f) => {
-                        let n = s.curve.partition_point(|b| b.evaluations <= f.evaluations);
-                        Curve::of(*a, &s.curve[..n], r.evaluations)
-                    }
-                    None => Curve::of(*a, &s.curve, r.evaluations),
-                })
+                s.run
+                    .as_ref()
+                    .map(|r| match self.animation.frame_of(self.planning, *a) {
+                        Some(f) => {
+                            let n = s.curve.partition_point(|b| b.evaluations <= f.evaluations);
+                            Curve::of(*a, &s.curve[..n], r.evaluations)
+                        }
+                        None => Curve::of(*a, &s.curve, r.evaluations),
+                    })
             })
-            .collect();
-        let optimum = match &app.optimum {
-            Optimum::Ready(Some(b)) => Some(b.objective),
-            _ => None,
-        };
-        let range = y_range(&curves, optimum);
-        // Higher values enter from the top: its tick says so (▲).
-        let clipped = range.is_some_and(|r| r.2);
-        // The title as long as the border allows (ratatui would cut it).
+            .collect()
+    }
+
+    /// The reference line's name: the exact optimum, or in continuous mode
+    /// the cell optimum refined.
+    fn reference(&self) -> &'static str {
+        if self.refined { "refined" } else { "optimum" }
+    }
+
+    /// The bordered box, its title as long as the border allows (ratatui
+    /// would cut it) and the legend in its bottom border.
+    fn frame(&self, area: Rect, curves: &[Curve], optimum: Option<f64>) -> Block<'static> {
+        let theme = &self.theme;
         let title = [
             " convergence: best feasible objective so far vs evaluations (log) ",
             " best feasible objective vs evaluations (log) ",
@@ -161,20 +176,275 @@ impl Widget for &Convergence<'_> {
                 )
             })
             .collect();
-        // The reference line's name: the exact optimum, or in continuous
-        // mode the cell optimum refined.
-        let reference = if app.refined_reference() {
-            "refined"
-        } else {
-            "optimum"
-        };
         if optimum.is_some() {
-            legend.push(Span::styled(format!(" ─ {reference} "), theme.optimum()));
+            let text = format!(" ─ {} ", self.reference());
+            legend.push(Span::styled(text, theme.optimum()));
         }
-        let block = Block::bordered()
+        Block::bordered()
             .border_style(theme.border())
             .title(title)
-            .title_bottom(Line::from(legend).right_aligned());
+            .title_bottom(Line::from(legend).right_aligned())
+    }
+
+    /// The end labels: each curve's last value (or that it has none yet)
+    /// and the optimum's. Where they need more than a third of `width`,
+    /// they shrink to the solver's glyph and the value.
+    fn labels(
+        &self,
+        curves: &[Curve],
+        optimum: Option<f64>,
+        digits: usize,
+        width: u16,
+    ) -> Vec<Label> {
+        let theme = &self.theme;
+        let value = |v: f64| format!("{v:.digits$}");
+        let labels: Vec<Label> = curves
+            .iter()
+            .map(|c| {
+                let a = c.algorithm;
+                let name = format!("{} {}", theme.glyph(a), a.name().to_uppercase());
+                match c.last() {
+                    Some(v) => (format!("{name} {}", value(v)), theme.solver(a), Some(v)),
+                    None => (
+                        format!("{name}: no feasible path yet"),
+                        theme.warning(),
+                        None,
+                    ),
+                }
+            })
+            .chain(optimum.map(|o| {
+                let text = format!("{} {}", self.reference(), value(o));
+                (text, theme.optimum(), Some(o))
+            }))
+            .collect();
+        if widest(&labels) <= width / 3 {
+            return labels;
+        }
+        let glyphs = curves
+            .iter()
+            .map(|c| theme.glyph(c.algorithm).to_string())
+            .chain(optimum.map(|_| "─".to_string()));
+        labels
+            .into_iter()
+            .zip(glyphs)
+            .map(|((_, style, v), g)| {
+                let text = v.map_or(format!("{g} none feasible"), |v| {
+                    format!("{g} {}", value(v))
+                });
+                (text, style, v)
+            })
+            .collect()
+    }
+
+    fn marker(&self, a: Option<Algorithm>) -> Marker {
+        match (self.theme.ascii, a) {
+            (true, Some(a)) => Marker::Custom(self.theme.glyph(a)),
+            (true, None) => Marker::Custom('-'),
+            (false, _) => Marker::Braille,
+        }
+    }
+}
+
+/// The widest label and a space.
+fn widest(labels: &[Label]) -> u16 {
+    labels
+        .iter()
+        .map(|l| l.0.chars().count())
+        .max()
+        .unwrap_or(0) as u16
+        + 1
+}
+
+/// The chart laid out: what it shows and where.
+struct Plot<'a> {
+    chart: &'a Convergence<'a>,
+    curves: Vec<Curve>,
+    optimum: Option<f64>,
+    /// The y-range, and whether higher values enter from the top.
+    range: Option<(f64, f64, bool)>,
+    /// The evaluation axis's end (log10).
+    x_hi: f64,
+    /// Some curve starts infeasible: a strip under the plot marks it.
+    strip: bool,
+    digits: usize,
+    /// Inside the border.
+    inner: Rect,
+    /// The plot itself, between the value labels and the end labels.
+    area: Rect,
+    labels: Vec<Label>,
+}
+
+impl Plot<'_> {
+    fn value(&self, v: f64) -> String {
+        format!("{v:.digits$}", digits = self.digits)
+    }
+
+    /// The screen row of the value `v` in the range `lo..hi`.
+    fn row(&self, v: f64, (lo, hi): (f64, f64)) -> u16 {
+        let plot = self.area;
+        let t = ((hi - v) / (hi - lo)).clamp(0.0, 1.0);
+        let dots = f64::from(plot.height) * 4.0 - 1.0;
+        // As the canvas rounds a value to its dot row.
+        plot.y + ((t * dots).round() as u16 / 4).min(plot.height - 1)
+    }
+
+    /// The optimum's line and each curve's steps.
+    fn curves_on(&self, buf: &mut Buffer, (lo, hi): (f64, f64)) {
+        let theme = &self.chart.theme;
+        let canvas = Canvas::default()
+            .x_bounds([0.0, self.x_hi])
+            .y_bounds([lo, hi])
+            .paint(|ctx| {
+                if let Some(o) = self.optimum {
+                    ctx.marker(self.chart.marker(None));
+                    let line = Segment::new(0.0, o, self.x_hi, o, theme.optimum_color());
+                    ctx.draw(&line);
+                    ctx.layer();
+                }
+                for c in &self.curves {
+                    ctx.marker(self.chart.marker(Some(c.algorithm)));
+                    steps(ctx, c, hi, theme.solver_color(c.algorithm));
+                    ctx.layer();
+                }
+            });
+        (&canvas).render(self.area, buf);
+    }
+
+    /// The value axis: top, bottom and the optimum's row.
+    fn value_axis(&self, buf: &mut Buffer, (lo, hi, clipped): (f64, f64, bool)) {
+        let (theme, plot, inner) = (&self.chart.theme, self.area, self.inner);
+        for y in plot.top()..plot.bottom() {
+            put(buf, plot.x - 1, y, '│', theme.border());
+        }
+        let mut ticks = vec![(plot.y, hi), (plot.bottom() - 1, lo)];
+        if let Some(o) = self.optimum {
+            ticks.push((self.row(o, (lo, hi)), o));
+        }
+        let left = plot.x - inner.x;
+        for (y, v) in ticks {
+            // Higher values enter from the top: its tick says so (▲).
+            let mark = if clipped && y == plot.y { '▲' } else { '┤' };
+            put(buf, plot.x - 1, y, mark, theme.border());
+            let text = format!("{:>w$}", self.value(v), w = usize::from(left - 1));
+            write(buf, inner.x, y, &text, theme.key_text(), plot.x - 1);
+        }
+    }
+
+    /// End labels, at their curve's row, moved to a free row when two
+    /// would meet.
+    fn end_labels(&self, buf: &mut Buffer, range: (f64, f64)) {
+        let plot = self.area;
+        let mut used: Vec<u16> = Vec::new();
+        let mut place = |want: u16| {
+            let free = (0..plot.height)
+                .flat_map(|d| [want.saturating_add(d), want.saturating_sub(d)])
+                .find(|y| *y >= plot.y && *y < plot.bottom() && !used.contains(y));
+            if let Some(y) = free {
+                used.push(y);
+            }
+            free
+        };
+        let mut order: Vec<&Label> = self.labels.iter().collect();
+        order.sort_by_key(|l| l.2.map_or(0, |v| self.row(v, range)));
+        for (text, style, v) in order {
+            let want = v.map_or(plot.y, |v| self.row(v, range));
+            if let Some(y) = place(want) {
+                write(buf, plot.right() + 1, y, text, *style, self.inner.right());
+            }
+        }
+    }
+
+    /// The infeasible phase, off the objective scale: one dotted line a
+    /// solver, under the plot.
+    fn infeasible_strip(&self, buf: &mut Buffer) {
+        let (theme, plot, x_hi) = (&self.chart.theme, self.area, self.x_hi);
+        let y = plot.bottom();
+        write(
+            buf,
+            self.inner.x,
+            y,
+            "infeas",
+            theme.infeasible(),
+            plot.x - 1,
+        );
+        put(buf, plot.x - 1, y, '┤', theme.border());
+        let lanes = [3.0, 2.0, 1.0];
+        let canvas = Canvas::default()
+            .x_bounds([0.0, x_hi])
+            .y_bounds([0.0, 3.0])
+            .paint(|ctx| {
+                for (c, lane) in self.curves.iter().zip(lanes) {
+                    let Some(until) = c.infeasible_until else {
+                        continue;
+                    };
+                    ctx.marker(self.chart.marker(Some(c.algorithm)));
+                    let color = theme.solver_color(c.algorithm);
+                    let mut x = 0.0;
+                    // Dotted: the infeasible path's look.
+                    while x < until {
+                        let e = (x + x_hi / 80.0).min(until);
+                        ctx.draw(&Segment::new(x, lane, e, lane, color));
+                        x = e + x_hi / 60.0;
+                    }
+                    ctx.layer();
+                }
+            });
+        (&canvas).render(Rect::new(plot.x, y, plot.width, 1), buf);
+    }
+
+    /// The evaluation axis: a tick a decade, and its unit where it fits.
+    fn evaluation_axis(&self, buf: &mut Buffer) {
+        let (theme, plot, inner) = (&self.chart.theme, self.area, self.inner);
+        let y = inner.bottom() - 1;
+        let mut free_from = plot.x;
+        for d in 0..=(self.x_hi.floor() as i32) {
+            let t = f64::from(d) / self.x_hi;
+            let x = plot.x + (t * f64::from(plot.width - 1)).round() as u16;
+            let text = tick(d);
+            let w = text.len() as u16;
+            let x0 = x.saturating_sub(w / 2).max(plot.x.saturating_sub(1));
+            if x0 >= free_from && x0 + w <= inner.right() {
+                write(buf, x0, y, &text, theme.key_text(), inner.right());
+                free_from = x0 + w + 1;
+            }
+        }
+        let unit = "evaluations";
+        let ux = plot.right().saturating_sub(unit.len() as u16);
+        if ux >= free_from {
+            write(buf, ux, y, unit, theme.key_text(), inner.right());
+        }
+    }
+
+    fn render(&self, buf: &mut Buffer) {
+        let theme = &self.chart.theme;
+        match self.range {
+            Some((lo, hi, clipped)) => {
+                self.curves_on(buf, (lo, hi));
+                self.value_axis(buf, (lo, hi, clipped));
+                self.end_labels(buf, (lo, hi));
+            }
+            None => {
+                let plot = self.area;
+                let mid = plot.y + plot.height / 2;
+                Paragraph::new("no feasible path yet: every path so far crosses an obstacle")
+                    .style(theme.warning())
+                    .centered()
+                    .render(Rect::new(plot.x, mid, plot.width, 1), buf);
+            }
+        }
+        if self.strip {
+            self.infeasible_strip(buf);
+        }
+        self.evaluation_axis(buf);
+    }
+}
+
+impl Widget for &Convergence<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = &self.theme;
+        let curves = self.curves();
+        let optimum = self.planning.optimum().objective();
+        let block = self.frame(area, &curves, optimum);
         let inner = block.inner(area);
         block.render(area, buf);
         if inner.height < 3 || inner.width < 20 {
@@ -190,58 +460,14 @@ impl Widget for &Convergence<'_> {
                 );
             return;
         }
-        let x_hi = curves.iter().map(|c| c.end).fold(1.0, f64::max);
+        let range = y_range(&curves, optimum);
         let strip = curves.iter().any(|c| c.infeasible_until.is_some());
         // Labels: values on the left, the curves' end values on the right.
         let digits = range.map_or(1, |(lo, hi, _)| decimals(hi - lo));
         let value = |v: f64| format!("{v:.digits$}");
         let left = range.map_or(3, |(lo, hi, _)| value(lo).len().max(value(hi).len())) as u16;
         let left = left.max(if strip { 6 } else { 0 }) + 1;
-        let labels: Vec<(String, Style, Option<f64>)> = curves
-            .iter()
-            .map(|c| {
-                let a = c.algorithm;
-                let name = format!("{} {}", theme.glyph(a), a.name().to_uppercase());
-                match c.last() {
-                    Some(v) => (format!("{name} {}", value(v)), theme.solver(a), Some(v)),
-                    None => (
-                        format!("{name}: no feasible path yet"),
-                        theme.warning(),
-                        None,
-                    ),
-                }
-            })
-            .chain(optimum.map(|o| {
-                (
-                    format!("{reference} {}", value(o)),
-                    theme.optimum(),
-                    Some(o),
-                )
-            }))
-            .collect();
-        // Where the labels need more than a third of the width, they shrink
-        // to the solver's glyph and the value.
-        let widest = |ls: &[(String, Style, Option<f64>)]| {
-            ls.iter().map(|l| l.0.chars().count()).max().unwrap_or(0) as u16 + 1
-        };
-        let labels = if widest(&labels) <= inner.width / 3 {
-            labels
-        } else {
-            let glyphs = curves
-                .iter()
-                .map(|c| theme.glyph(c.algorithm).to_string())
-                .chain(optimum.map(|_| "─".to_string()));
-            labels
-                .into_iter()
-                .zip(glyphs)
-                .map(|((_, style, v), g)| {
-                    let text = v.map_or(format!("{g} none feasible"), |v| {
-                        format!("{g} {}", value(v))
-                    });
-                    (text, style, v)
-                })
-                .collect()
-        };
+        let labels = self.labels(&curves, optimum, digits, inner.width);
         let right = widest(&labels).min(inner.width / 3);
         let rows = inner.height - 1 - u16::from(strip);
         let plot = Rect::new(
@@ -253,126 +479,19 @@ impl Widget for &Convergence<'_> {
         if plot.width < 4 || plot.height < 1 {
             return;
         }
-        let marker = |a: Option<Algorithm>| match (theme.ascii, a) {
-            (true, Some(a)) => Marker::Custom(theme.glyph(a)),
-            (true, None) => Marker::Custom('-'),
-            (false, _) => Marker::Braille,
-        };
-        // The plot.
-        if let Some((lo, hi, _)) = range {
-            let canvas = Canvas::default()
-                .x_bounds([0.0, x_hi])
-                .y_bounds([lo, hi])
-                .paint(|ctx| {
-                    if let Some(o) = optimum {
-                        ctx.marker(marker(None));
-                        ctx.draw(&Segment::new(0.0, o, x_hi, o, theme.optimum_color()));
-                        ctx.layer();
-                    }
-                    for c in &curves {
-                        ctx.marker(marker(Some(c.algorithm)));
-                        steps(ctx, c, hi, theme.solver_color(c.algorithm));
-                        ctx.layer();
-                    }
-                });
-            (&canvas).render(plot, buf);
-            let row = |v: f64| {
-                let t = ((hi - v) / (hi - lo)).clamp(0.0, 1.0);
-                let dots = f64::from(plot.height) * 4.0 - 1.0;
-                // As the canvas rounds a value to its dot row.
-                plot.y + ((t * dots).round() as u16 / 4).min(plot.height - 1)
-            };
-            // The value axis: top, bottom and the optimum's row.
-            for y in plot.top()..plot.bottom() {
-                put(buf, plot.x - 1, y, '│', theme.border());
-            }
-            let mut ticks = vec![(plot.y, hi), (plot.bottom() - 1, lo)];
-            if let Some(o) = optimum {
-                ticks.push((row(o), o));
-            }
-            for (y, v) in ticks {
-                let mark = if clipped && y == plot.y { '▲' } else { '┤' };
-                put(buf, plot.x - 1, y, mark, theme.border());
-                let text = format!("{:>w$}", value(v), w = usize::from(left - 1));
-                write(buf, inner.x, y, &text, theme.key_text(), plot.x - 1);
-            }
-            // End labels, at their curve's row, moved to a free row when
-            // two would meet.
-            let mut used: Vec<u16> = Vec::new();
-            let mut place = |want: u16| {
-                let free = (0..plot.height)
-                    .flat_map(|d| [want.saturating_add(d), want.saturating_sub(d)])
-                    .find(|y| *y >= plot.y && *y < plot.bottom() && !used.contains(y));
-                if let Some(y) = free {
-                    used.push(y);
-                }
-                free
-            };
-            let mut order: Vec<&(String, Style, Option<f64>)> = labels.iter().collect();
-            order.sort_by_key(|l| l.2.map_or(0, row));
-            for (text, style, v) in order {
-                if let Some(y) = place(v.map_or(plot.y, row)) {
-                    write(buf, plot.right() + 1, y, text, *style, inner.right());
-                }
-            }
-        } else {
-            let mid = plot.y + plot.height / 2;
-            Paragraph::new("no feasible path yet: every path so far crosses an obstacle")
-                .style(theme.warning())
-                .centered()
-                .render(Rect::new(plot.x, mid, plot.width, 1), buf);
+        Plot {
+            chart: self,
+            x_hi: curves.iter().map(|c| c.end).fold(1.0, f64::max),
+            curves,
+            optimum,
+            range,
+            strip,
+            digits,
+            inner,
+            area: plot,
+            labels,
         }
-        // The infeasible phase, off the objective scale.
-        if strip {
-            let y = plot.bottom();
-            write(buf, inner.x, y, "infeas", theme.infeasible(), plot.x - 1);
-            put(buf, plot.x - 1, y, '┤', theme.border());
-            let lanes = [3.0, 2.0, 1.0];
-            let canvas = Canvas::default()
-                .x_bounds([0.0, x_hi])
-                .y_bounds([0.0, 3.0])
-                .paint(|ctx| {
-                    for (c, lane) in curves.iter().zip(lanes) {
-                        if let Some(until) = c.infeasible_until {
-                            ctx.marker(marker(Some(c.algorithm)));
-                            let mut x = 0.0;
-                            // Dotted: the infeasible path's look.
-                            while x < until {
-                                let e = (x + x_hi / 80.0).min(until);
-                                ctx.draw(&Segment::new(
-                                    x,
-                                    lane,
-                                    e,
-                                    lane,
-                                    theme.solver_color(c.algorithm),
-                                ));
-                                x = e + x_hi / 60.0;
-                            }
-                            ctx.layer();
-                        }
-                    }
-                });
-            (&canvas).render(Rect::new(plot.x, y, plot.width, 1), buf);
-        }
-        // The evaluation axis: a tick a decade.
-        let y = inner.bottom() - 1;
-        let mut free_from = plot.x;
-        for d in 0..=(x_hi.floor() as i32) {
-            let t = f64::from(d) / x_hi;
-            let x = plot.x + (t * f64::from(plot.width - 1)).round() as u16;
-            let text = tick(d);
-            let w = text.len() as u16;
-            let x0 = x.saturating_sub(w / 2).max(plot.x.saturating_sub(1));
-            if x0 >= free_from && x0 + w <= inner.right() {
-                write(buf, x0, y, &text, theme.key_text(), inner.right());
-                free_from = x0 + w + 1;
-            }
-        }
-        let unit = "evaluations";
-        let ux = plot.right().saturating_sub(unit.len() as u16);
-        if ux >= free_from {
-            write(buf, ux, y, unit, theme.key_text(), inner.right());
-        }
+        .render(buf);
     }
 }
 

@@ -13,12 +13,15 @@ use ratatui::widgets::{Block, Cell, Row, Table, Widget};
 
 use evopath_engine::solver::Algorithm;
 
-use super::super::app::App;
-use super::super::drive::{SPEEDS, state};
+use super::super::drive::{Robots, SPEEDS, state};
+use super::super::theme::Theme;
 use super::readout::millis;
 
 pub struct DriveReadout<'a> {
-    pub app: &'a App,
+    pub robots: &'a Robots,
+    pub theme: Theme,
+    /// Show this time instead of the measured ones (reproducible frames).
+    pub fixed_elapsed: Option<Duration>,
 }
 
 const COLUMNS: [(&str, u16); 8] = [
@@ -34,14 +37,12 @@ const COLUMNS: [(&str, u16); 8] = [
 
 impl Widget for &DriveReadout<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let app = self.app;
-        let theme = &app.theme;
-        let Some(drives) = &app.drive else { return };
+        let theme = &self.theme;
+        let drives = self.robots;
         // Measured times, or the fixed one of the options (reproducible
         // frames).
         let time = |us: f64| {
-            let d = app
-                .options
+            let d = self
                 .fixed_elapsed
                 .unwrap_or_else(|| Duration::from_secs_f64(us.max(0.0) / 1e6));
             millis(d)

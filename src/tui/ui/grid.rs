@@ -14,12 +14,12 @@ use evopath_engine::map::{Cell, Map, Mode};
 use evopath_engine::objective::{decode_path, decode_waypoint};
 use evopath_engine::solver::Algorithm;
 
-use super::super::app::App;
+use super::Scene;
 use super::layout::Grid;
 
 /// The map with the paths of `algorithms`.
 pub struct MapView<'a> {
-    pub app: &'a App,
+    pub scene: Scene<'a>,
     pub grid: Grid,
     pub algorithms: &'a [Algorithm],
 }
@@ -40,7 +40,7 @@ fn centre(r: Rect) -> Position {
 impl MapView<'_> {
     /// `a`'s drive, while the drives are on.
     fn drive(&self, a: Algorithm) -> Option<&Drive> {
-        self.app.drive.as_ref().and_then(|d| d.drive(a))
+        self.scene.robots.and_then(|d| d.drive(a))
     }
 
     /// The obstacles on screen: the map, or during a drive the world of
@@ -49,47 +49,50 @@ impl MapView<'_> {
         self.algorithms
             .first()
             .and_then(|a| self.drive(*a))
-            .map_or(&self.app.map, |d| d.world())
+            .map_or(self.scene.map, |d| d.world())
     }
 
     /// The path each solver shows now: its result, the animated frame, or
     /// during a drive the rest of its plan from the robot.
     fn path(&self, a: Algorithm) -> Option<Vec<Point>> {
-        if self.app.drive.is_some() {
+        if self.scene.robots.is_some() {
             return self
                 .drive(a)
                 .filter(|d| !d.replannings().is_empty())
                 .map(|d| d.rest());
         }
-        let slot = &self.app.slots[a as usize];
-        if let (Some(i), Some(last)) = (self.app.animation, slot.frames.len().checked_sub(1)) {
-            return slot
+        let answer = self.scene.answer(a);
+        if let (Some(i), Some(last)) = (
+            self.scene.animation.frame(),
+            answer.frames.len().checked_sub(1),
+        ) {
+            return answer
                 .frames
                 .get(i.min(last))
-                .map(|f| decode_path(&self.app.map, &f.best));
+                .map(|f| decode_path(self.scene.map, &f.best));
         }
-        slot.run.as_ref().map(|r| r.breakdown.points.clone())
+        answer.run.as_ref().map(|r| r.breakdown.points.clone())
     }
 
     /// Whether `a`'s path on screen is infeasible (its final result; the
     /// animation's frames are not judged).
     fn infeasible(&self, a: Algorithm) -> bool {
-        if self.app.drive.is_some() {
+        if self.scene.robots.is_some() {
             return self.drive(a).is_some_and(|d| d.waiting());
         }
-        let slot = &self.app.slots[a as usize];
-        self.app.animation.is_none() && slot.run.as_ref().is_some_and(|r| !r.breakdown.feasible)
+        let answer = self.scene.answer(a);
+        !self.scene.animation.is_on() && answer.run.as_ref().is_some_and(|r| !r.breakdown.feasible)
     }
 
     /// The width of the cell numbers when they are shown.
     fn digits(&self) -> Option<u16> {
-        let digits = u16::try_from(self.app.map.cells().to_string().len()).unwrap_or(u16::MAX);
-        (self.app.numbers && self.grid.cw >= digits).then_some(digits)
+        let digits = u16::try_from(self.scene.map.cells().to_string().len()).unwrap_or(u16::MAX);
+        (self.scene.editor.numbers() && self.grid.cw >= digits).then_some(digits)
     }
 
     fn cells(&self, buf: &mut Buffer) {
-        let (app, g) = (self.app, &self.grid);
-        let theme = &app.theme;
+        let (scene, g) = (&self.scene, &self.grid);
+        let theme = &scene.theme;
         let numbers = self.digits().is_some();
         let world = self.world();
         let movers: Vec<Cell> = self
@@ -98,8 +101,8 @@ impl MapView<'_> {
             .and_then(|a| self.drive(*a))
             .map(|d| d.mover_cells().flatten().copied().collect())
             .unwrap_or_default();
-        for i in 0..app.map.cells() {
-            let cell = app.map.cell_at(i);
+        for i in 0..scene.map.cells() {
+            let cell = scene.map.cell_at(i);
             let r = g.rect(cell);
             if world.is_obstacle(cell) {
                 let (style, fill) = if movers.contains(&cell) {
@@ -122,18 +125,18 @@ impl MapView<'_> {
     /// The paper's cell numbers, right-aligned on each cell's top row, over
     /// the path lines so that they stay readable.
     fn numbers(&self, buf: &mut Buffer) {
-        let (app, g) = (self.app, &self.grid);
-        let theme = &app.theme;
+        let (scene, g) = (&self.scene, &self.grid);
+        let theme = &scene.theme;
         if self.digits().is_none() {
             return;
         }
-        for i in 0..app.map.cells() {
-            let cell = app.map.cell_at(i);
-            if cell == app.map.start || cell == app.map.target {
+        for i in 0..scene.map.cells() {
+            let cell = scene.map.cell_at(i);
+            if cell == scene.map.start || cell == scene.map.target {
                 continue;
             }
             let r = g.rect(cell);
-            let text = format!("{:>w$}", app.map.number(cell), w = usize::from(g.cw));
+            let text = format!("{:>w$}", scene.map.number(cell), w = usize::from(g.cw));
             let style = if self.world().is_obstacle(cell) {
                 theme.obstacle()
             } else {
@@ -149,7 +152,7 @@ impl MapView<'_> {
     }
 
     fn lines(&self, buf: &mut Buffer) {
-        let (app, area) = (self.app, self.grid.area);
+        let (scene, area) = (&self.scene, self.grid.area);
         if area.is_empty() {
             return;
         }
@@ -158,7 +161,7 @@ impl MapView<'_> {
             .iter()
             .filter_map(|a| self.path(*a).map(|p| (*a, p, self.infeasible(*a))))
             .collect();
-        let theme = app.theme;
+        let theme = scene.theme;
         // During a drive, under the plans: each previous plan dimmed, then
         // the path travelled.
         let drives: Vec<(Option<Vec<Point>>, Vec<Point>)> = self
@@ -173,8 +176,8 @@ impl MapView<'_> {
             })
             .collect();
         let canvas = Canvas::default()
-            .x_bounds([0.0, app.map.width() as f64])
-            .y_bounds([0.0, app.map.height() as f64])
+            .x_bounds([0.0, scene.map.width() as f64])
+            .y_bounds([0.0, scene.map.height() as f64])
             .paint(|ctx| {
                 for (previous, travelled) in &drives {
                     if let Some(pts) = previous {
@@ -236,22 +239,24 @@ impl MapView<'_> {
     }
 
     fn candidates(&self, buf: &mut Buffer) {
-        let (app, g) = (self.app, &self.grid);
-        let Some(i) = app.animation else { return };
-        let dot = app.theme.candidate();
+        let (scene, g) = (&self.scene, &self.grid);
+        let Some(i) = scene.animation.frame() else {
+            return;
+        };
+        let dot = scene.theme.candidate();
         for a in self.algorithms {
-            let slot = &app.slots[*a as usize];
+            let slot = scene.answer(*a);
             let Some(last) = slot.frames.len().checked_sub(1) else {
                 continue;
             };
             let Some(frame) = slot.frames.get(i.min(last)) else {
                 continue;
             };
-            let map = &app.map;
+            let map = scene.map;
             for xy in frame.candidates.chunks_exact(2) {
                 let p = decode_waypoint(map.planner.mode, map.width(), map.height(), xy[0], xy[1]);
                 if let Some(pos) = g.position(p.x, p.y) {
-                    put(buf, pos, dot, app.theme.solver(*a));
+                    put(buf, pos, dot, scene.theme.solver(*a));
                 }
             }
         }
@@ -262,11 +267,11 @@ impl MapView<'_> {
     /// centre, beside the cell number rather than on it; `None` when the
     /// number fills the cell's only row (the number is marked instead).
     fn glyph_at(&self, p: &Point, k: u16, many: bool) -> Option<Position> {
-        let (app, g) = (self.app, &self.grid);
-        if app.map.planner.mode != Mode::Cell {
+        let (scene, g) = (&self.scene, &self.grid);
+        if scene.map.planner.mode != Mode::Cell {
             return g.position(p.x, p.y);
         }
-        let r = g.rect(app.map.cell_of_point(p));
+        let r = g.rect(scene.map.cell_of_point(p));
         let mid = centre(r);
         let spread = |w: u16| {
             if many {
@@ -275,9 +280,10 @@ impl MapView<'_> {
                 w.saturating_sub(1) / 2
             }
         };
-        let cell = app.map.cell_of_point(p);
-        let numbered = self.digits().is_some() && cell != app.map.start && cell != app.map.target;
-        match numbered.then(|| app.map.number(cell).to_string().len()) {
+        let cell = scene.map.cell_of_point(p);
+        let numbered =
+            self.digits().is_some() && cell != scene.map.start && cell != scene.map.target;
+        match numbered.then(|| scene.map.number(cell).to_string().len()) {
             Some(_) if r.height >= 2 => Some(Position::new(
                 r.x + spread(r.width),
                 r.y + r.height.saturating_sub(1).div_ceil(2).max(1),
@@ -291,11 +297,11 @@ impl MapView<'_> {
     }
 
     fn waypoints(&self, buf: &mut Buffer) {
-        let (app, g) = (self.app, &self.grid);
+        let (scene, g) = (&self.scene, &self.grid);
         let many = self.algorithms.len() > 1;
         for (k, a) in self.algorithms.iter().enumerate() {
             let Some(pts) = self.path(*a) else { continue };
-            let style = app
+            let style = scene
                 .theme
                 .solver(*a)
                 .add_modifier(ratatui::style::Modifier::BOLD);
@@ -303,11 +309,11 @@ impl MapView<'_> {
             for p in pts.iter().take(inner).skip(1) {
                 let k = u16::try_from(k).unwrap_or(0);
                 match self.glyph_at(p, k, many) {
-                    Some(pos) => put(buf, pos, app.theme.glyph(*a), style),
+                    Some(pos) => put(buf, pos, scene.theme.glyph(*a), style),
                     None => {
                         // No room beside the number: the number itself shows
                         // the waypoint, in the solver's style.
-                        let r = g.rect(app.map.cell_of_point(p));
+                        let r = g.rect(scene.map.cell_of_point(p));
                         buf.set_style(r, style.add_modifier(ratatui::style::Modifier::UNDERLINED));
                     }
                 }
@@ -323,15 +329,15 @@ impl MapView<'_> {
                 pts.iter()
                     .take(inner)
                     .skip(1)
-                    .any(|p| self.app.map.cell_of_point(p) == cell)
+                    .any(|p| self.scene.map.cell_of_point(p) == cell)
             })
         })
     }
 
     fn marks(&self, buf: &mut Buffer) {
-        let (app, g) = (self.app, &self.grid);
-        let theme = &app.theme;
-        if let Some((cells, fits)) = app.ghost() {
+        let (scene, g) = (&self.scene, &self.grid);
+        let theme = &scene.theme;
+        if let Some((cells, fits)) = scene.editor.ghost(scene.map) {
             let style = if fits { theme.ghost() } else { theme.warning() };
             for c in cells {
                 let r = g.rect(c);
@@ -344,8 +350,8 @@ impl MapView<'_> {
         }
         // A waypoint under S or T underlines it in the solver's colour.
         for (cell, ch, style) in [
-            (app.map.start, 'S', theme.start()),
-            (app.map.target, 'T', theme.target()),
+            (scene.map.start, 'S', theme.start()),
+            (scene.map.target, 'T', theme.target()),
         ] {
             let style = match self.waypoint_in(cell) {
                 Some(a) => style
@@ -355,7 +361,7 @@ impl MapView<'_> {
             };
             put(buf, centre(g.rect(cell)), ch, style);
         }
-        if let Some((start, c)) = app.endpoint_ghost() {
+        if let Some((start, c)) = scene.editor.endpoint_ghost(scene.map) {
             let (ch, style) = if start {
                 ('S', theme.start())
             } else {
@@ -366,8 +372,8 @@ impl MapView<'_> {
         for a in self.algorithms {
             // On a cell's centre the robot sits where S and T do.
             let at = |p: Point| {
-                let c = app.map.cell_of_point(&p);
-                if (p - app.map.center(c)).norm() < 1e-9 {
+                let c = scene.map.cell_of_point(&p);
+                if (p - scene.map.center(c)).norm() < 1e-9 {
                     Some(centre(g.rect(c)))
                 } else {
                     g.position(p.x, p.y)
@@ -379,8 +385,9 @@ impl MapView<'_> {
                 put(buf, pos, theme.robot(), theme.robot_style(*a));
             }
         }
-        if app.drag.is_none() {
-            buf.set_style(g.rect(clamp(&app.map, app.cursor)), theme.cursor());
+        if scene.editor.drag().is_none() {
+            let cursor = clamp(scene.map, scene.editor.cursor());
+            buf.set_style(g.rect(cursor), theme.cursor());
         }
     }
 }

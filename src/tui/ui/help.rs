@@ -8,12 +8,13 @@ use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 use evopath_engine::map::{DriveSettings, Map};
 
 use super::super::keys::{KEYS, MOUSE, PANELS};
+use super::super::popups::HelpPage;
 use super::super::theme::Theme;
 use super::legend;
 
-pub struct Help<'a> {
+pub struct HelpView<'a> {
+    pub page: &'a HelpPage,
     pub theme: Theme,
-    pub scroll: u16,
     /// The minimum terminal size for the current map.
     pub min_size: (u16, u16),
     /// The open map, described at the top.
@@ -105,13 +106,13 @@ pub fn lines(theme: &Theme, min_size: (u16, u16), map: &Map) -> Vec<Line<'static
     out
 }
 
-impl Widget for &Help<'_> {
+impl Widget for &HelpView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
         let lines = lines(&self.theme, self.min_size, self.map);
         let visible = area.height.saturating_sub(2);
         let total = u16::try_from(lines.len()).unwrap_or(u16::MAX);
-        let scroll = self.scroll.min(total.saturating_sub(visible));
+        let scroll = self.page.scroll().min(total.saturating_sub(visible));
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })
             .scroll((scroll, 0))

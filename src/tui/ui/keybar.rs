@@ -1,29 +1,25 @@
 //! The key bar: the main keys from the key table, or the keys of the open
-//! panel.
+//! popup.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use super::super::action::Focus;
-use super::super::app::App;
-use super::super::keys;
+use super::super::theme::Theme;
 
 pub struct KeyBar<'a> {
-    pub app: &'a App,
+    /// (keys, short name), most useful first: a narrow bar keeps the front.
+    pub entries: Vec<(&'a str, &'a str)>,
+    pub theme: Theme,
 }
 
 impl Widget for &KeyBar<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let theme = &self.app.theme;
-        let entries: Vec<(&str, &str)> = match self.app.focus() {
-            Focus::Main => keys::bar().collect(),
-            focus => keys::bar_of(keys::table(focus)).collect(),
-        };
+        let theme = &self.theme;
         let mut spans = Vec::new();
         let mut used = 0usize;
-        for (k, name) in entries {
+        for (k, name) in &self.entries {
             let w = k.chars().count() + name.chars().count() + 3;
             if used + w > usize::from(area.width) {
                 break;

@@ -9,13 +9,12 @@ use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 use evopath_engine::map::Map;
 
 use super::super::params::PARAMS;
+use super::super::popups::ParamsPanel;
 use super::super::theme::Theme;
 
-pub struct ParamsPanel<'a> {
+pub struct ParamsView<'a> {
+    pub panel: &'a ParamsPanel,
     pub map: &'a Map,
-    pub selected: usize,
-    /// The value being typed for the selected row.
-    pub entry: Option<&'a str>,
     pub theme: Theme,
 }
 
@@ -26,18 +25,19 @@ pub fn first_shown(selected: usize, visible: usize, total: usize) -> usize {
     (selected + 2).saturating_sub(visible).min(last)
 }
 
-impl Widget for &ParamsPanel<'_> {
+impl Widget for &ParamsView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
         let t = &self.theme;
+        let (selected, entry) = (self.panel.selected(), self.panel.entry());
         let width = PARAMS.iter().map(|p| p.key.len()).max().unwrap_or(16);
         let lines: Vec<Line> = PARAMS
             .iter()
             .enumerate()
             .map(|(i, p)| {
-                let chosen = i == self.selected;
+                let chosen = i == selected;
                 let style = if chosen { t.selected() } else { t.dialog() };
-                let value = match self.entry {
+                let value = match entry {
                     Some(text) if chosen => format!("[{text}_]"),
                     _ => (p.show)(self.map),
                 };
@@ -50,11 +50,11 @@ impl Widget for &ParamsPanel<'_> {
             .collect();
         let total = lines.len();
         let visible = usize::from(area.height.saturating_sub(2));
-        let first = first_shown(self.selected, visible, total);
+        let first = first_shown(selected, visible, total);
         let above = if first > 0 { "▲ " } else { "" };
         let below = if first + visible < total { " ▼" } else { "" };
-        let place = format!(" {above}{} of {total}{below} ", self.selected + 1);
-        let title = if self.entry.is_some() {
+        let place = format!(" {above}{} of {total}{below} ", selected + 1);
+        let title = if entry.is_some() {
             " parameters: type a value, Enter sets it, Esc cancels "
         } else {
             " parameters (←→ change, Enter types a value) "

@@ -9,13 +9,12 @@ use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 use evopath_engine::map::Source;
 
 use super::super::picker::{label, matching};
+use super::super::popups::MapPicker;
 use super::super::theme::Theme;
 use super::params::first_shown;
 
-pub struct Picker<'a> {
-    pub entries: &'a [Source],
-    pub selected: usize,
-    pub text: &'a str,
+pub struct PickerView<'a> {
+    pub picker: &'a MapPicker,
     /// Which entry is the open map.
     pub open: Option<usize>,
     pub theme: Theme,
@@ -39,16 +38,18 @@ pub fn area(body: Rect, entries: usize) -> Rect {
     super::centred(body, 72, h.max(8))
 }
 
-impl Widget for &Picker<'_> {
+impl Widget for &PickerView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
         let t = &self.theme;
-        let view = matching(self.entries, self.text);
-        let (rows, first) = list(area, self.entries, self.text, self.selected);
+        let (entries, text) = (self.picker.entries(), self.picker.text());
+        let selected = self.picker.selected();
+        let view = matching(entries, text);
+        let (rows, first) = list(area, entries, text, selected);
         let mut lines = vec![
             Line::from(vec![
                 Span::styled(" path or filter: ", t.key_text()),
-                Span::styled(format!("{}_", self.text), t.dialog()),
+                Span::styled(format!("{text}_"), t.dialog()),
             ]),
             Line::styled(
                 " built-in maps, map files in . and maps/, recent files",
@@ -67,7 +68,7 @@ impl Widget for &Picker<'_> {
             .skip(first)
             .take(usize::from(rows.height))
         {
-            let style = if row == self.selected {
+            let style = if row == selected {
                 t.selected()
             } else {
                 t.dialog()
@@ -79,13 +80,13 @@ impl Widget for &Picker<'_> {
                 ""
             };
             lines.push(Line::styled(
-                format!("{mark}{}{open} ", label(&self.entries[*i])),
+                format!("{mark}{}{open} ", label(&entries[*i])),
                 style,
             ));
         }
         let place = match view.len() {
             0 => " no match ".to_string(),
-            n => format!(" {} of {n} ", self.selected.min(n - 1) + 1),
+            n => format!(" {} of {n} ", selected.min(n - 1) + 1),
         };
         Paragraph::new(lines)
             .block(

@@ -1,5 +1,6 @@
-//! The readout table: one row a solver and one for the exact optimum, with
-//! the best objective and the fastest time marked.
+//! The readout table: one row a solver and one for the exact optimum (in
+//! continuous mode the refined reference), with the best objective and the
+//! fastest time marked. During the animation the rows are the frame's.
 
 use std::time::Duration;
 
@@ -10,13 +11,25 @@ use ratatui::text::Text;
 use ratatui::widgets::{Block, Cell, Row, Table, Widget};
 
 use evopath_engine::objective::Breakdown;
+use evopath_engine::planning::Run;
 use evopath_engine::solver::Algorithm;
 
-use super::super::app::{App, Optimum};
+use super::super::animation::Animation;
+use super::super::planning::{OptimumState, Planning, SolverAnswer};
+use super::super::theme::Theme;
 
 pub struct Readout<'a> {
-    pub app: &'a App,
+    pub planning: &'a Planning,
+    pub animation: &'a Animation,
+    pub theme: Theme,
+    /// Show this run time instead of the measured one.
+    pub fixed_elapsed: Option<Duration>,
+    /// Measured against the refined reference (continuous mode).
+    pub refined: bool,
 }
+
+/// A row's cells: text and style.
+type Cells = Vec<(String, Style)>;
 
 /// Columns: header, width, and the priority to keep it on a narrow screen
 /// (higher stays longer).
@@ -55,140 +68,208 @@ fn terms(b: &Breakdown) -> [String; 5] {
 }
 
 /// The relative gap of an objective to the optimum, in percent.
-pub fn gap(objective: f64, optimum: &Optimum, pending: &str) -> String {
+pub fn gap(objective: f64, optimum: &OptimumState, pending: &str) -> String {
     match optimum {
-        Optimum::Ready(Some(o)) if o.objective > 0.0 => {
+        OptimumState::Ready(Some(o)) if o.objective > 0.0 => {
             format!("{:+.2}%", (objective - o.objective) / o.objective * 100.0)
         }
-        Optimum::Ready(Some(o)) => format!("{:+.3}", objective - o.objective),
-        Optimum::Ready(None) => "-".into(),
-        Optimum::NotDefined(_) => "n/a".into(),
-        Optimum::Pending => pending.into(),
+        OptimumState::Ready(Some(o)) => format!("{:+.3}", objective - o.objective),
+        OptimumState::Ready(None) => "-".into(),
+        OptimumState::NotDefined(_) => "n/a".into(),
+        OptimumState::Pending => pending.into(),
+    }
+}
+
+/// The columns kept in `width`: low-priority ones go until the table fits.
+fn kept_columns(width: u16) -> Vec<usize> {
+    let mut keep: Vec<usize> = (0..COLUMNS.len()).collect();
+    let need = |keep: &[usize]| -> u16 { keep.iter().map(|i| COLUMNS[*i].1 + 1).sum::<u16>() + 1 };
+    while need(&keep) > width.saturating_sub(2) && keep.len() > 2 {
+        if let Some((pos, _)) = keep.iter().enumerate().min_by_key(|(_, i)| COLUMNS[**i].2) {
+            keep.remove(pos);
+        }
+    }
+    keep
+}
+
+impl Readout<'_> {
+    fn elapsed(&self, run: &Run) -> Duration {
+        self.fixed_elapsed.unwrap_or(run.elapsed)
+    }
+
+    /// The best objective shown and the fastest time, for their marks.
+    fn bests(&self) -> (f64, Option<Duration>) {
+        let shown = |a: Algorithm| match self.animation.breakdown(a) {
+            Some(b) => Some(b.objective),
+            None => self
+                .planning
+                .answer(a)
+                .run
+                .as_ref()
+                .map(|r| r.breakdown.objective),
+        };
+        let best = Algorithm::ALL
+            .into_iter()
+            .filter_map(shown)
+            .fold(f64::INFINITY, f64::min);
+        let runs = self
+            .planning
+            .answers()
+            .iter()
+            .filter_map(|s| s.run.as_ref());
+        (best, runs.map(|r| self.elapsed(r)).min())
+    }
+
+    /// A solver's row: its run's terms (during the animation the frame's
+    /// best path, evaluations and iteration), time, stop reason and gap.
+    fn solver_row(&self, a: Algorithm, (best, fastest): (f64, Option<Duration>)) -> Cells {
+        let theme = &self.theme;
+        let wait = theme.ellipsis();
+        let answer = self.planning.answer(a);
+        let name = format!("{} {}", theme.glyph(a), a.name().to_uppercase());
+        let mut cells: Cells = vec![(name, theme.solver(a))];
+        let frame = self.animation.frame_of(self.planning, a);
+        let Some(run) = &answer.run else {
+            let text = match &answer.error {
+                Some(e) => (e.clone(), theme.warning()),
+                None => (wait.to_string(), theme.planning()),
+            };
+            cells.extend(std::iter::repeat_n((wait.to_string(), theme.planning()), 8));
+            cells.push(text);
+            cells.push((wait.to_string(), theme.planning()));
+            return cells;
+        };
+        let b = match self.animation.breakdown(a) {
+            Some(b) if frame.is_some() => b,
+            _ => &run.breakdown,
+        };
+        let mark = |on: bool| if on { theme.best_mark() } else { "" };
+        let [obj, len, smooth, safety, feas] = terms(b);
+        let is_best = b.objective == best;
+        let t = self.elapsed(run);
+        let is_fast = Some(t) == fastest;
+        let plain = Style::default();
+        let flagged = |on: bool, style: Style| if on { style } else { plain };
+        cells.push((
+            format!("{obj}{}", mark(is_best)),
+            flagged(is_best, theme.best()),
+        ));
+        cells.push((len, plain));
+        cells.push((smooth, plain));
+        cells.push((safety, plain));
+        cells.push((feas, flagged(!b.feasible, theme.infeasible())));
+        cells.push((
+            format!("{}{}", millis(t), mark(is_fast)),
+            flagged(is_fast, theme.best()),
+        ));
+        let (evals, iters) = frame.map_or((run.evaluations, run.iterations), |f| {
+            (f.evaluations, f.iteration)
+        });
+        cells.push((evals.to_string(), plain));
+        cells.push((iters.to_string(), plain));
+        cells.push(self.stop(answer, run, frame.map(|f| f.iteration)));
+        cells.push((gap(b.objective, self.planning.optimum(), wait), plain));
+        cells
+    }
+
+    /// The stop column: the animation's iteration, "planning", the
+    /// failure, or why the run stopped.
+    fn stop(&self, answer: &SolverAnswer, run: &Run, frame: Option<usize>) -> (String, Style) {
+        let theme = &self.theme;
+        if let Some(i) = frame {
+            (
+                format!("iteration {i} of {}", run.iterations),
+                theme.planning(),
+            )
+        } else if answer.planning {
+            (format!("planning{}", theme.ellipsis()), theme.planning())
+        } else if let Some(e) = &answer.error {
+            (e.clone(), theme.warning())
+        } else {
+            (run.stop.name().to_string(), Style::default())
+        }
+    }
+
+    /// The exact optimum's row (the refined reference's in continuous
+    /// mode). A reason it is not defined is written across the row after.
+    fn optimum_row(&self) -> Cells {
+        let theme = &self.theme;
+        let wait = theme.ellipsis();
+        let style = theme.optimum();
+        // The row's name fits the solver column (6 wide).
+        let (name, what) = if self.refined {
+            ("ref.", "cell opt. refined")
+        } else {
+            ("exact", "optimum (sec. 6)")
+        };
+        let mut row: Cells = vec![(name.into(), style)];
+        let optimum = self.planning.optimum();
+        match optimum {
+            OptimumState::Ready(Some(b)) => {
+                row.extend(terms(b).into_iter().map(|t| (t, style)));
+                row.extend(["-", "-", "-", what].map(|t| (t.to_string(), style)));
+                row.push((gap(b.objective, optimum, wait), style));
+            }
+            OptimumState::Ready(None) => {
+                row.extend(std::iter::repeat_n(("-".to_string(), style), 8));
+                row.push(("no feasible path".into(), style));
+                row.push(("-".into(), style));
+            }
+            OptimumState::NotDefined(_) => {}
+            OptimumState::Pending => row.extend(std::iter::repeat_n(
+                (wait.to_string(), theme.planning()),
+                10,
+            )),
+        }
+        row
+    }
+
+    fn title(&self) -> String {
+        let on = self.animation.is_on();
+        format!(
+            " results{} (* best objective{}; gap to the {}) ",
+            match (on, self.animation.paused()) {
+                (true, true) => " at the animation's frame, paused",
+                (true, false) => " at the animation's frame",
+                (false, _) => "",
+            },
+            if on { "" } else { ", fastest time" },
+            if self.refined {
+                "refined cell optimum"
+            } else {
+                "exact optimum"
+            }
+        )
+    }
+
+    /// The exact optimum's row: "exact" and why it is not defined, across
+    /// the columns (a cell would cut it).
+    fn why_not_defined(&self, area: Rect, buf: &mut Buffer) {
+        let OptimumState::NotDefined(why) = self.planning.optimum() else {
+            return;
+        };
+        let y = area.y + 2 + 3;
+        let x = area.x + 1 + COLUMNS[0].1 + 1;
+        let right = area.right().saturating_sub(1);
+        if y + 1 < area.bottom() && x < right {
+            let width = usize::from(right - x);
+            let text = super::status::fit(why, width, self.theme.ellipsis());
+            buf.set_stringn(x, y, text, width, self.theme.optimum());
+        }
     }
 }
 
 impl Widget for &Readout<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let app = self.app;
-        let theme = &app.theme;
-        let wait = theme.ellipsis();
-        // Drop low-priority columns until the table fits.
-        let mut keep: Vec<usize> = (0..COLUMNS.len()).collect();
-        let width =
-            |keep: &[usize]| -> u16 { keep.iter().map(|i| COLUMNS[*i].1 + 1).sum::<u16>() + 1 };
-        while width(&keep) > area.width.saturating_sub(2) && keep.len() > 2 {
-            if let Some((pos, _)) = keep.iter().enumerate().min_by_key(|(_, i)| COLUMNS[**i].2) {
-                keep.remove(pos);
-            }
-        }
-        let runs: Vec<_> = app.slots.iter().map(|s| s.run.as_ref()).collect();
-        let shown = |k: usize| match (&app.animated[k], app.animation) {
-            (Some(b), Some(_)) => Some(b.objective),
-            _ => runs[k].map(|r| r.breakdown.objective),
-        };
-        let best = (0..runs.len())
-            .filter_map(shown)
-            .fold(f64::INFINITY, f64::min);
-        let fastest = runs.iter().flatten().map(|r| app.elapsed(r)).min();
-        let mut rows = Vec::new();
-        for (a, slot) in Algorithm::ALL.iter().zip(&app.slots) {
-            let name = format!("{} {}", theme.glyph(*a), a.name().to_uppercase());
-            let mut cells: Vec<(String, Style)> = vec![(name, theme.solver(*a))];
-            // During the animation the row is the frame's: its best path,
-            // evaluations and iteration.
-            let frame = app.frame_of(*a);
-            match &slot.run {
-                Some(run) => {
-                    let b = match &app.animated[*a as usize] {
-                        Some(b) if frame.is_some() => b,
-                        _ => &run.breakdown,
-                    };
-                    let mark = |on: bool| if on { theme.best_mark() } else { "" };
-                    let [obj, len, smooth, safety, feas] = terms(b);
-                    let is_best = b.objective == best;
-                    let t = app.elapsed(run);
-                    let is_fast = Some(t) == fastest;
-                    let plain = Style::default();
-                    cells.push((
-                        format!("{obj}{}", mark(is_best)),
-                        if is_best { theme.best() } else { plain },
-                    ));
-                    cells.push((len, plain));
-                    cells.push((smooth, plain));
-                    cells.push((safety, plain));
-                    cells.push((
-                        feas,
-                        if b.feasible {
-                            plain
-                        } else {
-                            theme.infeasible()
-                        },
-                    ));
-                    cells.push((
-                        format!("{}{}", millis(t), mark(is_fast)),
-                        if is_fast { theme.best() } else { plain },
-                    ));
-                    let (evals, iters) = frame.map_or((run.evaluations, run.iterations), |f| {
-                        (f.evaluations, f.iteration)
-                    });
-                    cells.push((evals.to_string(), plain));
-                    cells.push((iters.to_string(), plain));
-                    let stop = if frame.is_some() {
-                        let i = frame.map_or(0, |f| f.iteration);
-                        (
-                            format!("iteration {i} of {}", run.iterations),
-                            theme.planning(),
-                        )
-                    } else if slot.planning {
-                        (format!("planning{wait}"), theme.planning())
-                    } else if let Some(e) = &slot.error {
-                        (e.clone(), theme.warning())
-                    } else {
-                        (run.stop.name().to_string(), plain)
-                    };
-                    cells.push(stop);
-                    cells.push((gap(b.objective, &app.optimum, wait), plain));
-                }
-                None => {
-                    let text = match &slot.error {
-                        Some(e) => (e.clone(), theme.warning()),
-                        None => (wait.to_string(), theme.planning()),
-                    };
-                    cells.extend(std::iter::repeat_n((wait.to_string(), theme.planning()), 8));
-                    cells.push(text);
-                    cells.push((wait.to_string(), theme.planning()));
-                }
-            }
-            rows.push(cells);
-        }
-        let style = theme.optimum();
-        // The row's name fits the solver column (6 wide).
-        let (name, what) = if app.refined_reference() {
-            ("ref.", "cell opt. refined")
-        } else {
-            ("exact", "optimum (sec. 6)")
-        };
-        let mut opt: Vec<(String, Style)> = vec![(name.into(), style)];
-        match &app.optimum {
-            Optimum::Ready(Some(b)) => {
-                opt.extend(terms(b).into_iter().map(|t| (t, style)));
-                opt.extend(["-", "-", "-", what].map(|t| (t.to_string(), style)));
-                opt.push((gap(b.objective, &app.optimum, wait), style));
-            }
-            Optimum::Ready(None) => {
-                opt.extend(std::iter::repeat_n(("-".to_string(), style), 8));
-                opt.push(("no feasible path".into(), style));
-                opt.push(("-".into(), style));
-            }
-            // Written across the row below: the reason, whole.
-            Optimum::NotDefined(_) => {}
-            Optimum::Pending => opt.extend(std::iter::repeat_n(
-                (wait.to_string(), theme.planning()),
-                10,
-            )),
-        }
-        rows.push(opt);
-        let pick = |cells: Vec<(String, Style)>| {
+        let theme = &self.theme;
+        let keep = kept_columns(area.width);
+        let bests = self.bests();
+        let mut rows: Vec<Cells> = Algorithm::ALL
+            .into_iter()
+            .map(|a| self.solver_row(a, bests))
+            .collect();
+        rows.push(self.optimum_row());
+        let pick = |cells: Cells| {
             Row::new(
                 keep.iter()
                     .filter_map(|i| cells.get(*i).cloned())
@@ -200,43 +281,14 @@ impl Widget for &Readout<'_> {
             .iter()
             .map(|i| Constraint::Length(COLUMNS[*i].1))
             .collect();
+        let block = Block::bordered()
+            .border_style(theme.border())
+            .title(self.title());
         let table = Table::new(rows.into_iter().map(pick), widths)
             .header(header)
             .column_spacing(1)
-            .block(
-                Block::bordered()
-                    .border_style(theme.border())
-                    .title(format!(
-                        " results{} (* best objective{}; gap to the {}) ",
-                        match (app.animation, app.animation_paused) {
-                            (Some(_), true) => " at the animation's frame, paused",
-                            (Some(_), false) => " at the animation's frame",
-                            (None, _) => "",
-                        },
-                        if app.animation.is_some() {
-                            ""
-                        } else {
-                            ", fastest time"
-                        },
-                        if app.refined_reference() {
-                            "refined cell optimum"
-                        } else {
-                            "exact optimum"
-                        }
-                    )),
-            );
+            .block(block);
         Widget::render(table, area, buf);
-        if let Optimum::NotDefined(why) = &app.optimum {
-            // The exact optimum's row: "exact" and why it is not defined,
-            // across the columns (a cell would cut it).
-            let y = area.y + 2 + 3;
-            let x = area.x + 1 + COLUMNS[0].1 + 1;
-            let right = area.right().saturating_sub(1);
-            if y + 1 < area.bottom() && x < right {
-                let width = usize::from(right - x);
-                let text = super::status::fit(why, width, wait);
-                buf.set_stringn(x, y, text, width, theme.optimum());
-            }
-        }
+        self.why_not_defined(area, buf);
     }
 }

@@ -10,18 +10,20 @@ use ratatui::widgets::Widget;
 use evopath_engine::map::Cell;
 use evopath_engine::solver::Algorithm;
 
-use super::super::app::App;
+use super::Scene;
 
 pub struct StatusLine<'a> {
-    pub app: &'a App,
+    pub scene: Scene<'a>,
+    /// The latest message, if any.
+    pub message: Option<&'a str>,
 }
 
 /// What is in `cell`: free, obstacle, S, T, and whose waypoints.
 /// During a drive: the obstacles of PS's world at its tick, and each
 /// solver's waypoints not yet passed.
-pub fn contents(app: &App, cell: Cell) -> String {
-    let map = &app.map;
-    let drive = |a: Algorithm| app.drive.as_ref().and_then(|d| d.drive(a));
+pub fn contents(scene: &Scene, cell: Cell) -> String {
+    let map = scene.map;
+    let drive = |a: Algorithm| scene.robots.and_then(|d| d.drive(a));
     let world = drive(Algorithm::Ps).map_or(map, |d| d.world());
     let mut what = vec![
         if cell == map.start {
@@ -37,9 +39,9 @@ pub fn contents(app: &App, cell: Cell) -> String {
     ];
     let owners: Vec<String> = Algorithm::ALL
         .iter()
-        .zip(&app.slots)
+        .zip(scene.planning.answers())
         .filter(|(a, s)| {
-            let pts = match (&app.drive, drive(**a)) {
+            let pts = match (scene.robots, drive(**a)) {
                 (Some(_), Some(d)) if !d.replannings().is_empty() => d.rest(),
                 (Some(_), _) => return false,
                 (None, _) => match &s.run {
@@ -74,22 +76,22 @@ pub fn fit(text: &str, width: usize, ellipsis: &str) -> String {
 
 impl Widget for &StatusLine<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let app = self.app;
-        let theme = &app.theme;
+        let scene = &self.scene;
+        let theme = &scene.theme;
         let width = usize::from(area.width);
-        let (who, cell) = match app.hover {
+        let (who, cell) = match scene.editor.hover() {
             Some(c) => ("mouse", c),
-            None => ("cursor", app.cursor),
+            None => ("cursor", scene.editor.cursor()),
         };
-        let what = contents(app, cell);
-        let n = app.map.number(cell);
+        let what = contents(scene, cell);
+        let n = scene.map.number(cell);
         let long = format!(
             " {who}: cell {n} (col {}, row {}) {what}",
             cell.col, cell.row
         );
         let short = format!(" {n} ({},{}) {what}", cell.col, cell.row);
         let mut spans = Vec::new();
-        match &app.status {
+        match self.message {
             None => spans.push(Span::styled(
                 fit(&long, width, theme.ellipsis()),
                 theme.key_text(),

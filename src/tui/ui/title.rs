@@ -5,28 +5,31 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use super::super::app::App;
+use super::super::document::Document;
+use super::super::theme::Theme;
 use super::status::fit;
 
 pub struct TitleBar<'a> {
-    pub app: &'a App,
+    pub document: &'a Document,
+    /// The solvers' seed.
+    pub seed: u64,
+    pub theme: Theme,
 }
 
 impl Widget for &TitleBar<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let app = self.app;
-        let theme = &app.theme;
-        let map = &app.map;
+        let theme = &self.theme;
+        let map = self.document.map();
         buf.set_style(area, theme.title_bar());
-        let dirty = if app.dirty() { " [+]" } else { "" };
+        let dirty = if self.document.dirty() { " [+]" } else { "" };
         let steps = match map.last_step() {
             0 => String::new(),
-            last => format!(" | step {}/{last}", app.step),
+            last => format!(" | step {}/{last}", self.document.step()),
         };
         let fields = format!(
             "{}{dirty} | seed {} | m {} | {} | {}{}",
             map.name,
-            app.seed,
+            self.seed,
             map.planner.waypoints,
             map.planner.mode,
             map.objective.smoothness,

@@ -1,0 +1,186 @@
+//! The screen, drawn from the parts: the layout first, then each part's
+//! widget in its area, then the open popup over them.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::widgets::{Paragraph, Wrap};
+
+use evopath_engine::solver::Algorithm;
+
+use super::super::action::Focus;
+use super::super::keys;
+use super::super::planning::refined_reference;
+use super::super::ui::layout::{self, Screen, View};
+use super::super::ui::{self, Scene, chart, drives, keybar, legend, pane, readout, status};
+use super::super::ui::{title, too_small};
+use super::App;
+
+impl App {
+    /// Where everything goes on a screen of `area`.
+    pub fn layout(&self, area: Rect) -> Screen {
+        let mut s = layout::compute(area, self.document.map(), self.editor.view());
+        s.list = self.popups.picker_list(ui::body(area));
+        s
+    }
+
+    fn scene(&self) -> Scene<'_> {
+        Scene {
+            map: self.document.map(),
+            planning: &self.planning,
+            animation: &self.animation,
+            robots: self.drive.robots(),
+            editor: &self.editor,
+            theme: self.theme(),
+        }
+    }
+
+    /// Draw the whole screen as laid out in `screen`.
+    pub fn draw(&self, f: &mut Frame, screen: &Screen) {
+        let area = f.area();
+        if let Some(need) = screen.too_small {
+            return self.draw_too_small(f, need);
+        }
+        let theme = self.theme();
+        let title = title::TitleBar {
+            document: &self.document,
+            seed: self.planning.seed(),
+            theme,
+        };
+        f.render_widget(&title, screen.title);
+        self.draw_panes(f, screen);
+        self.draw_results(f, screen);
+        self.draw_legend(f, screen);
+        let line = status::StatusLine {
+            scene: self.scene(),
+            message: self.status.message(),
+        };
+        f.render_widget(&line, screen.status);
+        let entries = match self.focus() {
+            Focus::Main => keys::bar().collect(),
+            _ => keys::bar_of(self.popups.commands()).collect(),
+        };
+        f.render_widget(&keybar::KeyBar { entries, theme }, screen.keybar);
+        let body = ui::body(area);
+        // The parameters panel leaves the results in view where it can.
+        let above_results = Rect::new(
+            body.x,
+            body.y,
+            body.width,
+            screen.readout.y.saturating_sub(body.y),
+        );
+        let panel = if above_results.height >= 8 {
+            above_results
+        } else {
+            body
+        };
+        self.popups.draw(f, (body, panel), theme, &self.document);
+    }
+
+    /// Below the minimum size: what it needs, and the help page and
+    /// questions (quit?) still.
+    fn draw_too_small(&self, f: &mut Frame, need: (u16, u16)) {
+        let area = f.area();
+        let map = self.document.map();
+        let overlay = Some(layout::min_size_in(map, View::Overlay)).filter(|(w, h)| {
+            self.editor.view() == View::Panes && area.width >= *w && area.height >= *h
+        });
+        let theme = self.theme();
+        let widget = too_small::TooSmall {
+            need,
+            overlay,
+            theme,
+        };
+        f.render_widget(&widget, area);
+        if self.popups.shows_when_too_small() {
+            self.popups.draw(f, (area, area), theme, &self.document);
+        }
+    }
+
+    /// A pane a solver, or all three on one grid.
+    fn draw_panes(&self, f: &mut Frame, screen: &Screen) {
+        let scene = self.scene();
+        let panes = screen.panes.iter().zip(&screen.grids);
+        match self.editor.view() {
+            View::Panes => {
+                for ((area, grid), a) in panes.zip(&Algorithm::ALL) {
+                    let algorithms = std::slice::from_ref(a);
+                    let pane = pane::Pane {
+                        scene,
+                        grid: *grid,
+                        algorithms,
+                    };
+                    f.render_widget(&pane, *area);
+                }
+            }
+            View::Overlay => {
+                if let Some((area, grid)) = panes.into_iter().next() {
+                    let pane = pane::Pane {
+                        scene,
+                        grid: *grid,
+                        algorithms: &Algorithm::ALL,
+                    };
+                    f.render_widget(&pane, *area);
+                }
+            }
+        }
+    }
+
+    /// The results table (the drive's while it is on) and the chart, or a
+    /// word where the chart does not fit.
+    fn draw_results(&self, f: &mut Frame, screen: &Screen) {
+        let theme = self.theme();
+        let fixed_elapsed = self.options.fixed_elapsed;
+        let refined = refined_reference(self.document.map());
+        if let Some(robots) = self.drive.robots() {
+            let table = drives::DriveReadout {
+                robots,
+                theme,
+                fixed_elapsed,
+            };
+            f.render_widget(&table, screen.readout);
+        } else {
+            let table = readout::Readout {
+                planning: &self.planning,
+                animation: &self.animation,
+                theme,
+                fixed_elapsed,
+                refined,
+            };
+            f.render_widget(&table, screen.readout);
+        }
+        if let Some(area) = screen.chart {
+            let chart = chart::Convergence {
+                planning: &self.planning,
+                animation: &self.animation,
+                theme,
+                refined,
+            };
+            f.render_widget(&chart, area);
+        } else if let Some(spare) = screen.spare {
+            f.render_widget(
+                Paragraph::new(
+                    "the convergence chart needs a taller terminal, or press v for the overlay view",
+                )
+                .style(theme.key_text())
+                .centered()
+                .wrap(Wrap { trim: true }),
+                Rect::new(spare.x, spare.y + spare.height / 2, spare.width, 1),
+            );
+        }
+    }
+
+    fn draw_legend(&self, f: &mut Frame, screen: &Screen) {
+        let robots = self.drive.robots();
+        let infeasible = match robots {
+            Some(d) => d.drives().iter().any(|x| x.waiting()),
+            None => self.planning.any_infeasible(),
+        };
+        let legend = legend::Legend {
+            theme: self.theme(),
+            candidates: self.animation.is_on(),
+            infeasible,
+            drive: robots.map(|_| !self.document.map().movers.is_empty()),
+        };
+        f.render_widget(&legend, screen.legend);
+    }
+}

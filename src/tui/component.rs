@@ -1,0 +1,88 @@
+//! What the TUI's parts share, in gitui's shape: a part owns its state,
+//! answers an [`Action`](super::action::Action) and says whether it took it
+//! ([`EventState`]), draws itself, and lists its commands from the one key
+//! table ([`Part`] names the owner of each main-screen key).
+//!
+//! A part never reaches into another: what it wants from the rest of the
+//! app (a rerun, a message, a question, a save) goes on a [`Queue`] of
+//! [`Request`]s, which the app carries out in order as soon as the part
+//! returns (gitui's `InternalEvent` queue).
+
+use std::path::PathBuf;
+
+use evopath_engine::map::Source;
+
+use super::popups::Question;
+
+/// Whether a part took an action (gitui's `EventState`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventState {
+    Consumed,
+    NotConsumed,
+}
+
+impl EventState {
+    pub fn is_consumed(self) -> bool {
+        self == EventState::Consumed
+    }
+}
+
+/// The parts of the main screen that answer keys; each line of the main
+/// key table names the part that answers it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The app itself: quitting, Esc, exporting the screen.
+    Shell,
+    /// The cursor, the gestures and the view of the grids.
+    Editor,
+    /// The map, its undo history, its file and its event steps.
+    Document,
+    /// The solvers' runs and their seed.
+    Planning,
+    /// The replay of the recorded searches.
+    Animation,
+    /// The robots' drive (and, while the animation plays, its controls go
+    /// to the animation).
+    Drive,
+    /// The help page, the parameters panel and the map picker, opened from
+    /// the main screen; the keys inside them are their own tables.
+    Popups,
+}
+
+/// What a part asks of the rest of the app.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Request {
+    /// The map or the seed changed: rerun every solver; `warm` starts each
+    /// from its previous best.
+    Replan {
+        warm: bool,
+    },
+    /// A message for the status line.
+    Say(String),
+    /// Clear the status line's message.
+    Hush,
+    /// Replace the message with this once every solver has answered (an
+    /// event step's "replanning" becomes "replanned").
+    SayWhenPlanned(String),
+    /// Ask a yes/no question.
+    Ask(Question),
+    /// Ask for a file name to save to, proposing this one.
+    AskName(String),
+    /// Open another map (the question about unsaved edits is behind us).
+    Open(Source),
+    /// Save to `path`; `replace` a file that is not this map's own,
+    /// `drop_events` that no longer fit.
+    Save {
+        path: PathBuf,
+        replace: bool,
+        drop_events: bool,
+    },
+    /// Open the edits of a recovery file.
+    Recover(PathBuf),
+    /// Stop the drive's clock (the animation starts).
+    PauseDrive,
+    Quit,
+}
+
+/// Requests in the order they were made.
+pub type Queue = Vec<Request>;

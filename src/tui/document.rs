@@ -1,0 +1,382 @@
+//! The document: the open map, where it came from and what was saved, its
+//! undo history and event steps, and the file operations (open through the
+//! worker's load lane, save, recover). `u`, `Ctrl-r`, `c`, `e` and `w` are
+//! its keys. Every change of the map asks for a rerun.
+
+use std::path::{Path, PathBuf};
+
+use evopath_engine::map::{Cell, Map, Source};
+
+use super::action::Action;
+use super::component::{EventState, Part, Queue, Request};
+use super::edit::{History, Snapshot};
+use super::keys::{self, Binding};
+use super::picker;
+use super::popups::Question;
+use super::recovery;
+use super::worker::{Job, Work, Worker};
+
+pub struct Document {
+    map: Map,
+    source: Source,
+    /// The map as it was last opened or saved.
+    saved: Map,
+    history: History,
+    /// Event steps applied so far.
+    step: u32,
+    /// The recovery file whose edits were opened (removed once saved).
+    recovered: Option<PathBuf>,
+    /// The map being opened, while the worker reads it.
+    opening: Option<Source>,
+    /// The generation of the newest open (an older answer is dropped).
+    opens: u64,
+}
+
+impl Document {
+    pub fn new(map: Map, source: Source) -> Self {
+        Document {
+            saved: map.clone(),
+            map,
+            source,
+            history: History::default(),
+            step: 0,
+            recovered: None,
+            opening: None,
+            opens: 0,
+        }
+    }
+
+    pub fn map(&self) -> &Map {
+        &self.map
+    }
+
+    pub fn source(&self) -> &Source {
+        &self.source
+    }
+
+    /// Event steps applied so far.
+    pub fn step(&self) -> u32 {
+        self.step
+    }
+
+    /// Unsaved changes.
+    pub fn dirty(&self) -> bool {
+        self.map != self.saved
+    }
+
+    /// The map being opened in the background, if any.
+    pub fn opening(&self) -> Option<&Source> {
+        self.opening.as_ref()
+    }
+
+    /// How many times the history changed (see [`History::count`]).
+    pub fn history_count(&self) -> u64 {
+        self.history.count()
+    }
+
+    /// The keys of the document, from the key table.
+    pub fn commands() -> impl Iterator<Item = &'static Binding> {
+        keys::commands_of(Part::Document)
+    }
+
+    /// `u`, `Ctrl-r`, `c`, `e` and `w` (a built-in map is saved under a
+    /// name in `maps_dir`, asked for first).
+    pub fn event(&mut self, action: Action, maps_dir: &Path, q: &mut Queue) -> EventState {
+        match action {
+            Action::Undo => match self.history.undo(self.snapshot()) {
+                Some(s) => self.restore(s, q),
+                None => q.push(Request::Say("nothing to undo".into())),
+            },
+            Action::Redo => match self.history.redo(self.snapshot()) {
+                Some(s) => self.restore(s, q),
+                None => q.push(Request::Say("nothing to redo".into())),
+            },
+            Action::Clear => {
+                self.edit(q, |m| {
+                    m.clear_obstacles();
+                    true
+                });
+            }
+            Action::PlayEvents => self.play_events(q),
+            Action::Save => q.push(match &self.source {
+                Source::File(path) => Request::Save {
+                    path: path.clone(),
+                    replace: true,
+                    drop_events: false,
+                },
+                Source::Builtin(_) => Request::AskName(format!(
+                    "{}/{}.toml",
+                    maps_dir.display(),
+                    self.map.file_stem()
+                )),
+            }),
+            _ => return EventState::NotConsumed,
+        }
+        EventState::Consumed
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            map: self.map.clone(),
+            step: self.step,
+        }
+    }
+
+    fn restore(&mut self, s: Snapshot, q: &mut Queue) {
+        self.map = s.map;
+        self.step = s.step;
+        q.push(Request::Replan { warm: false });
+    }
+
+    /// Apply an undoable edit; rerun if it changed the map.
+    pub fn edit(&mut self, q: &mut Queue, f: impl FnOnce(&mut Map) -> bool) -> bool {
+        let before = self.snapshot();
+        if f(&mut self.map) && self.map != before.map {
+            self.history.push(before);
+            q.push(Request::Replan { warm: false });
+            true
+        } else {
+            self.map = before.map;
+            false
+        }
+    }
+
+    /// Apply an edit that joins the newest undo step (no new step); rerun if
+    /// it changed the map.
+    pub fn edit_joined(&mut self, q: &mut Queue, f: impl FnOnce(&mut Map) -> bool) -> bool {
+        let before = self.map.clone();
+        if f(&mut self.map) && self.map != before {
+            q.push(Request::Replan { warm: false });
+            true
+        } else {
+            self.map = before;
+            false
+        }
+    }
+
+    /// The state before a gesture's live edits ([`Document::paint`]).
+    pub fn before_gesture(&self) -> Snapshot {
+        self.snapshot()
+    }
+
+    /// Paint or erase cells live, without an undo step of their own (the
+    /// gesture makes one when it ends, [`Document::end_gesture`]),
+    /// rerunning with the newest map.
+    pub fn paint(&mut self, cells: &[Cell], erase: bool, q: &mut Queue) {
+        let mut changed = false;
+        for c in cells {
+            if self.map.is_obstacle(*c) == erase && self.map.set_obstacle(*c, !erase) {
+                changed = true;
+            }
+        }
+        if changed {
+            q.push(Request::Replan { warm: false });
+        }
+    }
+
+    /// A gesture's live edits end: one undo step back to `before`, if the
+    /// map changed.
+    pub fn end_gesture(&mut self, before: Snapshot) {
+        if self.map != before.map {
+            self.history.push(before);
+        }
+    }
+
+    /// `e`: the next event step of the map, replanned warm.
+    fn play_events(&mut self, q: &mut Queue) {
+        let next = self.step + 1;
+        let last = self.map.last_step();
+        if next > last {
+            q.push(Request::Say(match last {
+                0 => "this map has no events".into(),
+                1 => "the map's one event step is played (u undoes it)".into(),
+                _ => format!("all {last} event steps are played (u undoes them)"),
+            }));
+            return;
+        }
+        let before = self.snapshot();
+        match self.map.apply_step(next) {
+            Ok(()) => {
+                self.step = next;
+                self.history.push(before);
+                q.push(Request::Replan { warm: true });
+                let note = format!("event step {next} of {last}");
+                q.push(Request::Say(format!(
+                    "{note}: replanning from the last paths"
+                )));
+                q.push(Request::SayWhenPlanned(format!(
+                    "{note}: replanned from the last paths"
+                )));
+            }
+            Err(e) => q.push(Request::Say(format!("event step {next} cannot apply: {e}"))),
+        }
+    }
+
+    /// Start opening another map: a file is read by the worker's load lane
+    /// (so a large file never freezes the screen); a built-in map is here
+    /// at once, with the generation to hand to [`Document::take_opening`].
+    pub fn open(
+        &mut self,
+        source: Source,
+        worker: &mut Worker,
+        q: &mut Queue,
+    ) -> Option<(u64, Result<Map, String>)> {
+        self.opens += 1;
+        self.opening = Some(source.clone());
+        if let Source::File(path) = &source {
+            q.push(Request::Say(format!("opening {}...", path.display())));
+            worker.request(Job {
+                generation: self.opens,
+                work: Work::Load(source),
+            });
+            return None;
+        }
+        let loaded = source.load();
+        Some((self.opens, loaded))
+    }
+
+    /// Whether a loaded map of `generation` is the one being opened (then
+    /// it no longer is); an older one is dropped.
+    pub fn take_opening(&mut self, generation: u64) -> bool {
+        if generation != self.opens || self.opening.is_none() {
+            return false;
+        }
+        self.opening = None;
+        true
+    }
+
+    /// The opened map replaces this one, and its history.
+    pub fn replace(&mut self, map: Map, source: Source, recent: Option<&Path>) {
+        if let Source::File(p) = &source {
+            remember(recent, p);
+        }
+        self.saved = map.clone();
+        self.map = map;
+        self.source = source;
+        self.history.clear();
+        self.step = 0;
+        self.recovered = None;
+    }
+
+    /// Ask whether to open the recovery file of this map, if there is one.
+    pub fn offer_recovery(&self, offer: bool, q: &mut Queue) {
+        let path = recovery::path_for(&self.source);
+        if offer && path.is_file() {
+            q.push(Request::Ask(Question::Recover(path)));
+        }
+    }
+
+    /// Open the edits saved in a recovery file as unsaved edits of this map.
+    pub fn recover(&mut self, path: PathBuf, q: &mut Queue) {
+        match Map::load(&path) {
+            Ok(map) if map.width() == self.map.width() && map.height() == self.map.height() => {
+                self.history.push(self.snapshot());
+                self.map = map;
+                self.step = 0;
+                q.push(Request::Replan { warm: false });
+                q.push(Request::Say(format!(
+                    "recovered the edits from {}: w saves them",
+                    path.display()
+                )));
+                self.recovered = Some(path);
+            }
+            Ok(_) => q.push(Request::Say(format!(
+                "{} holds a map of another size: not opened",
+                path.display()
+            ))),
+            Err(e) => q.push(Request::Say(format!("cannot read the recovery file: {e}"))),
+        }
+    }
+
+    /// Save to `path`, asking first before replacing a file that is not
+    /// this map's own (unless `replace`) and before dropping events that no
+    /// longer fit (unless `drop_events`). A saved file joins the `recent`
+    /// files.
+    pub fn save(
+        &mut self,
+        (path, replace, drop_events): (PathBuf, bool, bool),
+        recent: Option<&Path>,
+        q: &mut Queue,
+    ) {
+        if !replace && path.exists() && !self.is_source(&path) {
+            q.push(Request::Ask(Question::Overwrite(path)));
+            return;
+        }
+        let mut map = self.map.clone();
+        let fits = map.events_apply();
+        if !fits {
+            if !drop_events {
+                let what = events_named(&map);
+                q.push(Request::Ask(Question::DropEvents { path, what }));
+                return;
+            }
+            map.events.clear();
+        }
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            // A missing folder is created; any other problem is reported by save.
+            let _ = std::fs::create_dir_all(dir);
+        }
+        let saved = match self.source.text() {
+            Some(text) => map.save_over(&path, &text),
+            None => map.save(&path),
+        };
+        match saved {
+            Ok(()) => {
+                let note = if fits { "" } else { " without its events" };
+                if !fits {
+                    self.history.push(self.snapshot());
+                    self.map = map;
+                    self.step = 0;
+                }
+                if let Some(r) = self.recovered.take() {
+                    let _ = std::fs::remove_file(r);
+                }
+                self.saved = self.map.clone();
+                remember(recent, &path);
+                self.source = Source::File(path.clone());
+                q.push(Request::Say(format!("saved to {}{note}", path.display())));
+            }
+            Err(e) => q.push(Request::Say(format!("save failed, edits kept: {e}"))),
+        }
+    }
+
+    /// Whether `path` is the file this map was loaded from (or last saved to).
+    fn is_source(&self, path: &Path) -> bool {
+        match &self.source {
+            Source::File(own) => {
+                own == path
+                    || matches!(
+                        (std::fs::canonicalize(own), std::fs::canonicalize(path)),
+                        (Ok(a), Ok(b)) if a == b
+                    )
+            }
+            Source::Builtin(_) => false,
+        }
+    }
+
+    /// Whether `source` is the map that is open.
+    pub fn is_open(&self, source: &Source) -> bool {
+        match source {
+            Source::Builtin(_) => *source == self.source,
+            Source::File(p) => self.is_source(p),
+        }
+    }
+}
+
+/// The map's events by step: "2 events at steps 1, 3".
+fn events_named(map: &Map) -> String {
+    let steps: Vec<String> = map.events.iter().map(|e| e.step.to_string()).collect();
+    let many = if steps.len() == 1 { "" } else { "s" };
+    format!(
+        "{} event{many} at step{many} {}",
+        steps.len(),
+        steps.join(", ")
+    )
+}
+
+/// Add `path` to the recent files kept in `recent`, if they are kept.
+fn remember(recent: Option<&Path>, path: &Path) {
+    if let Some(file) = recent {
+        picker::remember(file, path);
+    }
+}

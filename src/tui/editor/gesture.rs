@@ -1,0 +1,149 @@
+//! Mouse gestures on the grid: click, paint, erase, move a block, move the
+//! start or target. A gesture is locked to the pane it started in; leaving
+//! the grid pauses it and releasing off the grid ends it cleanly.
+
+use evopath_engine::map::Cell;
+
+use super::super::action::{Button, Hit, Pointer};
+use super::super::component::{Queue, Request};
+use super::super::document::Document;
+use super::super::edit;
+use super::{Drag, Editor};
+
+impl Editor {
+    pub(super) fn pointer(&mut self, p: Pointer, doc: &mut Document, q: &mut Queue) {
+        match p {
+            Pointer::Down(button, at) => {
+                // A drag whose release never arrived ends here.
+                if self.drag.is_some() {
+                    self.release(None, doc, q);
+                }
+                if let Some(hit) = at {
+                    self.press(button, hit, doc, q);
+                }
+            }
+            Pointer::Drag(_, at) => self.drag_to(self.on_drag_pane(at), doc, q),
+            Pointer::Up(_, at) => {
+                let cell = self.on_drag_pane(at);
+                self.release(cell, doc, q);
+            }
+        }
+    }
+
+    /// The cell under the pointer if it is in the pane the gesture began in.
+    fn on_drag_pane(&self, at: Option<Hit>) -> Option<Cell> {
+        let pane = match self.drag.as_ref()? {
+            Drag::Paint { pane, .. }
+            | Drag::Block { pane, .. }
+            | Drag::Start { pane, .. }
+            | Drag::Target { pane, .. } => *pane,
+        };
+        at.filter(|h| h.pane == pane).map(|h| h.cell)
+    }
+
+    fn press(
+        &mut self,
+        button: Button,
+        Hit { pane, cell }: Hit,
+        doc: &mut Document,
+        q: &mut Queue,
+    ) {
+        self.cursor = cell;
+        q.push(Request::Hush);
+        let map = doc.map();
+        self.drag = Some(match button {
+            Button::Left if cell == map.start => Drag::Start {
+                pane,
+                at: Some(cell),
+            },
+            Button::Left if cell == map.target => Drag::Target {
+                pane,
+                at: Some(cell),
+            },
+            Button::Left if map.is_obstacle(cell) => Drag::Block {
+                pane,
+                block: edit::block_at(map, cell),
+                anchor: cell,
+                at: Some(cell),
+            },
+            _ => {
+                let before = Box::new(doc.before_gesture());
+                let erase = button == Button::Right;
+                doc.paint(&[cell], erase, q);
+                Drag::Paint {
+                    pane,
+                    erase,
+                    last: Some(cell),
+                    before,
+                }
+            }
+        });
+    }
+
+    fn drag_to(&mut self, cell: Option<Cell>, doc: &mut Document, q: &mut Queue) {
+        let Some(drag) = self.drag.as_mut() else {
+            return;
+        };
+        match drag {
+            Drag::Paint { erase, last, .. } => {
+                let erase = *erase;
+                let cells = match (*last, cell) {
+                    (Some(a), Some(b)) => edit::line(a, b),
+                    (None, Some(b)) => vec![b],
+                    _ => Vec::new(),
+                };
+                *last = cell;
+                if let Some(c) = cell {
+                    self.cursor = c;
+                }
+                doc.paint(&cells, erase, q);
+            }
+            Drag::Block { at, .. } | Drag::Start { at, .. } | Drag::Target { at, .. } => {
+                if let Some(c) = cell {
+                    *at = Some(c);
+                    self.cursor = c;
+                }
+            }
+        }
+    }
+
+    fn release(&mut self, cell: Option<Cell>, doc: &mut Document, q: &mut Queue) {
+        let Some(drag) = self.drag.take() else {
+            return;
+        };
+        let say = |q: &mut Queue, s: &str| q.push(Request::Say(s.into()));
+        match drag {
+            Drag::Paint { before, .. } => doc.end_gesture(*before),
+            Drag::Block { block, anchor, .. } => match cell {
+                // A click on an obstacle removes that cell.
+                Some(c) if c == anchor => {
+                    doc.edit(q, |m| m.set_obstacle(c, false));
+                }
+                Some(c) => match edit::landing(doc.map(), &block, edit::shift(anchor, c)) {
+                    Some(to) => {
+                        doc.edit(q, |m| {
+                            edit::move_block(m, &block, &to);
+                            true
+                        });
+                    }
+                    None => say(q, "the block does not fit there: snapped back"),
+                },
+                None => say(q, "dropped off the grid: snapped back"),
+            },
+            Drag::Start { .. } => {
+                if let Some(c) = cell.filter(|c| *c != doc.map().start)
+                    && !doc.edit(q, |m| m.set_start(c))
+                {
+                    say(q, "the start goes on a free cell: snapped back");
+                }
+            }
+            Drag::Target { .. } => {
+                if let Some(c) = cell.filter(|c| *c != doc.map().target)
+                    && !doc.edit(q, |m| m.set_target(c))
+                {
+                    say(q, "the target goes on a free cell: snapped back");
+                }
+            }
+        }
+    }
+}

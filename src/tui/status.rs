@@ -1,0 +1,74 @@
+//! The status line's message: what the last action said, until it expires
+//! (drawn by `ui/status.rs` beside the cell under the mouse or cursor).
+
+use std::time::{Duration, Instant};
+
+#[derive(Default)]
+pub struct Status {
+    message: Option<String>,
+    /// The message on the status line and when it appeared (it expires).
+    shown: Option<(String, Instant)>,
+    /// The message that replaces the current one once every solver has
+    /// answered (an event step's "replanning" becomes "replanned").
+    when_planned: Option<String>,
+}
+
+impl Status {
+    pub fn message(&self) -> Option<&str> {
+        self.message.as_deref()
+    }
+
+    pub fn say(&mut self, message: String) {
+        self.message = Some(message);
+    }
+
+    pub fn hush(&mut self) {
+        self.message = None;
+    }
+
+    /// Say `message` instead once every solver has answered.
+    pub fn when_planned(&mut self, message: String) {
+        self.when_planned = Some(message);
+    }
+
+    /// Every solver has answered: an event step's "replanning" message, if
+    /// it is still up, says it is done.
+    pub fn planned(&mut self) {
+        if let Some(done) = self.when_planned.take()
+            && self
+                .message
+                .as_deref()
+                .is_some_and(|m| m.ends_with("replanning from the last paths"))
+        {
+            self.message = Some(done);
+        }
+    }
+
+    /// Note when the message changed, so that it expires `after` it
+    /// appeared (called after every event).
+    pub fn stamp(&mut self) {
+        if self.message.as_deref() != self.shown.as_ref().map(|(s, _)| s.as_str()) {
+            self.shown = self.message.clone().map(|s| (s, Instant::now()));
+        }
+    }
+
+    /// How long the message has left, if there is one.
+    pub fn wait(&self, after: Duration) -> Option<Duration> {
+        self.shown
+            .as_ref()
+            .map(|(_, at)| after.saturating_sub(at.elapsed()))
+    }
+
+    /// Drop the message once it has been up `after`; true if it went.
+    pub fn expire(&mut self, after: Duration) -> bool {
+        let due = self
+            .shown
+            .as_ref()
+            .is_some_and(|(_, at)| at.elapsed() >= after);
+        if due {
+            self.message = None;
+            self.shown = None;
+        }
+        due
+    }
+}
