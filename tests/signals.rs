@@ -1,10 +1,32 @@
 //! The TUI under signals, on a real terminal: tmux runs the binary as a
 //! person would, the test sends SIGTERM, SIGINT, SIGHUP and SIGQUIT, and
 //! reads the terminal's state back from tmux afterwards.
+//!
+//! These tests need tmux. Without it each says `skipped: tmux not found`
+//! and passes, except when the environment variable `CI` is set: there a
+//! missing tmux fails them, so that CI never skips them unnoticed.
 
-use std::path::PathBuf;
+mod common;
+
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
+
+/// Whether tmux is here to run the test; without it, skip (saying so), or
+/// under CI fail.
+fn tmux_found() -> bool {
+    let found = Command::new("tmux")
+        .arg("-V")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "tmux not found: tests/signals.rs needs tmux, and CI is set, so it may not be skipped (install tmux)"
+        );
+        eprintln!("skipped: tmux not found");
+    }
+    found
+}
 
 /// A tmux server of this test's own (its own socket), killed on drop.
 struct Tmux {
@@ -24,7 +46,7 @@ impl Tmux {
             .arg(&self.socket)
             .args(args)
             .output()
-            .expect("tmux is installed (it is on the project's machines)")
+            .expect("tmux runs (tmux_found said it is here)")
     }
 
     fn screen(&self) -> String {
@@ -70,17 +92,15 @@ fn evopath_pid(tmux: &Tmux) -> String {
     }
 }
 
-fn scratch(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("evopath-signals-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// Open the TUI on a copy of the Z-type map, edit it if `edit`, send
 /// `signal`, and check what the terminal and the files look like after.
+/// Needs tmux.
 fn end_by(signal: &str, number: i32, edit: bool) {
-    let dir = scratch(signal);
+    if !tmux_found() {
+        return;
+    }
+    let scratch = common::tui::scratch();
+    let dir = scratch.path();
     let map = dir.join("z.toml");
     std::fs::write(&map, evopath_engine::map::BUILTIN[2].1).unwrap();
     let tmux = Tmux::new(signal);
@@ -156,7 +176,6 @@ fn end_by(signal: &str, number: i32, edit: bool) {
         evopath_engine::map::BUILTIN[2].1,
         "{signal}: the map file is untouched"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -1,14 +1,16 @@
 //! Thousands of random events (keys, clicks, drags, resizes down to 1 x 1)
-//! through the real loop on a `TestBackend`: nothing panics.
+//! through the real loop on a `TestBackend`: nothing panics. And a planner
+//! that panics is caught and says what and where in its pane.
 
 mod common;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use common::tui::Session;
 use evopath::tui::Options;
+use evopath::tui::worker::Threading;
 use evopath_engine::map::{Map, Source};
-use evopath_engine::solver::Budget;
+use evopath_engine::solver::{Algorithm, Budget};
 use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
@@ -114,4 +116,54 @@ fn random_events_never_panic() {
         }
         assert!(s.map().width() >= 2);
     }
+}
+
+/// The words of a screen region, whatever the lines wrap at.
+fn words(s: &Session, r: ratatui::layout::Rect) -> String {
+    let text = s.region(r).replace(['"', '│'], " ");
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// PS's run panics in the worker (the test hook): its pane says what and
+/// where, GA and PSO plan on, and the app goes on.
+fn a_panicking_planner_shows_its_message_and_place(threading: Threading) {
+    let options = Options {
+        panic_in: Some(Algorithm::Ps),
+        threading,
+        ..common::tui::options()
+    };
+    let initial = Source::Builtin("initial".into());
+    let mut s = Session::start(Map::initial(), initial, options, (120, 40));
+    let until = Instant::now() + Duration::from_secs(30);
+    let planning = |s: &Session| s.app.planning().answers().iter().any(|a| a.planning);
+    while planning(&s) && Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(10));
+        s.run();
+    }
+    let ps = s.app.planning().answer(Algorithm::Ps);
+    let error = ps.error.clone().unwrap_or_default();
+    let want = "PS failed: injected panic in the observer (test hook) at src/tui/worker.rs:";
+    assert!(error.starts_with(want), "{error:?}");
+    assert!(ps.run.is_none());
+    for a in [Algorithm::Ga, Algorithm::Pso] {
+        let answer = s.app.planning().answer(a);
+        assert!(answer.error.is_none() && answer.run.is_some(), "{a:?}");
+    }
+    let pane = words(&s, s.app.screen().panes[0]);
+    assert!(pane.contains(&error), "{pane}");
+    assert!(pane.contains("o PS") && pane.contains("failed"), "{pane}");
+    // The app goes on: an edit reruns, and PS fails again, the same way.
+    let at = s.cell(4, 5);
+    s.down(at).up(at).run();
+    assert!(s.dirty() && !s.app.should_quit());
+}
+
+#[test]
+fn a_panicking_planner_says_what_and_where_in_its_pane() {
+    a_panicking_planner_shows_its_message_and_place(Threading::Sync);
+}
+
+#[test]
+fn a_panicking_planner_in_a_lane_thread_says_what_and_where() {
+    a_panicking_planner_shows_its_message_and_place(Threading::Threads);
 }

@@ -1,10 +1,12 @@
 //! Rendered frames of the TUI on a `TestBackend`, through the real loop.
 //!
 //! Frames are reproducible: fixed seed, synchronous planning, a small fixed
-//! budget and a fixed run time. Each snapshot shows what its test is about:
-//! whole screens mask the evaluation and iteration counts and the chart's
-//! plot (the chart tests show it), so a change of solver tuning that keeps
-//! the results rewrites only the chart snapshots. Regenerate with
+//! budget and a fixed run time (the harness, `tests/common/tui.rs`). Each
+//! snapshot shows what its test is about: whole screens mask the evaluation
+//! and iteration counts and the chart's plot (the chart tests show it), so a
+//! change of solver tuning that keeps the results rewrites only the chart
+//! snapshots. The `_in_colour` snapshots are of colours and styles too: each
+//! row's symbols, then its runs of one style. Regenerate with
 //! `INSTA_UPDATE=always cargo test --test tui_snapshots` and review the diff.
 
 mod common;
@@ -371,6 +373,40 @@ fn an_infeasible_path() {
     let legend = s.region(s.app.screen().legend);
     assert!(legend.contains("infeasible path"), "{legend}");
     insta::assert_snapshot!(format!("{panes}{legend}"));
+}
+
+#[test]
+fn an_infeasible_path_and_the_cursor_in_colour() {
+    // Colours and styles, not symbols only: the infeasible path in red
+    // dashes over the obstacles, S and T, and the cursor (reversed) on S.
+    let opts = Options {
+        color: true,
+        ..options()
+    };
+    let s = shot(walled_in(), 120, 40, opts);
+    let grid = s.app.screen().grids[0].area;
+    let styles = s.styles(grid);
+    assert!(styles.contains("fg=LightRed"), "{styles}");
+    assert!(styles.contains("REVERSED"), "{styles}");
+    insta::assert_snapshot!(styles);
+}
+
+#[test]
+fn a_moving_obstacle_during_a_drive_in_colour() {
+    // The patrol map's moving block is shaded apart from the fixed
+    // obstacles; each robot sits on S in its solver's colour.
+    let opts = Options {
+        color: true,
+        ..options()
+    };
+    let map = Map::builtin("patrol").unwrap_or_else(Map::initial);
+    let mut s = shot(map, 120, 40, opts);
+    s.events(vec![key('G'), key('.'), key('.')]);
+    let grid = s.app.screen().grids[0].area;
+    let styles = s.styles(grid);
+    assert!(styles.contains("fg=Black bg=Gray"), "the mover: {styles}");
+    assert!(styles.contains('@') && styles.contains("fg=Black bg=Cyan BOLD"));
+    insta::assert_snapshot!(styles);
 }
 
 #[test]

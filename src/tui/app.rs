@@ -483,3 +483,6 @@ impl App {
         part
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -6,7 +6,7 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::{Position, Rect};
 use ratatui::style::Style;
 use ratatui::widgets::Widget;
-use ratatui::widgets::canvas::{Canvas, Line};
+use ratatui::widgets::canvas::{Canvas, Context, Line};
 
 use evopath_engine::drive::Drive;
 use evopath_engine::geometry::Point;
@@ -14,6 +14,7 @@ use evopath_engine::map::{Cell, Map, Mode};
 use evopath_engine::objective::{decode_path, decode_waypoint};
 use evopath_engine::solver::Algorithm;
 
+use super::super::theme::Theme;
 use super::Scene;
 use super::layout::Grid;
 
@@ -162,8 +163,6 @@ impl MapView<'_> {
             .filter_map(|a| self.path(*a).map(|p| (*a, p, self.infeasible(*a))))
             .collect();
         let theme = scene.theme;
-        // During a drive, under the plans: each previous plan dimmed, then
-        // the path travelled.
         let drives: Vec<(Option<Vec<Point>>, Vec<Point>)> = self
             .algorithms
             .iter()
@@ -179,46 +178,8 @@ impl MapView<'_> {
             .x_bounds([0.0, scene.map.width() as f64])
             .y_bounds([0.0, scene.map.height() as f64])
             .paint(|ctx| {
-                for (previous, travelled) in &drives {
-                    if let Some(pts) = previous {
-                        ctx.marker(theme.previous_marker());
-                        for w in pts.windows(2) {
-                            let c = theme.previous_color();
-                            ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
-                        }
-                        ctx.layer();
-                    }
-                    ctx.marker(theme.trail_marker());
-                    for w in travelled.windows(2) {
-                        let c = theme.trail_color();
-                        ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
-                    }
-                    ctx.layer();
-                }
-                for (a, pts, bad) in &paths {
-                    if *bad {
-                        // Dashes in the warning colour: unmistakable with or
-                        // without colour.
-                        ctx.marker(theme.infeasible_marker());
-                        for w in pts.windows(2) {
-                            for (x0, y0, x1, y1) in dashes(w[0], w[1]) {
-                                ctx.draw(&Line::new(x0, y0, x1, y1, theme.infeasible_color()));
-                            }
-                        }
-                    } else {
-                        ctx.marker(theme.marker(*a));
-                        for w in pts.windows(2) {
-                            ctx.draw(&Line::new(
-                                w[0].x,
-                                w[0].y,
-                                w[1].x,
-                                w[1].y,
-                                theme.solver_color(*a),
-                            ));
-                        }
-                    }
-                    ctx.layer();
-                }
+                drive_lines(ctx, &drives, &theme);
+                path_lines(ctx, &paths, &theme);
             });
         // The canvas clears its background; draw it aside and copy only the
         // line characters, so obstacles stay shaded under a crossing path.
@@ -389,6 +350,49 @@ impl MapView<'_> {
             let cursor = clamp(scene.map, scene.editor.cursor());
             buf.set_style(g.rect(cursor), theme.cursor());
         }
+    }
+}
+
+/// During a drive, under the plans: each previous plan dimmed, then the
+/// path travelled.
+fn drive_lines(ctx: &mut Context, drives: &[(Option<Vec<Point>>, Vec<Point>)], theme: &Theme) {
+    for (previous, travelled) in drives {
+        if let Some(pts) = previous {
+            ctx.marker(theme.previous_marker());
+            for w in pts.windows(2) {
+                let c = theme.previous_color();
+                ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
+            }
+            ctx.layer();
+        }
+        ctx.marker(theme.trail_marker());
+        for w in travelled.windows(2) {
+            let c = theme.trail_color();
+            ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
+        }
+        ctx.layer();
+    }
+}
+
+/// Each solver's path in its colour; an infeasible one in dashes of the
+/// warning colour, unmistakable with or without colour.
+fn path_lines(ctx: &mut Context, paths: &[(Algorithm, Vec<Point>, bool)], theme: &Theme) {
+    for (a, pts, bad) in paths {
+        if *bad {
+            ctx.marker(theme.infeasible_marker());
+            for w in pts.windows(2) {
+                for (x0, y0, x1, y1) in dashes(w[0], w[1]) {
+                    ctx.draw(&Line::new(x0, y0, x1, y1, theme.infeasible_color()));
+                }
+            }
+        } else {
+            ctx.marker(theme.marker(*a));
+            for w in pts.windows(2) {
+                let c = theme.solver_color(*a);
+                ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
+            }
+        }
+        ctx.layer();
     }
 }
 

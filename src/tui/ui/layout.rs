@@ -175,100 +175,106 @@ pub fn compute(area: Rect, map: &Map, view: View) -> Screen {
         Constraint::Length(1),
         Constraint::Length(1),
     ]));
+    let frame = Screen {
+        area,
+        too_small: None,
+        title,
+        status,
+        list: None,
+        keybar,
+        ..Screen::default()
+    };
+    match view {
+        View::Panes => panes(body, map, frame),
+        View::Overlay => overlay(body, map, frame),
+    }
+}
+
+/// Three panes side by side over the readout, the chart under them.
+fn panes(body: Rect, map: &Map, frame: Screen) -> Screen {
     let rows = side(map.height());
     let spare_h = body.height.saturating_sub(READOUT_HEIGHT + 2);
-    match view {
-        View::Panes => {
-            let columns: [Rect; 3] = body.layout(&Layout::horizontal([Constraint::Fill(1); 3]));
-            let inner_w = columns
-                .iter()
-                .map(|c| c.width)
-                .min()
-                .unwrap_or(0)
-                .saturating_sub(2);
-            // Leave the chart room (a third of the body on a tall
-            // terminal) when that still gives one row a cell.
-            let chart_share = (CHART_MIN_HEIGHT + 2).max(body.height / 3);
-            let with_chart = spare_h.saturating_sub(chart_share);
-            let h = if u32::from(with_chart) >= rows {
-                with_chart
-            } else {
-                spare_h
-            };
-            let (cw, ch) = cell_size(inner_w, h, map.width(), map.height());
-            let pane_h = clamp16(rows * u32::from(ch) + 2);
-            let [panes_row, readout, chart] = body.layout(&Layout::vertical([
-                Constraint::Length(pane_h),
-                Constraint::Length(READOUT_HEIGHT),
-                Constraint::Fill(1),
-            ]));
-            let panes: Vec<Rect> = columns
-                .iter()
-                .map(|c| Rect::new(c.x, panes_row.y, c.width, panes_row.height))
-                .collect();
-            let grids = panes
-                .iter()
-                .map(|p| grid_in(inner(*p), cw, ch, map))
-                .collect();
-            Screen {
-                area,
-                too_small: None,
-                title,
-                panes,
-                grids,
-                readout,
-                chart: (chart.height >= CHART_MIN_HEIGHT).then_some(chart),
-                spare: (chart.height > 0 && chart.height < CHART_MIN_HEIGHT).then_some(chart),
-                legend: bottom_border(readout),
-                status,
-                list: None,
-                keybar,
-            }
-        }
-        View::Overlay => {
-            let [top, readout] = body.layout(&Layout::vertical([
-                Constraint::Fill(1),
-                Constraint::Length(READOUT_HEIGHT),
-            ]));
-            let mut max_w = top.width * 3 / 5;
-            if u32::from(max_w.saturating_sub(2)) < 2 * side(map.width()) {
-                max_w = top.width;
-            }
-            let (cw, ch) = cell_size(
-                max_w.saturating_sub(2),
-                top.height.saturating_sub(2),
-                map.width(),
-                map.height(),
-            );
-            let pane_w = clamp16(side(map.width()) * u32::from(cw) + 2).min(top.width);
-            let pane_h = clamp16(rows * u32::from(ch) + 2).min(top.height);
-            let pane = Rect::new(top.x, top.y, pane_w, pane_h);
-            let chart = Rect::new(top.x + pane_w, top.y, top.width - pane_w, top.height);
-            let under = Rect::new(top.x, top.y + pane_h, pane_w, top.height - pane_h);
-            Screen {
-                area,
-                too_small: None,
-                title,
-                panes: vec![pane],
-                grids: vec![grid_in(inner(pane), cw, ch, map)],
-                readout,
-                chart: (chart.width >= 24 && chart.height >= CHART_MIN_HEIGHT).then_some(chart),
-                spare: None,
-                legend: if under.height > 0 {
-                    Rect::new(
-                        under.x + 1,
-                        under.y,
-                        under.width.saturating_sub(2),
-                        under.height,
-                    )
-                } else {
-                    bottom_border(readout)
-                },
-                status,
-                list: None,
-                keybar,
-            }
-        }
+    let columns: [Rect; 3] = body.layout(&Layout::horizontal([Constraint::Fill(1); 3]));
+    let inner_w = columns
+        .iter()
+        .map(|c| c.width)
+        .min()
+        .unwrap_or(0)
+        .saturating_sub(2);
+    // Leave the chart room (a third of the body on a tall terminal) when
+    // that still gives one row a cell.
+    let chart_share = (CHART_MIN_HEIGHT + 2).max(body.height / 3);
+    let with_chart = spare_h.saturating_sub(chart_share);
+    let h = if u32::from(with_chart) >= rows {
+        with_chart
+    } else {
+        spare_h
+    };
+    let (cw, ch) = cell_size(inner_w, h, map.width(), map.height());
+    let pane_h = clamp16(rows * u32::from(ch) + 2);
+    let [panes_row, readout, chart] = body.layout(&Layout::vertical([
+        Constraint::Length(pane_h),
+        Constraint::Length(READOUT_HEIGHT),
+        Constraint::Fill(1),
+    ]));
+    let panes: Vec<Rect> = columns
+        .iter()
+        .map(|c| Rect::new(c.x, panes_row.y, c.width, panes_row.height))
+        .collect();
+    let grids = panes
+        .iter()
+        .map(|p| grid_in(inner(*p), cw, ch, map))
+        .collect();
+    Screen {
+        panes,
+        grids,
+        readout,
+        chart: (chart.height >= CHART_MIN_HEIGHT).then_some(chart),
+        spare: (chart.height > 0 && chart.height < CHART_MIN_HEIGHT).then_some(chart),
+        legend: bottom_border(readout),
+        ..frame
+    }
+}
+
+/// One grid with every path, the chart beside it, the readout under them.
+fn overlay(body: Rect, map: &Map, frame: Screen) -> Screen {
+    let rows = side(map.height());
+    let [top, readout] = body.layout(&Layout::vertical([
+        Constraint::Fill(1),
+        Constraint::Length(READOUT_HEIGHT),
+    ]));
+    let mut max_w = top.width * 3 / 5;
+    if u32::from(max_w.saturating_sub(2)) < 2 * side(map.width()) {
+        max_w = top.width;
+    }
+    let (cw, ch) = cell_size(
+        max_w.saturating_sub(2),
+        top.height.saturating_sub(2),
+        map.width(),
+        map.height(),
+    );
+    let pane_w = clamp16(side(map.width()) * u32::from(cw) + 2).min(top.width);
+    let pane_h = clamp16(rows * u32::from(ch) + 2).min(top.height);
+    let pane = Rect::new(top.x, top.y, pane_w, pane_h);
+    let chart = Rect::new(top.x + pane_w, top.y, top.width - pane_w, top.height);
+    let under = Rect::new(top.x, top.y + pane_h, pane_w, top.height - pane_h);
+    Screen {
+        panes: vec![pane],
+        grids: vec![grid_in(inner(pane), cw, ch, map)],
+        readout,
+        chart: (chart.width >= 24 && chart.height >= CHART_MIN_HEIGHT).then_some(chart),
+        spare: None,
+        legend: if under.height > 0 {
+            Rect::new(
+                under.x + 1,
+                under.y,
+                under.width.saturating_sub(2),
+                under.height,
+            )
+        } else {
+            bottom_border(readout)
+        },
+        ..frame
     }
 }
 

@@ -2,7 +2,8 @@
 //! title names the solvers (and an infeasible path); the right of the
 //! title says what goes on (planning, the drive's tick, the animation's
 //! iteration, a failure). A solver whose run failed has its message and
-//! place written across the bottom of the map.
+//! place ("PS failed: <message> at <file:line>") written across the bottom
+//! of the map.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -58,11 +59,16 @@ impl Pane<'_> {
         let scene = &self.scene;
         let theme = &scene.theme;
         let planning = (self.algorithms.iter()).any(|a| scene.answer(*a).planning);
-        let failed = (self.algorithms.iter()).find_map(|a| scene.answer(*a).error.as_deref());
+        let failed = (self.algorithms.iter()).find(|a| scene.answer(**a).error.is_some());
         if let Some(robots) = scene.robots {
             self.drive_status(robots, room)
-        } else if let Some(e) = failed {
-            Span::styled(format!(" {e} "), theme.warning())
+        } else if let Some(a) = failed {
+            // The message itself is written in the pane (a title cuts it).
+            let text = match self.algorithms {
+                [_] => " failed ".to_string(),
+                _ => format!(" {} failed ", a.name().to_uppercase()),
+            };
+            Span::styled(text, theme.warning())
         } else if planning {
             Span::styled(format!(" planning{} ", theme.ellipsis()), theme.planning())
         } else if let Some(i) = scene.animation.frame() {

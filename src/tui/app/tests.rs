@@ -1,0 +1,65 @@
+//! The key table and the app agree: each main-screen key is taken by the
+//! part its line names.
+
+use std::sync::mpsc::{self, Receiver};
+
+use evopath_engine::map::{Map, Source};
+use evopath_engine::solver::Budget;
+
+use super::super::action::Action;
+use super::super::clock::Clock;
+use super::super::component::Part;
+use super::super::events::LoopEvent;
+use super::super::keys::KEYS;
+use super::super::worker::Threading;
+use super::{App, Options};
+
+/// An app planning in the caller, and where its answers arrive.
+fn app() -> (App, Receiver<LoopEvent>) {
+    let options = Options {
+        threading: Threading::Sync,
+        budget: Budget {
+            max_evaluations: Some(300),
+            ..Budget::default()
+        },
+        offer_recovery: false,
+        clock: Clock::Ticks,
+        ..Options::default()
+    };
+    let (tx, rx) = mpsc::channel();
+    let app = App::new(
+        Map::initial(),
+        Source::Builtin("initial".into()),
+        options,
+        tx,
+    );
+    (app, rx)
+}
+
+/// Hand the app the answers that arrived, as the loop does.
+fn settle(app: &mut App, rx: &Receiver<LoopEvent>) {
+    while let Ok(LoopEvent::Answer(a)) = rx.try_recv() {
+        app.answered(*a);
+    }
+}
+
+#[test]
+fn every_main_key_is_taken_by_the_part_the_key_table_names() {
+    for b in KEYS {
+        let (mut app, rx) = app();
+        settle(&mut app, &rx);
+        assert_eq!(app.route(b.action), Some(b.part), "{}", b.keys);
+    }
+}
+
+#[test]
+fn while_the_animation_is_on_it_takes_the_drives_keys() {
+    let (mut app, rx) = app();
+    settle(&mut app, &rx);
+    assert_eq!(app.route(Action::Animate), Some(Part::Animation));
+    assert!(app.animation().is_on());
+    for action in [Action::Faster, Action::Slower, Action::Step, Action::Play] {
+        assert_eq!(app.route(action), Some(Part::Animation), "{action:?}");
+    }
+    assert!(app.drive().robots().is_none());
+}
