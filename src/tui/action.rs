@@ -92,6 +92,7 @@ pub enum Focus {
     Picker,
     /// A yes/no question.
     Question,
-    /// A text field (the file name when saving).
+    /// A text field (a file name to save to, a value in the parameters
+    /// panel).
     Text,
 }

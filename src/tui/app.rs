@@ -11,7 +11,6 @@ use std::sync::mpsc::Sender;
 use std::time::Duration;
 
 use evopath_engine::map::{Map, Source};
-use evopath_engine::planning::Run;
 use evopath_engine::solver::{Algorithm, Budget};
 
 mod draw;
@@ -180,11 +179,6 @@ impl App {
     /// What receives input.
     pub fn focus(&self) -> Focus {
         self.popups.focus()
-    }
-
-    /// The run time to show: the engine's, or the fixed one of the options.
-    pub fn elapsed(&self, run: &Run) -> Duration {
-        self.options.fixed_elapsed.unwrap_or(run.elapsed)
     }
 
     pub fn should_quit(&self) -> bool {

@@ -277,4 +277,25 @@ mod tests {
         assert!(!control.drove(answer.generation, Ok(drives), &mut q));
         assert_eq!(control.robots().map(|d| d.ticks), Some(0));
     }
+
+    #[test]
+    fn a_tick_that_panicked_stops_the_drive_and_says_what_and_where() {
+        let (tx, rx) = mpsc::channel::<Answer>();
+        let mut worker = Worker::new(Threading::Sync, Arc::new(move |a| tx.send(a).is_ok()));
+        let map = Map::initial();
+        let mut control = DriveControl::default();
+        let mut q = Queue::new();
+        control.event(Action::Step, (&map, 1), &mut worker, &mut q);
+        let Ok(answer) = rx.try_recv() else {
+            panic!("the tick was computed")
+        };
+        let failed = LanePanic {
+            message: "boom".into(),
+            location: Some("engine/src/x.rs:7".into()),
+        };
+        assert!(control.drove(answer.generation, Err(failed), &mut q));
+        assert!(control.robots().is_none());
+        let said = "the drive stopped: a planner failed during the tick: boom at engine/src/x.rs:7";
+        assert_eq!(q.last(), Some(&Request::Say(said.into())));
+    }
 }

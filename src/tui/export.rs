@@ -89,6 +89,17 @@ fn colours(cell: &ratatui::buffer::Cell) -> ((u8, u8, u8), (u8, u8, u8)) {
     }
 }
 
+/// The picture being drawn.
+type Picture<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// The picture's pixel position of the buffer cell at column `x`, row `y`.
+fn at(area: ratatui::layout::Rect, x: u16, y: u16) -> (i32, i32) {
+    (
+        i32::from(x - area.x) * CELL.0 as i32,
+        i32::from(y - area.y) * CELL.1 as i32,
+    )
+}
+
 /// The buffer as an SVG document, or the drawing error.
 pub fn buffer_svg(buffer: &Buffer) -> Result<String, String> {
     let area = buffer.area;
@@ -97,78 +108,83 @@ pub fn buffer_svg(buffer: &Buffer) -> Result<String, String> {
     {
         let root = SVGBackend::with_string(&mut svg, (w * CELL.0, h * CELL.1)).into_drawing_area();
         root.fill(&colour(BACKGROUND)).map_err(|e| e.to_string())?;
-        let at = |x: u16, y: u16| {
-            (
-                i32::from(x - area.x) * CELL.0 as i32,
-                i32::from(y - area.y) * CELL.1 as i32,
-            )
-        };
         for y in area.top()..area.bottom() {
-            // Backgrounds: runs of one colour as one rectangle.
-            let mut x = area.left();
-            while x < area.right() {
-                let bg = colours(&buffer[(x, y)]).1;
-                let start = x;
-                while x < area.right() && colours(&buffer[(x, y)]).1 == bg {
-                    x += 1;
-                }
-                if bg != BACKGROUND {
-                    let (x0, y0) = at(start, y);
-                    let (x1, _) = at(x, y);
-                    root.draw(&Rectangle::new(
-                        [(x0, y0), (x1, y0 + CELL.1 as i32)],
-                        colour(bg).filled(),
-                    ))
-                    .map_err(|e| e.to_string())?;
-                }
-            }
-            // Text: words of one colour and weight, each at its column.
-            let mut x = area.left();
-            while x < area.right() {
-                let cell = &buffer[(x, y)];
-                if cell.symbol().trim().is_empty() {
-                    x += 1;
-                    continue;
-                }
-                let (fg, _) = colours(cell);
-                let bold = cell.modifier.contains(Modifier::BOLD);
-                let start = x;
-                let mut word = String::new();
-                // ASCII words in one element; any other glyph (box lines,
-                // Braille) alone at its cell, since fonts differ in how
-                // wide they draw them.
-                while x < area.right() {
-                    let c = &buffer[(x, y)];
-                    let ascii = c.symbol().is_ascii();
-                    if c.symbol().trim().is_empty()
-                        || colours(c).0 != fg
-                        || c.modifier.contains(Modifier::BOLD) != bold
-                        || (!word.is_empty() && (!ascii || !word.is_ascii()))
-                    {
-                        break;
-                    }
-                    word.push_str(c.symbol());
-                    x += 1;
-                }
-                let (x0, y0) = at(start, y);
-                // A monospace glyph advances 0.6 em: one cell a glyph, so
-                // that a word ends where its cells end.
-                let style = ("monospace", f64::from(CELL.0) / 0.6)
-                    .into_font()
-                    .style(if bold {
-                        FontStyle::Bold
-                    } else {
-                        FontStyle::Normal
-                    })
-                    .color(&colour(fg))
-                    .pos(Pos::new(HPos::Left, VPos::Center));
-                root.draw(&Text::new(word, (x0, y0 + CELL.1 as i32 / 2), style))
-                    .map_err(|e| e.to_string())?;
-            }
+            backgrounds(&root, buffer, y)?;
+            words(&root, buffer, y)?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
+}
+
+/// Row `y`'s backgrounds: runs of one colour as one rectangle.
+fn backgrounds(root: &Picture, buffer: &Buffer, y: u16) -> Result<(), String> {
+    let area = buffer.area;
+    let mut x = area.left();
+    while x < area.right() {
+        let bg = colours(&buffer[(x, y)]).1;
+        let start = x;
+        while x < area.right() && colours(&buffer[(x, y)]).1 == bg {
+            x += 1;
+        }
+        if bg != BACKGROUND {
+            let (x0, y0) = at(area, start, y);
+            let (x1, _) = at(area, x, y);
+            root.draw(&Rectangle::new(
+                [(x0, y0), (x1, y0 + CELL.1 as i32)],
+                colour(bg).filled(),
+            ))
+            .map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}
+
+/// Row `y`'s text: words of one colour and weight, each at its column.
+fn words(root: &Picture, buffer: &Buffer, y: u16) -> Result<(), String> {
+    let area = buffer.area;
+    let mut x = area.left();
+    while x < area.right() {
+        let cell = &buffer[(x, y)];
+        if cell.symbol().trim().is_empty() {
+            x += 1;
+            continue;
+        }
+        let (fg, _) = colours(cell);
+        let bold = cell.modifier.contains(Modifier::BOLD);
+        let start = x;
+        let mut word = String::new();
+        // ASCII words in one element; any other glyph (box lines, Braille)
+        // alone at its cell, since fonts differ in how wide they draw them.
+        while x < area.right() {
+            let c = &buffer[(x, y)];
+            let ascii = c.symbol().is_ascii();
+            if c.symbol().trim().is_empty()
+                || colours(c).0 != fg
+                || c.modifier.contains(Modifier::BOLD) != bold
+                || (!word.is_empty() && (!ascii || !word.is_ascii()))
+            {
+                break;
+            }
+            word.push_str(c.symbol());
+            x += 1;
+        }
+        let (x0, y0) = at(area, start, y);
+        // A monospace glyph advances 0.6 em: one cell a glyph, so that a
+        // word ends where its cells end.
+        let style = ("monospace", f64::from(CELL.0) / 0.6)
+            .into_font()
+            .style(if bold {
+                FontStyle::Bold
+            } else {
+                FontStyle::Normal
+            })
+            .color(&colour(fg))
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        root.draw(&Text::new(word, (x0, y0 + CELL.1 as i32 / 2), style))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// The first `<stem>-screen-N.svg` (N = 1, 2, ...) in `dir` that does not

@@ -324,7 +324,7 @@ impl EventSource<TestBackend> for Script {
     }
 }
 
-/// An app and a script that feeds it (tests, benchmarks).
+/// An app and a script that feeds it (the tests' harness).
 pub fn scripted(map: Map, source: Source, options: Options) -> (App, Script) {
     let (tx, rx) = mpsc::channel();
     let app = App::new(map, source, options, tx);

@@ -1,6 +1,10 @@
 //! The parameters panel's table: one row a setting, with how to show it,
 //! how to step it and how to check the result. Solver settings are rows like
 //! any other: add a line here.
+//!
+//! Longer than most files here (about 600 lines) because it is the table
+//! itself, a row a setting, with the tests that hold every row to the map
+//! file's own reading of its key; split, a row would lose its neighbours.
 
 use evopath_engine::map::{MAX_WAYPOINTS, Map, Mode, Smoothness};
 use evopath_engine::solver::Ranking;

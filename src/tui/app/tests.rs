@@ -7,10 +7,16 @@ use evopath_engine::map::{Map, Source};
 use evopath_engine::solver::Budget;
 
 use super::super::action::Action;
+use super::super::animation::Animation;
 use super::super::clock::Clock;
 use super::super::component::Part;
+use super::super::document::Document;
+use super::super::drive::DriveControl;
+use super::super::editor::Editor;
 use super::super::events::LoopEvent;
-use super::super::keys::KEYS;
+use super::super::keys::{Binding, KEYS};
+use super::super::planning::Planning;
+use super::super::popups::Popups;
 use super::super::worker::Threading;
 use super::{App, Options};
 
@@ -44,11 +50,24 @@ fn settle(app: &mut App, rx: &Receiver<LoopEvent>) {
 }
 
 #[test]
-fn every_main_key_is_taken_by_the_part_the_key_table_names() {
-    for b in KEYS {
-        let (mut app, rx) = app();
-        settle(&mut app, &rx);
-        assert_eq!(app.route(b.action), Some(b.part), "{}", b.keys);
+fn every_main_key_is_taken_by_the_part_whose_commands_list_it() {
+    let parts: [(Part, Vec<&Binding>); 7] = [
+        (Part::Shell, App::commands().collect()),
+        (Part::Editor, Editor::commands().collect()),
+        (Part::Document, Document::commands().collect()),
+        (Part::Planning, Planning::commands().collect()),
+        (Part::Animation, Animation::commands().collect()),
+        (Part::Drive, DriveControl::commands().collect()),
+        (Part::Popups, Popups::openers().collect()),
+    ];
+    let listed: usize = parts.iter().map(|(_, c)| c.len()).sum();
+    assert_eq!(listed, KEYS.len(), "every key is some part's command");
+    for (part, commands) in parts {
+        for b in commands {
+            let (mut app, rx) = app();
+            settle(&mut app, &rx);
+            assert_eq!(app.route(b.action), Some(part), "{}", b.keys);
+        }
     }
 }
 
