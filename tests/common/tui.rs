@@ -100,7 +100,9 @@ impl Session {
         s
     }
 
-    /// A built-in map (its name as the source), with [`options`].
+    /// A built-in map (the initial one if there is none of that name),
+    /// with [`options`]. Its source is always `initial`: frames show the
+    /// map's own name, and no recovery file is offered.
     pub fn builtin(name: &str, size: (u16, u16)) -> Self {
         let map = Map::builtin(name).unwrap_or_else(Map::initial);
         Session::start(map, Source::Builtin("initial".into()), options(), size)
