@@ -147,7 +147,14 @@ fn messages_say_what_the_user_wrote() {
     let o = evopath(&["run", "--set", "ga.population=2"]);
     assert_one_line(&o, 2, &["population = 2", "tournament"]);
     let o = evopath(&["run", "--set", "ps.restartz=3"]);
-    assert_one_line(&o, 2, &["unknown field `restartz`", "`restarts`"]);
+    assert_one_line(
+        &o,
+        2,
+        &[
+            "unknown key `restartz` in [planner.ps]",
+            "did you mean `restarts`?",
+        ],
+    );
     let o = evopath(&["run", "--set", "restarts"]);
     assert_one_line(&o, 2, &["KEY=VALUE"]);
 }

@@ -1,14 +1,16 @@
 //! Thousands of random events (keys, clicks, drags, resizes down to 1 x 1)
-//! through the real loop on a `TestBackend`: nothing panics.
+//! through the real loop on a `TestBackend`: nothing panics. And a planner
+//! that panics is caught and says what and where in its pane.
 
-use std::time::Duration;
+mod common;
 
-use evopath::tui::drive::Clock;
-use evopath::tui::{self, Options, worker};
+use std::time::{Duration, Instant};
+
+use common::tui::Session;
+use evopath::tui::Options;
+use evopath::tui::worker::Threading;
 use evopath_engine::map::{Map, Source};
-use evopath_engine::solver::RunConfig;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
+use evopath_engine::solver::{Algorithm, RunConfig};
 use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
@@ -81,50 +83,87 @@ fn random_event(rng: &mut Rng, size: (u16, u16)) -> Event {
 
 #[test]
 fn random_events_never_panic() {
+    // `x` among the random keys writes pictures of the screen: to the
+    // session's own folder, never the working folder (the harness sees to
+    // it).
     let options = Options {
         color: true,
-        planner: worker::Mode::Sync,
         fixed_elapsed: Some(Duration::from_millis(1)),
         limits: RunConfig {
             max_evaluations: Some(200),
             ..RunConfig::default()
         },
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
-        offer_recovery: false,
-        // `x` among the random keys writes pictures of the screen: to a
-        // folder of this test, never the working folder.
-        export_dir: std::env::temp_dir()
-            .join(format!("evopath-fuzz-export-{}", std::process::id())),
-        clock: Clock::Ticks,
-        ..Options::default()
+        ..common::tui::options()
     };
     for seed in [1u64, 2] {
         let mut rng = Rng(0x9E37_79B9 ^ seed.wrapping_mul(0x1234_5678_9ABC));
-        let (mut app, mut script) = tui::scripted(
-            Map::initial(),
-            Source::Builtin("initial".into()),
-            options.clone(),
-        );
-        let mut terminal = match Terminal::new(TestBackend::new(120, 40)) {
-            Ok(t) => t,
-            Err(e) => match e {},
-        };
+        let initial = Source::Builtin("initial".into());
+        let mut s = Session::start(Map::initial(), initial, options.clone(), (120, 40));
         let mut size = (120u16, 40u16);
         for _ in 0..1500 {
             let e = random_event(&mut rng, size);
             if let Event::Resize(w, h) = e {
                 size = (w, h);
             }
-            script.push(e);
+            s.push(e);
             if rng.below(10) == 0 {
-                script.tick();
+                s.tick();
             }
             // Run the loop a little at a time so every event is drawn.
-            if let Err(e) = tui::run_loop(&mut terminal, &mut app, &mut script) {
-                match e {}
-            }
-            assert!(!app.should_quit(), "no quitting key is in the mix");
+            s.run();
+            assert!(!s.app.should_quit(), "no quitting key is in the mix");
         }
-        assert!(app.map.width() >= 2);
+        assert!(s.map().width() >= 2);
     }
+}
+
+/// The words of a screen region, whatever the lines wrap at.
+fn words(s: &Session, r: ratatui::layout::Rect) -> String {
+    let text = s.region(r).replace(['"', '│'], " ");
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// PS's run panics in the worker (the test hook): its pane says what and
+/// where, GA and PSO plan on, and the app goes on.
+fn a_panicking_planner_shows_its_message_and_place(threading: Threading) {
+    let options = Options {
+        panic_in: Some(Algorithm::Ps),
+        threading,
+        ..common::tui::options()
+    };
+    let initial = Source::Builtin("initial".into());
+    let mut s = Session::start(Map::initial(), initial, options, (120, 40));
+    let until = Instant::now() + Duration::from_secs(30);
+    let planning = |s: &Session| s.app.planning().answers().iter().any(|a| a.planning);
+    while planning(&s) && Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(10));
+        s.run();
+    }
+    let ps = s.app.planning().answer(Algorithm::Ps);
+    let error = ps.error.clone().unwrap_or_default();
+    let want = "PS failed: injected panic in the observer (test hook) at src/tui/worker.rs:";
+    assert!(error.starts_with(want), "{error:?}");
+    assert!(ps.run.is_none());
+    for a in [Algorithm::Ga, Algorithm::Pso] {
+        let answer = s.app.planning().answer(a);
+        assert!(answer.error.is_none() && answer.run.is_some(), "{a:?}");
+    }
+    let pane = words(&s, s.app.screen().panes[0]);
+    assert!(pane.contains(&error), "{pane}");
+    assert!(pane.contains("o PS") && pane.contains("failed"), "{pane}");
+    // The app goes on: an edit reruns, and PS fails again, the same way.
+    let at = s.cell(4, 5);
+    s.down(at).up(at).run();
+    assert!(s.dirty() && !s.app.should_quit());
+}
+
+#[test]
+fn a_panicking_planner_says_what_and_where_in_its_pane() {
+    a_panicking_planner_shows_its_message_and_place(Threading::Sync);
+}
+
+#[test]
+fn a_panicking_planner_in_a_lane_thread_says_what_and_where() {
+    a_panicking_planner_shows_its_message_and_place(Threading::Threads);
 }

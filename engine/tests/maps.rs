@@ -508,3 +508,54 @@ fn events_apply_until_an_edit_takes_away_what_they_move() {
         "a file would refuse it too"
     );
 }
+
+#[test]
+fn a_file_written_with_the_old_keys_reads_as_today() {
+    use evopath_engine::map::{OLD_KEYS, Planner};
+    let old = include_str!("fixtures/written-with-old-keys.toml");
+    for (solver, key, _) in OLD_KEYS {
+        assert!(
+            old.contains(&format!("[planner.{solver}]")) && old.contains(&format!("\n{key} = ")),
+            "the fixture holds {solver}.{key}"
+        );
+    }
+    // Every setting there is the default of its day: it reads as today's
+    // defaults, the old pattern-search keys included.
+    let map = parse(old).unwrap();
+    assert_eq!(map.planner, Planner::default());
+    // The old keys with other values: a radius of 0 turns the polish off,
+    // another radius is the descent's reach; `perturb` is the perturbation.
+    let edited = old
+        .replace("polish_radius = 2", "polish_radius = 0")
+        .replace("\nperturb = 2", "\nperturb = 7");
+    let ps = parse(&edited).unwrap().planner.ps;
+    assert!(!ps.ext.polish);
+    assert_eq!(ps.ext.local_radius, Planner::default().ps.ext.local_radius);
+    assert_eq!(ps.ext.restart_perturb, 7);
+    let ps = parse(&old.replace("polish_radius = 2", "polish_radius = 4"))
+        .unwrap()
+        .planner
+        .ps;
+    assert!(ps.ext.polish);
+    assert_eq!(ps.ext.local_radius, 4);
+    // And as `--set` keys.
+    let set = Map::initial()
+        .with_setting("ps.polish_radius", "0")
+        .unwrap();
+    assert!(!set.planner.ps.ext.polish);
+    let set = Map::initial().with_setting("ps.perturb", "5").unwrap();
+    assert_eq!(set.planner.ps.ext.restart_perturb, 5);
+    // The built-in maps' text reads as it always did.
+    for (name, text) in evopath_engine::map::BUILTIN {
+        assert_eq!(parse(text).ok(), Map::builtin(name), "{name}");
+    }
+}
+
+#[test]
+fn a_solver_table_names_only_what_it_changes() {
+    let text = "name = \"t\"\nwidth = 3\nheight = 3\nobstacles = []\nstart = 1\ntarget = 9\n[planner.pso]\nwindow = 1\n";
+    let map = parse(text).unwrap();
+    let mut expected = evopath_engine::solver::PsoSettings::default();
+    expected.ext.window = 1;
+    assert_eq!(map.planner.pso, expected, "the rest is PSO's own defaults");
+}

@@ -158,15 +158,15 @@ fn a_budget_covers_both_phases() {
 #[test]
 fn without_cells_first_the_solvers_search_the_continuous_coordinates() {
     let mut map = builtin("initial", Mode::Continuous);
-    map.planner.ps.cells_first = false;
-    map.planner.ga.cells_first = false;
-    map.planner.pso.cells_first = false;
+    map.planner.ps.ext.cells_first = false;
+    map.planner.ga.ext.cells_first = false;
+    map.planner.pso.ext.cells_first = false;
     for a in Algorithm::ALL {
         let direct = planning::plan(&map, a, &opts(1), &mut NoObserver);
         let mut with = map.clone();
-        with.planner.ps.cells_first = true;
-        with.planner.ga.cells_first = true;
-        with.planner.pso.cells_first = true;
+        with.planner.ps.ext.cells_first = true;
+        with.planner.ga.ext.cells_first = true;
+        with.planner.pso.ext.cells_first = true;
         let two = planning::plan(&with, a, &opts(1), &mut NoObserver);
         assert_ne!(direct.best, two.best, "{a}: the setting changed nothing");
         assert!(direct.breakdown.feasible, "{a}");
@@ -291,13 +291,13 @@ fn turn_probes_let_every_solver_reach_the_optimum_on_the_paper_maps() {
 #[test]
 fn without_cells_first_the_refinement_is_the_polish() {
     let mut map = builtin("initial", Mode::Continuous);
-    map.planner.ps.cells_first = false;
-    map.planner.ga.cells_first = false;
-    map.planner.pso.cells_first = false;
+    map.planner.ps.ext.cells_first = false;
+    map.planner.ga.ext.cells_first = false;
+    map.planner.pso.ext.cells_first = false;
     let mut bare = map.clone();
-    bare.planner.ps.polish_radius = 0;
-    bare.planner.ga.polish = false;
-    bare.planner.pso.polish = false;
+    bare.planner.ps.ext.polish = false;
+    bare.planner.ga.ext.polish = false;
+    bare.planner.pso.ext.polish = false;
     for a in Algorithm::ALL {
         let direct = planning::plan(&bare, a, &opts(3), &mut NoObserver);
         let polished = planning::plan(&map, a, &opts(3), &mut NoObserver);

@@ -636,8 +636,8 @@ fn a_hybrid_continues_the_global_run_and_is_never_worse() {
             plain.planner.ga = GaSettings::plain();
             plain.planner.pso = PsoSettings::plain();
             let mut hybrid = plain.clone();
-            hybrid.planner.ga.hybrid = true;
-            hybrid.planner.pso.hybrid = true;
+            hybrid.planner.ga.global.hybrid = true;
+            hybrid.planner.pso.global.hybrid = true;
             let options = RunConfig {
                 seed,
                 ..RunConfig::default()

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 
 use evopath_engine::figure::{self, Drawn, PathFigure};
-use evopath_engine::save::save_atomic;
 use evopath_engine::objective::Segments;
 use evopath_engine::optimum;
 use evopath_engine::planning;
+use evopath_engine::save::save_atomic;
 use evopath_engine::solver::NoObserver;
 
 use super::experiments::{AlgoArg, SolverArgs};

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use evopath_engine::save::save_atomic;
 use evopath_engine::report::{self, ReportSpec};
+use evopath_engine::save::save_atomic;
 
 use super::output::note;
 use super::progress::StatusBar;

@@ -94,4 +94,3 @@ fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
     }
     Err(std::io::Error::other("too many levels of symbolic links"))
 }
-

@@ -215,11 +215,29 @@ pub struct Map {
 /// The built-in maps, by name: the paper's environments and two maps made
 /// for drives (docs/model.md, built-in maps).
 pub const BUILTIN: [(&str, &str); 5] = [
-    ("initial", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/initial.toml"))),
-    ("modified", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/modified.toml"))),
-    ("ztype", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/ztype.toml"))),
-    ("patrol", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/patrol.toml"))),
-    ("gates", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/gates.toml"))),
+    (
+        "initial",
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/initial.toml")),
+    ),
+    (
+        "modified",
+        include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../maps/modified.toml"
+        )),
+    ),
+    (
+        "ztype",
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/ztype.toml")),
+    ),
+    (
+        "patrol",
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/patrol.toml")),
+    ),
+    (
+        "gates",
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/gates.toml")),
+    ),
 ];
 
 impl Map {

@@ -323,7 +323,12 @@ mod tests {
                 &PsoSettings::default(),
             ];
             for (a, s) in Algorithm::ALL.iter().zip(solvers) {
-                assert_eq!(s.extension(e.field).is_some(), e.solvers.contains(a), "{a} {}", e.key);
+                assert_eq!(
+                    s.extension(e.field).is_some(),
+                    e.solvers.contains(a),
+                    "{a} {}",
+                    e.key
+                );
             }
         }
     }

@@ -111,7 +111,12 @@ impl PsoSettings {
         check_range("c1", self.c1, 0.0, 10.0)?;
         check_range("c2", self.c2, 0.0, 10.0)?;
         check_count("restarts", self.restarts, 0, 1_000_000)?;
-        check_at_most("local_search", self.global.local_search, "swarm", self.swarm)?;
+        check_at_most(
+            "local_search",
+            self.global.local_search,
+            "swarm",
+            self.swarm,
+        )?;
         self.ext.validate()?;
         if !(self.velocity_clamp > 0.0 && self.velocity_clamp <= 1.0) {
             return Err(SettingError::Within {

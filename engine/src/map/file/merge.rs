@@ -123,4 +123,3 @@ fn set_value(doc: &mut dyn toml_edit::TableLike, key: &str, mut value: toml_edit
         }
     }
 }
-

@@ -20,8 +20,8 @@ mod write;
 pub(super) use merge::update;
 pub(super) use read::parse;
 pub(super) use settings::{setting, with_setting};
-pub(super) use write::write;
 pub use solvers::OLD_KEYS;
+pub(super) use write::write;
 
 /// The largest weight a map may give. Paths have at most 17 segments of at
 /// most 1449 cells each, so every objective stays below 1e29: finite, with
@@ -89,23 +89,15 @@ pub enum MapErrorKind {
         cell: Option<usize>,
         what: &'static str,
     },
-    #[error("planner setting: {solver}: {error}")]
+    #[error("{solver}.{error}")]
     Setting {
         solver: &'static str,
         error: SettingError,
     },
-    #[error("unknown key `{key}` in [{table}]{}", hint.as_ref().map_or(String::new(), |h| format!(": did you mean `{h}`?")))]
-    UnknownKey {
-        table: String,
-        key: String,
-        hint: Option<String>,
-    },
-    #[error("{key} must be {expected}, got {got}")]
-    Value {
-        key: String,
-        expected: String,
-        got: String,
-    },
+    #[error("{0}")]
+    UnknownKey(Box<UnknownKey>),
+    #[error("{0}")]
+    Value(Box<BadValue>),
     #[error("[drive]: {0}")]
     Drive(String),
     #[error("[[movers]]: {0}")]
@@ -116,6 +108,29 @@ pub enum MapErrorKind {
         "unknown setting `{0}`: use an objective or planner key (alpha, waypoints, ...), ps.KEY, ga.KEY, pso.KEY, or a drive key (speed, replan, margin, max_ticks, event_ticks)"
     )]
     UnknownSetting(String),
+}
+
+/// What is wrong, and where in the text (a byte span), when a reader
+/// fails.
+pub(super) type Failure = (MapErrorKind, Option<Range<usize>>);
+
+/// A key that a table of the map file does not have.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("unknown key `{key}` in [{table}]{}", hint.as_ref().map_or(String::new(), |h| format!(": did you mean `{h}`?")))]
+pub struct UnknownKey {
+    pub table: String,
+    pub key: String,
+    /// The known key nearest to it, if one is near.
+    pub hint: Option<String>,
+}
+
+/// A value that its key does not take.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{key} must be {expected}, got {got}")]
+pub struct BadValue {
+    pub key: String,
+    pub expected: String,
+    pub got: String,
 }
 
 /// A map error with the file and, where TOML gives one, line and column.
@@ -169,4 +184,3 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let col = before[start..].chars().count() + 1;
     (line, col)
 }
-

@@ -3,12 +3,12 @@
 
 use std::ops::Range;
 
-use serde::de::Deserializer;
 use serde::Deserialize;
+use serde::de::Deserializer;
 use toml::Spanned;
 
 use super::solvers::{self, Table};
-use super::{MAX_WEIGHT, MapErrorKind};
+use super::{Failure, MAX_WEIGHT, MapErrorKind};
 use crate::map::{
     Cell, Change, DriveSettings, Event, MAX_SIDE, MAX_SPEED, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE,
     Map, Mode, Mover, Repeat, Replan,
@@ -115,8 +115,6 @@ struct RawMove {
     from: Vec<Spanned<i64>>,
     to: Vec<Spanned<i64>>,
 }
-
-pub(super) type Failure = (MapErrorKind, Option<Range<usize>>);
 
 fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
     Some(s.span())
@@ -581,4 +579,3 @@ fn grid_row_span(text: &str, span: Range<usize>, i: usize) -> Option<Range<usize
     }
     None
 }
-

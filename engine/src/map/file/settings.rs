@@ -4,6 +4,7 @@
 
 use super::MapErrorKind;
 use super::read::parse;
+use super::solvers::OLD_KEYS;
 use super::write::write;
 use crate::map::Map;
 
@@ -69,6 +70,14 @@ pub(in crate::map) fn with_setting(map: &Map, key: &str, value: &str) -> Result<
         .try_fold(doc.as_item_mut(), |item, name| item.get_mut(name))
         .and_then(toml_edit::Item::as_table_like_mut)
         .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
+    // An old key stands for today's keys: they go, so that it decides.
+    if let [_, solver, _] = path.as_slice()
+        && let Some((_, _, today)) = OLD_KEYS.iter().find(|(s, k, _)| s == solver && k == last)
+    {
+        for k in *today {
+            table.remove(k);
+        }
+    }
     table.insert(last, toml_edit::Item::Value(value));
     parse(&doc.to_string()).map_err(|(kind, _)| kind)
 }

@@ -10,8 +10,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use toml::Spanned;
 
-use super::MapErrorKind;
-use super::read::Failure;
+use super::{BadValue, Failure, MapErrorKind, UnknownKey};
 use crate::number::SettingError;
 
 /// A solver's table as the file has it: every key and value with its place.
@@ -20,9 +19,9 @@ pub(super) type Table = BTreeMap<Spanned<String>, Spanned<toml::Value>>;
 /// Keys of older map files and what they read as: (solver, old key, today's
 /// keys). `ps.perturb = N` is `restart_perturb = N`; `ps.polish_radius = N`
 /// is `polish = false` for 0, else `polish = true` and `local_radius = N`.
-pub const OLD_KEYS: &[(&str, &str, &str)] = &[
-    ("ps", "perturb", "restart_perturb"),
-    ("ps", "polish_radius", "polish, local_radius"),
+pub const OLD_KEYS: &[(&str, &str, &[&str])] = &[
+    ("ps", "perturb", &["restart_perturb"]),
+    ("ps", "polish_radius", &["polish", "local_radius"]),
 ];
 
 /// One key of the file's table, as today's key.
@@ -47,11 +46,11 @@ pub(super) fn read<T: Serialize + DeserializeOwned>(
     for e in &entries {
         if !base.contains_key(&e.key) {
             return Err((
-                MapErrorKind::UnknownKey {
+                MapErrorKind::UnknownKey(Box::new(UnknownKey {
                     table: format!("planner.{solver}"),
                     key: crate::text::one_line(&e.key),
                     hint: nearest(&e.key, base.keys().map(String::as_str)),
-                },
+                })),
                 Some(e.key_span.clone()),
             ));
         }
@@ -59,7 +58,13 @@ pub(super) fn read<T: Serialize + DeserializeOwned>(
     let settings: T = match over(&base, &entries) {
         Ok(s) => s,
         Err(message) => {
-            return Err(culprit::<T>(solver, &base, &entries, &message, table.span()));
+            return Err(culprit::<T>(
+                solver,
+                &base,
+                &entries,
+                &message,
+                table.span(),
+            ));
         }
     };
     validate(&settings).map_err(|error| {
@@ -106,11 +111,11 @@ fn culprit<T: DeserializeOwned>(
         }
         let named = alone.err().as_deref().and_then(expected_from);
         return (
-            MapErrorKind::Value {
+            MapErrorKind::Value(Box::new(BadValue {
                 key: format!("{solver}.{}", e.key),
                 expected: named.unwrap_or_else(|| expected_of(default).to_string()),
                 got: shown(&e.value),
-            },
+            })),
             Some(e.value_span.clone()),
         );
     }
@@ -127,7 +132,10 @@ fn same_kind(default: &toml::Value, value: &toml::Value) -> bool {
         (default, value),
         (toml::Value::Boolean(_), toml::Value::Boolean(_))
             | (toml::Value::Integer(_), toml::Value::Integer(_))
-            | (toml::Value::Float(_), toml::Value::Float(_) | toml::Value::Integer(_))
+            | (
+                toml::Value::Float(_),
+                toml::Value::Float(_) | toml::Value::Integer(_)
+            )
             | (toml::Value::String(_), toml::Value::String(_))
     )
 }
@@ -147,7 +155,10 @@ fn expected_of(default: &toml::Value) -> &'static str {
 /// words.
 fn expected_from(message: &str) -> Option<String> {
     let (_, list) = message.split_once("expected one of ")?;
-    let names: Vec<&str> = list.split(", ").map(|n| n.trim().trim_matches('`')).collect();
+    let names: Vec<&str> = list
+        .split(", ")
+        .map(|n| n.trim().trim_matches('`'))
+        .collect();
     Some(format!("one of {}", names.join(", ")))
 }
 

@@ -126,4 +126,3 @@ pub(in crate::map) fn write(map: &Map) -> String {
     out.push_str(&toml::to_string(&tables).unwrap_or_default());
     out
 }
-
