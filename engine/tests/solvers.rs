@@ -664,3 +664,29 @@ fn a_hybrid_continues_the_global_run_and_is_never_worse() {
         }
     }
 }
+
+/// The sphere, but a NaN with the sign bit set wherever the first
+/// coordinate is negative: half the box answers NaN.
+fn sphere_with_negative_nans(z: &[f64]) -> f64 {
+    if z[0] < 0.0 { -f64::NAN } else { sphere(z) }
+}
+
+#[test]
+fn a_nan_cost_ranks_worst_whatever_its_sign_bit() {
+    // `total_cmp` would put -NaN before every number, so a solver that
+    // ranked by it would return a NaN point as its best.
+    assert!((-f64::NAN).is_sign_negative());
+    for kind in Algorithm::ALL {
+        for seed in 1..=3 {
+            let mut problem = function(sphere_with_negative_nans, 2, 5.0);
+            let out = solve(kind, &mut problem, seed);
+            assert!(
+                out.cost.objective.is_finite(),
+                "{kind} seed {seed}: best {:?} at {:?}",
+                out.cost,
+                out.best
+            );
+            assert!(out.best[0] >= 0.0, "{kind} seed {seed}: {:?}", out.best);
+        }
+    }
+}

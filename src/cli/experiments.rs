@@ -159,11 +159,11 @@ pub struct ScenarioArgs {
 struct RunJson<'a> {
     map: String,
     seed: u64,
-    results: Vec<RunResult<'a>>,
+    results: Vec<RunRecord<'a>>,
 }
 
 #[derive(Serialize)]
-struct RunResult<'a> {
+struct RunRecord<'a> {
     algorithm: Algorithm,
     #[serde(flatten)]
     breakdown: &'a Breakdown,
@@ -210,7 +210,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
     if args.json {
         let results = runs
             .iter()
-            .map(|r| RunResult {
+            .map(|r| RunRecord {
                 algorithm: r.algorithm,
                 breakdown: &r.breakdown,
                 iterations: r.iterations,

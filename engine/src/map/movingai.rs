@@ -13,7 +13,7 @@ use super::{Cell, MAX_SIDE, MIN_SIDE, Map};
 /// in benchmark coordinates (x from the left, y from the top) and the
 /// optimal 8-connected length.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Problem {
+pub struct BenchmarkProblem {
     /// The line (1-based) of the `.scen` file.
     pub line: usize,
     pub bucket: usize,
@@ -175,7 +175,7 @@ pub fn large_map_penalty(map: &Map) -> f64 {
 /// (or `version 1.0`); every other non-blank line is a problem of nine
 /// tab-separated fields: bucket, map file, map width, map height, start x,
 /// start y, goal x, goal y, optimal length.
-pub fn parse_scen(text: &str) -> Result<Vec<Problem>, ImportError> {
+pub fn parse_scen(text: &str) -> Result<Vec<BenchmarkProblem>, ImportError> {
     let version_needed = "not a scenario file: the first line must be `version 1`";
     let mut lines = text.lines().enumerate();
     let first = lines.next().map_or("", |(_, l)| l);
@@ -232,7 +232,7 @@ pub fn parse_scen(text: &str) -> Result<Vec<Problem>, ImportError> {
                     format!("field 9 is not a non-negative number: {:?}", f[8]),
                 )
             })?;
-        out.push(Problem {
+        out.push(BenchmarkProblem {
             line: i + 1,
             bucket: num(0)?,
             map_file: map_file.to_string(),
@@ -255,7 +255,11 @@ fn file_name(path: &str) -> &str {
 /// from the top). `map_file` is the imported `.map` file (a path or just its
 /// name): the problem must name a file of the same name (folders aside) and
 /// give the map's width and height.
-pub fn apply_problem(map: &mut Map, map_file: &str, p: &Problem) -> Result<(), ImportError> {
+pub fn apply_problem(
+    map: &mut Map,
+    map_file: &str,
+    p: &BenchmarkProblem,
+) -> Result<(), ImportError> {
     let at = Some(p.line);
     let (ours, theirs) = (file_name(map_file), file_name(&p.map_file));
     let (w, h) = (map.width(), map.height());
@@ -380,7 +384,7 @@ mod tests {
         apply_problem(&mut map, "some/dir/small.map", &problems[0]).unwrap();
         assert_eq!(map.start, Cell::new(1, 1));
         assert_eq!(map.target, Cell::new(3, 2));
-        let bad = Problem {
+        let bad = BenchmarkProblem {
             start: (2, 0),
             goal: (0, 0),
             ..problems[0].clone()

@@ -40,19 +40,61 @@ impl Cost {
         self.violation == 0.0
     }
 
-    /// Total order of candidates under `ranking`; NaN sorts last.
+    /// Total order of candidates under `ranking`; a NaN sorts after every
+    /// number, whatever its sign bit (a NaN's sign is arbitrary).
     pub fn compare(&self, other: &Cost, ranking: Ranking) -> Ordering {
         match ranking {
-            Ranking::Literal => self.objective.total_cmp(&other.objective),
-            Ranking::Guided => self
-                .violation
-                .total_cmp(&other.violation)
-                .then(self.objective.total_cmp(&other.objective)),
+            Ranking::Literal => worst_nan(self.objective, other.objective),
+            Ranking::Guided => worst_nan(self.violation, other.violation)
+                .then(worst_nan(self.objective, other.objective)),
         }
     }
 
     /// True if `self` ranks strictly before `other`.
     pub fn better(&self, other: &Cost, ranking: Ranking) -> bool {
         self.compare(other, ranking) == Ordering::Less
+    }
+}
+
+/// `a` against `b` in the total order of floats, but with every NaN after
+/// every number (`f64::total_cmp` puts a NaN with the sign bit set first).
+fn worst_nan(a: f64, b: f64) -> Ordering {
+    match (a.is_nan(), b.is_nan()) {
+        (true, true) => Ordering::Equal,
+        (true, false) => Ordering::Greater,
+        (false, true) => Ordering::Less,
+        (false, false) => a.total_cmp(&b),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_ranks_worst_whatever_its_sign() {
+        let negative_nan = -f64::NAN;
+        assert!(negative_nan.is_sign_negative());
+        for nan in [f64::NAN, negative_nan] {
+            for ranking in [Ranking::Guided, Ranking::Literal] {
+                let bad = Cost {
+                    objective: nan,
+                    violation: 0.0,
+                };
+                for x in [f64::NEG_INFINITY, -1.0, 0.0, 1e300, f64::INFINITY] {
+                    let good = Cost {
+                        objective: x,
+                        violation: 0.0,
+                    };
+                    assert!(good.better(&bad, ranking), "{x} before {nan}");
+                    assert!(!bad.better(&good, ranking), "{nan} not before {x}");
+                }
+            }
+            let bad = Cost {
+                objective: 1.0,
+                violation: nan,
+            };
+            assert!(Cost::unconstrained(5.0).better(&bad, Ranking::Guided));
+        }
     }
 }

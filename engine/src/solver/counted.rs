@@ -42,6 +42,8 @@ pub struct Counted<'a> {
     deadline: Option<Instant>,
     /// Why the run must end now (cancelled or out of time), once it must.
     halted: Option<Stop>,
+    /// Costs answered from the memory of cells (not evaluations).
+    recalled: usize,
 }
 
 impl<'a> Counted<'a> {
@@ -61,6 +63,7 @@ impl<'a> Counted<'a> {
             cancel: None,
             deadline: None,
             halted: None,
+            recalled: 0,
         }
     }
 
@@ -310,6 +313,12 @@ impl Problem for Counted<'_> {
         if let (Some(memo), Some(key)) = (&self.memo, key)
             && let Some(c) = memo.get(key)
         {
+            // Answers from memory are not evaluations, but a run of them
+            // must notice a cancel too.
+            self.recalled += 1;
+            if self.recalled % WATCH_EVERY == 0 {
+                self.look();
+            }
             return c;
         }
         if self.refuses() {

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use crate::drive::{Drive, End, Method};
 use crate::experiment::{SUCCESS_TOLERANCE, quantile};
 use crate::figure::{self, Band, Drawn, FigureError, LineChart, PathFigure};
-use crate::map::Map;
+use crate::map::{Map, MapErrorKind};
 use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
 use crate::planning::{self, OutOfTime, Run};
@@ -44,8 +44,8 @@ pub enum ReportError {
     Figure(#[from] FigureError),
     #[error("the built-in map {0} is missing")]
     Map(&'static str),
-    #[error("{0}")]
-    Scenario(String),
+    #[error(transparent)]
+    Scenario(MapErrorKind),
 }
 
 /// The paper's values (Table 1: initial and modified; Table 2: Z-type):
@@ -225,56 +225,13 @@ fn path_figure<'a>(
 
 /// The report's files, README.md first.
 pub fn build(spec: &ReportSpec) -> Result<Vec<ReportFile>, ReportError> {
-    let seeds = spec.seeds;
-    let mut files = Vec::new();
     let mut studies = Vec::new();
     for key in ["initial", "modified", "ztype"] {
-        studies.push(study(key, seeds, &spec.config)?);
+        studies.push(study(key, spec.seeds, &spec.config)?);
     }
-    let mut md = String::new();
-    let _ = writeln!(md, "# The paper's experiments, reproduced by evopath\n");
-    let _ = writeln!(
-        md,
-        "Made by `{}` (evopath {}) on {}. Seeds 1..={seeds} per solver and map. Every figure and number but the times is the same on every run of this command; the times are this machine's.\n",
-        spec.command, spec.version, spec.machine
-    );
-    let _ = writeln!(
-        md,
-        "The maps are reconstructions of the paper's (its figures are not in its text), and the paper does not say how many waypoints it used, so its values and ours differ. The exact optimum is the minimum over every path with the map's number of waypoints (cell mode); a solver's run succeeds when it reaches it within {SUCCESS_TOLERANCE:e}.\n"
-    );
-    // Paths, per map: each solver alone, then all three (seed 1).
-    let _ = writeln!(md, "## Paths (seed 1)\n");
-    for s in &studies {
-        let opt = s.optimum.as_ref().map(|o| &o.breakdown);
-        let first: Vec<Drawn<'_>> = s
-            .runs
-            .iter()
-            .map(|(a, r)| Drawn {
-                algorithm: *a,
-                breakdown: &r[0].breakdown,
-            })
-            .collect();
-        let _ = writeln!(md, "### {}\n", s.map.name);
-        for d in &first {
-            let name = format!("paths-{}-{}.svg", s.key, d.algorithm);
-            let title = format!("{}: {} (seed 1)", s.map.name, d.algorithm.label());
-            let svg = figure::path_svg(&path_figure(&s.map, title, vec![*d], opt))?;
-            files.push(ReportFile {
-                name: name.clone(),
-                contents: svg,
-            });
-            let _ = writeln!(md, "![{} on {}]({name})\n", d.algorithm.label(), s.map.name);
-        }
-        let name = format!("paths-{}-all.svg", s.key);
-        let title = format!("{}: the three solvers (seed 1)", s.map.name);
-        let svg = figure::path_svg(&path_figure(&s.map, title, first.clone(), opt))?;
-        files.push(ReportFile {
-            name: name.clone(),
-            contents: svg,
-        });
-        let _ = writeln!(md, "![All three on {}]({name})\n", s.map.name);
-    }
-    // The dynamic environment: plan, move the obstacle, replan warm.
+    let mut report = Report::default();
+    report.header(spec);
+    report.paths(&studies)?;
     let initial = &studies[0].map;
     let sc = scenario::run_with(
         initial,
@@ -284,221 +241,332 @@ pub fn build(spec: &ReportSpec) -> Result<Vec<ReportFile>, ReportError> {
     )
     .map_err(|e| match e {
         ScenarioError::OutOfTime(t) => ReportError::OutOfTime(t),
-        ScenarioError::Event(k) => ReportError::Scenario(k.to_string()),
+        ScenarioError::Event(k) => ReportError::Scenario(k),
     })?;
     let mut after = initial.clone();
-    after
-        .apply_step(1)
-        .map_err(|k| ReportError::Scenario(k.to_string()))?;
-    let opt_after = optimum::exact(&after).ok().flatten();
-    let opt_before = studies[0].optimum.as_ref().map(|o| &o.breakdown);
-    let _ = writeln!(
-        md,
-        "## The dynamic environment (seed 1)\n\nEach solver plans on the initial environment; then the obstacle at cells 62 and 72 moves to 58 and 68 (the paper's Fig. 7) and it replans, warm-started from its previous best.\n"
-    );
-    for a in Algorithm::ALL {
-        let step = |k: u32| sc.results.iter().find(|r| r.algorithm == a && r.step == k);
-        let (Some(r0), Some(r1)) = (step(0), step(1)) else {
-            continue;
-        };
-        let panels = [
-            path_figure(
-                initial,
-                format!("initial: {}", a.label()),
-                vec![Drawn {
-                    algorithm: a,
-                    breakdown: &r0.breakdown,
-                }],
-                opt_before,
-            ),
-            path_figure(
-                &after,
-                format!("after the move: {}", a.label()),
-                vec![Drawn {
-                    algorithm: a,
-                    breakdown: &r1.breakdown,
-                }],
-                opt_after.as_ref().map(|o| &o.breakdown),
-            ),
-        ];
-        let name = format!("dynamic-{a}.svg");
-        files.push(ReportFile {
-            name: name.clone(),
-            contents: figure::panels_svg(&panels)?,
-        });
-        let _ = writeln!(md, "![{} before and after the move]({name})\n", a.label());
-    }
-    // Drives: the robot moves while the obstacle moves (at tick 10).
-    let _ = writeln!(
-        md,
-        "## A drive on the initial environment (seed 1)\n\nThe robot travels along its plan, half a cell a tick; at tick 10 the obstacle moves (the same change), the rest of the plan is blocked and the robot replans from where it is. The thick line is the path travelled, a ringed square each place where it took a new plan; the map is the world after the move.\n"
-    );
-    for a in Algorithm::ALL {
-        let Ok(mut drive) = Drive::new(initial, Method::Solver(a), spec.config.for_run(1, None))
-        else {
-            continue;
-        };
-        let mut replans = Vec::new();
-        let mut before = drive.robot();
-        while let Some(t) = drive.step() {
-            if t.replanning
-                .as_ref()
-                .is_some_and(|r| r.adopted && r.tick > 0)
-            {
-                replans.push(before);
-            }
-            before = t.robot;
-        }
-        if matches!(drive.end(), Some(End::TimeLimit | End::Cancelled)) {
-            return Err(OutOfTime { done: 0, total: 3 }.into());
-        }
-        let r = drive.report();
-        let ticks: Vec<String> = r
-            .replannings
-            .iter()
-            .filter(|p| p.adopted && p.tick > 0)
-            .map(|p| p.tick.to_string())
-            .collect();
-        let caption = format!(
-            "{} {}: travelled {:.4} in {} ticks, {}; {} new plan{} (tick{} {}), {} blocked ticks",
-            figure::solver_glyph(a),
-            a.label(),
-            r.length,
-            r.ticks,
-            r.arrived.map_or("did not arrive".to_string(), |t| format!(
-                "arrived at tick {t}"
-            )),
-            ticks.len(),
-            if ticks.len() == 1 { "" } else { "s" },
-            if ticks.len() == 1 { "" } else { "s" },
-            if ticks.is_empty() {
-                "none".to_string()
-            } else {
-                ticks.join(", ")
-            },
-            r.blocked_ticks
-        );
-        // The world after the move, with start and target where they were
-        // (the drive's own world has its start at the robot).
-        let mut fig = path_figure(
-            &after,
-            format!("drive: {} (seed 1)", a.label()),
-            Vec::new(),
-            None,
-        );
-        fig.trails.push(figure::Trail {
-            algorithm: a,
-            points: drive.travelled().to_vec(),
-            replans,
-            caption,
-        });
-        let name = format!("drive-{a}.svg");
-        files.push(ReportFile {
-            name: name.clone(),
-            contents: figure::path_svg(&fig)?,
-        });
-        let _ = writeln!(md, "![{} driving]({name})\n", a.label());
-    }
-    // Table 1 with the paper's values.
-    let _ = writeln!(
-        md,
-        "## Table 1: initial and modified environment (seed 1)\n\n| Algorithm | Objective, initial | Objective, modified | Time, initial (s) | Time, modified (s) | Paper: objective, initial | Paper: objective, modified | Paper: time, initial (s) | Paper: time, modified (s) |\n|---|---|---|---|---|---|---|---|---|"
-    );
-    for (a, p) in PAPER_TABLE1 {
-        let step = |k: u32| sc.results.iter().find(|r| r.algorithm == a && r.step == k);
-        let (Some(r0), Some(r1)) = (step(0), step(1)) else {
-            continue;
-        };
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} | {:.4} | {:.6} | {:.6} | {:.4} | {:.4} | {:.4} | {:.4} |",
-            a.label(),
-            r0.objective,
-            r1.objective,
-            r0.time_us / 1e6,
-            r1.time_us / 1e6,
-            p[0],
-            p[1],
-            p[2],
-            p[3]
-        );
-    }
-    let opt_line = |o: Option<f64>| o.map_or("n/a".to_string(), |o| format!("{o:.4}"));
-    let _ = writeln!(
-        md,
-        "\nExact optima: initial {}, modified {}. Ours are lower than the paper's because the maps are reconstructions and the solvers here reach the exact optimum of them; the times are a compiled program's on this machine against MATLAB on a Core 2 Duo.\n",
-        opt_line(opt_before.map(|b| b.objective)),
-        opt_line(opt_after.as_ref().map(|o| o.breakdown.objective))
-    );
-    // Table 2: the Z-type map over the seeds.
-    let z = &studies[2];
-    let zopt = z.optimum.as_ref().map(|o| o.breakdown.objective);
-    let _ = writeln!(
-        md,
-        "## Table 2: Z-type environment (seeds 1..={seeds})\n\n| Algorithm | Objective, median | Success | Time, median (s) | Paper: objective | Paper: time (s) |\n|---|---|---|---|---|---|"
-    );
-    for (a, p) in PAPER_TABLE2 {
-        let Some((_, runs)) = z.runs.iter().find(|(b, _)| *b == a) else {
-            continue;
-        };
-        let mut obj: Vec<f64> = runs.iter().map(|r| r.breakdown.objective).collect();
-        obj.sort_by(f64::total_cmp);
-        let mut t: Vec<f64> = runs.iter().map(|r| r.elapsed.as_secs_f64()).collect();
-        t.sort_by(f64::total_cmp);
-        let hits = zopt.map_or(0, |o| {
-            obj.iter()
-                .filter(|v| (*v - o).abs() <= SUCCESS_TOLERANCE)
-                .count()
-        });
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} | {hits} of {} | {:.6} | {:.4} | {:.4} |",
-            a.label(),
-            quantile(&obj, 0.5),
-            runs.len(),
-            quantile(&t, 0.5),
-            p[0],
-            p[1]
-        );
-    }
-    let _ = writeln!(
-        md,
-        "\nExact optimum of the reconstructed Z-type map: {}. The paper's PSO reports a value below it, so the paper's Z map or waypoint count differs from the reconstruction.\n",
-        opt_line(zopt)
-    );
-    // Convergence and success against evaluations.
-    let _ = writeln!(
-        md,
-        "## Convergence\n\nThe best objective so far against evaluations, median over the seeds with the 10th-90th percentile band; values above the chart (no feasible path yet, or far from the optimum) are drawn at its top edge.\n"
-    );
-    for s in &studies {
-        let name = format!("convergence-{}.svg", s.key);
-        files.push(ReportFile {
-            name: name.clone(),
-            contents: convergence(s, seeds)?,
-        });
-        let _ = writeln!(md, "![Convergence on {}]({name})\n", s.map.name);
-    }
-    let _ = writeln!(
-        md,
-        "## Success against evaluations\n\nThe share of seeds whose best so far is the exact optimum.\n"
-    );
-    for s in &studies {
-        if let Some(svg) = success(s, seeds)? {
-            let name = format!("success-{}.svg", s.key);
-            files.push(ReportFile {
-                name: name.clone(),
-                contents: svg,
-            });
-            let _ = writeln!(md, "![Success on {}]({name})\n", s.map.name);
-        }
-    }
+    after.apply_step(1).map_err(ReportError::Scenario)?;
+    let moved = Moved {
+        before: initial,
+        after: &after,
+        opt_before: studies[0].optimum.as_ref().map(|o| &o.breakdown),
+        opt_after: optimum::exact(&after).ok().flatten(),
+    };
+    report.dynamic(&moved, &sc)?;
+    report.drives(&moved, &spec.config)?;
+    report.table1(&moved, &sc);
+    report.table2(&studies[2], spec.seeds);
+    report.charts(&studies, spec.seeds)?;
+    let mut files = report.files;
     files.insert(
         0,
         ReportFile {
             name: "README.md".into(),
-            contents: md,
+            contents: report.md,
         },
     );
     Ok(files)
+}
+
+/// The README being written and the figures beside it.
+#[derive(Default)]
+struct Report {
+    md: String,
+    files: Vec<ReportFile>,
+}
+
+/// The initial map and the map after its event step, with their optima.
+struct Moved<'a> {
+    before: &'a Map,
+    after: &'a Map,
+    opt_before: Option<&'a Breakdown>,
+    opt_after: Option<optimum::Optimum>,
+}
+
+impl Report {
+    /// The title, how it was made, and what the numbers mean.
+    fn header(&mut self, spec: &ReportSpec) {
+        let seeds = spec.seeds;
+        let _ = writeln!(
+            self.md,
+            "# The paper's experiments, reproduced by evopath\n"
+        );
+        let _ = writeln!(
+            self.md,
+            "Made by `{}` (evopath {}) on {}. Seeds 1..={seeds} per solver and map. Every figure and number but the times is the same on every run of this command; the times are this machine's.\n",
+            spec.command, spec.version, spec.machine
+        );
+        let _ = writeln!(
+            self.md,
+            "The maps are reconstructions of the paper's (its figures are not in its text), and the paper does not say how many waypoints it used, so its values and ours differ. The exact optimum is the minimum over every path with the map's number of waypoints (cell mode); a solver's run succeeds when it reaches it within {SUCCESS_TOLERANCE:e}.\n"
+        );
+    }
+
+    /// Paths, per map: each solver alone, then all three (seed 1).
+    fn paths(&mut self, studies: &[Study]) -> Result<(), ReportError> {
+        let _ = writeln!(self.md, "## Paths (seed 1)\n");
+        for s in studies {
+            let opt = s.optimum.as_ref().map(|o| &o.breakdown);
+            let first: Vec<Drawn<'_>> = s
+                .runs
+                .iter()
+                .map(|(a, r)| Drawn {
+                    algorithm: *a,
+                    breakdown: &r[0].breakdown,
+                })
+                .collect();
+            let _ = writeln!(self.md, "### {}\n", s.map.name);
+            for d in &first {
+                let name = format!("paths-{}-{}.svg", s.key, d.algorithm);
+                let title = format!("{}: {} (seed 1)", s.map.name, d.algorithm.label());
+                let svg = figure::path_svg(&path_figure(&s.map, title, vec![*d], opt))?;
+                self.files.push(ReportFile {
+                    name: name.clone(),
+                    contents: svg,
+                });
+                let _ = writeln!(
+                    self.md,
+                    "![{} on {}]({name})\n",
+                    d.algorithm.label(),
+                    s.map.name
+                );
+            }
+            let name = format!("paths-{}-all.svg", s.key);
+            let title = format!("{}: the three solvers (seed 1)", s.map.name);
+            let svg = figure::path_svg(&path_figure(&s.map, title, first.clone(), opt))?;
+            self.files.push(ReportFile {
+                name: name.clone(),
+                contents: svg,
+            });
+            let _ = writeln!(self.md, "![All three on {}]({name})\n", s.map.name);
+        }
+        Ok(())
+    }
+
+    /// The dynamic environment: plan, move the obstacle, replan warm.
+    fn dynamic(&mut self, moved: &Moved<'_>, sc: &scenario::Scenario) -> Result<(), ReportError> {
+        let (initial, after) = (moved.before, moved.after);
+        let (opt_before, opt_after) = (moved.opt_before, &moved.opt_after);
+        let _ = writeln!(
+            self.md,
+            "## The dynamic environment (seed 1)\n\nEach solver plans on the initial environment; then the obstacle at cells 62 and 72 moves to 58 and 68 (the paper's Fig. 7) and it replans, warm-started from its previous best.\n"
+        );
+        for a in Algorithm::ALL {
+            let step = |k: u32| sc.results.iter().find(|r| r.algorithm == a && r.step == k);
+            let (Some(r0), Some(r1)) = (step(0), step(1)) else {
+                continue;
+            };
+            let panels = [
+                path_figure(
+                    initial,
+                    format!("initial: {}", a.label()),
+                    vec![Drawn {
+                        algorithm: a,
+                        breakdown: &r0.breakdown,
+                    }],
+                    opt_before,
+                ),
+                path_figure(
+                    &after,
+                    format!("after the move: {}", a.label()),
+                    vec![Drawn {
+                        algorithm: a,
+                        breakdown: &r1.breakdown,
+                    }],
+                    opt_after.as_ref().map(|o| &o.breakdown),
+                ),
+            ];
+            let name = format!("dynamic-{a}.svg");
+            self.files.push(ReportFile {
+                name: name.clone(),
+                contents: figure::panels_svg(&panels)?,
+            });
+            let _ = writeln!(
+                self.md,
+                "![{} before and after the move]({name})\n",
+                a.label()
+            );
+        }
+        Ok(())
+    }
+
+    /// Drives: the robot moves while the obstacle moves (at tick 10).
+    fn drives(&mut self, moved: &Moved<'_>, config: &RunConfig) -> Result<(), ReportError> {
+        let (initial, after) = (moved.before, moved.after);
+        let _ = writeln!(
+            self.md,
+            "## A drive on the initial environment (seed 1)\n\nThe robot travels along its plan, half a cell a tick; at tick 10 the obstacle moves (the same change), the rest of the plan is blocked and the robot replans from where it is. The thick line is the path travelled, a ringed square each place where it took a new plan; the map is the world after the move.\n"
+        );
+        for a in Algorithm::ALL {
+            let Ok(mut drive) = Drive::new(initial, Method::Solver(a), config.for_run(1, None))
+            else {
+                continue;
+            };
+            let mut replans = Vec::new();
+            let mut before = drive.robot();
+            while let Some(t) = drive.step() {
+                if t.replanning
+                    .as_ref()
+                    .is_some_and(|r| r.adopted && r.tick > 0)
+                {
+                    replans.push(before);
+                }
+                before = t.robot;
+            }
+            if matches!(drive.end(), Some(End::TimeLimit | End::Cancelled)) {
+                return Err(OutOfTime { done: 0, total: 3 }.into());
+            }
+            let r = drive.report();
+            let ticks: Vec<String> = r
+                .replannings
+                .iter()
+                .filter(|p| p.adopted && p.tick > 0)
+                .map(|p| p.tick.to_string())
+                .collect();
+            let caption = format!(
+                "{} {}: travelled {:.4} in {} ticks, {}; {} new plan{} (tick{} {}), {} blocked ticks",
+                figure::solver_glyph(a),
+                a.label(),
+                r.length,
+                r.ticks,
+                r.arrived.map_or("did not arrive".to_string(), |t| format!(
+                    "arrived at tick {t}"
+                )),
+                ticks.len(),
+                if ticks.len() == 1 { "" } else { "s" },
+                if ticks.len() == 1 { "" } else { "s" },
+                if ticks.is_empty() {
+                    "none".to_string()
+                } else {
+                    ticks.join(", ")
+                },
+                r.blocked_ticks
+            );
+            // The world after the move, with start and target where they were
+            // (the drive's own world has its start at the robot).
+            let mut fig = path_figure(
+                after,
+                format!("drive: {} (seed 1)", a.label()),
+                Vec::new(),
+                None,
+            );
+            fig.trails.push(figure::Trail {
+                algorithm: a,
+                points: drive.travelled().to_vec(),
+                replans,
+                caption,
+            });
+            let name = format!("drive-{a}.svg");
+            self.files.push(ReportFile {
+                name: name.clone(),
+                contents: figure::path_svg(&fig)?,
+            });
+            let _ = writeln!(self.md, "![{} driving]({name})\n", a.label());
+        }
+        Ok(())
+    }
+
+    /// Table 1 with the paper's values.
+    fn table1(&mut self, moved: &Moved<'_>, sc: &scenario::Scenario) {
+        let (opt_before, opt_after) = (moved.opt_before, &moved.opt_after);
+        let _ = writeln!(
+            self.md,
+            "## Table 1: initial and modified environment (seed 1)\n\n| Algorithm | Objective, initial | Objective, modified | Time, initial (s) | Time, modified (s) | Paper: objective, initial | Paper: objective, modified | Paper: time, initial (s) | Paper: time, modified (s) |\n|---|---|---|---|---|---|---|---|---|"
+        );
+        for (a, p) in PAPER_TABLE1 {
+            let step = |k: u32| sc.results.iter().find(|r| r.algorithm == a && r.step == k);
+            let (Some(r0), Some(r1)) = (step(0), step(1)) else {
+                continue;
+            };
+            let _ = writeln!(
+                self.md,
+                "| {} | {:.4} | {:.4} | {:.6} | {:.6} | {:.4} | {:.4} | {:.4} | {:.4} |",
+                a.label(),
+                r0.objective,
+                r1.objective,
+                r0.time_us / 1e6,
+                r1.time_us / 1e6,
+                p[0],
+                p[1],
+                p[2],
+                p[3]
+            );
+        }
+        let opt_line = |o: Option<f64>| o.map_or("n/a".to_string(), |o| format!("{o:.4}"));
+        let _ = writeln!(
+            self.md,
+            "\nExact optima: initial {}, modified {}. Ours are lower than the paper's because the maps are reconstructions and the solvers here reach the exact optimum of them; the times are a compiled program's on this machine against MATLAB on a Core 2 Duo.\n",
+            opt_line(opt_before.map(|b| b.objective)),
+            opt_line(opt_after.as_ref().map(|o| o.breakdown.objective))
+        );
+    }
+
+    /// Table 2: the Z-type map over the seeds.
+    fn table2(&mut self, z: &Study, seeds: u64) {
+        let opt_line = |o: Option<f64>| o.map_or("n/a".to_string(), |o| format!("{o:.4}"));
+        let zopt = z.optimum.as_ref().map(|o| o.breakdown.objective);
+        let _ = writeln!(
+            self.md,
+            "## Table 2: Z-type environment (seeds 1..={seeds})\n\n| Algorithm | Objective, median | Success | Time, median (s) | Paper: objective | Paper: time (s) |\n|---|---|---|---|---|---|"
+        );
+        for (a, p) in PAPER_TABLE2 {
+            let Some((_, runs)) = z.runs.iter().find(|(b, _)| *b == a) else {
+                continue;
+            };
+            let mut obj: Vec<f64> = runs.iter().map(|r| r.breakdown.objective).collect();
+            obj.sort_by(f64::total_cmp);
+            let mut t: Vec<f64> = runs.iter().map(|r| r.elapsed.as_secs_f64()).collect();
+            t.sort_by(f64::total_cmp);
+            let hits = zopt.map_or(0, |o| {
+                obj.iter()
+                    .filter(|v| (*v - o).abs() <= SUCCESS_TOLERANCE)
+                    .count()
+            });
+            let _ = writeln!(
+                self.md,
+                "| {} | {:.4} | {hits} of {} | {:.6} | {:.4} | {:.4} |",
+                a.label(),
+                quantile(&obj, 0.5),
+                runs.len(),
+                quantile(&t, 0.5),
+                p[0],
+                p[1]
+            );
+        }
+        let _ = writeln!(
+            self.md,
+            "\nExact optimum of the reconstructed Z-type map: {}. The paper's PSO reports a value below it, so the paper's Z map or waypoint count differs from the reconstruction.\n",
+            opt_line(zopt)
+        );
+    }
+
+    /// Convergence and success against evaluations.
+    fn charts(&mut self, studies: &[Study], seeds: u64) -> Result<(), ReportError> {
+        let _ = writeln!(
+            self.md,
+            "## Convergence\n\nThe best objective so far against evaluations, median over the seeds with the 10th-90th percentile band; values above the chart (no feasible path yet, or far from the optimum) are drawn at its top edge.\n"
+        );
+        for s in studies {
+            let name = format!("convergence-{}.svg", s.key);
+            self.files.push(ReportFile {
+                name: name.clone(),
+                contents: convergence(s, seeds)?,
+            });
+            let _ = writeln!(self.md, "![Convergence on {}]({name})\n", s.map.name);
+        }
+        let _ = writeln!(
+            self.md,
+            "## Success against evaluations\n\nThe share of seeds whose best so far is the exact optimum.\n"
+        );
+        for s in studies {
+            if let Some(svg) = success(s, seeds)? {
+                let name = format!("success-{}.svg", s.key);
+                self.files.push(ReportFile {
+                    name: name.clone(),
+                    contents: svg,
+                });
+                let _ = writeln!(self.md, "![Success on {}]({name})\n", s.map.name);
+            }
+        }
+        Ok(())
+    }
 }

@@ -408,7 +408,7 @@ fn with_fewest_links(rng: &mut ChaCha8Rng, draw: fn(&mut ChaCha8Rng) -> Map) -> 
 
 /// What one solver run on one map gave.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RunResult {
+pub struct CaseRun {
     pub algorithm: Algorithm,
     pub seed: u64,
     pub objective: f64,
@@ -439,7 +439,7 @@ pub struct Case {
     /// coordinates, what the gaps are measured against.
     pub refined: Option<f64>,
     pub exact_ms: f64,
-    pub runs: Vec<RunResult>,
+    pub runs: Vec<CaseRun>,
 }
 
 /// One solver over the whole suite.
@@ -561,7 +561,7 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
                 Some(_) => b.feasible && b.objective <= o + SUCCESS_TOLERANCE,
                 None => (b.objective - o).abs() <= SUCCESS_TOLERANCE,
             });
-            runs.push(RunResult {
+            runs.push(CaseRun {
                 algorithm,
                 seed,
                 objective: b.objective,
@@ -600,7 +600,7 @@ fn summarize(spec: &SuiteRun<'_>, mode: Mode, cases: Vec<Case>) -> Suite {
         .algorithms
         .iter()
         .map(|&algorithm| {
-            let runs: Vec<&RunResult> = cases
+            let runs: Vec<&CaseRun> = cases
                 .iter()
                 .filter(|c| c.optimum.is_some())
                 .flat_map(|c| c.runs.iter())
@@ -611,7 +611,7 @@ fn summarize(spec: &SuiteRun<'_>, mode: Mode, cases: Vec<Case>) -> Suite {
             let successes = runs.iter().filter(|r| r.success == Some(true)).count();
             let feasible = runs.iter().filter(|r| r.feasible).count();
             let gaps = sorted(runs.iter().filter_map(|r| r.gap).collect());
-            let all: Vec<&RunResult> = cases
+            let all: Vec<&CaseRun> = cases
                 .iter()
                 .flat_map(|c| c.runs.iter())
                 .filter(|r| r.algorithm == algorithm)

@@ -112,7 +112,7 @@ pub enum MapErrorKind {
 
 /// What is wrong, and where in the text (a byte span), when a reader
 /// fails.
-pub(super) type Failure = (MapErrorKind, Option<Range<usize>>);
+pub(super) type Refusal = (MapErrorKind, Option<Range<usize>>);
 
 /// A key that a table of the map file does not have.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -8,7 +8,7 @@ use serde::de::Deserializer;
 use toml::Spanned;
 
 use super::solvers::{self, Table};
-use super::{Failure, MAX_WEIGHT, MapErrorKind};
+use super::{MAX_WEIGHT, MapErrorKind, Refusal};
 use crate::map::{
     Cell, Change, DriveSettings, Event, MAX_SIDE, MAX_SPEED, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE,
     Map, Mode, Mover, Repeat, Replan,
@@ -136,7 +136,7 @@ fn plain_message(message: &str) -> String {
 }
 
 /// Parse and validate map text. On error, the kind and the byte span.
-pub(in crate::map) fn parse(text: &str) -> Result<Map, Failure> {
+pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
     let raw: RawMap = toml::from_str(text)
         .map_err(|e| (MapErrorKind::Syntax(plain_message(e.message())), e.span()))?;
 
@@ -161,7 +161,7 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Failure> {
     map.name = raw.name.into_inner();
     map.description = raw.description.unwrap_or_default();
 
-    let cell_of = |map: &Map, n: &Spanned<i64>| -> Result<Cell, Failure> {
+    let cell_of = |map: &Map, n: &Spanned<i64>| -> Result<Cell, Refusal> {
         let v = *n.get_ref();
         usize::try_from(v).ok().and_then(|u| map.cell(u)).ok_or((
             MapErrorKind::CellOutOfRange {
@@ -272,7 +272,7 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Failure> {
             return Err((MapErrorKind::EventStep(step), at(&e.step)));
         }
         last_step = step;
-        let cells = |list: &[Spanned<i64>]| -> Result<Vec<Cell>, Failure> {
+        let cells = |list: &[Spanned<i64>]| -> Result<Vec<Cell>, Refusal> {
             list.iter().map(|n| cell_of(&map, n)).collect()
         };
         let change = match (&e.mv, &e.add, &e.remove) {
@@ -316,7 +316,7 @@ fn int_in(
     v: &Spanned<i64>,
     range: std::ops::RangeInclusive<i64>,
     err: impl Fn(i64) -> MapErrorKind,
-) -> Result<u32, Failure> {
+) -> Result<u32, Refusal> {
     let x = *v.get_ref();
     if range.contains(&x) {
         Ok(x as u32)
@@ -326,7 +326,7 @@ fn int_in(
 }
 
 /// The `[drive]` table, checked (docs/model.md, drives).
-fn parse_drive(d: &Spanned<RawDrive>) -> Result<DriveSettings, Failure> {
+fn parse_drive(d: &Spanned<RawDrive>) -> Result<DriveSettings, Refusal> {
     let raw = d.get_ref();
     let mut out = DriveSettings::default();
     let bad = |msg: String| MapErrorKind::Drive(msg);
@@ -392,7 +392,7 @@ fn parse_drive(d: &Spanned<RawDrive>) -> Result<DriveSettings, Failure> {
 
 /// One `[[movers]]` entry, checked against the map's obstacles and the
 /// movers before it (docs/model.md, drives).
-fn parse_mover(map: &Map, m: &Spanned<RawMover>) -> Result<Mover, Failure> {
+fn parse_mover(map: &Map, m: &Spanned<RawMover>) -> Result<Mover, Refusal> {
     let raw = m.get_ref();
     let bad = |msg: String| MapErrorKind::Mover(msg);
     if raw.cells.get_ref().is_empty() {
@@ -496,7 +496,7 @@ fn parse_mover(map: &Map, m: &Spanned<RawMover>) -> Result<Mover, Failure> {
 }
 
 /// Read the picture: top row first, `.` `#` `S` `T`, spaces optional.
-fn parse_grid(text: &str, grid: &Spanned<String>, map: &mut Map) -> Result<(), Failure> {
+fn parse_grid(text: &str, grid: &Spanned<String>, map: &mut Map) -> Result<(), Refusal> {
     let rows: Vec<Vec<char>> = grid
         .get_ref()
         .lines()

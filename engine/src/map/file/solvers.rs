@@ -10,7 +10,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use toml::Spanned;
 
-use super::{BadValue, Failure, MapErrorKind, UnknownKey};
+use super::{BadValue, MapErrorKind, Refusal, UnknownKey};
 use crate::number::SettingError;
 
 /// A solver's table as the file has it: every key and value with its place.
@@ -39,7 +39,7 @@ pub(super) fn read<T: Serialize + DeserializeOwned>(
     table: &Spanned<Table>,
     defaults: &T,
     validate: fn(&T) -> Result<(), SettingError>,
-) -> Result<T, Failure> {
+) -> Result<T, Refusal> {
     let entries = today(solver, table.get_ref());
     // Serializing plain settings structs into a table cannot fail.
     let base = toml::Table::try_from(defaults).unwrap_or_default();
@@ -100,7 +100,7 @@ fn culprit<T: DeserializeOwned>(
     entries: &[Entry],
     message: &str,
     table: Range<usize>,
-) -> Failure {
+) -> Refusal {
     for e in entries {
         let Some(default) = base.get(&e.key) else {
             continue;
