@@ -316,7 +316,7 @@ impl Problem for Counted<'_> {
             // Answers from memory are not evaluations, but a run of them
             // must notice a cancel too.
             self.recalled += 1;
-            if self.recalled % WATCH_EVERY == 0 {
+            if self.recalled.is_multiple_of(WATCH_EVERY) {
                 self.look();
             }
             return c;

@@ -366,7 +366,7 @@ impl Report {
                     opt_before,
                 ),
                 path_figure(
-                    &after,
+                    after,
                     format!("after the move: {}", a.label()),
                     vec![Drawn {
                         algorithm: a,
