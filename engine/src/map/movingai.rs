@@ -46,8 +46,30 @@ fn fail(line: Option<usize>, message: impl Into<String>) -> ImportError {
 /// any feasible path's cost (docs/model.md, rankings).
 pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
     let mut lines = text.lines().enumerate();
-    // The header: `type octile`, `height N`, `width N`, `map`, in that order.
-    let mut header = |key: &str| -> Result<(usize, Vec<&str>), ImportError> {
+    let (width, height) = read_header(&mut lines)?;
+    let mut map = Map::new(width, height).map_err(|e| fail(Some(2), e.to_string()))?;
+    read_rows(lines, &mut map)?;
+    let free: Vec<usize> = (0..map.cells()).filter(|&i| !map.obstacles[i]).collect();
+    let (Some(&first), Some(&last)) = (free.first(), free.last()) else {
+        return Err(fail(None, "the map has no free cell"));
+    };
+    if first == last {
+        return Err(fail(None, "the map has only one free cell"));
+    }
+    map.start = map.cell_at(first);
+    map.target = map.cell_at(last);
+    map.name = name.to_string();
+    map.description = format!("Imported from the Moving AI benchmark map {name}.");
+    map.objective.penalty = large_map_penalty(&map);
+    Ok(map)
+}
+
+/// The header of a `.map` file: `type octile`, `height N`, `width N`,
+/// `map`, in that order; the width and height.
+fn read_header<'t>(
+    lines: &mut impl Iterator<Item = (usize, &'t str)>,
+) -> Result<(usize, usize), ImportError> {
+    let mut header = |key: &str| -> Result<(usize, Vec<&'t str>), ImportError> {
         let Some((i, line)) = lines.next() else {
             return Err(fail(None, format!("missing header line `{key}`")));
         };
@@ -110,7 +132,15 @@ pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
             format!("width and height must be {MIN_SIDE}..={MAX_SIDE}, got {width} x {height}"),
         ));
     }
-    let mut map = Map::new(width, height).map_err(|e| fail(Some(2), e.to_string()))?;
+    Ok((width, height))
+}
+
+/// The rows of a `.map` file, top row first, into `map`'s obstacles.
+fn read_rows<'t>(
+    lines: impl Iterator<Item = (usize, &'t str)>,
+    map: &mut Map,
+) -> Result<(), ImportError> {
+    let (width, height) = (map.width(), map.height());
     let mut rows = 0;
     for (i, line) in lines {
         let line = line.trim_end_matches('\r');
@@ -148,19 +178,7 @@ pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
             format!("found {rows} rows, expected height {height}"),
         ));
     }
-    let free: Vec<usize> = (0..map.cells()).filter(|&i| !map.obstacles[i]).collect();
-    let (Some(&first), Some(&last)) = (free.first(), free.last()) else {
-        return Err(fail(None, "the map has no free cell"));
-    };
-    if first == last {
-        return Err(fail(None, "the map has only one free cell"));
-    }
-    map.start = map.cell_at(first);
-    map.target = map.cell_at(last);
-    map.name = name.to_string();
-    map.description = format!("Imported from the Moving AI benchmark map {name}.");
-    map.objective.penalty = large_map_penalty(&map);
-    Ok(map)
+    Ok(())
 }
 
 /// A penalty above the cost of any feasible path on a large map:

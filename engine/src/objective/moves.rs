@@ -102,22 +102,7 @@ impl WaypointMoves for Evaluator {
         if self.weights.smoothness != Smoothness::Heading || self.moves.cells.is_empty() {
             return None;
         }
-        let (w, h, r) = (self.width, self.height, radius);
-        // The free cells of each waypoint's window.
-        let layers: Vec<Vec<usize>> = self
-            .moves
-            .cells
-            .iter()
-            .map(|&c| {
-                let (col, row) = (c % w, c / w);
-                let rows = row.saturating_sub(r)..=(row + r).min(h - 1);
-                rows.flat_map(|y| {
-                    (col.saturating_sub(r)..=(col + r).min(w - 1)).map(move |x| y * w + x)
-                })
-                .filter(|&i| !self.segments.blocked(i))
-                .collect()
-            })
-            .collect();
+        let layers = self.window_layers(radius);
         if layers.iter().any(Vec::is_empty) {
             return Some((None, 0));
         }
@@ -130,15 +115,72 @@ impl WaypointMoves for Evaluator {
         if lookups > max_lookups {
             return None;
         }
+        let Some(cells) = self.window_programme(&layers) else {
+            return Some((None, lookups));
+        };
+        let z = cells
+            .iter()
+            .flat_map(|&c| {
+                let p = self.index_center(c);
+                [p.x, p.y]
+            })
+            .collect();
+        Some((Some(z), lookups))
+    }
+
+    fn key(&self) -> Option<u64> {
+        let cells = (self.width * self.height) as u64;
+        let mut key: u64 = 0;
+        for &c in &self.moves.cells {
+            key = key.checked_mul(cells)?.checked_add(c as u64)?;
+        }
+        // Distinct tuples may share a key only if it overflowed (refused
+        // above) or if the tuple is shorter: the waypoint count is fixed.
+        Some(key)
+    }
+
+    fn commit(&mut self) {
+        if let Some((j, new, into, out)) = self.moves.probed.take() {
+            self.moves.cells[j] = new;
+            self.moves.segments[j] = into;
+            self.moves.segments[j + 1] = out;
+        }
+    }
+}
+
+impl Evaluator {
+    /// The free cells of each waypoint's window: within `r` cells (in x
+    /// and in y) of the current point's.
+    fn window_layers(&self, r: usize) -> Vec<Vec<usize>> {
+        let (w, h) = (self.width, self.height);
+        self.moves
+            .cells
+            .iter()
+            .map(|&c| {
+                let (col, row) = (c % w, c / w);
+                let rows = row.saturating_sub(r)..=(row + r).min(h - 1);
+                rows.flat_map(|y| {
+                    (col.saturating_sub(r)..=(col + r).min(w - 1)).map(move |x| y * w + x)
+                })
+                .filter(|&i| !self.segments.blocked(i))
+                .collect()
+            })
+            .collect()
+    }
+
+    /// The best feasible cells, one from each layer, by dynamic
+    /// programming over the waypoints; None when no choice is feasible.
+    ///
+    /// Two programmes at once: over paths that keep clearance k on every
+    /// segment (no safety term), and over all feasible paths (which pay
+    /// gamma C at most once). The best is the smaller of the two.
+    fn window_programme(&self, layers: &[Vec<usize>]) -> Option<Vec<usize>> {
         let wt = self.weights;
         // Each segment's share of the objective, or None when it makes the
         // path infeasible; `close` decides the safety term.
         let term = |s: &SegmentInfo| {
             (!s.crosses).then_some((wt.alpha * s.length + wt.beta * s.heading, s.close))
         };
-        // Two programmes at once: over paths that keep clearance k on every
-        // segment (no safety term), and over all feasible paths (which pay
-        // gamma C at most once). The best is the smaller of the two.
         const NONE: f64 = f64::INFINITY;
         let mut best: Vec<[f64; 2]> = layers[0]
             .iter()
@@ -187,40 +229,12 @@ impl WaypointMoves for Evaluator {
                 }
             }
         }
-        let Some((_, mut i, which)) = end else {
-            return Some((None, lookups));
-        };
+        let (_, mut i, which) = end?;
         let mut cells = vec![0; layers.len()];
         for j in (0..layers.len()).rev() {
             cells[j] = layers[j][i];
             i = back[j][i][which];
         }
-        let z = cells
-            .iter()
-            .flat_map(|&c| {
-                let p = self.index_center(c);
-                [p.x, p.y]
-            })
-            .collect();
-        Some((Some(z), lookups))
-    }
-
-    fn key(&self) -> Option<u64> {
-        let cells = (self.width * self.height) as u64;
-        let mut key: u64 = 0;
-        for &c in &self.moves.cells {
-            key = key.checked_mul(cells)?.checked_add(c as u64)?;
-        }
-        // Distinct tuples may share a key only if it overflowed (refused
-        // above) or if the tuple is shorter: the waypoint count is fixed.
-        Some(key)
-    }
-
-    fn commit(&mut self) {
-        if let Some((j, new, into, out)) = self.moves.probed.take() {
-            self.moves.cells[j] = new;
-            self.moves.segments[j] = into;
-            self.moves.segments[j + 1] = out;
-        }
+        Some(cells)
     }
 }

@@ -327,6 +327,106 @@ impl Genetic {
     }
 }
 
+/// How a generation is made: the elites kept, then the crossover
+/// children, then the mutants (MATLAB's scheme).
+struct Brood {
+    elites: usize,
+    crossovers: usize,
+    mutants: usize,
+}
+
+impl Genetic {
+    /// The parents of the next generation: two per crossover child, one per
+    /// mutant, by the selection of the settings.
+    fn select_parents(&mut self, brood: &Brood, rng: &mut ChaCha8Rng) {
+        let s = &self.settings;
+        let wanted = 2 * brood.crossovers + brood.mutants;
+        match s.selection {
+            Selection::StochasticUniform => {
+                operators::stochastic_uniform(&self.order, wanted, rng, &mut self.parents)
+            }
+            Selection::Tournament => operators::tournament(
+                &self.costs,
+                self.ranking,
+                s.tournament,
+                wanted,
+                rng,
+                &mut self.parents,
+            ),
+        }
+    }
+
+    /// The next generation into `next_*`: the elites copied, the crossover
+    /// children (mutated too with `mutate_crossover_children`), the
+    /// mutants, then a waypoint redrawn in some children
+    /// (`waypoint_mutation`).
+    fn breed(&mut self, brood: &Brood, (lo, hi): (&[f64], &[f64]), rng: &mut ChaCha8Rng) {
+        let s = &self.settings;
+        let (p, dim) = (s.population, lo.len());
+        let Brood {
+            elites,
+            crossovers,
+            mutants,
+        } = *brood;
+        let rate = self.mutation_rate(dim);
+        let (eta_c, eta_m) = (s.sbx_eta, s.mutation_eta);
+        for k in 0..elites {
+            let src = self.order[k];
+            self.next_genes[k].copy_from_slice(&self.genes[src]);
+            self.next_decoded[k].copy_from_slice(&self.decoded[src]);
+            self.next_costs[k] = self.costs[src];
+        }
+        for k in 0..crossovers {
+            let (a, b) = (self.parents[2 * k], self.parents[2 * k + 1]);
+            let child = elites + k;
+            self.coding.crossover(
+                rng,
+                (&self.genes[a], &self.decoded[a]),
+                (&self.genes[b], &self.decoded[b]),
+                (&mut self.next_genes[child], &mut self.next_decoded[child]),
+                (lo, hi, eta_c),
+                !s.mutate_crossover_children,
+            );
+            if s.mutate_crossover_children {
+                self.coding.mutate(
+                    rng,
+                    rate,
+                    (&mut self.next_genes[child], &mut self.next_decoded[child]),
+                    (lo, hi, eta_m),
+                );
+            }
+        }
+        for k in 0..mutants {
+            let a = self.parents[2 * crossovers + k];
+            let child = elites + crossovers + k;
+            self.next_genes[child].copy_from_slice(&self.genes[a]);
+            self.next_decoded[child].copy_from_slice(&self.decoded[a]);
+            self.coding.mutate(
+                rng,
+                rate,
+                (&mut self.next_genes[child], &mut self.next_decoded[child]),
+                (lo, hi, eta_m),
+            );
+        }
+        if s.waypoint_mutation > 0.0 {
+            for child in elites..p {
+                if rng.random::<f64>() < s.waypoint_mutation {
+                    let j = 2 * rng.random_range(0..dim.div_ceil(2));
+                    for c in j..(j + 2).min(dim) {
+                        self.coding.redraw(
+                            rng,
+                            c,
+                            (lo, hi),
+                            &mut self.next_genes[child],
+                            &mut self.next_decoded[child],
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
 impl Solver for Genetic {
     fn start(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) {
         self.ranking = problem.ranking();
@@ -355,7 +455,7 @@ impl Solver for Genetic {
 
     fn step(&mut self, problem: &mut Counted<'_>, rng: &mut ChaCha8Rng) -> Option<Stop> {
         let s = &self.settings;
-        let (p, dim) = (s.population, problem.dim());
+        let p = s.population;
         let (lo, hi) = (problem.lower().to_vec(), problem.upper().to_vec());
         let costs = &self.costs;
         let ranking = self.ranking;
@@ -366,77 +466,13 @@ impl Solver for Genetic {
         let elites = s.elites();
         let rest = p - elites;
         let crossovers = ((s.crossover_fraction * rest as f64).round() as usize).min(rest);
-        let mutants = rest - crossovers;
-        let wanted = 2 * crossovers + mutants;
-        match s.selection {
-            Selection::StochasticUniform => {
-                operators::stochastic_uniform(&self.order, wanted, rng, &mut self.parents)
-            }
-            Selection::Tournament => operators::tournament(
-                &self.costs,
-                ranking,
-                s.tournament,
-                wanted,
-                rng,
-                &mut self.parents,
-            ),
-        }
-        let rate = self.mutation_rate(dim);
-        let (eta_c, eta_m) = (s.sbx_eta, s.mutation_eta);
-        for k in 0..elites {
-            let src = self.order[k];
-            self.next_genes[k].copy_from_slice(&self.genes[src]);
-            self.next_decoded[k].copy_from_slice(&self.decoded[src]);
-            self.next_costs[k] = self.costs[src];
-        }
-        for k in 0..crossovers {
-            let (a, b) = (self.parents[2 * k], self.parents[2 * k + 1]);
-            let child = elites + k;
-            self.coding.crossover(
-                rng,
-                (&self.genes[a], &self.decoded[a]),
-                (&self.genes[b], &self.decoded[b]),
-                (&mut self.next_genes[child], &mut self.next_decoded[child]),
-                (&lo, &hi, eta_c),
-                !s.mutate_crossover_children,
-            );
-            if s.mutate_crossover_children {
-                self.coding.mutate(
-                    rng,
-                    rate,
-                    (&mut self.next_genes[child], &mut self.next_decoded[child]),
-                    (&lo, &hi, eta_m),
-                );
-            }
-        }
-        for k in 0..mutants {
-            let a = self.parents[2 * crossovers + k];
-            let child = elites + crossovers + k;
-            self.next_genes[child].copy_from_slice(&self.genes[a]);
-            self.next_decoded[child].copy_from_slice(&self.decoded[a]);
-            self.coding.mutate(
-                rng,
-                rate,
-                (&mut self.next_genes[child], &mut self.next_decoded[child]),
-                (&lo, &hi, eta_m),
-            );
-        }
-        if s.waypoint_mutation > 0.0 {
-            for child in elites..p {
-                if rng.random::<f64>() < s.waypoint_mutation {
-                    let j = 2 * rng.random_range(0..dim.div_ceil(2));
-                    for c in j..(j + 2).min(dim) {
-                        self.coding.redraw(
-                            rng,
-                            c,
-                            (&lo, &hi),
-                            &mut self.next_genes[child],
-                            &mut self.next_decoded[child],
-                        );
-                    }
-                }
-            }
-        }
+        let brood = Brood {
+            elites,
+            crossovers,
+            mutants: rest - crossovers,
+        };
+        self.select_parents(&brood, rng);
+        self.breed(&brood, (&lo, &hi), rng);
         std::mem::swap(&mut self.genes, &mut self.next_genes);
         std::mem::swap(&mut self.decoded, &mut self.next_decoded);
         std::mem::swap(&mut self.costs, &mut self.next_costs);

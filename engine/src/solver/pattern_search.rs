@@ -394,6 +394,50 @@ fn poll_directions(n: usize, diagonals: bool, radius: usize) -> Vec<Direction> {
     out
 }
 
+impl PatternSearch {
+    /// Where the next local search starts (`restart_from`): a random
+    /// point, the best with `restart_perturb` coordinates redrawn, or a
+    /// point between the best and an earlier end (relinking).
+    fn restart_point(&mut self, problem: &Counted<'_>, rng: &mut ChaCha8Rng) {
+        let n = self.x.len();
+        let from = match self.settings.restart_from {
+            RestartFrom::Random => RestartFrom::Random,
+            RestartFrom::Best => RestartFrom::Best,
+            RestartFrom::Alternate if self.restarts_done.is_multiple_of(2) => RestartFrom::Best,
+            RestartFrom::Alternate => RestartFrom::Random,
+            // Every third restart is random, so that new ends keep
+            // coming into the pool.
+            RestartFrom::Relink if self.ends.len() > 1 && !self.restarts_done.is_multiple_of(3) => {
+                RestartFrom::Relink
+            }
+            RestartFrom::Relink => RestartFrom::Random,
+        };
+        match from {
+            RestartFrom::Relink => {
+                let e = &self.ends[rng.random_range(0..self.ends.len())];
+                let best = problem.best().0;
+                for (i, x) in self.x.iter_mut().enumerate() {
+                    *x = e[i] + rng.random::<f64>() * (best[i] - e[i]);
+                }
+            }
+            RestartFrom::Best => {
+                self.x.copy_from_slice(problem.best().0);
+                for _ in 0..self.settings.ext.restart_perturb.min(n) {
+                    let i = rng.random_range(0..n);
+                    let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
+                    self.x[i] = lo + (hi - lo) * rng.random::<f64>();
+                }
+            }
+            _ => {
+                for (i, x) in self.x.iter_mut().enumerate() {
+                    let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
+                    *x = lo + (hi - lo) * rng.random::<f64>();
+                }
+            }
+        }
+    }
+}
+
 impl Solver for PatternSearch {
     fn start(&mut self, problem: &mut Counted<'_>, _rng: &mut ChaCha8Rng) {
         self.ranking = problem.ranking();
@@ -419,44 +463,7 @@ impl Solver for PatternSearch {
         if self.pending_restart {
             self.pending_restart = false;
             self.restarts_done += 1;
-            let n = self.x.len();
-            let from = match self.settings.restart_from {
-                RestartFrom::Random => RestartFrom::Random,
-                RestartFrom::Best => RestartFrom::Best,
-                RestartFrom::Alternate if self.restarts_done.is_multiple_of(2) => RestartFrom::Best,
-                RestartFrom::Alternate => RestartFrom::Random,
-                // Every third restart is random, so that new ends keep
-                // coming into the pool.
-                RestartFrom::Relink
-                    if self.ends.len() > 1 && !self.restarts_done.is_multiple_of(3) =>
-                {
-                    RestartFrom::Relink
-                }
-                RestartFrom::Relink => RestartFrom::Random,
-            };
-            match from {
-                RestartFrom::Relink => {
-                    let e = &self.ends[rng.random_range(0..self.ends.len())];
-                    let best = problem.best().0;
-                    for (i, x) in self.x.iter_mut().enumerate() {
-                        *x = e[i] + rng.random::<f64>() * (best[i] - e[i]);
-                    }
-                }
-                RestartFrom::Best => {
-                    self.x.copy_from_slice(problem.best().0);
-                    for _ in 0..self.settings.ext.restart_perturb.min(n) {
-                        let i = rng.random_range(0..n);
-                        let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
-                        self.x[i] = lo + (hi - lo) * rng.random::<f64>();
-                    }
-                }
-                _ => {
-                    for (i, x) in self.x.iter_mut().enumerate() {
-                        let (lo, hi) = (problem.lower()[i], problem.upper()[i]);
-                        *x = lo + (hi - lo) * rng.random::<f64>();
-                    }
-                }
-            }
+            self.restart_point(problem, rng);
             self.begin_local(problem);
         }
         self.local_iterations += 1;
