@@ -231,7 +231,7 @@ impl Document {
             });
             return None;
         }
-        let loaded = source.load();
+        let loaded = source.load().map_err(|e| e.to_string());
         Some((self.opens, loaded))
     }
 

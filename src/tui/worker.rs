@@ -243,7 +243,7 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
             Computed::Drove(drives)
         }
         Work::Load(source) => {
-            let loaded = source.load();
+            let loaded = source.load().map_err(|e| e.to_string());
             Computed::Loaded(source, Box::new(loaded))
         }
     });

@@ -4,7 +4,6 @@
 //! events of a dynamic environment; loaded from and saved to TOML.
 
 use std::fmt;
-use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -12,11 +11,14 @@ use crate::geometry::Point;
 use crate::solver::{Algorithm, GaSettings, HasExtensions, PsSettings, PsoSettings, Ranking};
 
 mod drive;
+mod events;
 mod file;
 pub mod movingai;
+mod source;
 
 pub use drive::{DriveSettings, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
-pub use file::{MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS};
+pub use file::{BadValue, MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS, UnknownKey};
+pub use source::{BUILTIN, Source, builtin_text};
 
 /// Smallest and largest width or height of a map.
 pub const MIN_SIDE: usize = 2;
@@ -212,34 +214,6 @@ pub struct Map {
     pub movers: Vec<Mover>,
 }
 
-/// The built-in maps, by name: the paper's environments and two maps made
-/// for drives (docs/model.md, built-in maps).
-pub const BUILTIN: [(&str, &str); 5] = [
-    (
-        "initial",
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/initial.toml")),
-    ),
-    (
-        "modified",
-        include_str!(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../maps/modified.toml"
-        )),
-    ),
-    (
-        "ztype",
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/ztype.toml")),
-    ),
-    (
-        "patrol",
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/patrol.toml")),
-    ),
-    (
-        "gates",
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/gates.toml")),
-    ),
-];
-
 impl Map {
     /// An empty map with default settings, start bottom-left and target
     /// top-right. Fails if a side is outside 2..=1024.
@@ -262,93 +236,6 @@ impl Map {
             events: Vec::new(),
             drive: DriveSettings::default(),
             movers: Vec::new(),
-        })
-    }
-
-    /// The built-in map of that name (`initial`, `modified`, `ztype`).
-    pub fn builtin(name: &str) -> Option<Map> {
-        let text = builtin_text(name)?;
-        // The built-in files are tested to parse.
-        Map::from_toml(text, Some(Path::new(&format!("{name}.toml")))).ok()
-    }
-
-    /// The paper's initial environment, the default map.
-    pub fn initial() -> Map {
-        Map::builtin("initial").expect("the built-in initial map parses")
-    }
-
-    /// A built-in name or a path to a TOML file.
-    pub fn load_or_builtin(spec: &str) -> Result<Map, MapError> {
-        if let Some(map) = Map::builtin(spec) {
-            return Ok(map);
-        }
-        Map::load(Path::new(spec))
-    }
-
-    /// Parse a map from TOML text; `path` only names the file in errors.
-    pub fn from_toml(text: &str, path: Option<&Path>) -> Result<Map, MapError> {
-        file::parse(text).map_err(|(kind, span)| MapError::new(path, text, span, kind))
-    }
-
-    /// Load a map from a TOML file.
-    pub fn load(path: &Path) -> Result<Map, MapError> {
-        let text = std::fs::read_to_string(path).map_err(|e| MapError {
-            file: Some(path.to_path_buf()),
-            position: None,
-            kind: MapErrorKind::Io {
-                action: "read",
-                message: e.to_string(),
-            },
-        })?;
-        Map::from_toml(&text, Some(path))
-    }
-
-    /// The map as TOML in the picture form, with all its settings.
-    pub fn to_toml(&self) -> String {
-        file::write(self)
-    }
-
-    /// Save atomically: a reader sees the old file or the new one, never a
-    /// part. A link is written through, an existing file keeps its
-    /// permissions, a read-only file or a folder is refused; on failure
-    /// nothing at `path` changes.
-    pub fn save(&self, path: &Path) -> Result<(), MapError> {
-        self.save_text(path, &self.to_toml())
-    }
-
-    /// This map with one setting changed, checked as a map file is: `key`
-    /// is a file key (`alpha`, `waypoints`, `ps.restarts`, `ga.encoding`,
-    /// `planner.pso.swarm`, ...), `value` a TOML value. The one way to
-    /// change a setting from the command line, the TUI panel or a script.
-    pub fn with_setting(&self, key: &str, value: &str) -> Result<Map, MapErrorKind> {
-        file::with_setting(self, key, value)
-    }
-
-    /// A setting's value as a map file writes it (see [`Map::with_setting`]).
-    pub fn setting(&self, key: &str) -> Option<String> {
-        file::setting(self, key)
-    }
-
-    /// The map as TOML written over `original` (the text it was loaded
-    /// from): comments and layout stay where nothing changed. The whole
-    /// picture-form file when `original` is not a map file.
-    pub fn to_toml_over(&self, original: &str) -> String {
-        file::update(original, self).unwrap_or_else(|| self.to_toml())
-    }
-
-    /// [`Map::save`] keeping the comments and layout of `original`.
-    pub fn save_over(&self, path: &Path, original: &str) -> Result<(), MapError> {
-        self.save_text(path, &self.to_toml_over(original))
-    }
-
-    fn save_text(&self, path: &Path, text: &str) -> Result<(), MapError> {
-        crate::save::save_atomic(path, text).map_err(|e| MapError {
-            file: Some(path.to_path_buf()),
-            position: None,
-            kind: MapErrorKind::Io {
-                action: "save",
-                message: e.to_string(),
-            },
         })
     }
 
@@ -453,121 +340,6 @@ impl Map {
         true
     }
 
-    /// Apply one change. Fails, leaving the map as it was, if a moved or
-    /// removed cell is not an obstacle, or an obstacle would land off the map
-    /// or on start or target.
-    ///
-    /// The whole change is checked against the current state first (for a
-    /// move: the lengths, then every `from`, then every `to`), then the map
-    /// is changed in place: the cost is proportional to the change, not to
-    /// the map. A `to` cell may be one of the `from` cells.
-    pub fn apply(&mut self, change: &Change) -> Result<(), MapErrorKind> {
-        let check_free_target = |c: &Cell| -> Result<(), MapErrorKind> {
-            if !self.contains(*c) {
-                return Err(MapErrorKind::EventCell {
-                    cell: None,
-                    what: "lies off the map",
-                });
-            }
-            if *c == self.start || *c == self.target {
-                return Err(MapErrorKind::EventCell {
-                    cell: Some(self.number(*c)),
-                    what: "is the start or the target",
-                });
-            }
-            Ok(())
-        };
-        let check_obstacle = |c: &Cell| -> Result<(), MapErrorKind> {
-            if !self.is_obstacle(*c) {
-                return Err(MapErrorKind::EventCell {
-                    cell: self.contains(*c).then(|| self.number(*c)),
-                    what: "is not an obstacle",
-                });
-            }
-            Ok(())
-        };
-        let (free, occupy): (&[Cell], &[Cell]) = match change {
-            Change::Move { from, to } => {
-                if from.len() != to.len() {
-                    return Err(MapErrorKind::MoveLengths {
-                        from: from.len(),
-                        to: to.len(),
-                    });
-                }
-                from.iter().try_for_each(check_obstacle)?;
-                to.iter().try_for_each(check_free_target)?;
-                (from, to)
-            }
-            Change::Add(cells) => {
-                cells.iter().try_for_each(check_free_target)?;
-                (&[], cells)
-            }
-            Change::Remove(cells) => {
-                cells.iter().try_for_each(check_obstacle)?;
-                (cells, &[])
-            }
-        };
-        // Every cell is on the map now. Free first, then occupy, so a cell
-        // that is both a `from` and a `to` ends up an obstacle.
-        let width = self.width;
-        for c in free {
-            self.obstacles[c.row * width + c.col] = false;
-        }
-        for c in occupy {
-            self.obstacles[c.row * width + c.col] = true;
-        }
-        Ok(())
-    }
-
-    /// Whether every event still applies, in order, to this map (what a
-    /// map file needs to load): an edit can take away an obstacle an event
-    /// moves, or put the start where an event adds one.
-    pub fn events_apply(&self) -> bool {
-        let mut sim = self.clone();
-        sim.events.clear();
-        self.events.iter().all(|e| sim.apply(&e.change).is_ok())
-    }
-
-    /// The last event step (0 when the map is static).
-    pub fn last_step(&self) -> u32 {
-        self.events.iter().map(|e| e.step).max().unwrap_or(0)
-    }
-
-    /// Apply every event of `step`, in order. Fails, leaving the map as it
-    /// was, at the first change that does not apply: the changes before it
-    /// are undone through a log of the cells they touched.
-    pub fn apply_step(&mut self, step: u32) -> Result<(), MapErrorKind> {
-        // The events are set aside while their changes alter the obstacles
-        // (`apply` does not read them), so none is cloned.
-        let events = std::mem::take(&mut self.events);
-        let mut undo: Vec<(usize, bool)> = Vec::new();
-        let mut result = Ok(());
-        for e in events.iter().filter(|e| e.step == step) {
-            let touched: &[&[Cell]] = match &e.change {
-                Change::Move { from, to } => &[from, to],
-                Change::Add(cells) | Change::Remove(cells) => &[cells],
-            };
-            // Old values of the cells this change may write; a failed
-            // `apply` writes nothing, so logging before it is safe.
-            for c in touched.iter().flat_map(|cells| cells.iter()) {
-                if self.contains(*c) {
-                    let i = c.row * self.width + c.col;
-                    undo.push((i, self.obstacles[i]));
-                }
-            }
-            if let Err(err) = self.apply(&e.change) {
-                // Newest first, so a cell touched twice gets its oldest value.
-                for &(i, old) in undo.iter().rev() {
-                    self.obstacles[i] = old;
-                }
-                result = Err(err);
-                break;
-            }
-        }
-        self.events = events;
-        result
-    }
-
     /// The map as a picture, top row first: `.` free, `#` obstacle, `S`, `T`,
     /// one space between cells.
     pub fn picture(&self) -> String {
@@ -630,38 +402,5 @@ impl Map {
         }
         let s = s.trim_end_matches('-').to_string();
         if s.is_empty() { "map".into() } else { s }
-    }
-}
-
-/// Where a map came from, for titles and saving.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Source {
-    Builtin(String),
-    File(PathBuf),
-}
-
-/// The TOML text of the built-in map of that name.
-pub fn builtin_text(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
-}
-
-impl Source {
-    /// Load the map from where it came from; the error as one line.
-    pub fn load(&self) -> Result<Map, String> {
-        match self {
-            Source::Builtin(name) => {
-                Map::builtin(name).ok_or_else(|| format!("no built-in map {name:?}"))
-            }
-            Source::File(path) => Map::load(path).map_err(|e| e.to_string()),
-        }
-    }
-
-    /// The text the map was read from (None for a file that cannot be
-    /// read): what a save keeps the comments and layout of.
-    pub fn text(&self) -> Option<String> {
-        match self {
-            Source::Builtin(name) => builtin_text(name).map(str::to_string),
-            Source::File(path) => std::fs::read_to_string(path).ok(),
-        }
     }
 }

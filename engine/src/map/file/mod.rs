@@ -38,6 +38,8 @@ pub enum MapErrorKind {
     },
     #[error("{0}")]
     Syntax(String),
+    #[error("no built-in map {0:?} (the built-in maps: initial, modified, ztype, patrol, gates)")]
+    NoBuiltin(String),
     #[error("width and height must be {MIN_SIDE}..={MAX_SIDE}, got {width} x {height}")]
     Size { width: usize, height: usize },
     #[error("cell {number} is off the map (cells are 1..={cells})")]
