@@ -9,6 +9,10 @@ use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+mod support;
+
+use support::{brute_force, random_map};
+
 use evopath_engine::drive::{self, Drive, End, Method};
 use evopath_engine::geometry::{Point, Square};
 use evopath_engine::map::{Cell, Map, Mode, Mover, Repeat, Replan, Smoothness};
@@ -292,17 +296,6 @@ fn the_exact_reference_refuses_continuous_mode() {
     assert!(drive::run_all(&map, &[Method::Exact], &RunConfig::seeded(1)).is_err());
 }
 
-/// A random small map with about `density` of its cells blocked.
-fn random_map(rng: &mut ChaCha8Rng, w: usize, h: usize, density: f64) -> Map {
-    let mut map = Map::new(w, h).unwrap();
-    for i in 0..map.cells() {
-        if rng.random::<f64>() < density {
-            map.set_obstacle(map.cell_at(i), true);
-        }
-    }
-    map
-}
-
 /// A free point off the cell centres (and off the cell edges).
 fn off_centre_point(rng: &mut ChaCha8Rng, map: &Map) -> Point {
     loop {
@@ -312,44 +305,6 @@ fn off_centre_point(rng: &mut ChaCha8Rng, map: &Map) -> Point {
                 c.col as f64 + rng.random_range(0.05..0.95),
                 c.row as f64 + rng.random_range(0.05..0.95),
             );
-        }
-    }
-}
-
-/// Least objective over every m-tuple of free cells from `from`, and
-/// whether that tuple is feasible.
-fn brute_force_from(map: &Map, from: Point) -> (f64, bool) {
-    let mut ev = Evaluator::new(map);
-    ev.set_start(from);
-    let free: Vec<Cell> = (0..map.cells())
-        .map(|i| map.cell_at(i))
-        .filter(|c| map.is_free(*c))
-        .collect();
-    let m = map.planner.waypoints;
-    let mut idx = vec![0usize; m];
-    let mut best = (f64::INFINITY, false);
-    loop {
-        let z: Vec<f64> = idx
-            .iter()
-            .flat_map(|&i| [free[i].col as f64 + 0.5, free[i].row as f64 + 0.5])
-            .collect();
-        let b = ev.breakdown(&z);
-        // The table-backed cost and the full breakdown agree bit for bit.
-        assert_eq!(ev.cost(&z).objective, b.objective);
-        if b.objective < best.0 {
-            best = (b.objective, b.feasible);
-        }
-        let mut k = 0;
-        while k < m {
-            idx[k] += 1;
-            if idx[k] < free.len() {
-                break;
-            }
-            idx[k] = 0;
-            k += 1;
-        }
-        if k == m {
-            return best;
         }
     }
 }
@@ -365,7 +320,7 @@ fn planning_from_an_off_centre_point_agrees_with_brute_force() {
             map.objective.smoothness = smoothness;
             map.objective.k = [0.0, 0.5, 1.1][round % 3];
             let from = off_centre_point(&mut rng, &map);
-            let (bf, bf_feasible) = brute_force_from(&map, from);
+            let (bf, bf_feasible) = brute_force(&map, Some(from));
             let segments = evopath_engine::objective::Segments::of(&map);
             match optimum::exact_from(
                 &map,

@@ -1,6 +1,8 @@
 //! Map files: the built-in environments, round trips, events, atomic saving,
 //! and every bad-input class of docs/model.md, map files.
 
+mod support;
+
 use std::path::Path;
 
 use evopath_engine::map::{Cell, Change, Map, MapErrorKind, Mode, Smoothness};
@@ -69,7 +71,8 @@ fn built_in_files_on_disk_are_the_embedded_ones() {
 
 #[test]
 fn save_then_load_gives_the_same_map() {
-    let dir = tempdir("roundtrip");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     for (name, _) in evopath_engine::map::BUILTIN {
         let mut map = Map::builtin(name).unwrap();
         map.objective.gamma = 12.5;
@@ -100,7 +103,8 @@ fn save_then_load_gives_the_same_map() {
 
 #[test]
 fn a_failed_save_keeps_the_old_file_and_leaves_no_temporary() {
-    let dir = tempdir("failsave");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let map = Map::initial();
     // Saving onto a path that is a directory fails at the rename.
     let target = dir.join("occupied.toml");
@@ -116,13 +120,6 @@ fn a_failed_save_keeps_the_old_file_and_leaves_no_temporary() {
     assert_eq!(names, vec!["occupied.toml".to_string()]);
     // Saving into a folder that does not exist fails cleanly.
     assert!(map.save(&dir.join("missing/x.toml")).is_err());
-}
-
-fn tempdir(tag: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("evopath-test-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 const HEAD: &str = "name = \"m\"\nwidth = 3\nheight = 3\n";

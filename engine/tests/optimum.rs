@@ -6,6 +6,8 @@
 //! lengths by offset, and walks sources cell by cell; it must return the
 //! same waypoints and the same objective to the bit.
 
+mod support;
+
 use evopath_engine::geometry::Point;
 use evopath_engine::map::{Cell, Map};
 use evopath_engine::objective::{Evaluator, Segments};
@@ -122,16 +124,10 @@ fn check(map: &Map, from: Point, what: &str) -> bool {
     }
 }
 
-/// A random map of `w` x `h` with about `density` of its cells blocked.
+/// A random map of `w` x `h` with about `density` of its cells blocked and
+/// the start at a random free cell.
 fn random_map(rng: &mut ChaCha8Rng, w: usize, h: usize, density: f64) -> Map {
-    let mut map = Map::new(w, h).unwrap();
-    map.start = Cell::new(0, 0);
-    map.target = Cell::new(w - 1, h - 1);
-    for i in 1..map.cells() - 1 {
-        if rng.random::<f64>() < density {
-            map.set_obstacle(map.cell_at(i), true);
-        }
-    }
+    let mut map = support::random_map(rng, w, h, density);
     let s = map.cell_at(rng.random_range(0..map.cells()));
     map.set_start(s);
     map
@@ -205,4 +201,65 @@ fn exact_search_agrees_on_generated_mazes_and_rooms() {
             assert!(check(&g.map, from, &format!("{family} {index}")));
         }
     }
+}
+
+#[test]
+fn layered_search_agrees_with_brute_force() {
+    let mut compared = 0;
+    for seed in 1..=12 {
+        for m in [1, 2] {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut map = support::random_map(&mut rng, 5 + (seed as usize % 2), 5, 0.25);
+            map.planner.waypoints = m;
+            // Vary the safety margin so both flag states matter.
+            map.objective.k = [0.0, 0.5, 1.2][seed as usize % 3];
+            let (bf, bf_feasible) = support::brute_force(&map, None);
+            match optimum::exact(&map).unwrap() {
+                Some(opt) => {
+                    assert!(
+                        bf_feasible,
+                        "seed {seed} m {m}: brute force found no feasible path"
+                    );
+                    assert!(
+                        (opt.breakdown.objective - bf).abs() < 1e-9,
+                        "seed {seed} m {m}: layered {} vs brute {bf}",
+                        opt.breakdown.objective
+                    );
+                    assert!(opt.breakdown.feasible);
+                    compared += 1;
+                }
+                None => assert!(!bf_feasible, "seed {seed} m {m}: layered found nothing"),
+            }
+        }
+    }
+    assert!(compared >= 12, "only {compared} maps had a feasible path");
+}
+
+#[test]
+fn turn_search_agrees_with_brute_force() {
+    use evopath_engine::map::Smoothness;
+    let mut compared = 0;
+    for seed in 1..=10 {
+        for m in [1, 2] {
+            let mut rng = ChaCha8Rng::seed_from_u64(100 + seed);
+            let mut map = support::random_map(&mut rng, 4 + (seed as usize % 2), 4, 0.25);
+            map.planner.waypoints = m;
+            map.objective.smoothness = Smoothness::Turn;
+            map.objective.k = [0.0, 0.5, 0.8][seed as usize % 3];
+            let (bf, bf_feasible) = support::brute_force(&map, None);
+            match optimum::exact(&map).unwrap() {
+                Some(opt) => {
+                    assert!(bf_feasible);
+                    assert!(
+                        (opt.breakdown.objective - bf).abs() < 1e-9,
+                        "seed {seed} m {m}: turn search {} vs brute {bf}",
+                        opt.breakdown.objective
+                    );
+                    compared += 1;
+                }
+                None => assert!(!bf_feasible),
+            }
+        }
+    }
+    assert!(compared >= 10, "only {compared} maps had a feasible path");
 }

@@ -12,7 +12,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use evopath_engine::experiment::{self, SUCCESS_TOLERANCE};
-use evopath_engine::map::{Cell, Map, Mode, Smoothness};
+use evopath_engine::map::{Map, Mode, Smoothness};
 use evopath_engine::objective::Evaluator;
 use evopath_engine::optimum;
 use evopath_engine::planning;
@@ -35,19 +35,9 @@ fn builtin(name: &str, mode: Mode) -> Map {
 }
 
 /// A w x h map with obstacles at `density`, start and target in opposite
-/// corners and free.
+/// corners and free, a random m and k.
 fn random_map(rng: &mut ChaCha8Rng, w: usize, h: usize, density: f64) -> Map {
-    let mut map = Map::new(w, h).unwrap();
-    map.start = Cell::new(0, 0);
-    map.target = Cell::new(w - 1, h - 1);
-    for row in 0..h {
-        for col in 0..w {
-            let c = Cell::new(col, row);
-            if c != map.start && c != map.target && rng.random::<f64>() < density {
-                map.set_obstacle(c, true);
-            }
-        }
-    }
+    let mut map = support::random_map(rng, w, h, density);
     map.planner.waypoints = rng.random_range(1..4);
     map.objective.k = rng.random_range(0.0..1.0);
     map

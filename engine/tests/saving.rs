@@ -5,14 +5,9 @@
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 
-use evopath_engine::map::{Cell, Map};
+mod support;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("evopath-save-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp folder");
-    dir
-}
+use evopath_engine::map::{Cell, Map};
 
 fn mode(p: &Path) -> u32 {
     std::fs::metadata(p).unwrap().permissions().mode() & 0o777
@@ -36,7 +31,8 @@ fn edited() -> Map {
 
 #[test]
 fn a_save_keeps_the_permissions_of_the_file_it_replaces() {
-    let dir = scratch("perms");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let p = dir.join("private.toml");
     std::fs::write(&p, Map::initial().to_toml()).unwrap();
     std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o600)).unwrap();
@@ -48,7 +44,8 @@ fn a_save_keeps_the_permissions_of_the_file_it_replaces() {
 
 #[test]
 fn a_new_file_gets_the_usual_permissions_not_a_temporary_files() {
-    let dir = scratch("newperms");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let p = dir.join("new.toml");
     edited().save(&p).unwrap();
     // 0666 less the umask: readable by the group at least under the usual 022 / 002.
@@ -57,7 +54,8 @@ fn a_new_file_gets_the_usual_permissions_not_a_temporary_files() {
 
 #[test]
 fn a_read_only_file_is_refused_and_left_as_it_was() {
-    let dir = scratch("readonly");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let p = dir.join("locked.toml");
     std::fs::write(&p, "# mine\n").unwrap();
     std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o444)).unwrap();
@@ -70,7 +68,8 @@ fn a_read_only_file_is_refused_and_left_as_it_was() {
 
 #[test]
 fn a_link_is_written_through_to_its_target() {
-    let dir = scratch("link");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let target = dir.join("real.toml");
     std::fs::write(&target, Map::initial().to_toml()).unwrap();
     let link = dir.join("link.toml");
@@ -92,7 +91,8 @@ fn a_link_is_written_through_to_its_target() {
 
 #[test]
 fn a_planted_link_at_the_old_temporary_name_is_not_followed() {
-    let dir = scratch("planted");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let victim = dir.join("victim.txt");
     std::fs::write(&victim, "precious\n").unwrap();
     // The name a save once used for its temporary file.
@@ -105,7 +105,8 @@ fn a_planted_link_at_the_old_temporary_name_is_not_followed() {
 
 #[test]
 fn a_legal_long_name_saves() {
-    let dir = scratch("long");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let name = format!("{}.toml", "n".repeat(245));
     assert_eq!(name.len(), 250);
     let p = dir.join(&name);
@@ -116,7 +117,8 @@ fn a_legal_long_name_saves() {
 
 #[test]
 fn a_folder_is_not_a_file_name() {
-    let dir = scratch("folder");
+    let scratch = support::scratch();
+    let dir = scratch.path().to_path_buf();
     let sub = dir.join("somedir");
     std::fs::create_dir(&sub).unwrap();
     for p in [sub.clone(), PathBuf::from(format!("{}/", sub.display()))] {

@@ -172,91 +172,10 @@ pub fn exact_from(
         Smoothness::Turn => turn::exact(map, setup, from, config),
     }
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{RngExt, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-
-    /// A random small map with about `density` of its cells blocked.
-    fn random_map(seed: u64, w: usize, h: usize, density: f64) -> Map {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut map = Map::new(w, h).unwrap();
-        for i in 0..map.cells() {
-            let c = map.cell_at(i);
-            if rng.random::<f64>() < density {
-                map.set_obstacle(c, true);
-            }
-        }
-        map
-    }
-
-    /// Minimum objective over all m-tuples of free cells, and whether the
-    /// minimizer is feasible.
-    fn brute_force(map: &Map) -> (f64, bool) {
-        let mut ev = Evaluator::new(map);
-        let free: Vec<Cell> = (0..map.cells())
-            .map(|i| map.cell_at(i))
-            .filter(|c| map.is_free(*c))
-            .collect();
-        let m = map.planner.waypoints;
-        let mut idx = vec![0usize; m];
-        let mut best = (f64::INFINITY, false);
-        loop {
-            let z: Vec<f64> = idx
-                .iter()
-                .flat_map(|&i| [free[i].col as f64 + 0.5, free[i].row as f64 + 0.5])
-                .collect();
-            let b = ev.breakdown(&z);
-            if b.objective < best.0 {
-                best = (b.objective, b.feasible);
-            }
-            // Next tuple.
-            let mut k = 0;
-            while k < m {
-                idx[k] += 1;
-                if idx[k] < free.len() {
-                    break;
-                }
-                idx[k] = 0;
-                k += 1;
-            }
-            if k == m {
-                return best;
-            }
-        }
-    }
-
-    #[test]
-    fn layered_search_agrees_with_brute_force() {
-        let mut compared = 0;
-        for seed in 1..=12 {
-            for m in [1, 2] {
-                let mut map = random_map(seed, 5 + (seed as usize % 2), 5, 0.25);
-                map.planner.waypoints = m;
-                // Vary the safety margin so both flag states matter.
-                map.objective.k = [0.0, 0.5, 1.2][seed as usize % 3];
-                let (bf, bf_feasible) = brute_force(&map);
-                match exact(&map).unwrap() {
-                    Some(opt) => {
-                        assert!(
-                            bf_feasible,
-                            "seed {seed} m {m}: brute force found no feasible path"
-                        );
-                        assert!(
-                            (opt.breakdown.objective - bf).abs() < 1e-9,
-                            "seed {seed} m {m}: layered {} vs brute {bf}",
-                            opt.breakdown.objective
-                        );
-                        assert!(opt.breakdown.feasible);
-                        compared += 1;
-                    }
-                    None => assert!(!bf_feasible, "seed {seed} m {m}: layered found nothing"),
-                }
-            }
-        }
-        assert!(compared >= 12, "only {compared} maps had a feasible path");
-    }
 
     #[test]
     fn no_feasible_path_is_reported() {
@@ -266,33 +185,6 @@ mod tests {
             map.set_obstacle(Cell::new(col, 2), true);
         }
         assert_eq!(exact(&map).unwrap(), None);
-    }
-
-    #[test]
-    fn turn_search_agrees_with_brute_force() {
-        let mut compared = 0;
-        for seed in 1..=10 {
-            for m in [1, 2] {
-                let mut map = random_map(100 + seed, 4 + (seed as usize % 2), 4, 0.25);
-                map.planner.waypoints = m;
-                map.objective.smoothness = Smoothness::Turn;
-                map.objective.k = [0.0, 0.5, 0.8][seed as usize % 3];
-                let (bf, bf_feasible) = brute_force(&map);
-                match exact(&map).unwrap() {
-                    Some(opt) => {
-                        assert!(bf_feasible);
-                        assert!(
-                            (opt.breakdown.objective - bf).abs() < 1e-9,
-                            "seed {seed} m {m}: turn search {} vs brute {bf}",
-                            opt.breakdown.objective
-                        );
-                        compared += 1;
-                    }
-                    None => assert!(!bf_feasible),
-                }
-            }
-        }
-        assert!(compared >= 10, "only {compared} maps had a feasible path");
     }
 
     #[test]

@@ -393,4 +393,3 @@ fn with_fewest_links(rng: &mut ChaCha8Rng, draw: fn(&mut ChaCha8Rng) -> Map) -> 
         Generated { map, segments }
     })
 }
-
