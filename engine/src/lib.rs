@@ -37,5 +37,5 @@ mod study;
 // Each module by its own name, wherever its folder puts it.
 pub(crate) use base::number;
 pub use base::{geometry, text};
-pub use plan::{optimum, planning};
+pub use plan::{anyangle, astar, optimum, planning, reference};
 pub use study::{drive, experiment, figure, report, scenario, suite};
