@@ -86,7 +86,7 @@ pub fn optimal(map: &Map, limit: usize) -> Result<Option<ReferencePath>, TooLarg
     else {
         return Ok(None);
     };
-    let vertices = pull(&sight, &vertices);
+    let vertices = pull(&grid, &sight, &vertices);
     Ok(Some(path_of(&grid, &vertices, expanded)))
 }
 
@@ -120,14 +120,14 @@ fn plan_on(
         })
         .map(|p| {
             let cells: Vec<usize> = p.cells.iter().map(|&c| grid.index(c)).collect();
-            pull(sight, &pull(sight, &cells))
+            pull(grid, sight, &cells)
         })
         .filter(|pulled| allowed(sight, pulled));
     let (mut best, mut expanded) = match given {
         Some(pulled) => (pulled, 0),
         None => {
             let found = astar::search(grid, s, t, |a, b| !check_moves || sight.allowed(a, b))?;
-            (pull(sight, &pull(sight, &found.cells)), found.expanded)
+            (pull(grid, sight, &found.cells), found.expanded)
         }
     };
     // Every segment of the pulled A* path is allowed: each is a move of the
@@ -135,7 +135,7 @@ fn plan_on(
     debug_assert!(allowed(sight, &best));
     if let Some((vertices, theta_expanded)) = theta::lazy_theta(grid, sight, check_moves, s, t) {
         expanded += theta_expanded;
-        let vertices = pull(sight, &vertices);
+        let vertices = pull(grid, sight, &vertices);
         let (a, b) = (length(grid, &vertices), length(grid, &best));
         // Theta* skips the test along straight runs (`theta`): its path
         // is taken only if the exact rule allows every segment.
@@ -168,12 +168,30 @@ fn length(grid: &Grid, vertices: &[usize]) -> f64 {
     points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
 }
 
-/// String pulling: from each kept point, go straight to the farthest
-/// point of `path` after it that the segments so far reach with one allowed
-/// segment (greedily: the first point that cannot be seen ends the stretch).
-/// Each segment of `path` must be allowed; then so is each of the result,
-/// which is never longer, and keeps the first and last point.
-fn pull(sight: &Sight, path: &[usize]) -> Vec<usize> {
+/// String pulling, twice over (the second pass over the first's points):
+/// from each kept point, go straight to the farthest point of `path`
+/// after it that one allowed segment reaches (greedily: the first point
+/// that cannot be seen ends the stretch). Each segment of `path` must be
+/// allowed; then so is each of the result, which is never longer, and keeps
+/// the first and last point.
+///
+/// A point that continues the current segment in a straight line is
+/// first taken without a test: the longer segment is the tested one and an
+/// allowed one, so allowed in exact arithmetic, and a corridor is not
+/// walked again from its start at every cell. The result is then checked
+/// with the exact rule, and pulled again testing every point where that
+/// fails (rounding could, in principle, tell the longer segment apart).
+fn pull(grid: &Grid, sight: &Sight, path: &[usize]) -> Vec<usize> {
+    let fast = pull_once(grid, sight, &pull_once(grid, sight, path, true), true);
+    if allowed(sight, &fast) {
+        return fast;
+    }
+    pull_once(grid, sight, &pull_once(grid, sight, path, false), false)
+}
+
+/// One pass of [`pull`]; with `trust_straight`, straight continuations are
+/// not tested.
+fn pull_once(grid: &Grid, sight: &Sight, path: &[usize], trust_straight: bool) -> Vec<usize> {
     let Some((&first, rest)) = path.split_first() else {
         return Vec::new();
     };
@@ -181,7 +199,10 @@ fn pull(sight: &Sight, path: &[usize]) -> Vec<usize> {
     for (j, &next) in rest.iter().enumerate() {
         // `path[j]` is the point before `next`.
         let (anchor, before) = (out[out.len() - 1], path[j]);
-        if before != anchor && !sight.allowed(anchor, next) {
+        if before == anchor || (trust_straight && grid.continues(anchor, before, next)) {
+            continue;
+        }
+        if !sight.allowed(anchor, next) {
             out.push(before);
         }
     }
@@ -235,11 +256,14 @@ mod tests {
     #[test]
     fn pulling_keeps_the_ends_and_cuts_corners() {
         let map = Map::new(6, 6).unwrap();
-        let sight = Sight::new(&map);
+        let (grid, sight) = (Grid::of(&map), Sight::new(&map));
         // Right along the bottom, then up the right side: one diagonal.
         let path = [0, 1, 2, 3, 4, 5, 11, 17, 23];
-        assert_eq!(pull(&sight, &path), vec![0, 23]);
-        assert_eq!(pull(&sight, &[7]), vec![7]);
-        assert!(pull(&sight, &[]).is_empty());
+        assert_eq!(pull(&grid, &sight, &path), vec![0, 23]);
+        assert_eq!(pull(&grid, &sight, &[7]), vec![7]);
+        assert!(pull(&grid, &sight, &[]).is_empty());
+        for trust in [false, true] {
+            assert_eq!(pull_once(&grid, &sight, &path, trust), vec![0, 23]);
+        }
     }
 }

@@ -260,7 +260,7 @@ mod tests {
         assert!(o(0, 470_832) < o(665_857, 0));
         assert!(o(665_856, 0) < o(0, 470_832));
         assert_eq!(o(1, 2) + o(3, 4), o(4, 6));
-        let mut v = vec![o(0, 5), o(7, 0), o(2, 3), o(5, 1), o(3, 3)];
+        let mut v = [o(0, 5), o(7, 0), o(2, 3), o(5, 1), o(3, 3)];
         v.sort();
         let lengths: Vec<f64> = v.iter().map(Octile::length).collect();
         assert!(lengths.windows(2).all(|w| w[0] < w[1]), "{lengths:?}");

@@ -68,6 +68,17 @@ impl Grid {
         self.free.get(i).copied().unwrap_or(false)
     }
 
+    /// True if cell `c` lies on the ray from cell `a` through cell `b`,
+    /// beyond `b`: the segment from a to c is the one from a to b and the
+    /// one from b to c.
+    pub fn continues(&self, a: usize, b: usize, c: usize) -> bool {
+        let w = self.width as i64;
+        let xy = |i: usize| ((i as i64) % w, (i as i64) / w);
+        let ((ax, ay), (bx, by), (cx, cy)) = (xy(a), xy(b), xy(c));
+        let (ux, uy, vx, vy) = (bx - ax, by - ay, cx - bx, cy - by);
+        ux * vy - uy * vx == 0 && ux * vx + uy * vy > 0
+    }
+
     /// The benchmark's moves from free cell `i`: (cell, diagonal), written
     /// into `out`, straight moves first; returns how many.
     pub fn moves(&self, i: usize, out: &mut [(usize, bool); 8]) -> usize {

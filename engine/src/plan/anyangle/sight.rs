@@ -24,9 +24,14 @@
 //!   than k + 1e-7 away, far beyond any rounding of the distances measured.
 //!   Of those, an obstacle whose square is farther than k + 1e-7 from the
 //!   segment's line (an exact integer test) is skipped too. The rest are
-//!   measured with the same function, from a to b, as the evaluator
-//!   measures them ([`geometry::segment_square_distance`]), and compared
-//!   with k the same way.
+//!   decided as the evaluator decides them: with the same function, from a
+//!   to b ([`geometry::segment_square_distance`]), compared with k the same
+//!   way. Where the exact distance is more than 1e-9 from k that function
+//!   (accurate to about 1e-12 on these coordinates) cannot disagree with it,
+//!   so there the exact distance decides, computed in integers from
+//!   doubled coordinates (one division); only the rest, such as the walls
+//!   of a corridor exactly 0.5 from its centre line, are measured in
+//!   floating point.
 //! - With k large enough that the offsets reach more than 16 cells, the
 //!   evaluator scans a band around the segment instead; so does this test,
 //!   by asking the evaluator.
@@ -37,6 +42,10 @@ use crate::objective::Evaluator;
 
 /// How much farther than k an obstacle may be and still be measured.
 const SLACK: f64 = 1e-7;
+
+/// How far from k an exact distance must be for the floating-point
+/// measurement to agree with it.
+const BAND: f64 = 1e-9;
 
 /// The largest reach of the offsets; beyond it the evaluator decides.
 const MAX_REACH: isize = 16;
@@ -56,6 +65,10 @@ pub struct Sight {
     offsets: Vec<(isize, isize)>,
     /// Per cell: some obstacle lies at one of the offsets.
     near: Vec<bool>,
+    /// Four times the squared distances below which an obstacle is surely
+    /// closer than k, and above which it surely is not (see [`BAND`]).
+    surely_close: f64,
+    surely_clear: f64,
     /// With a very large k: the evaluator answers.
     scan: Option<Box<Evaluator>>,
 }
@@ -77,6 +90,8 @@ impl Sight {
             keeps_clear,
             offsets: Vec::new(),
             near: Vec::new(),
+            surely_close: 4.0 * (k - BAND).max(0.0).powi(2),
+            surely_clear: 4.0 * (k + BAND).powi(2),
             scan: None,
         };
         if !keeps_clear {
@@ -156,6 +171,11 @@ impl Sight {
         let line = dx != 0 || dy != 0;
         let bound = 2.0 * (self.k + SLACK) * ((dx * dx + dy * dy) as f64).sqrt();
         let spread = dx.abs() + dy.abs();
+        // The ends in doubled coordinates, where centres are odd integers.
+        let ends = (
+            (2 * ac + 1, 2 * ar + 1),
+            (2 * bc as i64 + 1, 2 * br as i64 + 1),
+        );
         geometry::centre_segment_cells((ac as usize, ar as usize), (bc, br), |c, r| {
             let i = r * w + c;
             if self.obstacle[i] {
@@ -175,9 +195,15 @@ impl Sight {
                         continue;
                     }
                 }
-                let sq = Square::cell(qc as usize, qr as usize);
-                if geometry::segment_square_distance(&pa, &pb, &sq) < self.k {
+                let d = distance_squared_x4(ends, (qc as i64, qr as i64));
+                if d < self.surely_close {
                     return false;
+                }
+                if d <= self.surely_clear {
+                    let sq = Square::cell(qc as usize, qr as usize);
+                    if geometry::segment_square_distance(&pa, &pb, &sq) < self.k {
+                        return false;
+                    }
                 }
             }
             true
@@ -185,10 +211,78 @@ impl Sight {
     }
 }
 
+/// Four times the squared distance between the segment from `a` to `b`
+/// (doubled coordinates) and the square of cell (col, row), for a square
+/// whose interior the segment does not cross: the least of each end to the
+/// square and each corner to the segment, as docs/model.md defines the
+/// clearance (0 where the segment touches a corner). Exact but for the one
+/// division of a corner's distance to the segment's line.
+fn distance_squared_x4((a, b): ((i64, i64), (i64, i64)), (col, row): (i64, i64)) -> f64 {
+    let (x0, x1, y0, y1) = (2 * col, 2 * col + 2, 2 * row, 2 * row + 2);
+    let to_square = |(px, py): (i64, i64)| {
+        let dx = (x0 - px).max(0).max(px - x1);
+        let dy = (y0 - py).max(0).max(py - y1);
+        dx * dx + dy * dy
+    };
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let mut best = to_square(a).min(to_square(b)) as f64;
+    for (cx, cy) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+        let (wx, wy) = (cx - a.0, cy - a.1);
+        let t = wx * dx + wy * dy;
+        let d = if len2 == 0 || t <= 0 {
+            (wx * wx + wy * wy) as f64
+        } else if t >= len2 {
+            let (vx, vy) = (cx - b.0, cy - b.1);
+            (vx * vx + vy * vy) as f64
+        } else {
+            let cross = wx * dy - wy * dx;
+            (cross * cross) as f64 / len2 as f64
+        };
+        best = best.min(d);
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::map::Cell;
+
+    #[test]
+    fn the_exact_distance_is_the_measured_one() {
+        // Every segment between the centres of a 9 x 7 grid against every
+        // square whose interior it does not cross.
+        let (w, h) = (9usize, 7usize);
+        let mut worst = 0.0f64;
+        for a in 0..w * h {
+            for b in 0..w * h {
+                let ((ac, ar), (bc, br)) = ((a % w, a / w), (b % w, b / w));
+                let mut walked = Vec::new();
+                geometry::centre_segment_cells((ac, ar), (bc, br), |c, r| {
+                    walked.push((c, r));
+                    true
+                });
+                let pa = geometry::Point::new(ac as f64 + 0.5, ar as f64 + 0.5);
+                let pb = geometry::Point::new(bc as f64 + 0.5, br as f64 + 0.5);
+                let ends = (
+                    (2 * ac as i64 + 1, 2 * ar as i64 + 1),
+                    (2 * bc as i64 + 1, 2 * br as i64 + 1),
+                );
+                for q in 0..w * h {
+                    let (qc, qr) = (q % w, q / w);
+                    if walked.contains(&(qc, qr)) {
+                        continue;
+                    }
+                    let measured =
+                        geometry::segment_square_distance(&pa, &pb, &Square::cell(qc, qr));
+                    let exact = (distance_squared_x4(ends, (qc as i64, qr as i64)) / 4.0).sqrt();
+                    worst = worst.max((measured - exact).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-12, "{worst}");
+    }
 
     #[test]
     fn a_wall_blocks_and_its_margin_keeps_away() {

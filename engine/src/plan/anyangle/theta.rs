@@ -64,18 +64,6 @@ pub(crate) fn distance(grid: &Grid, a: usize, b: usize) -> f64 {
     ((dx * dx + dy * dy) as f64).sqrt()
 }
 
-/// True if cell `c` lies on the ray from `a` through `b`, beyond `b`.
-fn continues(grid: &Grid, a: usize, b: usize, c: usize) -> bool {
-    if b == NONE {
-        return false;
-    }
-    let w = grid.width as i64;
-    let xy = |i: usize| ((i as i64) % w, (i as i64) / w);
-    let ((ax, ay), (bx, by), (cx, cy)) = (xy(a), xy(b), xy(c));
-    let (ux, uy, vx, vy) = (bx - ax, by - ay, cx - bx, cy - by);
-    ux * vy - uy * vx == 0 && ux * vx + uy * vy > 0
-}
-
 /// The vertices of a Lazy Theta* path from `start` to `target` (cell
 /// indices, both free) and the nodes expanded. The grid's moves, and when
 /// `check_moves` only those that `sight` allows, are the neighbours; every
@@ -116,7 +104,11 @@ pub(crate) fn lazy_theta(
         // path with the exact rule). So a straight corridor is not walked
         // again from its start at every cell.
         let p = parent[s];
-        if p != s && p != via[s] && !continues(grid, p, via[s], s) && !sight.allowed(p, s) {
+        if p != s
+            && p != via[s]
+            && !(via[s] != NONE && grid.continues(p, via[s], s))
+            && !sight.allowed(p, s)
+        {
             // No: the best expanded neighbour from which a move reaches s.
             let (mut best, mut from) = (f64::INFINITY, NONE);
             let n = grid.moves(s, &mut moves);
