@@ -72,19 +72,15 @@ fn objective(c: &mut Criterion) {
     }
 }
 
-/// A large map from the shared benchmark data, where it is present.
+/// A large map: the 256 x 256 benchmark map the repository ships.
 fn large_map(c: &mut Criterion) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/movingai/Berlin_0_256.map"
+        "/../maps/movingai/Berlin_0_256.map"
     );
-    let Ok(text) = std::fs::read_to_string(path) else {
-        eprintln!("{path} not found: skipping the large-map benchmark");
-        return;
-    };
-    let Ok(mut map) = evopath_engine::map::movingai::parse_map(&text, "Berlin_0_256") else {
-        return;
-    };
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut map = evopath_engine::map::movingai::parse_map(&text, "Berlin_0_256")
+        .unwrap_or_else(|e| panic!("{path}: {e}"));
     for mode in [Mode::Cell, Mode::Continuous] {
         map.planner.mode = mode;
         let zs = vectors(&map, 256);

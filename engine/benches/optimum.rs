@@ -1,7 +1,7 @@
 //! Milliseconds per exact optimum (cell mode, heading smoothness, the map's
 //! m) on maps of about 32 x 32 cells: a generated maze and a generated room
 //! map of the benchmark suite, and the Moving AI 32 x 32 random map with the
-//! first problem of its scenario file, where the shared data is present.
+//! first problem of its scenario file (maps/movingai/).
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -27,24 +27,16 @@ fn generated(c: &mut Criterion) {
 }
 
 fn moving_ai(c: &mut Criterion) {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/movingai");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/movingai");
     let name = "random-32-32-10";
-    let (Ok(text), Ok(scen)) = (
-        std::fs::read_to_string(format!("{dir}/{name}.map")),
-        std::fs::read_to_string(format!("{dir}/{name}-even-1.scen")),
-    ) else {
-        eprintln!("{dir}/{name} not found: skipping the Moving AI benchmark");
-        return;
-    };
-    let (Ok(mut map), Ok(problems)) = (
-        movingai::parse_map(&text, name),
-        movingai::parse_scen(&scen),
-    ) else {
-        return;
-    };
-    if movingai::apply_problem(&mut map, &format!("{name}.map"), &problems[0]).is_err() {
-        return;
-    }
+    let read =
+        |file: String| std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let text = read(format!("{dir}/{name}.map"));
+    let scen = read(format!("{dir}/{name}-even-1.scen"));
+    let mut map = movingai::parse_map(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let problems = movingai::parse_scen(&scen).unwrap_or_else(|e| panic!("{name}: {e}"));
+    movingai::apply_problem(&mut map, &format!("{name}.map"), &problems[0])
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
     bench_map(c, name, &map);
 }
 

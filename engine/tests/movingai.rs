@@ -1,7 +1,5 @@
-//! The Moving AI importer on the benchmark maps in ../shared/data/movingai/
-//! (the team's shared data, beside the repository). Where that folder is
-//! absent the test says so on stderr and checks the importer on a map it
-//! writes itself instead.
+//! The Moving AI importer on the benchmark maps the repository ships in
+//! maps/movingai/ (see its README).
 
 use std::path::{Path, PathBuf};
 
@@ -9,9 +7,8 @@ use evopath_engine::map::Map;
 use evopath_engine::map::movingai::{apply_problem, parse_map, parse_scen};
 use evopath_engine::objective::Evaluator;
 
-fn data_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/movingai");
-    dir.is_dir().then_some(dir)
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps/movingai")
 }
 
 fn check_map(text: &str, name: &str, scen: Option<&str>) -> Map {
@@ -44,13 +41,11 @@ fn check_map(text: &str, name: &str, scen: Option<&str>) -> Map {
 
 #[test]
 fn benchmark_maps_import_with_their_scenarios() {
-    let Some(dir) = data_dir() else {
-        eprintln!("../shared/data/movingai not found: checking a generated map only");
-        let text = "type octile\nheight 4\nwidth 5\nmap\n.....\n.@@@.\n.....\nT...G\n";
-        let map = check_map(text, "generated", None);
-        assert_eq!(map.obstacle_numbers(), vec![1, 12, 13, 14]);
-        return;
-    };
+    let dir = data_dir();
+    // A map written here, besides the shipped ones.
+    let text = "type octile\nheight 4\nwidth 5\nmap\n.....\n.@@@.\n.....\nT...G\n";
+    let map = check_map(text, "generated", None);
+    assert_eq!(map.obstacle_numbers(), vec![1, 12, 13, 14]);
     let pairs = [
         ("empty-8-8.map", None),
         ("maze-32-32-2.map", Some("maze-32-32-2-even-1.scen")),
@@ -59,7 +54,8 @@ fn benchmark_maps_import_with_their_scenarios() {
         ("arena.map", Some("arena.map.scen")),
         ("den312d.map", Some("den312d.map.scen")),
         ("Berlin_0_256.map", Some("Berlin_0_256.map.scen")),
-        ("maze512-1-0.map", Some("maze512-1-0.map.scen")),
+        ("maze512-1-0.map", Some("maze512-1-0-every-100th.map.scen")),
+        ("small.map", Some("small.map.scen")),
     ];
     for (file, scen) in pairs {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();
@@ -82,13 +78,7 @@ fn benchmark_scenarios_are_refused_on_another_map() {
     let small = "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n";
     let mut map = parse_map(small, "random").unwrap();
     let before = map.clone();
-    let scen = match data_dir() {
-        Some(dir) => std::fs::read_to_string(dir.join("Berlin_0_256.map.scen")).unwrap(),
-        None => {
-            eprintln!("../shared/data/movingai not found: using a written scenario");
-            "version 1\n0\tBerlin_0_256.map\t256\t256\t248\t165\t249\t164\t2\n".into()
-        }
-    };
+    let scen = std::fs::read_to_string(data_dir().join("Berlin_0_256.map.scen")).unwrap();
     let problems = parse_scen(&scen).unwrap();
     assert_eq!(problems[0].map_file, "Berlin_0_256.map");
     assert_eq!((problems[0].width, problems[0].height), (256, 256));
