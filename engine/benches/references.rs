@@ -1,4 +1,4 @@
-//! The reference planners (docs/model.md, references) on three shipped
+//! The reference planners (model section 10) on three shipped
 //! Moving AI maps: time per A* plan and per any-angle plan, on a short, a
 //! middle and the longest problem of each map's scenario file.
 //!

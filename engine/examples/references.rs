@@ -1,7 +1,9 @@
 //! The reference planners (A*, any-angle) on the shipped Moving AI maps:
 //! time per plan, A*'s length against the scenario file's, how the
-//! any-angle length compares with A*'s, and, on maps small enough, Lazy
-//! Theta*'s gap to the optimal any-angle path over cell centres.
+//! any-angle length compares with A*'s (shorter, equal to 1e-9, longer;
+//! the worst ratio), and, where the optimal any-angle search over cell
+//! centres runs, the planner's gap to it (mean and worst, in percent, and
+//! on how many problems it is optimal).
 //!
 //! `cargo run --release -p evopath-engine --example references -- [EVERY] [OPTIMAL_LIMIT] [MAP]`
 //!
@@ -56,7 +58,7 @@ fn main() -> Result<(), String> {
         ">",
         "worst",
         "opt n",
-        "theta gap"
+        "gap mean/max n"
     );
     for (map_file, scen_file) in FILES.into_iter().filter(|(m, _)| m.contains(&only)) {
         let read = |f: &str| {

@@ -1,5 +1,5 @@
-//! The reference planners of docs/model.md, "References where the exact
-//! search cannot run": A* and any-angle on every problem of every shipped
+//! The reference planners of the model contract's section 10, "References
+//! where the exact search cannot run": A* and any-angle on every problem of every shipped
 //! Moving AI scenario file (maps/movingai/), and both against brute force
 //! on small random maps.
 //!

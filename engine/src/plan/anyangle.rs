@@ -1,5 +1,5 @@
-//! Any-angle, the second reference of docs/model.md, "References where the
-//! exact search cannot run": short paths whose segments run at any angle
+//! Any-angle, the second reference of the model contract's section 10,
+//! "References where the exact search cannot run": short paths whose segments run at any angle
 //! between cell centres, where a segment is allowed exactly when the
 //! model's own geometry says it crosses no obstacle and comes no closer than
 //! k to any ([`Sight`]). A path of allowed segments is feasible and its
@@ -92,7 +92,7 @@ pub fn optimal(map: &Map, limit: usize) -> Result<Option<ReferencePath>, TooLarg
 
 /// The interior points of an any-angle path: its turning points, the
 /// waypoints the paper's path needs to follow it (`waypoints = "auto"` adds
-/// a slack to this, docs/model.md).
+/// a slack to this: model section 10).
 pub fn turning_points(path: &ReferencePath) -> usize {
     path.points.len().saturating_sub(2)
 }

@@ -1,5 +1,5 @@
-//! A*, the first reference of docs/model.md, "References where the exact
-//! search cannot run": the grid benchmark's own convention (Sturtevant,
+//! A*, the first reference of the model contract's section 10, "References
+//! where the exact search cannot run": the grid benchmark's own convention (Sturtevant,
 //! "Benchmarks for Grid-Based Pathfinding", 2012). Moves go between the
 //! centres of free cells, 8-connected, a straight move costs 1 and a
 //! diagonal one sqrt 2, and a diagonal move needs both cells beside it free

@@ -1,5 +1,5 @@
-//! What the two reference planners of docs/model.md, "References where the
-//! exact search cannot run", have in common: the path they return and the
+//! What the two reference planners of the model contract's section 10,
+//! "References where the exact search cannot run", have in common: the path they return and the
 //! grid of moves they search on.
 //!
 //! Both references are paths in the sense of docs/model.md, "Paths and the
@@ -29,7 +29,7 @@ pub struct ReferencePath {
 }
 
 /// The free cells of a map and its 8-connected moves under the benchmark's
-/// convention (docs/model.md, references): a straight move to a free cell,
+/// convention (model section 10): a straight move to a free cell,
 /// a diagonal move to a free cell when both cells beside it are free too
 /// (no corner cutting). Cells are indices `row * width + col`.
 #[derive(Clone, Debug)]

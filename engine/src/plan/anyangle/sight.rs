@@ -1,9 +1,9 @@
 //! Line of sight between cell centres under the model's own rule
-//! (docs/model.md, "Geometry: inside, crosses, clearance" and "References
-//! where the exact search cannot run"): the segment from the centre of cell
-//! a to the centre of cell b is *allowed* when it crosses no obstacle cell
-//! and no obstacle cell is closer than k. That is exactly
-//! `!info.crosses && !info.close` for
+//! (docs/model.md, "Geometry: inside, crosses, clearance"; model section
+//! 10, "References where the exact search cannot run"): the segment from
+//! the centre of cell a to the centre of cell b is *allowed* when it
+//! crosses no obstacle cell and no obstacle cell is closer than k. That
+//! is exactly `!info.crosses && !info.close` for
 //! `info = Evaluator::new(map).cell_segment_once(a, b)`, so a path of
 //! allowed segments is feasible and its safety term is 0.
 //!
