@@ -10,7 +10,7 @@
 use crate::geometry::Point;
 use crate::map::{Cell, Map};
 
-/// A path from a reference planner ([`crate::astar`], [`crate::anyangle`]).
+/// A path from a reference planner (`astar`, `anyangle`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReferencePath {
     /// The path in the model's sense: the start's centre, the centres of the

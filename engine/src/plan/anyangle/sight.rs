@@ -145,10 +145,14 @@ impl Sight {
     }
 
     /// True if the segment from the centre of cell `a` to the centre of cell
-    /// `b` (indices row * width + col, both on the map) crosses no obstacle
-    /// and keeps a clearance of at least k from every obstacle, measured
-    /// from a to b as the objective measures a path's segments.
+    /// `b` (indices row * width + col) crosses no obstacle and keeps a
+    /// clearance of at least k from every obstacle, measured from a to b as
+    /// the objective measures a path's segments. False if a cell is off the
+    /// map.
     pub fn allowed(&self, a: usize, b: usize) -> bool {
+        if a >= self.obstacle.len() || b >= self.obstacle.len() {
+            return false;
+        }
         if let Some(ev) = &self.scan {
             let info = ev.cell_segment_once(a, b);
             return !info.crosses && !info.close;
@@ -296,6 +300,7 @@ mod tests {
         assert!(sight.allowed(at(0, 1), at(6, 1)));
         // Slanting past its corner: closer than 0.5.
         assert!(!sight.allowed(at(0, 1), at(6, 2)));
+        assert!(!sight.allowed(0, 35));
         // Through its corner: touching, closer than any k > 0.
         assert!(!sight.allowed(at(2, 2), at(3, 1)));
         // With k = 0 touching is allowed, crossing is not.
