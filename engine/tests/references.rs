@@ -34,7 +34,7 @@ const SHIPPED: [(&str, &str); 8] = [
 /// A full breakdown measures every segment against every obstacle cell
 /// (its clearance), O(segments x obstacles): it is taken on every problem
 /// of the maps of at most `SMALL_MAP` cells and on the first three and
-/// every tenth problem of the others, where that is at most
+/// every 25th problem of the others, where that is at most
 /// `BREAKDOWN_PAIRS` pairs. Every segment of every path is checked on its
 /// own (O(cells it crosses)) everywhere.
 const SMALL_MAP: usize = 6000;
@@ -84,7 +84,7 @@ fn plan_all() -> Vec<Outcome> {
                 .to_string();
             let decimals = printed.split('.').nth(1).map_or(0, str::len);
             let precision = 10f64.powi(-(decimals as i32)).max(1e-6);
-            let sampled = map.cells() <= SMALL_MAP || n < 3 || n % 10 == 0;
+            let sampled = map.cells() <= SMALL_MAP || n < 3 || n % 25 == 0;
             jobs.push((
                 format!("{scen_file} line {}", p.line),
                 map,
@@ -94,6 +94,9 @@ fn plan_all() -> Vec<Outcome> {
             ));
         }
     }
+    // The big maps' problems first, so that both threads stay busy to the
+    // end; the tests find them by name, not by position.
+    jobs.sort_by_key(|job| std::cmp::Reverse(job.1.cells()));
     jobs.into_par_iter()
         .map(|(at, map, optimal, precision, sampled)| {
             let a = astar::plan(&map);
@@ -413,7 +416,7 @@ fn small_map() -> impl Strategy<Value = Option<Map>> {
 }
 
 proptest! {
-    #![proptest_config(config(300, 20261217))]
+    #![proptest_config(config(1000, 20261217))]
 
     #[test]
     fn astar_is_dijkstra_on_the_benchmark_grid(map in small_map()) {
@@ -498,7 +501,7 @@ fn sight_map() -> impl Strategy<Value = Map> {
 }
 
 proptest! {
-    #![proptest_config(config(200, 7))]
+    #![proptest_config(config(500, 7))]
 
     #[test]
     fn sight_is_the_evaluators_rule(

@@ -41,12 +41,14 @@ pub(crate) struct Grid {
 
 impl Grid {
     pub fn of(map: &Map) -> Grid {
+        let mut free = vec![true; map.cells()];
+        for c in map.obstacles() {
+            free[c.row * map.width() + c.col] = false;
+        }
         Grid {
             width: map.width(),
             height: map.height(),
-            free: (0..map.cells())
-                .map(|i| map.is_free(map.cell_at(i)))
-                .collect(),
+            free,
         }
     }
 

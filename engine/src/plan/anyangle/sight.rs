@@ -63,7 +63,7 @@ pub struct Sight {
     /// The offsets (dcol, drow) at which an obstacle square can be within
     /// k + SLACK of a point of a cell's square.
     offsets: Vec<(isize, isize)>,
-    /// Per cell: some obstacle lies at one of the offsets.
+    /// Per free cell: some obstacle lies at one of the offsets.
     near: Vec<bool>,
     /// Four times the squared distances below which an obstacle is surely
     /// closer than k, and above which it surely is not (see [`BAND`]).
@@ -77,9 +77,10 @@ impl Sight {
     /// The rule of `map`, with its obstacles and its safety margin k.
     pub fn new(map: &Map) -> Sight {
         let (width, height) = (map.width(), map.height());
-        let obstacle: Vec<bool> = (0..map.cells())
-            .map(|i| map.is_obstacle(map.cell_at(i)))
-            .collect();
+        let mut obstacle = vec![false; map.cells()];
+        for c in map.obstacles() {
+            obstacle[c.row * width + c.col] = true;
+        }
         let k = map.objective.k;
         let keeps_clear = k > 0.0;
         let mut sight = Sight {
@@ -114,19 +115,39 @@ impl Sight {
                 }
             }
         }
-        // A cell is near when an obstacle lies at one of the offsets from it:
-        // mark the cells at the offsets back from each obstacle.
-        let mut near = vec![false; width * height];
-        for (q, _) in sight.obstacle.iter().enumerate().filter(|(_, o)| **o) {
-            let (qc, qr) = ((q % width) as isize, (q / width) as isize);
-            for &(dc, dr) in &sight.offsets {
-                let (c, r) = (qc - dc, qr - dr);
-                if c >= 0 && r >= 0 && c < width as isize && r < height as isize {
-                    near[r as usize * width + c as usize] = true;
+        sight.near = if reach == 1 {
+            // The offsets are the 8 neighbours: near is the obstacles grown
+            // by a 3 x 3 block, in a pass along the rows and one along the
+            // columns (an obstacle is near itself, which the walk never
+            // asks: it stops at obstacles).
+            let o = &sight.obstacle;
+            let rows: Vec<bool> = (0..width * height)
+                .map(|i| {
+                    let c = i % width;
+                    o[i] || (c > 0 && o[i - 1]) || (c + 1 < width && o[i + 1])
+                })
+                .collect();
+            (0..width * height)
+                .map(|i| {
+                    rows[i]
+                        || (i >= width && rows[i - width])
+                        || (i + width < rows.len() && rows[i + width])
+                })
+                .collect()
+        } else {
+            // Mark the cells at the offsets back from each obstacle.
+            let mut near = vec![false; width * height];
+            for (q, _) in sight.obstacle.iter().enumerate().filter(|(_, o)| **o) {
+                let (qc, qr) = ((q % width) as isize, (q / width) as isize);
+                for &(dc, dr) in &sight.offsets {
+                    let (c, r) = (qc - dc, qr - dr);
+                    if c >= 0 && r >= 0 && c < width as isize && r < height as isize {
+                        near[r as usize * width + c as usize] = true;
+                    }
                 }
             }
-        }
-        sight.near = near;
+            near
+        };
         sight
     }
 

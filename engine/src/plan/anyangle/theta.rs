@@ -18,8 +18,9 @@ use std::collections::BinaryHeap;
 use super::sight::Sight;
 use crate::reference::Grid;
 
-/// No parent yet.
-const NONE: usize = usize::MAX;
+/// No parent yet. Cells are stored as u32 (a map has at most 2^20), which
+/// keeps the search's arrays small.
+const NONE: u32 = u32::MAX;
 
 /// An open entry: f = g + h, with g to prefer the deeper of equal f.
 #[derive(Clone, Copy, Debug)]
@@ -80,11 +81,12 @@ pub(crate) fn lazy_theta(
     let mut parent = vec![NONE; cells];
     // The expanded cell whose parent a cell took last.
     let mut via = vec![NONE; cells];
+    let id = |i: usize| i as u32;
     let mut closed = vec![false; cells];
     let mut open = BinaryHeap::new();
     let h = |i: usize| distance(grid, i, target);
     g[start] = 0.0;
-    parent[start] = start;
+    parent[start] = id(start);
     open.push(Open {
         f: h(start),
         g: 0.0,
@@ -103,45 +105,45 @@ pub(crate) fn lazy_theta(
         // if both are (in exact arithmetic; the planner checks the final
         // path with the exact rule). So a straight corridor is not walked
         // again from its start at every cell.
-        let p = parent[s];
+        let (p, v) = (parent[s] as usize, via[s]);
         if p != s
-            && p != via[s]
-            && !(via[s] != NONE && grid.continues(p, via[s], s))
+            && v != id(p)
+            && !(v != NONE && grid.continues(p, v as usize, s))
             && !sight.allowed(p, s)
         {
             // No: the best expanded neighbour from which a move reaches s.
-            let (mut best, mut from) = (f64::INFINITY, NONE);
+            let (mut best, mut from) = (f64::INFINITY, None);
             let n = grid.moves(s, &mut moves);
             for &(q, _) in &moves[..n] {
                 if closed[q] && (!check_moves || sight.allowed(q, s)) {
                     let c = g[q] + distance(grid, q, s);
                     if c < best {
-                        (best, from) = (c, q);
+                        (best, from) = (c, Some(q));
                     }
                 }
             }
-            if from == NONE {
+            let Some(from) = from else {
                 // Cannot happen: s was reached by a move from an expanded
                 // cell. Drop it rather than keep a segment not allowed.
                 continue;
-            }
+            };
             g[s] = best;
-            parent[s] = from;
-            via[s] = from;
+            parent[s] = id(from);
+            via[s] = id(from);
         }
         expanded += 1;
         if s == target {
             let mut path = vec![target];
             let mut c = target;
             while c != start {
-                c = parent[c];
+                c = parent[c] as usize;
                 path.push(c);
             }
             path.reverse();
             return Some((path, expanded));
         }
         closed[s] = true;
-        let ps = parent[s];
+        let ps = parent[s] as usize;
         let n = grid.moves(s, &mut moves);
         for &(t, _) in &moves[..n] {
             if closed[t] || (check_moves && !sight.allowed(s, t)) {
@@ -151,8 +153,8 @@ pub(crate) fn lazy_theta(
             let c = g[ps] + distance(grid, ps, t);
             if c < g[t] {
                 g[t] = c;
-                parent[t] = ps;
-                via[t] = s;
+                parent[t] = id(ps);
+                via[t] = id(s);
                 open.push(Open {
                     f: c + h(t),
                     g: c,
