@@ -14,8 +14,11 @@
 //!   can see. Each shortcut replaces a stretch of allowed moves by one
 //!   allowed segment, never longer (triangle inequality).
 //!
-//! Both paths are then string-pulled once more over their own points. What
-//! that guarantees:
+//! Both paths are string-pulled once more over their own points, and the
+//! shorter is then tightened: each turning point moves to a neighbouring
+//! cell while that shortens the path and keeps its segments allowed
+//! (`tighten`), which closes most of the gap a search tree leaves to the
+//! optimum. Every step only shortens the path. What that guarantees:
 //!
 //! - With k <= 0.5 (the default, and every imported map's) the grid is the
 //!   benchmark's own ([`crate::astar`]): each of its moves is allowed (a
@@ -143,7 +146,56 @@ fn plan_on(
             best = vertices;
         }
     }
+    let best = tighten(grid, sight, best);
     Some(path_of(grid, &best, expanded))
+}
+
+/// The most passes [`tighten`] makes.
+const TIGHTEN_PASSES: usize = 16;
+
+/// A local improvement of a path of allowed segments: each turning point
+/// moves to the neighbouring free cell (of the 8 around it) that shortens its two
+/// segments most while both stay allowed, pass after pass until none
+/// moves; then the path is pulled again. Each step shortens the path, so
+/// it is never longer than it was, and every segment stays allowed. It
+/// closes much of the gap a search tree leaves (Theta* can only turn at
+/// cells its parents reached) at the cost of a few tests per point.
+fn tighten(grid: &Grid, sight: &Sight, mut path: Vec<usize>) -> Vec<usize> {
+    let d = |a: usize, b: usize| theta::distance(grid, a, b);
+    let w = grid.width;
+    for _ in 0..TIGHTEN_PASSES {
+        let mut moved = false;
+        for i in 1..path.len().saturating_sub(1) {
+            let (a, v, b) = (path[i - 1], path[i], path[i + 1]);
+            let here = d(a, v) + d(v, b);
+            let (c, r) = (v % w, v / w);
+            // The shorter neighbours, shortest first: the first whose two
+            // segments are allowed is the best, and most tests are saved.
+            let mut shorter: Vec<(f64, usize)> = (0..9usize)
+                .filter(|&j| j != 4)
+                .filter_map(|j| {
+                    let col = (c + j % 3).checked_sub(1)?;
+                    let row = (r + j / 3).checked_sub(1)?;
+                    (col < w && row < grid.height).then_some(row * w + col)
+                })
+                .filter(|&u| grid.is_free(u))
+                .map(|u| (d(a, u) + d(u, b), u))
+                .filter(|&(l, _)| l < here)
+                .collect();
+            shorter.sort_by(|x, y| x.0.total_cmp(&y.0));
+            if let Some(&(_, u)) = shorter
+                .iter()
+                .find(|&&(_, u)| sight.allowed(a, u) && sight.allowed(u, b))
+            {
+                path[i] = u;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    pull(grid, sight, &path)
 }
 
 /// True if every segment of the path through `vertices` is allowed.
