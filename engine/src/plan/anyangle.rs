@@ -163,9 +163,15 @@ const TIGHTEN_PASSES: usize = 16;
 fn tighten(grid: &Grid, sight: &Sight, mut path: Vec<usize>) -> Vec<usize> {
     let d = |a: usize, b: usize| theta::distance(grid, a, b);
     let w = grid.width;
+    // Only a point next to one that moved can move in the next pass.
+    let mut dirty = vec![true; path.len()];
     for _ in 0..TIGHTEN_PASSES {
         let mut moved = false;
+        let mut next = vec![false; path.len()];
         for i in 1..path.len().saturating_sub(1) {
+            if !dirty[i] {
+                continue;
+            }
             let (a, v, b) = (path[i - 1], path[i], path[i + 1]);
             let here = d(a, v) + d(v, b);
             let (c, r) = (v % w, v / w);
@@ -189,11 +195,13 @@ fn tighten(grid: &Grid, sight: &Sight, mut path: Vec<usize>) -> Vec<usize> {
             {
                 path[i] = u;
                 moved = true;
+                next[i - 1..=i + 1].iter_mut().for_each(|d| *d = true);
             }
         }
         if !moved {
             break;
         }
+        dirty = next;
     }
     pull(grid, sight, &path)
 }

@@ -160,11 +160,6 @@ impl Sight {
         self.obstacle[i].then_some(i)
     }
 
-    /// True if cell `i` is on the map and free.
-    pub fn is_free(&self, i: usize) -> bool {
-        self.obstacle.get(i).is_some_and(|o| !o)
-    }
-
     /// True if the segment from the centre of cell `a` to the centre of cell
     /// `b` (indices row * width + col) crosses no obstacle and keeps a
     /// clearance of at least k from every obstacle, measured from a to b as
