@@ -1,7 +1,7 @@
-//! The reference planners of the model contract's section 10, "References
-//! where the exact search cannot run": A* and any-angle on every problem of every shipped
-//! Moving AI scenario file (maps/movingai/), and both against brute force
-//! on small random maps.
+//! The reference planners of the model contract's section 10,
+//! "References where the exact search cannot run": A* and any-angle on
+//! every problem of every shipped Moving AI scenario file
+//! (maps/movingai/), and both against brute force on small random maps.
 //!
 //! The shipped problems are planned once, in parallel, and each test checks
 //! its own property of the results.

@@ -1,8 +1,8 @@
 //! Any-angle, the second reference of the model contract's section 10,
-//! "References where the exact search cannot run": short paths whose segments run at any angle
-//! between cell centres, where a segment is allowed exactly when the
-//! model's own geometry says it crosses no obstacle and comes no closer than
-//! k to any ([`Sight`]). A path of allowed segments is feasible and its
+//! "References where the exact search cannot run": short paths whose
+//! segments run at any angle between cell centres, where a segment is
+//! allowed exactly when the model's own geometry says it crosses no
+//! obstacle and comes no closer than k to any ([`Sight`]). A path of allowed segments is feasible and its
 //! safety term is 0, so its objective is its length and smoothness alone.
 //!
 //! [`plan`] runs two searches on the grid of moves and keeps the shorter

@@ -1,15 +1,15 @@
-//! A*, the first reference of the model contract's section 10, "References
-//! where the exact search cannot run": the grid benchmark's own convention (Sturtevant,
-//! "Benchmarks for Grid-Based Pathfinding", 2012). Moves go between the
-//! centres of free cells, 8-connected, a straight move costs 1 and a
-//! diagonal one sqrt 2, and a diagonal move needs both cells beside it free
-//! (no corner cutting).
+//! A*, the first reference of the model contract's section 10,
+//! "References where the exact search cannot run": the grid benchmark's own
+//! convention (Sturtevant, "Benchmarks for Grid-Based Pathfinding", 2012).
+//! Moves go between the centres of free cells, 8-connected, a straight move
+//! costs 1 and a diagonal one sqrt 2, and a diagonal move needs both cells
+//! beside it free (no corner cutting).
 //!
 //! Lengths are counted exactly, as a number of straight and of diagonal
 //! moves ([`Octile`]), so that the search compares path lengths without
 //! rounding and the length it reports is the optimal length a Moving AI
-//! `.scen` file stores for the problem (to 1e-6; the files print eight
-//! decimals).
+//! `.scen` file stores for the problem (to 1e-6 where the file prints eight
+//! decimals; the older files print six significant digits).
 //!
 //! The path reduced to the cells where it turns is a path in the model's
 //! sense. With the safety margin k <= 0.5 every segment of it is allowed:

@@ -1,6 +1,6 @@
 //! What the two reference planners of the model contract's section 10,
-//! "References where the exact search cannot run", have in common: the path they return and the
-//! grid of moves they search on.
+//! "References where the exact search cannot run", have in common: the
+//! path they return and the grid of moves they search on.
 //!
 //! Both references are paths in the sense of docs/model.md, "Paths and the
 //! decision vector": the start's centre, turning points at cell centres,
