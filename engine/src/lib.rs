@@ -37,5 +37,5 @@ mod study;
 // Each module by its own name, wherever its folder puts it.
 pub use base::number;
 pub use base::{geometry, save, text};
-pub use plan::{optimum, planning};
+pub use plan::{optimum, planning, reference};
 pub use study::{drive, experiment, figure, report, scenario, suite};

@@ -32,10 +32,11 @@ const LAYERS: &[(u32, &[&str])] = &[
     (2, &["solver"]),
     (3, &["map"]),
     (4, &["objective"]),
-    (5, &["optimum", "planning", "astar", "anyangle"]),
-    (6, &["experiment", "scenario", "drive"]),
-    (7, &["suite", "figure"]),
-    (8, &["report"]),
+    (5, &["optimum", "reference"]),
+    (6, &["planning"]),
+    (7, &["experiment", "scenario", "drive"]),
+    (8, &["suite", "figure"]),
+    (9, &["report"]),
 ];
 
 /// Folders of `src` that group units of a layer and are not units
