@@ -663,3 +663,47 @@ proptest! {
         prop_assert!(same_info(&ev.scanned_segment_info(&a, &b), &want));
     }
 }
+
+/// The clearance of a-b from every obstacle cell: the least distance to a
+/// closed square.
+fn brute_clearance(map: &Map, a: &Point, b: &Point) -> f64 {
+    (0..map.cells())
+        .map(|i| map.cell_at(i))
+        .filter(|c| map.is_obstacle(*c))
+        .map(|c| {
+            evopath_engine::geometry::segment_square_distance(a, b, &Square::cell(c.col, c.row))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A random map (up to 80 x 60, from empty to dense, sparse ones with
+/// obstacles far from most segments) and two points anywhere on it.
+fn arb_far_pair() -> impl Strategy<Value = (Map, Point, Point)> {
+    (
+        2usize..=80,
+        2usize..=60,
+        any::<u64>(),
+        prop_oneof![Just(0.0), 0.0f64..0.01, 0.0f64..0.5],
+    )
+        .prop_flat_map(|(w, h, seed, density)| {
+            let map = seeded_map(seed, w, h, density, 0.5);
+            let (wf, hf) = (w as f64, h as f64);
+            let point = (0.0..=wf, 0.0..=hf).prop_map(|(x, y)| Point::new(x, y));
+            (Just(map), point.clone(), point)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1500, .. ProptestConfig::default() })]
+
+    /// The clearance a breakdown reports is the least distance to every
+    /// obstacle, to the bit, though it measures only the obstacles the
+    /// distance field says can be nearest.
+    #[test]
+    fn the_clearance_agrees_with_measuring_every_obstacle((map, a, b) in arb_far_pair()) {
+        let mut ev = Evaluator::new(&map);
+        let want = brute_clearance(&map, &a, &b);
+        let got = ev.breakdown_of_points(vec![a, b]).clearance;
+        prop_assert_eq!(got.to_bits(), want.to_bits(), "{:?}-{:?}: {} vs {}", a, b, got, want);
+    }
+}

@@ -28,6 +28,8 @@ pub struct Evaluator {
     /// computed when the start is set (empty when the start is a cell
     /// centre, whose segments are in the shared table, or without a table).
     pub(super) from_start: Vec<SegmentInfo>,
+    /// The start is the centre of its cell.
+    pub(super) start_centred: bool,
     pub(super) target: Point,
     pub(super) lower: Vec<f64>,
     pub(super) upper: Vec<f64>,
@@ -85,6 +87,7 @@ impl Evaluator {
             waypoints: m,
             start: map.center(map.start),
             from_start: Vec::new(),
+            start_centred: true,
             target: map.center(map.target),
             lower,
             upper,
@@ -126,6 +129,7 @@ impl Evaluator {
             return;
         }
         self.start = p;
+        self.start_centred = self.is_centre(&p);
         self.moves = MoveState::default();
         self.from_start.clear();
         if self.cached && !self.is_centre(&p) {
@@ -148,7 +152,9 @@ impl Evaluator {
     pub fn start_segment(&self, b: usize) -> SegmentInfo {
         match self.from_start.get(b) {
             Some(info) => *info,
-            None => self.cell_segment(self.index_of(&self.start), b),
+            None if self.start_centred => self.cell_segment(self.index_of(&self.start), b),
+            // An off-centre start on a map without a table: computed.
+            None => self.segment_info(&self.start, &self.index_center(b)),
         }
     }
 
@@ -157,7 +163,8 @@ impl Evaluator {
     pub fn start_segment_once(&self, b: usize) -> SegmentInfo {
         match self.from_start.get(b) {
             Some(info) => *info,
-            None => self.cell_segment_once(self.index_of(&self.start), b),
+            None if self.start_centred => self.cell_segment_once(self.index_of(&self.start), b),
+            None => self.segment_info(&self.start, &self.index_center(b)),
         }
     }
 
@@ -260,12 +267,13 @@ impl Evaluator {
         self.cost_of(&totals)
     }
 
-    /// True when [`WaypointMoves`] is available: cell mode with the pair
-    /// cache, where a move changes two segment terms (and, with the turn
-    /// smoothness, the turning angles at the moved waypoint and its two
-    /// neighbours).
+    /// True when [`WaypointMoves`] is available: cell mode, where a move
+    /// changes two segment terms (and, with the turn smoothness, the
+    /// turning angles at the moved waypoint and its two neighbours),
+    /// looked up in the table on maps that have one and computed from the
+    /// cells they cross on larger maps.
     pub(super) fn moves_available(&self) -> bool {
-        self.cached
+        self.mode == Mode::Cell
     }
 
     /// The smoothness of finished segment sums: the heading sum, or the
@@ -327,13 +335,10 @@ impl Evaluator {
     pub fn breakdown_of_points(&mut self, pts: Vec<Point>) -> Breakdown {
         let totals = self.totals(&pts);
         let objective = self.combine(&totals);
-        let mut clearance = f64::INFINITY;
-        for seg in pts.windows(2) {
-            for i in (0..self.width * self.height).filter(|&i| self.segments.blocked(i)) {
-                let sq = Square::cell(i % self.width, i / self.width);
-                clearance = clearance.min(geometry::segment_square_distance(&seg[0], &seg[1], &sq));
-            }
-        }
+        let clearance = pts
+            .windows(2)
+            .map(|seg| self.segments.clearance(&seg[0], &seg[1]))
+            .fold(f64::INFINITY, f64::min);
         let cells = (self.mode == Mode::Cell)
             .then(|| pts.iter().map(|p| self.index_of(p) + 1).collect::<Vec<_>>());
         Breakdown {

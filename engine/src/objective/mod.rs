@@ -12,6 +12,7 @@ use crate::geometry::{self, Point};
 use crate::map::{Map, Mode, Weights};
 
 mod evaluator;
+mod field;
 mod moves;
 mod segments;
 

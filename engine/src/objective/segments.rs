@@ -10,6 +10,7 @@
 use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
 use std::sync::{Arc, OnceLock};
 
+use super::field::Field;
 use crate::geometry::{self, Contact, Point, Square};
 use crate::map::Map;
 
@@ -87,6 +88,8 @@ pub struct Segments {
     /// Which cells have an obstacle within k, for the segments between
     /// cell centres; built on first use, None when k is too large for it.
     near: OnceLock<Option<Near>>,
+    /// The distance field, built on first use (for clearances).
+    field: OnceLock<Field>,
 }
 
 /// For the segments between cell centres: which obstacle cells can be
@@ -171,6 +174,7 @@ impl Segments {
             entries: OnceLock::new(),
             prepared: OnceLock::new(),
             near: OnceLock::new(),
+            field: OnceLock::new(),
         })
     }
 
@@ -236,6 +240,45 @@ impl Segments {
     #[inline]
     pub fn blocked(&self, i: usize) -> bool {
         self.key.obstacle[i]
+    }
+
+    /// The clearance of the segment a-b (docs/model.md, geometry): the
+    /// least distance from it to any obstacle cell (a closed square), 0
+    /// where it touches one, infinite without obstacles. The distance
+    /// field bounds it from above ([`Field`]: a point of the segment in
+    /// cell C is at most its distance to C's centre plus the field at C
+    /// from an obstacle), and only the obstacles within that bound are
+    /// measured, so it costs what the segment's band holds, not what the
+    /// map holds.
+    pub fn clearance(&self, a: &Point, b: &Point) -> f64 {
+        if !self.any_obstacle {
+            return f64::INFINITY;
+        }
+        let (w, h) = (self.key.width, self.key.height);
+        let field = self
+            .field
+            .get_or_init(|| Field::of(w, h, &self.key.obstacle));
+        let through = |p: &Point| {
+            let (c, r) = geometry::cell_of(p.x, p.y, w, h);
+            (p - self.index_center(r * w + c)).norm() + field.at(c, r)
+        };
+        let mut bound = through(a).min(through(b));
+        // Every point of the segment is within half a diagonal of the
+        // centre of a cell it passes through.
+        const HALF_DIAGONAL: f64 = 0.707_106_782;
+        geometry::cells_near_segment(a, b, 0.0, w, h, |c, r| {
+            bound = bound.min(field.at(c, r) + HALF_DIAGONAL);
+            true
+        });
+        let mut least = f64::INFINITY;
+        geometry::cells_near_segment(a, b, bound + NEAR_SLACK, w, h, |c, r| {
+            if self.key.obstacle[r * w + c] {
+                let d = geometry::segment_square_distance(a, b, &Square::cell(c, r));
+                least = least.min(d);
+            }
+            true
+        });
+        least
     }
 
     /// True if the grid has an obstacle at all.

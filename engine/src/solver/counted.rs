@@ -310,7 +310,7 @@ impl Problem for Counted<'_> {
     }
     fn cost(&mut self, z: &[f64]) -> Cost {
         let key = self.memo.as_ref().map(|m| m.key(z));
-        if let (Some(memo), Some(key)) = (&self.memo, key)
+        if let (Some(memo), Some(key)) = (&self.memo, &key)
             && let Some(c) = memo.get(key)
         {
             // Answers from memory are not evaluations, but a run of them
