@@ -145,13 +145,16 @@ fn bad_input_is_refused_with_one_line_and_exit_2() {
     );
     assert_refused(&evopath(&["eval", "--points", "1;2"]), "item 1");
     assert_refused(&evopath(&["eval", "--points", "11,2"]), "off the map");
-    assert_refused(&evopath(&["eval", "--points", ""]), "give 1..=16 waypoints");
     assert_refused(
-        &evopath(&["optimum", "--waypoints", "0"]),
-        "--waypoints must be 1..=16",
+        &evopath(&["eval", "--points", ""]),
+        "give 1..=2048 waypoints",
     );
     assert_refused(
-        &evopath(&["optimum", "--map", "initial", "--waypoints", "17"]),
+        &evopath(&["optimum", "--waypoints", "0"]),
+        "--waypoints must be 1..=2048",
+    );
+    assert_refused(
+        &evopath(&["optimum", "--map", "initial", "--waypoints", "2049"]),
         "--waypoints",
     );
     let cont = dir.join("cont.toml");

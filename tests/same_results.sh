@@ -5,6 +5,10 @@
 #
 #   tests/same_results.sh OLD_BINARY NEW_BINARY
 #
+# Fields that the new build adds on purpose are named in NEW_FIELDS
+# (comma-separated keys, e.g. NEW_FIELDS=waypoints): they may be missing
+# from the old build's output.
+#
 # For each built-in map: `compare --seeds 30` in the map's own settings,
 # in continuous mode, with the turn smoothness and with --plain; `run` and
 # `drive` for seeds 1..=30; `scenario`. Then a generated `suite` of each
@@ -55,9 +59,10 @@ run_all "$new" "$work/new" &
 wait
 
 printf '%s\n' "${commands[@]}" >"$work/commands"
-python3 - "$work" <<'PY'
-import json, re, sys, pathlib
+NEW_FIELDS="${NEW_FIELDS:-}" python3 - "$work" <<'PY'
+import json, os, re, sys, pathlib
 work = pathlib.Path(sys.argv[1])
+new_fields = {k for k in os.environ.get("NEW_FIELDS", "").split(",") if k}
 commands = (work / "commands").read_text().splitlines()
 # Times and their units: any key that names a time or an elapsed span.
 timed = re.compile(r"(^|_)(time|elapsed)(_|$)|_(us|ms|s)$")
@@ -74,6 +79,8 @@ def first_difference(a, b, at="$"):
         return f"{at}: {a!r} vs {b!r}"
     if isinstance(a, dict):
         for k in sorted(set(a) | set(b)):
+            if k not in a and k in new_fields:
+                continue
             if k not in a or k not in b:
                 return f"{at}.{k}: only in {'new' if k in b else 'old'}"
             d = first_difference(a[k], b[k], f"{at}.{k}")

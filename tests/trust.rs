@@ -253,7 +253,7 @@ fn counts_in_map_files_are_bounded() {
         ("planner.ps", "restarts", "1000000000"),
         ("planner.ga", "generations", "100000000000"),
         ("planner.pso", "swarm", "1000000000"),
-        ("planner", "waypoints", "17"),
+        ("planner", "waypoints", "2049"),
     ] {
         let f = write(
             &dir,

@@ -270,7 +270,7 @@ fn every_bad_input_class_is_refused_with_its_position() {
         ),
         (
             format!("{HEAD}{grid}[planner]\nwaypoints = 0\n"),
-            |k| matches!(k, MapErrorKind::Waypoints(0)),
+            |k| matches!(k, MapErrorKind::Waypoints(got) if got == "0"),
             Some((10, 13)),
         ),
         (

@@ -338,17 +338,88 @@ proptest! {
 }
 
 #[test]
-fn moves_are_offered_up_to_1024_cells() {
+fn moves_are_offered_in_cell_mode_on_every_size() {
     use evopath_engine::solver::Problem;
-    for (w, h, offered) in [(32, 32, true), (33, 32, false), (2, 2, true)] {
+    for (w, h) in [(32, 32), (33, 32), (2, 2), (300, 200)] {
         let mut map = Map::new(w, h).unwrap();
         map.start = Cell::new(0, 0);
         map.target = Cell::new(w - 1, h - 1);
-        assert_eq!(
-            Evaluator::new(&map).waypoint_moves().is_some(),
-            offered,
-            "{w} x {h}"
+        assert!(Evaluator::new(&map).waypoint_moves().is_some(), "{w} x {h}");
+        map.planner.mode = Mode::Continuous;
+        assert!(
+            Evaluator::new(&map).waypoint_moves().is_none(),
+            "{w} x {h} continuous"
         );
+    }
+}
+
+/// A map over 1024 cells (no segment table: every segment is computed and
+/// kept by the evaluator), a start that may lie off the cell centres, a
+/// starting vector and moves.
+fn arb_large_moves() -> impl Strategy<Value = (Map, Option<Point>, Vec<f64>, Moves)> {
+    (
+        33usize..60,
+        32usize..48,
+        any::<u64>(),
+        0.0f64..0.35,
+        0.0f64..1.2,
+        1usize..6,
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_flat_map(|(w, h, seed, density, k, m, turn, off)| {
+            let mut map = seeded_map(seed, w, h, density, k);
+            map.planner.waypoints = m;
+            map.objective.smoothness = if turn {
+                Smoothness::Turn
+            } else {
+                Smoothness::Heading
+            };
+            let (wf, hf) = (w as f64, h as f64);
+            let from = if off {
+                Just(Some(Point::new(0.3, 0.7))).boxed()
+            } else {
+                Just(None).boxed()
+            };
+            let z = proptest::collection::vec((0.0..wf, 0.0..hf), m)
+                .prop_map(|v| v.into_iter().flat_map(|(x, y)| [x, y]).collect::<Vec<_>>());
+            let moves = proptest::collection::vec((0..m, 0.0..wf, 0.0..hf, any::<bool>()), 1..12);
+            (Just(map), from, z, moves)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(120))]
+
+    /// On a map without a segment table, a probe still costs exactly what
+    /// evaluating the moved vector costs, and what its full breakdown
+    /// gives.
+    #[test]
+    fn probes_equal_full_evaluation_on_large_maps((map, from, z, moves) in arb_large_moves()) {
+        use evopath_engine::solver::Problem;
+        prop_assert!(map.cells() > 1024);
+        let mut ev = Evaluator::new(&map);
+        let mut full = Evaluator::new(&map);
+        if let Some(p) = from {
+            ev.set_start(p);
+            full.set_start(p);
+        }
+        let mut current = z.clone();
+        let loaded = ev.waypoint_moves().expect("cell mode offers moves").load(&z);
+        prop_assert_eq!(loaded, full.cost(&z));
+        prop_assert_eq!(loaded.objective, full.breakdown(&z).objective);
+        for (j, x, y, commit) in moves {
+            let probed = ev.waypoint_moves().unwrap().probe(j, x, y, false);
+            let mut moved = current.clone();
+            moved[2 * j] = x;
+            moved[2 * j + 1] = y;
+            prop_assert_eq!(probed, Some(full.cost(&moved)), "move {} to ({}, {})", j, x, y);
+            prop_assert_eq!(probed.map(|c| c.objective), Some(full.breakdown(&moved).objective));
+            if commit {
+                ev.waypoint_moves().unwrap().commit();
+                current = moved;
+            }
+        }
     }
 }
 

@@ -86,7 +86,8 @@ pub(super) fn load(
 ) -> Result<Map, Failure> {
     let mut m = load_map_with(map.spec(), overrides)?;
     solvers.apply(&mut m)?;
-    Ok(m)
+    // `waypoints = "auto"` is chosen once, before anything plans.
+    Ok(evopath_engine::planning::resolved(&m).into_owned())
 }
 
 #[derive(Args, Debug)]
@@ -159,6 +160,8 @@ pub struct ScenarioArgs {
 struct RunJson<'a> {
     map: String,
     seed: u64,
+    /// The waypoints m of every run (the choice of `waypoints = "auto"`).
+    waypoints: usize,
     results: Vec<RunRecord<'a>>,
 }
 
@@ -222,6 +225,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
         return print_json(&RunJson {
             map: map_label(args.map.spec()),
             seed: args.seed,
+            waypoints: map.planner.waypoints,
             results,
         });
     }

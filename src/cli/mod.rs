@@ -200,12 +200,34 @@ impl MapArg {
     }
 }
 
+/// `--waypoints`: a count, or `auto`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Waypoints {
+    Count(usize),
+    Auto,
+}
+
+fn parse_waypoints(s: &str) -> Result<Waypoints, Failure> {
+    let max = evopath_engine::map::MAX_WAYPOINTS;
+    if s == "auto" {
+        return Ok(Waypoints::Auto);
+    }
+    match s.parse::<usize>() {
+        Ok(m) if (1..=max).contains(&m) => Ok(Waypoints::Count(m)),
+        _ => Err(Failure::input(format!(
+            "--waypoints must be a whole number in 1..={max} or auto, got {:?}",
+            evopath_engine::text::one_line(s)
+        ))),
+    }
+}
+
 /// Settings that override the map's own, shared by the planning commands.
 #[derive(Args, Debug, Clone, Default)]
 pub struct Overrides {
-    /// Number of intermediate waypoints m (1..=16).
-    #[arg(long)]
-    pub waypoints: Option<usize>,
+    /// Number of intermediate waypoints m (1..=2048), or `auto`: the
+    /// turning points of the map's any-angle path plus a slack of 2.
+    #[arg(long, value_name = "N|auto")]
+    pub waypoints: Option<String>,
     /// How waypoints decode: snapped to cell centres, or continuous.
     #[arg(long, value_enum)]
     pub mode: Option<ModeArg>,
@@ -288,14 +310,13 @@ pub fn load_map_with(spec: &str, o: &Overrides) -> Result<Map, Failure> {
 }
 
 pub fn apply_overrides(map: &mut Map, o: &Overrides) -> CliResult {
-    if let Some(m) = o.waypoints {
-        if !(1..=evopath_engine::map::MAX_WAYPOINTS).contains(&m) {
-            return Err(Failure::input(format!(
-                "--waypoints must be 1..={}, got {m}",
-                evopath_engine::map::MAX_WAYPOINTS
-            )));
+    match o.waypoints.as_deref().map(parse_waypoints).transpose()? {
+        Some(Waypoints::Auto) => map.planner.waypoints_auto = true,
+        Some(Waypoints::Count(m)) => {
+            map.planner.waypoints = m;
+            map.planner.waypoints_auto = false;
         }
-        map.planner.waypoints = m;
+        None => {}
     }
     if let Some(mode) = o.mode {
         map.planner.mode = mode.into();

@@ -58,6 +58,7 @@ pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
     }
     let mut m = load_map_with(args.map.spec(), &args.overrides)?;
     args.solvers.apply(&mut m)?;
+    let m = evopath_engine::planning::resolved(&m).into_owned();
     let config = limit.config(None);
     let runs: Vec<planning::Run> = args
         .algo

@@ -24,7 +24,7 @@ pub use source::{BUILTIN, Source, builtin_text};
 pub const MIN_SIDE: usize = 2;
 pub const MAX_SIDE: usize = 1024;
 /// Largest number of intermediate waypoints m.
-pub const MAX_WAYPOINTS: usize = 16;
+pub const MAX_WAYPOINTS: usize = 2048;
 
 /// A grid square: column from the left, row from the bottom. Its paper
 /// number is `row * width + col + 1`.
@@ -119,6 +119,12 @@ impl Default for Weights {
 pub struct Planner {
     /// Intermediate waypoints m (the paper's n = m + 2).
     pub waypoints: usize,
+    /// `waypoints = "auto"`: m is chosen for the map before the solvers
+    /// start, from the turning points of its any-angle path
+    /// (`planning::resolved`); `waypoints` is then the m of the last
+    /// choice.
+    #[serde(skip)]
+    pub waypoints_auto: bool,
     pub mode: Mode,
     /// How solvers rank candidates (docs/model.md, rankings).
     pub ranking: Ranking,
@@ -134,6 +140,7 @@ impl Default for Planner {
     fn default() -> Self {
         Planner {
             waypoints: 3,
+            waypoints_auto: false,
             mode: Mode::Cell,
             ranking: Ranking::Guided,
             ps: PsSettings::default(),
@@ -143,7 +150,44 @@ impl Default for Planner {
     }
 }
 
+/// Maps over this many cells are large: the exact search does not take
+/// them, they have no segment table, and they plan with
+/// [`Planner::for_large_maps`] when imported or generated.
+pub const LARGE_MAP_CELLS: usize = 1024;
+
 impl Planner {
+    /// The planner of a large map (over [`LARGE_MAP_CELLS`] cells) as the
+    /// importer and the generators give it (docs/solvers.md, large maps):
+    /// `waypoints = "auto"`, and solver settings that spend their budget on
+    /// refining the reference path every solver starts from (one local
+    /// search for PS, small populations without the memetic step for the
+    /// GA and PSO, descents of one cell, PS's window move of one cell).
+    pub fn for_large_maps() -> Planner {
+        let mut p = Planner {
+            waypoints_auto: true,
+            ..Planner::default()
+        };
+        p.ps.restarts = 0;
+        p.ga.population = 10;
+        p.ga.generations = 20;
+        p.ga.stall = 3;
+        p.ga.restarts = 0;
+        p.ga.bits = 16;
+        p.pso.swarm = 10;
+        p.pso.iterations = 20;
+        p.pso.stall = 3;
+        p.pso.restarts = 0;
+        for a in Algorithm::ALL {
+            let s = p.solver_mut(a);
+            s.extensions_mut().local_radius = 1;
+            s.extensions_mut().window = if a == Algorithm::Ps { 1 } else { 0 };
+            if let Some(g) = s.global_mut() {
+                g.local_search = 0;
+            }
+        }
+        p
+    }
+
     /// The settings of `algorithm`, as the extensions they share see them.
     pub fn solver(&self, algorithm: Algorithm) -> &dyn HasExtensions {
         match algorithm {

@@ -6,7 +6,7 @@
 //! costs, so the importer treats them as free (passable), as the benchmark's
 //! own octile distances do.
 
-use super::{Cell, MAX_SIDE, MIN_SIDE, Map};
+use super::{Cell, LARGE_MAP_CELLS, MAX_SIDE, MAX_WAYPOINTS, MIN_SIDE, Map, Planner};
 
 /// One line of a `.scen` file: the map it is for (as the file names it,
 /// possibly with folders), that map's width and height, a start and a goal
@@ -60,6 +60,9 @@ pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
     map.target = map.cell_at(last);
     map.name = name.to_string();
     map.description = format!("Imported from the Moving AI benchmark map {name}.");
+    if map.cells() > LARGE_MAP_CELLS {
+        map.planner = Planner::for_large_maps();
+    }
     map.objective.penalty = large_map_penalty(&map);
     Ok(map)
 }
@@ -182,10 +185,15 @@ fn read_rows<'t>(
 }
 
 /// A penalty above the cost of any feasible path on a large map:
-/// 10 x (width + height) x (m + 1) (docs/model.md, rankings), never below the
-/// paper's 1000.
+/// 10 x (width + height) x (m + 1) (docs/model.md, rankings), with the
+/// largest m for `waypoints = "auto"`, never below the paper's 1000.
 pub fn large_map_penalty(map: &Map) -> f64 {
-    let p = 10.0 * (map.width() + map.height()) as f64 * (map.planner.waypoints + 1) as f64;
+    let m = if map.planner.waypoints_auto {
+        MAX_WAYPOINTS
+    } else {
+        map.planner.waypoints
+    };
+    let p = 10.0 * (map.width() + map.height()) as f64 * (m + 1) as f64;
     p.max(1000.0)
 }
 

@@ -3,13 +3,35 @@
 //! geometry; in cell mode from the table of segments between cell centres,
 //! with no allocation per evaluation.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError};
+
+use rustc_hash::FxHashMap;
 
 use super::segments::{PairFlags, SegmentInfo, Segments};
 use super::{Breakdown, Totals, decode_waypoint, fill_path, turn_smoothness_of};
 use crate::geometry::{self, Point, Square};
 use crate::map::{Map, Mode, Smoothness, Weights};
 use crate::solver::{Cost, Problem, Ranking, WaypointMoves};
+
+/// The most segments an evaluator keeps on a map without a table: about
+/// 40 MB.
+const SEEN_MAX: usize = 1 << 20;
+
+/// The segments an evaluator has seen, behind a lock (see
+/// [`Evaluator`]'s `seen`); a clone copies them.
+#[derive(Debug, Default)]
+pub(super) struct Seen(Mutex<FxHashMap<u64, SegmentInfo>>);
+
+impl Clone for Seen {
+    fn clone(&self) -> Self {
+        Seen(Mutex::new(
+            self.0
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .clone(),
+        ))
+    }
+}
 
 /// Evaluates paths on one map. Owns what it needs (the segment geometry
 /// shared), so it can move to another thread, and reuses its buffers so that [`Evaluator::cost`]
@@ -37,8 +59,15 @@ pub struct Evaluator {
     /// The map's segment geometry between cell centres, shared with every
     /// evaluator on the same geometry.
     pub(super) segments: Arc<Segments>,
-    /// Cell mode with a segment table: segments are looked up in it.
+    /// Cell mode: costs are summed from cell indices, each segment looked
+    /// up in the table (or in `seen` on maps without one).
     pub(super) cached: bool,
+    /// On maps without a segment table: the segments between cell centres
+    /// this evaluator has computed, by pair (at most [`SEEN_MAX`]; then it
+    /// starts again), since a search looks at the same segments again and
+    /// again. A lock keeps the evaluator shareable between threads; one
+    /// thread uses it at a time.
+    pub(super) seen: Seen,
     /// The current point of [`WaypointMoves`].
     pub(super) moves: MoveState,
 }
@@ -92,9 +121,10 @@ impl Evaluator {
             lower,
             upper,
             points: Vec::with_capacity(m + 2),
-            cached: map.planner.mode == Mode::Cell && segments.has_table(),
+            cached: map.planner.mode == Mode::Cell,
             segments,
             moves: MoveState::default(),
+            seen: Seen::default(),
         }
     }
 
@@ -132,7 +162,7 @@ impl Evaluator {
         self.start_centred = self.is_centre(&p);
         self.moves = MoveState::default();
         self.from_start.clear();
-        if self.cached && !self.is_centre(&p) {
+        if self.cached && self.segments.has_table() && !self.is_centre(&p) {
             let cells = self.width * self.height;
             let infos: Vec<SegmentInfo> = (0..cells)
                 .map(|i| self.segment_info(&p, &self.index_center(i)))
@@ -428,7 +458,21 @@ impl Evaluator {
     /// (row * width + col), kept in the table on small maps.
     #[inline]
     pub fn cell_segment(&self, a: usize, b: usize) -> SegmentInfo {
-        self.segments.cell_segment(a, b)
+        if self.segments.has_table() {
+            return self.segments.cell_segment(a, b);
+        }
+        // Maps without a table keep the segments this evaluator has seen.
+        let key = (a * self.width * self.height + b) as u64;
+        let mut seen = self.seen.0.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(info) = seen.get(&key) {
+            return *info;
+        }
+        let info = self.segments.cell_segment(a, b);
+        if seen.len() >= SEEN_MAX {
+            seen.clear();
+        }
+        seen.insert(key, info);
+        info
     }
 
     /// [`Evaluator::cell_segment`] that stores nothing in the segment

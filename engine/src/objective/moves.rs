@@ -132,10 +132,22 @@ impl WaypointMoves for Evaluator {
         let cells = (self.width * self.height) as u64;
         let mut key: u64 = 0;
         for &c in &self.moves.cells {
-            key = key.checked_mul(cells)?.checked_add(c as u64)?;
+            match key.checked_mul(cells).and_then(|k| k.checked_add(c as u64)) {
+                Some(k) => key = k,
+                // A tuple that does not pack on a map without a table
+                // (many waypoints on a large map): its hash, which two
+                // tuples share only by chance.
+                None if !self.segments.has_table() => {
+                    use std::hash::{Hash, Hasher};
+                    let mut h = rustc_hash::FxHasher::default();
+                    self.moves.cells.hash(&mut h);
+                    return Some(h.finish());
+                }
+                None => return None,
+            }
         }
-        // Distinct tuples may share a key only if it overflowed (refused
-        // above) or if the tuple is shorter: the waypoint count is fixed.
+        // Distinct tuples that pack share a key only if the tuple is
+        // shorter: the waypoint count is fixed.
         Some(key)
     }
 

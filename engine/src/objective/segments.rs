@@ -8,7 +8,7 @@
 //! around it. Both give the same values to the bit.
 
 use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use super::field::Field;
 use crate::geometry::{self, Contact, Point, Square};
@@ -90,7 +90,17 @@ pub struct Segments {
     near: OnceLock<Option<Near>>,
     /// The distance field, built on first use (for clearances).
     field: OnceLock<Field>,
+    /// Paths a planner found on this geometry, by their start and target
+    /// cells (see [`Segments::remembered`]).
+    paths: Mutex<Vec<PathMemo>>,
 }
+
+/// A remembered path: its start and target cells and its points (None:
+/// there is none).
+type PathMemo = ((usize, usize), Option<Vec<Point>>);
+
+/// How many paths a geometry remembers (the newest ones).
+const PATHS_KEPT: usize = 4;
 
 /// For the segments between cell centres: which obstacle cells can be
 /// closer than k to a segment through a cell. A point of cell C is at least
@@ -175,6 +185,7 @@ impl Segments {
             prepared: OnceLock::new(),
             near: OnceLock::new(),
             field: OnceLock::new(),
+            paths: Mutex::new(Vec::new()),
         })
     }
 
@@ -279,6 +290,34 @@ impl Segments {
             true
         });
         least
+    }
+
+    /// The path between the cells `ends` (indices) that `find` gives,
+    /// remembered for this geometry: runs on one map find it once (the
+    /// reference path the solvers start from on large maps). A path is
+    /// kept as points, whatever found it.
+    pub fn remembered(
+        &self,
+        ends: (usize, usize),
+        find: impl FnOnce() -> Option<Vec<Point>>,
+    ) -> Option<Vec<Point>> {
+        let known = {
+            let paths = self.paths.lock().unwrap_or_else(PoisonError::into_inner);
+            paths
+                .iter()
+                .find(|(e, _)| *e == ends)
+                .map(|(_, p)| p.clone())
+        };
+        if let Some(path) = known {
+            return path;
+        }
+        let path = find();
+        let mut paths = self.paths.lock().unwrap_or_else(PoisonError::into_inner);
+        if paths.len() >= PATHS_KEPT {
+            paths.remove(0);
+        }
+        paths.push((ends, path.clone()));
+        path
     }
 
     /// True if the grid has an obstacle at all.

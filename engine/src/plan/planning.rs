@@ -2,15 +2,17 @@
 //! into one run (`plan`, `Run`), with the fewest-links start, the cell
 //! phase and the refinement of continuous mode.
 
+use std::borrow::Cow;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Point;
-use crate::map::{Cell, Map, Mode};
+use crate::map::{Cell, MAX_WAYPOINTS, Map, Mode};
 use crate::objective::{Breakdown, Evaluator, Segments};
+use crate::reference::anyangle;
 use crate::solver::{
     Algorithm, Executor, Genetic, NoObserver, Observer, Outcome, PatternSearch, Problem, Refine,
     RunConfig, Solver, Stop, Swarm, TracePoint, hybrid,
@@ -93,6 +95,10 @@ pub fn plan_from(
     config: &RunConfig,
     observer: &mut dyn Observer,
 ) -> Run {
+    // The run's time covers all it does: the reference path for `auto`
+    // and the start too.
+    let began = Instant::now();
+    let map = &*resolved_with(map, ev.segments());
     if !ev.made_for_any_start(map) {
         *ev = Evaluator::with_segments(map, ev.segments().clone());
     }
@@ -113,6 +119,7 @@ pub fn plan_from(
         .clone()
         .filter(|z| z.len() == ev.dim() && z.iter().all(|v| v.is_finite()));
     let phases = Phases {
+        began,
         map,
         start,
         algorithm,
@@ -140,6 +147,8 @@ pub fn plan_from(
 
 /// The phases of one run (see [`plan_from`]).
 struct Phases<'a> {
+    /// When the run began.
+    began: Instant,
     map: &'a Map,
     start: Point,
     algorithm: Algorithm,
@@ -163,9 +172,10 @@ impl Phases<'_> {
         let (map, config) = (self.map, self.config);
         let dim = first.dim();
         let segments = first.segments().clone();
-        let mut executor = Executor::new(first, config, observer);
+        let mut executor = Executor::new(first, config, observer).since(self.began);
         let warm = self.warm.or_else(|| {
-            (self.switches.links_start && map.cells() <= LINKS_START_MAX_CELLS)
+            self.switches
+                .links_start
                 .then(|| links_start(map, &segments, self.start))?
         });
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
@@ -313,18 +323,30 @@ pub fn fewest_links_path(map: &Map, segments: &Arc<Segments>) -> Option<Vec<Cell
 
 /// The largest map on which a run without a warm start searches for a
 /// fewest-links path to start from (`links_start`): the search looks up
-/// up to cells^2 segments.
+/// up to cells^2 segments. Larger maps start from the any-angle reference
+/// path instead ([`reference_path`]).
 pub const LINKS_START_MAX_CELLS: usize = 1024;
 
-/// A decision vector through the cells of a fewest-links path (see
-/// [`fewest_links_path`]) with the map's m waypoints: its inner cells, the
-/// last one repeated where m is larger; None when that path needs more than
-/// m waypoints, or when the paths do not start at the start cell's centre.
+/// A decision vector through the cells of a path to start from with the
+/// map's m waypoints: its inner cells, the last one repeated where m is
+/// larger (a repeated point adds nothing, so the path is the same); None
+/// when that path needs more than m waypoints, or when the paths do not
+/// start at the start cell's centre. The path is a fewest-links path (see
+/// [`fewest_links_path`]) on maps of at most [`LINKS_START_MAX_CELLS`]
+/// cells, and the any-angle reference path on larger ones (feasible, and
+/// with no safety term: docs/model.md, references).
 pub fn links_start(map: &Map, segments: &Arc<Segments>, start: Point) -> Option<Vec<f64>> {
     if start != map.center(map.start) {
         return None;
     }
-    let path = fewest_links_path(map, segments)?;
+    let path = if map.cells() <= LINKS_START_MAX_CELLS {
+        fewest_links_path(map, segments)?
+    } else {
+        reference_path(map, segments)?
+            .iter()
+            .map(|p| map.cell_of_point(p))
+            .collect()
+    };
     let inner = &path[1..path.len() - 1];
     let m = map.planner.waypoints;
     if inner.len() > m {
@@ -343,6 +365,50 @@ pub fn links_start(map: &Map, segments: &Arc<Segments>, start: Point) -> Option<
             })
             .collect(),
     )
+}
+
+/// How many waypoints more than the turning points of the any-angle path
+/// `waypoints = "auto"` gives (docs/model.md, references): room for the
+/// solvers to cut a corner in two or to move a turn.
+pub const AUTO_SLACK: usize = 2;
+
+/// The any-angle reference path from the map's start to its target
+/// (`reference::anyangle`), remembered by the map's segment geometry so that
+/// the runs on one map search for it once; None without a path.
+pub fn reference_path(map: &Map, segments: &Arc<Segments>) -> Option<Vec<Point>> {
+    let index = |c: Cell| c.row * map.width() + c.col;
+    segments.remembered((index(map.start), index(map.target)), || {
+        anyangle::plan(map).map(|p| p.points)
+    })
+}
+
+/// `map` with a definite number of waypoints: itself, or with
+/// `waypoints = "auto"` a copy whose m is the number of turning points of
+/// its any-angle path plus [`AUTO_SLACK`] (within 1..=MAX_WAYPOINTS), with
+/// `waypoints_auto` off (so a run reports the m it had). Without a path
+/// from start to target, m stays as it was.
+pub fn resolved(map: &Map) -> Cow<'_, Map> {
+    resolved_with(map, &Segments::of(map))
+}
+
+/// [`resolved`] on the segment geometry `segments` of `map` (which
+/// remembers the reference path).
+pub fn resolved_with<'m>(map: &'m Map, segments: &Arc<Segments>) -> Cow<'m, Map> {
+    if !map.planner.waypoints_auto {
+        return Cow::Borrowed(map);
+    }
+    let segments = if segments.fits(map) {
+        segments.clone()
+    } else {
+        Segments::of(map)
+    };
+    let mut out = map.clone();
+    out.planner.waypoints_auto = false;
+    if let Some(path) = reference_path(map, &segments) {
+        let turns = path.len().saturating_sub(2);
+        out.planner.waypoints = (turns + AUTO_SLACK).clamp(1, MAX_WAYPOINTS);
+    }
+    Cow::Owned(out)
 }
 
 /// The m waypoints evenly spaced on the segment from start to target centre.

@@ -92,6 +92,13 @@ impl<'p, 'o> Executor<'p, 'o> {
         }
     }
 
+    /// This run, its clock started at `began` (work done for the run before
+    /// the executor was made counts in its time).
+    pub fn since(mut self, began: Instant) -> Self {
+        self.clock = began;
+        self
+    }
+
     /// The best point of the current phase's problem and its cost.
     pub fn best(&self) -> (&[f64], Cost) {
         self.counted.best()

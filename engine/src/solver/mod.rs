@@ -87,8 +87,11 @@ pub trait WaypointMoves {
     fn probe(&mut self, waypoint: usize, x: f64, y: f64, free_only: bool) -> Option<Cost>;
     /// Makes the last probed point the current one.
     fn commit(&mut self);
-    /// The current point's tuple of cells packed into one number, if it
-    /// fits in 64 bits: equal keys, equal cells.
+    /// The current point's tuple of cells as one number: packed where it
+    /// fits in 64 bits (equal keys, equal cells), else hashed (equal cells,
+    /// equal keys; two tuples share a key only by chance). The local
+    /// descents use it to skip a pass they know cannot improve, so a
+    /// chance collision costs an improvement, never a wrong cost.
     fn key(&self) -> Option<u64>;
     /// A window move: the point whose every waypoint lies in a free cell
     /// within `radius` cells (in x and in y) of the current point's that

@@ -78,8 +78,8 @@ pub enum MapErrorKind {
         "weight {name} must be a number in 0..=1e12 (a larger one could make the objective overflow), got {value:?}"
     )]
     Weight { name: &'static str, value: f64 },
-    #[error("waypoints must be 1..={MAX_WAYPOINTS}, got {0}")]
-    Waypoints(i64),
+    #[error("waypoints must be a whole number in 1..={MAX_WAYPOINTS} or \"auto\", got {0}")]
+    Waypoints(String),
     #[error("event step must be 1 or more, and steps must not decrease: got {0}")]
     EventStep(i64),
     #[error("an event needs exactly one of `move`, `add`, `remove`")]

@@ -90,7 +90,7 @@ struct RawWeights {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawPlanner {
-    waypoints: Option<Spanned<i64>>,
+    waypoints: Option<Spanned<toml::Value>>,
     mode: Option<Mode>,
     ranking: Option<Ranking>,
     ps: Option<Spanned<Table>>,
@@ -239,11 +239,16 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
     if let Some(p) = raw.planner {
         let pl = &mut map.planner;
         if let Some(m) = &p.waypoints {
-            let v = *m.get_ref();
-            if !(1..=MAX_WAYPOINTS as i64).contains(&v) {
-                return Err((MapErrorKind::Waypoints(v), at(m)));
+            match m.get_ref() {
+                toml::Value::Integer(v) if (1..=MAX_WAYPOINTS as i64).contains(v) => {
+                    pl.waypoints = *v as usize;
+                    pl.waypoints_auto = false;
+                }
+                toml::Value::String(s) if s == "auto" => pl.waypoints_auto = true,
+                other => {
+                    return Err((MapErrorKind::Waypoints(solvers::shown(other)), at(m)));
+                }
             }
-            pl.waypoints = v as usize;
         }
         if let Some(mode) = p.mode {
             pl.mode = mode;

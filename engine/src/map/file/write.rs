@@ -7,12 +7,40 @@ use crate::map::{Cell, Change, Map, Planner, Replan, Weights};
 #[derive(Serialize)]
 struct Tables<'a> {
     objective: &'a Weights,
-    planner: &'a Planner,
+    planner: PlannerOut<'a>,
     drive: DriveOut,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     events: Vec<EventOut>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     movers: Vec<MoverOut>,
+}
+
+/// The planner as the file has it: `waypoints` a number or "auto".
+#[derive(Serialize)]
+struct PlannerOut<'a> {
+    waypoints: toml::Value,
+    mode: crate::map::Mode,
+    ranking: crate::solver::Ranking,
+    ps: &'a crate::solver::PsSettings,
+    ga: &'a crate::solver::GaSettings,
+    pso: &'a crate::solver::PsoSettings,
+}
+
+impl<'a> PlannerOut<'a> {
+    fn of(p: &'a Planner) -> Self {
+        PlannerOut {
+            waypoints: if p.waypoints_auto {
+                toml::Value::String("auto".into())
+            } else {
+                toml::Value::Integer(p.waypoints as i64)
+            },
+            mode: p.mode,
+            ranking: p.ranking,
+            ps: &p.ps,
+            ga: &p.ga,
+            pso: &p.pso,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -117,7 +145,7 @@ pub(in crate::map) fn write(map: &Map) -> String {
         .collect();
     let tables = Tables {
         objective: &map.objective,
-        planner: &map.planner,
+        planner: PlannerOut::of(&map.planner),
         drive,
         events,
         movers,
