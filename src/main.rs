@@ -32,23 +32,34 @@ fn dispatch(args: &Cli) -> cli::CliResult {
         Some(Command::Report(a)) => cli::report::report(a, &limit),
         Some(Command::Suite(a)) => cli::suite::suite(a, &limit),
         Some(Command::Import(a)) => cli::import::import(a),
-        Some(Command::Tui(a)) => open(a.map.spec(), a.ascii || args.ascii, &limit),
-        None => open(args.map.as_deref().unwrap_or("initial"), args.ascii, &limit),
+        Some(Command::Tui(a)) => {
+            let problem = a.problem.or(args.problem);
+            open(a.map.spec(), problem, a.ascii || args.ascii, &limit)
+        }
+        None => {
+            let spec = args.map.as_deref().unwrap_or("initial");
+            open(spec, args.problem, args.ascii, &limit)
+        }
     }
 }
 
 /// The interactive view on a terminal; the printed map and its optimum
-/// when stdout is not a terminal or the TUI is not built in.
-fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
-    let map = cli::load_map(spec)?;
+/// when stdout is not a terminal or the TUI is not built in. A Moving AI
+/// `.map` opens with `problem` of the scenarios beside it.
+fn open(spec: &str, problem: Option<usize>, ascii: bool, limit: &Limit) -> cli::CliResult {
+    let source = match evopath_engine::map::Map::builtin(spec) {
+        Some(_) => evopath_engine::map::Source::Builtin(spec.to_string()),
+        None => evopath_engine::map::Source::File(spec.into()),
+    };
+    let map = if problem.is_some() || evopath::benchmark::is_benchmark_source(&source) {
+        evopath::benchmark::load(&source, problem).map_err(Failure::input)?
+    } else {
+        cli::load_map(spec)?
+    };
     #[cfg(feature = "tui")]
     {
         use std::io::IsTerminal;
         if std::io::stdout().is_terminal() {
-            let source = match evopath_engine::map::Map::builtin(spec) {
-                Some(_) => evopath_engine::map::Source::Builtin(spec.to_string()),
-                None => evopath_engine::map::Source::File(spec.into()),
-            };
             let options = evopath::tui::Options {
                 ascii,
                 color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
@@ -81,7 +92,7 @@ fn open(spec: &str, ascii: bool, limit: &Limit) -> cli::CliResult {
             };
         }
     }
-    let _ = ascii;
+    let _ = (ascii, source);
     print_view(&map, limit)
 }
 

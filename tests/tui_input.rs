@@ -322,7 +322,7 @@ fn the_too_small_screen_takes_only_resize_v_help_and_quit() {
     assert_eq!(*s.map(), before);
     assert_eq!(s.app.planning().seed(), seed);
     assert_eq!(s.app.focus(), Focus::Main);
-    assert!(!s.app.editor().numbers() && s.app.animation().frame().is_none());
+    assert!(!s.app.viewport().numbers() && s.app.animation().frame().is_none());
     assert!(s.screen().contains("terminal too small"));
     // ? opens the help there, any key closes it.
     s.ch('?');

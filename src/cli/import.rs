@@ -5,8 +5,6 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use evopath_engine::map::movingai;
-
 use super::output::out;
 use super::{CliResult, Failure};
 
@@ -29,36 +27,8 @@ pub struct ImportArgs {
 }
 
 pub fn import(args: &ImportArgs) -> CliResult {
-    let at = |path: &PathBuf, e: movingai::ImportError| match e.line {
-        Some(l) => Failure::input(format!("{}:{l}: {}", path.display(), e.message)),
-        None => Failure::input(format!("{}: {}", path.display(), e.message)),
-    };
-    let read = |path: &PathBuf| {
-        std::fs::read_to_string(path)
-            .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))
-    };
-    let name = args
-        .file
-        .file_stem()
-        .map_or("imported".into(), |s| s.to_string_lossy().into_owned());
-    let mut map = movingai::parse_map(&read(&args.file)?, &name).map_err(|e| at(&args.file, e))?;
-    if let Some(scen) = &args.scen {
-        let problems = movingai::parse_scen(&read(scen)?).map_err(|e| at(scen, e))?;
-        let p = args
-            .problem
-            .checked_sub(1)
-            .and_then(|i| problems.get(i))
-            .ok_or_else(|| {
-                Failure::input(format!(
-                    "{}: --problem {} is not one of its {} problems",
-                    scen.display(),
-                    args.problem,
-                    problems.len()
-                ))
-            })?;
-        movingai::apply_problem(&mut map, &args.file.to_string_lossy(), p)
-            .map_err(|e| at(scen, e))?;
-    }
+    let map = evopath::benchmark::import(&args.file, args.scen.as_deref(), args.problem)
+        .map_err(Failure::input)?;
     match &args.out {
         Some(out) => {
             if !args.force && std::fs::symlink_metadata(out).is_ok() {

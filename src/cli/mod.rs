@@ -33,6 +33,10 @@ pub struct Cli {
     /// Draw paths with ASCII characters, for fonts without Braille.
     #[arg(long)]
     pub ascii: bool,
+    /// With a Moving AI .map as --map: the problem (1-based) of the .scen
+    /// file beside it that sets start and target [default: 1].
+    #[arg(long, value_name = "N")]
+    pub problem: Option<usize>,
     /// Most seconds a command may plan for (0: no limit). A solver run cut
     /// by it keeps its best so far and says `time-limit` as its stop reason.
     #[arg(long, global = true, value_name = "SECONDS", default_value_t = DEFAULT_TIME_LIMIT)]
@@ -54,6 +58,11 @@ impl Cli {
             return Err(Failure::input(format!(
                 "--time-limit must be a number of seconds in 0..={MAX_TIME_LIMIT} (0: no limit), got {t}"
             )));
+        }
+        if self.problem.is_some() && !matches!(self.command, None | Some(Command::Tui(_))) {
+            return Err(Failure::input(
+                "--problem before a subcommand applies only to the interactive view (evopath --map X.map --problem N)",
+            ));
         }
         let Some(global) = self.map.clone() else {
             return Ok(());
@@ -182,6 +191,10 @@ pub struct TuiArgs {
     /// Draw paths with ASCII characters, for fonts without Braille.
     #[arg(long)]
     pub ascii: bool,
+    /// With a Moving AI .map as --map: the problem (1-based) of the .scen
+    /// file beside it that sets start and target [default: 1].
+    #[arg(long, value_name = "N")]
+    pub problem: Option<usize>,
 }
 
 /// The map argument shared by every subcommand.

@@ -9,11 +9,31 @@ pub enum Button {
     Right,
 }
 
-/// A grid cell under the pointer, and which pane's grid it is in.
+/// A grid cell under the pointer, and which pane's grid it is in. Where
+/// a character holds several cells, `cell` is the one at its centre and
+/// `span` the lowest and highest of them (else both are `cell`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Hit {
     pub pane: usize,
     pub cell: Cell,
+    pub span: (Cell, Cell),
+}
+
+impl Hit {
+    /// Whether `c` is one of the cells under the pointer's character.
+    pub fn holds(&self, c: Cell) -> bool {
+        let (low, high) = self.span;
+        (low.col..=high.col).contains(&c.col) && (low.row..=high.row).contains(&c.row)
+    }
+}
+
+/// A pan by dragging (the middle button, or the left with Ctrl): pressed
+/// at, moved to, released (screen positions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grab {
+    At(u16, u16),
+    To(u16, u16),
+    Release,
 }
 
 /// A pointer event on (or off, `at == None`) a grid.
@@ -36,6 +56,21 @@ pub enum Action {
     Help,
     ToggleOverlay,
     ToggleNumbers,
+    /// One zoom level closer at the cursor / farther.
+    ZoomIn,
+    ZoomOut,
+    /// The whole map in view.
+    Fit,
+    /// Pan by most of a pane: (-1, 0) left, (0, 1) up.
+    Pan(i8, i8),
+    /// The wheel: one level closer (`true`) or farther, at this cell.
+    ZoomAt(Cell, bool),
+    /// A pan by dragging.
+    Grab(Grab),
+    /// A click on the minimap: the window's centre there.
+    Look(Cell),
+    /// The window follows the next robot (PS, GA, PSO, none).
+    Follow,
     Animate,
     /// Start or pause the drive (or the animation while it plays).
     Play,

@@ -19,7 +19,7 @@ use super::action::{Action, Focus};
 use super::animation::Animation;
 use super::clock::Clock;
 use super::component::{EventState, Part, Queue, Request};
-use super::document::Document;
+use super::document::{Document, Opening};
 use super::drive::DriveControl;
 use super::editor::Editor;
 use super::events::LoopEvent;
@@ -28,7 +28,8 @@ use super::planning::Planning;
 use super::popups::{Popups, Question};
 use super::status::Status;
 use super::theme::Theme;
-use super::ui::layout::Screen;
+use super::ui::layout::{Look, Screen};
+use super::viewport::Viewport;
 use super::worker::{Answer, Computed, Lane, Threading, Worker};
 
 /// How the TUI runs.
@@ -107,6 +108,7 @@ pub struct App {
     animation: Animation,
     drive: DriveControl,
     editor: Editor,
+    viewport: Viewport,
     status: Status,
     popups: Popups,
     worker: Worker,
@@ -125,6 +127,7 @@ impl App {
             animation: Animation::default(),
             drive: DriveControl::default(),
             editor: Editor::default(),
+            viewport: Viewport::default(),
             status: Status::default(),
             popups: Popups::default(),
             screen: Screen::default(),
@@ -165,6 +168,10 @@ impl App {
 
     pub fn editor(&self) -> &Editor {
         &self.editor
+    }
+
+    pub fn viewport(&self) -> &Viewport {
+        &self.viewport
     }
 
     pub fn popups(&self) -> &Popups {
@@ -274,13 +281,19 @@ impl App {
             self.status.hush();
         }
         let seed = self.planning.seed();
+        let (cursor, look) = (self.editor.cursor(), self.viewport.look());
         let part = if self.shell_event(action, q).is_consumed() {
             Part::Shell
         } else if (self.editor)
-            .event(action, &mut self.document, &self.screen, q)
+            .event(action, &mut self.document, q)
             .is_consumed()
         {
             Part::Editor
+        } else if (self.viewport)
+            .event(action, (self.document.map(), &self.screen, cursor), q)
+            .is_consumed()
+        {
+            Part::Viewport
         } else if (self.document)
             .event(action, &self.options.maps_dir, q)
             .is_consumed()
@@ -306,7 +319,39 @@ impl App {
         } else {
             return None;
         };
+        self.keep_in_view(cursor, look);
+        if action == Action::Follow {
+            self.track_robot();
+        }
         Some(part)
+    }
+
+    /// The window follows the cursor when it left it; a window that moved
+    /// otherwise (a pan, a zoom) takes the cursor along.
+    fn keep_in_view(&mut self, cursor: evopath_engine::map::Cell, look: Look) {
+        let now = self.viewport.look();
+        if self.editor.cursor() != cursor {
+            self.viewport.reveal(self.editor.cursor(), &self.screen);
+        } else if now != look
+            && now.view == look.view
+            && let Some(w) = self.viewport.window(&self.screen)
+        {
+            let map = self.document.map();
+            self.editor.keep_in(w, (map.width(), map.height()));
+        }
+    }
+
+    /// During a drive, the window follows the chosen robot (and the cursor
+    /// stays in view).
+    fn track_robot(&mut self) {
+        let (Some(a), Some(robots)) = (self.viewport.follows(), self.drive.robots()) else {
+            return;
+        };
+        let Some(d) = robots.drive(a) else { return };
+        let look = self.viewport.look();
+        self.viewport.track(d.robot(), &self.screen);
+        let cursor = self.editor.cursor();
+        self.keep_in_view(cursor, look);
     }
 
     /// The app's own keys: quit (asking first when there are unsaved
@@ -354,7 +399,8 @@ impl App {
             Request::SayWhenPlanned(message) => self.status.when_planned(message),
             Request::Ask(question) => self.popups.ask(question),
             Request::AskName(proposed) => self.popups.ask_name(proposed),
-            Request::Open(source) => self.open(source),
+            Request::Open(opening) => self.open(opening),
+            Request::AskProblem(opening) => self.popups.ask_problem(opening),
             Request::Save {
                 path,
                 replace,
@@ -411,12 +457,16 @@ impl App {
                 self.planning.optimum_found(generation, result);
                 true
             }
-            (Lane::Drive, Ok(Computed::Drove(drives))) => {
-                self.drive.drove(generation, Ok(drives), &mut q)
+            (Lane::Drive, Ok(Computed::Drove(drives, overviews))) => {
+                let changed = self
+                    .drive
+                    .drove(generation, Ok((drives, overviews)), &mut q);
+                self.track_robot();
+                changed
             }
             (Lane::Drive, Err(p)) => self.drive.drove(generation, Err(p), &mut q),
-            (Lane::Load, Ok(Computed::Loaded(source, loaded))) => {
-                self.opened(generation, source, *loaded);
+            (Lane::Load, Ok(Computed::Loaded(opening, loaded))) => {
+                self.opened(generation, opening.source, *loaded);
                 true
             }
             (Lane::Load, Err(p)) => {
@@ -436,12 +486,13 @@ impl App {
     /// Open another map, discarding the current one and its history. A
     /// file is read by the worker, so a large file never freezes the
     /// screen; [`App::answered`] takes it.
-    pub fn open(&mut self, source: Source) {
+    pub fn open(&mut self, opening: impl Into<Opening>) {
+        let opening = opening.into();
         let mut q = Queue::new();
-        let now = (self.document).open(source.clone(), &mut self.worker, &mut q);
+        let now = (self.document).open(opening.clone(), &mut self.worker, &mut q);
         self.run(q);
         if let Some((generation, loaded)) = now {
-            self.opened(generation, source, loaded);
+            self.opened(generation, opening.source, loaded);
         }
     }
 
@@ -458,6 +509,7 @@ impl App {
         let recent = self.options.recent.as_deref();
         self.document.replace(map, source, recent);
         self.editor.reset();
+        self.viewport.reset();
         self.planning.clear();
         self.drive.stop();
         self.replan(false);

@@ -10,8 +10,7 @@
 
 use std::path::PathBuf;
 
-use evopath_engine::map::Source;
-
+use super::document::Opening;
 use super::popups::Question;
 
 /// Whether a part took an action (gitui's `EventState`).
@@ -33,8 +32,10 @@ impl EventState {
 pub enum Part {
     /// The app itself: quitting, Esc, exporting the screen.
     Shell,
-    /// The cursor, the gestures and the view of the grids.
+    /// The cursor and the gestures on the grids.
     Editor,
+    /// How the grids are shown: panes or overlay, numbers, zoom, window.
+    Viewport,
     /// The map, its undo history, its file and its event steps.
     Document,
     /// The solvers' runs and their seed.
@@ -69,7 +70,9 @@ pub enum Request {
     /// Ask for a file name to save to, proposing this one.
     AskName(String),
     /// Open another map (the question about unsaved edits is behind us).
-    Open(Source),
+    Open(Opening),
+    /// Ask which problem of the scenarios beside a `.map` file to open.
+    AskProblem(Opening),
     /// Save to `path`; `replace` a file that is not this map's own,
     /// `drop_events` that no longer fit.
     Save {

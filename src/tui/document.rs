@@ -1,20 +1,50 @@
 //! The document: the open map, where it came from and what was saved, its
 //! undo history and event steps, and the file operations (open through the
 //! worker's load lane, save, recover). `u`, `Ctrl-r`, `c`, `e` and `w` are
-//! its keys. Every change of the map asks for a rerun.
+//! its keys. Every change of the map asks for a rerun. What a frame reads
+//! of the map is kept beside it, so that no frame looks at every cell: the
+//! obstacles at every zoom ([`Occupancy`]) and whether there are unsaved
+//! changes, both brought up to date when the map changes.
 
 use std::path::{Path, PathBuf};
 
+use crate::benchmark;
 use evopath_engine::map::{Cell, Map, Source};
 
 use super::action::Action;
 use super::component::{EventState, Part, Queue, Request};
 use super::edit::{History, Snapshot};
 use super::keys::{self, Binding};
+use super::occupancy::Occupancy;
 use super::picker;
 use super::popups::Question;
 use super::recovery;
 use super::worker::{Job, Work, Worker};
+
+/// A map to open: where from, and for a Moving AI `.map` which problem of
+/// its scenarios (none: the first).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Opening {
+    pub source: Source,
+    pub problem: Option<usize>,
+}
+
+impl From<Source> for Opening {
+    fn from(source: Source) -> Self {
+        Opening {
+            source,
+            problem: None,
+        }
+    }
+}
+
+impl Opening {
+    /// Read the map (the worker's load lane does, or the caller for a
+    /// built-in map).
+    pub fn load(&self) -> Result<Map, String> {
+        benchmark::load(&self.source, self.problem)
+    }
+}
 
 pub struct Document {
     map: Map,
@@ -27,15 +57,25 @@ pub struct Document {
     /// The recovery file whose edits were opened (removed once saved).
     recovered: Option<PathBuf>,
     /// The map being opened, while the worker reads it.
-    opening: Option<Source>,
+    opening: Option<Opening>,
+    /// The map came from a Moving AI `.map` file: a save asks for the name
+    /// of a TOML file (never over the `.map`).
+    imported: bool,
     /// The generation of the newest open (an older answer is dropped).
     opens: u64,
+    /// The map's obstacles at every zoom.
+    overview: Occupancy,
+    /// The map differs from `saved`.
+    dirty: bool,
 }
 
 impl Document {
     pub fn new(map: Map, source: Source) -> Self {
         Document {
+            imported: benchmark::is_benchmark_source(&source),
             saved: map.clone(),
+            overview: Occupancy::of(&map),
+            dirty: false,
             map,
             source,
             history: History::default(),
@@ -61,12 +101,24 @@ impl Document {
 
     /// Unsaved changes.
     pub fn dirty(&self) -> bool {
-        self.map != self.saved
+        self.dirty
+    }
+
+    /// The map's obstacles at every zoom.
+    pub fn overview(&self) -> &Occupancy {
+        &self.overview
+    }
+
+    /// The map changed (other than by painting cells): what is kept
+    /// beside it follows.
+    fn changed(&mut self) {
+        self.dirty = self.map != self.saved;
+        self.overview = Occupancy::of(&self.map);
     }
 
     /// The map being opened in the background, if any.
     pub fn opening(&self) -> Option<&Source> {
-        self.opening.as_ref()
+        self.opening.as_ref().map(|o| &o.source)
     }
 
     /// How many times the history changed (see [`History::count`]).
@@ -98,6 +150,13 @@ impl Document {
                 });
             }
             Action::PlayEvents => self.play_events(q),
+            Action::Save if self.imported => {
+                let path = match &self.source {
+                    Source::File(p) => p.with_extension("toml"),
+                    Source::Builtin(_) => maps_dir.join(format!("{}.toml", self.map.file_stem())),
+                };
+                q.push(Request::AskName(path.display().to_string()));
+            }
             Action::Save => q.push(match &self.source {
                 Source::File(path) => Request::Save {
                     path: path.clone(),
@@ -125,6 +184,7 @@ impl Document {
     fn restore(&mut self, s: Snapshot, q: &mut Queue) {
         self.map = s.map;
         self.step = s.step;
+        self.changed();
         q.push(Request::Replan { warm: false });
     }
 
@@ -133,6 +193,7 @@ impl Document {
         let before = self.snapshot();
         if f(&mut self.map) && self.map != before.map {
             self.history.push(before);
+            self.changed();
             q.push(Request::Replan { warm: false });
             true
         } else {
@@ -146,6 +207,7 @@ impl Document {
     pub fn edit_joined(&mut self, q: &mut Queue, f: impl FnOnce(&mut Map) -> bool) -> bool {
         let before = self.map.clone();
         if f(&mut self.map) && self.map != before {
+            self.changed();
             q.push(Request::Replan { warm: false });
             true
         } else {
@@ -166,10 +228,12 @@ impl Document {
         let mut changed = false;
         for c in cells {
             if self.map.is_obstacle(*c) == erase && self.map.set_obstacle(*c, !erase) {
+                self.overview.changed(*c, !erase);
                 changed = true;
             }
         }
         if changed {
+            self.dirty = true;
             q.push(Request::Replan { warm: false });
         }
     }
@@ -180,6 +244,7 @@ impl Document {
         if self.map != before.map {
             self.history.push(before);
         }
+        self.dirty = self.map != self.saved;
     }
 
     /// `e`: the next event step of the map, replanned warm.
@@ -199,6 +264,7 @@ impl Document {
             Ok(()) => {
                 self.step = next;
                 self.history.push(before);
+                self.changed();
                 q.push(Request::Replan { warm: true });
                 let note = format!("event step {next} of {last}");
                 q.push(Request::Say(format!(
@@ -217,21 +283,21 @@ impl Document {
     /// at once, with the generation to hand to [`Document::take_opening`].
     pub fn open(
         &mut self,
-        source: Source,
+        opening: Opening,
         worker: &mut Worker,
         q: &mut Queue,
     ) -> Option<(u64, Result<Map, String>)> {
         self.opens += 1;
-        self.opening = Some(source.clone());
-        if let Source::File(path) = &source {
+        self.opening = Some(opening.clone());
+        if let Source::File(path) = &opening.source {
             q.push(Request::Say(format!("opening {}...", path.display())));
             worker.request(Job {
                 generation: self.opens,
-                work: Work::Load(source),
+                work: Work::Load(opening),
             });
             return None;
         }
-        let loaded = source.load();
+        let loaded = opening.load();
         Some((self.opens, loaded))
     }
 
@@ -252,10 +318,12 @@ impl Document {
         }
         self.saved = map.clone();
         self.map = map;
+        self.imported = benchmark::is_benchmark_source(&source);
         self.source = source;
         self.history.clear();
         self.step = 0;
         self.recovered = None;
+        self.changed();
     }
 
     /// Ask whether to open the recovery file of this map, if there is one.
@@ -273,6 +341,7 @@ impl Document {
                 self.history.push(self.snapshot());
                 self.map = map;
                 self.step = 0;
+                self.changed();
                 q.push(Request::Replan { warm: false });
                 q.push(Request::Say(format!(
                     "recovered the edits from {}: w saves them",
@@ -298,7 +367,7 @@ impl Document {
         recent: Option<&Path>,
         q: &mut Queue,
     ) {
-        if !replace && path.exists() && !self.is_source(&path) {
+        if !replace && path.exists() && (self.imported || !self.is_source(&path)) {
             q.push(Request::Ask(Question::Overwrite(path)));
             return;
         }
@@ -316,7 +385,8 @@ impl Document {
             // A missing folder is created; any other problem is reported by save.
             let _ = std::fs::create_dir_all(dir);
         }
-        let saved = match self.source.text() {
+        // A `.map` file's text is not a map file's to keep the layout of.
+        let saved = match self.source.text().filter(|_| !self.imported) {
             Some(text) => map.save_over(&path, &text),
             None => map.save(&path),
         };
@@ -332,8 +402,10 @@ impl Document {
                     let _ = std::fs::remove_file(r);
                 }
                 self.saved = self.map.clone();
+                self.dirty = false;
                 remember(recent, &path);
                 self.source = Source::File(path.clone());
+                self.imported = false;
                 q.push(Request::Say(format!("saved to {}{note}", path.display())));
             }
             Err(e) => q.push(Request::Say(format!("save failed, edits kept: {e}"))),

@@ -5,6 +5,7 @@
 //! generation, and a tick computed for robots that have changed since (an
 //! edit, a reset, Esc) is dropped.
 
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use evopath_engine::drive::Drive;
@@ -12,12 +13,13 @@ use evopath_engine::map::Map;
 
 mod robots;
 
-pub use robots::{Follow, Robots, short_state, state, step_all};
+pub use robots::{Follow, Robots, overviews, short_state, state, step_all};
 
 use super::action::Action;
 use super::clock::{Clock, period};
 use super::component::{EventState, Part, Queue, Request};
 use super::keys::{self, Binding};
+use super::occupancy::Occupancy;
 use super::worker::{Job, LanePanic, Work, Worker};
 
 /// The speeds `+` and `-` choose from, in ticks per second.
@@ -179,7 +181,7 @@ impl DriveControl {
     pub fn drove(
         &mut self,
         generation: u64,
-        result: Result<Vec<Drive>, LanePanic>,
+        result: Result<(Vec<Drive>, Vec<Arc<Occupancy>>), LanePanic>,
         q: &mut Queue,
     ) -> bool {
         let Some(d) = &mut self.robots else {
@@ -189,8 +191,8 @@ impl DriveControl {
             return false;
         }
         match result {
-            Ok(drives) => {
-                d.stepped(drives);
+            Ok((drives, overviews)) => {
+                d.stepped(drives, overviews);
                 // Once every robot has arrived (or stopped), say how.
                 if d.ended() && d.playing {
                     d.playing = false;
@@ -255,7 +257,7 @@ impl DriveControl {
 mod tests {
     use super::*;
     use crate::tui::worker::{Answer, Computed, Threading};
-    use std::sync::{Arc, mpsc};
+    use std::sync::mpsc;
 
     #[test]
     fn a_stale_tick_is_dropped() {
@@ -271,10 +273,10 @@ mod tests {
         let mut edited = map.clone();
         edited.clear_obstacles();
         control.follow(&edited, 1, &mut q);
-        let Ok(Computed::Drove(drives)) = answer.result else {
+        let Ok(Computed::Drove(drives, overviews)) = answer.result else {
             panic!("a tick")
         };
-        assert!(!control.drove(answer.generation, Ok(drives), &mut q));
+        assert!(!control.drove(answer.generation, Ok((drives, overviews)), &mut q));
         assert_eq!(control.robots().map(|d| d.ticks), Some(0));
     }
 

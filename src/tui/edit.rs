@@ -4,8 +4,9 @@
 use evopath_engine::map::{Cell, Change, Map};
 
 /// The 4-connected block of obstacle cells that contains `cell` (empty if
-/// `cell` is not an obstacle), in cell-number order.
-pub fn block_at(map: &Map, cell: Cell) -> Vec<Cell> {
+/// `cell` is not an obstacle), in cell-number order; the search stops at
+/// `limit` cells (a block of `limit` cells may be larger).
+pub fn block_at(map: &Map, cell: Cell, limit: usize) -> Vec<Cell> {
     if !map.is_obstacle(cell) {
         return Vec::new();
     }
@@ -16,6 +17,9 @@ pub fn block_at(map: &Map, cell: Cell) -> Vec<Cell> {
     let mut block = Vec::new();
     while let Some(c) = stack.pop() {
         block.push(c);
+        if block.len() >= limit {
+            break;
+        }
         for (dc, dr) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
             if let Some(n) = offset(map, c, dc, dr)
                 && map.is_obstacle(n)
@@ -49,11 +53,12 @@ pub fn shift(from: Cell, to: Cell) -> (i64, i64) {
 /// Where `block` lands when shifted by (dc, dr), if it fits: on the map, off
 /// start and target, and on cells that are free or part of the block.
 pub fn landing(map: &Map, block: &[Cell], (dc, dr): (i64, i64)) -> Option<Vec<Cell>> {
+    let own: std::collections::HashSet<Cell> = block.iter().copied().collect();
     block
         .iter()
         .map(|c| {
             let n = offset(map, *c, dc, dr)?;
-            let fits = n != map.start && n != map.target && (map.is_free(n) || block.contains(&n));
+            let fits = n != map.start && n != map.target && (map.is_free(n) || own.contains(&n));
             fits.then_some(n)
         })
         .collect()
@@ -110,7 +115,9 @@ pub struct Snapshot {
     pub step: u32,
 }
 
-/// Undo and redo stacks of whole snapshots (maps are small).
+/// Undo and redo stacks of whole snapshots: the last 500 edits, or fewer
+/// on a large map (no more than [`MAX_HISTORY_CELLS`] cells in all, 47
+/// snapshots of a 1024 x 1024 map).
 #[derive(Clone, Debug, Default)]
 pub struct History {
     undo: Vec<Snapshot>,
@@ -121,15 +128,22 @@ pub struct History {
 
 const MAX_HISTORY: usize = 500;
 
+/// The most cells the undo history keeps, all snapshots together (a cell
+/// is a byte of a map's obstacles).
+pub const MAX_HISTORY_CELLS: usize = 50_000_000;
+
 impl History {
     /// Remember the state before an edit.
     pub fn push(&mut self, before: Snapshot) {
         self.count += 1;
         self.undo.push(before);
-        if self.undo.len() > MAX_HISTORY {
+        self.redo.clear();
+        let cells = |h: &Vec<Snapshot>| h.iter().map(|s| s.map.cells()).sum::<usize>();
+        while self.undo.len() > 1
+            && (self.undo.len() > MAX_HISTORY || cells(&self.undo) > MAX_HISTORY_CELLS)
+        {
             self.undo.remove(0);
         }
-        self.redo.clear();
     }
 
     pub fn undo(&mut self, now: Snapshot) -> Option<Snapshot> {
@@ -169,7 +183,10 @@ mod tests {
         let Some(c) = map.cell(62) else {
             panic!("62 is on the map")
         };
-        let block: Vec<usize> = block_at(&map, c).iter().map(|c| map.number(*c)).collect();
+        let block: Vec<usize> = block_at(&map, c, usize::MAX)
+            .iter()
+            .map(|c| map.number(*c))
+            .collect();
         assert_eq!(block, vec![62, 72]);
     }
 

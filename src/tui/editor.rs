@@ -1,7 +1,7 @@
 //! The editor: the cursor and its keys, the pointer's gestures on the grids
-//! (`editor/gesture.rs`), a block carried with `m`, the cell under the
-//! mouse, and how the grids are shown (three panes or one overlaid, cell
-//! numbers). Its edits go to the [`Document`].
+//! (`editor/gesture.rs`), a block carried with `m` and the cell under the
+//! mouse. Its edits go to the [`Document`]. How the grids are shown is the
+//! viewport's (`viewport.rs`); the cursor is one cell at every zoom.
 
 use evopath_engine::map::{Cell, Map};
 
@@ -10,9 +10,14 @@ use super::component::{EventState, Part, Queue, Request};
 use super::document::Document;
 use super::edit::{self, Snapshot};
 use super::keys::{self, Binding};
-use super::ui::layout::{Screen, View};
+use super::ui::layout::Window;
 
 mod gesture;
+
+/// The most cells a block may have to be moved (by mouse or `m`): moving
+/// it checks and draws every cell, and a larger one is a wall of the map
+/// more likely painted than carried.
+pub const MAX_BLOCK: usize = 4096;
 
 /// A pointer gesture in progress.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,9 +59,6 @@ pub struct Editor {
     drag: Option<Drag>,
     /// The grid cell under the mouse pointer, if any.
     hover: Option<Cell>,
-    /// The paper's cell numbers are shown.
-    numbers: bool,
-    view: View,
 }
 
 impl Default for Editor {
@@ -66,8 +68,6 @@ impl Default for Editor {
             carry: None,
             drag: None,
             hover: None,
-            numbers: false,
-            view: View::Panes,
         }
     }
 }
@@ -89,38 +89,15 @@ impl Editor {
         self.hover
     }
 
-    pub fn numbers(&self) -> bool {
-        self.numbers
-    }
-
-    pub fn view(&self) -> View {
-        self.view
-    }
-
     /// The keys of the editor, from the key table.
     pub fn commands() -> impl Iterator<Item = &'static Binding> {
         keys::commands_of(Part::Editor)
     }
 
-    /// The cursor's keys, the edits at the cursor, the view's toggles and
-    /// the pointer. `screen` is the last frame's layout.
-    pub fn event(
-        &mut self,
-        action: Action,
-        doc: &mut Document,
-        screen: &Screen,
-        q: &mut Queue,
-    ) -> EventState {
+    /// The cursor's keys, the edits at the cursor and the pointer.
+    pub fn event(&mut self, action: Action, doc: &mut Document, q: &mut Queue) -> EventState {
         match action {
-            Action::Hover(at) => self.hover = at.map(|h| h.cell),
-            Action::ToggleOverlay => {
-                self.view = match self.view {
-                    View::Panes => View::Overlay,
-                    View::Overlay => View::Panes,
-                };
-                self.drag = None;
-            }
-            Action::ToggleNumbers => self.toggle_numbers(doc.map(), screen, q),
+            Action::Hover(at) => self.hover = at.map(|h| self.aim(h, doc.map())),
             Action::Cursor(dc, dr) => {
                 if let Some(c) = edit::offset(doc.map(), self.cursor, dc.into(), dr.into()) {
                     self.cursor = c;
@@ -152,28 +129,12 @@ impl Editor {
             }
             Action::Pointer(p) => {
                 let (Pointer::Down(_, at) | Pointer::Drag(_, at) | Pointer::Up(_, at)) = p;
-                self.hover = at.map(|h| h.cell);
+                self.hover = at.map(|h| self.aim(h, doc.map()));
                 self.pointer(p, doc, q);
             }
             _ => return EventState::NotConsumed,
         }
         EventState::Consumed
-    }
-
-    /// `n`: cell numbers on or off, and a word when the cells are too
-    /// narrow to show them.
-    fn toggle_numbers(&mut self, map: &Map, screen: &Screen, q: &mut Queue) {
-        self.numbers = !self.numbers;
-        let digits = map.cells().to_string().len();
-        let narrow = screen
-            .grids
-            .first()
-            .is_some_and(|g| usize::from(g.cw) < digits);
-        if self.numbers && narrow {
-            q.push(Request::Say(format!(
-                "cell numbers need cells {digits} columns wide: widen the terminal or press v"
-            )));
-        }
     }
 
     /// `m`: pick up the block at the cursor, or drop the carried one.
@@ -195,9 +156,11 @@ impl Editor {
                 }
             }
             None => {
-                let block = edit::block_at(doc.map(), self.cursor);
+                let block = edit::block_at(doc.map(), self.cursor, MAX_BLOCK + 1);
                 if block.is_empty() {
                     q.push(Request::Say("no obstacle at the cursor to pick up".into()));
+                } else if block.len() > MAX_BLOCK {
+                    q.push(Request::Say(too_large()));
                 } else {
                     self.carry = Some(Carry {
                         block,
@@ -209,6 +172,14 @@ impl Editor {
                 }
             }
         }
+    }
+
+    /// The cursor goes where it is in view: the nearest cell of `w` on a
+    /// map of `width` x `height`.
+    pub fn keep_in(&mut self, w: Window, (width, height): (usize, usize)) {
+        let (last_col, last_row) = w.last(width, height);
+        self.cursor.col = self.cursor.col.clamp(w.col.min(last_col), last_col);
+        self.cursor.row = self.cursor.row.clamp(w.row.min(last_row), last_row);
     }
 
     /// Esc: put a carried block back and cancel a drag; what was stopped.
@@ -261,4 +232,11 @@ impl Editor {
             _ => None,
         }
     }
+}
+
+/// Why a block is not moved.
+pub fn too_large() -> String {
+    format!(
+        "this block has more than {MAX_BLOCK} cells: too large to move (a drag erases, as a right-drag does)"
+    )
 }

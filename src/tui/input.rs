@@ -2,10 +2,11 @@
 //! function, so every key and every click is testable without a terminal.
 
 use ratatui::crossterm::event::{
-    Event, KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind,
+    Event, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
+use ratatui::layout::{Position, Rect};
 
-use super::action::{Action, Button, Focus, Hit, Pointer};
+use super::action::{Action, Button, Focus, Grab, Hit, Pointer};
 use super::keys;
 use super::ui::layout::Screen;
 
@@ -34,20 +35,46 @@ fn key_action(key: &KeyEvent, focus: Focus) -> Action {
         KeyEventKind::Release => return Action::Nothing,
     };
     let action = keys::lookup_in(keys::table(focus), key);
-    if repeatable && !matches!(action, Action::Cursor(..) | Action::Up | Action::Down) {
+    if repeatable
+        && !matches!(
+            action,
+            Action::Cursor(..) | Action::Up | Action::Down | Action::Pan(..)
+        )
+    {
         return Action::Nothing;
     }
     action
 }
 
+/// The grid's own gestures (click, paint, move), then the view's: the
+/// wheel zooms at the pointer, a drag with the middle button or with Ctrl
+/// pans, a click on the minimap (which lies over the grid) moves the
+/// window there.
 fn mouse_action(mouse: &MouseEvent, screen: &Screen) -> Action {
+    let (x, y) = (mouse.column, mouse.row);
+    if let Some(action) = minimap_action(mouse, screen) {
+        return action;
+    }
     let button = |b: &MouseButton| match b {
         MouseButton::Left => Some(Button::Left),
         MouseButton::Right => Some(Button::Right),
         MouseButton::Middle => None,
     };
-    let at = hit(screen, mouse.column, mouse.row);
+    let grabbing = |b: &MouseButton| {
+        *b == MouseButton::Middle
+            || (*b == MouseButton::Left && mouse.modifiers.contains(KeyModifiers::CONTROL))
+    };
+    let at = hit(screen, x, y);
     let pointer = match &mouse.kind {
+        MouseEventKind::Down(b) if grabbing(b) => {
+            return at.map_or(Action::Nothing, |_| Action::Grab(Grab::At(x, y)));
+        }
+        MouseEventKind::Drag(b) if grabbing(b) => return Action::Grab(Grab::To(x, y)),
+        MouseEventKind::Up(b) if grabbing(b) => return Action::Grab(Grab::Release),
+        MouseEventKind::ScrollUp | MouseEventKind::ScrollDown => {
+            let inward = mouse.kind == MouseEventKind::ScrollUp;
+            return at.map_or(Action::Nothing, |h| Action::ZoomAt(h.cell, inward));
+        }
         MouseEventKind::Down(b) => button(b).map(|b| Pointer::Down(b, at)),
         MouseEventKind::Drag(b) => button(b).map(|b| Pointer::Drag(b, at)),
         MouseEventKind::Up(b) => button(b).map(|b| Pointer::Up(b, at)),
@@ -55,6 +82,45 @@ fn mouse_action(mouse: &MouseEvent, screen: &Screen) -> Action {
         _ => None,
     };
     pointer.map_or(Action::Nothing, Action::Pointer)
+}
+
+/// The minimap's box (its border too), where it is on screen.
+fn minimap_box(screen: &Screen) -> Option<Rect> {
+    let m = screen.minimap.as_ref()?;
+    let a = m.area;
+    Some(Rect::new(
+        a.x.saturating_sub(1),
+        a.y.saturating_sub(1),
+        a.width + 2,
+        a.height + 2,
+    ))
+}
+
+/// Over the minimap: a press moves the window there; the rest does
+/// nothing there (a gesture on the grid pauses, as off the grid).
+fn minimap_action(mouse: &MouseEvent, screen: &Screen) -> Option<Action> {
+    let (m, outer) = (screen.minimap.as_ref()?, minimap_box(screen)?);
+    if !outer.contains(Position::new(mouse.column, mouse.row)) {
+        return None;
+    }
+    Some(match mouse.kind {
+        MouseEventKind::Down(MouseButton::Left) => {
+            let a = m.area;
+            let x = mouse.column.clamp(a.x, a.right().saturating_sub(1));
+            let y = mouse.row.clamp(a.y, a.bottom().saturating_sub(1));
+            m.cell_at(x, y).map_or(Action::Nothing, Action::Look)
+        }
+        MouseEventKind::Drag(b) if b != MouseButton::Middle => {
+            let b = if b == MouseButton::Right {
+                Button::Right
+            } else {
+                Button::Left
+            };
+            Action::Pointer(Pointer::Drag(b, None))
+        }
+        MouseEventKind::Moved => Action::Hover(None),
+        _ => Action::Nothing,
+    })
 }
 
 /// A click on a picker entry picks it (a second click opens it); the
@@ -75,11 +141,14 @@ fn list_action(mouse: &MouseEvent, screen: &Screen) -> Action {
     }
 }
 
-/// The grid cell at a screen position, if any.
+/// The grid cell at a screen position, if any (none under the minimap).
 pub fn hit(screen: &Screen, x: u16, y: u16) -> Option<Hit> {
-    screen
-        .grids
-        .iter()
-        .enumerate()
-        .find_map(|(pane, g)| g.cell_at(x, y).map(|cell| Hit { pane, cell }))
+    if minimap_box(screen).is_some_and(|b| b.contains(Position::new(x, y))) {
+        return None;
+    }
+    screen.grids.iter().enumerate().find_map(|(pane, g)| {
+        let span = g.span_at(x, y)?;
+        let cell = g.cell_at(x, y)?;
+        Some(Hit { pane, cell, span })
+    })
 }

@@ -42,7 +42,7 @@ pub struct Panel {
 
 mod tables;
 
-use tables::BAR;
+use tables::{BAR, ZOOM_BAR};
 pub use tables::{HELP, KEYS, MOUSE, PANELS, PARAMS, PICKER, QUESTION, TEXT};
 
 /// The lines of the main screen's table that `part` answers.
@@ -103,9 +103,16 @@ pub fn lookup_in(table: &[Binding], key: &KeyEvent) -> Action {
     }
 }
 
-/// The key bar entries of the main screen: (keys, short name).
-pub fn bar() -> impl Iterator<Item = (&'static str, &'static str)> {
-    BAR.iter()
+/// The key bar entries of the main screen: (keys, short name); with the
+/// zoom's after the obstacle's when the map is `zoomable` (larger than the
+/// panes).
+pub fn bar(zoomable: bool) -> impl Iterator<Item = (&'static str, &'static str)> {
+    let zoom: &[Action] = if zoomable { ZOOM_BAR } else { &[] };
+    let (front, back) = BAR.split_at(3.min(BAR.len()));
+    front
+        .iter()
+        .chain(zoom)
+        .chain(back)
         .filter_map(|a| KEYS.iter().find(|b| b.action == *a && !b.bar.is_empty()))
         .map(short)
 }

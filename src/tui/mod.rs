@@ -5,8 +5,8 @@
 //! and drawing (gitui's components, `component.rs`): the `document` (the
 //! map, its file and undo history), `planning` (the solvers' answers and
 //! the optimum), the `animation`, the `drive` control, the `editor` (cursor,
-//! gestures, view), the `status` line and the `popups` (help, parameters,
-//! picker, file name, questions). `app` routes actions between them;
+//! gestures), the `viewport` (panes or overlay, zoom, window), the `status`
+//! line and the `popups` (help, parameters, picker, file name, questions). `app` routes actions between them;
 //! `input` turns terminal events into actions (through the one key table of
 //! `keys`), `ui` holds the widgets, and `worker` runs all background work in
 //! single-slot lanes. The loop is generic over the ratatui `Backend`, so
@@ -41,6 +41,7 @@ pub mod events;
 pub mod export;
 pub mod input;
 pub mod keys;
+pub mod occupancy;
 pub mod params;
 pub mod picker;
 pub mod planning;
@@ -49,6 +50,7 @@ pub mod recovery;
 pub mod status;
 pub mod theme;
 pub mod ui;
+pub mod viewport;
 pub mod worker;
 
 pub use app::{App, Options};

@@ -1,10 +1,13 @@
-//! What the map picker offers: the built-in maps, the map files of the
-//! current folder and of the maps folder, and the recently opened files;
-//! the entries a typed text matches, and completion of a typed path.
+//! What the map picker offers: the built-in maps, the map files (TOML maps
+//! and Moving AI `.map` files) of the current folder, of the maps folder
+//! and of the folders in it, and the recently opened files; the entries a
+//! typed text matches, and completion of a typed path.
 
 use std::path::{Path, PathBuf};
 
 use evopath_engine::map::{BUILTIN, Source};
+
+use crate::benchmark;
 
 /// How many recent files are kept.
 pub const RECENT: usize = 10;
@@ -17,9 +20,16 @@ pub fn label(s: &Source) -> String {
     }
 }
 
-/// Whether a TOML file looks like a map (a `width` and a `grid` or
-/// `height` key at the start of a line), so that `Cargo.toml` is not one.
+/// Whether a file looks like a map: a Moving AI `.map` file whose first
+/// line is `type ...`, or a TOML file with a `width` and a `grid` or
+/// `height` key at the start of a line (so that `Cargo.toml` is not one).
 fn is_map(path: &Path) -> bool {
+    if benchmark::is_benchmark(path) {
+        return first_line(path).is_some_and(|l| l.starts_with("type"));
+    }
+    if path.extension().is_none_or(|e| e != "toml") {
+        return false;
+    }
     let Ok(text) = std::fs::read_to_string(path) else {
         return false;
     };
@@ -33,18 +43,40 @@ fn is_map(path: &Path) -> bool {
     key("width") && (key("height") || key("grid"))
 }
 
-/// The map files `*.toml` in `dir`, sorted by name.
+/// The first line of a file (of at most 256 bytes), read no further.
+fn first_line(path: &Path) -> Option<String> {
+    use std::io::Read;
+    let mut head = [0u8; 256];
+    let n = std::fs::File::open(path).ok()?.read(&mut head).ok()?;
+    let text = String::from_utf8_lossy(&head[..n]);
+    text.lines().next().map(str::to_string)
+}
+
+/// The map files (`*.toml`, `*.map`) in `dir`, sorted by name.
 fn files_in(dir: &Path) -> Vec<PathBuf> {
     let Ok(read) = std::fs::read_dir(dir) else {
         return Vec::new();
     };
     let mut files: Vec<PathBuf> = read
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "toml") && is_map(p))
+        .filter(|p| is_map(p))
         .map(|p| p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p))
         .collect();
     files.sort();
     files
+}
+
+/// The folders in `dir`, sorted by name.
+fn folders_in(dir: &Path) -> Vec<PathBuf> {
+    let Ok(read) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut folders: Vec<PathBuf> = read
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    folders.sort();
+    folders
 }
 
 fn same_file(a: &Path, b: &Path) -> bool {
@@ -55,8 +87,8 @@ fn same_file(a: &Path, b: &Path) -> bool {
         )
 }
 
-/// The built-in maps, the map files of `.` and of `maps_dir`, then the
-/// recent files not listed yet.
+/// The built-in maps, the map files of `.`, of `maps_dir` and of the
+/// folders in it, then the recent files not listed yet.
 pub fn entries(maps_dir: &Path, recent: &[PathBuf]) -> Vec<Source> {
     let mut out: Vec<Source> = BUILTIN
         .iter()
@@ -65,6 +97,9 @@ pub fn entries(maps_dir: &Path, recent: &[PathBuf]) -> Vec<Source> {
     let mut files = files_in(Path::new("."));
     if !same_file(maps_dir, Path::new(".")) {
         files.extend(files_in(maps_dir));
+        for folder in folders_in(maps_dir) {
+            files.extend(files_in(&folder));
+        }
     }
     files.extend(recent.iter().filter(|p| p.is_file()).cloned());
     for f in files {
@@ -118,7 +153,7 @@ pub fn complete(text: &str) -> String {
             let name = e.file_name().to_string_lossy().into_owned();
             let folder = e.path().is_dir();
             let fits = name.starts_with(stem)
-                && (folder || name.ends_with(".toml"))
+                && (folder || name.ends_with(".toml") || name.ends_with(".map"))
                 && !(stem.is_empty() && name.starts_with('.'));
             fits.then_some((name, folder))
         })
@@ -193,6 +228,8 @@ mod tests {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         assert!(!is_map(&root.join("Cargo.toml")));
         assert!(is_map(&root.join("maps/initial.toml")));
+        assert!(is_map(&root.join("maps/movingai/small.map")));
+        assert!(!is_map(&root.join("maps/movingai/small.map.scen")));
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The popups over the main screen, one component each: the help page,
-//! the parameters panel, the map picker, the file-name prompt and the
-//! yes/no questions. At most one is open; while it is, it takes every key
+//! the parameters panel, the map picker, the file-name prompt, the
+//! problem of a benchmark map and the yes/no questions. At most one is open; while it is, it takes every key
 //! (its own key table), and the key bar shows its keys. From the main
 //! screen, `?`, `p` and `o` open the first three.
 
@@ -10,7 +10,7 @@ use ratatui::layout::Rect;
 use super::action::{Action, Focus};
 use super::app::Options;
 use super::component::{EventState, Part, Queue};
-use super::document::Document;
+use super::document::{Document, Opening};
 use super::keys::{self, Binding};
 use super::theme::Theme;
 
@@ -18,12 +18,14 @@ mod help;
 mod map_picker;
 mod name;
 mod params;
+mod problem;
 mod question;
 
 pub use help::HelpPage;
 pub use map_picker::MapPicker;
 pub use name::NamePrompt;
 pub use params::ParamsPanel;
+pub use problem::ProblemPrompt;
 pub use question::Question;
 
 /// What a popup is after an event: still open, or done with.
@@ -40,6 +42,7 @@ pub enum Popup {
     Params(ParamsPanel),
     Picker(MapPicker),
     Name(NamePrompt),
+    Problem(ProblemPrompt),
     Question(Question),
 }
 
@@ -65,7 +68,7 @@ impl Popups {
             Some(Popup::Params(_)) => Focus::Params,
             Some(Popup::Picker(_)) => Focus::Picker,
             Some(Popup::Question(_)) => Focus::Question,
-            Some(Popup::Name(_)) => Focus::Text,
+            Some(Popup::Name(_) | Popup::Problem(_)) => Focus::Text,
         }
     }
 
@@ -89,6 +92,10 @@ impl Popups {
 
     pub fn ask_name(&mut self, proposed: String) {
         self.open = Some(Popup::Name(NamePrompt::new(proposed)));
+    }
+
+    pub fn ask_problem(&mut self, opening: Opening) {
+        self.open = Some(Popup::Problem(ProblemPrompt::new(opening)));
     }
 
     /// With a popup open: its keys (every key goes to it). Else `?`, `p`
@@ -119,6 +126,7 @@ impl Popups {
             }
             Popup::Picker(p) => p.event(action, doc, q),
             Popup::Name(p) => p.event(action, q),
+            Popup::Problem(p) => p.event(action, doc, q),
             Popup::Question(p) => p.event(action, q),
         };
         if state == PopupState::Closed {
@@ -145,6 +153,7 @@ impl Popups {
             Some(Popup::Params(p)) => p.draw(f, panel, theme, doc.map()),
             Some(Popup::Picker(p)) => p.draw(f, body, theme, doc),
             Some(Popup::Name(p)) => p.draw(f, body, theme),
+            Some(Popup::Problem(p)) => p.draw(f, body, theme),
             Some(Popup::Question(p)) => p.draw(f, body, theme),
         }
     }

@@ -86,6 +86,21 @@ impl Theme {
         }
     }
 
+    /// Obstacles in half blocks (a character of 1 x 2 cells).
+    pub fn obstacle_block(&self) -> Style {
+        self.fg(Color::DarkGray)
+    }
+
+    /// Obstacles in Braille dots (a character of 2 x 4 cells or more).
+    pub fn obstacle_dots(&self) -> Style {
+        self.fg(Color::Gray)
+    }
+
+    /// The window's outline on the minimap.
+    pub fn window_outline(&self) -> Style {
+        self.fg(Color::LightYellow).add_modifier(Modifier::BOLD)
+    }
+
     /// A block being dragged, where it would land.
     pub fn ghost(&self) -> Style {
         if self.color {

@@ -24,11 +24,14 @@ use std::thread;
 
 use evopath_engine::drive::Drive;
 use evopath_engine::experiment;
-use evopath_engine::map::{self, Map, Source};
+use evopath_engine::map::{self, Map};
 use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::{self, Run};
 use evopath_engine::solver::{Algorithm, Iteration, RunConfig};
+
+use super::document::Opening;
+use super::occupancy::Occupancy;
 
 pub mod guard;
 mod record;
@@ -115,7 +118,7 @@ pub enum Work {
     /// One tick of the robots' drives.
     Drive(Vec<Drive>),
     /// Read a map file.
-    Load(Source),
+    Load(Opening),
 }
 
 impl Work {
@@ -148,10 +151,11 @@ pub enum Computed {
     /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
     /// reason it is not defined (turn smoothness, size, time limit).
     Optimum(Result<Option<Box<Breakdown>>, String>),
-    /// The drives one tick on.
-    Drove(Vec<Drive>),
-    /// The map read from a source.
-    Loaded(Source, Box<Result<Map, String>>),
+    /// The drives one tick on, and the obstacles of each one's world at
+    /// every zoom (made here, off the UI thread).
+    Drove(Vec<Drive>, Vec<Arc<Occupancy>>),
+    /// The map read for an opening.
+    Loaded(Opening, Box<Result<Map, String>>),
 }
 
 /// A finished job; `Err` when it panicked.
@@ -240,11 +244,12 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
         }
         Work::Drive(mut drives) => {
             super::drive::step_all(&mut drives);
-            Computed::Drove(drives)
+            let overviews = super::drive::overviews(&drives);
+            Computed::Drove(drives, overviews)
         }
-        Work::Load(source) => {
-            let loaded = source.load();
-            Computed::Loaded(source, Box::new(loaded))
+        Work::Load(opening) => {
+            let loaded = opening.load();
+            Computed::Loaded(opening, Box::new(loaded))
         }
     });
     if result.is_err() {
@@ -389,6 +394,7 @@ fn lane_loop(shared: &Shared, notify: &(dyn Fn(Answer) -> bool + Send + Sync)) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use evopath_engine::map::Source;
     use std::sync::mpsc;
     use std::time::Duration;
 
@@ -461,7 +467,7 @@ mod tests {
                         time_limit: None,
                     },
                     Lane::Drive => Work::Drive(drives.clone()),
-                    Lane::Load => Work::Load(Source::Builtin("initial".into())),
+                    Lane::Load => Work::Load(Source::Builtin("initial".into()).into()),
                 };
                 w.request(Job { generation, work });
             }

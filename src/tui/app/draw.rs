@@ -11,14 +11,16 @@ use super::super::action::Focus;
 use super::super::keys;
 use super::super::planning::refined_reference;
 use super::super::ui::layout::{self, Screen, View};
-use super::super::ui::{self, Scene, chart, drives, keybar, legend, pane, readout, status};
+use super::super::ui::{
+    self, Scene, chart, drives, keybar, legend, minimap, pane, readout, status,
+};
 use super::super::ui::{title, too_small};
 use super::App;
 
 impl App {
     /// Where everything goes on a screen of `area`.
     pub fn layout(&self, area: Rect) -> Screen {
-        let mut s = layout::compute(area, self.document.map(), self.editor.view());
+        let mut s = layout::compute(area, self.document.map(), self.viewport.look());
         s.list = self.popups.picker_list(ui::body(area));
         s
     }
@@ -30,6 +32,8 @@ impl App {
             animation: &self.animation,
             robots: self.drive.robots(),
             editor: &self.editor,
+            viewport: &self.viewport,
+            overview: self.document.overview(),
             theme: self.theme(),
         }
     }
@@ -53,10 +57,15 @@ impl App {
         let line = status::StatusLine {
             scene: self.scene(),
             message: self.status.message(),
+            view: screen
+                .zooms
+                .zoomable()
+                .then(|| screen.grids.first().copied())
+                .flatten(),
         };
         f.render_widget(&line, screen.status);
         let entries = match self.focus() {
-            Focus::Main => keys::bar().collect(),
+            Focus::Main => keys::bar(screen.zooms.zoomable()).collect(),
             _ => keys::bar_of(self.popups.commands()).collect(),
         };
         f.render_widget(&keybar::KeyBar { entries, theme }, screen.keybar);
@@ -82,7 +91,7 @@ impl App {
         let area = f.area();
         let map = self.document.map();
         let overlay = Some(layout::min_size_in(map, View::Overlay)).filter(|(w, h)| {
-            self.editor.view() == View::Panes && area.width >= *w && area.height >= *h
+            self.viewport.view() == View::Panes && area.width >= *w && area.height >= *h
         });
         let theme = self.theme();
         let widget = too_small::TooSmall {
@@ -100,7 +109,7 @@ impl App {
     fn draw_panes(&self, f: &mut Frame, screen: &Screen) {
         let scene = self.scene();
         let panes = screen.panes.iter().zip(&screen.grids);
-        match self.editor.view() {
+        match self.viewport.view() {
             View::Panes => {
                 for ((area, grid), a) in panes.zip(&Algorithm::ALL) {
                     let algorithms = std::slice::from_ref(a);
@@ -122,6 +131,14 @@ impl App {
                     f.render_widget(&pane, *area);
                 }
             }
+        }
+        if let (Some(grid), Some(last)) = (screen.minimap, screen.grids.last()) {
+            let map = minimap::Minimap {
+                scene,
+                grid,
+                window: last.window,
+            };
+            f.render_widget(&map, grid.area);
         }
     }
 

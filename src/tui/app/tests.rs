@@ -17,6 +17,7 @@ use super::super::events::LoopEvent;
 use super::super::keys::{Binding, KEYS};
 use super::super::planning::Planning;
 use super::super::popups::Popups;
+use super::super::viewport::Viewport;
 use super::super::worker::Threading;
 use super::{App, Options};
 
@@ -51,9 +52,10 @@ fn settle(app: &mut App, rx: &Receiver<LoopEvent>) {
 
 #[test]
 fn every_main_key_is_taken_by_the_part_whose_commands_list_it() {
-    let parts: [(Part, Vec<&Binding>); 7] = [
+    let parts: [(Part, Vec<&Binding>); 8] = [
         (Part::Shell, App::commands().collect()),
         (Part::Editor, Editor::commands().collect()),
+        (Part::Viewport, Viewport::commands().collect()),
         (Part::Document, Document::commands().collect()),
         (Part::Planning, Planning::commands().collect()),
         (Part::Animation, Animation::commands().collect()),

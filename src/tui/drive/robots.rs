@@ -4,10 +4,13 @@
 //! the map during a drive reach every drive's world as a change at its next
 //! tick.
 
+use std::sync::Arc;
+
 use evopath_engine::drive::{Drive, End, Method};
 use evopath_engine::map::Map;
 use evopath_engine::solver::{Algorithm, RunConfig};
 
+use super::super::occupancy::Occupancy;
 use super::SPEEDS;
 
 /// The three drives of the panes (PS, GA, PSO), the exact planner's drive
@@ -15,6 +18,9 @@ use super::SPEEDS;
 #[derive(Clone, Debug)]
 pub struct Robots {
     drives: Vec<Drive>,
+    /// The obstacles of each drive's world at every zoom, made when the
+    /// worlds change (in the drive lane after a tick).
+    overviews: Vec<Arc<Occupancy>>,
     /// Ticks run so far (a drive that has ended stops counting its own).
     pub ticks: u32,
     pub playing: bool,
@@ -50,8 +56,9 @@ impl Robots {
             .map(|a| Method::Solver(*a))
             .chain([Method::Exact])
             .filter_map(|m| Drive::new(map, m, RunConfig::seeded(seed)).ok())
-            .collect();
+            .collect::<Vec<_>>();
         Robots {
+            overviews: overviews(&drives),
             drives,
             ticks: 0,
             playing: false,
@@ -74,6 +81,15 @@ impl Robots {
 
     pub fn drives(&self) -> &[Drive] {
         &self.drives
+    }
+
+    /// The obstacles of `a`'s world at every zoom.
+    pub fn overview(&self, a: Algorithm) -> Option<&Occupancy> {
+        let i = self
+            .drives
+            .iter()
+            .position(|d| d.method() == Method::Solver(a))?;
+        self.overviews.get(i).map(|o| &**o)
     }
 
     /// Every drive has ended.
@@ -100,6 +116,7 @@ impl Robots {
     /// Run one tick of every drive that has not ended, here.
     pub fn step(&mut self) {
         step_all(&mut self.drives);
+        self.overviews = overviews(&self.drives);
         self.ticks += 1;
     }
 
@@ -110,10 +127,11 @@ impl Robots {
         self.drives.clone()
     }
 
-    /// The tick computed elsewhere.
-    pub fn stepped(&mut self, drives: Vec<Drive>) {
+    /// The tick computed elsewhere, with its worlds' [`overviews`].
+    pub fn stepped(&mut self, drives: Vec<Drive>, overviews: Vec<Arc<Occupancy>>) {
         self.stepping = false;
         self.drives = drives;
+        self.overviews = overviews;
         self.ticks += 1;
     }
 
@@ -152,6 +170,7 @@ impl Robots {
             }
             all &= d.edit_obstacles(&world);
         }
+        self.overviews = overviews(&self.drives);
         self.base = map.clone();
         Follow::Edited(all)
     }
@@ -165,6 +184,23 @@ impl Robots {
             .collect();
         parts.join(", ")
     }
+}
+
+/// The obstacles of each drive's world at every zoom (a world the same as
+/// the one before shares its pyramid).
+pub fn overviews(drives: &[Drive]) -> Vec<Arc<Occupancy>> {
+    let mut out: Vec<Arc<Occupancy>> = Vec::with_capacity(drives.len());
+    for (i, d) in drives.iter().enumerate() {
+        let same = i
+            .checked_sub(1)
+            .and_then(|p| drives.get(p))
+            .filter(|p| p.world() == d.world());
+        match (same, out.last()) {
+            (Some(_), Some(last)) => out.push(last.clone()),
+            _ => out.push(Arc::new(Occupancy::of(d.world()))),
+        }
+    }
+    out
 }
 
 /// Run one tick of every drive that has not ended.

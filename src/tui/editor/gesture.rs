@@ -1,16 +1,29 @@
 //! Mouse gestures on the grid: click, paint, erase, move a block, move the
 //! start or target. A gesture is locked to the pane it started in; leaving
-//! the grid pauses it and releasing off the grid ends it cleanly.
+//! the grid pauses it and releasing off the grid ends it cleanly. Where a
+//! character holds several cells, the pointer aims at one of them
+//! ([`Editor::aim`]): a click acts on one cell, a drag paints the cells on
+//! the line between the ones it passes.
 
-use evopath_engine::map::Cell;
+use evopath_engine::map::{Cell, Map};
 
 use super::super::action::{Button, Hit, Pointer};
 use super::super::component::{Queue, Request};
 use super::super::document::Document;
 use super::super::edit;
-use super::{Drag, Editor};
+use super::{Drag, Editor, MAX_BLOCK, too_large};
 
 impl Editor {
+    /// The cell the pointer aims at: the one under it, or where its
+    /// character holds several, the cursor if it is one of them, else the
+    /// start or target if one is, else the centre one.
+    pub(super) fn aim(&self, hit: Hit, map: &Map) -> Cell {
+        [self.cursor, map.start, map.target]
+            .into_iter()
+            .find(|c| hit.holds(*c))
+            .unwrap_or(hit.cell)
+    }
+
     pub(super) fn pointer(&mut self, p: Pointer, doc: &mut Document, q: &mut Queue) {
         match p {
             Pointer::Down(button, at) => {
@@ -30,45 +43,50 @@ impl Editor {
         }
     }
 
-    /// The cell under the pointer if it is in the pane the gesture began in.
+    /// The cell under the pointer if it is in the pane the gesture began
+    /// in; where a character holds several, the last one aimed at while
+    /// the pointer stays on its character.
     fn on_drag_pane(&self, at: Option<Hit>) -> Option<Cell> {
-        let pane = match self.drag.as_ref()? {
-            Drag::Paint { pane, .. }
-            | Drag::Block { pane, .. }
-            | Drag::Start { pane, .. }
-            | Drag::Target { pane, .. } => *pane,
+        let (pane, last) = match self.drag.as_ref()? {
+            Drag::Paint { pane, last, .. } => (*pane, *last),
+            Drag::Block { pane, at, .. } | Drag::Start { pane, at } | Drag::Target { pane, at } => {
+                (*pane, *at)
+            }
         };
-        at.filter(|h| h.pane == pane).map(|h| h.cell)
+        let hit = at.filter(|h| h.pane == pane)?;
+        Some(last.filter(|c| hit.holds(*c)).unwrap_or(hit.cell))
     }
 
-    fn press(
-        &mut self,
-        button: Button,
-        Hit { pane, cell }: Hit,
-        doc: &mut Document,
-        q: &mut Queue,
-    ) {
+    fn press(&mut self, button: Button, hit: Hit, doc: &mut Document, q: &mut Queue) {
+        let cell = self.aim(hit, doc.map());
+        let pane = hit.pane;
         self.cursor = cell;
         q.push(Request::Hush);
         let map = doc.map();
-        self.drag = Some(match button {
-            Button::Left if cell == map.start => Drag::Start {
+        let block = (button == Button::Left && map.is_obstacle(cell))
+            .then(|| edit::block_at(map, cell, MAX_BLOCK + 1));
+        let huge = block.as_ref().is_some_and(|b| b.len() > MAX_BLOCK);
+        if huge {
+            q.push(Request::Say(too_large()));
+        }
+        self.drag = Some(match (button, block) {
+            (Button::Left, _) if cell == map.start => Drag::Start {
                 pane,
                 at: Some(cell),
             },
-            Button::Left if cell == map.target => Drag::Target {
+            (Button::Left, _) if cell == map.target => Drag::Target {
                 pane,
                 at: Some(cell),
             },
-            Button::Left if map.is_obstacle(cell) => Drag::Block {
+            (Button::Left, Some(block)) if !huge => Drag::Block {
                 pane,
-                block: edit::block_at(map, cell),
+                block,
                 anchor: cell,
                 at: Some(cell),
             },
             _ => {
                 let before = Box::new(doc.before_gesture());
-                let erase = button == Button::Right;
+                let erase = button == Button::Right || huge;
                 doc.paint(&[cell], erase, q);
                 Drag::Paint {
                     pane,

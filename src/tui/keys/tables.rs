@@ -186,7 +186,7 @@ pub const KEYS: &[Binding] = &[
         bind(&[ch(']')], "]", Action::SeedUp, "next seed", ""),
     ),
     on(
-        Part::Editor,
+        Part::Viewport,
         bind(
             &[ch('v')],
             "v",
@@ -196,12 +196,92 @@ pub const KEYS: &[Binding] = &[
         ),
     ),
     on(
-        Part::Editor,
+        Part::Viewport,
         bind(
             &[ch('n')],
             "n",
             Action::ToggleNumbers,
             "show the paper's cell numbers (when cells are wide enough)",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('z')],
+            "z",
+            Action::ZoomIn,
+            "zoom in at the cursor, down to a cell of 2 x 1 characters (a map larger than the panes)",
+            "zoom",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('Z')],
+            "Z",
+            Action::ZoomOut,
+            "zoom out, up to the whole map",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('f')],
+            "f",
+            Action::Fit,
+            "fit the whole map in the panes",
+            "fit",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('H'), code(KeyCode::Home)],
+            "H Home",
+            Action::Pan(-1, 0),
+            "pan left by most of a pane (the cursor comes along)",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('J'), code(KeyCode::PageDown)],
+            "J PgDn",
+            Action::Pan(0, -1),
+            "pan down by most of a pane",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('K'), code(KeyCode::PageUp)],
+            "K PgUp",
+            Action::Pan(0, 1),
+            "pan up by most of a pane",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('L'), code(KeyCode::End)],
+            "L End",
+            Action::Pan(1, 0),
+            "pan right by most of a pane",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
+            &[ch('F')],
+            "F",
+            Action::Follow,
+            "the window follows a robot during a drive: PS, GA, PSO, none in turn",
             "",
         ),
     ),
@@ -319,12 +399,21 @@ pub const MOUSE: &[(&str, &str)] = &[
     ("right-drag", "erase obstacles along the way"),
     (
         "drag obstacle",
-        "move its whole block (dropped where it fits, else snapped back)",
+        "move its whole block (dropped where it fits, else snapped back; up to 4096 cells)",
     ),
     ("drag S / T", "move the start / target"),
+    (
+        "zoomed out",
+        "a click or drag acts on single cells: the cursor's if it is under the pointer",
+    ),
+    ("wheel", "zoom in / out at the pointer"),
+    ("middle-drag, Ctrl-drag", "pan: the map follows the pointer"),
+    ("click the minimap", "move the window there"),
 ];
 
 /// The key bar's entries, most useful first: a narrow bar keeps the front.
+/// The view's entries ([`ZOOM_BAR`]) come after the obstacle's on a map
+/// larger than the panes.
 pub(super) const BAR: &[Action] = &[
     Action::Help,
     Action::Quit,
@@ -340,6 +429,9 @@ pub(super) const BAR: &[Action] = &[
     Action::Animate,
     Action::Carry,
 ];
+
+/// The key bar's entries of the zoom, shown on a map larger than the panes.
+pub(super) const ZOOM_BAR: &[Action] = &[Action::ZoomIn, Action::Fit];
 
 /// A binding with no chords is what every other key does in that panel;
 /// `Action::Type` there types the key's character.

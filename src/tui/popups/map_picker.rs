@@ -1,7 +1,8 @@
 //! The map picker: the built-in maps, the map files of the current folder
 //! and of the maps folder and the recent files (`tui/picker.rs` finds
 //! them), filtered by what is typed; Enter or a second click opens the
-//! chosen one (asking first when there are unsaved edits).
+//! chosen one (asking first when there are unsaved edits; for a Moving AI
+//! `.map` with scenarios beside it, which problem).
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -11,12 +12,13 @@ use evopath_engine::map::Source;
 use super::super::action::Action;
 use super::super::app::Options;
 use super::super::component::{Queue, Request};
-use super::super::document::Document;
+use super::super::document::{Document, Opening};
 use super::super::picker;
 use super::super::theme::Theme;
 use super::super::ui::picker::{self as view, PickerView};
 use super::PopupState;
 use super::Question;
+use crate::benchmark;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapPicker {
@@ -78,7 +80,7 @@ impl MapPicker {
             }
             Action::Pick(i) if i < shown.len() && i != self.selected => self.selected = i,
             Action::Pick(i) if i < shown.len() => {
-                return pick(self.entries[shown[i]].clone(), doc, q);
+                return choose(self.entries[shown[i]].clone(), doc, q);
             }
             Action::Select => {
                 let chosen = match shown.get(self.selected) {
@@ -86,7 +88,7 @@ impl MapPicker {
                     None => picker::typed(&self.text),
                 };
                 match chosen {
-                    Some(source) => return pick(source, doc, q),
+                    Some(source) => return choose(source, doc, q),
                     None => q.push(Request::Say("no map matches: type a path".into())),
                 }
             }
@@ -116,12 +118,26 @@ impl MapPicker {
     }
 }
 
-/// Open a map chosen in the picker (asking first if edits are unsaved).
-fn pick(source: Source, doc: &Document, q: &mut Queue) -> PopupState {
+/// A map chosen in the picker: a `.map` file with scenarios beside it
+/// asks which problem first; any other opens.
+fn choose(source: Source, doc: &Document, q: &mut Queue) -> PopupState {
+    match &source {
+        Source::File(p)
+            if benchmark::is_benchmark(p) && benchmark::scenarios_beside(p).is_file() =>
+        {
+            q.push(Request::AskProblem(source.into()));
+            PopupState::Closed
+        }
+        _ => pick(source.into(), doc, q),
+    }
+}
+
+/// Open a map (asking first if edits are unsaved).
+pub(super) fn pick(opening: Opening, doc: &Document, q: &mut Queue) -> PopupState {
     q.push(if doc.dirty() {
-        Request::Ask(Question::Open(source))
+        Request::Ask(Question::Open(opening))
     } else {
-        Request::Open(source)
+        Request::Open(opening)
     });
     PopupState::Closed
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 
-use evopath_engine::map::Source;
+use super::super::document::Opening;
 
 use super::super::action::Action;
 use super::super::component::{Queue, Request};
@@ -17,7 +17,7 @@ use super::PopupState;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Question {
     Quit,
-    Open(Source),
+    Open(Opening),
     /// Replace a file that is not the one this map came from.
     Overwrite(PathBuf),
     /// Save without the map's events, which no longer fit the edited map.

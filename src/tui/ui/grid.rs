@@ -1,6 +1,9 @@
-//! One map on screen: obstacles, start and target, the paths of some
-//! solvers as lines (a ratatui `Canvas`), their waypoints by glyph, the
-//! animated candidates, the block being moved and the cursor.
+//! One map on screen, the window of it that the grid shows: obstacles
+//! (`grid/cells.rs`, at every zoom), start and target, the paths of some
+//! solvers as lines (a ratatui `Canvas`, at the screen's full Braille
+//! resolution whatever the zoom), their waypoints by glyph, the animated
+//! candidates, the block being moved, the robots and the cursor (one cell,
+//! or the character that holds it).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Position, Rect};
@@ -14,9 +17,14 @@ use evopath_engine::map::{Cell, Map, Mode};
 use evopath_engine::objective::{decode_path, decode_waypoint};
 use evopath_engine::solver::Algorithm;
 
+use super::super::occupancy::Occupancy;
 use super::super::theme::Theme;
 use super::Scene;
-use super::layout::Grid;
+use super::layout::{Grid, Scale};
+
+mod cells;
+
+pub use cells::{char_dots, half_block};
 
 /// The map with the paths of `algorithms`.
 pub struct MapView<'a> {
@@ -31,6 +39,7 @@ fn put(buf: &mut Buffer, pos: Position, ch: char, style: Style) {
     }
 }
 
+/// The middle of `r`, where a cell's one glyph goes.
 fn centre(r: Rect) -> Position {
     Position::new(
         r.x + r.width.saturating_sub(1) / 2,
@@ -51,6 +60,14 @@ impl MapView<'_> {
             .first()
             .and_then(|a| self.drive(*a))
             .map_or(self.scene.map, |d| d.world())
+    }
+
+    /// The obstacles of [`MapView::world`] at every zoom.
+    fn overview(&self) -> &Occupancy {
+        let drive = self.scene.robots.zip(self.algorithms.first());
+        drive
+            .and_then(|(robots, a)| robots.overview(*a))
+            .unwrap_or(self.scene.overview)
     }
 
     /// The path each solver shows now: its result, the animated frame, or
@@ -88,39 +105,7 @@ impl MapView<'_> {
     /// The width of the cell numbers when they are shown.
     fn digits(&self) -> Option<u16> {
         let digits = u16::try_from(self.scene.map.cells().to_string().len()).unwrap_or(u16::MAX);
-        (self.scene.editor.numbers() && self.grid.cw >= digits).then_some(digits)
-    }
-
-    fn cells(&self, buf: &mut Buffer) {
-        let (scene, g) = (&self.scene, &self.grid);
-        let theme = &scene.theme;
-        let numbers = self.digits().is_some();
-        let world = self.world();
-        let movers: Vec<Cell> = self
-            .algorithms
-            .first()
-            .and_then(|a| self.drive(*a))
-            .map(|d| d.mover_cells().flatten().copied().collect())
-            .unwrap_or_default();
-        for i in 0..scene.map.cells() {
-            let cell = scene.map.cell_at(i);
-            let r = g.rect(cell);
-            if world.is_obstacle(cell) {
-                let (style, fill) = if movers.contains(&cell) {
-                    (theme.mover(), theme.mover_fill())
-                } else {
-                    (theme.obstacle(), theme.obstacle_fill())
-                };
-                buf.set_style(r, style);
-                for y in r.top()..r.bottom() {
-                    for x in r.left()..r.right() {
-                        put(buf, Position::new(x, y), fill, style);
-                    }
-                }
-            } else if !numbers {
-                put(buf, centre(r), theme.free_fill(), theme.free());
-            }
-        }
+        (self.scene.viewport.numbers() && self.grid.cell_width() >= digits).then_some(digits)
     }
 
     /// The paper's cell numbers, right-aligned on each cell's top row, over
@@ -131,13 +116,16 @@ impl MapView<'_> {
         if self.digits().is_none() {
             return;
         }
-        for i in 0..scene.map.cells() {
-            let cell = scene.map.cell_at(i);
+        for cell in cells::window_cells(g) {
             if cell == scene.map.start || cell == scene.map.target {
                 continue;
             }
             let r = g.rect(cell);
-            let text = format!("{:>w$}", scene.map.number(cell), w = usize::from(g.cw));
+            let text = format!(
+                "{:>w$}",
+                scene.map.number(cell),
+                w = usize::from(g.cell_width())
+            );
             let style = if self.world().is_obstacle(cell) {
                 theme.obstacle()
             } else {
@@ -174,9 +162,10 @@ impl MapView<'_> {
                 )
             })
             .collect();
+        let (x_bounds, y_bounds) = self.grid.bounds();
         let canvas = Canvas::default()
-            .x_bounds([0.0, scene.map.width() as f64])
-            .y_bounds([0.0, scene.map.height() as f64])
+            .x_bounds(x_bounds)
+            .y_bounds(y_bounds)
             .paint(|ctx| {
                 drive_lines(ctx, &drives, &theme);
                 path_lines(ctx, &paths, &theme);
@@ -229,10 +218,13 @@ impl MapView<'_> {
     /// number fills the cell's only row (the number is marked instead).
     fn glyph_at(&self, p: &Point, k: u16, many: bool) -> Option<Position> {
         let (scene, g) = (&self.scene, &self.grid);
-        if scene.map.planner.mode != Mode::Cell {
+        if scene.map.planner.mode != Mode::Cell || matches!(g.scale, Scale::Chars(_)) {
             return g.position(p.x, p.y);
         }
         let r = g.rect(scene.map.cell_of_point(p));
+        if r.is_empty() {
+            return None;
+        }
         let mid = centre(r);
         let spread = |w: u16| {
             if many {
@@ -320,24 +312,27 @@ impl MapView<'_> {
                     .add_modifier(ratatui::style::Modifier::UNDERLINED),
                 None => style,
             };
-            put(buf, centre(g.rect(cell)), ch, style);
+            if let Some(at) = spot(g.rect(cell)) {
+                put(buf, at, ch, style);
+            }
         }
-        if let Some((start, c)) = scene.editor.endpoint_ghost(scene.map) {
+        if let Some((start, c)) = scene.editor.endpoint_ghost(scene.map)
+            && let Some(at) = spot(g.rect(c))
+        {
             let (ch, style) = if start {
                 ('S', theme.start())
             } else {
                 ('T', theme.target())
             };
-            put(buf, centre(g.rect(c)), ch, style.patch(theme.ghost()));
+            put(buf, at, ch, style.patch(theme.ghost()));
         }
         for a in self.algorithms {
             // On a cell's centre the robot sits where S and T do.
             let at = |p: Point| {
                 let c = scene.map.cell_of_point(&p);
-                if (p - scene.map.center(c)).norm() < 1e-9 {
-                    Some(centre(g.rect(c)))
-                } else {
-                    g.position(p.x, p.y)
+                match spot(g.rect(c)) {
+                    Some(mid) if (p - scene.map.center(c)).norm() < 1e-9 => Some(mid),
+                    _ => g.position(p.x, p.y),
                 }
             };
             if let Some(d) = self.drive(*a)
@@ -418,6 +413,11 @@ fn dashes(a: Point, b: Point) -> Vec<(f64, f64, f64, f64)> {
         t = e + GAP;
     }
     out
+}
+
+/// Where a cell's glyph goes, if the cell is in the window.
+fn spot(r: Rect) -> Option<Position> {
+    (!r.is_empty()).then(|| centre(r))
 }
 
 fn clamp(map: &Map, c: Cell) -> Cell {

@@ -10,8 +10,10 @@ use evopath_engine::solver::Algorithm;
 use super::animation::Animation;
 use super::drive::Robots;
 use super::editor::Editor;
+use super::occupancy::Occupancy;
 use super::planning::{Planning, SolverAnswer};
 use super::theme::Theme;
+use super::viewport::Viewport;
 use super::worker::AnimationFrame;
 
 pub mod chart;
@@ -22,6 +24,7 @@ pub mod help;
 pub mod keybar;
 pub mod layout;
 pub mod legend;
+pub mod minimap;
 pub mod pane;
 pub mod params;
 pub mod picker;
@@ -30,9 +33,10 @@ pub mod status;
 pub mod title;
 pub mod too_small;
 
-/// What the grids show and the status line reads: the map, the solvers'
-/// answers, the animation's frame, the robots, and the cursor and
-/// gestures of the editor.
+/// What the grids show and the status line reads: the map (and its
+/// obstacles at every zoom), the solvers' answers, the animation's frame,
+/// the robots, the cursor and gestures of the editor and how the viewport
+/// shows the map.
 #[derive(Clone, Copy)]
 pub struct Scene<'a> {
     pub map: &'a Map,
@@ -41,6 +45,9 @@ pub struct Scene<'a> {
     /// The robots, while the drive is on.
     pub robots: Option<&'a Robots>,
     pub editor: &'a Editor,
+    pub viewport: &'a Viewport,
+    /// The map's obstacles at every zoom.
+    pub overview: &'a Occupancy,
     pub theme: Theme,
 }
 

@@ -52,7 +52,7 @@ impl Widget for &PickerView<'_> {
                 Span::styled(format!("{text}_"), t.dialog()),
             ]),
             Line::styled(
-                " built-in maps, map files in . and maps/, recent files",
+                " built-in maps, map files in ., maps/ and its folders, recent files",
                 t.key_text(),
             ),
         ];

@@ -1,6 +1,8 @@
 //! The status line: which cell the mouse (or else the cursor) is on, with
-//! its number, (col, row) and what is there, then the latest message. A
-//! message that does not fit ends in an ellipsis, never silently.
+//! its number, (col, row) and what is there; on a map larger than the
+//! panes the zoom and the window ("1 char = 8 x 16 cells · cols 0-255,
+//! rows 0-255"); then the latest message. A message that does not fit ends
+//! in an ellipsis, never silently (the zoom gives way first).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -11,11 +13,27 @@ use evopath_engine::map::Cell;
 use evopath_engine::solver::Algorithm;
 
 use super::Scene;
+use super::layout::Grid;
 
 pub struct StatusLine<'a> {
     pub scene: Scene<'a>,
     /// The latest message, if any.
     pub message: Option<&'a str>,
+    /// The first grid, on a map larger than the panes: its zoom and
+    /// window are read out.
+    pub view: Option<Grid>,
+}
+
+/// The zoom and the window of `g` in words.
+pub fn zoom_words(g: &Grid) -> String {
+    let (last_col, last_row) = g.window.last(g.width, g.height);
+    let whole = if g.whole() { " (the whole map)" } else { "" };
+    format!(
+        "{}{whole} · cols {}-{last_col}, rows {}-{last_row}",
+        g.scale.words(),
+        g.window.col,
+        g.window.row
+    )
 }
 
 /// What is in `cell`: free, obstacle, S, T, and whose waypoints.
@@ -90,15 +108,32 @@ impl Widget for &StatusLine<'_> {
             cell.col, cell.row
         );
         let short = format!(" {n} ({},{}) {what}", cell.col, cell.row);
+        let zoom = self.view.as_ref().map(zoom_words);
+        let with_zoom = |p: &str| zoom.as_ref().map(|z| format!("{p} │ {z}"));
+        let places: Vec<String> = [
+            with_zoom(&long),
+            Some(long.clone()),
+            with_zoom(&short),
+            Some(short),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
         let mut spans = Vec::new();
         match self.message {
-            None => spans.push(Span::styled(
-                fit(&long, width, theme.ellipsis()),
-                theme.key_text(),
-            )),
+            None => {
+                let place = places
+                    .first()
+                    .filter(|p| p.chars().count() <= width)
+                    .unwrap_or(&long);
+                spans.push(Span::styled(
+                    fit(place, width, theme.ellipsis()),
+                    theme.key_text(),
+                ));
+            }
             Some(msg) => {
                 let need = msg.chars().count() + 3;
-                let place = [long, short]
+                let place = places
                     .into_iter()
                     .find(|p| p.chars().count() + need <= width);
                 let used = match place {
