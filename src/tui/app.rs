@@ -330,6 +330,9 @@ impl App {
     /// otherwise (a pan, a zoom) takes the cursor along.
     fn keep_in_view(&mut self, cursor: evopath_engine::map::Cell, look: Look) {
         let now = self.viewport.look();
+        if now != look {
+            self.editor.unhover();
+        }
         if self.editor.cursor() != cursor {
             self.viewport.reveal(self.editor.cursor(), &self.screen);
         } else if now != look

@@ -182,6 +182,12 @@ impl Editor {
         self.cursor.row = self.cursor.row.clamp(w.row.min(last_row), last_row);
     }
 
+    /// The map moved under the pointer (a zoom, a pan): the cell under it
+    /// is no longer known until it moves.
+    pub fn unhover(&mut self) {
+        self.hover = None;
+    }
+
     /// Esc: put a carried block back and cancel a drag; what was stopped.
     pub fn cancel(&mut self) -> Vec<&'static str> {
         let mut done = Vec::new();

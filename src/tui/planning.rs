@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use evopath_engine::map::{Map, Mode};
 use evopath_engine::objective::{Breakdown, Segments};
+use evopath_engine::optimum;
 use evopath_engine::planning::Run;
 use evopath_engine::solver::{Algorithm, RunConfig};
 
@@ -197,10 +198,21 @@ impl Planning {
                 }),
             });
         }
+        // Above the exact search's size nothing is asked (and the map is
+        // not compared, which would look at every cell).
+        if map.cells() > optimum::MAX_CELLS {
+            let why = optimum::OptimumError::TooLarge(map.cells()).to_string();
+            self.optimum = OptimumState::NotDefined(why);
+            if self.optimum_map.take().is_some() {
+                // An answer for the map before is dropped.
+                self.optimum_generation += 1;
+            }
+            return;
+        }
         let same = self
             .optimum_map
             .as_deref()
-            .is_some_and(|m| evopath_engine::optimum::same_problem(m, &map));
+            .is_some_and(|m| optimum::same_problem(m, &map));
         if !same {
             self.optimum_generation += 1;
             self.optimum = OptimumState::Pending;

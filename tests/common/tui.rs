@@ -263,3 +263,63 @@ pub fn show(rows: &[Vec<String>], r: Rect) -> String {
         })
         .collect()
 }
+
+/// Whole screens without what a change of solver tuning alone would
+/// change: the counts of evaluations and iterations, the chart's plot.
+pub trait Masked {
+    /// The whole screen with the counts of evaluations and iterations in
+    /// the results table masked, and the chart's inside left out.
+    fn masked(&self) -> String;
+    /// [`Masked::masked`], but what is drawn over the chart in `keep` (a
+    /// panel) stays.
+    fn masked_around(&self, keep: Option<Rect>) -> String;
+}
+
+impl Masked for Session {
+    fn masked(&self) -> String {
+        self.masked_around(None)
+    }
+
+    fn masked_around(&self, keep: Option<Rect>) -> String {
+        let mut rows = self.rows();
+        let s = self.app.screen();
+        if s.too_small.is_none() {
+            let header = usize::from(s.readout.y) + 1;
+            let text: String = rows[header].concat();
+            for name in ["evals", "iters"] {
+                let Some(byte) = text.find(name) else {
+                    continue;
+                };
+                let col = text[..byte].chars().count();
+                for row in rows.iter_mut().skip(header + 1).take(4) {
+                    for cell in row.iter_mut().skip(col).take(7) {
+                        if cell.chars().all(|c| c.is_ascii_digit()) && !cell.trim().is_empty() {
+                            *cell = "#".into();
+                        }
+                    }
+                }
+            }
+            if let Some(c) = s.chart {
+                let note = "(the plot: see the chart tests)";
+                let mid = usize::from(c.y + c.height / 2);
+                let kept = |x: u16, y: u16| {
+                    keep.is_some_and(|k| k.contains(ratatui::layout::Position::new(x, y)))
+                };
+                for y in c.y + 1..c.bottom() - 1 {
+                    for x in c.x + 1..c.right() - 1 {
+                        if !kept(x, y) {
+                            rows[usize::from(y)][usize::from(x)] = " ".into();
+                        }
+                    }
+                }
+                for (i, ch) in note.chars().enumerate() {
+                    let x = c.x + 2 + u16::try_from(i).unwrap_or(u16::MAX);
+                    if x + 1 < c.right() && !kept(x, c.y + c.height / 2) {
+                        rows[mid][usize::from(x)] = ch.to_string();
+                    }
+                }
+            }
+        }
+        show(&rows, s.area)
+    }
+}

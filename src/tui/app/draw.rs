@@ -197,6 +197,7 @@ impl App {
             candidates: self.animation.is_on(),
             infeasible,
             drive: robots.map(|_| !self.document.map().movers.is_empty()),
+            zoom: screen.grids.first().map_or(0, |g| g.scale.level()),
         };
         f.render_widget(&legend, screen.legend);
     }

@@ -66,7 +66,7 @@ pub fn lines(theme: &Theme, min_size: (u16, u16), map: &Map) -> Vec<Line<'static
     let mut out = vec![Line::styled("What you are looking at", theme.header())];
     out.push(Line::raw(LOOKING_AT));
     let mut legend = vec![Span::raw(" ")];
-    for item in legend::items(theme, true, true, Some(true)) {
+    for item in legend::items(theme, true, true, Some(true), 0) {
         legend.push(Span::raw(" "));
         legend.extend(item.into_iter().map(|(t, s)| Span::styled(t, s)));
         legend.push(Span::raw(" "));

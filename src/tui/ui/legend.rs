@@ -19,6 +19,9 @@ pub struct Legend {
     pub infeasible: bool,
     /// A drive is on screen: Some(whether obstacles move on their own).
     pub drive: Option<bool>,
+    /// The zoom level of the grids (0: cells of characters; 1: half
+    /// blocks; more: Braille dots).
+    pub zoom: u8,
 }
 
 /// The items: a sample drawn as on the grid, and what it means.
@@ -27,24 +30,29 @@ pub fn items(
     candidates: bool,
     infeasible: bool,
     drive: Option<bool>,
+    zoom: u8,
 ) -> Vec<Vec<(String, Style)>> {
-    let fill = theme.obstacle_fill().to_string().repeat(2);
-    let mut items = vec![
-        vec![
-            (fill, theme.obstacle()),
-            (" obstacle".into(), theme.key_text()),
-        ],
-        vec![
+    let (fill, style) = match zoom {
+        0 => (
+            theme.obstacle_fill().to_string().repeat(2),
+            theme.obstacle(),
+        ),
+        1 => ("▀▄".to_string(), theme.obstacle_block()),
+        _ => ("⣿⡇".to_string(), theme.obstacle_dots()),
+    };
+    let mut items = vec![vec![(fill, style), (" obstacle".into(), theme.key_text())]];
+    if zoom == 0 {
+        items.push(vec![
             (theme.free_fill().to_string(), theme.free()),
             (" free".into(), theme.key_text()),
-        ],
-        vec![
-            ("S".into(), theme.start()),
-            (" start ".into(), theme.key_text()),
-            ("T".into(), theme.target()),
-            (" target".into(), theme.key_text()),
-        ],
-    ];
+        ]);
+    }
+    items.extend([vec![
+        ("S".into(), theme.start()),
+        (" start ".into(), theme.key_text()),
+        ("T".into(), theme.target()),
+        (" target".into(), theme.key_text()),
+    ]]);
     if infeasible {
         items.push(vec![
             (theme.infeasible_sample().into(), theme.infeasible()),
@@ -98,7 +106,8 @@ impl Widget for &Legend {
         let width = usize::from(area.width);
         let mut lines: Vec<Vec<Span>> = vec![Vec::new()];
         let mut used = 0;
-        for item in items(&self.theme, self.candidates, self.infeasible, self.drive) {
+        let (theme, zoom) = (&self.theme, self.zoom);
+        for item in items(theme, self.candidates, self.infeasible, self.drive, zoom) {
             let w: usize = item.iter().map(|(t, _)| t.chars().count()).sum::<usize>() + 2;
             if used + w > width {
                 if lines.len() >= usize::from(area.height) {
