@@ -139,7 +139,16 @@ fn edits(c: &mut Criterion) {
     for side in [256, 1024] {
         let (mut app, rx) = app(blocks(side), Threading::Threads);
         let mut t = terminal(120, 40);
+        // Off the start, which stays free.
+        app.update(Action::Cursor(1, 1));
         frame(&mut t, &mut app);
+        let before = app.document().map().obstacle_numbers().len();
+        app.update(Action::ToggleObstacle);
+        assert_ne!(
+            app.document().map().obstacle_numbers().len(),
+            before,
+            "space edits"
+        );
         c.bench_function(&format!("edit/{side}x{side}"), |b| {
             b.iter(|| {
                 app.update(Action::ToggleObstacle);

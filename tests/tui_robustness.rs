@@ -33,24 +33,29 @@ impl Rng {
 /// Every key but the ones that quit or write files.
 const KEYS: &[char] = &[
     '?', 'h', 'j', 'k', 'l', ' ', 'm', 's', 't', 'u', 'c', 'r', '[', ']', 'v', 'n', 'a', 'e', 'p',
-    'g', '.', 'G', 'o', 'x', '1', '+', '-', 'y',
+    'g', '.', 'G', 'o', 'x', '1', '+', '-', 'y', 'z', 'Z', 'f', 'H', 'J', 'K', 'L', 'F',
 ];
 
 fn random_event(rng: &mut Rng, size: (u16, u16)) -> Event {
     let (w, h) = (u64::from(size.0.max(1)), u64::from(size.1.max(1)));
     let (column, row) = (rng.below(w + 2) as u16, rng.below(h + 2) as u16);
+    let modifiers = if rng.below(8) == 0 {
+        KeyModifiers::CONTROL
+    } else {
+        KeyModifiers::NONE
+    };
     let mouse = |kind| {
         Event::Mouse(MouseEvent {
             kind,
             column,
             row,
-            modifiers: KeyModifiers::NONE,
+            modifiers,
         })
     };
-    let button = if rng.below(4) == 0 {
-        MouseButton::Right
-    } else {
-        MouseButton::Left
+    let button = match rng.below(8) {
+        0 | 1 => MouseButton::Right,
+        2 => MouseButton::Middle,
+        _ => MouseButton::Left,
     };
     match rng.below(20) {
         0..=6 => Event::Key(KeyEvent::new(
@@ -72,7 +77,13 @@ fn random_event(rng: &mut Rng, size: (u16, u16)) -> Event {
         9..=10 => mouse(MouseEventKind::Down(button)),
         11..=14 => mouse(MouseEventKind::Drag(button)),
         15..=16 => mouse(MouseEventKind::Up(button)),
-        17 => mouse(MouseEventKind::Moved),
+        17 => mouse(
+            [
+                MouseEventKind::Moved,
+                MouseEventKind::ScrollUp,
+                MouseEventKind::ScrollDown,
+            ][rng.below(3) as usize],
+        ),
         _ => {
             let w = 1 + rng.below(140) as u16;
             let h = 1 + rng.below(50) as u16;
@@ -96,10 +107,19 @@ fn random_events_never_panic() {
         maps_dir: std::env::temp_dir().join("evopath-fuzz-none"),
         ..common::tui::options()
     };
-    for seed in [1u64, 2] {
+    // The paper's map, and one larger than the panes (zoom, pans, minimap).
+    let Ok(mut large) = Map::new(64, 48) else {
+        panic!("a 64 x 48 map")
+    };
+    for i in 0..large.cells() {
+        if i % 7 == 3 || i % 11 == 5 {
+            large.set_obstacle(large.cell_at(i), true);
+        }
+    }
+    for (seed, map) in [(1u64, Map::initial()), (2, Map::initial()), (3, large)] {
         let mut rng = Rng(0x9E37_79B9 ^ seed.wrapping_mul(0x1234_5678_9ABC));
         let initial = Source::Builtin("initial".into());
-        let mut s = Session::start(Map::initial(), initial, options.clone(), (120, 40));
+        let mut s = Session::start(map, initial, options.clone(), (120, 40));
         let mut size = (120u16, 40u16);
         for _ in 0..1500 {
             let e = random_event(&mut rng, size);

@@ -196,7 +196,7 @@ impl Animation {
     /// of that frame for the results table.
     fn show_frame(&mut self, i: usize, planning: &Planning, map: &Map) {
         self.frame = Some(i);
-        let mut ev = Evaluator::with_segments(map, planning.segments().clone());
+        let mut ev = Evaluator::with_segments(map, planning.segments());
         for a in Algorithm::ALL {
             let best = self.frame_of(planning, a).map(|f| f.best.clone());
             self.animated[a as usize] = best.map(|z| ev.breakdown(&z));

@@ -188,32 +188,61 @@ impl Document {
         q.push(Request::Replan { warm: false });
     }
 
-    /// Apply an undoable edit; rerun if it changed the map.
+    /// Apply an undoable edit that may change any obstacle; rerun if it
+    /// changed the map.
     pub fn edit(&mut self, q: &mut Queue, f: impl FnOnce(&mut Map) -> bool) -> bool {
-        let before = self.snapshot();
-        if f(&mut self.map) && self.map != before.map {
-            self.history.push(before);
-            self.changed();
-            q.push(Request::Replan { warm: false });
-            true
-        } else {
-            self.map = before.map;
-            false
-        }
+        self.apply(q, None, true, f)
     }
 
-    /// Apply an edit that joins the newest undo step (no new step); rerun if
-    /// it changed the map.
+    /// Apply an undoable edit that changes no obstacle but (perhaps) those
+    /// of `cells`, so that only they are looked at again.
+    pub fn edit_cells(
+        &mut self,
+        q: &mut Queue,
+        cells: &[Cell],
+        f: impl FnOnce(&mut Map) -> bool,
+    ) -> bool {
+        self.apply(q, Some(cells), true, f)
+    }
+
+    /// Apply a change of settings (no obstacle changes) that joins the
+    /// newest undo step (no new step); rerun if it changed the map.
     pub fn edit_joined(&mut self, q: &mut Queue, f: impl FnOnce(&mut Map) -> bool) -> bool {
-        let before = self.map.clone();
-        if f(&mut self.map) && self.map != before {
-            self.changed();
-            q.push(Request::Replan { warm: false });
-            true
-        } else {
-            self.map = before;
-            false
+        self.apply(q, Some(&[]), false, f)
+    }
+
+    /// An edit: `f` on the map, kept if it says so and the map changed
+    /// (a new undo step if `step`), else undone. `touched` names the only
+    /// cells whose obstacles may change (`None`: any).
+    fn apply(
+        &mut self,
+        q: &mut Queue,
+        touched: Option<&[Cell]>,
+        step: bool,
+        f: impl FnOnce(&mut Map) -> bool,
+    ) -> bool {
+        let before = self.snapshot();
+        if !(f(&mut self.map) && self.map != before.map) {
+            self.map = before.map;
+            return false;
         }
+        match touched {
+            Some(cells) => {
+                for c in cells {
+                    let now = self.map.is_obstacle(*c);
+                    if now != before.map.is_obstacle(*c) {
+                        self.overview.changed(*c, now);
+                    }
+                }
+                self.dirty = self.map != self.saved;
+            }
+            None => self.changed(),
+        }
+        if step {
+            self.history.push(before);
+        }
+        q.push(Request::Replan { warm: false });
+        true
     }
 
     /// The state before a gesture's live edits ([`Document::paint`]).

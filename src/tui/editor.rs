@@ -106,14 +106,14 @@ impl Editor {
             Action::ToggleObstacle => {
                 let c = self.cursor;
                 let wall = !doc.map().is_obstacle(c);
-                if !doc.edit(q, |m| m.set_obstacle(c, wall)) {
+                if !doc.edit_cells(q, &[c], |m| m.set_obstacle(c, wall)) {
                     q.push(Request::Say("start and target stay free".into()));
                 }
             }
             Action::Carry => self.carry_or_drop(doc, q),
             Action::PutStart => {
                 let c = self.cursor;
-                if !doc.edit(q, |m| m.set_start(c)) && doc.map().start != c {
+                if !doc.edit_cells(q, &[], |m| m.set_start(c)) && doc.map().start != c {
                     q.push(Request::Say(
                         "the start goes on a free cell other than the target".into(),
                     ));
@@ -121,7 +121,7 @@ impl Editor {
             }
             Action::PutTarget => {
                 let c = self.cursor;
-                if !doc.edit(q, |m| m.set_target(c)) && doc.map().target != c {
+                if !doc.edit_cells(q, &[], |m| m.set_target(c)) && doc.map().target != c {
                     q.push(Request::Say(
                         "the target goes on a free cell other than the start".into(),
                     ));
@@ -144,7 +144,8 @@ impl Editor {
                 let shift = edit::shift(carry.anchor, self.cursor);
                 match edit::landing(doc.map(), &carry.block, shift) {
                     Some(to) => {
-                        doc.edit(q, |m| {
+                        let touched = [carry.block.as_slice(), &to].concat();
+                        doc.edit_cells(q, &touched, |m| {
                             edit::move_block(m, &carry.block, &to);
                             true
                         });

@@ -40,10 +40,12 @@ pub struct Panel {
     pub keys: &'static [Binding],
 }
 
+mod panels;
 mod tables;
 
+pub use panels::{HELP, PANELS, PARAMS, PICKER, QUESTION, TEXT};
 use tables::{BAR, ZOOM_BAR};
-pub use tables::{HELP, KEYS, MOUSE, PANELS, PARAMS, PICKER, QUESTION, TEXT};
+pub use tables::{KEYS, MOUSE};
 
 /// The lines of the main screen's table that `part` answers.
 pub fn commands_of(part: Part) -> impl Iterator<Item = &'static Binding> {

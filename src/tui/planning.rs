@@ -1,9 +1,11 @@
 //! Planning: each solver lane's latest answer, the exact optimum the
 //! solvers are measured against, the generations that drop stale answers,
-//! the seed, and the segment geometry every lane of one map version shares.
-//! `r`, `[` and `]` change the seed.
+//! the seed, and the segment geometry every lane of one map version shares
+//! (made by the first lane that needs it, never on the UI thread: on a
+//! large map it looks at every cell). `r`, `[` and `]` change the seed.
 
-use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, OnceLock};
 
 use evopath_engine::map::{Map, Mode};
 use evopath_engine::objective::{Breakdown, Segments};
@@ -56,6 +58,49 @@ pub fn refined_reference(map: &Map) -> bool {
     map.planner.mode == Mode::Continuous
 }
 
+/// The segment geometry of one map version, shared by its lanes: the
+/// first to ask makes it (or keeps the one of the version before, if that
+/// still fits), the others wait for it and share it.
+#[derive(Debug)]
+pub struct Geometry {
+    map: Arc<Map>,
+    /// The geometry of the version before, which may still fit.
+    before: Option<Arc<Segments>>,
+    made: OnceLock<Arc<Segments>>,
+    /// Geometries made so far by this planning (one a map version).
+    count: Arc<AtomicU64>,
+}
+
+impl Geometry {
+    /// The geometry of `map`, to be made when first asked for.
+    pub fn new(map: Arc<Map>, before: Option<Arc<Segments>>, count: Arc<AtomicU64>) -> Self {
+        Geometry {
+            map,
+            before,
+            made: OnceLock::new(),
+            count,
+        }
+    }
+
+    /// The geometry, made now if no lane has made it yet.
+    pub fn get(&self) -> Arc<Segments> {
+        let made = self.made.get_or_init(|| match &self.before {
+            Some(b) if b.fits(&self.map) => b.clone(),
+            _ => {
+                self.count.fetch_add(1, Ordering::Relaxed);
+                Segments::of(&self.map)
+            }
+        });
+        made.clone()
+    }
+
+    /// The geometry if it was made, else the one before (for the next
+    /// version to try).
+    fn latest(&self) -> Option<Arc<Segments>> {
+        self.made.get().cloned().or_else(|| self.before.clone())
+    }
+}
+
 pub struct Planning {
     answers: [SolverAnswer; 3],
     optimum: OptimumState,
@@ -67,13 +112,14 @@ pub struct Planning {
     /// The map the optimum was asked for.
     optimum_map: Option<Arc<Map>>,
     /// The segment geometry of the current map, shared by every lane.
-    segments: Arc<Segments>,
+    geometry: Arc<Geometry>,
     /// How many times a segment geometry was made (once per map version).
-    geometries: u64,
+    geometries: Arc<AtomicU64>,
 }
 
 impl Planning {
     pub fn new(map: &Map, seed: u64) -> Self {
+        let count = Arc::new(AtomicU64::new(0));
         Planning {
             answers: Default::default(),
             optimum: OptimumState::Pending,
@@ -81,8 +127,8 @@ impl Planning {
             generation: 0,
             optimum_generation: 0,
             optimum_map: None,
-            segments: Segments::of(map),
-            geometries: 1,
+            geometry: Arc::new(Geometry::new(Arc::new(map.clone()), None, count.clone())),
+            geometries: count,
         }
     }
 
@@ -115,11 +161,13 @@ impl Planning {
 
     /// How many times a segment geometry was made (once per map version).
     pub fn geometries(&self) -> u64 {
-        self.geometries
+        self.geometries.load(Ordering::Relaxed)
     }
 
-    pub fn segments(&self) -> &Arc<Segments> {
-        &self.segments
+    /// The segment geometry of the current map (made here if no lane has
+    /// made it yet).
+    pub fn segments(&self) -> Arc<Segments> {
+        self.geometry.get()
     }
 
     /// Longest recording among the solvers.
@@ -175,10 +223,8 @@ impl Planning {
     ) {
         self.generation += 1;
         let map = Arc::new(map.clone());
-        if !self.segments.fits(&map) {
-            self.segments = Segments::of(&map);
-            self.geometries += 1;
-        }
+        let before = self.geometry.latest();
+        self.geometry = Arc::new(Geometry::new(map.clone(), before, self.geometries.clone()));
         let dim = 2 * map.planner.waypoints;
         for (answer, algorithm) in self.answers.iter_mut().zip(Algorithm::ALL) {
             let warm_start = warm
@@ -191,7 +237,7 @@ impl Planning {
                 work: Work::Solve(SolveJob {
                     algorithm,
                     map: map.clone(),
-                    segments: self.segments.clone(),
+                    geometry: self.geometry.clone(),
                     config: limits.for_run(self.seed, warm_start),
                     time_limit,
                     panic_in_run: panic_in == Some(algorithm),
@@ -221,7 +267,7 @@ impl Planning {
                 generation: self.optimum_generation,
                 work: Work::Optimum {
                     map,
-                    segments: self.segments.clone(),
+                    geometry: self.geometry.clone(),
                     time_limit,
                 },
             });

@@ -32,6 +32,7 @@ use evopath_engine::solver::{Algorithm, Iteration, RunConfig};
 
 use super::document::Opening;
 use super::occupancy::Occupancy;
+use super::planning::Geometry;
 
 pub mod guard;
 mod record;
@@ -92,8 +93,9 @@ impl Lane {
 pub struct SolveJob {
     pub algorithm: Algorithm,
     pub map: Arc<Map>,
-    /// The segment geometry of `map`, computed once for all lanes.
-    pub segments: Arc<Segments>,
+    /// The segment geometry of `map`, made once for all lanes (by the
+    /// first that needs it).
+    pub geometry: Arc<Geometry>,
     /// The run's seed, warm start and limits (its deadline and cancel flag
     /// are set when the lane starts it).
     pub config: RunConfig,
@@ -112,7 +114,7 @@ pub enum Work {
     /// The exact optimum, or in continuous mode the refined reference.
     Optimum {
         map: Arc<Map>,
-        segments: Arc<Segments>,
+        geometry: Arc<Geometry>,
         time_limit: Option<std::time::Duration>,
     },
     /// One tick of the robots' drives.
@@ -174,13 +176,13 @@ pub struct Kept(Option<Evaluator>);
 impl Kept {
     /// The kept evaluator if it was made for `map`, else a new one on the
     /// job's shared geometry.
-    fn evaluator(&mut self, map: &Map, segments: &Arc<Segments>) -> &mut Evaluator {
+    fn evaluator(&mut self, map: &Map, geometry: &Geometry) -> &mut Evaluator {
         let kept = self.0.take().filter(|ev| ev.made_for(map));
         self.0.insert(kept.unwrap_or_else(|| {
             // The segments are filled here, before the timed run and once
             // per geometry (the lanes share it), so that the time shown is
             // the solver's own search.
-            let mut ev = Evaluator::with_segments(map, segments.clone());
+            let mut ev = Evaluator::with_segments(map, geometry.get());
             ev.prepare_cell_pairs();
             ev
         }))
@@ -201,7 +203,7 @@ fn solve(job: &SolveJob, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Co
         }
         rec.observe(it);
     };
-    let ev = kept.evaluator(&job.map, &job.segments);
+    let ev = kept.evaluator(&job.map, &job.geometry);
     let run = planning::plan_with(ev, &job.map, job.algorithm, &options, &mut observer);
     Computed::Run {
         run: Box::new(run),
@@ -232,7 +234,7 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
         Work::Solve(solve_job) => solve(&solve_job, cancel.clone(), kept),
         Work::Optimum {
             map,
-            segments,
+            geometry,
             time_limit,
         } => {
             let config = RunConfig {
@@ -240,7 +242,7 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
                 ..RunConfig::default()
             }
             .within(time_limit);
-            optimum_of(&map, &segments, &config)
+            optimum_of(&map, &geometry.get(), &config)
         }
         Work::Drive(mut drives) => {
             super::drive::step_all(&mut drives);
@@ -402,7 +404,7 @@ mod tests {
         SolveJob {
             algorithm: Algorithm::Ps,
             map: map.clone(),
-            segments: Segments::of(map),
+            geometry: Arc::new(Geometry::new(map.clone(), None, Arc::default())),
             config: RunConfig::seeded(seed),
             time_limit: None,
             panic_in_run: false,
@@ -463,7 +465,7 @@ mod tests {
                     }),
                     Lane::Optimum => Work::Optimum {
                         map: map.clone(),
-                        segments: Segments::of(&map),
+                        geometry: Arc::new(Geometry::new(map.clone(), None, Arc::default())),
                         time_limit: None,
                     },
                     Lane::Drive => Work::Drive(drives.clone()),

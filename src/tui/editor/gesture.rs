@@ -135,11 +135,12 @@ impl Editor {
             Drag::Block { block, anchor, .. } => match cell {
                 // A click on an obstacle removes that cell.
                 Some(c) if c == anchor => {
-                    doc.edit(q, |m| m.set_obstacle(c, false));
+                    doc.edit_cells(q, &[c], |m| m.set_obstacle(c, false));
                 }
                 Some(c) => match edit::landing(doc.map(), &block, edit::shift(anchor, c)) {
                     Some(to) => {
-                        doc.edit(q, |m| {
+                        let touched = [block.as_slice(), &to].concat();
+                        doc.edit_cells(q, &touched, |m| {
                             edit::move_block(m, &block, &to);
                             true
                         });
@@ -150,14 +151,14 @@ impl Editor {
             },
             Drag::Start { .. } => {
                 if let Some(c) = cell.filter(|c| *c != doc.map().start)
-                    && !doc.edit(q, |m| m.set_start(c))
+                    && !doc.edit_cells(q, &[], |m| m.set_start(c))
                 {
                     say(q, "the start goes on a free cell: snapped back");
                 }
             }
             Drag::Target { .. } => {
                 if let Some(c) = cell.filter(|c| *c != doc.map().target)
-                    && !doc.edit(q, |m| m.set_target(c))
+                    && !doc.edit_cells(q, &[], |m| m.set_target(c))
                 {
                     say(q, "the target goes on a free cell: snapped back");
                 }

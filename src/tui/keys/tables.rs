@@ -1,33 +1,33 @@
 //! The key tables themselves: the main screen's (each line names the part
-//! that answers it, in the order the help page lists them), the mouse's,
-//! the key bar's order, and one table a popup.
+//! that answers it, in the order the help page lists them), the mouse's
+//! and the key bar's order; `panels.rs` has one table a popup.
 
 use ratatui::crossterm::event::KeyCode;
 
-use super::super::action::{Action, Focus};
+use super::super::action::Action;
 use super::super::component::Part;
-use super::{Binding, Chord, Panel};
+use super::{Binding, Chord};
 
-const fn ch(c: char) -> Chord {
+pub(super) const fn ch(c: char) -> Chord {
     Chord {
         code: KeyCode::Char(c),
         ctrl: false,
     }
 }
 
-const fn ctrl(c: char) -> Chord {
+pub(super) const fn ctrl(c: char) -> Chord {
     Chord {
         code: KeyCode::Char(c),
         ctrl: true,
     }
 }
 
-const fn code(code: KeyCode) -> Chord {
+pub(super) const fn code(code: KeyCode) -> Chord {
     Chord { code, ctrl: false }
 }
 
 /// A line of a popup's table.
-const fn bind(
+pub(super) const fn bind(
     chords: &'static [Chord],
     keys: &'static str,
     action: Action,
@@ -432,185 +432,3 @@ pub(super) const BAR: &[Action] = &[
 
 /// The key bar's entries of the zoom, shown on a map larger than the panes.
 pub(super) const ZOOM_BAR: &[Action] = &[Action::ZoomIn, Action::Fit];
-
-/// A binding with no chords is what every other key does in that panel;
-/// `Action::Type` there types the key's character.
-const fn other(
-    keys: &'static str,
-    action: Action,
-    help: &'static str,
-    bar: &'static str,
-) -> Binding {
-    bind(&[], keys, action, help, bar)
-}
-
-/// The help page.
-pub const HELP: &[Binding] = &[
-    bind(
-        &[code(KeyCode::Up), ch('k')],
-        "↑ k",
-        Action::Up,
-        "scroll up",
-        "scroll",
-    ),
-    bind(
-        &[code(KeyCode::Down), ch('j')],
-        "↓ j",
-        Action::Down,
-        "scroll down",
-        "",
-    ),
-    other("any other key", Action::Close, "close the help", "close"),
-];
-
-/// The parameters panel.
-pub const PARAMS: &[Binding] = &[
-    bind(
-        &[code(KeyCode::Up), ch('k')],
-        "↑ k",
-        Action::Up,
-        "previous setting",
-        "choose",
-    ),
-    bind(
-        &[code(KeyCode::Down), ch('j')],
-        "↓ j",
-        Action::Down,
-        "next setting",
-        "",
-    ),
-    bind(
-        &[code(KeyCode::Left), ch('h'), ch('-')],
-        "← h -",
-        Action::Left,
-        "smaller value (presses in a row are one undo step)",
-        "change",
-    ),
-    bind(
-        &[code(KeyCode::Right), ch('l'), ch('+'), ch('=')],
-        "→ l +",
-        Action::Right,
-        "larger value, or the next choice",
-        "",
-    ),
-    bind(
-        &[code(KeyCode::Enter), ch(' ')],
-        "Enter space",
-        Action::Select,
-        "type a value (Enter sets it, Esc cancels)",
-        "type",
-    ),
-    bind(
-        &[code(KeyCode::Esc), ch('q'), ch('p'), ctrl('c')],
-        "Esc q p Ctrl-c",
-        Action::Close,
-        "close the panel",
-        "close",
-    ),
-];
-
-/// The map picker: letters type a path or a filter.
-pub const PICKER: &[Binding] = &[
-    bind(
-        &[code(KeyCode::Up)],
-        "↑",
-        Action::Up,
-        "previous map",
-        "choose",
-    ),
-    bind(&[code(KeyCode::Down)], "↓", Action::Down, "next map", ""),
-    bind(
-        &[code(KeyCode::Enter)],
-        "Enter",
-        Action::Select,
-        "open the chosen map (or the typed path when nothing matches)",
-        "open",
-    ),
-    bind(
-        &[code(KeyCode::Tab)],
-        "Tab",
-        Action::Complete,
-        "complete the typed path",
-        "complete",
-    ),
-    bind(
-        &[code(KeyCode::Esc), ctrl('c')],
-        "Esc Ctrl-c",
-        Action::Close,
-        "close the picker",
-        "close",
-    ),
-    bind(
-        &[code(KeyCode::Backspace)],
-        "Backspace",
-        Action::Backspace,
-        "delete the last character",
-        "",
-    ),
-    other(
-        "any character",
-        Action::Type(' '),
-        "type a path, or part of a name to filter the list",
-        "",
-    ),
-];
-
-/// A yes/no question.
-pub const QUESTION: &[Binding] = &[
-    bind(&[ch('y')], "y", Action::Answer(true), "yes", "yes"),
-    other("any other key", Action::Answer(false), "no", "no"),
-];
-
-/// A text field (a file name, a value).
-pub const TEXT: &[Binding] = &[
-    bind(
-        &[code(KeyCode::Enter)],
-        "Enter",
-        Action::Select,
-        "accept",
-        "accept",
-    ),
-    bind(
-        &[code(KeyCode::Esc), ctrl('c')],
-        "Esc Ctrl-c",
-        Action::Close,
-        "cancel",
-        "cancel",
-    ),
-    bind(
-        &[code(KeyCode::Backspace)],
-        "Backspace",
-        Action::Backspace,
-        "delete the last character",
-        "",
-    ),
-    other("any character", Action::Type(' '), "type it", ""),
-];
-
-pub const PANELS: &[Panel] = &[
-    Panel {
-        focus: Focus::Params,
-        name: "Parameters panel",
-        keys: PARAMS,
-    },
-    Panel {
-        focus: Focus::Picker,
-        name: "Map picker",
-        keys: PICKER,
-    },
-    Panel {
-        focus: Focus::Text,
-        name: "Typing a file name or a value",
-        keys: TEXT,
-    },
-    Panel {
-        focus: Focus::Question,
-        name: "Questions",
-        keys: QUESTION,
-    },
-    Panel {
-        focus: Focus::Help,
-        name: "Help page",
-        keys: HELP,
-    },
-];

@@ -102,7 +102,7 @@ impl ParamsPanel {
         let changed = if joins {
             doc.edit_joined(q, step)
         } else {
-            doc.edit(q, step)
+            doc.edit_cells(q, &[], step)
         };
         if changed {
             self.coalesce = Some((self.selected, doc.history_count()));
@@ -140,7 +140,7 @@ impl ParamsPanel {
                 match set {
                     Ok(map) => {
                         self.coalesce = None;
-                        if !doc.edit(q, |m| {
+                        if !doc.edit_cells(q, &[], |m| {
                             *m = map;
                             true
                         }) {

@@ -266,15 +266,18 @@ fn panes(body: Rect, map: &Map, look: Look, frame: Screen) -> Screen {
         let (cw, ch) = cell_size(inner_w, h, map.width(), map.height());
         (Scale::Cells { cw, ch }, 0, clamp16(rows * u32::from(ch)))
     } else {
-        // Zoomed: the chart keeps its room if the panes keep enough rows.
-        let h = if with_chart >= ZOOMED_MIN_ROWS {
-            with_chart
-        } else {
-            spare_h
-        };
-        let fit = fit_level(inner_w, h, map).unwrap_or(MAX_LEVEL);
-        let (_, fit_h) = Scale::of_level(fit).chars_for(map.width(), map.height());
-        (zoomed(look.zoom, fit), fit, clamp16u(fit_h).min(h))
+        // Zoomed: the whole map at the closest level that the panes' rows
+        // allow if the chart keeps its least height, else at the level
+        // that leaves the chart its room (if the panes keep enough rows).
+        let height = |k: u8| Scale::of_level(k).chars_for(map.width(), map.height()).1;
+        let close = fit_level(inner_w, spare_h, map).unwrap_or(MAX_LEVEL);
+        let chart_keeps = usize::from(spare_h) >= height(close) + usize::from(CHART_MIN_HEIGHT);
+        let roomy = (!chart_keeps && with_chart >= ZOOMED_MIN_ROWS)
+            .then(|| fit_level(inner_w, with_chart, map))
+            .flatten();
+        let fit = roomy.unwrap_or(close);
+        let fit_h = height(fit);
+        (zoomed(look.zoom, fit), fit, clamp16u(fit_h).min(spare_h))
     };
     let pane_h = grid_h.saturating_add(2);
     let [panes_row, readout, chart] = body.layout(&Layout::vertical([

@@ -110,32 +110,32 @@ impl Widget for &StatusLine<'_> {
         let short = format!(" {n} ({},{}) {what}", cell.col, cell.row);
         let zoom = self.view.as_ref().map(zoom_words);
         let with_zoom = |p: &str| zoom.as_ref().map(|z| format!("{p} │ {z}"));
-        let places: Vec<String> = [
-            with_zoom(&long),
-            Some(long.clone()),
-            with_zoom(&short),
-            Some(short),
-        ]
-        .into_iter()
-        .flatten()
-        .collect();
         let mut spans = Vec::new();
         match self.message {
             None => {
-                let place = places
-                    .first()
-                    .filter(|p| p.chars().count() <= width)
-                    .unwrap_or(&long);
+                // The zoom goes with the long or the short cell readout,
+                // else the long one alone, cut.
+                let place = [with_zoom(&long), with_zoom(&short)]
+                    .into_iter()
+                    .flatten()
+                    .find(|p| p.chars().count() <= width)
+                    .unwrap_or(long);
                 spans.push(Span::styled(
-                    fit(place, width, theme.ellipsis()),
+                    fit(&place, width, theme.ellipsis()),
                     theme.key_text(),
                 ));
             }
             Some(msg) => {
                 let need = msg.chars().count() + 3;
-                let place = places
-                    .into_iter()
-                    .find(|p| p.chars().count() + need <= width);
+                let place = [
+                    with_zoom(&long),
+                    Some(long.clone()),
+                    with_zoom(&short),
+                    Some(short.clone()),
+                ]
+                .into_iter()
+                .flatten()
+                .find(|p| p.chars().count() + need <= width);
                 let used = match place {
                     Some(p) => {
                         let used = p.chars().count() + 3;
