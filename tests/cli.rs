@@ -437,3 +437,45 @@ fn scenario_and_show_speak_of_drives() {
     let o = evopath(&["show", "--map", "initial"]);
     assert!(stdout(&o).contains("event at tick 10 (scenario step 1): 62, 72 move to 58, 68"));
 }
+
+#[test]
+fn a_benchmark_map_opens_with_the_problem_asked_for() {
+    let dir = common::scratch("benchmark-open");
+    let map = common::write(
+        &dir,
+        "tiny.map",
+        "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n",
+    );
+    common::write(
+        &dir,
+        "tiny.map.scen",
+        "version 1\n0\ttiny.map\t4\t3\t0\t2\t3\t0\t3.8\n0\ttiny.map\t4\t3\t3\t2\t0\t0\t3.8\n",
+    );
+    let second = evopath::benchmark::open(std::path::Path::new(&map), Some(2)).unwrap();
+    assert_eq!(
+        second.number(second.start),
+        4,
+        "problem 2 starts at the bottom right"
+    );
+    for args in [
+        vec!["--map", map.as_str(), "--problem", "2"],
+        vec!["tui", "--map", map.as_str(), "--problem", "2"],
+    ] {
+        let o = evopath(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stdout(&o).starts_with(&second.picture()), "{}", stdout(&o));
+    }
+    assert_refused(
+        &evopath(&["--map", map.as_str(), "--problem", "3"]),
+        "--problem 3 is not one of its 2 problems",
+    );
+    assert_refused(
+        &evopath(&["--map", "initial", "--problem", "2"]),
+        "applies to a Moving AI .map file",
+    );
+    assert_refused(
+        &evopath(&["--problem", "2", "run"]),
+        "--problem before a subcommand applies only to the interactive view",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -18,6 +18,7 @@ use super::component::{EventState, Part, Queue, Request};
 use super::keys::{self, Binding};
 use super::ui::layout::{Grid, Look, Scale, Screen, View, Window, Zoom, window_in};
 
+#[derive(Default)]
 pub struct Viewport {
     look: Look,
     /// The paper's cell numbers are shown.
@@ -26,17 +27,6 @@ pub struct Viewport {
     follow: Option<Algorithm>,
     /// Where a pan by dragging last had the pointer.
     grab: Option<(u16, u16)>,
-}
-
-impl Default for Viewport {
-    fn default() -> Self {
-        Viewport {
-            look: Look::default(),
-            numbers: false,
-            follow: None,
-            grab: None,
-        }
-    }
 }
 
 /// Cells a character holds across and up at zoom level `level` (half a

@@ -1,17 +1,23 @@
-//! The viewport through the real loop, on maps larger than the panes: the
-//! zoom (`z`, `Z`, `f`, the wheel), the pans (`H` `J` `K` `L`, PgUp and
-//! the rest, a middle or Ctrl drag), the window following the cursor, the
+//! The TUI on maps larger than the panes, through the real loop: the zoom
+//! (`z`, `Z`, `f`, the wheel), the pans (`H` `J` `K` `L`, PgUp and the
+//! rest, a middle or Ctrl drag), the window following the cursor, the
 //! minimap, editing where a character holds many cells, a drive followed
-//! by the window; and frames of the 256 x 256 Berlin benchmark map at
-//! 120 x 40 (snapshots). The paper's 10 x 10 map keeps its look
-//! (`tui_snapshots.rs`).
+//! by the window, opening a Moving AI `.map` from the picker and a
+//! 1024 x 1024 map without waiting; and frames of the 256 x 256 Berlin
+//! benchmark map at 120 x 40 (snapshots). The paper's 10 x 10 map keeps
+//! its look (`tui_snapshots.rs`).
 
 mod common;
 
 use std::path::Path;
 
-use common::tui::{Masked, Session, key, options};
+use std::time::{Duration, Instant};
+
+use common::tui::{Masked, Session, key, options, scratch};
+use evopath::tui::Options;
+use evopath::tui::popups::Popup;
 use evopath::tui::ui::layout::{Grid, Window};
+use evopath::tui::worker::Threading;
 use evopath_engine::map::{Cell, Map, Source};
 use ratatui::crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEventKind};
 use ratatui::layout::Rect;
@@ -440,5 +446,130 @@ fn the_key_bar_shows_the_zoom_only_on_a_map_larger_than_the_panes() {
         small
             .status()
             .is_some_and(|m| m.contains("whole map is in view"))
+    );
+}
+
+#[test]
+fn a_dragged_block_moves_by_whole_characters_where_they_hold_many_cells() {
+    let Ok(mut map) = Map::new(128, 128) else {
+        panic!("a map")
+    };
+    let block: Vec<Cell> = (40..44)
+        .flat_map(|c| (40..48).map(move |r| Cell::new(c, r)))
+        .collect();
+    for c in &block {
+        map.set_obstacle(*c, true);
+    }
+    let mut s = session(map);
+    assert_eq!(s.grid().scale.words(), "1 char = 4 x 8 cells");
+    let (x, y) = at(&s, Cell::new(41, 44));
+    s.down((x, y))
+        .drag((x + 2, y))
+        .drag((x + 3, y - 1))
+        .up((x + 3, y - 1))
+        .run();
+    let moved: Vec<usize> = block
+        .iter()
+        .map(|c| s.map().number(Cell::new(c.col + 12, c.row + 8)))
+        .collect();
+    let mut moved = moved;
+    moved.sort_unstable();
+    assert_eq!(
+        s.obstacles(),
+        moved,
+        "3 characters right, 1 up: 12 and 8 cells"
+    );
+}
+
+#[test]
+fn a_benchmark_map_opens_from_the_picker_with_the_problem_asked_for() {
+    let dir = scratch();
+    let file = dir.path().join("tiny.map");
+    let text = "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n";
+    let scen =
+        "version 1\n0\ttiny.map\t4\t3\t0\t2\t3\t0\t3.8\n0\ttiny.map\t4\t3\t3\t2\t0\t0\t3.8\n";
+    for (path, body) in [
+        (file.clone(), text),
+        (dir.path().join("tiny.map.scen"), scen),
+    ] {
+        if let Err(e) = std::fs::write(&path, body) {
+            panic!("{}: {e}", path.display());
+        }
+    }
+    let options = Options {
+        maps_dir: dir.path().to_path_buf(),
+        ..options()
+    };
+    let mut s = Session::start(
+        Map::initial(),
+        Source::Builtin("initial".into()),
+        options,
+        (120, 40),
+    );
+    s.keys("otiny");
+    s.key(KeyCode::Enter, KeyModifiers::NONE).run();
+    let Some(Popup::Problem(p)) = s.app.popups().open() else {
+        panic!("the problem is asked for: {:?}", s.app.popups().open())
+    };
+    assert_eq!(p.text(), "1");
+    assert!(s.screen().contains("problem: 1_"), "{}", s.screen());
+    s.key(KeyCode::Backspace, KeyModifiers::NONE).keys("2");
+    s.key(KeyCode::Enter, KeyModifiers::NONE).run();
+    assert_eq!(*s.app.document().source(), Source::File(file.clone()));
+    assert_eq!(
+        (s.map().name.as_str(), s.map().number(s.map().start)),
+        ("tiny", 4)
+    );
+    // A save asks for a TOML file beside it, never over the .map.
+    s.keys("w");
+    let Some(Popup::Name(n)) = s.app.popups().open() else {
+        panic!("a name is asked for")
+    };
+    assert_eq!(n.text(), file.with_extension("toml").display().to_string());
+}
+
+#[test]
+fn a_1024_by_1024_map_shows_at_once_and_plans_in_the_background() {
+    let dir = scratch();
+    let file = dir.path().join("large.toml");
+    let Ok(mut map) = Map::new(1024, 1024) else {
+        panic!("a 1024 x 1024 map")
+    };
+    for i in (0..map.cells()).step_by(7) {
+        map.set_obstacle(map.cell_at(i), true);
+    }
+    map.name = "Large".into();
+    if let Err(e) = map.save(&file) {
+        panic!("{e}");
+    }
+    let threaded = Options {
+        threading: Threading::Threads,
+        ..options()
+    };
+    let mut s = Session::start(
+        Map::initial(),
+        Source::Builtin("initial".into()),
+        threaded,
+        (120, 40),
+    );
+    let asked = Instant::now();
+    s.app.open(Source::File(file.clone()));
+    let until = asked + Duration::from_secs(60);
+    while s.app.document().opening().is_some() && Instant::now() < until {
+        s.run();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    s.run();
+    let shown = asked.elapsed();
+    assert_eq!(s.map().name, "Large", "opened within {shown:?}");
+    assert!(s.grid().whole() && s.app.screen().zooms.fit > 0);
+    assert!(s.screen().contains("Large"));
+    // Keys and frames go on while the solvers run: zoom in and out.
+    let frame = Instant::now();
+    s.keys("zZ");
+    assert!(
+        frame.elapsed() < Duration::from_secs(2),
+        "{:?}",
+        frame.elapsed()
     );
 }
