@@ -24,7 +24,11 @@ pub fn path_for(source: &Source) -> PathBuf {
 /// comments of the source file where it has them); its path, or why not.
 pub fn write(map: &Map, source: &Source) -> Result<PathBuf, String> {
     let path = path_for(source);
-    match source.text() {
+    // A Moving AI `.map` file's text is not a map file's to keep.
+    let text = (!crate::benchmark::is_benchmark_source(source))
+        .then(|| source.text())
+        .flatten();
+    match text {
         Some(text) => map.save_over(&path, &text),
         None => map.save(&path),
     }
