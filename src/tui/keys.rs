@@ -40,10 +40,12 @@ pub struct Panel {
     pub keys: &'static [Binding],
 }
 
+mod panels;
 mod tables;
 
-use tables::BAR;
-pub use tables::{HELP, KEYS, MOUSE, PANELS, PARAMS, PICKER, QUESTION, TEXT};
+pub use panels::{HELP, PANELS, PARAMS, PICKER, QUESTION, TEXT};
+use tables::{BAR, ZOOM_BAR};
+pub use tables::{KEYS, MOUSE};
 
 /// The lines of the main screen's table that `part` answers.
 pub fn commands_of(part: Part) -> impl Iterator<Item = &'static Binding> {
@@ -103,9 +105,16 @@ pub fn lookup_in(table: &[Binding], key: &KeyEvent) -> Action {
     }
 }
 
-/// The key bar entries of the main screen: (keys, short name).
-pub fn bar() -> impl Iterator<Item = (&'static str, &'static str)> {
-    BAR.iter()
+/// The key bar entries of the main screen: (keys, short name); with the
+/// zoom's after the obstacle's when the map is `zoomable` (larger than the
+/// panes).
+pub fn bar(zoomable: bool) -> impl Iterator<Item = (&'static str, &'static str)> {
+    let zoom: &[Action] = if zoomable { ZOOM_BAR } else { &[] };
+    let (front, back) = BAR.split_at(3.min(BAR.len()));
+    front
+        .iter()
+        .chain(zoom)
+        .chain(back)
         .filter_map(|a| KEYS.iter().find(|b| b.action == *a && !b.bar.is_empty()))
         .map(short)
 }

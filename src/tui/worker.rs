@@ -24,11 +24,15 @@ use std::thread;
 
 use evopath_engine::drive::Drive;
 use evopath_engine::experiment;
-use evopath_engine::map::{self, Map, Source};
+use evopath_engine::map::{self, Map};
 use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::{self, Run};
 use evopath_engine::solver::{Algorithm, Iteration, RunConfig};
+
+use super::document::Opening;
+use super::occupancy::Occupancy;
+use super::planning::Geometry;
 
 pub mod guard;
 mod record;
@@ -89,8 +93,9 @@ impl Lane {
 pub struct SolveJob {
     pub algorithm: Algorithm,
     pub map: Arc<Map>,
-    /// The segment geometry of `map`, computed once for all lanes.
-    pub segments: Arc<Segments>,
+    /// The segment geometry of `map`, made once for all lanes (by the
+    /// first that needs it).
+    pub geometry: Arc<Geometry>,
     /// The run's seed, warm start and limits (its deadline and cancel flag
     /// are set when the lane starts it).
     pub config: RunConfig,
@@ -109,13 +114,13 @@ pub enum Work {
     /// The exact optimum, or in continuous mode the refined reference.
     Optimum {
         map: Arc<Map>,
-        segments: Arc<Segments>,
+        geometry: Arc<Geometry>,
         time_limit: Option<std::time::Duration>,
     },
     /// One tick of the robots' drives.
     Drive(Vec<Drive>),
     /// Read a map file.
-    Load(Source),
+    Load(Opening),
 }
 
 impl Work {
@@ -148,10 +153,11 @@ pub enum Computed {
     /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
     /// reason it is not defined (turn smoothness, size, time limit).
     Optimum(Result<Option<Box<Breakdown>>, String>),
-    /// The drives one tick on.
-    Drove(Vec<Drive>),
-    /// The map read from a source.
-    Loaded(Source, Box<Result<Map, String>>),
+    /// The drives one tick on, and the obstacles of each one's world at
+    /// every zoom (made here, off the UI thread).
+    Drove(Vec<Drive>, Vec<Arc<Occupancy>>),
+    /// The map read for an opening.
+    Loaded(Opening, Box<Result<Map, String>>),
 }
 
 /// A finished job; `Err` when it panicked.
@@ -170,13 +176,13 @@ pub struct Kept(Option<Evaluator>);
 impl Kept {
     /// The kept evaluator if it was made for `map`, else a new one on the
     /// job's shared geometry.
-    fn evaluator(&mut self, map: &Map, segments: &Arc<Segments>) -> &mut Evaluator {
+    fn evaluator(&mut self, map: &Map, geometry: &Geometry) -> &mut Evaluator {
         let kept = self.0.take().filter(|ev| ev.made_for(map));
         self.0.insert(kept.unwrap_or_else(|| {
             // The segments are filled here, before the timed run and once
             // per geometry (the lanes share it), so that the time shown is
             // the solver's own search.
-            let mut ev = Evaluator::with_segments(map, segments.clone());
+            let mut ev = Evaluator::with_segments(map, geometry.get());
             ev.prepare_cell_pairs();
             ev
         }))
@@ -197,7 +203,7 @@ fn solve(job: &SolveJob, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> Co
         }
         rec.observe(it);
     };
-    let ev = kept.evaluator(&job.map, &job.segments);
+    let ev = kept.evaluator(&job.map, &job.geometry);
     let run = planning::plan_with(ev, &job.map, job.algorithm, &options, &mut observer);
     Computed::Run {
         run: Box::new(run),
@@ -228,7 +234,7 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
         Work::Solve(solve_job) => solve(&solve_job, cancel.clone(), kept),
         Work::Optimum {
             map,
-            segments,
+            geometry,
             time_limit,
         } => {
             let config = RunConfig {
@@ -236,15 +242,16 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
                 ..RunConfig::default()
             }
             .within(time_limit);
-            optimum_of(&map, &segments, &config)
+            optimum_of(&map, &geometry.get(), &config)
         }
         Work::Drive(mut drives) => {
             super::drive::step_all(&mut drives);
-            Computed::Drove(drives)
+            let overviews = super::drive::overviews(&drives);
+            Computed::Drove(drives, overviews)
         }
-        Work::Load(source) => {
-            let loaded = source.load().map_err(|e| e.to_string());
-            Computed::Loaded(source, Box::new(loaded))
+        Work::Load(opening) => {
+            let loaded = opening.load();
+            Computed::Loaded(opening, Box::new(loaded))
         }
     });
     if result.is_err() {
@@ -389,6 +396,7 @@ fn lane_loop(shared: &Shared, notify: &(dyn Fn(Answer) -> bool + Send + Sync)) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use evopath_engine::map::Source;
     use std::sync::mpsc;
     use std::time::Duration;
 
@@ -396,7 +404,7 @@ mod tests {
         SolveJob {
             algorithm: Algorithm::Ps,
             map: map.clone(),
-            segments: Segments::of(map),
+            geometry: Arc::new(Geometry::new(map.clone(), None, Arc::default())),
             config: RunConfig::seeded(seed),
             time_limit: None,
             panic_in_run: false,
@@ -457,11 +465,11 @@ mod tests {
                     }),
                     Lane::Optimum => Work::Optimum {
                         map: map.clone(),
-                        segments: Segments::of(&map),
+                        geometry: Arc::new(Geometry::new(map.clone(), None, Arc::default())),
                         time_limit: None,
                     },
                     Lane::Drive => Work::Drive(drives.clone()),
-                    Lane::Load => Work::Load(Source::Builtin("initial".into())),
+                    Lane::Load => Work::Load(Source::Builtin("initial".into()).into()),
                 };
                 w.request(Job { generation, work });
             }
