@@ -28,7 +28,7 @@ fn compare_summarizes_every_solver_against_the_optimum() {
         );
         let k = s.successes.expect("cell mode");
         assert!(k <= 4 && s.success_rate == Some(k as f64 / 4.0));
-        assert!(s.time_p10_us <= s.time_median_us && s.time_median_us <= s.time_p90_us);
+        assert!(s.time_p10_ms <= s.time_median_ms && s.time_median_ms <= s.time_p90_ms);
         assert!(s.evaluations_median >= 1.0);
     }
     let md = e.markdown();
@@ -189,9 +189,9 @@ fn compare_json_and_markdown() {
         "objective",
         "successes",
         "success_rate",
-        "time_median_us",
-        "time_p10_us",
-        "time_p90_us",
+        "time_median_ms",
+        "time_p10_ms",
+        "time_p90_ms",
         "evaluations_median",
     ] {
         assert!(s[0].get(key).is_some(), "missing {key}");

@@ -143,6 +143,23 @@ fn a_plot_in_continuous_mode_has_no_optimum_and_an_infeasible_path_says_so() {
     let doc = roxmltree::Document::parse(&doc_text).unwrap();
     let words = texts(&doc);
     assert!(words.iter().any(|t| t.contains("infeasible")), "{words:?}");
+    assert!(
+        words.iter().any(|t| t.contains("no feasible path found")),
+        "{words:?}"
+    );
+    // No caption line runs past the picture (14 px sans-serif: about 7 px
+    // a character, from x = 16).
+    let width: f64 = doc
+        .root_element()
+        .attribute("width")
+        .and_then(|w| w.parse().ok())
+        .unwrap();
+    for t in &words {
+        assert!(
+            16.0 + 7.0 * t.chars().count() as f64 <= width,
+            "{t:?} is wider than {width} px"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -960,7 +960,9 @@ fn g_plays_and_pauses_the_drive_and_dot_runs_one_tick() {
         assert!(drive.length() > 0.0, "{} moved", drive.method());
         assert_eq!(drive.tick(), 3);
     }
-    assert!(s.screen().contains("tick 3"));
+    // Ticks 0, 1 and 2 have run: the screen numbers them as drive --json.
+    assert!(s.screen().contains("tick 2"), "{}", s.screen());
+    assert!(!s.screen().contains("tick 3"));
 }
 
 #[test]
@@ -1014,7 +1016,7 @@ fn an_edit_during_a_drive_reaches_every_world_at_the_next_tick() {
     s.ch('s');
     s.run();
     assert_eq!(s.app.drive().robots().map(|d| d.ticks), Some(0));
-    assert!(s.screen().contains("the drive starts again at tick 0"));
+    assert!(s.screen().contains("the drive starts again"));
     s.ch(']');
     s.run();
     assert_eq!(

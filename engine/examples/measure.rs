@@ -135,9 +135,9 @@ fn main() -> Result<(), String> {
                 s.feasible,
                 s.objective.median,
                 s.objective.worst,
-                s.time_median_us,
-                s.time_p10_us,
-                s.time_p90_us,
+                s.time_median_ms,
+                s.time_p10_ms,
+                s.time_p90_ms,
                 s.evaluations_median,
                 s.iterations_median
             );

@@ -117,8 +117,8 @@ fn print_plain(d: &Drives) -> CliResult {
             r.length,
             r.replans,
             r.adopted,
-            r.plan_time_median_us / 1e3,
-            r.plan_time_worst_us / 1e3,
+            r.plan_time_median_ms,
+            r.plan_time_worst_ms,
             r.blocked_ticks,
             if r.clearance.is_finite() {
                 format!("{:.4}", r.clearance)

@@ -323,9 +323,9 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
             s.objective.std,
             s.objective.worst,
             success,
-            s.time_median_us / 1e3,
-            s.time_p10_us / 1e3,
-            s.time_p90_us / 1e3,
+            s.time_median_ms,
+            s.time_p10_ms,
+            s.time_p90_ms,
             s.evaluations_median
         );
     }
@@ -373,7 +373,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
             r.algorithm.name(),
             r.objective,
             if r.breakdown.feasible { "yes" } else { "no" },
-            r.time_us / 1e3,
+            r.time_ms,
             r.evaluations
         );
     }

@@ -50,6 +50,14 @@ pub enum Action {
     Params,
     Open,
     Save,
+    /// Save under another name (the name prompt, on the current name).
+    SaveAs,
+    /// The new-map form.
+    NewMap,
+    /// The message log.
+    Messages,
+    /// Filter the help page's lines by a typed word.
+    Filter,
     /// Write the screen as an SVG picture.
     Export,
     Undo,
@@ -79,7 +87,8 @@ pub enum Action {
     Backspace,
     /// Complete the typed path (Tab in the picker).
     Complete,
-    /// A click on the picker's entry at this index of its list.
+    /// A click on the entry at this index of the open list (the picker's
+    /// maps, the parameters panel's rows).
     Pick(usize),
 }
 
@@ -90,6 +99,10 @@ pub enum Focus {
     Help,
     Params,
     Picker,
+    /// The new-map form.
+    NewMap,
+    /// The message log.
+    Messages,
     /// A yes/no question.
     Question,
     /// A text field (a file name to save to, a value in the parameters

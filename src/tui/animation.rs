@@ -1,7 +1,9 @@
-//! The search animation: a replay of the solvers' recorded runs, one
-//! recorded iteration a frame. While it is on it takes the drive's keys: `g`
-//! pauses and resumes it, `.` shows the next iteration, `+` and `-` step
-//! its speed; the panes, the results table and the chart follow its frame.
+//! The search animation: a replay of the solvers' recorded runs on one
+//! clock of iterations, the same for every solver (each shows its newest
+//! recorded iteration up to the clock's, and stays on its last once its
+//! run is over). While it is on it takes the drive's keys: `g` pauses and
+//! resumes it, `.` advances every solver one iteration, `+` and `-` step
+//! its speed; the panes, the results table and the chart follow it.
 
 use std::time::{Duration, Instant};
 
@@ -22,8 +24,12 @@ pub const ANIMATION_SPEEDS: [u32; 7] = [1, 2, 4, 8, 12, 25, 50];
 /// The speed the animation starts at: 12 frames a second.
 pub const ANIMATION_SPEED: usize = 4;
 
+/// Frames a replay takes at most while it plays: a longer run moves on
+/// more than one iteration a frame (`.` always moves on one).
+const PLAYED_FRAMES: usize = 200;
+
 pub struct Animation {
-    /// The frame index, while the animation is on.
+    /// The iteration on the clock, while the animation is on.
     frame: Option<usize>,
     /// The path of each solver's frame, evaluated (the results table
     /// follows the frame).
@@ -49,9 +55,17 @@ impl Default for Animation {
 }
 
 impl Animation {
-    /// The frame index, while the animation is on.
+    /// The iteration on the animation's clock, while it is on.
     pub fn frame(&self) -> Option<usize> {
         self.frame
+    }
+
+    /// The iteration `a`'s pane shows: the clock's, or its run's last
+    /// recorded one once the run is over.
+    pub fn iteration_of(&self, planning: &Planning, a: Algorithm) -> Option<usize> {
+        let k = self.frame?;
+        let last = planning.answer(a).frames.last()?.iteration;
+        Some(k.min(last))
     }
 
     pub fn is_on(&self) -> bool {
@@ -71,12 +85,22 @@ impl Animation {
         ANIMATION_SPEEDS[self.speed.min(ANIMATION_SPEEDS.len() - 1)]
     }
 
-    /// `a`'s solver's frame on screen, when the animation is on (its last
-    /// one when it recorded fewer).
+    /// "1 frame a second", "12 frames a second".
+    fn speed_words(&self) -> String {
+        match self.frames_per_second() {
+            1 => "1 frame a second".into(),
+            n => format!("{n} frames a second"),
+        }
+    }
+
+    /// `a`'s solver's frame on screen, when the animation is on: its
+    /// newest recorded iteration up to the clock's (its first before it
+    /// recorded one, its last once its run is over).
     pub fn frame_of<'p>(&self, planning: &'p Planning, a: Algorithm) -> Option<&'p AnimationFrame> {
-        let i = self.frame?;
+        let k = self.frame?;
         let frames = &planning.answer(a).frames;
-        frames.get(i.min(frames.len().checked_sub(1)?))
+        let n = frames.partition_point(|f| f.iteration <= k);
+        frames.get(n.saturating_sub(1))
     }
 
     /// The evaluated path of `a`'s frame, when the animation is on.
@@ -104,7 +128,7 @@ impl Animation {
             Action::Play => self.pause_or_resume(q),
             Action::Step => {
                 self.paused = true;
-                self.next_frame(planning, map, q);
+                self.next_frame(1, planning, map, q);
             }
             Action::Faster | Action::Slower => self.change_speed(action == Action::Faster, q),
             _ => return EventState::NotConsumed,
@@ -121,7 +145,7 @@ impl Animation {
                 "nothing to animate: no iterations were recorded".into(),
             ));
         } else {
-            self.show_frame(0, planning, map);
+            self.show_frame(first_iteration(planning), planning, map);
             self.paused = false;
             self.at = Instant::now();
             q.push(Request::PauseDrive);
@@ -138,10 +162,7 @@ impl Animation {
         q.push(Request::Say(if self.paused {
             "animation paused: . one iteration, g resumes, Esc stops".into()
         } else {
-            format!(
-                "animation: {} frames a second (+ - change it)",
-                self.frames_per_second()
-            )
+            format!("animation: {} (+ - change it)", self.speed_words())
         }));
     }
 
@@ -153,10 +174,7 @@ impl Animation {
         } else {
             self.speed.saturating_sub(1)
         };
-        q.push(Request::Say(format!(
-            "animation: {} frames a second",
-            self.frames_per_second()
-        )));
+        q.push(Request::Say(format!("animation: {}", self.speed_words())));
     }
 
     /// Esc, or a rerun: the animation goes; what was stopped, if anything.
@@ -175,20 +193,26 @@ impl Animation {
     pub fn on_tick(&mut self, clock: Clock, planning: &Planning, map: &Map, q: &mut Queue) -> bool {
         let due = self.playing() && clock.due(self.at, period(self.frames_per_second()));
         if due {
-            self.next_frame(planning, map, q);
+            let (first, last) = (first_iteration(planning), last_iteration(planning));
+            let stride = (last.saturating_sub(first) + 1)
+                .div_ceil(PLAYED_FRAMES)
+                .max(1);
+            self.next_frame(stride, planning, map, q);
         }
         due
     }
 
-    /// The animation's next frame; it ends after the last one.
-    fn next_frame(&mut self, planning: &Planning, map: &Map, q: &mut Queue) {
+    /// The clock `by` iterations on; the animation ends after the last
+    /// recorded iteration of every solver.
+    fn next_frame(&mut self, by: usize, planning: &Planning, map: &Map, q: &mut Queue) {
         self.at = Instant::now();
         let Some(i) = self.frame else { return };
-        if i + 1 >= planning.frames() {
+        let last = last_iteration(planning);
+        if i >= last {
             self.frame = None;
             q.push(Request::Say("animation done".into()));
         } else {
-            self.show_frame(i + 1, planning, map);
+            self.show_frame((i + by).min(last), planning, map);
         }
     }
 
@@ -202,4 +226,20 @@ impl Animation {
             self.animated[a as usize] = best.map(|z| ev.breakdown(&z));
         }
     }
+}
+
+/// The first iteration any solver recorded.
+fn first_iteration(planning: &Planning) -> usize {
+    (planning.answers().iter())
+        .filter_map(|s| s.frames.first().map(|f| f.iteration))
+        .min()
+        .unwrap_or(0)
+}
+
+/// The last iteration any solver recorded.
+fn last_iteration(planning: &Planning) -> usize {
+    (planning.answers().iter())
+        .filter_map(|s| s.frames.last().map(|f| f.iteration))
+        .max()
+        .unwrap_or(0)
 }

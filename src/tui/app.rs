@@ -274,6 +274,21 @@ impl App {
             self.status.hush();
         }
         let seed = self.planning.seed();
+        // The animation and the drive each take the screen: the keys act on
+        // the one shown, so neither starts under the other.
+        if action == Action::Animate && self.drive.robots().is_some() {
+            q.push(Request::Say(
+                "the drive is on: Esc stops it, then a animates the searches".into(),
+            ));
+            return Some(Part::Animation);
+        }
+        if action == Action::ResetDrive && self.animation.is_on() {
+            self.animation.stop();
+        }
+        if action == Action::Messages {
+            self.popups.show_log(self.status.log());
+            return Some(Part::Popups);
+        }
         let part = if self.shell_event(action, q).is_consumed() {
             Part::Shell
         } else if (self.editor)
@@ -355,6 +370,7 @@ impl App {
             Request::Ask(question) => self.popups.ask(question),
             Request::AskName(proposed) => self.popups.ask_name(proposed),
             Request::Open(source) => self.open(source),
+            Request::Create(map) => self.create(*map),
             Request::Save {
                 path,
                 replace,
@@ -468,8 +484,21 @@ impl App {
         self.run(q);
     }
 
+    /// A new map from the form replaces the open one, unsaved.
+    fn create(&mut self, map: Map) {
+        self.document.create(map);
+        self.editor.reset();
+        self.planning.clear();
+        self.drive.stop();
+        self.replan(false);
+        let name = &self.document.map().name;
+        self.status.say(format!("made {name}: w saves it"));
+    }
+
     /// The layout of the last frame, for input.
     pub fn set_screen(&mut self, screen: Screen) {
+        self.popups
+            .set_screen(screen.area.width, screen.area.height);
         self.screen = screen;
     }
 

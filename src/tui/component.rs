@@ -10,7 +10,7 @@
 
 use std::path::PathBuf;
 
-use evopath_engine::map::Source;
+use evopath_engine::map::{Map, Source};
 
 use super::popups::Question;
 
@@ -70,6 +70,8 @@ pub enum Request {
     AskName(String),
     /// Open another map (the question about unsaved edits is behind us).
     Open(Source),
+    /// Put this new map in place of the open one (likewise).
+    Create(Box<Map>),
     /// Save to `path`; `replace` a file that is not this map's own,
     /// `drop_events` that no longer fit.
     Save {

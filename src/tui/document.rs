@@ -1,7 +1,8 @@
 //! The document: the open map, where it came from and what was saved, its
 //! undo history and event steps, and the file operations (open through the
-//! worker's load lane, save, recover). `u`, `Ctrl-r`, `c`, `e` and `w` are
-//! its keys. Every change of the map asks for a rerun.
+//! worker's load lane, save, save as, recover, a new map put in place).
+//! `u`, `Ctrl-r`, `c`, `e`, `w` and `W` are its keys. Every change of the
+//! map asks for a rerun.
 
 use std::path::{Path, PathBuf};
 
@@ -30,6 +31,8 @@ pub struct Document {
     opening: Option<Source>,
     /// The generation of the newest open (an older answer is dropped).
     opens: u64,
+    /// A new map never saved: unsaved however little it was edited.
+    unsaved_new: bool,
 }
 
 impl Document {
@@ -43,6 +46,7 @@ impl Document {
             recovered: None,
             opening: None,
             opens: 0,
+            unsaved_new: false,
         }
     }
 
@@ -61,7 +65,7 @@ impl Document {
 
     /// Unsaved changes.
     pub fn dirty(&self) -> bool {
-        self.map != self.saved
+        self.unsaved_new || self.map != self.saved
     }
 
     /// The map being opened in the background, if any.
@@ -79,8 +83,9 @@ impl Document {
         keys::commands_of(Part::Document)
     }
 
-    /// `u`, `Ctrl-r`, `c`, `e` and `w` (a built-in map is saved under a
-    /// name in `maps_dir`, asked for first).
+    /// `u`, `Ctrl-r`, `c`, `e`, `w` (a built-in or new map is saved under
+    /// a name in `maps_dir`, asked for first) and `W` (any map under a
+    /// name asked for, the current one proposed).
     pub fn event(&mut self, action: Action, maps_dir: &Path, q: &mut Queue) -> EventState {
         match action {
             Action::Undo => match self.history.undo(self.snapshot()) {
@@ -104,15 +109,20 @@ impl Document {
                     replace: true,
                     drop_events: false,
                 },
-                Source::Builtin(_) => Request::AskName(format!(
-                    "{}/{}.toml",
-                    maps_dir.display(),
-                    self.map.file_stem()
-                )),
+                Source::Builtin(_) => Request::AskName(self.proposed_name(maps_dir)),
             }),
+            Action::SaveAs => q.push(Request::AskName(match &self.source {
+                Source::File(path) => path.display().to_string(),
+                Source::Builtin(_) => self.proposed_name(maps_dir),
+            })),
             _ => return EventState::NotConsumed,
         }
         EventState::Consumed
+    }
+
+    /// A file in `maps_dir` named for the map.
+    fn proposed_name(&self, maps_dir: &Path) -> String {
+        format!("{}/{}.toml", maps_dir.display(), self.map.file_stem())
     }
 
     fn snapshot(&self) -> Snapshot {
@@ -256,6 +266,15 @@ impl Document {
         self.history.clear();
         self.step = 0;
         self.recovered = None;
+        self.unsaved_new = false;
+    }
+
+    /// A new map (the new-map form's) replaces this one: unsaved, with no
+    /// file yet (`w` asks for a name).
+    pub fn create(&mut self, map: Map) {
+        let source = Source::Builtin(map.file_stem());
+        self.replace(map, source, None);
+        self.unsaved_new = true;
     }
 
     /// Ask whether to open the recovery file of this map, if there is one.
@@ -332,11 +351,14 @@ impl Document {
                     let _ = std::fs::remove_file(r);
                 }
                 self.saved = self.map.clone();
+                self.unsaved_new = false;
                 remember(recent, &path);
                 self.source = Source::File(path.clone());
                 q.push(Request::Say(format!("saved to {}{note}", path.display())));
             }
-            Err(e) => q.push(Request::Say(format!("save failed, edits kept: {e}"))),
+            Err(e) => q.push(Request::Say(format!(
+                "save failed, edits kept: {e} (W saves under another name)"
+            ))),
         }
     }
 

@@ -74,7 +74,9 @@ impl DriveControl {
             Action::Slower => self.change_speed(false, q),
             Action::ResetDrive => {
                 self.start(map, seed);
-                q.push(Request::Say("drive at tick 0: g plays, . one tick".into()));
+                q.push(Request::Say(
+                    "drive at the start: g plays, . runs tick 0".into(),
+                ));
             }
             _ => return EventState::NotConsumed,
         }
@@ -131,14 +133,11 @@ impl DriveControl {
         self.at = Instant::now() - period(d.ticks_per_second());
         q.push(Request::Say(if d.playing {
             format!(
-                "drive: {} ticks a second (g pauses, . one tick, + - speed, G back to tick 0, Esc stops)",
+                "drive: {} ticks a second (g pauses, . one tick, + - speed, G restart, Esc stops)",
                 d.ticks_per_second()
             )
         } else {
-            format!(
-                "drive paused after {} ticks: g resumes, . one tick",
-                d.ticks
-            )
+            format!("drive paused at {}: g resumes, . one tick", d.clock())
         }));
     }
 
@@ -151,7 +150,7 @@ impl DriveControl {
         d.playing = false;
         if d.ended() {
             q.push(Request::Say(format!(
-                "drive done: {} (G: back to tick 0)",
+                "drive done: {} (G: back to the start)",
                 d.summary()
             )));
         } else if d.stepping {
@@ -190,7 +189,9 @@ impl DriveControl {
         }
         match result {
             Ok(drives) => {
-                d.stepped(drives);
+                if let Some(news) = d.stepped(drives) {
+                    q.push(Request::Say(news));
+                }
                 // Once every robot has arrived (or stopped), say how.
                 if d.ended() && d.playing {
                     d.playing = false;
@@ -239,7 +240,7 @@ impl DriveControl {
                 "edited during the drive; an obstacle on a robot or a target was left out".into(),
             )),
             Follow::Restarted if ticks > 0 => q.push(Request::Say(
-                "the map or the seed changed: the drive starts again at tick 0".into(),
+                "the map or the seed changed: the drive starts again".into(),
             )),
             _ => {}
         }
@@ -276,6 +277,7 @@ mod tests {
         };
         assert!(!control.drove(answer.generation, Ok(drives), &mut q));
         assert_eq!(control.robots().map(|d| d.ticks), Some(0));
+        assert_eq!(control.robots().map(Robots::clock), Some("start".into()));
     }
 
     #[test]

@@ -111,6 +111,18 @@ impl Editor {
         screen: &Screen,
         q: &mut Queue,
     ) -> EventState {
+        // The status line names the cell of the last input: a key at the
+        // cursor makes it the cursor's, until the mouse moves again.
+        if matches!(
+            action,
+            Action::Cursor(..)
+                | Action::ToggleObstacle
+                | Action::Carry
+                | Action::PutStart
+                | Action::PutTarget
+        ) {
+            self.hover = None;
+        }
         match action {
             Action::Hover(at) => self.hover = at.map(|h| h.cell),
             Action::ToggleOverlay => {

@@ -17,7 +17,14 @@ pub fn action(event: &Event, screen: &Screen, focus: Focus) -> Action {
     let action = match event {
         Event::Key(key) => key_action(key, focus),
         Event::Mouse(mouse) if focus == Focus::Main => mouse_action(mouse, screen),
-        Event::Mouse(mouse) if focus == Focus::Picker => list_action(mouse, screen),
+        Event::Mouse(mouse) if matches!(focus, Focus::Picker | Focus::Params) => {
+            list_action(mouse, screen)
+        }
+        Event::Mouse(mouse) if matches!(focus, Focus::Help | Focus::Messages) => match mouse.kind {
+            MouseEventKind::ScrollUp => Action::Up,
+            MouseEventKind::ScrollDown => Action::Down,
+            _ => Action::Nothing,
+        },
         _ => Action::Nothing,
     };
     match action {
@@ -57,8 +64,8 @@ fn mouse_action(mouse: &MouseEvent, screen: &Screen) -> Action {
     pointer.map_or(Action::Nothing, Action::Pointer)
 }
 
-/// A click on a picker entry picks it (a second click opens it); the
-/// wheel moves the choice.
+/// A click on a list's entry picks it (in the picker a second click opens
+/// it); the wheel moves the choice.
 fn list_action(mouse: &MouseEvent, screen: &Screen) -> Action {
     let Some((rows, first)) = screen.list else {
         return Action::Nothing;

@@ -43,7 +43,7 @@ pub struct Panel {
 mod tables;
 
 use tables::BAR;
-pub use tables::{HELP, KEYS, MOUSE, PANELS, PARAMS, PICKER, QUESTION, TEXT};
+pub use tables::{HELP, KEYS, MESSAGES, MOUSE, NEW_MAP, PANELS, PARAMS, PICKER, QUESTION, TEXT};
 
 /// The lines of the main screen's table that `part` answers.
 pub fn commands_of(part: Part) -> impl Iterator<Item = &'static Binding> {
@@ -59,6 +59,8 @@ pub fn table(focus: Focus) -> &'static [Binding] {
         Focus::Picker => PICKER,
         Focus::Question => QUESTION,
         Focus::Text => TEXT,
+        Focus::NewMap => NEW_MAP,
+        Focus::Messages => MESSAGES,
     }
 }
 

@@ -102,15 +102,16 @@ pub fn typed(text: &str) -> Option<Source> {
 }
 
 /// A typed path completed as far as the files allow: to the longest name
-/// that every match shares, with a `/` after a single folder.
-pub fn complete(text: &str) -> String {
+/// that every match shares, with a `/` after a single folder; and the
+/// names that match when there are several (folders with a `/`).
+pub fn complete(text: &str) -> (String, Vec<String>) {
     let (dir, stem) = match text.rfind('/') {
         Some(i) => (&text[..=i], &text[i + 1..]),
         None => ("", text),
     };
     let look = if dir.is_empty() { "." } else { dir };
     let Ok(read) = std::fs::read_dir(look) else {
-        return text.to_string();
+        return (text.to_string(), Vec::new());
     };
     let mut names: Vec<(String, bool)> = read
         .filter_map(|e| e.ok())
@@ -124,7 +125,12 @@ pub fn complete(text: &str) -> String {
         })
         .collect();
     names.sort();
-    match names.as_slice() {
+    let listed = || -> Vec<String> {
+        (names.iter())
+            .map(|(n, folder)| format!("{n}{}", if *folder { "/" } else { "" }))
+            .collect()
+    };
+    let completed = match names.as_slice() {
         [] => text.to_string(),
         [(name, folder)] => format!("{dir}{name}{}", if *folder { "/" } else { "" }),
         [(first, _), rest @ ..] => {
@@ -143,7 +149,18 @@ pub fn complete(text: &str) -> String {
                 }
             )
         }
-    }
+    };
+    let candidates = if names.len() > 1 {
+        listed()
+    } else {
+        Vec::new()
+    };
+    (completed, candidates)
+}
+
+/// The map files of a folder, as the picker lists them.
+pub fn maps_in(dir: &Path) -> Vec<PathBuf> {
+    files_in(dir)
 }
 
 /// The recent files, newest first, from `file` (one path a line).

@@ -1,8 +1,9 @@
 //! The popups over the main screen, one component each: the help page,
-//! the parameters panel, the map picker, the file-name prompt and the
-//! yes/no questions. At most one is open; while it is, it takes every key
-//! (its own key table), and the key bar shows its keys. From the main
-//! screen, `?`, `p` and `o` open the first three.
+//! the parameters panel, the map picker, the new-map form, the message
+//! log, the file-name prompt and the yes/no questions. At most one is
+//! open; while it is, it takes every key (its own key table), and the key
+//! bar shows its keys. From the main screen, `?`, `p`, `o`, `N` and `M`
+//! open the first five.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -16,13 +17,17 @@ use super::theme::Theme;
 
 mod help;
 mod map_picker;
+mod messages;
 mod name;
+mod new_map;
 mod params;
 mod question;
 
 pub use help::HelpPage;
 pub use map_picker::MapPicker;
+pub use messages::MessageLog;
 pub use name::NamePrompt;
+pub use new_map::{NewMapForm, largest_for};
 pub use params::ParamsPanel;
 pub use question::Question;
 
@@ -39,6 +44,8 @@ pub enum Popup {
     Help(HelpPage),
     Params(ParamsPanel),
     Picker(MapPicker),
+    NewMap(NewMapForm),
+    Messages(MessageLog),
     Name(NamePrompt),
     Question(Question),
 }
@@ -48,6 +55,8 @@ pub struct Popups {
     open: Option<Popup>,
     /// The parameters panel's row, kept while the panel is closed.
     params_row: usize,
+    /// The terminal's size, for the new-map form's largest map.
+    screen: (u16, u16),
 }
 
 impl Popups {
@@ -60,7 +69,10 @@ impl Popups {
     pub fn focus(&self) -> Focus {
         match &self.open {
             None => Focus::Main,
+            Some(Popup::Help(p)) if p.typing() => Focus::Text,
             Some(Popup::Help(_)) => Focus::Help,
+            Some(Popup::NewMap(_)) => Focus::NewMap,
+            Some(Popup::Messages(_)) => Focus::Messages,
             Some(Popup::Params(p)) if p.entry().is_some() => Focus::Text,
             Some(Popup::Params(_)) => Focus::Params,
             Some(Popup::Picker(_)) => Focus::Picker,
@@ -91,9 +103,20 @@ impl Popups {
         self.open = Some(Popup::Name(NamePrompt::new(proposed)));
     }
 
-    /// With a popup open: its keys (every key goes to it). Else `?`, `p`
-    /// and `o`, which open the help page, the parameters panel at its last
-    /// row and the map picker on the open map.
+    /// The terminal's size (the new-map form offers what it shows).
+    pub fn set_screen(&mut self, width: u16, height: u16) {
+        self.screen = (width, height);
+    }
+
+    /// Open the message log on these messages, the newest last.
+    pub fn show_log(&mut self, messages: Vec<String>) {
+        self.open = Some(Popup::Messages(MessageLog::new(messages)));
+    }
+
+    /// With a popup open: its keys (every key goes to it). Else `?`, `p`,
+    /// `o` and `N`, which open the help page, the parameters panel at its
+    /// last row, the map picker on the open map and the new-map form (`M`,
+    /// the message log, is opened by the app, which keeps the messages).
     pub fn event(
         &mut self,
         action: Action,
@@ -106,6 +129,10 @@ impl Popups {
                 Action::Help => Popup::Help(HelpPage::default()),
                 Action::Params => Popup::Params(ParamsPanel::at(self.params_row)),
                 Action::Open => Popup::Picker(MapPicker::new(options, doc)),
+                Action::NewMap => {
+                    let max = largest_for(self.screen.0, self.screen.1);
+                    Popup::NewMap(NewMapForm::new(doc.map(), max))
+                }
                 _ => return EventState::NotConsumed,
             });
             return EventState::Consumed;
@@ -118,6 +145,8 @@ impl Popups {
                 state
             }
             Popup::Picker(p) => p.event(action, doc, q),
+            Popup::NewMap(p) => p.event(action, doc.dirty(), q),
+            Popup::Messages(p) => p.event(action),
             Popup::Name(p) => p.event(action, q),
             Popup::Question(p) => p.event(action, q),
         };
@@ -127,11 +156,13 @@ impl Popups {
         EventState::Consumed
     }
 
-    /// The open picker's list rows and the first entry shown, for the
-    /// mouse (`body` as in [`Popups::draw`]).
-    pub fn picker_list(&self, body: Rect) -> Option<(Rect, usize)> {
+    /// The open list's rows and the first entry shown in them, for the
+    /// mouse: the picker's maps, the parameters panel's rows (`body` and
+    /// `panel` as in [`Popups::draw`]).
+    pub fn picker_list(&self, (body, panel): (Rect, Rect)) -> Option<(Rect, usize)> {
         match &self.open {
             Some(Popup::Picker(p)) => Some(p.list(body)),
+            Some(Popup::Params(p)) => Some(p.rows(panel)),
             _ => None,
         }
     }
@@ -144,6 +175,8 @@ impl Popups {
             Some(Popup::Help(p)) => p.draw(f, body, theme, doc.map()),
             Some(Popup::Params(p)) => p.draw(f, panel, theme, doc.map()),
             Some(Popup::Picker(p)) => p.draw(f, body, theme, doc),
+            Some(Popup::NewMap(p)) => p.draw(f, body, theme),
+            Some(Popup::Messages(p)) => p.draw(f, body, theme),
             Some(Popup::Name(p)) => p.draw(f, body, theme),
             Some(Popup::Question(p)) => p.draw(f, body, theme),
         }
@@ -152,6 +185,9 @@ impl Popups {
     /// Whether the open popup shows on a screen too small for the map
     /// (the help page and questions do: quit?).
     pub fn shows_when_too_small(&self) -> bool {
-        matches!(self.open, Some(Popup::Help(_) | Popup::Question(_)))
+        matches!(
+            self.open,
+            Some(Popup::Help(_) | Popup::Question(_) | Popup::Messages(_))
+        )
     }
 }

@@ -1,11 +1,18 @@
 //! The status line's message: what the last action said, until it expires
-//! (drawn by `ui/status.rs` beside the cell under the mouse or cursor).
+//! (drawn by `ui/status.rs` beside the cell under the mouse or cursor),
+//! and the log of the last [`LOG_KEPT`] messages (`M` shows it).
 
+use std::collections::VecDeque;
 use std::time::{Duration, Instant};
+
+/// Messages the log keeps.
+pub const LOG_KEPT: usize = 50;
 
 #[derive(Default)]
 pub struct Status {
     message: Option<String>,
+    /// The last messages said, the newest last.
+    log: VecDeque<String>,
     /// The message on the status line and when it appeared (it expires).
     shown: Option<(String, Instant)>,
     /// The message that replaces the current one once every solver has
@@ -19,7 +26,19 @@ impl Status {
     }
 
     pub fn say(&mut self, message: String) {
+        // A message said again in a row (a tick's news) is logged once.
+        if self.log.back() != Some(&message) {
+            if self.log.len() >= LOG_KEPT {
+                self.log.pop_front();
+            }
+            self.log.push_back(message.clone());
+        }
         self.message = Some(message);
+    }
+
+    /// The last messages, the newest last.
+    pub fn log(&self) -> Vec<String> {
+        self.log.iter().cloned().collect()
     }
 
     pub fn hush(&mut self) {
@@ -40,7 +59,7 @@ impl Status {
                 .as_deref()
                 .is_some_and(|m| m.ends_with("replanning from the last paths"))
         {
-            self.message = Some(done);
+            self.say(done);
         }
     }
 

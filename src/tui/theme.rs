@@ -44,7 +44,17 @@ impl Theme {
         self.fg(self.solver_color(a))
     }
 
-    /// Each solver's own glyph, for waypoints (and for lines in ASCII mode).
+    /// A solver's path in ASCII mode: not its waypoint glyph, so that the
+    /// waypoints stand out of the line.
+    pub fn line_glyph(&self, a: Algorithm) -> char {
+        match a {
+            Algorithm::Ps => '*',
+            Algorithm::Ga => '=',
+            Algorithm::Pso => '~',
+        }
+    }
+
+    /// Each solver's own glyph, for waypoints (and the chart's curves).
     pub fn glyph(&self, a: Algorithm) -> char {
         match a {
             Algorithm::Ps => 'o',
@@ -56,7 +66,7 @@ impl Theme {
     /// The canvas marker that draws a solver's path.
     pub fn marker(&self, a: Algorithm) -> Marker {
         if self.ascii {
-            Marker::Custom(self.glyph(a))
+            Marker::Custom(self.line_glyph(a))
         } else {
             Marker::Braille
         }
@@ -209,6 +219,16 @@ impl Theme {
             Style::default().bg(Color::Blue).fg(Color::White)
         } else {
             Style::default().add_modifier(Modifier::REVERSED)
+        }
+    }
+
+    /// The old value in a field about to be typed over: it stands out of
+    /// the chosen row, as a selection does.
+    pub fn old_value(&self) -> Style {
+        if self.color {
+            Style::default().bg(Color::Cyan).fg(Color::Black)
+        } else {
+            Style::default().add_modifier(Modifier::UNDERLINED)
         }
     }
 

@@ -126,7 +126,7 @@ pub struct Replanning {
     pub current: Option<f64>,
     pub feasible: bool,
     /// The planner's time (not part of what is deterministic).
-    pub time_us: f64,
+    pub time_ms: f64,
 }
 
 /// What happened in one tick.
@@ -191,6 +191,9 @@ pub struct Drive {
     /// The obstacles were edited between ticks: the next tick counts it as
     /// a change of the world.
     edited: bool,
+    /// Changes of the last tick that had to wait (an event or a mover's
+    /// move onto the robot's cell, the target or another obstacle).
+    held_back: usize,
 }
 
 /// Geometries kept for reuse by one drive, on maps of at most
@@ -259,6 +262,7 @@ impl Drive {
             clearance: f64::INFINITY,
             end: None,
             edited: false,
+            held_back: 0,
             world,
         })
     }
@@ -324,6 +328,13 @@ impl Drive {
     /// The robot waited in the last tick: its plan is infeasible.
     pub fn waiting(&self) -> bool {
         self.tick > 0 && !self.plan_feasible
+    }
+
+    /// How many changes of the world due in the last tick had to wait (an
+    /// event or a mover's move onto the robot's cell, the target or an
+    /// obstacle); they are tried again at the next due tick.
+    pub fn held_back(&self) -> usize {
+        self.held_back
     }
 
     /// How the drive ended, once it has.
@@ -451,6 +462,7 @@ impl Drive {
     /// is tried again at the next due tick. True if the obstacles changed.
     fn change_world(&mut self, t: u32) -> bool {
         let mut changed = false;
+        self.held_back = 0;
         // The robot's cell stands in for the start: `Map::apply` keeps
         // obstacles off start and target.
         self.world.start = self.robot_cell();
@@ -492,6 +504,7 @@ impl Drive {
                 })
                 .collect();
             let Some(to) = to else {
+                self.held_back += 1;
                 continue;
             };
             if self
@@ -505,8 +518,11 @@ impl Drive {
                 self.movers[k].cells = to;
                 self.movers[k].moves += 1;
                 changed |= dx != 0 || dy != 0;
+            } else {
+                self.held_back += 1;
             }
         }
+        self.held_back += self.pending.len();
         changed
     }
 
@@ -635,7 +651,7 @@ impl Drive {
             objective,
             current,
             feasible,
-            time_us: time.as_secs_f64() * 1e6,
+            time_ms: time.as_secs_f64() * 1e3,
         };
         self.replannings.push(r.clone());
         r

@@ -92,10 +92,10 @@ pub struct Summary {
     pub successes: Option<usize>,
     /// successes / runs.
     pub success_rate: Option<f64>,
-    /// Wall-clock time per run, microseconds.
-    pub time_median_us: f64,
-    pub time_p10_us: f64,
-    pub time_p90_us: f64,
+    /// Wall-clock time per run, milliseconds.
+    pub time_median_ms: f64,
+    pub time_p10_ms: f64,
+    pub time_p90_ms: f64,
     pub evaluations_median: f64,
     pub iterations_median: f64,
     /// Continuous mode: runs that returned a feasible path at or below the
@@ -176,7 +176,7 @@ pub fn refined_optimum(
 /// Summarize runs of one algorithm against an optional exact optimum.
 pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Summary {
     let objectives: Vec<f64> = runs.iter().map(|r| r.breakdown.objective).collect();
-    let mut times: Vec<f64> = runs.iter().map(|r| r.elapsed.as_secs_f64() * 1e6).collect();
+    let mut times: Vec<f64> = runs.iter().map(|r| r.elapsed.as_secs_f64() * 1e3).collect();
     times.sort_by(f64::total_cmp);
     let mut evals: Vec<f64> = runs.iter().map(|r| r.evaluations as f64).collect();
     evals.sort_by(f64::total_cmp);
@@ -195,9 +195,9 @@ pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Su
         feasible: runs.iter().filter(|r| r.breakdown.feasible).count(),
         successes,
         success_rate: successes.map(|s| s as f64 / runs.len().max(1) as f64),
-        time_median_us: quantile(&times, 0.5),
-        time_p10_us: quantile(&times, 0.1),
-        time_p90_us: quantile(&times, 0.9),
+        time_median_ms: quantile(&times, 0.5),
+        time_p10_ms: quantile(&times, 0.1),
+        time_p90_ms: quantile(&times, 0.9),
         evaluations_median: quantile(&evals, 0.5),
         iterations_median: quantile(&iters, 0.5),
         at_or_below_cell: None,
@@ -320,14 +320,14 @@ impl Experiment {
                 "| {} | {:.4} | {:.6} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {:.6}-{:.6} | {:.0} |",
                 m.algorithm.label(),
                 m.objective.median,
-                m.time_median_us / 1e6,
+                m.time_median_ms / 1e3,
                 m.objective.best,
                 m.objective.mean,
                 m.objective.std,
                 m.objective.worst,
                 success,
-                m.time_p10_us / 1e6,
-                m.time_p90_us / 1e6,
+                m.time_p10_ms / 1e3,
+                m.time_p90_ms / 1e3,
                 m.evaluations_median,
             );
         }

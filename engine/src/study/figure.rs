@@ -131,10 +131,73 @@ pub fn panels_svg(figures: &[PathFigure<'_>]) -> Result<String, FigureError> {
 fn panel_size(f: &PathFigure<'_>) -> ((u32, u32), u32, u32) {
     let (w, h) = (f.map.width(), f.map.height());
     let cell = (640 / w.max(h)).clamp(4, 56) as u32;
-    let lines = f.paths.len() + f.trails.len() + usize::from(f.optimum.is_some());
-    let caption = 12 + 20 * lines as u32;
     let width = (cell * w as u32 + 90).max(560);
+    let lines = caption_lines(f, width).len();
+    let caption = 12 + 20 * lines as u32;
     ((width, cell * h as u32 + 100 + caption), cell, caption)
+}
+
+/// Characters of the caption's font (sans-serif, 14 px) that fit in
+/// `width` pixels with the caption's margins, counted generously (an
+/// average character is about 7 px wide).
+fn caption_chars(width: u32) -> usize {
+    (width.saturating_sub(32) / 8).max(20) as usize
+}
+
+/// `text` in lines of at most `chars` characters, broken between words;
+/// the lines after the first indented.
+fn wrap_caption(text: &str, chars: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let used = line.chars().count();
+        if used > 0 && used + 1 + word.chars().count() > chars {
+            lines.push(std::mem::take(&mut line));
+            line.push_str("    ");
+        }
+        if !line.is_empty() && !line.ends_with("    ") {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.trim().is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// The caption's lines and their colours: a line a solver's path, a drive's
+/// trail and the optimum, each wrapped to the panel's `width`.
+fn caption_lines(f: &PathFigure<'_>, width: u32) -> Vec<(String, RGBColor)> {
+    let chars = caption_chars(width);
+    let mut out = Vec::new();
+    for d in &f.paths {
+        let a = d.algorithm;
+        let text = if d.breakdown.feasible {
+            format!("{} {}: {}", solver_glyph(a), a.label(), terms(d.breakdown))
+        } else {
+            format!(
+                "{} {}: no feasible path found (dashed: the best path crosses an obstacle; {})",
+                solver_glyph(a),
+                a.label(),
+                terms(d.breakdown)
+            )
+        };
+        out.extend(
+            wrap_caption(&text, chars)
+                .into_iter()
+                .map(|l| (l, colour(a))),
+        );
+    }
+    for t in &f.trails {
+        let c = colour(t.algorithm);
+        out.extend(wrap_caption(&t.caption, chars).into_iter().map(|l| (l, c)));
+    }
+    if let Some(opt) = f.optimum {
+        let text = format!("- - exact optimum: {}", terms(opt));
+        out.extend(wrap_caption(&text, chars).into_iter().map(|l| (l, BLACK)));
+    }
+    out
 }
 
 fn draw_grid(
@@ -219,18 +282,28 @@ fn draw_grid(
         let c = colour(d.algorithm);
         let points: Vec<(f64, f64)> = d.breakdown.points.iter().map(xy).collect();
         // Paths that coincide stay visible: the first drawn is the widest.
-        // An infeasible path is thin and pale, so that nobody takes it for
-        // one the robot could drive (the caption says so too).
-        let style = if !d.breakdown.feasible {
-            c.mix(0.6).stroke_width(1)
-        } else if count == 1 {
-            c.stroke_width(3)
+        // An infeasible path is thin, pale and dashed, so that nobody
+        // takes it for one the robot could drive (the caption says so too).
+        if !d.breakdown.feasible {
+            let style = c.mix(0.7).stroke_width(2);
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(
+                    points.clone(),
+                    4,
+                    4,
+                    style,
+                )))
+                .map_err(fail)?;
         } else {
-            c.stroke_width((2 + 5 * (count - 1 - k) / (count - 1).max(1)) as u32)
-        };
-        chart
-            .draw_series(std::iter::once(PathElement::new(points.clone(), style)))
-            .map_err(fail)?;
+            let style = if count == 1 {
+                c.stroke_width(3)
+            } else {
+                c.stroke_width((2 + 5 * (count - 1 - k) / (count - 1).max(1)) as u32)
+            };
+            chart
+                .draw_series(std::iter::once(PathElement::new(points.clone(), style)))
+                .map_err(fail)?;
+        }
         let waypoints = &points[1..points.len().saturating_sub(1).max(1)];
         let style = c.stroke_width(2);
         match d.algorithm {
@@ -285,27 +358,16 @@ fn draw_caption(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
     f: &PathFigure<'_>,
 ) -> Result<(), FigureError> {
+    let width = area.dim_in_pixel().0;
     let mut y = 4;
-    let line = |text: String, c: &RGBColor, y: i32| {
+    for (text, c) in caption_lines(f, width) {
         area.draw(&Text::new(
             text,
             (16, y),
-            ("sans-serif", 14).into_font().color(c),
+            ("sans-serif", 14).into_font().color(&c),
         ))
-        .map_err(fail)
-    };
-    for d in &f.paths {
-        let a = d.algorithm;
-        let text = format!("{} {}: {}", solver_glyph(a), a.label(), terms(d.breakdown));
-        line(text, &colour(a), y)?;
+        .map_err(fail)?;
         y += 20;
-    }
-    for t in &f.trails {
-        line(t.caption.clone(), &colour(t.algorithm), y)?;
-        y += 20;
-    }
-    if let Some(opt) = f.optimum {
-        line(format!("- - exact optimum: {}", terms(opt)), &BLACK, y)?;
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ pub struct StepResult {
     /// 0 for the initial environment, then each event step.
     pub step: u32,
     pub objective: f64,
-    pub time_us: f64,
+    pub time_ms: f64,
     pub iterations: usize,
     pub evaluations: usize,
     pub warm: bool,
@@ -100,7 +100,7 @@ pub fn run_with(
                 algorithm,
                 step,
                 objective: run.breakdown.objective,
-                time_us: run.elapsed.as_secs_f64() * 1e6,
+                time_ms: run.elapsed.as_secs_f64() * 1e3,
                 iterations: run.iterations,
                 evaluations: run.evaluations,
                 warm: run_config.warm_start.is_some(),
@@ -165,7 +165,7 @@ impl Scenario {
             for &st in &self.steps {
                 match self.result(a, st) {
                     Some(r) => {
-                        let _ = write!(s, " {:.6} |", r.time_us / 1e6);
+                        let _ = write!(s, " {:.6} |", r.time_ms / 1e3);
                     }
                     None => s.push_str(" |"),
                 }

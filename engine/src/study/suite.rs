@@ -176,6 +176,21 @@ fn paper_map(rng: &mut ChaCha8Rng) -> Map {
     let mut map = blank(w, h);
     let (s, t) = far_pair(rng, w, h, (w + h) / 2);
     place_ends(&mut map, s, t);
+    let density = rng.random_range(0.10..=0.35);
+    scatter_blocks(rng, &mut map, density);
+    let o = &mut map.objective;
+    o.alpha = log_uniform(rng, 0.5, 2.0);
+    o.beta = log_uniform(rng, 0.5, 2.0);
+    o.gamma = rng.random_range(5.0..=20.0);
+    o.k = rng.random_range(0.25..=1.0);
+    map.planner.waypoints = rng.random_range(2..=4);
+    map
+}
+
+/// Obstacle blocks of 1-4 cells (as the paper's maps have) on free cells
+/// other than start and target, until `density` of the cells are covered.
+fn scatter_blocks(rng: &mut ChaCha8Rng, map: &mut Map, density: f64) {
+    let (w, h) = (map.width(), map.height());
     const BLOCKS: [(usize, usize); 8] = [
         (1, 1),
         (2, 1),
@@ -186,7 +201,6 @@ fn paper_map(rng: &mut ChaCha8Rng) -> Map {
         (4, 1),
         (1, 4),
     ];
-    let density = rng.random_range(0.10..=0.35);
     let wanted = (density * map.cells() as f64).round() as usize;
     let mut placed = 0;
     for _ in 0..20 * map.cells() {
@@ -204,13 +218,6 @@ fn paper_map(rng: &mut ChaCha8Rng) -> Map {
             }
         }
     }
-    let o = &mut map.objective;
-    o.alpha = log_uniform(rng, 0.5, 2.0);
-    o.beta = log_uniform(rng, 0.5, 2.0);
-    o.gamma = rng.random_range(5.0..=20.0);
-    o.k = rng.random_range(0.25..=1.0);
-    map.planner.waypoints = rng.random_range(2..=4);
-    map
 }
 
 /// A free map of w x h cells.
@@ -228,6 +235,11 @@ fn blank(w: usize, h: usize) -> Map {
 fn maze_map(rng: &mut ChaCha8Rng) -> Map {
     let c = rng.random_range(2..=3);
     let (w, h) = (rng.random_range(16..=32), rng.random_range(16..=32));
+    maze_of(rng, w, h, c)
+}
+
+/// A maze of w x h cells with corridors `c` cells wide (see [`maze_map`]).
+fn maze_of(rng: &mut ChaCha8Rng, w: usize, h: usize, c: usize) -> Map {
     let (nx, ny) = ((w - 1) / (c + 1), (h - 1) / (c + 1));
     let mut map = blank(w, h);
     let start = Cell::new(1, 1);
@@ -309,6 +321,11 @@ fn maze_map(rng: &mut ChaCha8Rng) -> Map {
 fn rooms_map(rng: &mut ChaCha8Rng) -> Map {
     let (w, h) = (rng.random_range(16..=32), rng.random_range(16..=32));
     let (rx, ry) = (rng.random_range(2..=4), rng.random_range(2..=4));
+    rooms_of(rng, w, h, rx, ry)
+}
+
+/// `rx` x `ry` rooms on w x h cells (see [`rooms_map`]).
+fn rooms_of(rng: &mut ChaCha8Rng, w: usize, h: usize, rx: usize, ry: usize) -> Map {
     let mut map = blank(w, h);
     // Wall positions: evenly spaced with a jitter of one cell.
     let walls = |rng: &mut ChaCha8Rng, side: usize, rooms: usize| -> Vec<usize> {
@@ -376,6 +393,140 @@ fn rooms_map(rng: &mut ChaCha8Rng) -> Map {
     }
     place_ends(&mut map, ends.0, ends.1);
     map
+}
+
+/// What a new map holds: the suite's generators at a size of the user's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Layout {
+    /// No obstacles.
+    Empty,
+    /// Blocks of 1-4 cells, as the paper's maps have, covering this share
+    /// of the cells (0 to 0.6).
+    Random(f64),
+    /// A maze of corridors 2 cells wide with some loops (the `mazes` family).
+    Maze,
+    /// Rooms joined by doors (the `rooms` family), about one room every 8
+    /// cells each way.
+    Rooms,
+}
+
+impl Layout {
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::Empty => "empty",
+            Layout::Random(_) => "random",
+            Layout::Maze => "maze",
+            Layout::Rooms => "rooms",
+        }
+    }
+}
+
+/// The smallest and largest side of a new map.
+pub const NEW_MAP_SIDES: std::ops::RangeInclusive<usize> = 10..=1024;
+
+/// A new map of `width` x `height` cells holding `layout`, drawn from
+/// `seed`, with start and target on free cells joined by a path (through
+/// free cells, side to side): in opposite corners of an empty map, else far
+/// apart. m is one more than the fewest waypoints of a feasible path for a
+/// maze or rooms (at least 2, at most 16, on maps up to 1024 cells), 3
+/// otherwise. Sides outside [`NEW_MAP_SIDES`] are refused.
+pub fn new_map(width: usize, height: usize, layout: Layout, seed: u64) -> Result<Map, String> {
+    let sides = NEW_MAP_SIDES;
+    if !sides.contains(&width) || !sides.contains(&height) {
+        return Err(format!(
+            "a new map has {} to {} cells a side, not {width} x {height}",
+            sides.start(),
+            sides.end()
+        ));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut map = match layout {
+        Layout::Empty => {
+            let mut map = blank(width, height);
+            place_ends(&mut map, Cell::new(0, 0), Cell::new(width - 1, height - 1));
+            map
+        }
+        Layout::Random(density) => {
+            let density = density.clamp(0.0, 0.6);
+            let mut map = blank(width, height);
+            let (s, t) = far_pair(&mut rng, width, height, (width + height) / 2);
+            place_ends(&mut map, s, t);
+            scatter_blocks(&mut rng, &mut map, density);
+            map
+        }
+        Layout::Maze => maze_of(&mut rng, width, height, 2),
+        Layout::Rooms => {
+            let rooms = |side: usize| (side / 8).clamp(2, 16);
+            rooms_of(&mut rng, width, height, rooms(width), rooms(height))
+        }
+    };
+    // The target goes to the farthest cell the start reaches, should the
+    // obstacles cut it off.
+    if let Some(t) = reachable_target(&map) {
+        let start = map.start;
+        place_ends(&mut map, start, t);
+    }
+    if matches!(layout, Layout::Maze | Layout::Rooms) && map.cells() <= 1024 {
+        let segments = Segments::of(&map);
+        if let Some(links) = fewest_links(&map, &segments) {
+            map.planner.waypoints = links.clamp(2, 16);
+        }
+        let (w, h, m) = (map.width(), map.height(), map.planner.waypoints);
+        map.objective.penalty = map
+            .objective
+            .penalty
+            .max(10.0 * (w + h) as f64 * (m + 1) as f64);
+    }
+    let size = format!("{width} x {height}");
+    map.name = match layout {
+        Layout::Empty => format!("Empty {size}"),
+        Layout::Random(d) => format!("Random {size}, {:.0}% obstacles", d * 100.0),
+        Layout::Maze => format!("Maze {size}"),
+        Layout::Rooms => format!("Rooms {size}"),
+    };
+    map.description = format!(
+        "A new {} map of {size} cells drawn from seed {seed}.",
+        layout.name()
+    );
+    Ok(map)
+}
+
+/// When the target is cut off from the start (moving side to side through
+/// free cells), the free cell the start reaches that is farthest from it;
+/// none when the target is reached.
+fn reachable_target(map: &Map) -> Option<Cell> {
+    let (w, h) = (map.width(), map.height());
+    let mut seen = vec![false; w * h];
+    let at = |c: Cell| c.row * w + c.col;
+    let mut queue = std::collections::VecDeque::from([map.start]);
+    seen[at(map.start)] = true;
+    let mut last = map.start;
+    while let Some(c) = queue.pop_front() {
+        if c == map.target {
+            return None;
+        }
+        last = c;
+        let mut next = Vec::with_capacity(4);
+        if c.col > 0 {
+            next.push(Cell::new(c.col - 1, c.row));
+        }
+        if c.col + 1 < w {
+            next.push(Cell::new(c.col + 1, c.row));
+        }
+        if c.row > 0 {
+            next.push(Cell::new(c.col, c.row - 1));
+        }
+        if c.row + 1 < h {
+            next.push(Cell::new(c.col, c.row + 1));
+        }
+        for n in next {
+            if !seen[at(n)] && !map.is_obstacle(n) {
+                seen[at(n)] = true;
+                queue.push_back(n);
+            }
+        }
+    }
+    (last != map.start).then_some(last)
 }
 
 /// A map from `draw` with m one more than the fewest waypoints of a
@@ -649,29 +800,30 @@ fn summarize(spec: &SuiteRun<'_>, mode: Mode, cases: Vec<Case>) -> Suite {
 }
 
 impl Suite {
-    /// The summary as a markdown table (times in ms).
+    /// The summary as a markdown table (times in seconds, as every
+    /// markdown table of evopath gives them).
     pub fn markdown(&self) -> String {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "Suite `{}` (seed {}): {} maps, {} with a feasible path; seeds 1..={} per solver. Exact optimum: median {:.1} ms, worst {:.1} ms.\n",
+            "Suite `{}` (seed {}): {} maps, {} with a feasible path; seeds 1..={} per solver. Exact optimum: median {:.6} sec, worst {:.6} sec.\n",
             self.family,
             self.suite_seed,
             self.maps,
             self.solvable,
             self.seeds,
-            self.exact_median_ms,
-            self.exact_worst_ms
+            self.exact_median_ms / 1e3,
+            self.exact_worst_ms / 1e3
         );
         if self.mode == Mode::Continuous {
             out.push_str("Continuous mode: success is a feasible path at or below the exact optimum of the map in cell mode; gaps are against that optimum refined over the continuous coordinates.\n\n");
         }
-        out.push_str("| solver | runs | success | feasible | gap median | gap worst | evaluations median (p10-p90) | time median (p90) ms |\n");
+        out.push_str("| solver | runs | success | feasible | gap median | gap worst | evaluations median (p10-p90) | time median (p90) (sec) |\n");
         out.push_str("|---|---|---|---|---|---|---|---|\n");
         for s in &self.summaries {
             let _ = writeln!(
                 out,
-                "| {} | {} | {:.1}% ({}) | {:.1}% | {} | {} | {:.0} ({:.0}-{:.0}) | {:.2} ({:.2}) |",
+                "| {} | {} | {:.1}% ({}) | {:.1}% | {} | {} | {:.0} ({:.0}-{:.0}) | {:.6} ({:.6}) |",
                 s.algorithm.label(),
                 s.runs,
                 100.0 * s.success_rate,
@@ -682,8 +834,8 @@ impl Suite {
                 s.evaluations_median,
                 s.evaluations_p10,
                 s.evaluations_p90,
-                s.time_median_ms,
-                s.time_p90_ms
+                s.time_median_ms / 1e3,
+                s.time_p90_ms / 1e3
             );
         }
         out
@@ -696,5 +848,45 @@ pub fn percent(gap: f64) -> String {
         format!("{:+.2}%", 100.0 * gap)
     } else {
         "n/a".into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_new_map_of_each_layout_joins_start_and_target() {
+        let layouts = [
+            Layout::Empty,
+            Layout::Random(0.3),
+            Layout::Random(0.6),
+            Layout::Maze,
+            Layout::Rooms,
+        ];
+        for layout in layouts {
+            for (w, h) in [(10, 10), (23, 14), (40, 30)] {
+                for seed in 1..=5 {
+                    let Ok(map) = new_map(w, h, layout, seed) else {
+                        panic!("{layout:?} {w}x{h}")
+                    };
+                    assert_eq!((map.width(), map.height()), (w, h));
+                    assert!(!map.is_obstacle(map.start) && !map.is_obstacle(map.target));
+                    assert_ne!(map.start, map.target);
+                    assert_eq!(
+                        reachable_target(&map),
+                        None,
+                        "{layout:?} {w}x{h} seed {seed}"
+                    );
+                    assert_eq!(new_map(w, h, layout, seed).ok(), Some(map.clone()));
+                    let obstacles = map.obstacles().count();
+                    match layout {
+                        Layout::Empty => assert_eq!(obstacles, 0),
+                        _ => assert!(obstacles > 0, "{layout:?}"),
+                    }
+                }
+            }
+        }
+        assert!(new_map(9, 10, Layout::Empty, 1).is_err());
     }
 }

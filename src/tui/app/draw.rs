@@ -19,7 +19,8 @@ impl App {
     /// Where everything goes on a screen of `area`.
     pub fn layout(&self, area: Rect) -> Screen {
         let mut s = layout::compute(area, self.document.map(), self.editor.view());
-        s.list = self.popups.picker_list(ui::body(area));
+        let body = ui::body(area);
+        s.list = (self.popups).picker_list((body, panel_area(body, s.readout)));
         s
     }
 
@@ -54,25 +55,20 @@ impl App {
             scene: self.scene(),
             message: self.status.message(),
         };
-        f.render_widget(&line, screen.status);
-        let entries = match self.focus() {
-            Focus::Main => keys::bar().collect(),
-            _ => keys::bar_of(self.popups.commands()).collect(),
-        };
-        f.render_widget(&keybar::KeyBar { entries, theme }, screen.keybar);
-        let body = ui::body(area);
-        // The parameters panel leaves the results in view where it can.
-        let above_results = Rect::new(
-            body.x,
-            body.y,
-            body.width,
-            screen.readout.y.saturating_sub(body.y),
-        );
-        let panel = if above_results.height >= 8 {
-            above_results
+        // A long message goes on over the key bar's row while it is up.
+        let wraps = self.focus() == Focus::Main && line.rows(screen.status.width) > 1;
+        if wraps && screen.keybar.y == screen.status.bottom() {
+            f.render_widget(&line, screen.status.union(screen.keybar));
         } else {
-            body
-        };
+            f.render_widget(&line, screen.status);
+            let entries = match self.focus() {
+                Focus::Main => keys::bar().collect(),
+                _ => keys::bar_of(self.popups.commands()).collect(),
+            };
+            f.render_widget(&keybar::KeyBar { entries, theme }, screen.keybar);
+        }
+        let body = ui::body(area);
+        let panel = panel_area(body, screen.readout);
         self.popups.draw(f, (body, panel), theme, &self.document);
     }
 
@@ -175,12 +171,37 @@ impl App {
             Some(d) => d.drives().iter().any(|x| x.waiting()),
             None => self.planning.any_infeasible(),
         };
+        let map = self.document.map();
+        let on_end = |p: &evopath_engine::geometry::Point| {
+            let c = map.cell_of_point(p);
+            c == map.start || c == map.target
+        };
+        let under_ends = robots.is_none()
+            && (self.planning.answers().iter())
+                .filter_map(|s| s.run.as_ref())
+                .any(|r| {
+                    let pts = &r.breakdown.points;
+                    let inner = pts.len().saturating_sub(1);
+                    pts.iter().take(inner).skip(1).any(on_end)
+                });
         let legend = legend::Legend {
             theme: self.theme(),
             candidates: self.animation.is_on(),
             infeasible,
-            drive: robots.map(|_| !self.document.map().movers.is_empty()),
+            drive: robots.map(|_| !map.movers.is_empty()),
+            under_ends,
         };
         f.render_widget(&legend, screen.legend);
+    }
+}
+
+/// Where the parameters panel goes: above the results where that leaves
+/// it room, so that they stay in view.
+fn panel_area(body: Rect, readout: Rect) -> Rect {
+    let above_results = Rect::new(body.x, body.y, body.width, readout.y.saturating_sub(body.y));
+    if above_results.height >= 8 {
+        above_results
+    } else {
+        body
     }
 }

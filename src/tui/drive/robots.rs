@@ -110,11 +110,29 @@ impl Robots {
         self.drives.clone()
     }
 
-    /// The tick computed elsewhere.
-    pub fn stepped(&mut self, drives: Vec<Drive>) {
+    /// The tick computed elsewhere; what it did to the world, in words
+    /// ([`world_news`]).
+    pub fn stepped(&mut self, drives: Vec<Drive>) -> Option<String> {
         self.stepping = false;
+        let news = world_news(self.ticks, &self.drives, &drives);
         self.drives = drives;
         self.ticks += 1;
+        news
+    }
+
+    /// The last tick run, as docs/model.md and `drive --json` number ticks
+    /// (0, 1, 2, ...: the world changes, the replan, the move); none
+    /// before tick 0 has run.
+    pub fn last_tick(&self) -> Option<u32> {
+        self.ticks.checked_sub(1)
+    }
+
+    /// The drive's clock in words: "tick 10", or "start" before tick 0.
+    pub fn clock(&self) -> String {
+        match self.last_tick() {
+            Some(t) => format!("tick {t}"),
+            None => "start".into(),
+        }
     }
 
     /// Follow the open map after a change: obstacle edits go to every
@@ -161,9 +179,62 @@ impl Robots {
         let parts: Vec<String> = self
             .drives
             .iter()
-            .map(|d| format!("{} {}", d.method().name().to_uppercase(), state(d)))
+            .map(|d| format!("{} {}", method_name(d), state(d)))
             .collect();
         parts.join(", ")
+    }
+}
+
+/// What tick `t` did to the world of the first drive (PS's, which the
+/// status line reads): "tick 10: 62, 72 moved to 58, 68", cells that
+/// became obstacles or free; and changes that had to wait, naming the
+/// drives whose world held them back. None when nothing happened.
+pub fn world_news(t: u32, before: &[Drive], after: &[Drive]) -> Option<String> {
+    let (Some(old), Some(new)) = (before.first(), after.first()) else {
+        return None;
+    };
+    let (old, new) = (old.world(), new.world());
+    let numbers = |cells: Vec<usize>| {
+        let words: Vec<String> = cells.iter().map(usize::to_string).collect();
+        words.join(", ")
+    };
+    let differ = |now: bool| -> Vec<usize> {
+        let mut cells: Vec<usize> = (0..new.cells())
+            .map(|i| new.cell_at(i))
+            .filter(|c| new.is_obstacle(*c) == now && old.is_obstacle(*c) != now)
+            .map(|c| new.number(c))
+            .collect();
+        cells.sort_unstable();
+        cells
+    };
+    let (freed, taken) = (differ(false), differ(true));
+    let mut parts = Vec::new();
+    match (freed.is_empty(), taken.is_empty()) {
+        (false, false) => parts.push(format!("{} moved to {}", numbers(freed), numbers(taken))),
+        (true, false) => parts.push(format!("{} became obstacles", numbers(taken))),
+        (false, true) => parts.push(format!("{} became free", numbers(freed))),
+        (true, true) => {}
+    }
+    let held: Vec<String> = after
+        .iter()
+        .filter(|d| d.end().is_none() || d.tick() == t + 1)
+        .filter(|d| d.held_back() > 0)
+        .map(method_name)
+        .collect();
+    if !held.is_empty() {
+        parts.push(format!(
+            "a move waits in the world of {}: its cells are not free (a robot, the target or an obstacle is in the way)",
+            held.join(", ")
+        ));
+    }
+    (!parts.is_empty()).then(|| format!("tick {t}: {}", parts.join("; ")))
+}
+
+/// A drive's planner as the tables name it: PS, GA, PSO, exact.
+fn method_name(d: &Drive) -> String {
+    match d.method() {
+        Method::Exact => "exact".into(),
+        m => m.name().to_uppercase(),
     }
 }
 

@@ -271,7 +271,7 @@ pub const KEYS: &[Binding] = &[
             &[ch('G')],
             "G",
             Action::ResetDrive,
-            "the drive back to tick 0 (paused)",
+            "the drive back to the start, before tick 0 (paused)",
             "",
         ),
     ),
@@ -305,8 +305,38 @@ pub const KEYS: &[Binding] = &[
             &[ch('w')],
             "w",
             Action::Save,
-            "save the map (asks for a name for a built-in map)",
+            "save the map (asks for a name for a built-in or new map)",
             "save",
+        ),
+    ),
+    on(
+        Part::Document,
+        bind(
+            &[ch('W')],
+            "W",
+            Action::SaveAs,
+            "save under another name (the name prompt, on the current name)",
+            "save as",
+        ),
+    ),
+    on(
+        Part::Popups,
+        bind(
+            &[ch('N')],
+            "N",
+            Action::NewMap,
+            "a new map: size, kind (empty, random obstacles, maze, rooms), seed",
+            "new",
+        ),
+    ),
+    on(
+        Part::Popups,
+        bind(
+            &[ch('M')],
+            "M",
+            Action::Messages,
+            "the last 50 messages, whole",
+            "",
         ),
     ),
 ];
@@ -330,15 +360,17 @@ pub(super) const BAR: &[Action] = &[
     Action::Quit,
     Action::ToggleObstacle,
     Action::Undo,
-    Action::Rerun,
-    Action::PlayEvents,
-    Action::Play,
-    Action::Params,
     Action::Open,
     Action::Save,
+    Action::Rerun,
+    Action::Params,
+    Action::Play,
+    Action::PlayEvents,
+    Action::NewMap,
     Action::ToggleOverlay,
     Action::Animate,
     Action::Carry,
+    Action::SaveAs,
 ];
 
 /// A binding with no chords is what every other key does in that panel;
@@ -358,15 +390,22 @@ pub const HELP: &[Binding] = &[
         &[code(KeyCode::Up), ch('k')],
         "↑ k",
         Action::Up,
-        "scroll up",
+        "scroll up (or the mouse wheel)",
         "scroll",
     ),
     bind(
         &[code(KeyCode::Down), ch('j')],
         "↓ j",
         Action::Down,
-        "scroll down",
+        "scroll down (or the mouse wheel)",
         "",
+    ),
+    bind(
+        &[ch('/')],
+        "/",
+        Action::Filter,
+        "show only the lines with a typed word (Enter keeps them, Esc shows all)",
+        "filter",
     ),
     other("any other key", Action::Close, "close the help", "close"),
 ];
@@ -463,6 +502,84 @@ pub const PICKER: &[Binding] = &[
     ),
 ];
 
+/// The new-map form.
+pub const NEW_MAP: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "previous field",
+        "choose",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j'), code(KeyCode::Tab)],
+        "↓ j Tab",
+        Action::Down,
+        "next field",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Left), ch('h'), ch('-')],
+        "← h -",
+        Action::Left,
+        "smaller, or the previous kind",
+        "change",
+    ),
+    bind(
+        &[code(KeyCode::Right), ch('l'), ch('+'), ch('=')],
+        "→ l +",
+        Action::Right,
+        "larger, or the next kind",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Enter)],
+        "Enter",
+        Action::Select,
+        "make the map",
+        "make",
+    ),
+    bind(
+        &[code(KeyCode::Esc), ch('q'), ctrl('c')],
+        "Esc q Ctrl-c",
+        Action::Close,
+        "cancel",
+        "cancel",
+    ),
+    bind(
+        &[code(KeyCode::Backspace)],
+        "Backspace",
+        Action::Backspace,
+        "delete the last digit typed",
+        "",
+    ),
+    other(
+        "digits",
+        Action::Type(' '),
+        "type a number for the field",
+        "",
+    ),
+];
+
+/// The message log.
+pub const MESSAGES: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "scroll up (or the mouse wheel)",
+        "scroll",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j')],
+        "↓ j",
+        Action::Down,
+        "scroll down",
+        "",
+    ),
+    other("any other key", Action::Close, "close the log", "close"),
+];
+
 /// A yes/no question.
 pub const QUESTION: &[Binding] = &[
     bind(&[ch('y')], "y", Action::Answer(true), "yes", "yes"),
@@ -520,5 +637,15 @@ pub const PANELS: &[Panel] = &[
         focus: Focus::Help,
         name: "Help page",
         keys: HELP,
+    },
+    Panel {
+        focus: Focus::NewMap,
+        name: "New map",
+        keys: NEW_MAP,
+    },
+    Panel {
+        focus: Focus::Messages,
+        name: "Message log",
+        keys: MESSAGES,
     },
 ];

@@ -73,8 +73,17 @@ impl MapPicker {
                 self.selected = 0;
             }
             Action::Complete => {
-                self.text = picker::complete(&self.text);
+                let (text, candidates) = picker::complete(&self.text);
+                self.text = text;
                 self.selected = 0;
+                // An ambiguous start: which names it could go on to.
+                if !candidates.is_empty() {
+                    q.push(Request::Say(format!(
+                        "Tab: {} names go on from here: {}",
+                        candidates.len(),
+                        candidates.join("  ")
+                    )));
+                }
             }
             Action::Pick(i) if i < shown.len() && i != self.selected => self.selected = i,
             Action::Pick(i) if i < shown.len() => {
@@ -86,6 +95,8 @@ impl MapPicker {
                     None => picker::typed(&self.text),
                 };
                 match chosen {
+                    // A folder opens in the picker: its map files listed.
+                    Some(Source::File(dir)) if dir.is_dir() => self.enter(&dir, q),
                     Some(source) => return pick(source, doc, q),
                     None => q.push(Request::Say("no map matches: type a path".into())),
                 }
@@ -94,6 +105,27 @@ impl MapPicker {
             _ => {}
         }
         PopupState::Open
+    }
+
+    /// Show the map files of the folder `dir` (typed as `dir/`, which
+    /// filters the list to them).
+    fn enter(&mut self, dir: &std::path::Path, q: &mut Queue) {
+        let mut text = dir.display().to_string();
+        if !text.ends_with('/') {
+            text.push('/');
+        }
+        let files = picker::maps_in(dir);
+        if files.is_empty() {
+            q.push(Request::Say(format!("{text} holds no map files (*.toml)")));
+        }
+        for f in files {
+            let known = (self.entries.iter()).any(|e| matches!(e, Source::File(p) if *p == f));
+            if !known {
+                self.entries.push(Source::File(f));
+            }
+        }
+        self.text = text;
+        self.selected = 0;
     }
 
     /// The picker's box in `body`.

@@ -21,6 +21,9 @@ pub struct ParamsPanel {
     selected: usize,
     /// A value being typed for the selected row.
     entry: Option<String>,
+    /// The entry still holds the old value, shown selected: the first key
+    /// replaces it (as in every form), Backspace clears it.
+    fresh: bool,
     /// The row whose last change is the newest undo step, and the
     /// history's count at that time: further presses on the row join it.
     coalesce: Option<(usize, u64)>,
@@ -32,6 +35,7 @@ impl ParamsPanel {
         ParamsPanel {
             selected,
             entry: None,
+            fresh: false,
             coalesce: None,
         }
     }
@@ -43,6 +47,18 @@ impl ParamsPanel {
     /// The value being typed, if one is.
     pub fn entry(&self) -> Option<&str> {
         self.entry.as_deref()
+    }
+
+    /// The entry holds the old value, selected: the first key replaces it.
+    pub fn fresh(&self) -> bool {
+        self.fresh
+    }
+
+    /// A click on row `row`: it is chosen.
+    pub fn choose(&mut self, row: usize) {
+        if self.entry.is_none() && row < params().len() {
+            self.go(row);
+        }
     }
 
     pub fn event(&mut self, action: Action, doc: &mut Document, q: &mut Queue) -> PopupState {
@@ -66,7 +82,9 @@ impl ParamsPanel {
             Action::Right => self.step(1, doc, q),
             Action::Select => {
                 self.entry = params().get(self.selected).map(|p| p.show(doc.map()));
+                self.fresh = true;
             }
+            Action::Pick(row) => self.choose(row),
             Action::Close => return PopupState::Closed,
             _ => {}
         }
@@ -108,7 +126,7 @@ impl ParamsPanel {
             self.coalesce = Some((self.selected, doc.history_count()));
         }
         if let Some(e) = refused {
-            q.push(Request::Say(format!("{}: {e}", p.key)));
+            q.push(Request::Say(named(p.key, &e)));
         }
     }
 
@@ -116,8 +134,11 @@ impl ParamsPanel {
     /// file's own reading of the key (so the panel refuses what a file
     /// refuses); Esc goes back to the rows.
     fn entry_event(&mut self, action: Action, mut text: String, doc: &mut Document, q: &mut Queue) {
+        let fresh = std::mem::take(&mut self.fresh);
         match action {
+            Action::Type(c) if fresh => text = c.to_string(),
             Action::Type(c) => text.push(c),
+            Action::Backspace if fresh => text.clear(),
             Action::Backspace => {
                 text.pop();
             }
@@ -140,6 +161,8 @@ impl ParamsPanel {
                 match set {
                     Ok(map) => {
                         self.coalesce = None;
+                        // A corrected value clears the error of the last.
+                        q.push(Request::Hush);
                         if !doc.edit(q, |m| {
                             *m = map;
                             true
@@ -148,22 +171,52 @@ impl ParamsPanel {
                         }
                         return;
                     }
-                    Err(e) => q.push(Request::Say(format!("{}: {e}", p.key))),
+                    Err(e) => q.push(Request::Say(named(p.key, &e))),
                 }
             }
-            _ => {}
+            _ => self.fresh = fresh,
         }
         self.entry = Some(text);
     }
 
-    /// On the right of `panel`, so the panes' left parts stay in view too.
-    pub fn draw(&self, f: &mut Frame, panel: Rect, theme: Theme, map: &Map) {
+    /// The panel's box: on the right of `panel`, so the panes' left parts
+    /// stay in view too.
+    fn area(panel: Rect) -> Rect {
         let rows = u16::try_from(params().len()).unwrap_or(20) + 2;
+        ui::right(panel, 102, rows)
+    }
+
+    /// The rows of settings on screen and the first shown, for the mouse.
+    pub fn rows(&self, panel: Rect) -> (Rect, usize) {
+        let a = Self::area(panel);
+        let inner = Rect::new(
+            a.x + 1,
+            a.y + 1,
+            a.width.saturating_sub(2),
+            a.height.saturating_sub(2),
+        );
+        let first =
+            ui::params::first_shown(self.selected, usize::from(inner.height), params().len());
+        (inner, first)
+    }
+
+    pub fn draw(&self, f: &mut Frame, panel: Rect, theme: Theme, map: &Map) {
         let view = ParamsView {
             panel: self,
             map,
             theme,
         };
-        f.render_widget(&view, ui::right(panel, 102, rows));
+        f.render_widget(&view, Self::area(panel));
+    }
+}
+
+/// An error about setting `key`, naming the key once: the map file's
+/// messages name it already ("alpha must be a number, got \"three\"").
+fn named(key: &str, error: &str) -> String {
+    let last = key.rsplit('.').next().unwrap_or(key);
+    if error.starts_with(key) || error.starts_with(&format!("{last} ")) {
+        error.to_string()
+    } else {
+        format!("{key}: {error}")
     }
 }

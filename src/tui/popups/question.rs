@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 
-use evopath_engine::map::Source;
+use evopath_engine::map::{Map, Source};
 
 use super::super::action::Action;
 use super::super::component::{Queue, Request};
@@ -18,6 +18,8 @@ use super::PopupState;
 pub enum Question {
     Quit,
     Open(Source),
+    /// Put a new map in place of one with unsaved edits.
+    New(Box<Map>),
     /// Replace a file that is not the one this map came from.
     Overwrite(PathBuf),
     /// Save without the map's events, which no longer fit the edited map.
@@ -35,6 +37,7 @@ impl Question {
         q.push(match (action, self.clone()) {
             (Action::Answer(true), Question::Quit) => Request::Quit,
             (Action::Answer(true), Question::Open(source)) => Request::Open(source),
+            (Action::Answer(true), Question::New(map)) => Request::Create(map),
             (Action::Answer(true), Question::Overwrite(path)) => Request::Save {
                 path,
                 replace: true,
@@ -62,6 +65,13 @@ impl Question {
             Question::Open(_) => (
                 "open?",
                 "There are unsaved changes. Open the other map anyway?".into(),
+            ),
+            Question::New(map) => (
+                "new map?",
+                format!(
+                    "There are unsaved changes. Make the new map ({}) anyway?",
+                    map.name
+                ),
             ),
             Question::Overwrite(path) => (
                 "replace?",

@@ -42,8 +42,12 @@ struct Curve {
     steps: Vec<(f64, f64)>,
     /// Where the infeasible phase ends (log10 evaluations), if it had one.
     infeasible_until: Option<f64>,
-    /// Where the run ended (log10 evaluations).
+    /// Where the curve ends (log10 evaluations): the run's end, or the
+    /// animation's frame.
     end: f64,
+    /// Where the whole run ended (log10 evaluations): the axis's end, the
+    /// same at every frame of the animation.
+    axis: f64,
 }
 
 fn lg(evaluations: usize) -> f64 {
@@ -51,7 +55,8 @@ fn lg(evaluations: usize) -> f64 {
 }
 
 impl Curve {
-    fn of(algorithm: Algorithm, points: &[Best], evaluations: usize) -> Curve {
+    /// The curve of `points` up to `evaluations`, on an axis to `total`.
+    fn of(algorithm: Algorithm, points: &[Best], evaluations: usize, total: usize) -> Curve {
         let mut steps: Vec<(f64, f64)> = Vec::new();
         for p in points
             .iter()
@@ -69,6 +74,7 @@ impl Curve {
             infeasible_until: starts_infeasible.then(|| first_feasible.unwrap_or(end)),
             steps,
             end,
+            axis: lg(total).max(end),
         }
     }
 
@@ -140,9 +146,9 @@ impl Convergence<'_> {
                     .map(|r| match self.animation.frame_of(self.planning, *a) {
                         Some(f) => {
                             let n = s.curve.partition_point(|b| b.evaluations <= f.evaluations);
-                            Curve::of(*a, &s.curve[..n], r.evaluations)
+                            Curve::of(*a, &s.curve[..n], f.evaluations, r.evaluations)
                         }
-                        None => Curve::of(*a, &s.curve, r.evaluations),
+                        None => Curve::of(*a, &s.curve, r.evaluations, r.evaluations),
                     })
             })
             .collect()
@@ -187,8 +193,9 @@ impl Convergence<'_> {
     }
 
     /// The end labels: each curve's last value (or that it has none yet)
-    /// and the optimum's. Where they need more than a third of `width`,
-    /// they shrink to the solver's glyph and the value.
+    /// and the optimum's; those that show the same value share one label
+    /// on that value's row ("o PS x GA 15.751"). Where they need more than
+    /// a third of `width`, they shrink to the glyphs and the value.
     fn labels(
         &self,
         curves: &[Curve],
@@ -198,42 +205,61 @@ impl Convergence<'_> {
     ) -> Vec<Label> {
         let theme = &self.theme;
         let value = |v: f64| format!("{v:.digits$}");
-        let labels: Vec<Label> = curves
+        // (long name, glyph, style, value)
+        let ends: Vec<(String, String, Style, Option<f64>)> = curves
             .iter()
             .map(|c| {
                 let a = c.algorithm;
                 let name = format!("{} {}", theme.glyph(a), a.name().to_uppercase());
-                match c.last() {
-                    Some(v) => (format!("{name} {}", value(v)), theme.solver(a), Some(v)),
-                    None => (
-                        format!("{name}: no feasible path yet"),
-                        theme.warning(),
-                        None,
-                    ),
-                }
+                let style = if c.last().is_some() {
+                    theme.solver(a)
+                } else {
+                    theme.warning()
+                };
+                (name, theme.glyph(a).to_string(), style, c.last())
             })
             .chain(optimum.map(|o| {
-                let text = format!("{} {}", self.reference(), value(o));
-                (text, theme.optimum(), Some(o))
+                let name = self.reference().to_string();
+                (name, "─".to_string(), theme.optimum(), Some(o))
             }))
             .collect();
+        // Ends of one value shown, together.
+        let mut groups: Vec<(Vec<usize>, Option<String>)> = Vec::new();
+        for (i, e) in ends.iter().enumerate() {
+            let shown = e.3.map(value);
+            match groups.iter_mut().find(|g| shown.is_some() && g.1 == shown) {
+                Some(g) => g.0.push(i),
+                None => groups.push((vec![i], shown)),
+            }
+        }
+        let label = |short: bool| -> Vec<Label> {
+            (groups.iter())
+                .map(|(members, shown)| {
+                    let first = &ends[members[0]];
+                    let names: Vec<&str> = members
+                        .iter()
+                        .map(|m| {
+                            if short {
+                                ends[*m].1.as_str()
+                            } else {
+                                ends[*m].0.as_str()
+                            }
+                        })
+                        .collect();
+                    let text = match shown {
+                        Some(v) => format!("{} {v}", names.join(" ")),
+                        None if short => format!("{} none feasible", names.join(" ")),
+                        None => format!("{}: no feasible path yet", names.join(" ")),
+                    };
+                    (text, first.2, first.3)
+                })
+                .collect()
+        };
+        let labels = label(false);
         if widest(&labels) <= width / 3 {
             return labels;
         }
-        let glyphs = curves
-            .iter()
-            .map(|c| theme.glyph(c.algorithm).to_string())
-            .chain(optimum.map(|_| "─".to_string()));
-        labels
-            .into_iter()
-            .zip(glyphs)
-            .map(|((_, style, v), g)| {
-                let text = v.map_or(format!("{g} none feasible"), |v| {
-                    format!("{g} {}", value(v))
-                });
-                (text, style, v)
-            })
-            .collect()
+        label(true)
     }
 
     fn marker(&self, a: Option<Algorithm>) -> Marker {
@@ -301,9 +327,19 @@ impl Plot<'_> {
                     ctx.draw(&line);
                     ctx.layer();
                 }
-                for c in &self.curves {
+                // Curves that lie on one another take turns along the
+                // stretch they share, a column pair each, so that every
+                // one of them stays in view.
+                let flats: Vec<Vec<Flat>> = self.curves.iter().map(|c| flats(c, hi)).collect();
+                let columns = f64::from(self.area.width.max(1));
+                let share = Share {
+                    flats: &flats,
+                    chunk: 2.0 * self.x_hi / columns,
+                    tolerance: (hi - lo) / (f64::from(self.area.height.max(1)) * 8.0),
+                };
+                for (i, c) in self.curves.iter().enumerate() {
                     ctx.marker(self.chart.marker(Some(c.algorithm)));
-                    steps(ctx, c, hi, theme.solver_color(c.algorithm));
+                    steps(ctx, c, hi, theme.solver_color(c.algorithm), (i, &share));
                     ctx.layer();
                 }
             });
@@ -336,8 +372,9 @@ impl Plot<'_> {
         let plot = self.area;
         let mut used: Vec<u16> = Vec::new();
         let mut place = |want: u16| {
+            // Above first: a moved label never reads as below its value.
             let free = (0..plot.height)
-                .flat_map(|d| [want.saturating_add(d), want.saturating_sub(d)])
+                .flat_map(|d| [want.saturating_sub(d), want.saturating_add(d)])
                 .find(|y| *y >= plot.y && *y < plot.bottom() && !used.contains(y));
             if let Some(y) = free {
                 used.push(y);
@@ -481,7 +518,7 @@ impl Widget for &Convergence<'_> {
         }
         Plot {
             chart: self,
-            x_hi: curves.iter().map(|c| c.end).fold(1.0, f64::max),
+            x_hi: curves.iter().map(|c| c.axis).fold(1.0, f64::max),
             curves,
             optimum,
             range,
@@ -501,20 +538,88 @@ fn put(buf: &mut Buffer, x: u16, y: u16, ch: char, style: Style) {
     }
 }
 
+/// A flat stretch of a curve: from x to x, at y.
+type Flat = (f64, f64, f64);
+
+/// The flat stretches of a curve at or under the plot's top.
+fn flats(c: &Curve, top: f64) -> Vec<Flat> {
+    (c.steps.iter().enumerate())
+        .filter(|(_, s)| s.1 <= top)
+        .map(|(i, &(x, y))| (x, c.steps.get(i + 1).map_or(c.end, |s| s.0), y))
+        .collect()
+}
+
+/// Where curves lie on one another: every curve's flat stretches, the
+/// width of a turn (two columns) and the distance under which two values
+/// share a row of dots.
+struct Share<'a> {
+    flats: &'a [Vec<Flat>],
+    chunk: f64,
+    tolerance: f64,
+}
+
+impl Share<'_> {
+    /// The curves flat at `y` over `x` (curve indices, in order).
+    fn at(&self, x: f64, y: f64) -> Vec<usize> {
+        (self.flats.iter().enumerate())
+            .filter(|(_, fs)| {
+                fs.iter()
+                    .any(|&(a, b, v)| a <= x && x <= b && (v - y).abs() <= self.tolerance)
+            })
+            .map(|(i, _)| i)
+            .collect()
+    }
+}
+
 /// A best-so-far curve as steps: flat until the next improvement, then
-/// down. Values above the plot's top enter from it.
-fn steps(ctx: &mut Context, c: &Curve, top: f64, color: ratatui::style::Color) {
+/// down. Values above the plot's top enter from it. Where other curves
+/// are flat at the same value, curve `i` draws every n-th turn of the
+/// stretch (n the curves there), so that none hides the others.
+fn steps(
+    ctx: &mut Context,
+    c: &Curve,
+    top: f64,
+    color: ratatui::style::Color,
+    (me, share): (usize, &Share),
+) {
     let clip = |y: f64| y.min(top);
     for (i, &(x, y)) in c.steps.iter().enumerate() {
         let next = c.steps.get(i + 1).map_or(c.end, |s| s.0);
         if y <= top {
-            ctx.draw(&Segment::new(x, y, next, y, color));
+            flat(ctx, (x, next, y), color, (me, share));
         }
         if let Some(&(nx, ny)) = c.steps.get(i + 1)
             && ny < top
         {
             ctx.draw(&Segment::new(nx, clip(y), nx, ny, color));
         }
+    }
+}
+
+/// One flat stretch, in turns where other curves share it.
+fn flat(
+    ctx: &mut Context,
+    (x0, x1, y): Flat,
+    color: ratatui::style::Color,
+    (me, share): (usize, &Share),
+) {
+    if share.chunk <= 0.0 || x1 <= x0 {
+        ctx.draw(&Segment::new(x0, y, x1, y, color));
+        return;
+    }
+    let mut k = (x0 / share.chunk).floor();
+    while k * share.chunk < x1 {
+        let (a, b) = ((k * share.chunk).max(x0), ((k + 1.0) * share.chunk).min(x1));
+        let here = share.at((a + b) / 2.0, y);
+        let turn = here.iter().position(|&j| j == me);
+        let draw = match turn {
+            Some(t) if here.len() > 1 => (k as usize) % here.len() == t,
+            _ => true,
+        };
+        if draw {
+            ctx.draw(&Segment::new(a, y, b, y, color));
+        }
+        k += 1.0;
     }
 }
 
@@ -544,6 +649,7 @@ mod tests {
                 p(2000, 18.0, true),
             ],
             3000,
+            3000,
         );
         assert_eq!(c.steps, vec![(3.0, 20.0), (2000f64.log10(), 18.0)]);
         assert_eq!(c.infeasible_until, Some(3.0));
@@ -557,6 +663,7 @@ mod tests {
             steps: vec![(0.0, 40.0), (3.0, end)],
             infeasible_until: None,
             end: 4.0,
+            axis: 4.0,
         };
         let curves = [c(Algorithm::Ps, 21.13), c(Algorithm::Ga, 20.0)];
         let Some((lo, hi, clipped)) = y_range(&curves, Some(20.0)) else {

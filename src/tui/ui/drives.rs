@@ -41,10 +41,10 @@ impl Widget for &DriveReadout<'_> {
         let drives = self.robots;
         // Measured times, or the fixed one of the options (reproducible
         // frames).
-        let time = |us: f64| {
+        let time = |ms: f64| {
             let d = self
                 .fixed_elapsed
-                .unwrap_or_else(|| Duration::from_secs_f64(us.max(0.0) / 1e6));
+                .unwrap_or_else(|| Duration::from_secs_f64(ms.max(0.0) / 1e3));
             millis(d)
         };
         let mut rows = Vec::new();
@@ -54,10 +54,10 @@ impl Widget for &DriveReadout<'_> {
             .chain(drives.exact().map(|d| (None, d)));
         for (a, d) in lanes {
             let plans = d.replannings();
-            let last = plans.last().map_or("-".into(), |r| time(r.time_us));
+            let last = plans.last().map_or("-".into(), |r| time(r.time_ms));
             let worst = plans
                 .iter()
-                .map(|r| r.time_us)
+                .map(|r| r.time_ms)
                 .max_by(f64::total_cmp)
                 .map_or("-".into(), time);
             let plain = Style::default();
@@ -71,7 +71,13 @@ impl Widget for &DriveReadout<'_> {
             };
             let cells = [
                 name,
-                (d.tick().to_string(), plain),
+                // The last tick this robot ran, numbered as `drive --json`.
+                (
+                    d.tick()
+                        .checked_sub(1)
+                        .map_or("-".into(), |t| t.to_string()),
+                    plain,
+                ),
                 (format!("{:.3}", d.length()), plain),
                 (
                     plans.iter().filter(|r| r.tick > 0).count().to_string(),
@@ -90,7 +96,7 @@ impl Widget for &DriveReadout<'_> {
         let widths = COLUMNS.iter().map(|(_, w)| Constraint::Length(*w));
         let play = if drives.playing { "playing" } else { "paused" };
         let title = format!(
-            " drive: {play}, {} ticks/s (g play/pause, . tick, + - speed, G tick 0, Esc stops) ",
+            " drive: {play}, {} ticks/s (g play/pause, . tick, + - speed, G restart, Esc stops) ",
             SPEEDS[drives.speed.min(SPEEDS.len() - 1)]
         );
         let table = Table::new(rows, widths)

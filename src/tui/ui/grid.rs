@@ -63,14 +63,8 @@ impl MapView<'_> {
                 .map(|d| d.rest());
         }
         let answer = self.scene.answer(a);
-        if let (Some(i), Some(last)) = (
-            self.scene.animation.frame(),
-            answer.frames.len().checked_sub(1),
-        ) {
-            return answer
-                .frames
-                .get(i.min(last))
-                .map(|f| decode_path(self.scene.map, &f.best));
+        if self.scene.animation.is_on() {
+            return (self.scene.frame_of(a)).map(|f| decode_path(self.scene.map, &f.best));
         }
         answer.run.as_ref().map(|r| r.breakdown.points.clone())
     }
@@ -201,16 +195,12 @@ impl MapView<'_> {
 
     fn candidates(&self, buf: &mut Buffer) {
         let (scene, g) = (&self.scene, &self.grid);
-        let Some(i) = scene.animation.frame() else {
+        if !scene.animation.is_on() {
             return;
-        };
+        }
         let dot = scene.theme.candidate();
         for a in self.algorithms {
-            let slot = scene.answer(*a);
-            let Some(last) = slot.frames.len().checked_sub(1) else {
-                continue;
-            };
-            let Some(frame) = slot.frames.get(i.min(last)) else {
+            let Some(frame) = scene.frame_of(*a) else {
                 continue;
             };
             let map = scene.map;

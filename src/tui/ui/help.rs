@@ -66,7 +66,7 @@ pub fn lines(theme: &Theme, min_size: (u16, u16), map: &Map) -> Vec<Line<'static
     let mut out = vec![Line::styled("What you are looking at", theme.header())];
     out.push(Line::raw(LOOKING_AT));
     let mut legend = vec![Span::raw(" ")];
-    for item in legend::items(theme, true, true, Some(true)) {
+    for item in legend::items(theme, true, true, Some(true), true) {
         legend.push(Span::raw(" "));
         legend.extend(item.into_iter().map(|(t, s)| Span::styled(t, s)));
         legend.push(Span::raw(" "));
@@ -106,20 +106,52 @@ pub fn lines(theme: &Theme, min_size: (u16, u16), map: &Map) -> Vec<Line<'static
     out
 }
 
+/// The text of a line, for the filter.
+fn text_of(line: &Line) -> String {
+    line.spans.iter().map(|s| s.content.as_ref()).collect()
+}
+
 impl Widget for &HelpView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Clear.render(area, buf);
-        let lines = lines(&self.theme, self.min_size, self.map);
+        let page = self.page;
+        let mut lines = lines(&self.theme, self.min_size, self.map);
+        let word = page.filter().to_lowercase();
+        if !word.is_empty() {
+            lines.retain(|l| text_of(l).to_lowercase().contains(&word));
+            if lines.is_empty() {
+                lines.push(Line::raw(format!("no line holds \"{}\"", page.filter())));
+            }
+        }
+        let paragraph = Paragraph::new(lines).wrap(Wrap { trim: false });
+        // Wrapped rows, as drawn: the last line can be scrolled to.
         let visible = area.height.saturating_sub(2);
-        let total = u16::try_from(lines.len()).unwrap_or(u16::MAX);
-        let scroll = self.page.scroll().min(total.saturating_sub(visible));
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
+        let total = paragraph.line_count(area.width.saturating_sub(2));
+        let total = u16::try_from(total).unwrap_or(u16::MAX);
+        let most = total.saturating_sub(visible);
+        page.set_most(most);
+        let scroll = page.scroll().min(most);
+        let title = match (page.typing(), page.filter()) {
+            (true, f) => format!(" help: lines with: {f}_ (Enter keeps them, Esc shows all) "),
+            (false, "") => " help (↑↓ scroll, / filter, any other key closes) ".to_string(),
+            (false, f) => {
+                format!(" help: lines with \"{f}\" (/ another word, any other key closes) ")
+            }
+        };
+        let last = (scroll + visible).min(total);
+        let place = format!(
+            " {}{}-{last} of {total}{} ",
+            if scroll > 0 { "▲ " } else { "" },
+            (scroll + 1).min(total),
+            if last < total { " ▼" } else { "" }
+        );
+        paragraph
             .scroll((scroll, 0))
             .block(
                 Block::bordered()
                     .border_style(self.theme.border())
-                    .title(" help (↑↓ scroll, any other key closes) "),
+                    .title(title)
+                    .title_bottom(Line::styled(place, self.theme.key_text()).right_aligned()),
             )
             .render(area, buf);
     }

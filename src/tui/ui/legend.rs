@@ -19,6 +19,8 @@ pub struct Legend {
     pub infeasible: bool,
     /// A drive is on screen: Some(whether obstacles move on their own).
     pub drive: Option<bool>,
+    /// A waypoint lies on S or T, which is drawn over it.
+    pub under_ends: bool,
 }
 
 /// The items: a sample drawn as on the grid, and what it means.
@@ -27,6 +29,7 @@ pub fn items(
     candidates: bool,
     infeasible: bool,
     drive: Option<bool>,
+    under_ends: bool,
 ) -> Vec<Vec<(String, Style)>> {
     let fill = theme.obstacle_fill().to_string().repeat(2);
     let mut items = vec![
@@ -45,6 +48,12 @@ pub fn items(
             (" target".into(), theme.key_text()),
         ],
     ];
+    if under_ends {
+        items.push(vec![(
+            "a waypoint on S or T is drawn as S or T".into(),
+            theme.key_text(),
+        )]);
+    }
     if infeasible {
         items.push(vec![
             (theme.infeasible_sample().into(), theme.infeasible()),
@@ -58,6 +67,14 @@ pub fn items(
     }
     waypoints.push(("waypoints".into(), theme.key_text()));
     items.push(waypoints);
+    if theme.ascii {
+        let mut lines: Vec<(String, Style)> = Algorithm::ALL
+            .iter()
+            .map(|a| (theme.line_glyph(*a).to_string(), theme.solver(*a)))
+            .collect();
+        lines.push((" paths".into(), theme.key_text()));
+        items.push(lines);
+    }
     if let Some(movers) = drive {
         items.push(vec![
             (theme.robot().to_string(), theme.robot_style(Algorithm::Ps)),
@@ -98,7 +115,14 @@ impl Widget for &Legend {
         let width = usize::from(area.width);
         let mut lines: Vec<Vec<Span>> = vec![Vec::new()];
         let mut used = 0;
-        for item in items(&self.theme, self.candidates, self.infeasible, self.drive) {
+        let all = items(
+            &self.theme,
+            self.candidates,
+            self.infeasible,
+            self.drive,
+            self.under_ends,
+        );
+        for item in all {
             let w: usize = item.iter().map(|(t, _)| t.chars().count()).sum::<usize>() + 2;
             if used + w > width {
                 if lines.len() >= usize::from(area.height) {

@@ -71,8 +71,8 @@ impl Pane<'_> {
             Span::styled(text, theme.warning())
         } else if planning {
             Span::styled(format!(" planning{} ", theme.ellipsis()), theme.planning())
-        } else if let Some(i) = scene.animation.frame() {
-            Span::styled(self.animation_status(i), theme.planning())
+        } else if scene.animation.is_on() {
+            Span::styled(self.animation_status(), theme.planning())
         } else {
             Span::raw("")
         }
@@ -82,7 +82,7 @@ impl Pane<'_> {
     /// much of it as fits in `room` beside the solver's name.
     fn drive_status(&self, robots: &Robots, room: usize) -> Span<'static> {
         let theme = &self.scene.theme;
-        let tick = format!("tick {}", robots.ticks);
+        let tick = robots.clock();
         let wait = if robots.stepping {
             theme.ellipsis()
         } else {
@@ -113,16 +113,19 @@ impl Pane<'_> {
 
     /// One solver: which of its iterations is on screen, and its best so
     /// far at that frame (the chart's curve up to the frame's evaluations).
-    fn animation_status(&self, i: usize) -> String {
+    fn animation_status(&self) -> String {
         let scene = &self.scene;
         let [a] = self.algorithms else {
-            return " animating ".to_string();
+            return match scene.animation.frame() {
+                Some(k) => format!(" iteration {k} "),
+                None => " animating ".to_string(),
+            };
         };
         let answer = scene.answer(*a);
-        let Some(f) = answer
-            .frames
-            .get(i.min(answer.frames.len().saturating_sub(1)))
-        else {
+        let (Some(f), Some(i)) = (
+            scene.frame_of(*a),
+            scene.animation.iteration_of(scene.planning, *a),
+        ) else {
             return " animating ".to_string();
         };
         let best = (answer.curve.iter())
@@ -130,7 +133,7 @@ impl Pane<'_> {
             .last()
             .map(|b| format!(" · best {:.3}", b.objective))
             .unwrap_or_default();
-        format!(" iteration {}{best} ", f.iteration)
+        format!(" iteration {i}{best} ")
     }
 
     /// The failures of this pane's solvers, whole, across the bottom rows

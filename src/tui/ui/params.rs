@@ -31,21 +31,40 @@ impl Widget for &ParamsView<'_> {
         let t = &self.theme;
         let (selected, entry) = (self.panel.selected(), self.panel.entry());
         let width = params().iter().map(|p| p.key.len()).max().unwrap_or(16);
+        // What is left of a row for its description: cut with an ellipsis.
+        let room = usize::from(area.width.saturating_sub(2)).saturating_sub(width + 1 + 11 + 1);
         let lines: Vec<Line> = params()
             .iter()
             .enumerate()
             .map(|(i, p)| {
                 let chosen = i == selected;
                 let style = if chosen { t.selected() } else { t.dialog() };
-                let value = match entry {
-                    Some(text) if chosen => format!("[{text}_]"),
-                    _ => p.show(self.map),
-                };
-                Line::from(vec![
-                    Span::styled(format!(" {:<width$}", p.key), style),
-                    Span::styled(format!("{value:>10} "), style),
-                    Span::styled(format!(" {}", p.help), t.key_text()),
-                ])
+                let help = super::status::fit(p.help, room, t.ellipsis());
+                let key = Span::styled(format!(" {:<width$}", p.key), style);
+                let help = Span::styled(format!(" {help}"), t.key_text());
+                match entry {
+                    // The old value, selected: the first key replaces it.
+                    Some(text) if chosen && self.panel.fresh() => {
+                        let pad = 10usize.saturating_sub(text.chars().count() + 1);
+                        Line::from(vec![
+                            key,
+                            Span::styled(" ".repeat(pad), style),
+                            Span::styled(text.to_string(), t.old_value()),
+                            Span::styled("_ ", style),
+                            help,
+                        ])
+                    }
+                    Some(text) if chosen => Line::from(vec![
+                        key,
+                        Span::styled(format!("{:>10} ", format!("[{text}_]")), style),
+                        help,
+                    ]),
+                    _ => Line::from(vec![
+                        key,
+                        Span::styled(format!("{:>10} ", p.show(self.map)), style),
+                        help,
+                    ]),
+                }
             })
             .collect();
         let total = lines.len();

@@ -67,13 +67,27 @@ fn terms(b: &Breakdown) -> [String; 5] {
     ]
 }
 
+/// `v` with `decimals` digits and its sign, never "-0.00": a value that
+/// rounds to zero is "+0.00" (a solver is never shown below the optimum
+/// by rounding).
+pub fn signed(v: f64, decimals: usize) -> String {
+    let text = format!("{v:+.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => format!("+{rest}"),
+        _ => text,
+    }
+}
+
 /// The relative gap of an objective to the optimum, in percent.
 pub fn gap(objective: f64, optimum: &OptimumState, pending: &str) -> String {
     match optimum {
         OptimumState::Ready(Some(o)) if o.objective > 0.0 => {
-            format!("{:+.2}%", (objective - o.objective) / o.objective * 100.0)
+            format!(
+                "{}%",
+                signed((objective - o.objective) / o.objective * 100.0, 2)
+            )
         }
-        OptimumState::Ready(Some(o)) => format!("{:+.3}", objective - o.objective),
+        OptimumState::Ready(Some(o)) => signed(objective - o.objective, 3),
         OptimumState::Ready(None) => "-".into(),
         OptimumState::NotDefined(_) => "n/a".into(),
         OptimumState::Pending => pending.into(),
@@ -146,8 +160,16 @@ impl Readout<'_> {
         let mark = |on: bool| if on { theme.best_mark() } else { "" };
         let [obj, len, smooth, safety, feas] = terms(b);
         let is_best = b.objective == best;
-        let t = self.elapsed(run);
-        let is_fast = Some(t) == fastest;
+        // During the animation: the time up to the frame, beside the
+        // frame's evaluations (a fixed time is scaled the same way).
+        let t = match (frame, self.fixed_elapsed) {
+            (Some(f), Some(fixed)) => {
+                fixed.mul_f64(f.evaluations as f64 / run.evaluations.max(1) as f64)
+            }
+            (Some(f), None) => f.elapsed.min(run.elapsed),
+            (None, _) => self.elapsed(run),
+        };
+        let is_fast = frame.is_none() && Some(t) == fastest;
         let plain = Style::default();
         let flagged = |on: bool, style: Style| if on { style } else { plain };
         cells.push((
@@ -167,7 +189,8 @@ impl Readout<'_> {
         });
         cells.push((evals.to_string(), plain));
         cells.push((iters.to_string(), plain));
-        cells.push(self.stop(answer, run, frame.map(|f| f.iteration)));
+        let shown = self.animation.iteration_of(self.planning, a);
+        cells.push(self.stop(answer, run, shown));
         cells.push((gap(b.objective, self.planning.optimum(), wait), plain));
         cells
     }
@@ -177,10 +200,8 @@ impl Readout<'_> {
     fn stop(&self, answer: &SolverAnswer, run: &Run, frame: Option<usize>) -> (String, Style) {
         let theme = &self.theme;
         if let Some(i) = frame {
-            (
-                format!("iteration {i} of {}", run.iterations),
-                theme.planning(),
-            )
+            // The header says "iteration" during the animation.
+            (format!("{i} of {}", run.iterations), theme.planning())
         } else if answer.planning {
             (format!("planning{}", theme.ellipsis()), theme.planning())
         } else if let Some(e) = &answer.error {
@@ -276,7 +297,13 @@ impl Widget for &Readout<'_> {
                     .map(|(t, s)| Cell::from(Text::from(t)).style(s)),
             )
         };
-        let header = Row::new(keep.iter().map(|i| Cell::from(COLUMNS[*i].0))).style(theme.header());
+        let animating = self.animation.is_on();
+        let header = Row::new(keep.iter().map(|i| match COLUMNS[*i].0 {
+            "stop" if animating => Cell::from("iteration"),
+            "time ms" if animating => Cell::from("time ms"),
+            h => Cell::from(h),
+        }))
+        .style(theme.header());
         let widths: Vec<Constraint> = keep
             .iter()
             .map(|i| Constraint::Length(COLUMNS[*i].1))
@@ -290,5 +317,19 @@ impl Widget for &Readout<'_> {
             .block(block);
         Widget::render(table, area, buf);
         self.why_not_defined(area, buf);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::signed;
+
+    #[test]
+    fn a_gap_that_rounds_to_zero_is_never_negative() {
+        assert_eq!(signed(-0.000_01, 2), "+0.00");
+        assert_eq!(signed(-0.004, 3), "-0.004");
+        assert_eq!(signed(-0.5, 2), "-0.50");
+        assert_eq!(signed(0.0, 2), "+0.00");
+        assert_eq!(signed(1.234, 2), "+1.23");
     }
 }

@@ -1,6 +1,8 @@
 //! The status line: which cell the mouse (or else the cursor) is on, with
 //! its number, (col, row) and what is there, then the latest message. A
-//! message that does not fit ends in an ellipsis, never silently.
+//! message that does not fit goes on over the key bar's row while it is
+//! up; longer still, it ends in an ellipsis that points to the log (`M`),
+//! never silently.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -74,11 +76,11 @@ pub fn fit(text: &str, width: usize, ellipsis: &str) -> String {
     out.chars().take(width).collect()
 }
 
-impl Widget for &StatusLine<'_> {
-    fn render(self, area: Rect, buf: &mut Buffer) {
+impl StatusLine<'_> {
+    /// The readout of the cell under the mouse, or else the cursor: long
+    /// and short.
+    fn place(&self) -> (String, String) {
         let scene = &self.scene;
-        let theme = &scene.theme;
-        let width = usize::from(area.width);
         let (who, cell) = match scene.editor.hover() {
             Some(c) => ("mouse", c),
             None => ("cursor", scene.editor.cursor()),
@@ -90,42 +92,109 @@ impl Widget for &StatusLine<'_> {
             cell.col, cell.row
         );
         let short = format!(" {n} ({},{}) {what}", cell.col, cell.row);
-        let mut spans = Vec::new();
-        match self.message {
-            None => spans.push(Span::styled(
-                fit(&long, width, theme.ellipsis()),
-                theme.key_text(),
-            )),
-            Some(msg) => {
-                let need = msg.chars().count() + 3;
-                let place = [long, short]
-                    .into_iter()
-                    .find(|p| p.chars().count() + need <= width);
-                let used = match place {
-                    Some(p) => {
-                        let used = p.chars().count() + 3;
-                        spans.push(Span::styled(p, theme.key_text()));
-                        spans.push(Span::styled(" │ ", theme.border()));
-                        used
-                    }
-                    None => {
-                        spans.push(Span::raw(" "));
-                        1
-                    }
-                };
-                spans.push(Span::styled(
-                    fit(msg, width.saturating_sub(used), theme.ellipsis()),
-                    theme.status(),
-                ));
-            }
-        }
-        Line::from(spans).render(area, buf);
+        (long, short)
     }
+
+    /// The rows the line wants at `width`: two when the message does not
+    /// fit on one beside the short readout.
+    pub fn rows(&self, width: u16) -> u16 {
+        let Some(msg) = self.message else { return 1 };
+        let (_, short) = self.place();
+        let need = short.chars().count() + 3 + msg.chars().count();
+        if need <= usize::from(width) { 1 } else { 2 }
+    }
+}
+
+impl Widget for &StatusLine<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = &self.scene.theme;
+        let width = usize::from(area.width);
+        let (long, short) = self.place();
+        let Some(msg) = self.message else {
+            let line = Span::styled(fit(&long, width, theme.ellipsis()), theme.key_text());
+            Line::from(line).render(area, buf);
+            return;
+        };
+        let mut spans = Vec::new();
+        let need = msg.chars().count() + 3;
+        let two = area.height >= 2 && short.chars().count() + need > width;
+        let place = if two {
+            Some(short)
+        } else {
+            [long, short]
+                .into_iter()
+                .find(|p| p.chars().count() + need <= width)
+        };
+        let used = match place {
+            Some(p) => {
+                let used = p.chars().count() + 3;
+                spans.push(Span::styled(p, theme.key_text()));
+                spans.push(Span::styled(" │ ", theme.border()));
+                used
+            }
+            None => {
+                spans.push(Span::raw(" "));
+                1
+            }
+        };
+        let room = width.saturating_sub(used);
+        if !two {
+            spans.push(Span::styled(
+                fit(msg, room, theme.ellipsis()),
+                theme.status(),
+            ));
+            Line::from(spans).render(area, buf);
+            return;
+        }
+        // Two rows: the message broken between words, the second row
+        // under the first's start; what is still left ends in "… (M)".
+        let (first, rest) = split_at_word(msg, room);
+        spans.push(Span::styled(first, theme.status()));
+        Line::from(spans).render(area, buf);
+        let indent = used.min(width / 2);
+        let tail = format!("{} (M: messages)", theme.ellipsis());
+        let second = if rest.chars().count() <= width - indent {
+            rest
+        } else {
+            let keep = (width - indent).saturating_sub(tail.chars().count());
+            format!("{}{tail}", rest.chars().take(keep).collect::<String>())
+        };
+        let row = Rect::new(area.x, area.y + 1, area.width, 1);
+        Line::from(vec![
+            Span::raw(" ".repeat(indent)),
+            Span::styled(second, theme.status()),
+        ])
+        .render(row, buf);
+    }
+}
+
+/// `text` split so that the first part fits `width`, at a space where
+/// there is one.
+fn split_at_word(text: &str, width: usize) -> (String, String) {
+    if text.chars().count() <= width {
+        return (text.to_string(), String::new());
+    }
+    let head: String = text.chars().take(width).collect();
+    let cut = match head.rfind(' ') {
+        Some(i) if i > 0 => i,
+        _ => head.len(),
+    };
+    let first = text[..cut].trim_end().to_string();
+    let rest = text[cut..].trim_start().to_string();
+    (first, rest)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::fit;
+    use super::{fit, split_at_word};
+
+    #[test]
+    fn a_message_breaks_between_words() {
+        let (a, b) = split_at_word("one two three", 8);
+        assert_eq!((a.as_str(), b.as_str()), ("one two", "three"));
+        let (a, b) = split_at_word("abcdefghij", 4);
+        assert_eq!((a.as_str(), b.as_str()), ("abcd", "efghij"));
+    }
 
     #[test]
     fn a_cut_message_ends_in_an_ellipsis() {

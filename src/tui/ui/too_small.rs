@@ -29,7 +29,7 @@ impl Widget for &TooSmall {
                 ),
                 None => "enlarge it".to_string(),
             }),
-            Line::from("? help, q quit; other keys wait until the map fits"),
+            Line::from("? help, q quit; other keys do nothing until the map fits"),
         ];
         Paragraph::new(text)
             .style(self.theme.warning())

@@ -1,6 +1,8 @@
 //! What a solver lane records of a run while it plans: the frames of the
 //! animation and the best-so-far curve of the convergence chart.
 
+use std::time::{Duration, Instant};
+
 use evopath_engine::solver::{Candidates, Iteration};
 
 /// One iteration of a recorded run, for the animation.
@@ -8,6 +10,9 @@ use evopath_engine::solver::{Candidates, Iteration};
 pub struct AnimationFrame {
     pub iteration: usize,
     pub evaluations: usize,
+    /// The run's time up to this iteration (the results table pairs it
+    /// with the frame's evaluations).
+    pub elapsed: Duration,
     /// The best decision vector so far.
     pub best: Vec<f64>,
     /// The coordinates of the candidates the solver looked at (poll points
@@ -39,6 +44,7 @@ pub(super) struct Recorder {
     pub(super) curve: Vec<Best>,
     stride: usize,
     seen: usize,
+    began: Instant,
 }
 
 impl Recorder {
@@ -48,6 +54,7 @@ impl Recorder {
             curve: Vec::new(),
             stride: 1,
             seen: 0,
+            began: Instant::now(),
         }
     }
 
@@ -80,6 +87,7 @@ impl Recorder {
         self.frames.push(AnimationFrame {
             iteration: it.iteration,
             evaluations: it.evaluations,
+            elapsed: self.began.elapsed(),
             best: it.best.to_vec(),
             candidates,
         });

@@ -135,10 +135,59 @@ fn plain_message(message: &str) -> String {
     crate::text::one_line(m)
 }
 
+/// The reader's "invalid type: string \"three\", expected f64" at a key
+/// as a plain sentence naming the key: `alpha must be a number, got
+/// "three"` (the key found before the value in `text`, with its table
+/// where that is not `[objective]` or `[planner]`: `drive.speed`).
+fn wrong_type(text: &str, message: &str, span: Option<&Range<usize>>) -> Option<MapErrorKind> {
+    let rest = message.trim().strip_prefix("invalid type: ")?;
+    let (got, want) = rest.split_once(", expected ")?;
+    let before = text.get(..span?.start)?;
+    let line = before.rsplit('\n').next()?;
+    let key = line.split_once('=')?.0.trim().trim_matches('"');
+    if key.is_empty() || !key.chars().all(|c| c.is_alphanumeric() || c == '_') {
+        return None;
+    }
+    let table = before
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
+    let key = match table {
+        Some(t) if t != "objective" && t != "planner" => format!("{t}.{key}"),
+        _ => key.to_string(),
+    };
+    let expected = match want.trim() {
+        "f64" | "f32" => "a number".to_string(),
+        "u8" | "u16" | "u32" | "u64" | "usize" | "i8" | "i16" | "i32" | "i64" | "isize" => {
+            "a whole number".to_string()
+        }
+        "a boolean" | "bool" => "true or false".to_string(),
+        "a string" => "a word in quotes".to_string(),
+        w => w.to_string(),
+    };
+    // `string "three"`, `integer `5``, `floating point `1.5``, `boolean `true``
+    let got = match got.split_once(' ') {
+        Some(("string", s)) => s.to_string(),
+        Some((_, s)) if s.starts_with('`') => s.trim_matches('`').to_string(),
+        Some(("floating", s)) => s.trim_start_matches("point ").trim_matches('`').to_string(),
+        _ => got.to_string(),
+    };
+    Some(MapErrorKind::Value(Box::new(super::BadValue {
+        key,
+        expected,
+        got: crate::text::one_line(&got),
+    })))
+}
+
 /// Parse and validate map text. On error, the kind and the byte span.
 pub(in crate::map) fn parse(text: &str) -> Result<Map, Failure> {
-    let raw: RawMap = toml::from_str(text)
-        .map_err(|e| (MapErrorKind::Syntax(plain_message(e.message())), e.span()))?;
+    let raw: RawMap = toml::from_str(text).map_err(|e| {
+        let kind = wrong_type(text, e.message(), e.span().as_ref())
+            .unwrap_or_else(|| MapErrorKind::Syntax(plain_message(e.message())));
+        (kind, e.span())
+    })?;
 
     let (w, h) = (*raw.width.get_ref(), *raw.height.get_ref());
     let side_ok = |v: i64| (MIN_SIDE as i64..=MAX_SIDE as i64).contains(&v);

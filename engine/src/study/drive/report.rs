@@ -15,7 +15,7 @@ use crate::solver::RunConfig;
 impl Drive {
     /// What the drive reports (docs/model.md, drives).
     pub fn report(&self) -> DriveReport {
-        let mut times: Vec<f64> = self.replannings.iter().map(|r| r.time_us).collect();
+        let mut times: Vec<f64> = self.replannings.iter().map(|r| r.time_ms).collect();
         times.sort_by(f64::total_cmp);
         DriveReport {
             method: self.method,
@@ -29,8 +29,8 @@ impl Drive {
                 .iter()
                 .filter(|r| r.tick > 0 && r.adopted)
                 .count(),
-            plan_time_median_us: median(&times),
-            plan_time_worst_us: times.last().copied().unwrap_or(f64::NAN),
+            plan_time_median_ms: median(&times),
+            plan_time_worst_ms: times.last().copied().unwrap_or(f64::NAN),
             blocked_ticks: self.blocked_ticks,
             first_blocked: self.first_blocked,
             clearance: self.clearance,
@@ -41,7 +41,7 @@ impl Drive {
                 .rev()
                 .find(|r| r.adopted)
                 .map(|r| r.objective),
-            first_time_us: self.replannings.first().map(|r| r.time_us),
+            first_time_ms: self.replannings.first().map(|r| r.time_ms),
             travelled: self.travelled.clone(),
             replannings: self.replannings.clone(),
         }
@@ -82,9 +82,9 @@ pub struct DriveReport {
     pub adopted: usize,
     /// Planner time per search (tick 0 included), median and worst.
     #[serde(serialize_with = "finite_or_null")]
-    pub plan_time_median_us: f64,
+    pub plan_time_median_ms: f64,
     #[serde(serialize_with = "finite_or_null")]
-    pub plan_time_worst_us: f64,
+    pub plan_time_worst_ms: f64,
     /// Ticks the robot waited because its plan was infeasible.
     pub blocked_ticks: u32,
     /// The first tick at which the rest of a plan was blocked.
@@ -99,7 +99,7 @@ pub struct DriveReport {
     /// Objective of the last plan taken, from where it was made.
     #[serde(serialize_with = "option_finite")]
     pub last_objective: Option<f64>,
-    pub first_time_us: Option<f64>,
+    pub first_time_ms: Option<f64>,
     /// The path travelled, as points.
     #[serde(serialize_with = "points_as_pairs")]
     pub travelled: Vec<Point>,
@@ -111,10 +111,10 @@ impl DriveReport {
     /// map, settings and seed agree on.
     pub fn without_times(&self) -> DriveReport {
         let mut r = self.clone();
-        r.plan_time_median_us = 0.0;
-        r.plan_time_worst_us = 0.0;
-        r.first_time_us = None;
-        r.replannings.iter_mut().for_each(|p| p.time_us = 0.0);
+        r.plan_time_median_ms = 0.0;
+        r.plan_time_worst_ms = 0.0;
+        r.first_time_ms = None;
+        r.replannings.iter_mut().for_each(|p| p.time_ms = 0.0);
         r
     }
 }
@@ -203,9 +203,9 @@ pub fn describe(map: &Map) -> Vec<String> {
     out
 }
 
-fn secs(us: Option<f64>) -> String {
-    match us {
-        Some(v) if v.is_finite() => format!("{:.6}", v / 1e6),
+fn secs(ms: Option<f64>) -> String {
+    match ms {
+        Some(v) if v.is_finite() => format!("{:.6}", v / 1e3),
         _ => "-".into(),
     }
 }
@@ -238,14 +238,14 @@ impl Drives {
                 r.method.label(),
                 num(r.first_objective),
                 num(r.last_objective),
-                secs(r.first_time_us),
+                secs(r.first_time_ms),
                 arrived,
                 r.ticks,
                 r.length,
                 r.replans,
                 r.adopted,
-                secs(Some(r.plan_time_median_us)),
-                secs(Some(r.plan_time_worst_us)),
+                secs(Some(r.plan_time_median_ms)),
+                secs(Some(r.plan_time_worst_ms)),
                 r.blocked_ticks,
                 num(Some(r.clearance)),
             );
