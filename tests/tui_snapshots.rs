@@ -347,13 +347,60 @@ fn a_message_has_its_own_line_and_expires() {
 }
 
 #[test]
-fn a_long_message_ends_in_an_ellipsis() {
+fn a_long_message_goes_on_over_the_key_bar() {
     // Cell numbers of a 100-cell map need 3 columns; these cells have 2.
     let mut s = Session::builtin("initial", (66, 22));
     s.events(vec![key('n')]);
-    let line = s.region(s.app.screen().status);
-    assert!(line.contains('…'), "{line}");
-    insta::assert_snapshot!(line);
+    let screen = s.app.screen();
+    let rows = s.region(screen.status.union(screen.keybar));
+    let said = s.status().unwrap_or_default().to_string();
+    let words: String = rows.split_whitespace().collect::<Vec<_>>().join(" ");
+    for word in said.split_whitespace() {
+        assert!(words.contains(word), "{word:?} of {said:?} in {rows}");
+    }
+    assert!(!rows.contains('…'), "{rows}");
+    insta::assert_snapshot!(rows);
+}
+
+#[test]
+fn the_message_log() {
+    // M: every message of the session, whole, the newest last.
+    let mut s = Session::builtin("initial", (80, 24));
+    s.events(vec![key('n'), key('u'), key('M')]);
+    let screen = s.screen();
+    assert!(screen.contains("cell numbers need cells 3 columns wide: widen the terminal or"));
+    assert!(screen.contains("nothing to undo"));
+    insta::assert_snapshot!(s.masked_around(Some(ui_help_area(&s))));
+}
+
+/// Where the help page and the message log are drawn.
+fn ui_help_area(s: &Session) -> Rect {
+    evopath::tui::ui::help_area(evopath::tui::ui::body(s.app.screen().area))
+}
+
+#[test]
+fn help_filtered_by_a_word() {
+    let mut s = Session::builtin("initial", (120, 40));
+    let mut keys = vec![key('?'), key('/')];
+    keys.extend("drive".chars().map(key));
+    keys.push(common::tui::code(KeyCode::Enter));
+    s.events(keys);
+    let screen = s.screen();
+    assert!(screen.contains("lines with \"drive\""), "{screen}");
+    assert!(!screen.contains("toggle an obstacle"), "{screen}");
+    insta::assert_snapshot!(s.masked_around(Some(ui_help_area(&s))));
+}
+
+#[test]
+fn the_new_map_form() {
+    let mut s = Session::builtin("initial", (120, 40));
+    s.events(vec![key('N'), key('l'), common::tui::code(KeyCode::Down)]);
+    let screen = s.screen();
+    assert!(screen.contains("new map"), "{screen}");
+    assert!(screen.contains("rooms"), "{screen}");
+    let body = evopath::tui::ui::body(s.app.screen().area);
+    let form = evopath::tui::ui::centred(body, 64, 9);
+    insta::assert_snapshot!(s.masked_around(Some(form)));
 }
 
 #[test]
@@ -520,7 +567,10 @@ fn drive_at_tick_0() {
         4,
         "one robot a pane, one in the legend"
     );
-    assert!(screen.contains("tick 0 · at the start"));
+    // No tick has run yet: the panes say so, not "tick 0".
+    assert!(screen.contains("─ at the start ┐"), "{screen}");
+    let panes = s.region(s.app.screen().panes[0]);
+    assert!(!panes.contains("tick 0"), "{panes}");
     insta::assert_snapshot!(screen);
 }
 
@@ -548,7 +598,8 @@ fn drive_mid_way_after_a_replan() {
         assert!(drive.end().is_none());
     }
     let screen = s.masked();
-    assert!(screen.contains("tick 12 · driving"));
+    // Twelve ticks ran: ticks 0 to 11, numbered as drive --json does.
+    assert!(screen.contains("tick 11 · driving"), "{screen}");
     insta::assert_snapshot!(screen);
 }
 
@@ -566,10 +617,18 @@ fn drive_arrived() {
     let d = s.app.drive().robots().expect("a drive");
     assert!(d.ended() && !d.playing);
     let screen = s.masked();
+    let status = s.app.screen().status;
+    let above = s.region(ratatui::layout::Rect::new(0, 0, 120, status.y));
     assert_eq!(
-        screen.matches("arrived at tick 29").count(),
-        11,
-        "in each pane, each table row (the exact one too) and the status line"
+        above.matches("arrived at tick 29").count(),
+        7,
+        "in each pane and each table row (the exact one too)"
+    );
+    let said = s.status().unwrap_or_default();
+    assert_eq!(said.matches("arrived at tick 29").count(), 4, "{said}");
+    assert!(
+        said.contains("exact arrived"),
+        "exact in lower case: {said}"
     );
     insta::assert_snapshot!(screen);
 }
@@ -631,4 +690,41 @@ fn continuous_mode_measures_against_the_refined_cell_optimum() {
     // The reference row is feasible and at or below every solver's cell
     // phase: a number, not "n/a".
     assert!(!readout.contains("n/a"), "{readout}");
+}
+
+#[test]
+fn coinciding_curves_all_stay_in_view() {
+    // On the initial map all three solvers end at the exact optimum: their
+    // curves lie on one another there and take turns, so each solver's
+    // colour is on the optimum's row, and the tied end labels share it.
+    // The solvers' own budgets: they reach the optimum early and stay.
+    let opts = Options {
+        color: true,
+        limits: RunConfig::default(),
+        ..options()
+    };
+    let s = shot(Map::initial(), 120, 40, opts);
+    let Some(chart) = s.app.screen().chart else {
+        panic!("a chart at 120 x 40")
+    };
+    let rows = s.rows();
+    let row = (chart.y..chart.bottom())
+        .find(|y| {
+            let text: String = rows[usize::from(*y)].concat();
+            text.contains("o PS x GA + PSO")
+        })
+        .expect("one label for the tied ends");
+    let text: String = rows[usize::from(row)].concat();
+    assert!(text.contains("15.751"), "{text}");
+    let theme = evopath::tui::theme::Theme::new(true, false);
+    let buf = s.terminal.backend().buffer();
+    for a in evopath_engine::solver::Algorithm::ALL {
+        let colour = theme.solver_color(a);
+        let seen = (chart.x..chart.right()).any(|x| {
+            let c = &buf[(x, row)];
+            c.fg == colour && c.symbol() != " " && !c.symbol().chars().all(char::is_alphanumeric)
+        });
+        assert!(seen, "{a:?}'s curve on the optimum's row {row}: {text}");
+    }
+    insta::assert_snapshot!(s.styles(Rect::new(chart.x, row, chart.width, 1)));
 }

@@ -48,12 +48,7 @@ pub fn items(
             (" target".into(), theme.key_text()),
         ],
     ];
-    if under_ends {
-        items.push(vec![(
-            "a waypoint on S or T is drawn as S or T".into(),
-            theme.key_text(),
-        )]);
-    }
+
     if infeasible {
         items.push(vec![
             (theme.infeasible_sample().into(), theme.infeasible()),
@@ -74,6 +69,12 @@ pub fn items(
             .collect();
         lines.push((" paths".into(), theme.key_text()));
         items.push(lines);
+    }
+    if under_ends {
+        items.push(vec![(
+            "a waypoint on S or T is under it".into(),
+            theme.key_text(),
+        )]);
     }
     if let Some(movers) = drive {
         items.push(vec![

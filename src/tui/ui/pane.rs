@@ -94,7 +94,9 @@ impl Pane<'_> {
             && let Some(d) = robots.drive(*a)
         {
             let state = state(d);
-            texts.push(format!(" {tick} · {state}{wait} "));
+            if robots.last_tick().is_some() {
+                texts.push(format!(" {tick} · {state}{wait} "));
+            }
             texts.push(format!(" {state}{wait} "));
             texts.push(format!(" {}{wait} ", short_state(d)));
             if d.waiting() {
