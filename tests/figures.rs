@@ -147,17 +147,25 @@ fn a_plot_in_continuous_mode_has_no_optimum_and_an_infeasible_path_says_so() {
         words.iter().any(|t| t.contains("no feasible path found")),
         "{words:?}"
     );
-    // No caption line runs past the picture (14 px sans-serif: about 7 px
-    // a character, from x = 16).
+    // No caption line runs past the picture: from its x, an average
+    // sans-serif character is about 0.6 of the font size.
     let width: f64 = doc
         .root_element()
         .attribute("width")
         .and_then(|w| w.parse().ok())
         .unwrap();
-    for t in &words {
+    for n in doc.descendants().filter(|n| n.has_tag_name("text")) {
+        let attr = |a: &str| n.attribute(a).and_then(|v| v.parse::<f64>().ok());
+        let (Some(x), Some(size), Some(t)) = (attr("x"), attr("font-size"), n.text()) else {
+            continue;
+        };
+        if n.attribute("text-anchor") != Some("start") {
+            continue;
+        }
+        let t = t.trim();
         assert!(
-            16.0 + 7.0 * t.chars().count() as f64 <= width,
-            "{t:?} is wider than {width} px"
+            x + 0.6 * size * t.chars().count() as f64 <= width,
+            "{t:?} at x = {x} runs past {width} px"
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -320,11 +328,11 @@ fn a_report_links_every_figure_and_each_figure_holds_its_curves() {
         polylines(&doc).iter().any(|(s, k)| *s == stroke && *k > 20),
         "the path travelled"
     );
+    // The caption, wrapped to the picture's width, read as one text.
     let words = texts(&doc);
+    let caption = words.join(" ");
     assert!(
-        words
-            .iter()
-            .any(|t| t.contains("arrived at tick 29") && t.contains("1 new plan (tick 10)")),
+        caption.contains("arrived at tick 29; 1 new plan (tick 10)"),
         "{words:?}"
     );
     assert!(

@@ -38,6 +38,10 @@ pub struct OptimumArgs {
     /// Smoothness term (default: the map's); turn works on maps up to 256 cells.
     #[arg(long, value_enum)]
     pub smoothness: Option<SmoothnessArg>,
+    /// Mode (default: the map's); the exact optimum is defined in cell
+    /// mode only, and continuous mode is refused with a message saying so.
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -122,6 +126,10 @@ pub fn optimum(args: &OptimumArgs, limit: &Limit) -> CliResult {
     if let Some(s) = args.smoothness {
         map.objective.smoothness = s.into();
     }
+    if let Some(m) = args.mode {
+        map.planner.mode = m.into();
+    }
+    optimum::defined_for(&map).map_err(|e| Failure::input(e.to_string()))?;
     let progress = super::progress::StatusBar::start("exact optimum", None);
     let found = optimum::exact_with(&map, Segments::of(&map), &limit.config(None)).map_err(
         |e| match e {

@@ -269,7 +269,12 @@ pub type CliResult = Result<(), Failure>;
 /// Load `--map` (a built-in name or a file).
 pub fn load_map(spec: &str) -> Result<Map, Failure> {
     Map::load_or_builtin(spec).map_err(|e| {
-        let hint = if !spec.contains(['/', '.'])
+        let benchmark = std::path::Path::new(spec)
+            .extension()
+            .is_some_and(|x| x == "map");
+        let hint = if benchmark {
+            " (a Moving AI benchmark map? `evopath import` converts it into an evopath map)"
+        } else if !spec.contains(['/', '.'])
             && e.file.as_deref() == Some(std::path::Path::new(spec))
         {
             " (built-in maps: initial, modified, ztype, patrol, gates)"

@@ -137,11 +137,11 @@ fn panel_size(f: &PathFigure<'_>) -> ((u32, u32), u32, u32) {
     ((width, cell * h as u32 + 100 + caption), cell, caption)
 }
 
-/// Characters of the caption's font (sans-serif, 14 px) that fit in
-/// `width` pixels with the caption's margins, counted generously (an
-/// average character is about 7 px wide).
+/// Characters of the caption's font that fit in `width` pixels with the
+/// caption's margins: the SVG draws the 14-point font at 11.3 px, and a
+/// sans-serif character is at most about 0.6 of that on average (6.8 px).
 fn caption_chars(width: u32) -> usize {
-    (width.saturating_sub(32) / 8).max(20) as usize
+    (width.saturating_sub(32) * 10 / 68).max(20) as usize
 }
 
 /// `text` in lines of at most `chars` characters, broken between words;

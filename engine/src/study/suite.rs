@@ -842,12 +842,17 @@ impl Suite {
     }
 }
 
-/// A gap as a signed percentage, or "n/a".
+/// A gap as a signed percentage, or "n/a"; a gap that rounds to zero is
+/// "+0.00%", never "-0.00%".
 pub fn percent(gap: f64) -> String {
-    if gap.is_finite() {
-        format!("{:+.2}%", 100.0 * gap)
+    if !gap.is_finite() {
+        return "n/a".into();
+    }
+    let text = format!("{:+.2}%", 100.0 * gap);
+    if text == "-0.00%" {
+        "+0.00%".into()
     } else {
-        "n/a".into()
+        text
     }
 }
 
@@ -888,5 +893,13 @@ mod tests {
             }
         }
         assert!(new_map(9, 10, Layout::Empty, 1).is_err());
+    }
+
+    #[test]
+    fn a_gap_that_rounds_to_zero_has_no_minus() {
+        assert_eq!(percent(-1e-9), "+0.00%");
+        assert_eq!(percent(0.0123), "+1.23%");
+        assert_eq!(percent(-0.0123), "-1.23%");
+        assert_eq!(percent(f64::NAN), "n/a");
     }
 }

@@ -118,7 +118,16 @@ impl Widget for &HelpView<'_> {
         let mut lines = lines(&self.theme, self.min_size, self.map);
         let word = page.filter().to_lowercase();
         if !word.is_empty() {
-            lines.retain(|l| text_of(l).to_lowercase().contains(&word));
+            // A heading that holds the word keeps its whole part.
+            let header = self.theme.header();
+            let mut in_match = false;
+            lines.retain(|l| {
+                let hit = text_of(l).to_lowercase().contains(&word);
+                if l.style == header {
+                    in_match = hit;
+                }
+                hit || in_match && !text_of(l).is_empty()
+            });
             if lines.is_empty() {
                 lines.push(Line::raw(format!("no line holds \"{}\"", page.filter())));
             }
