@@ -148,7 +148,8 @@ fn a_plot_in_continuous_mode_has_no_optimum_and_an_infeasible_path_says_so() {
         "{words:?}"
     );
     // No caption line runs past the picture: from its x, an average
-    // sans-serif character is about 0.6 of the font size.
+    // sans-serif character (digits, lower case) is about 0.55 of the font
+    // size.
     let width: f64 = doc
         .root_element()
         .attribute("width")
@@ -164,7 +165,7 @@ fn a_plot_in_continuous_mode_has_no_optimum_and_an_infeasible_path_says_so() {
         }
         let t = t.trim();
         assert!(
-            x + 0.6 * size * t.chars().count() as f64 <= width,
+            x + 0.55 * size * t.chars().count() as f64 <= width,
             "{t:?} at x = {x} runs past {width} px"
         );
     }

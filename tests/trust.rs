@@ -157,6 +157,24 @@ fn messages_say_what_the_user_wrote() {
     );
     let o = evopath(&["run", "--set", "restarts"]);
     assert_one_line(&o, 2, &["KEY=VALUE"]);
+    // A value of the wrong type, in the objective, the planner and the
+    // drive: the key, what it takes and what was given.
+    let o = evopath(&["run", "--set", "alpha=three"]);
+    assert_one_line(&o, 2, &["alpha must be a number, got \"three\""]);
+    assert!(!stderr(&o).contains("invalid type"), "{}", stderr(&o));
+    let o = evopath(&["run", "--set", "waypoints=2.5"]);
+    assert_one_line(&o, 2, &["waypoints must be a whole number, got 2.5"]);
+    let speed = write(
+        &dir,
+        "speed.toml",
+        "name = \"d\"\nwidth = 3\nheight = 3\nobstacles = []\nstart = 1\ntarget = 9\n[drive]\nspeed = \"fast\"\n",
+    );
+    let o = evopath(&["show", "--map", &speed]);
+    assert_one_line(
+        &o,
+        2,
+        &["drive.speed must be a number, got \"fast\"", ":8:"],
+    );
 }
 
 #[test]

@@ -139,9 +139,10 @@ fn panel_size(f: &PathFigure<'_>) -> ((u32, u32), u32, u32) {
 
 /// Characters of the caption's font that fit in `width` pixels with the
 /// caption's margins: the SVG draws the 14-point font at 11.3 px, and a
-/// sans-serif character is at most about 0.6 of that on average (6.8 px).
+/// sans-serif character of digits and lower case is about 0.55 of that on
+/// average (6.2 px).
 fn caption_chars(width: u32) -> usize {
-    (width.saturating_sub(32) * 10 / 68).max(20) as usize
+    (width.saturating_sub(32) * 10 / 62).max(20) as usize
 }
 
 /// `text` in lines of at most `chars` characters, broken between words;
