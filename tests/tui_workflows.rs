@@ -415,3 +415,32 @@ fn tab_lists_the_candidates_and_enter_opens_a_folder_in_the_picker() {
     assert!(p.text().ends_with("few/"), "{}", p.text());
     assert!(s.screen().contains("alps.toml"), "{}", s.screen());
 }
+
+#[test]
+fn a_map_opened_from_the_command_line_joins_the_recent_files() {
+    let dir = scratch();
+    let path = dir.path().join("mine.toml");
+    std::fs::write(&path, Map::initial().to_toml()).expect("written");
+    let recent = dir.path().join("state").join("recent");
+    let options = Options {
+        recent: Some(recent.clone()),
+        ..options()
+    };
+    let map = Map::load(&path).expect("loads");
+    let s = Session::start(map, Source::File(path.clone()), options, (120, 40));
+    let listed = evopath::tui::picker::load_recent(&recent);
+    let canonical = std::fs::canonicalize(&path).expect("there");
+    assert_eq!(listed, vec![canonical]);
+    drop(s);
+}
+
+#[test]
+fn the_animation_speaks_of_one_frame_a_second() {
+    let mut s = session(Map::initial());
+    s.ch('a');
+    for _ in 0..6 {
+        s.ch('-');
+    }
+    s.run();
+    assert_eq!(s.status(), Some("animation: 1 frame a second"));
+}

@@ -117,6 +117,11 @@ pub struct App {
 
 impl App {
     pub fn new(map: Map, source: Source, options: Options, tx: Sender<LoopEvent>) -> Self {
+        // A map file opened from the command line joins the recent files,
+        // as one opened in the picker does.
+        if let (Some(recent), Source::File(path)) = (&options.recent, &source) {
+            super::picker::remember(recent, path);
+        }
         let notify = Arc::new(move |a| tx.send(LoopEvent::Answer(Box::new(a))).is_ok());
         let mut app = App {
             planning: Planning::new(&map, options.seed),

@@ -268,11 +268,6 @@ pub fn run(map: Map, source: Source, mut options: Options) -> io::Result<Exit> {
     if options.recent.is_none() {
         options.recent = picker::recent_file();
     }
-    // A map opened with --map joins the recent files, as one opened in
-    // the picker does.
-    if let (Some(recent), Source::File(path)) = (&options.recent, &source) {
-        picker::remember(recent, path);
-    }
     let mut terminal = ratatui::try_init()?;
     install_panic_hook();
     let result = (|| {

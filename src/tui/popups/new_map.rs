@@ -98,8 +98,8 @@ impl NewMapForm {
     /// cancels.
     pub fn event(&mut self, action: Action, dirty: bool, q: &mut Queue) -> PopupState {
         match action {
-            Action::Up => self.go(self.row + ROWS.len() - 1),
-            Action::Down => self.go(self.row + 1),
+            Action::Up => self.go(self.row + ROWS.len() - 1, q),
+            Action::Down => self.go(self.row + 1, q),
             Action::Left => self.step(-1),
             Action::Right => self.step(1),
             Action::Type(c) if c.is_ascii_digit() && ROWS[self.row] != Row::Kind => {
@@ -126,9 +126,9 @@ impl NewMapForm {
         PopupState::Open
     }
 
-    fn go(&mut self, row: usize) {
-        let mut q = Queue::new();
-        self.take_typed(&mut q);
+    /// Another row: the digits typed for this one are taken first.
+    fn go(&mut self, row: usize, q: &mut Queue) {
+        self.take_typed(q);
         self.row = row % ROWS.len();
     }
 

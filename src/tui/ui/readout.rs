@@ -300,7 +300,6 @@ impl Widget for &Readout<'_> {
         let animating = self.animation.is_on();
         let header = Row::new(keep.iter().map(|i| match COLUMNS[*i].0 {
             "stop" if animating => Cell::from("iteration"),
-            "time ms" if animating => Cell::from("time ms"),
             h => Cell::from(h),
         }))
         .style(theme.header());
