@@ -154,6 +154,21 @@ fn the_animation_table_shows_the_runs_real_totals_and_every_solver_steps() {
     }
     s.run();
     assert_eq!(s.app.animation().frame(), Some(k + 3), ". is one iteration");
+    // Every solver moves on one iteration a press, until its run is over,
+    // and its last frame is its run's last iteration.
+    let shown =
+        |s: &Session| Algorithm::ALL.map(|a| s.app.animation().iteration_of(s.app.planning(), a));
+    let before = shown(&s);
+    s.ch('.');
+    s.run();
+    let after = shown(&s);
+    for (i, a) in Algorithm::ALL.iter().enumerate() {
+        let answer = s.app.planning().answer(*a);
+        let total = answer.run.as_ref().map(|r| r.iterations);
+        assert_eq!(answer.frames.last().map(|f| f.iteration), total, "{a:?}");
+        let (b, n) = (before[i].unwrap_or(0), after[i].unwrap_or(0));
+        assert!(n == b + 1 || Some(b) == total, "{a:?}: {b} then {n}");
+    }
     let screen = s.screen();
     assert!(screen.contains("iteration"), "{screen}");
     for a in Algorithm::ALL {
@@ -443,4 +458,27 @@ fn the_animation_speaks_of_one_frame_a_second() {
     }
     s.run();
     assert_eq!(s.status(), Some("animation: 1 frame a second"));
+}
+
+#[test]
+fn the_chart_follows_the_animations_frame() {
+    let mut s = session(Map::initial());
+    let Some(chart) = s.app.screen().chart else {
+        panic!("a chart at 120 x 40")
+    };
+    // Dots of the curves: Braille cells other than the blank one.
+    let dots = |s: &Session| {
+        s.region(chart)
+            .chars()
+            .filter(|c| ('\u{2801}'..='\u{28ff}').contains(c))
+            .count()
+    };
+    let whole = dots(&s);
+    s.ch('a').ch('g');
+    s.run();
+    let first = dots(&s);
+    assert!(
+        first < whole,
+        "at the first frame {first} dots, the whole run {whole}"
+    );
 }

@@ -60,12 +60,10 @@ impl Animation {
         self.frame
     }
 
-    /// The iteration `a`'s pane shows: the clock's, or its run's last
-    /// recorded one once the run is over.
+    /// The iteration `a`'s pane shows: its frame's (the clock's, when the
+    /// run recorded every iteration; its last once the run is over).
     pub fn iteration_of(&self, planning: &Planning, a: Algorithm) -> Option<usize> {
-        let k = self.frame?;
-        let last = planning.answer(a).frames.last()?.iteration;
-        Some(k.min(last))
+        self.frame_of(planning, a).map(|f| f.iteration)
     }
 
     pub fn is_on(&self) -> bool {

@@ -657,6 +657,21 @@ mod tests {
     }
 
     #[test]
+    fn at_an_animation_frame_a_curve_ends_there_on_the_whole_runs_axis() {
+        let p = |evaluations, objective| Best {
+            evaluations,
+            objective,
+            feasible: true,
+        };
+        let points = [p(10, 30.0), p(100, 20.0)];
+        let c = Curve::of(Algorithm::Ga, &points, 100, 10_000);
+        assert_eq!(c.end, 2.0, "the curve stops at the frame's evaluations");
+        assert_eq!(c.axis, 4.0, "the axis stays the whole run's");
+        let whole = Curve::of(Algorithm::Ga, &points, 10_000, 10_000);
+        assert_eq!(whole.end, 4.0);
+    }
+
+    #[test]
     fn a_gap_of_a_few_percent_fills_a_good_part_of_the_range() {
         let c = |a, end: f64| Curve {
             algorithm: a,

@@ -32,11 +32,13 @@ pub struct Best {
     pub feasible: bool,
 }
 
-/// Frames kept per run (at the animation's starting 12 frames a second,
-/// about 16 s of animation at most); longer runs keep every second frame,
-/// then every fourth, and so on. Every rerun records, so this also bounds
-/// what recording costs a live replan.
-const MAX_FRAMES: usize = 200;
+/// Frames kept per run: every iteration of the runs on the paper's maps
+/// (a few hundred), so that `.` in the animation shows each of them;
+/// longer runs keep every second frame, then every fourth, and so on.
+/// Every rerun records, so this also bounds what recording costs a live
+/// replan (the animation plays at most 200 frames of a run, whatever it
+/// recorded).
+const MAX_FRAMES: usize = 1000;
 
 /// The observer of a solver lane's run.
 pub(super) struct Recorder {
@@ -50,7 +52,7 @@ pub(super) struct Recorder {
 impl Recorder {
     pub(super) fn new() -> Self {
         Recorder {
-            frames: Vec::with_capacity(MAX_FRAMES),
+            frames: Vec::new(),
             curve: Vec::new(),
             stride: 1,
             seen: 0,
