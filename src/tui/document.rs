@@ -356,8 +356,9 @@ impl Document {
                 self.source = Source::File(path.clone());
                 q.push(Request::Say(format!("saved to {}{note}", path.display())));
             }
+            // The way out first: a long reason may not fit the screen.
             Err(e) => q.push(Request::Say(format!(
-                "save failed, edits kept: {e} (W saves under another name)"
+                "save failed, edits kept (W saves under another name): {e}"
             ))),
         }
     }

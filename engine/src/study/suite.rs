@@ -421,6 +421,13 @@ impl Layout {
     }
 }
 
+/// A new maze or rooms map up to this many cells gets m from its fewest
+/// links (a breadth-first search over straight segments between cell
+/// centres: about 0.1 s for a 40 x 30 maze and 0.2 s for 45 x 45 on the
+/// project's machine, release build, `how_long_a_large_maze_takes`); a
+/// larger one gets the most waypoints a path has, 16.
+pub const FEWEST_LINKS_CELLS: usize = 2048;
+
 /// The smallest and largest side of a new map.
 pub const NEW_MAP_SIDES: std::ops::RangeInclusive<usize> = 10..=1024;
 
@@ -428,8 +435,8 @@ pub const NEW_MAP_SIDES: std::ops::RangeInclusive<usize> = 10..=1024;
 /// `seed`, with start and target on free cells joined by a path (through
 /// free cells, side to side): in opposite corners of an empty map, else far
 /// apart. m is one more than the fewest waypoints of a feasible path for a
-/// maze or rooms (at least 2, at most 16, on maps up to 1024 cells), 3
-/// otherwise. Sides outside [`NEW_MAP_SIDES`] are refused.
+/// maze or rooms (at least 2, at most 16; 16 on maps of more than
+/// [`FEWEST_LINKS_CELLS`] cells), 3 otherwise. Sides outside [`NEW_MAP_SIDES`] are refused.
 pub fn new_map(width: usize, height: usize, layout: Layout, seed: u64) -> Result<Map, String> {
     let sides = NEW_MAP_SIDES;
     if !sides.contains(&width) || !sides.contains(&height) {
@@ -466,11 +473,13 @@ pub fn new_map(width: usize, height: usize, layout: Layout, seed: u64) -> Result
         let start = map.start;
         place_ends(&mut map, start, t);
     }
-    if matches!(layout, Layout::Maze | Layout::Rooms) && map.cells() <= 1024 {
-        let segments = Segments::of(&map);
-        if let Some(links) = fewest_links(&map, &segments) {
-            map.planner.waypoints = links.clamp(2, 16);
-        }
+    if matches!(layout, Layout::Maze | Layout::Rooms) {
+        map.planner.waypoints = if map.cells() <= FEWEST_LINKS_CELLS {
+            let segments = Segments::of(&map);
+            fewest_links(&map, &segments).map_or(16, |links| links.clamp(2, 16))
+        } else {
+            16
+        };
         let (w, h, m) = (map.width(), map.height(), map.planner.waypoints);
         map.objective.penalty = map
             .objective
@@ -893,6 +902,17 @@ mod tests {
             }
         }
         assert!(new_map(9, 10, Layout::Empty, 1).is_err());
+    }
+
+    #[test]
+    #[ignore = "a measurement: cargo test -p evopath-engine --release --lib -- --ignored --nocapture"]
+    fn how_long_a_large_maze_takes() {
+        for (w, h) in [(40, 30), (45, 45), (64, 64)] {
+            let t = Instant::now();
+            let map = new_map(w, h, Layout::Maze, 1).ok();
+            let m = map.map(|m| m.planner.waypoints);
+            println!("maze {w} x {h}: m = {m:?} in {:?}", t.elapsed());
+        }
     }
 
     #[test]
