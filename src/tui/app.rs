@@ -119,6 +119,11 @@ pub struct App {
 
 impl App {
     pub fn new(map: Map, source: Source, options: Options, tx: Sender<LoopEvent>) -> Self {
+        // A map file opened from the command line joins the recent files,
+        // as one opened in the picker does.
+        if let (Some(recent), Source::File(path)) = (&options.recent, &source) {
+            super::picker::remember(recent, path);
+        }
         let notify = Arc::new(move |a| tx.send(LoopEvent::Answer(Box::new(a))).is_ok());
         let mut app = App {
             planning: Planning::new(&map, options.seed),
@@ -282,6 +287,21 @@ impl App {
         }
         let seed = self.planning.seed();
         let (cursor, look) = (self.editor.cursor(), self.viewport.look());
+        // The animation and the drive each take the screen: the keys act on
+        // the one shown, so neither starts under the other.
+        if action == Action::Animate && self.drive.robots().is_some() {
+            q.push(Request::Say(
+                "the drive is on: Esc stops it, then a animates the searches".into(),
+            ));
+            return Some(Part::Animation);
+        }
+        if action == Action::ResetDrive && self.animation.is_on() {
+            self.animation.stop();
+        }
+        if action == Action::Messages {
+            self.popups.show_log(self.status.log());
+            return Some(Part::Popups);
+        }
         let part = if self.shell_event(action, q).is_consumed() {
             Part::Shell
         } else if (self.editor)
@@ -404,6 +424,7 @@ impl App {
             Request::AskName(proposed) => self.popups.ask_name(proposed),
             Request::Open(opening) => self.open(opening),
             Request::AskProblem(opening) => self.popups.ask_problem(opening),
+            Request::Create(map) => self.create(*map),
             Request::Save {
                 path,
                 replace,
@@ -523,8 +544,21 @@ impl App {
         self.run(q);
     }
 
+    /// A new map from the form replaces the open one, unsaved.
+    fn create(&mut self, map: Map) {
+        self.document.create(map);
+        self.editor.reset();
+        self.planning.clear();
+        self.drive.stop();
+        self.replan(false);
+        let name = &self.document.map().name;
+        self.status.say(format!("made {name}: w saves it"));
+    }
+
     /// The layout of the last frame, for input.
     pub fn set_screen(&mut self, screen: Screen) {
+        self.popups
+            .set_screen(screen.area.width, screen.area.height);
         self.screen = screen;
     }
 

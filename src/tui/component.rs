@@ -11,6 +11,8 @@
 use std::path::PathBuf;
 
 use super::document::Opening;
+use evopath_engine::map::Map;
+
 use super::popups::Question;
 
 /// Whether a part took an action (gitui's `EventState`).
@@ -73,6 +75,8 @@ pub enum Request {
     Open(Opening),
     /// Ask which problem of the scenarios beside a `.map` file to open.
     AskProblem(Opening),
+    /// Put this new map in place of the open one (likewise).
+    Create(Box<Map>),
     /// Save to `path`; `replace` a file that is not this map's own,
     /// `drop_events` that no longer fit.
     Save {

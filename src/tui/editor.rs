@@ -96,6 +96,18 @@ impl Editor {
 
     /// The cursor's keys, the edits at the cursor and the pointer.
     pub fn event(&mut self, action: Action, doc: &mut Document, q: &mut Queue) -> EventState {
+        // The status line names the cell of the last input: a key at the
+        // cursor makes it the cursor's, until the mouse moves again.
+        if matches!(
+            action,
+            Action::Cursor(..)
+                | Action::ToggleObstacle
+                | Action::Carry
+                | Action::PutStart
+                | Action::PutTarget
+        ) {
+            self.hover = None;
+        }
         match action {
             Action::Hover(at) => self.hover = at.map(|h| self.aim(h, doc.map())),
             Action::Cursor(dc, dr) => {

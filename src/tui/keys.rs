@@ -43,7 +43,7 @@ pub struct Panel {
 mod panels;
 mod tables;
 
-pub use panels::{HELP, PANELS, PARAMS, PICKER, QUESTION, TEXT};
+pub use panels::{HELP, MESSAGES, NEW_MAP, PANELS, PARAMS, PICKER, QUESTION, TEXT};
 use tables::{BAR, ZOOM_BAR};
 pub use tables::{KEYS, MOUSE};
 
@@ -61,6 +61,8 @@ pub fn table(focus: Focus) -> &'static [Binding] {
         Focus::Picker => PICKER,
         Focus::Question => QUESTION,
         Focus::Text => TEXT,
+        Focus::NewMap => NEW_MAP,
+        Focus::Messages => MESSAGES,
     }
 }
 

@@ -24,15 +24,22 @@ pub const HELP: &[Binding] = &[
         &[code(KeyCode::Up), ch('k')],
         "↑ k",
         Action::Up,
-        "scroll up",
+        "scroll up (or the mouse wheel)",
         "scroll",
     ),
     bind(
         &[code(KeyCode::Down), ch('j')],
         "↓ j",
         Action::Down,
-        "scroll down",
+        "scroll down (or the mouse wheel)",
         "",
+    ),
+    bind(
+        &[ch('/')],
+        "/",
+        Action::Filter,
+        "show only the lines with a typed word (Enter keeps them, Esc shows all)",
+        "filter",
     ),
     other("any other key", Action::Close, "close the help", "close"),
 ];
@@ -129,6 +136,84 @@ pub const PICKER: &[Binding] = &[
     ),
 ];
 
+/// The new-map form.
+pub const NEW_MAP: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "previous field",
+        "choose",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j'), code(KeyCode::Tab)],
+        "↓ j Tab",
+        Action::Down,
+        "next field",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Left), ch('h'), ch('-')],
+        "← h -",
+        Action::Left,
+        "smaller, or the previous kind",
+        "change",
+    ),
+    bind(
+        &[code(KeyCode::Right), ch('l'), ch('+'), ch('=')],
+        "→ l +",
+        Action::Right,
+        "larger, or the next kind",
+        "",
+    ),
+    bind(
+        &[code(KeyCode::Enter)],
+        "Enter",
+        Action::Select,
+        "make the map",
+        "make",
+    ),
+    bind(
+        &[code(KeyCode::Esc), ch('q'), ctrl('c')],
+        "Esc q Ctrl-c",
+        Action::Close,
+        "cancel",
+        "cancel",
+    ),
+    bind(
+        &[code(KeyCode::Backspace)],
+        "Backspace",
+        Action::Backspace,
+        "delete the last digit typed",
+        "",
+    ),
+    other(
+        "digits",
+        Action::Type(' '),
+        "type a number for the field",
+        "",
+    ),
+];
+
+/// The message log.
+pub const MESSAGES: &[Binding] = &[
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        "↑ k",
+        Action::Up,
+        "scroll up (or the mouse wheel)",
+        "scroll",
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j')],
+        "↓ j",
+        Action::Down,
+        "scroll down",
+        "",
+    ),
+    other("any other key", Action::Close, "close the log", "close"),
+];
+
 /// A yes/no question.
 pub const QUESTION: &[Binding] = &[
     bind(&[ch('y')], "y", Action::Answer(true), "yes", "yes"),
@@ -186,5 +271,15 @@ pub const PANELS: &[Panel] = &[
         focus: Focus::Help,
         name: "Help page",
         keys: HELP,
+    },
+    Panel {
+        focus: Focus::NewMap,
+        name: "New map",
+        keys: NEW_MAP,
+    },
+    Panel {
+        focus: Focus::Messages,
+        name: "Message log",
+        keys: MESSAGES,
     },
 ];

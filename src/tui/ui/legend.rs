@@ -22,6 +22,8 @@ pub struct Legend {
     /// The zoom level of the grids (0: cells of characters; 1: half
     /// blocks; more: Braille dots).
     pub zoom: u8,
+    /// A waypoint lies on S or T, which is drawn over it.
+    pub under_ends: bool,
 }
 
 /// The items: a sample drawn as on the grid, and what it means.
@@ -30,7 +32,7 @@ pub fn items(
     candidates: bool,
     infeasible: bool,
     drive: Option<bool>,
-    zoom: u8,
+    (zoom, under_ends): (u8, bool),
 ) -> Vec<Vec<(String, Style)>> {
     let (fill, style) = match zoom {
         0 => (
@@ -47,12 +49,12 @@ pub fn items(
             (" free".into(), theme.key_text()),
         ]);
     }
-    items.extend([vec![
+    items.push(vec![
         ("S".into(), theme.start()),
         (" start ".into(), theme.key_text()),
         ("T".into(), theme.target()),
         (" target".into(), theme.key_text()),
-    ]]);
+    ]);
     if infeasible {
         items.push(vec![
             (theme.infeasible_sample().into(), theme.infeasible()),
@@ -66,6 +68,20 @@ pub fn items(
     }
     waypoints.push(("waypoints".into(), theme.key_text()));
     items.push(waypoints);
+    if theme.ascii {
+        let mut lines: Vec<(String, Style)> = Algorithm::ALL
+            .iter()
+            .map(|a| (theme.line_glyph(*a).to_string(), theme.solver(*a)))
+            .collect();
+        lines.push((" paths".into(), theme.key_text()));
+        items.push(lines);
+    }
+    if under_ends {
+        items.push(vec![(
+            "a waypoint on S or T is under it".into(),
+            theme.key_text(),
+        )]);
+    }
     if let Some(movers) = drive {
         items.push(vec![
             (theme.robot().to_string(), theme.robot_style(Algorithm::Ps)),
@@ -106,8 +122,14 @@ impl Widget for &Legend {
         let width = usize::from(area.width);
         let mut lines: Vec<Vec<Span>> = vec![Vec::new()];
         let mut used = 0;
-        let (theme, zoom) = (&self.theme, self.zoom);
-        for item in items(theme, self.candidates, self.infeasible, self.drive, zoom) {
+        let all = items(
+            &self.theme,
+            self.candidates,
+            self.infeasible,
+            self.drive,
+            (self.zoom, self.under_ends),
+        );
+        for item in all {
             let w: usize = item.iter().map(|(t, _)| t.chars().count()).sum::<usize>() + 2;
             if used + w > width {
                 if lines.len() >= usize::from(area.height) {

@@ -1,6 +1,8 @@
 //! What a solver lane records of a run while it plans: the frames of the
 //! animation and the best-so-far curve of the convergence chart.
 
+use std::time::{Duration, Instant};
+
 use evopath_engine::solver::{Candidates, Iteration};
 
 /// One iteration of a recorded run, for the animation.
@@ -8,6 +10,9 @@ use evopath_engine::solver::{Candidates, Iteration};
 pub struct AnimationFrame {
     pub iteration: usize,
     pub evaluations: usize,
+    /// The run's time up to this iteration (the results table pairs it
+    /// with the frame's evaluations).
+    pub elapsed: Duration,
     /// The best decision vector so far.
     pub best: Vec<f64>,
     /// The coordinates of the candidates the solver looked at (poll points
@@ -27,11 +32,13 @@ pub struct Best {
     pub feasible: bool,
 }
 
-/// Frames kept per run (at the animation's starting 12 frames a second,
-/// about 16 s of animation at most); longer runs keep every second frame,
-/// then every fourth, and so on. Every rerun records, so this also bounds
-/// what recording costs a live replan.
-const MAX_FRAMES: usize = 200;
+/// Frames kept per run: every iteration of the runs on the paper's maps
+/// (a few hundred), so that `.` in the animation shows each of them;
+/// longer runs keep every second frame, then every fourth, and so on.
+/// Every rerun records, so this also bounds what recording costs a live
+/// replan (the animation plays at most 200 frames of a run, whatever it
+/// recorded).
+const MAX_FRAMES: usize = 1000;
 
 /// The observer of a solver lane's run.
 pub(super) struct Recorder {
@@ -39,15 +46,17 @@ pub(super) struct Recorder {
     pub(super) curve: Vec<Best>,
     stride: usize,
     seen: usize,
+    began: Instant,
 }
 
 impl Recorder {
     pub(super) fn new() -> Self {
         Recorder {
-            frames: Vec::with_capacity(MAX_FRAMES),
+            frames: Vec::new(),
             curve: Vec::new(),
             stride: 1,
             seen: 0,
+            began: Instant::now(),
         }
     }
 
@@ -80,6 +89,7 @@ impl Recorder {
         self.frames.push(AnimationFrame {
             iteration: it.iteration,
             evaluations: it.evaluations,
+            elapsed: self.began.elapsed(),
             best: it.best.to_vec(),
             candidates,
         });

@@ -18,7 +18,7 @@ use serde::Serialize;
 
 mod generate;
 
-pub use generate::{Family, Generated, generate, generate_all};
+pub use generate::{Family, Generated, Layout, NEW_MAP_SIDES, generate, generate_all, new_map};
 
 use crate::experiment::{SUCCESS_TOLERANCE, quantile};
 use crate::map::Mode;
@@ -270,29 +270,30 @@ fn summarize(spec: &SuiteRun<'_>, mode: Mode, cases: Vec<Case>) -> Suite {
 }
 
 impl Suite {
-    /// The summary as a markdown table (times in ms).
+    /// The summary as a markdown table (times in seconds, as every
+    /// markdown table of evopath gives them).
     pub fn markdown(&self) -> String {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "Suite `{}` (seed {}): {} maps, {} with a feasible path; seeds 1..={} per solver. Exact optimum: median {:.1} ms, worst {:.1} ms.\n",
+            "Suite `{}` (seed {}): {} maps, {} with a feasible path; seeds 1..={} per solver. Exact optimum: median {:.6} sec, worst {:.6} sec.\n",
             self.family,
             self.suite_seed,
             self.maps,
             self.solvable,
             self.seeds,
-            self.exact_median_ms,
-            self.exact_worst_ms
+            self.exact_median_ms / 1e3,
+            self.exact_worst_ms / 1e3
         );
         if self.mode == Mode::Continuous {
             out.push_str("Continuous mode: success is a feasible path at or below the exact optimum of the map in cell mode; gaps are against that optimum refined over the continuous coordinates.\n\n");
         }
-        out.push_str("| solver | runs | success | feasible | gap median | gap worst | evaluations median (p10-p90) | time median (p90) ms |\n");
+        out.push_str("| solver | runs | success | feasible | gap median | gap worst | evaluations median (p10-p90) | time median (p90) (sec) |\n");
         out.push_str("|---|---|---|---|---|---|---|---|\n");
         for s in &self.summaries {
             let _ = writeln!(
                 out,
-                "| {} | {} | {:.1}% ({}) | {:.1}% | {} | {} | {:.0} ({:.0}-{:.0}) | {:.2} ({:.2}) |",
+                "| {} | {} | {:.1}% ({}) | {:.1}% | {} | {} | {:.0} ({:.0}-{:.0}) | {:.6} ({:.6}) |",
                 s.algorithm.label(),
                 s.runs,
                 100.0 * s.success_rate,
@@ -303,19 +304,37 @@ impl Suite {
                 s.evaluations_median,
                 s.evaluations_p10,
                 s.evaluations_p90,
-                s.time_median_ms,
-                s.time_p90_ms
+                s.time_median_ms / 1e3,
+                s.time_p90_ms / 1e3
             );
         }
         out
     }
 }
 
-/// A gap as a signed percentage, or "n/a".
+/// A gap as a signed percentage, or "n/a"; a gap that rounds to zero is
+/// "+0.00%", never "-0.00%".
 pub fn percent(gap: f64) -> String {
-    if gap.is_finite() {
-        format!("{:+.2}%", 100.0 * gap)
+    if !gap.is_finite() {
+        return "n/a".into();
+    }
+    let text = format!("{:+.2}%", 100.0 * gap);
+    if text == "-0.00%" {
+        "+0.00%".into()
     } else {
-        "n/a".into()
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gap_that_rounds_to_zero_has_no_minus() {
+        assert_eq!(percent(-1e-9), "+0.00%");
+        assert_eq!(percent(0.0123), "+1.23%");
+        assert_eq!(percent(-0.0123), "-1.23%");
+        assert_eq!(percent(f64::NAN), "n/a");
     }
 }
