@@ -6,7 +6,7 @@
 //! The engine has no terminal dependency. It is a stack: each module uses
 //! only the ones above it in this list (a test, `tests/layers.rs`, keeps it
 //! so), and the folders of `src/` follow it: `base/` (1), `solver/` (2),
-//! `map/` (3), `objective.rs` (4), `plan/` (5), `study/` (6 to 8).
+//! `map/` (3), `objective/` (4), `plan/` (5 and 6), `study/` (7 to 9).
 //!
 //! 1. `geometry`: points, squares, inside / crosses / clearance; `text`:
 //!    file text made safe to print.
@@ -15,14 +15,17 @@
 //! 3. `map`: the grid, the paper's cell numbers, TOML files, Moving AI import.
 //! 4. `objective`: a map's objective (eq. 1-5) as a solver problem, and the
 //!    segment geometry that evaluators on one map share.
-//! 5. `optimum` (the exact minimum in cell mode) and `planning` (a map, its
-//!    objective and a solver bound into one run).
-//! 6. `experiment` (many seeds, the paper's Table 2), `scenario`
+//! 5. `optimum` (the exact minimum in cell mode) and `reference` (A* and
+//!    any-angle, where the exact search cannot run).
+//! 6. `planning` (a map, its objective and a solver bound into one run) and
+//!    `method` (the names of every planner: solver, exact, reference).
+//! 7. `experiment` (many seeds, the paper's Table 2), `scenario`
 //!    (replanning through a map's events, Table 1) and `drive` (a robot
 //!    that moves along its plan in ticks while obstacles move, and replans).
-//! 7. `suite`: generated families of maps with their exact optima, every
-//!    solver over seeds on each; `figure`: maps and paths as SVG.
-//! 8. `report`: the paper's experiment section, its tables and figures.
+//! 8. `suite`: generated families of maps with their exact optima or
+//!    references, every solver over seeds on each, and the Moving AI
+//!    benchmark's problems; `figure`: maps and paths as SVG.
+//! 9. `report`: the paper's experiment section, its tables and figures.
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
@@ -37,5 +40,5 @@ mod study;
 // Each module by its own name, wherever its folder puts it.
 pub use base::number;
 pub use base::{geometry, save, text};
-pub use plan::{optimum, planning, reference};
+pub use plan::{method, optimum, planning, reference};
 pub use study::{drive, experiment, figure, report, scenario, suite};

@@ -33,7 +33,7 @@ const LAYERS: &[(u32, &[&str])] = &[
     (3, &["map"]),
     (4, &["objective"]),
     (5, &["optimum", "reference"]),
-    (6, &["planning"]),
+    (6, &["planning", "method"]),
     (7, &["experiment", "scenario", "drive"]),
     (8, &["suite", "figure"]),
     (9, &["report"]),

@@ -5,6 +5,7 @@ use clap::{Args, ValueEnum};
 
 use evopath_engine::drive::{self, Drives, End, Method};
 use evopath_engine::map::Replan;
+use evopath_engine::reference::ReferencePlanner;
 use evopath_engine::solver::Algorithm;
 
 use super::experiments::{SolverArgs, load};
@@ -19,7 +20,11 @@ pub enum DriveAlgoArg {
     Pso,
     /// The exact optimum (cell mode): the reference.
     Exact,
-    /// The three solvers and the reference.
+    /// The benchmark's A*, replanning from the cell holding the robot.
+    Astar,
+    /// Any-angle paths, replanning from the cell holding the robot.
+    Anyangle,
+    /// The three solvers and the exact optimum.
     All,
 }
 
@@ -30,18 +35,30 @@ impl DriveAlgoArg {
             DriveAlgoArg::Ga => vec![Method::Solver(Algorithm::Ga)],
             DriveAlgoArg::Pso => vec![Method::Solver(Algorithm::Pso)],
             DriveAlgoArg::Exact => vec![Method::Exact],
+            DriveAlgoArg::Astar => vec![Method::Reference(ReferencePlanner::Astar)],
+            DriveAlgoArg::Anyangle => vec![Method::Reference(ReferencePlanner::AnyAngle)],
             DriveAlgoArg::All => Method::ALL.to_vec(),
         }
     }
+}
+
+/// The methods an `--algo` list names, each once, in table order.
+fn methods(list: &[DriveAlgoArg]) -> Vec<Method> {
+    let named: Vec<Method> = list.iter().flat_map(|a| a.methods()).collect();
+    Method::EVERY
+        .into_iter()
+        .filter(|m| named.contains(m))
+        .collect()
 }
 
 #[derive(Args, Debug)]
 pub struct DriveArgs {
     #[command(flatten)]
     pub map: MapArg,
-    /// Which planner drives: a solver, the exact optimum, or all four.
-    #[arg(long, value_enum, default_value = "all")]
-    pub algo: DriveAlgoArg,
+    /// Which planners drive: ps, ga, pso, exact, astar, anyangle, or all
+    /// (the three solvers and the exact optimum), comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    pub algo: Vec<DriveAlgoArg>,
     /// Random seed (the replan at tick t draws from the seed and t).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -70,7 +87,7 @@ pub fn drive(args: &DriveArgs, limit: &Limit) -> CliResult {
             .parse::<Replan>()
             .map_err(|e| Failure::input(format!("--replan: {e}")))?;
     }
-    let methods = args.algo.methods();
+    let methods = methods(&args.algo);
     let progress = StatusBar::start("driving", None);
     progress.message(format!("{} planners on {}", methods.len(), map.name));
     let drives = drive::run_all(&map, &methods, &limit.config(None).for_run(args.seed, None))
@@ -111,7 +128,7 @@ fn print_plain(d: &Drives) -> CliResult {
             None => "never blocked".into(),
         };
         outln!(
-            "{:<5} {arrived}; {} ticks, travelled {:.4}, {} replans ({} taken), plan time median {:.3} ms worst {:.3} ms, {} blocked ticks, least clearance {}, {first_blocked}",
+            "{:<8} {arrived}; {} ticks, travelled {:.4}, {} replans ({} taken), plan time median {:.3} ms worst {:.3} ms, {} blocked ticks, least clearance {}, {first_blocked}",
             r.method.name(),
             r.ticks,
             r.length,

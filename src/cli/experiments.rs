@@ -6,8 +6,10 @@ use serde::Serialize;
 
 use evopath_engine::experiment;
 use evopath_engine::map::Map;
-use evopath_engine::objective::Breakdown;
+use evopath_engine::method::Method;
+use evopath_engine::objective::{Breakdown, Evaluator};
 use evopath_engine::planning;
+use evopath_engine::reference::{self, ReferencePlanner};
 use evopath_engine::scenario;
 use evopath_engine::solver::{self, Algorithm};
 
@@ -18,21 +20,75 @@ use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with, map_lab
 /// The most seeds `compare` takes.
 pub const MAX_SEEDS: u64 = 100_000;
 
+/// A planner of `run`, `compare` and `suite`: a solver, a reference, or
+/// `all` (the three solvers). Given as a comma-separated list
+/// (`--algo all,astar,anyangle`).
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AlgoArg {
+    Ps,
+    Ga,
+    Pso,
+    /// The benchmark's A* (a reference: deterministic, runs once).
+    Astar,
+    /// Any-angle paths between cell centres (a reference, runs once).
+    Anyangle,
+    /// The three solvers.
+    All,
+}
+
+impl AlgoArg {
+    fn methods(self) -> Vec<Method> {
+        match self {
+            AlgoArg::Ps => vec![Method::Solver(Algorithm::Ps)],
+            AlgoArg::Ga => vec![Method::Solver(Algorithm::Ga)],
+            AlgoArg::Pso => vec![Method::Solver(Algorithm::Pso)],
+            AlgoArg::Astar => vec![Method::Reference(ReferencePlanner::Astar)],
+            AlgoArg::Anyangle => vec![Method::Reference(ReferencePlanner::AnyAngle)],
+            AlgoArg::All => Algorithm::ALL.map(Method::Solver).to_vec(),
+        }
+    }
+}
+
+/// The solvers of a solver-only command (`scenario`), or `all`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverArg {
     Ps,
     Ga,
     Pso,
     All,
 }
 
-impl AlgoArg {
+impl SolverArg {
     pub fn algorithms(self) -> Vec<Algorithm> {
         match self {
-            AlgoArg::Ps => vec![Algorithm::Ps],
-            AlgoArg::Ga => vec![Algorithm::Ga],
-            AlgoArg::Pso => vec![Algorithm::Pso],
-            AlgoArg::All => Algorithm::ALL.to_vec(),
+            SolverArg::Ps => vec![Algorithm::Ps],
+            SolverArg::Ga => vec![Algorithm::Ga],
+            SolverArg::Pso => vec![Algorithm::Pso],
+            SolverArg::All => Algorithm::ALL.to_vec(),
+        }
+    }
+}
+
+/// The planners an `--algo` list names, each once, in table order: the
+/// solvers, then the references.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Planners {
+    pub algorithms: Vec<Algorithm>,
+    pub references: Vec<ReferencePlanner>,
+}
+
+impl Planners {
+    pub fn of(list: &[AlgoArg]) -> Planners {
+        let methods: Vec<Method> = list.iter().flat_map(|a| a.methods()).collect();
+        Planners {
+            algorithms: Algorithm::ALL
+                .into_iter()
+                .filter(|&a| methods.contains(&Method::Solver(a)))
+                .collect(),
+            references: ReferencePlanner::ALL
+                .into_iter()
+                .filter(|&r| methods.contains(&Method::Reference(r)))
+                .collect(),
         }
     }
 }
@@ -93,10 +149,11 @@ pub(super) fn load(
 pub struct RunArgs {
     #[command(flatten)]
     pub map: MapArg,
-    /// Which solver to run.
-    #[arg(long, value_enum, default_value = "all")]
-    pub algo: AlgoArg,
-    /// Random seed (same seed, same result).
+    /// Which planners to run: ps, ga, pso, astar, anyangle or all (the
+    /// three solvers), comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    pub algo: Vec<AlgoArg>,
+    /// Random seed (same seed, same result; the references draw none).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     #[command(flatten)]
@@ -112,9 +169,10 @@ pub struct RunArgs {
 pub struct CompareArgs {
     #[command(flatten)]
     pub map: MapArg,
-    /// Which solvers to compare.
-    #[arg(long, value_enum, default_value = "all")]
-    pub algo: AlgoArg,
+    /// Which planners to compare: ps, ga, pso, astar, anyangle or all (the
+    /// three solvers), comma-separated. A reference runs once.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    pub algo: Vec<AlgoArg>,
     /// Run seeds 1..=N.
     #[arg(long, default_value_t = 30)]
     pub seeds: u64,
@@ -136,7 +194,7 @@ pub struct ScenarioArgs {
     pub map: MapArg,
     /// Which solvers to run.
     #[arg(long, value_enum, default_value = "all")]
-    pub algo: AlgoArg,
+    pub algo: SolverArg,
     /// Random seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -156,32 +214,38 @@ pub struct ScenarioArgs {
 }
 
 #[derive(Serialize)]
-struct RunJson<'a> {
+struct RunJson {
     map: String,
     seed: u64,
-    results: Vec<RunRecord<'a>>,
+    results: Vec<RunRecord>,
 }
 
+/// One planner's result. A reference searches without evaluating the
+/// objective (its path is scored once): its iterations and evaluations are
+/// 0, `expanded` counts the nodes its searches expanded, and its stop is
+/// `found` or `no-path`.
 #[derive(Serialize)]
-struct RunRecord<'a> {
-    algorithm: Algorithm,
+struct RunRecord {
+    algorithm: Method,
     #[serde(flatten)]
-    breakdown: &'a Breakdown,
+    breakdown: Breakdown,
     iterations: usize,
     evaluations: usize,
     time_ms: f64,
-    stop: solver::Stop,
+    stop: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    expanded: Option<usize>,
 }
 
 pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
     let map = load(&args.map, &args.overrides, &args.solvers)?;
+    let planners = Planners::of(&args.algo);
     let config = limit.config(None);
     let progress = StatusBar::start("planning", None);
-    let runs: Vec<planning::Run> = args
-        .algo
-        .algorithms()
-        .into_iter()
-        .map(|a| {
+    let mut records: Vec<RunRecord> = planners
+        .algorithms
+        .iter()
+        .map(|&a| {
             let options = config.for_run(args.seed, None);
             let mut observer = |it: &solver::Iteration<'_>| {
                 if it.iteration.is_multiple_of(16) {
@@ -191,13 +255,36 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
                     ));
                 }
             };
-            planning::plan(&map, a, &options, &mut observer)
+            let r = planning::plan(&map, a, &options, &mut observer);
+            RunRecord {
+                algorithm: a.into(),
+                iterations: r.iterations,
+                evaluations: r.evaluations,
+                time_ms: r.elapsed.as_secs_f64() * 1e3,
+                stop: r.stop.name(),
+                breakdown: r.breakdown,
+                expanded: None,
+            }
         })
         .collect();
+    let mut ev = Evaluator::new(&map);
+    for &p in &planners.references {
+        progress.message(format!("{p}: searching"));
+        let r = reference::run(p, &map, &mut ev);
+        records.push(RunRecord {
+            algorithm: p.into(),
+            iterations: 0,
+            evaluations: 0,
+            time_ms: r.elapsed.as_secs_f64() * 1e3,
+            stop: if r.path.is_some() { "found" } else { "no-path" },
+            expanded: Some(r.expanded()),
+            breakdown: r.breakdown,
+        });
+    }
     drop(progress);
-    let cut: Vec<&str> = runs
+    let cut: Vec<&str> = records
         .iter()
-        .filter(|r| r.stop == solver::Stop::TimeLimit)
+        .filter(|r| r.stop == solver::Stop::TimeLimit.name())
         .map(|r| r.algorithm.name())
         .collect();
     if !cut.is_empty() {
@@ -208,26 +295,15 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
         ));
     }
     if args.json {
-        let results = runs
-            .iter()
-            .map(|r| RunRecord {
-                algorithm: r.algorithm,
-                breakdown: &r.breakdown,
-                iterations: r.iterations,
-                evaluations: r.evaluations,
-                time_ms: r.elapsed.as_secs_f64() * 1e3,
-                stop: r.stop,
-            })
-            .collect();
         return print_json(&RunJson {
             map: map_label(args.map.spec()),
             seed: args.seed,
-            results,
+            results: records,
         });
     }
     outln!("{} (seed {})", map.name, args.seed);
     outln!(
-        "{:<5} {:>11} {:>8} {:>10} {:>11} {:>9}  {:<18} cells",
+        "{:<8} {:>11} {:>8} {:>10} {:>11} {:>9}  {:<18} cells",
         "algo",
         "objective",
         "feasible",
@@ -236,20 +312,25 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
         "time ms",
         "stop"
     );
-    for r in &runs {
+    for r in &records {
         let cells = r.breakdown.cells.as_ref().map_or_else(String::new, |c| {
             c.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
         });
         outln!(
-            "{:<5} {:>11.6} {:>8} {:>10} {:>11} {:>9.3}  {:<18} {}",
+            "{:<8} {:>11.6} {:>8} {:>10} {:>11} {:>9.3}  {:<18} {}",
             r.algorithm.name(),
             r.breakdown.objective,
             if r.breakdown.feasible { "yes" } else { "no" },
             r.iterations,
             r.evaluations,
-            r.elapsed.as_secs_f64() * 1e3,
-            r.stop.name(),
+            r.time_ms,
+            r.stop,
             cells
+        );
+    }
+    if !planners.references.is_empty() {
+        outln!(
+            "References draw no random numbers (the seed does not apply) and search without evaluating the objective; their path is scored once."
         );
     }
     Ok(())
@@ -263,14 +344,26 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         )));
     }
     let map = load(&args.map, &args.overrides, &args.solvers)?;
-    let algorithms = args.algo.algorithms();
-    let progress = StatusBar::start("compare", Some(1 + args.seeds * algorithms.len() as u64));
+    let planners = Planners::of(&args.algo);
+    let references = if experiment::exact_out_of_reach(&map) {
+        ReferencePlanner::ALL.len()
+    } else {
+        planners.references.len()
+    };
+    let steps = 1 + args.seeds * planners.algorithms.len() as u64 + references as u64;
+    let progress = StatusBar::start("compare", Some(steps));
     let config = limit.config(Some(&progress));
-    let e =
-        experiment::compare_with(&map, &algorithms, args.seeds, &config).map_err(|e| Failure {
-            message: format!("{}: {e}", limit.reached("compare")),
-            code: 1,
-        })?;
+    let e = experiment::compare_with_references(
+        &map,
+        &planners.algorithms,
+        &planners.references,
+        args.seeds,
+        &config,
+    )
+    .map_err(|e| Failure {
+        message: format!("{}: {e}", limit.reached("compare")),
+        code: 1,
+    })?;
     drop(progress);
     if args.json {
         return print_json(&e);
@@ -279,22 +372,38 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         out!("{}", e.markdown());
         return Ok(());
     }
-    let opt = match (e.optimum, e.reference) {
-        (Some(o), _) => format!("exact optimum {o:.6}"),
-        (None, Some(r)) => format!(
+    print_compare(&e, &map.name)
+}
+
+/// `compare` without `--json` or `--markdown`.
+fn print_compare(e: &experiment::Experiment, name: &str) -> CliResult {
+    let opt = match (
+        e.optimum,
+        e.reference,
+        e.reference_method,
+        e.reference_objective,
+    ) {
+        (Some(o), _, _, _) => format!("exact optimum {o:.6}"),
+        (None, Some(r), _, _) => format!(
             "continuous mode: cell-mode optimum {:.6}, refined {:.6}; success = at or below the cell-mode optimum",
             r.cell_optimum, r.refined
         ),
-        (None, None) => "exact optimum n/a (continuous mode)".to_string(),
+        (None, None, Some(m), Some(f)) => format!(
+            "exact optimum out of reach on this map; best reference {} {f:.6} (gap to reference = objective over it)",
+            m.name()
+        ),
+        _ => "exact optimum n/a (continuous mode, no feasible path, or out of reach)".to_string(),
     };
-    outln!("{}: seeds 1..={}, {opt}", map.name, args.seeds);
+    outln!("{name}: seeds 1..={}, {opt}", e.seeds);
     let gap_header = if e.reference.is_some() {
         format!(" {:>13}", "gap refined")
+    } else if e.reference_objective.is_some() {
+        format!(" {:>13} {:>13}", "gap ref med", "gap ref worst")
     } else {
         String::new()
     };
     outln!(
-        "{:<5} {:>10} {:>10} {:>10} {:>8} {:>10} {:>9} {:>10} {:>19} {:>7}{gap_header}",
+        "{:<8} {:>10} {:>10} {:>10} {:>8} {:>10} {:>9} {:>10} {:>19} {:>7}{gap_header}",
         "algo",
         "best",
         "median",
@@ -311,11 +420,18 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
             .successes
             .or(s.at_or_below_cell)
             .map_or("n/a".to_string(), |k| format!("{k}/{}", s.runs));
-        let gap = s.gap_to_refined_median.map_or(String::new(), |g| {
-            format!(" {:>12.3}%", experiment::percentage(g, 3))
-        });
+        let pct = |g: f64| format!(" {:>12.3}%", experiment::percentage(g, 3));
+        let gap = match (
+            s.gap_to_refined_median,
+            s.gap_to_reference_median,
+            s.gap_to_reference_worst,
+        ) {
+            (Some(g), _, _) => pct(g),
+            (None, Some(g), Some(w)) => format!("{}{}", pct(g), pct(w)),
+            _ => String::new(),
+        };
         outln!(
-            "{:<5} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.3} {:>9.3}-{:<9.3} {:>7.0}{gap}",
+            "{:<8} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>10.4} {:>9} {:>10.3} {:>9.3}-{:<9.3} {:>7.0}{gap}",
             s.algorithm.name(),
             s.objective.best,
             s.objective.median,
@@ -327,6 +443,11 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
             s.time_p10_us / 1e3,
             s.time_p90_us / 1e3,
             s.evaluations_median
+        );
+    }
+    if e.summaries.iter().any(|s| s.algorithm.is_deterministic()) {
+        outln!(
+            "References run once: they draw no random numbers, so every seed gives the same path."
         );
     }
     Ok(())

@@ -1,11 +1,11 @@
 //! `import`: a Moving AI benchmark map (and optionally one scenario problem)
 //! to an evopath TOML map.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use evopath_engine::map::movingai;
+use evopath_engine::map::{Map, movingai};
 
 use super::output::out;
 use super::{CliResult, Failure};
@@ -29,21 +29,9 @@ pub struct ImportArgs {
 }
 
 pub fn import(args: &ImportArgs) -> CliResult {
-    let at = |path: &PathBuf, e: movingai::ImportError| match e.line {
-        Some(l) => Failure::input(format!("{}:{l}: {}", path.display(), e.message)),
-        None => Failure::input(format!("{}: {}", path.display(), e.message)),
-    };
-    let read = |path: &PathBuf| {
-        std::fs::read_to_string(path)
-            .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))
-    };
-    let name = args
-        .file
-        .file_stem()
-        .map_or("imported".into(), |s| s.to_string_lossy().into_owned());
-    let mut map = movingai::parse_map(&read(&args.file)?, &name).map_err(|e| at(&args.file, e))?;
+    let mut map = read_map(&args.file)?;
     if let Some(scen) = &args.scen {
-        let problems = movingai::parse_scen(&read(scen)?).map_err(|e| at(scen, e))?;
+        let problems = read_scen(scen)?;
         let p = args
             .problem
             .checked_sub(1)
@@ -56,8 +44,7 @@ pub fn import(args: &ImportArgs) -> CliResult {
                     problems.len()
                 ))
             })?;
-        movingai::apply_problem(&mut map, &args.file.to_string_lossy(), p)
-            .map_err(|e| at(scen, e))?;
+        apply(&mut map, &args.file, scen, p)?;
     }
     match &args.out {
         Some(out) => {
@@ -83,5 +70,42 @@ pub fn import(args: &ImportArgs) -> CliResult {
             out!("{}", map.to_toml());
             Ok(())
         }
+    }
+}
+
+/// A `.map` file imported as `import` imports it (`movingai::parse_map`,
+/// named for the file's stem); errors name the file and line.
+pub fn read_map(path: &Path) -> Result<Map, Failure> {
+    let name = path
+        .file_stem()
+        .map_or("imported".into(), |s| s.to_string_lossy().into_owned());
+    movingai::parse_map(&read(path)?, &name).map_err(|e| at(path, e))
+}
+
+/// The problems of a `.scen` file; errors name the file and line.
+pub fn read_scen(path: &Path) -> Result<Vec<movingai::BenchmarkProblem>, Failure> {
+    movingai::parse_scen(&read(path)?).map_err(|e| at(path, e))
+}
+
+/// Problem `p` of the scenario file `scen` put on `map`, imported from
+/// `file` (`movingai::apply_problem`); errors name the scenario's line.
+pub fn apply(
+    map: &mut Map,
+    file: &Path,
+    scen: &Path,
+    p: &movingai::BenchmarkProblem,
+) -> Result<(), Failure> {
+    movingai::apply_problem(map, &file.to_string_lossy(), p).map_err(|e| at(scen, e))
+}
+
+fn read(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))
+}
+
+fn at(path: &Path, e: movingai::ImportError) -> Failure {
+    match e.line {
+        Some(l) => Failure::input(format!("{}:{l}: {}", path.display(), e.message)),
+        None => Failure::input(format!("{}: {}", path.display(), e.message)),
     }
 }

@@ -11,6 +11,7 @@ pub mod drive;
 pub mod experiments;
 pub mod import;
 pub mod inspect;
+pub mod movingai;
 pub mod output;
 pub mod plot;
 pub mod progress;
@@ -76,7 +77,7 @@ impl Cli {
             }
             Some(Command::Suite(_)) => {
                 return Err(Failure::input(
-                    "--map does not apply to suite, which generates its maps",
+                    "--map does not apply to suite, which generates its maps (or reads --movingai DIR)",
                 ));
             }
             Some(Command::Import(_)) => {
@@ -165,7 +166,8 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// The paper's experiments as a README with its figures (SVG).
     Report(report::ReportArgs),
-    /// Generated maps with their exact optima, every solver over seeds.
+    /// Generated maps with their exact optima (or references), every solver
+    /// over seeds; or the Moving AI benchmark's problems (--movingai DIR).
     #[command(allow_negative_numbers = true)]
     Suite(suite::SuiteArgs),
     /// Convert a Moving AI benchmark map (.map, optionally a .scen problem) to TOML.

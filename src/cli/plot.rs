@@ -11,7 +11,7 @@ use evopath_engine::planning;
 use evopath_engine::save::save_atomic;
 use evopath_engine::solver::NoObserver;
 
-use super::experiments::{AlgoArg, SolverArgs};
+use super::experiments::{SolverArg, SolverArgs};
 use super::output::note;
 use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with};
 
@@ -21,7 +21,7 @@ pub struct PlotArgs {
     pub map: MapArg,
     /// Which solvers' paths to draw.
     #[arg(long, value_enum, default_value = "all")]
-    pub algo: AlgoArg,
+    pub algo: SolverArg,
     /// Random seed of the runs (same seed, same figure).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,

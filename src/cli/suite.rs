@@ -1,4 +1,7 @@
-//! `suite`: generated maps with their exact optima, every solver over seeds.
+//! `suite`: generated maps with their exact optima (or, on big maps, the
+//! references), every solver over seeds; with `--movingai DIR` the Moving
+//! AI benchmark's problems instead (`movingai.rs`), and `--merge` to join
+//! the shards of such a run.
 
 use std::path::PathBuf;
 
@@ -6,7 +9,7 @@ use clap::{Args, ValueEnum};
 
 use evopath_engine::suite::{self, Family, Generated, SuiteRun};
 
-use super::experiments::{AlgoArg, SolverArgs};
+use super::experiments::{AlgoArg, Planners, SolverArgs};
 use super::output::{note, out, outln};
 use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, print_json};
@@ -20,6 +23,10 @@ pub enum FamilyArg {
     Paper,
     Mazes,
     Rooms,
+    Caves,
+    City,
+    Doors,
+    Blocks,
 }
 
 impl From<FamilyArg> for Family {
@@ -28,28 +35,48 @@ impl From<FamilyArg> for Family {
             FamilyArg::Paper => Family::Paper,
             FamilyArg::Mazes => Family::Mazes,
             FamilyArg::Rooms => Family::Rooms,
+            FamilyArg::Caves => Family::Caves,
+            FamilyArg::City => Family::City,
+            FamilyArg::Doors => Family::Doors,
+            FamilyArg::Blocks => Family::Blocks,
         }
     }
 }
 
+/// The options that make maps, which the Moving AI runner and the merge
+/// do not take.
+const GENERATING: [&str; 6] = ["family", "maps", "suite_seed", "size", "save", "force"];
+
+/// What a merge does not take: it runs nothing.
+const RUNNING: [&str; 6] = ["movingai", "sample", "shard", "seeds", "algo", "set"];
+
 #[derive(Args, Debug)]
 pub struct SuiteArgs {
     /// Which family of maps: like the paper's (6-12 cells a side), mazes or
-    /// rooms (16-32 cells a side).
+    /// rooms (16-32 cells a side); for big maps (256x256 unless --size)
+    /// caves, city (street blocks), doors (rooms joined by doors) or blocks
+    /// (scattered rectangles).
     #[arg(long, value_enum, default_value = "paper")]
     pub family: FamilyArg,
-    /// How many maps [default: 200 for paper, 20 for mazes and rooms].
+    /// How many maps [default: 200 for paper, 20 for mazes and rooms, 10
+    /// for the big families].
     #[arg(long)]
     pub maps: Option<usize>,
-    /// Run seeds 1..=N of each solver on each map.
+    /// Every map WxH cells (e.g. 512x512) [default: drawn for paper, mazes
+    /// and rooms, 256x256 for the others].
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// Run seeds 1..=N of each solver on each map (or problem).
     #[arg(long, default_value_t = 5)]
     pub seeds: u64,
     /// The seed the maps are drawn from (same seed, same maps).
     #[arg(long, default_value_t = 1)]
     pub suite_seed: u64,
-    /// Which solvers to run.
-    #[arg(long, value_enum, default_value = "all")]
-    pub algo: AlgoArg,
+    /// Which planners to run: ps, ga, pso, astar, anyangle or all (the
+    /// three solvers), comma-separated; a reference runs once a map. The
+    /// Moving AI runner always runs both references.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    pub algo: Vec<AlgoArg>,
     #[command(flatten)]
     pub solvers: SolverArgs,
     /// Write the maps as TOML files into this folder (made if missing).
@@ -58,6 +85,23 @@ pub struct SuiteArgs {
     /// Replace map files that already exist in the --save folder.
     #[arg(long, requires = "save")]
     pub force: bool,
+    /// Run the Moving AI benchmark: the problems of every `.scen` file in
+    /// DIR on the `.map` file of DIR its problems name.
+    #[arg(long, value_name = "DIR", conflicts_with_all = GENERATING)]
+    pub movingai: Option<PathBuf>,
+    /// With --movingai: N problems a map, spread evenly over its buckets
+    /// [default: every problem].
+    #[arg(long, value_name = "N", requires = "movingai")]
+    pub sample: Option<usize>,
+    /// With --movingai: run the K-th of N disjoint parts (the run's problems
+    /// numbered from 0, those whose number is K-1 modulo N); join the parts'
+    /// --json files with --merge.
+    #[arg(long, value_name = "K/N", requires = "movingai")]
+    pub shard: Option<String>,
+    /// Join the --json files of the shards of one --movingai run into its
+    /// report (refused for files of different runs).
+    #[arg(long, value_name = "FILES", num_args = 1.., conflicts_with_all = GENERATING.iter().chain(&RUNNING).chain(&["plain"]))]
+    pub merge: Vec<PathBuf>,
     /// Print JSON: the summary and every map and run.
     #[arg(long, conflicts_with = "markdown")]
     pub json: bool,
@@ -66,13 +110,23 @@ pub struct SuiteArgs {
     pub markdown: bool,
 }
 
+/// `--size WxH`, checked for `family`.
+fn size_of(text: &str, family: Family) -> Result<(usize, usize), Failure> {
+    let bad = || Failure::input(format!("--size takes WxH, such as 256x256, not {text:?}"));
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    family
+        .check_size(w, h)
+        .map_err(|e| Failure::input(format!("--size {text}: {e}")))?;
+    Ok((w, h))
+}
+
 pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
-    let family = Family::from(args.family);
-    let count = args.maps.unwrap_or(family.default_maps());
-    if !(1..=MAX_MAPS).contains(&count) {
-        return Err(Failure::input(format!(
-            "--maps must be in 1..={MAX_MAPS}, got {count}"
-        )));
+    if !args.merge.is_empty() {
+        return super::movingai::merge(args);
     }
     if !(1..=MAX_SEEDS).contains(&args.seeds) {
         return Err(Failure::input(format!(
@@ -80,9 +134,24 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
             args.seeds
         )));
     }
+    if let Some(dir) = &args.movingai {
+        return super::movingai::run(dir, args, limit);
+    }
+    let family = Family::from(args.family);
+    let count = args.maps.unwrap_or(family.default_maps());
+    if !(1..=MAX_MAPS).contains(&count) {
+        return Err(Failure::input(format!(
+            "--maps must be in 1..={MAX_MAPS}, got {count}"
+        )));
+    }
+    let size = args
+        .size
+        .as_deref()
+        .map(|s| size_of(s, family))
+        .transpose()?;
     let mut maps: Vec<Generated> = {
         let _progress = StatusBar::start("generating maps", None);
-        suite::generate_all(family, args.suite_seed, count)
+        suite::generate_all_sized(family, args.suite_seed, count, size)
     };
     for g in &mut maps {
         args.solvers.apply(&mut g.map)?;
@@ -90,12 +159,13 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
     if let Some(dir) = &args.save {
         save(dir, &maps, args.force)?;
     }
-    let algorithms = args.algo.algorithms();
+    let planners = Planners::of(&args.algo);
     let progress = StatusBar::start("suite", Some(count as u64));
     let spec = SuiteRun {
         family,
         suite_seed: args.suite_seed,
-        algorithms: &algorithms,
+        algorithms: &planners.algorithms,
+        references: &planners.references,
         seeds: args.seeds,
         config: limit.config(Some(&progress)),
     };
@@ -111,6 +181,11 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
         out!("{}", result.markdown());
         return Ok(());
     }
+    print_suite(&result)
+}
+
+/// `suite` without `--json` or `--markdown`.
+fn print_suite(result: &suite::Suite) -> CliResult {
     outln!(
         "suite {} (seed {}): {} maps, {} with a feasible path, seeds 1..={}; exact optimum median {:.1} ms, worst {:.1} ms",
         result.family,
@@ -121,8 +196,20 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
         result.exact_median_ms,
         result.exact_worst_ms
     );
+    let references = result.reference_maps > 0;
+    if references {
+        outln!(
+            "{} maps are out of the exact search's reach: their runs are measured against the better of A* and any-angle (ref gap), with no success",
+            result.reference_maps
+        );
+    }
+    let extra = if references {
+        format!(" {:>10} {:>10}", "ref med", "ref worst")
+    } else {
+        String::new()
+    };
     outln!(
-        "{:<5} {:>6} {:>16} {:>9} {:>10} {:>10} {:>22} {:>15}",
+        "{:<8} {:>6} {:>16} {:>9} {:>10} {:>10}{extra} {:>22} {:>15}",
         "algo",
         "runs",
         "success",
@@ -133,12 +220,28 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
         "ms med (p90)"
     );
     for s in &result.summaries {
+        let success = if s.success_rate.is_finite() {
+            format!(
+                "{:>7.1}% {:>7}",
+                100.0 * s.success_rate,
+                format!("({})", s.successes)
+            )
+        } else {
+            format!("{:>16}", "n/a")
+        };
+        let extra = if references {
+            format!(
+                " {:>10} {:>10}",
+                suite::percent(s.gap_to_reference_median),
+                suite::percent(s.gap_to_reference_worst)
+            )
+        } else {
+            String::new()
+        };
         outln!(
-            "{:<5} {:>6} {:>7.1}% {:>7} {:>8.1}% {:>10} {:>10} {:>8.0} ({:.0}-{:.0}) {:>7.2} ({:.2})",
+            "{:<8} {:>6} {success} {:>8.1}% {:>10} {:>10}{extra} {:>8.0} ({:.0}-{:.0}) {:>7.2} ({:.2})",
             s.algorithm.name(),
             s.runs,
-            100.0 * s.success_rate,
-            format!("({})", s.successes),
             100.0 * s.feasible_rate,
             suite::percent(s.gap_median),
             suite::percent(s.gap_worst),

@@ -4,14 +4,13 @@
 //! short time (such as every iteration)", section I), as a step-wise,
 //! deterministic simulation over any of the planners.
 
-use std::fmt;
-use std::str::FromStr;
 use std::sync::Arc;
 
 use std::time::Instant;
 
-use serde::{Serialize, Serializer};
+use serde::Serialize;
 
+mod reference;
 mod report;
 use report::option_finite;
 pub use report::{DriveReport, Drives, describe, run_all};
@@ -21,63 +20,12 @@ use crate::map::{Cell, Change, Map, Replan};
 use crate::objective::{Evaluator, Segments};
 use crate::optimum::{self, OptimumError};
 use crate::planning;
-use crate::solver::{Algorithm, NoObserver, RunConfig, Stop};
+use crate::solver::{NoObserver, RunConfig, Stop};
 
-/// What plans a drive: one of the paper's solvers, or the exact optimum
-/// (cell mode) as the reference.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Method {
-    Solver(Algorithm),
-    Exact,
-}
-
-impl Method {
-    /// The three solvers and the reference, in table order.
-    pub const ALL: [Method; 4] = [
-        Method::Solver(Algorithm::Ps),
-        Method::Solver(Algorithm::Ga),
-        Method::Solver(Algorithm::Pso),
-        Method::Exact,
-    ];
-
-    /// Short name, as on the command line: `ps`, `ga`, `pso`, `exact`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Solver(a) => a.name(),
-            Method::Exact => "exact",
-        }
-    }
-
-    /// Name in tables.
-    pub fn label(self) -> &'static str {
-        match self {
-            Method::Solver(a) => a.label(),
-            Method::Exact => "Exact optimum (reference)",
-        }
-    }
-}
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Method {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown planner {s:?} (use ps, ga, pso or exact)"))
-    }
-}
-
-impl Serialize for Method {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(self.name())
-    }
-}
+/// What plans a drive: one of the paper's solvers, the exact optimum
+/// (cell mode) as the reference, or a reference planner (A*, any-angle)
+/// from the cell holding the robot (docs/model.md, drives).
+pub use crate::method::Method;
 
 /// Why a drive cannot start.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -612,6 +560,10 @@ impl Drive {
                         (None, f64::INFINITY, false, time)
                     }
                 }
+            }
+            Method::Reference(planner) => {
+                let (points, b, time) = reference::replan(world, self.robot, planner, &mut self.ev);
+                (points, b.objective, b.feasible, time)
             }
         };
         let margin = self.world.drive.margin;

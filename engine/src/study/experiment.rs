@@ -1,5 +1,9 @@
 //! Experiments: every solver over seeds 1..=N on one map, summarized against
 //! the exact optimum, and rendered in the layout of the paper's Table 2.
+//! The references (A*, any-angle) run beside them when asked, once each
+//! (they draw no random numbers), and on maps where the exact search cannot
+//! run every entry is measured against the better of the two
+//! (docs/model.md, references).
 
 use std::fmt::Write as _;
 use std::sync::Arc;
@@ -7,9 +11,11 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use crate::map::{Map, Mode};
+use crate::method::Method;
 use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::optimum;
 use crate::planning::{self, OutOfTime, Run};
+use crate::reference::{self, ReferencePlanner, ReferenceRun};
 use crate::solver::{Algorithm, NoObserver, RunConfig};
 
 /// A run succeeds when its objective is within this of the exact optimum.
@@ -79,10 +85,13 @@ pub fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[i] + (sorted[j] - sorted[i]) * frac
 }
 
-/// One solver over many seeds.
+/// One solver over many seeds, or one reference's single run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
-    pub algorithm: Algorithm,
+    /// The solver or reference (`ps`, ..., `astar`, `anyangle`).
+    pub algorithm: Method,
+    /// Seeds run; 1 for a reference, which draws no random numbers and
+    /// runs once whatever the seeds.
     pub runs: usize,
     /// Section 5 objective of the returned paths.
     pub objective: Stats,
@@ -104,6 +113,11 @@ pub struct Summary {
     /// Continuous mode: median of (objective - refined) / refined over the
     /// runs, against the refined reference ([`Reference`]).
     pub gap_to_refined_median: Option<f64>,
+    /// Where the exact search cannot run: median and worst of (objective -
+    /// reference) / reference over the runs, against the experiment's
+    /// `reference_objective` (null when no reference found a path).
+    pub gap_to_reference_median: Option<f64>,
+    pub gap_to_reference_worst: Option<f64>,
 }
 
 /// What continuous-mode results are measured against: the exact optimum
@@ -174,7 +188,7 @@ pub fn refined_optimum(
 }
 
 /// Summarize runs of one algorithm against an optional exact optimum.
-pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Summary {
+pub fn summarize(algorithm: impl Into<Method>, runs: &[Run], optimum: Option<f64>) -> Summary {
     let objectives: Vec<f64> = runs.iter().map(|r| r.breakdown.objective).collect();
     let mut times: Vec<f64> = runs.iter().map(|r| r.elapsed.as_secs_f64() * 1e6).collect();
     times.sort_by(f64::total_cmp);
@@ -189,7 +203,7 @@ pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Su
             .count()
     });
     Summary {
-        algorithm,
+        algorithm: algorithm.into(),
         runs: runs.len(),
         objective: Stats::of(&objectives),
         feasible: runs.iter().filter(|r| r.breakdown.feasible).count(),
@@ -202,7 +216,58 @@ pub fn summarize(algorithm: Algorithm, runs: &[Run], optimum: Option<f64>) -> Su
         iterations_median: quantile(&iters, 0.5),
         at_or_below_cell: None,
         gap_to_refined_median: None,
+        gap_to_reference_median: None,
+        gap_to_reference_worst: None,
     }
+}
+
+/// The summary of a reference's one run, against an optional exact
+/// optimum: the fields of a solver's, with one run, no iterations and no
+/// evaluations (a reference does not evaluate the objective while it
+/// searches; its path is scored once).
+pub fn summarize_reference(run: &ReferenceRun, optimum: Option<f64>) -> Summary {
+    let f = run.breakdown.objective;
+    let time = run.elapsed.as_secs_f64() * 1e6;
+    let successes = optimum.map(|opt| usize::from((f - opt).abs() <= SUCCESS_TOLERANCE));
+    Summary {
+        algorithm: Method::Reference(run.planner),
+        runs: 1,
+        objective: Stats::of(&[f]),
+        feasible: usize::from(run.breakdown.feasible),
+        successes,
+        success_rate: successes.map(|s| s as f64),
+        time_median_us: time,
+        time_p10_us: time,
+        time_p90_us: time,
+        evaluations_median: 0.0,
+        iterations_median: 0.0,
+        at_or_below_cell: None,
+        gap_to_refined_median: None,
+        gap_to_reference_median: None,
+        gap_to_reference_worst: None,
+    }
+}
+
+/// `summary`'s gaps to the best reference `best` from its runs'
+/// objectives.
+fn measure_against_reference(summary: &mut Summary, objectives: &[f64], best: f64) {
+    let mut gaps: Vec<f64> = objectives
+        .iter()
+        .map(|f| (f - best) / best.abs().max(f64::MIN_POSITIVE))
+        .collect();
+    gaps.sort_by(f64::total_cmp);
+    summary.gap_to_reference_median = Some(quantile(&gaps, 0.5));
+    summary.gap_to_reference_worst = gaps.last().copied();
+}
+
+/// True where the exact search cannot run on `map` (taken in cell mode, as
+/// continuous mode measures against the cell-mode optimum): over 1024
+/// cells, or over 256 with the turn smoothness. The references stand in
+/// there.
+pub fn exact_out_of_reach(map: &Map) -> bool {
+    let mut cells = map.clone();
+    cells.planner.mode = Mode::Cell;
+    optimum::defined_for(&cells).is_err()
 }
 
 /// Every requested solver over seeds 1..=seeds on one map.
@@ -214,6 +279,13 @@ pub struct Experiment {
     pub optimum: Option<f64>,
     /// Continuous mode: the cell-mode optimum and its refinement.
     pub reference: Option<Reference>,
+    /// Where the exact search cannot run ([`exact_out_of_reach`]): the
+    /// lower objective of A* and any-angle, what `gap_to_reference_*`
+    /// measure against (null when neither found a path, or elsewhere).
+    pub reference_objective: Option<f64>,
+    /// Which reference gave `reference_objective`.
+    pub reference_method: Option<Method>,
+    /// Solvers first, then references.
     pub summaries: Vec<Summary>,
 }
 
@@ -255,7 +327,22 @@ pub fn compare_with(
     seeds: u64,
     config: &RunConfig,
 ) -> Result<Experiment, OutOfTime> {
-    let total = algorithms.len() * seeds as usize;
+    compare_with_references(map, algorithms, &[], seeds, config)
+}
+
+/// [`compare_with`], and each of `references` once, as entries after the
+/// solvers'. Where the exact search cannot run both references run (the
+/// gaps are measured against the better), whether or not they are entries.
+/// The progress steps once for the exact optimum, once per reference run
+/// and once per solver run.
+pub fn compare_with_references(
+    map: &Map,
+    algorithms: &[Algorithm],
+    references: &[ReferencePlanner],
+    seeds: u64,
+    config: &RunConfig,
+) -> Result<Experiment, OutOfTime> {
+    let total = algorithms.len() * seeds as usize + references.len();
     // One segment geometry for the exact optimum and every run.
     let segments = Segments::of(map);
     let optimum =
@@ -266,8 +353,22 @@ pub fn compare_with(
     }
     config.ticked();
     let mut ev = Evaluator::with_segments(map, segments);
-    let mut done = 0;
-    let mut summaries = Vec::with_capacity(algorithms.len());
+    let out_of_reach = exact_out_of_reach(map);
+    let planners: Vec<ReferencePlanner> = ReferencePlanner::ALL
+        .into_iter()
+        .filter(|r| out_of_reach || references.contains(r))
+        .collect();
+    let reference_runs: Vec<ReferenceRun> = planners
+        .iter()
+        .map(|&r| {
+            let run = reference::run(r, map, &mut ev);
+            config.ticked();
+            run
+        })
+        .collect();
+    let best = reference::best_of(&reference_runs).filter(|_| out_of_reach);
+    let mut done = references.len();
+    let mut summaries = Vec::with_capacity(algorithms.len() + references.len());
     for &a in algorithms {
         let mut runs: Vec<Run> = Vec::with_capacity(seeds as usize);
         for seed in 1..=seeds {
@@ -284,6 +385,20 @@ pub fn compare_with(
         if let Some(r) = &reference {
             r.measure(&mut summary, &runs);
         }
+        if let Some((_, f)) = best {
+            let objectives: Vec<f64> = runs.iter().map(|r| r.breakdown.objective).collect();
+            measure_against_reference(&mut summary, &objectives, f);
+        }
+        summaries.push(summary);
+    }
+    for run in reference_runs
+        .iter()
+        .filter(|r| references.contains(&r.planner))
+    {
+        let mut summary = summarize_reference(run, optimum);
+        if let Some((_, f)) = best {
+            measure_against_reference(&mut summary, &[run.breakdown.objective], f);
+        }
         summaries.push(summary);
     }
     Ok(Experiment {
@@ -291,6 +406,8 @@ pub fn compare_with(
         seeds,
         optimum,
         reference,
+        reference_objective: best.map(|(_, f)| f),
+        reference_method: best.map(|(r, _)| Method::Reference(r)),
         summaries,
     })
 }
@@ -313,7 +430,14 @@ impl Experiment {
                     m.runs,
                     percentage(m.gap_to_refined_median.unwrap_or(f64::NAN), 2)
                 ),
-                _ => "n/a".to_string(),
+                _ => match (m.gap_to_reference_median, m.gap_to_reference_worst) {
+                    (Some(g), Some(w)) => format!(
+                        "gap to the best reference {:.2}% (worst {:.2}%)",
+                        percentage(g, 2),
+                        percentage(w, 2)
+                    ),
+                    _ => "n/a".to_string(),
+                },
             };
             let _ = writeln!(
                 s,
@@ -338,11 +462,27 @@ impl Experiment {
                 "not defined (continuous mode); cell-mode optimum {:.6}, refined {:.6}",
                 r.cell_optimum, r.refined
             ),
-            (None, None) => "not defined (continuous mode)".to_string(),
+            (None, None) => match (self.reference_method, self.reference_objective) {
+                (Some(m), Some(f)) => format!(
+                    "out of the exact search's reach (over 1024 cells, or over 256 with the turn smoothness); the best reference is {} at {f:.6}, and gaps are against it",
+                    m.label()
+                ),
+                _ => "none (continuous mode, no feasible path, or out of the exact search's reach)"
+                    .to_string(),
+            },
+        };
+        let once = if self
+            .summaries
+            .iter()
+            .any(|m| m.algorithm.is_deterministic())
+        {
+            "; references run once (they draw no random numbers)"
+        } else {
+            ""
         };
         let _ = writeln!(
             s,
-            "Map: {}; seeds 1..={}; objective and time are medians; exact optimum: {opt}.",
+            "Map: {}; seeds 1..={}{once}; objective and time are medians; exact optimum: {opt}.",
             self.map, self.seeds
         );
         s

@@ -112,6 +112,7 @@ pub fn small_suite(change: impl Fn(&mut evopath_engine::map::Map)) -> evopath_en
         family: Family::Paper,
         suite_seed: 1,
         algorithms: &evopath_engine::solver::Algorithm::ALL,
+        references: &[],
         seeds: 2,
         config: evopath_engine::solver::RunConfig::default(),
     };

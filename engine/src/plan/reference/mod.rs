@@ -1,6 +1,8 @@
 //! What the two reference planners of the model contract's section 10,
 //! "References where the exact search cannot run", have in common: the
-//! path they return and the grid of moves they search on.
+//! path they return and the grid of moves they search on; and the two as
+//! planners beside the solvers (`planner`: which one, one run of it scored
+//! by the paper's objective, the better of two).
 //!
 //! Both references are paths in the sense of docs/model.md, "Paths and the
 //! decision vector": the start's centre, turning points at cell centres,
@@ -12,6 +14,9 @@ use crate::map::{Cell, Map};
 
 pub mod anyangle;
 pub mod astar;
+mod planner;
+
+pub use planner::{ReferencePlanner, ReferenceRun, best_of, no_path, run};
 
 /// A path from a reference planner (`astar`, `anyangle`).
 #[derive(Clone, Debug, PartialEq)]

@@ -1,6 +1,9 @@
 //! The suite's families of maps, each a rule for drawing one map from a
-//! random stream: maps like the paper's, mazes and rooms. Map `i` of a
-//! suite with seed `s` is drawn from ChaCha8 seeded with `s` on stream `i`.
+//! random stream: maps like the paper's, mazes and rooms, and for big maps
+//! caves, a city, rooms joined by doors and scattered blocks
+//! (`families`). Map `i` of a suite with seed `s` is drawn from ChaCha8
+//! seeded with `s` on stream `i`, at the family's own sizes or at one size
+//! given for every map.
 
 use std::fmt;
 use std::str::FromStr;
@@ -11,9 +14,11 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::map::{Cell, Map};
+use super::families;
+use crate::map::{Cell, MAX_SIDE, MAX_WAYPOINTS, Map, movingai};
 use crate::objective::Segments;
-use crate::planning::fewest_links;
+use crate::planning::{LINKS_START_MAX_CELLS, fewest_links};
+use crate::reference::anyangle;
 
 /// A family of generated maps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -27,16 +32,43 @@ pub enum Family {
     Mazes,
     /// A grid of rooms joined by doors, 16 to 32 cells a side.
     Rooms,
+    /// Caves grown by a cellular automaton (256 x 256 unless told).
+    Caves,
+    /// City blocks: a street grid with blocks of buildings.
+    City,
+    /// Rooms of a recursive division joined by doors.
+    Doors,
+    /// Scattered rectangular blocks.
+    Blocks,
 }
 
 impl Family {
-    pub const ALL: [Family; 3] = [Family::Paper, Family::Mazes, Family::Rooms];
+    pub const ALL: [Family; 7] = [
+        Family::Paper,
+        Family::Mazes,
+        Family::Rooms,
+        Family::Caves,
+        Family::City,
+        Family::Doors,
+        Family::Blocks,
+    ];
+
+    /// The families of small maps, whose sizes are drawn (and whose maps
+    /// have an exact optimum unless a size is given).
+    pub const SMALL: [Family; 3] = [Family::Paper, Family::Mazes, Family::Rooms];
+
+    /// The families drawn for big maps, at one size for every map.
+    pub const LARGE: [Family; 4] = [Family::Caves, Family::City, Family::Doors, Family::Blocks];
 
     pub fn name(self) -> &'static str {
         match self {
             Family::Paper => "paper",
             Family::Mazes => "mazes",
             Family::Rooms => "rooms",
+            Family::Caves => "caves",
+            Family::City => "city",
+            Family::Doors => "doors",
+            Family::Blocks => "blocks",
         }
     }
 
@@ -52,6 +84,18 @@ impl Family {
             Family::Rooms => {
                 "16-32 cells a side, 2-4 x 2-4 rooms with doors 1-2 cells wide, k in [0.25, 0.75], m one more than the fewest waypoints of a feasible path"
             }
+            Family::Caves => {
+                "caves of a cellular automaton (42-48% fill, five rounds of the 4-5 rule), only the largest cave kept"
+            }
+            Family::City => {
+                "streets 2-3 cells wide around blocks of 10-24 cells, each with 1-3 buildings or a park"
+            }
+            Family::Doors => {
+                "rooms of a recursive division (rooms of 6-10 cells or more), walls one cell thick with doors of 1-3 cells"
+            }
+            Family::Blocks => {
+                "rectangular blocks of 2 cells up to a tenth of the side, scattered at 15-30% density"
+            }
         }
     }
 
@@ -60,6 +104,38 @@ impl Family {
         match self {
             Family::Paper => 200,
             Family::Mazes | Family::Rooms => 20,
+            Family::Caves | Family::City | Family::Doors | Family::Blocks => 10,
+        }
+    }
+
+    /// The size of every map unless told: None for the small families,
+    /// which draw theirs.
+    pub fn default_size(self) -> Option<(usize, usize)> {
+        match self {
+            Family::Paper | Family::Mazes | Family::Rooms => None,
+            Family::Caves | Family::City | Family::Doors | Family::Blocks => Some((256, 256)),
+        }
+    }
+
+    /// The least side a size given for this family may have (the most is
+    /// the map's limit, [`MAX_SIDE`]).
+    pub fn min_side(self) -> usize {
+        match self {
+            Family::Paper => 6,
+            Family::Mazes | Family::Rooms => 16,
+            Family::Caves | Family::City | Family::Doors | Family::Blocks => 32,
+        }
+    }
+
+    /// Whether this family takes maps of `w` x `h`; the reason when not.
+    pub fn check_size(self, w: usize, h: usize) -> Result<(), String> {
+        let lo = self.min_side();
+        if (lo..=MAX_SIDE).contains(&w) && (lo..=MAX_SIDE).contains(&h) {
+            Ok(())
+        } else {
+            Err(format!(
+                "the {self} family takes sides of {lo} to {MAX_SIDE} cells, not {w}x{h}"
+            ))
         }
     }
 }
@@ -76,7 +152,11 @@ impl FromStr for Family {
         Family::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| format!("unknown family {s:?} (use paper, mazes or rooms)"))
+            .ok_or_else(|| {
+                format!(
+                    "unknown family {s:?} (use paper, mazes, rooms, caves, city, doors or blocks)"
+                )
+            })
     }
 }
 
@@ -88,18 +168,42 @@ pub struct Generated {
     pub segments: Arc<Segments>,
 }
 
-/// Map `index` of the suite of `family` with seed `seed`.
+/// Map `index` of the suite of `family` with seed `seed`, at the family's
+/// own sizes.
 pub fn generate(family: Family, seed: u64, index: usize) -> Generated {
+    generate_sized(family, seed, index, None)
+}
+
+/// Map `index` of the suite of `family` with seed `seed`, `size` (w, h)
+/// cells when given (checked by [`Family::check_size`]; the small families
+/// then draw everything but their sides as they would), else the family's
+/// own. Maps over [`LINKS_START_MAX_CELLS`] cells get m from the any-angle
+/// path ([`large_waypoints`]) and a penalty above any feasible path's cost.
+pub fn generate_sized(
+    family: Family,
+    seed: u64,
+    index: usize,
+    size: Option<(usize, usize)>,
+) -> Generated {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(index as u64);
+    let size = size.or(family.default_size());
     let mut generated = match family {
         Family::Paper => {
-            let map = paper_map(&mut rng);
+            let mut map = paper_map(&mut rng, size);
+            if map.cells() > LINKS_START_MAX_CELLS {
+                map.objective.penalty =
+                    map.objective.penalty.max(movingai::large_map_penalty(&map));
+            }
             let segments = Segments::of(&map);
             Generated { map, segments }
         }
-        Family::Mazes => with_fewest_links(&mut rng, maze_map),
-        Family::Rooms => with_fewest_links(&mut rng, rooms_map),
+        Family::Mazes => with_fewest_links(&mut rng, |r| maze_map(r, size)),
+        Family::Rooms => with_fewest_links(&mut rng, |r| rooms_map(r, size)),
+        Family::Caves | Family::City | Family::Doors | Family::Blocks => {
+            let (w, h) = size.unwrap_or((256, 256));
+            large_map(&mut rng, family, w, h)
+        }
     };
     let map = &mut generated.map;
     map.name = format!("{family}-{index:03}");
@@ -115,10 +219,53 @@ pub fn generate(family: Family, seed: u64, index: usize) -> Generated {
 
 /// Maps 0..count of a suite, drawn in parallel.
 pub fn generate_all(family: Family, seed: u64, count: usize) -> Vec<Generated> {
+    generate_all_sized(family, seed, count, None)
+}
+
+/// Maps 0..count of a suite at `size` ([`generate_sized`]), drawn in
+/// parallel.
+pub fn generate_all_sized(
+    family: Family,
+    seed: u64,
+    count: usize,
+    size: Option<(usize, usize)>,
+) -> Vec<Generated> {
     (0..count)
         .into_par_iter()
-        .map(|i| generate(family, seed, i))
+        .map(|i| generate_sized(family, seed, i, size))
         .collect()
+}
+
+/// A map of one of the large families: its grid drawn, the ends placed,
+/// the objective's defaults (k = 0.5, as an imported map's), m from the
+/// any-angle path and the importer's penalty.
+fn large_map(rng: &mut ChaCha8Rng, family: Family, w: usize, h: usize) -> Generated {
+    let drawn = match family {
+        Family::Caves => families::caves(rng, w, h),
+        Family::City => families::city(rng, w, h),
+        Family::Doors => families::doors(rng, w, h),
+        _ => families::blocks(rng, w, h),
+    };
+    let mut map = blank(w, h);
+    let cell = |i: usize| Cell::new(i % w, i / w);
+    place_ends(&mut map, cell(drawn.start), cell(drawn.target));
+    for (i, &b) in drawn.blocked.iter().enumerate() {
+        if b {
+            map.set_obstacle(cell(i), true);
+        }
+    }
+    map.planner.waypoints = large_waypoints(&map).unwrap_or(MAX_WAYPOINTS);
+    map.objective.penalty = movingai::large_map_penalty(&map);
+    let segments = Segments::of(&map);
+    Generated { map, segments }
+}
+
+/// m for a map too large for the fewest-links search: one more than the
+/// turning points of its any-angle path (model section 10), at most
+/// [`MAX_WAYPOINTS`]; None when the planner finds no path.
+pub fn large_waypoints(map: &Map) -> Option<usize> {
+    let path = anyangle::plan(map)?;
+    Some((anyangle::turning_points(&path) + 1).clamp(1, MAX_WAYPOINTS))
 }
 
 /// A draw from [lo, hi] spread evenly on a log scale.
@@ -159,8 +306,8 @@ fn place_ends(map: &mut Map, start: Cell, target: Cell) {
     }
 }
 
-fn paper_map(rng: &mut ChaCha8Rng) -> Map {
-    let (w, h) = (rng.random_range(6..=12), rng.random_range(6..=12));
+fn paper_map(rng: &mut ChaCha8Rng, size: Option<(usize, usize)>) -> Map {
+    let (w, h) = size.unwrap_or_else(|| (rng.random_range(6..=12), rng.random_range(6..=12)));
     let mut map = blank(w, h);
     let (s, t) = far_pair(rng, w, h, (w + h) / 2);
     place_ends(&mut map, s, t);
@@ -205,7 +352,7 @@ fn paper_map(rng: &mut ChaCha8Rng) -> Map {
 fn blank(w: usize, h: usize) -> Map {
     match Map::new(w, h) {
         Ok(m) => m,
-        // The families draw sides in 6..=32, inside the map's limits.
+        // The families' sides are checked against the map's limits.
         Err(_) => Map::initial(),
     }
 }
@@ -213,9 +360,9 @@ fn blank(w: usize, h: usize) -> Map {
 /// A maze: corridors `c` cells wide between walls one cell thick, carved by
 /// a depth-first walk over a grid of corridor cells, then about one wall in
 /// eight between neighbours opened to make loops.
-fn maze_map(rng: &mut ChaCha8Rng) -> Map {
+fn maze_map(rng: &mut ChaCha8Rng, size: Option<(usize, usize)>) -> Map {
     let c = rng.random_range(2..=3);
-    let (w, h) = (rng.random_range(16..=32), rng.random_range(16..=32));
+    let (w, h) = size.unwrap_or_else(|| (rng.random_range(16..=32), rng.random_range(16..=32)));
     let (nx, ny) = ((w - 1) / (c + 1), (h - 1) / (c + 1));
     let mut map = blank(w, h);
     let start = Cell::new(1, 1);
@@ -294,8 +441,8 @@ fn maze_map(rng: &mut ChaCha8Rng) -> Map {
 
 /// Rooms: 2-4 columns by 2-4 rows of rooms, walls one cell thick, and in
 /// every wall between two rooms a door 1 or 2 cells wide.
-fn rooms_map(rng: &mut ChaCha8Rng) -> Map {
-    let (w, h) = (rng.random_range(16..=32), rng.random_range(16..=32));
+fn rooms_map(rng: &mut ChaCha8Rng, size: Option<(usize, usize)>) -> Map {
+    let (w, h) = size.unwrap_or_else(|| (rng.random_range(16..=32), rng.random_range(16..=32)));
     let (rx, ry) = (rng.random_range(2..=4), rng.random_range(2..=4));
     let mut map = blank(w, h);
     // Wall positions: evenly spaced with a jitter of one cell.
@@ -369,15 +516,20 @@ fn rooms_map(rng: &mut ChaCha8Rng) -> Map {
 /// A map from `draw` with m one more than the fewest waypoints of a
 /// feasible path (so a solver has one to spare), at least 2 and at most
 /// 16; drawn again (up to 20 times) while no feasible path has 17
-/// segments or fewer (16 waypoints).
-fn with_fewest_links(rng: &mut ChaCha8Rng, draw: fn(&mut ChaCha8Rng) -> Map) -> Generated {
+/// segments or fewer (16 waypoints). Over [`LINKS_START_MAX_CELLS`] cells
+/// (a size given) m comes from the any-angle path instead
+/// ([`large_waypoints`]), drawn again while it finds none.
+fn with_fewest_links(rng: &mut ChaCha8Rng, draw: impl Fn(&mut ChaCha8Rng) -> Map) -> Generated {
     let mut last = None;
     for _ in 0..20 {
         let mut map = draw(rng);
         map.objective.k = rng.random_range(0.25..=0.75);
         let segments = Segments::of(&map);
-        let links = fewest_links(&map, &segments);
-        let found = links.filter(|&l| l <= 17);
+        let found = if map.cells() > LINKS_START_MAX_CELLS {
+            large_waypoints(&map)
+        } else {
+            fewest_links(&map, &segments).filter(|&l| l <= 17)
+        };
         map.planner.waypoints = found.map_or(16, |l| l.clamp(2, 16));
         // Above any feasible path, as the importer's.
         let (w, h, m) = (map.width(), map.height(), map.planner.waypoints);
