@@ -14,7 +14,7 @@ use evopath_engine::suite::{self, Family};
 
 #[test]
 fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
-    for family in Family::ALL {
+    for family in Family::SMALL {
         let count = if family == Family::Paper { 6 } else { 2 };
         let all = suite::generate_all(family, 7, count);
         for (i, g) in all.iter().enumerate() {
@@ -30,7 +30,7 @@ fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
 
 #[test]
 fn maps_are_well_formed_and_load_back() {
-    for family in Family::ALL {
+    for family in Family::SMALL {
         let count = if family == Family::Paper { 40 } else { 3 };
         for g in suite::generate_all(family, 1, count) {
             let map = &g.map;

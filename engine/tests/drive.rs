@@ -119,6 +119,42 @@ fn the_first_plan_is_the_plan_of_the_same_seed() {
 }
 
 #[test]
+fn the_references_drive_from_the_cell_holding_the_robot() {
+    let mut off_centre = 0;
+    for name in ["initial", "patrol", "gates"] {
+        let map = Map::builtin(name).unwrap();
+        for method in Method::REFERENCES {
+            let mut d = Drive::new(&map, method, RunConfig::seeded(1)).unwrap();
+            loop {
+                let before = d.robot();
+                let Some(tick) = d.step() else { break };
+                assert!(!inside(d.world(), &tick.robot), "{name} {method}");
+                let Some(r) = tick.replanning.filter(|r| r.adopted) else {
+                    continue;
+                };
+                let (world, plan) = (d.world(), d.plan());
+                // The robot's point, then the reference's path from the
+                // centre of the robot's cell (one point when it is there).
+                assert_eq!(plan[0], before, "{name} {method} tick {}", r.tick);
+                let centre = world.center(world.cell_of_point(&before));
+                if before != centre {
+                    off_centre += 1;
+                    assert_eq!(plan[1], centre, "{name} {method} tick {}", r.tick);
+                }
+                assert_eq!(*plan.last().unwrap(), world.center(world.target));
+                let b = Evaluator::new(world).breakdown_of_points(plan.to_vec());
+                assert!((b.objective - r.objective).abs() < 1e-9, "{name} {method}");
+                assert!(b.feasible && r.feasible, "{name} {method}");
+            }
+            assert_eq!(d.end(), Some(End::Arrived), "{name} {method}");
+            let again = drive_checked(&map, method, 2).report().without_times();
+            assert_eq!(d.report().without_times().travelled, again.travelled, "no seed");
+        }
+    }
+    assert!(off_centre > 0, "some replan starts off a centre");
+}
+
+#[test]
 fn warm_start_is_never_worse_than_the_rest_of_a_feasible_plan() {
     let mut checked = 0;
     for name in ["initial", "patrol", "gates"] {

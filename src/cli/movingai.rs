@@ -154,18 +154,6 @@ fn read_folder(dir: &Path) -> Result<Vec<BenchmarkMap>, Failure> {
             scen_files.len()
         )));
     }
-    let skipped: Vec<&str> = map_files
-        .keys()
-        .filter(|k| !named.contains_key(*k))
-        .map(String::as_str)
-        .collect();
-    if !skipped.is_empty() {
-        note(&format!(
-            "skipped {}: no .scen file in {} names it",
-            skipped.join(", "),
-            dir.display()
-        ));
-    }
     let mut maps = Vec::with_capacity(named.len());
     for (name, scens) in named {
         let path = &map_files[&name];
@@ -183,6 +171,20 @@ fn read_folder(dir: &Path) -> Result<Vec<BenchmarkMap>, Failure> {
             map,
             problems,
         });
+    }
+    let skipped: Vec<&str> = map_files
+        .keys()
+        .filter(|k| !maps.iter().any(|m| m.file == **k))
+        .map(String::as_str)
+        .collect();
+    // Said only once every problem is known to be good: a refusal is one
+    // line.
+    if !skipped.is_empty() {
+        note(&format!(
+            "skipped {}: no .scen file in {} names it",
+            skipped.join(", "),
+            dir.display()
+        ));
     }
     Ok(maps)
 }
@@ -214,8 +216,13 @@ fn show(report: &BenchmarkReport, args: &SuiteArgs) -> CliResult {
     table("all maps", &report.summaries)?;
     for m in &report.maps {
         let title = format!(
-            "{} ({} x {}, {} problems, {} with a path)",
-            m.map, m.width, m.height, m.problems, m.solvable
+            "{} ({} x {}, {} problem{}, {} with a path)",
+            m.map,
+            m.width,
+            m.height,
+            m.problems,
+            bench::plural(m.problems),
+            m.solvable
         );
         table(&title, &m.summaries)?;
     }

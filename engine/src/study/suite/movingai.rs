@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 mod summary;
 
-pub use summary::{MapSummary, MethodSummary, merge, report};
+pub use summary::{MapSummary, MethodSummary, merge, plural, report};
 
 use crate::map::Map;
 use crate::map::movingai::{self, BenchmarkProblem};

@@ -261,13 +261,23 @@ impl BenchmarkReport {
         table(&mut out, "All maps", &self.summaries);
         for m in &self.maps {
             let title = format!(
-                "{} ({} x {}, {} problems, {} with a path)",
-                m.map, m.width, m.height, m.problems, m.solvable
+                "{} ({} x {}, {} problem{}, {} with a path)",
+                m.map,
+                m.width,
+                m.height,
+                m.problems,
+                plural(m.problems),
+                m.solvable
             );
             table(&mut out, &title, &m.summaries);
         }
         out
     }
+}
+
+/// "s" unless one.
+pub fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
 }
 
 fn table(out: &mut String, title: &str, rows: &[MethodSummary]) {
