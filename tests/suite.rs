@@ -281,3 +281,128 @@ fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
     let off = evopath_engine::geometry::Point::new(start.x + 0.25, start.y);
     assert_eq!(links_start(&g.map, &g.segments, off), None);
 }
+
+#[test]
+fn big_families_run_against_the_references_and_load_back_from_their_files() {
+    let dir = scratch("suite-big");
+    let out = dir.join("maps");
+    let path = out.to_str().unwrap();
+    let args = [
+        "suite",
+        "--family",
+        "city",
+        "--size",
+        "40x36",
+        "--maps",
+        "2",
+        "--seeds",
+        "1",
+        "--algo",
+        "pso,astar,anyangle",
+        "--json",
+    ];
+    let run = |extra: &[&str]| {
+        let mut all: Vec<&str> = args.to_vec();
+        all.extend_from_slice(extra);
+        let o = evopath(&all);
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let v = run(&["--save", path]);
+    assert_eq!(v["family"], "city");
+    assert_eq!(
+        (v["maps"].as_u64(), v["reference_maps"].as_u64()),
+        (Some(2), Some(2))
+    );
+    let names: Vec<&str> = v["summaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["algorithm"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["pso", "astar", "anyangle"]);
+    for s in v["summaries"].as_array().unwrap() {
+        assert!(s["success_rate"].is_null(), "no ground truth: {s}");
+        assert!(s.get("gap_to_reference_median").is_some());
+    }
+    for c in v["cases"].as_array().unwrap() {
+        assert_eq!(
+            (c["width"].as_u64(), c["height"].as_u64()),
+            (Some(40), Some(36))
+        );
+        assert!(c["optimum"].is_null());
+        let refs: Vec<f64> = c["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| r["seed"].is_null())
+            .map(|r| r["objective"].as_f64().unwrap())
+            .collect();
+        assert_eq!(refs.len(), 2, "each reference once");
+        assert_eq!(
+            c["reference_objective"].as_f64(),
+            Some(refs[0].min(refs[1]))
+        );
+    }
+    // The saved files are the maps, and the same seed draws them again.
+    for i in 0..2 {
+        let file = out.join(format!("city-{i:03}.toml"));
+        let map = Map::from_toml(&std::fs::read_to_string(&file).unwrap(), None).unwrap();
+        assert_eq!(
+            map,
+            suite::generate_sized(Family::City, 1, i, Some((40, 36))).map
+        );
+    }
+    let strip = |v: &serde_json::Value| -> Vec<Vec<serde_json::Value>> {
+        v["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                c["runs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|r| r["objective"].clone())
+                    .collect()
+            })
+            .collect()
+    };
+    assert_eq!(
+        strip(&run(&[])),
+        strip(&v),
+        "the same suite seed, the same runs"
+    );
+    let md = stdout(&evopath(&[
+        "suite",
+        "--family",
+        "doors",
+        "--size",
+        "40x32",
+        "--maps",
+        "1",
+        "--seeds",
+        "1",
+        "--algo",
+        "ps,anyangle",
+        "--markdown",
+    ]));
+    assert!(md.contains("out of the exact search's reach"), "{md}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sizes_are_refused_with_one_line() {
+    assert_refused(
+        &evopath(&["suite", "--family", "caves", "--size", "16x16"]),
+        "the caves family takes sides of 32 to 1024 cells",
+    );
+    assert_refused(
+        &evopath(&["suite", "--family", "paper", "--size", "big"]),
+        "--size takes WxH",
+    );
+    assert_refused(
+        &evopath(&["suite", "--family", "blocks", "--size", "2000x64"]),
+        "not 2000x64",
+    );
+}

@@ -148,7 +148,11 @@ fn the_references_drive_from_the_cell_holding_the_robot() {
             }
             assert_eq!(d.end(), Some(End::Arrived), "{name} {method}");
             let again = drive_checked(&map, method, 2).report().without_times();
-            assert_eq!(d.report().without_times().travelled, again.travelled, "no seed");
+            assert_eq!(
+                d.report().without_times().travelled,
+                again.travelled,
+                "no seed"
+            );
         }
     }
     assert!(off_centre > 0, "some replan starts off a centre");

@@ -22,7 +22,10 @@ fn big_families_are_the_same_for_a_seed_and_an_index() {
             assert_eq!(g.map.to_toml(), again.map.to_toml(), "{family} {i}");
         }
         let fewer = suite::generate_all_sized(family, 7, 1, Some(SIZE));
-        assert_eq!(fewer[0].map, all[0].map, "{family}: the count changes nothing");
+        assert_eq!(
+            fewer[0].map, all[0].map,
+            "{family}: the count changes nothing"
+        );
         assert_ne!(all[0].map, all[1].map, "{family}: maps differ");
         let other = suite::generate_sized(family, 8, 0, Some(SIZE));
         assert_ne!(other.map, all[0].map, "{family}: another seed, another map");
@@ -116,7 +119,11 @@ fn a_suite_of_big_maps_is_measured_against_the_better_reference() {
     let s = suite::run(&maps, &spec).unwrap();
     assert_eq!((s.solvable, s.reference_maps), (2, 2));
     for c in &s.cases {
-        assert_eq!(c.optimum, None, "{}: out of the exact search's reach", c.name);
+        assert_eq!(
+            c.optimum, None,
+            "{}: out of the exact search's reach",
+            c.name
+        );
         let of = |m: Method| c.runs.iter().find(|r| r.algorithm == m).unwrap();
         let (a, b) = (of(Method::REFERENCES[0]), of(Method::REFERENCES[1]));
         assert_eq!(c.reference_objective, Some(a.objective.min(b.objective)));

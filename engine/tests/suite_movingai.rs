@@ -66,7 +66,9 @@ fn a_sample_spreads_over_the_buckets() {
     let all = select(&maps, None);
     assert_eq!(all.len(), 930);
     let buckets = |sel: &[(usize, usize)]| -> Vec<usize> {
-        sel.iter().map(|&(m, p)| maps[m].problems[p].bucket).collect()
+        sel.iter()
+            .map(|&(m, p)| maps[m].problems[p].bucket)
+            .collect()
     };
     let b = buckets(&all);
     assert!(b.windows(2).all(|w| w[0] <= w[1]), "ordered by bucket");
@@ -74,11 +76,19 @@ fn a_sample_spreads_over_the_buckets() {
     assert_eq!(ten.len(), 10);
     let mut distinct = ten.clone();
     distinct.dedup();
-    assert_eq!(distinct.len(), 10, "one problem from each of 10 buckets: {ten:?}");
+    assert_eq!(
+        distinct.len(),
+        10,
+        "one problem from each of 10 buckets: {ten:?}"
+    );
     let (lo, hi) = (b[0], b[b.len() - 1]);
     assert!(ten[0] <= lo + (hi - lo) / 10, "{ten:?}");
     assert!(ten[9] >= hi - (hi - lo) / 10, "{ten:?}");
-    assert_eq!(select(&maps, Some(5000)), all, "a sample over the count is all");
+    assert_eq!(
+        select(&maps, Some(5000)),
+        all,
+        "a sample over the count is all"
+    );
 }
 
 #[test]
@@ -111,7 +121,10 @@ fn merged_shards_are_the_whole_run_times_aside() {
             assert_eq!(r.shard, Some(shard));
             // Through JSON, as the files go between machines.
             let text = serde_json::to_string(&r).unwrap();
-            (format!("part{k}.json"), serde_json::from_str(&text).unwrap())
+            (
+                format!("part{k}.json"),
+                serde_json::from_str(&text).unwrap(),
+            )
         })
         .collect();
     let sizes: Vec<usize> = parts.iter().map(|(_, p)| p.problems).collect();
@@ -140,7 +153,10 @@ fn merges_of_different_runs_are_refused_with_the_reason() {
     let a = ("a.json".to_string(), half(1, Some(2), 1));
     let refused = |b: BenchmarkReport| merge(vec![a.clone(), ("b.json".into(), b)]).unwrap_err();
     let e = refused(half(2, Some(2), 2));
-    assert!(e.contains("different runs: seeds 1 in a.json, 2 in b.json"), "{e}");
+    assert!(
+        e.contains("different runs: seeds 1 in a.json, 2 in b.json"),
+        "{e}"
+    );
     let e = refused(half(1, Some(3), 2));
     assert!(e.contains("sample 2 in a.json, 3 in b.json"), "{e}");
     let mut other = half(1, Some(2), 2);
@@ -154,7 +170,10 @@ fn merges_of_different_runs_are_refused_with_the_reason() {
         run(&m, &spec(1, Some(2), shard)).unwrap()
     };
     let e = refused(changed);
-    assert!(e.contains("arena.map is not the same map or problems"), "{e}");
+    assert!(
+        e.contains("arena.map is not the same map or problems"),
+        "{e}"
+    );
     let whole = run(&maps, &spec(1, Some(2), None)).unwrap();
     let e = refused(whole);
     assert!(e.contains("shard"), "{e}");
@@ -175,10 +194,20 @@ fn the_references_agree_with_the_benchmark() {
     for p in &r.results {
         let of = |m: Method| p.runs.iter().find(|r| r.method == m).unwrap();
         let (a, b) = (of(Method::REFERENCES[0]), of(Method::REFERENCES[1]));
-        assert!(p.solvable && a.feasible && b.feasible, "{} line {}", p.map, p.line);
+        assert!(
+            p.solvable && a.feasible && b.feasible,
+            "{} line {}",
+            p.map,
+            p.line
+        );
         // The older files print six significant digits.
         let ratio = a.length_ratio.unwrap();
-        assert!((ratio - 1.0).abs() < 1e-5, "{} line {}: {ratio}", p.map, p.line);
+        assert!(
+            (ratio - 1.0).abs() < 1e-5,
+            "{} line {}: {ratio}",
+            p.map,
+            p.line
+        );
         let (fa, fb) = (a.objective.unwrap(), b.objective.unwrap());
         assert!(fb <= fa + 1e-9, "{} line {}: {fb} > {fa}", p.map, p.line);
         assert_eq!(p.reference_objective, Some(fb.min(fa)));
