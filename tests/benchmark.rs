@@ -132,6 +132,12 @@ fn the_runner_reports_per_map_and_overall_in_json_and_markdown() {
         assert!(fb <= fa + 1e-9, "any-angle {fb} above A* {fa}");
         assert_eq!(p["reference_objective"].as_f64(), Some(fa.min(fb)));
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_runner_prints_markdown_and_plain_tables() {
+    let dir = folder("runner-text", &SMALL);
     let md = stdout(&runner(&dir, &["--sample", "2", "--markdown"]));
     assert!(
         md.starts_with("Moving AI benchmark: 3 maps, 5 problems"),
@@ -178,19 +184,52 @@ fn shards_merge_into_the_unsharded_run() {
     let text = stdout(&evopath(&md));
     assert!(text.contains("### random-32-32-10.map"), "{text}");
 
-    // Refusals, each with its reason.
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The JSON of shards K/3 (K = 1, 2) of the run with `--sample 2` on
+/// `dir`, as files in `dir`.
+fn two_shards(dir: &Path) -> Vec<String> {
+    (1..=2)
+        .map(|k| {
+            let o = runner(
+                dir,
+                &["--sample", "2", "--shard", &format!("{k}/3"), "--json"],
+            );
+            assert!(o.status.success(), "{}", stderr(&o));
+            let file = dir.join(format!("part-{k}.json"));
+            std::fs::write(&file, &o.stdout).unwrap();
+            file.display().to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn merges_of_parts_of_other_runs_are_refused_with_the_reason() {
+    let dir = folder("merge-refused", &SMALL);
+    let files = two_shards(&dir);
+    let merge = |extra: &[&str]| {
+        let mut args = vec!["suite", "--merge"];
+        args.extend_from_slice(extra);
+        evopath(&args)
+    };
+    assert_refused(&merge(&[&files[0], &files[1]]), "shard 3/3 is missing");
     assert_refused(
-        &evopath(&["suite", "--merge", &files[0], &files[1]]),
-        "shard 3/3 is missing",
-    );
-    assert_refused(
-        &evopath(&["suite", "--merge", &files[0], &files[0], &files[1]]),
+        &merge(&[&files[0], &files[0], &files[1]]),
         "shard 1/3 is in both",
     );
-    let other = evopath(&[
+    // Shard 3/3 of another run beside the two.
+    let odd = dir.join("other.json");
+    let with_third = |run: Output| {
+        assert!(run.status.success(), "{}", stderr(&run));
+        std::fs::write(&odd, &run.stdout).unwrap();
+        merge(&[&files[0], &files[1], odd.to_str().unwrap()])
+    };
+    let d = dir.to_str().unwrap();
+    let seeds = evopath(&[
         "suite",
         "--movingai",
-        dir.to_str().unwrap(),
+        d,
         "--seeds",
         "2",
         "--algo",
@@ -201,57 +240,25 @@ fn shards_merge_into_the_unsharded_run() {
         "3/3",
         "--json",
     ]);
-    assert!(other.status.success(), "{}", stderr(&other));
-    let odd = dir.join("other.json");
-    std::fs::write(&odd, &other.stdout).unwrap();
     assert_refused(
-        &evopath(&[
-            "suite",
-            "--merge",
-            &files[0],
-            &files[1],
-            odd.to_str().unwrap(),
-        ]),
+        &with_third(seeds),
         "are parts of different runs: seeds 1 in",
     );
-    let other = runner(&dir, &["--sample", "3", "--shard", "3/3", "--json"]);
-    std::fs::write(&odd, &other.stdout).unwrap();
-    assert_refused(
-        &evopath(&[
-            "suite",
-            "--merge",
-            &files[0],
-            &files[1],
-            odd.to_str().unwrap(),
-        ]),
-        "sample 2 in",
-    );
-    let other = runner(
-        &dir,
-        &[
-            "--sample",
-            "2",
-            "--shard",
-            "3/3",
-            "--set",
-            "ps.restarts=5",
-            "--json",
-        ],
-    );
-    std::fs::write(&odd, &other.stdout).unwrap();
-    assert_refused(
-        &evopath(&[
-            "suite",
-            "--merge",
-            &files[0],
-            &files[1],
-            odd.to_str().unwrap(),
-        ]),
-        "settings",
-    );
+    let sample = runner(&dir, &["--sample", "3", "--shard", "3/3", "--json"]);
+    assert_refused(&with_third(sample), "sample 2 in");
+    let set = [
+        "--sample",
+        "2",
+        "--shard",
+        "3/3",
+        "--set",
+        "ps.restarts=5",
+        "--json",
+    ];
+    assert_refused(&with_third(runner(&dir, &set)), "settings");
     std::fs::write(&odd, "{\"maps\": 3}").unwrap();
     assert_refused(
-        &evopath(&["suite", "--merge", odd.to_str().unwrap()]),
+        &merge(&[odd.to_str().unwrap()]),
         "not the --json output of `evopath suite --movingai`",
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -282,12 +282,10 @@ fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
     assert_eq!(links_start(&g.map, &g.segments, off), None);
 }
 
-#[test]
-fn big_families_run_against_the_references_and_load_back_from_their_files() {
-    let dir = scratch("suite-big");
-    let out = dir.join("maps");
-    let path = out.to_str().unwrap();
-    let args = [
+/// `suite --family city --size 40x36 --maps 2 --seeds 1 --algo
+/// pso,astar,anyangle --json` with `extra`.
+fn city_suite(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
         "suite",
         "--family",
         "city",
@@ -301,14 +299,15 @@ fn big_families_run_against_the_references_and_load_back_from_their_files() {
         "pso,astar,anyangle",
         "--json",
     ];
-    let run = |extra: &[&str]| {
-        let mut all: Vec<&str> = args.to_vec();
-        all.extend_from_slice(extra);
-        let o = evopath(&all);
-        assert!(o.status.success(), "{}", common::stderr(&o));
-        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
-    };
-    let v = run(&["--save", path]);
+    args.extend_from_slice(extra);
+    let o = evopath(&args);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn big_families_run_against_the_better_reference() {
+    let v = city_suite(&[]);
     assert_eq!(v["family"], "city");
     assert_eq!(
         (v["maps"].as_u64(), v["reference_maps"].as_u64()),
@@ -344,7 +343,13 @@ fn big_families_run_against_the_references_and_load_back_from_their_files() {
             Some(refs[0].min(refs[1]))
         );
     }
-    // The saved files are the maps, and the same seed draws them again.
+}
+
+#[test]
+fn big_families_load_back_from_their_files_and_run_the_same_again() {
+    let dir = scratch("suite-big");
+    let out = dir.join("maps");
+    let v = city_suite(&["--save", out.to_str().unwrap()]);
     for i in 0..2 {
         let file = out.join(format!("city-{i:03}.toml"));
         let map = Map::from_toml(&std::fs::read_to_string(&file).unwrap(), None).unwrap();
@@ -353,26 +358,25 @@ fn big_families_run_against_the_references_and_load_back_from_their_files() {
             suite::generate_sized(Family::City, 1, i, Some((40, 36))).map
         );
     }
-    let strip = |v: &serde_json::Value| -> Vec<Vec<serde_json::Value>> {
+    let objectives = |v: &serde_json::Value| -> Vec<serde_json::Value> {
         v["cases"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|c| {
-                c["runs"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|r| r["objective"].clone())
-                    .collect()
-            })
+            .flat_map(|c| c["runs"].as_array().unwrap().clone())
+            .map(|r| r["objective"].clone())
             .collect()
     };
     assert_eq!(
-        strip(&run(&[])),
-        strip(&v),
-        "the same suite seed, the same runs"
+        objectives(&city_suite(&[])),
+        objectives(&v),
+        "the same runs"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_suite_of_big_maps_says_what_it_measures_against() {
     let md = stdout(&evopath(&[
         "suite",
         "--family",
@@ -388,7 +392,6 @@ fn big_families_run_against_the_references_and_load_back_from_their_files() {
         "--markdown",
     ]));
     assert!(md.contains("out of the exact search's reach"), "{md}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

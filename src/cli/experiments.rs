@@ -302,6 +302,11 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
         });
     }
     outln!("{} (seed {})", map.name, args.seed);
+    print_run(&records)
+}
+
+/// `run` without `--json`: a row per planner.
+fn print_run(records: &[RunRecord]) -> CliResult {
     outln!(
         "{:<8} {:>11} {:>8} {:>10} {:>11} {:>9}  {:<18} cells",
         "algo",
@@ -312,7 +317,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
         "time ms",
         "stop"
     );
-    for r in &records {
+    for r in records {
         let cells = r.breakdown.cells.as_ref().map_or_else(String::new, |c| {
             c.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
         });
@@ -328,7 +333,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
             cells
         );
     }
-    if !planners.references.is_empty() {
+    if records.iter().any(|r| r.algorithm.is_deterministic()) {
         outln!(
             "References draw no random numbers (the seed does not apply) and search without evaluating the objective; their path is scored once."
         );

@@ -99,6 +99,10 @@ fn file_name(path: &str) -> &str {
     path.rsplit(['/', '\\']).next().unwrap_or(path)
 }
 
+/// The scenario files of a folder, each with its problems, under the map
+/// file name their first problem names.
+type Named = BTreeMap<String, Vec<(PathBuf, Vec<BenchmarkProblem>)>>;
+
 /// The maps of `dir` that a `.scen` file of `dir` names, each with the
 /// problems of every such file (files by name), every problem checked
 /// against its map as `import` checks it. Maps that no scenario names are
@@ -123,37 +127,7 @@ fn read_folder(dir: &Path) -> Result<Vec<BenchmarkMap>, Failure> {
         }
     }
     scen_files.sort();
-    let mut named: BTreeMap<String, Vec<(PathBuf, Vec<BenchmarkProblem>)>> = BTreeMap::new();
-    for scen in scen_files.iter() {
-        let problems = import::read_scen(scen)?;
-        let Some(first) = problems.first() else {
-            return Err(Failure::input(format!(
-                "{}: the scenario file has no problems",
-                scen.display()
-            )));
-        };
-        let name = file_name(&first.map_file).to_string();
-        if !map_files.contains_key(&name) {
-            return Err(Failure::input(format!(
-                "{}:{}: its problems are for {name}, which is not in {}",
-                scen.display(),
-                first.line,
-                dir.display()
-            )));
-        }
-        named
-            .entry(name)
-            .or_default()
-            .push((scen.clone(), problems));
-    }
-    if named.is_empty() {
-        return Err(Failure::input(format!(
-            "{}: no .map file with a .scen file for it (the folder has {} .map and {} .scen files; a .scen file's problems name their map)",
-            dir.display(),
-            map_files.len(),
-            scen_files.len()
-        )));
-    }
+    let named = pair(dir, &map_files, &scen_files)?;
     let mut maps = Vec::with_capacity(named.len());
     for (name, scens) in named {
         let path = &map_files[&name];
@@ -187,6 +161,47 @@ fn read_folder(dir: &Path) -> Result<Vec<BenchmarkMap>, Failure> {
         ));
     }
     Ok(maps)
+}
+
+/// Each scenario file with the map its first problem names, which must be
+/// a `.map` file of `dir`.
+fn pair(
+    dir: &Path,
+    map_files: &BTreeMap<String, PathBuf>,
+    scen_files: &[PathBuf],
+) -> Result<Named, Failure> {
+    let mut named = Named::new();
+    for scen in scen_files {
+        let problems = import::read_scen(scen)?;
+        let Some(first) = problems.first() else {
+            return Err(Failure::input(format!(
+                "{}: the scenario file has no problems",
+                scen.display()
+            )));
+        };
+        let name = file_name(&first.map_file).to_string();
+        if !map_files.contains_key(&name) {
+            return Err(Failure::input(format!(
+                "{}:{}: its problems are for {name}, which is not in {}",
+                scen.display(),
+                first.line,
+                dir.display()
+            )));
+        }
+        named
+            .entry(name)
+            .or_default()
+            .push((scen.clone(), problems));
+    }
+    if named.is_empty() {
+        return Err(Failure::input(format!(
+            "{}: no .map file with a .scen file for it (the folder has {} .map and {} .scen files; a .scen file's problems name their map)",
+            dir.display(),
+            map_files.len(),
+            scen_files.len()
+        )));
+    }
+    Ok(named)
 }
 
 /// The report as `--json`, `--markdown` or plain text asks.
