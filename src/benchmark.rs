@@ -64,14 +64,36 @@ fn at(path: &Path, e: movingai::ImportError) -> String {
     }
 }
 
-/// The `.map` file, with problem `problem` (1-based) of `scen` when given.
-pub fn import(file: &Path, scen: Option<&Path>, problem: usize) -> Result<Map, String> {
+/// A `.map` file read as `import` reads it ([`movingai::parse_map`], named
+/// for the file's stem).
+pub fn read_map(file: &Path) -> Result<Map, String> {
     let name = file
         .file_stem()
         .map_or("imported".into(), |s| s.to_string_lossy().into_owned());
-    let mut map = movingai::parse_map(&read(file)?, &name).map_err(|e| at(file, e))?;
+    movingai::parse_map(&read(file)?, &name).map_err(|e| at(file, e))
+}
+
+/// The problems of a `.scen` file.
+pub fn read_scen(scen: &Path) -> Result<Vec<movingai::BenchmarkProblem>, String> {
+    movingai::parse_scen(&read(scen)?).map_err(|e| at(scen, e))
+}
+
+/// Problem `p` of the scenario file `scen` put on `map`, read from `file`
+/// ([`movingai::apply_problem`]); errors name the scenario's line.
+pub fn apply(
+    map: &mut Map,
+    file: &Path,
+    scen: &Path,
+    p: &movingai::BenchmarkProblem,
+) -> Result<(), String> {
+    movingai::apply_problem(map, &file.to_string_lossy(), p).map_err(|e| at(scen, e))
+}
+
+/// The `.map` file, with problem `problem` (1-based) of `scen` when given.
+pub fn import(file: &Path, scen: Option<&Path>, problem: usize) -> Result<Map, String> {
+    let mut map = read_map(file)?;
     if let Some(scen) = scen {
-        let problems = movingai::parse_scen(&read(scen)?).map_err(|e| at(scen, e))?;
+        let problems = read_scen(scen)?;
         let p = problem
             .checked_sub(1)
             .and_then(|i| problems.get(i))
@@ -82,7 +104,7 @@ pub fn import(file: &Path, scen: Option<&Path>, problem: usize) -> Result<Map, S
                     problems.len()
                 )
             })?;
-        movingai::apply_problem(&mut map, &file.to_string_lossy(), p).map_err(|e| at(scen, e))?;
+        apply(&mut map, file, scen, p)?;
     }
     Ok(map)
 }

@@ -14,7 +14,7 @@ use evopath_engine::suite::{self, Family};
 
 #[test]
 fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
-    for family in Family::ALL {
+    for family in Family::SMALL {
         let count = if family == Family::Paper { 6 } else { 2 };
         let all = suite::generate_all(family, 7, count);
         for (i, g) in all.iter().enumerate() {
@@ -30,7 +30,7 @@ fn maps_are_the_same_for_a_seed_and_independent_of_the_count() {
 
 #[test]
 fn maps_are_well_formed_and_load_back() {
-    for family in Family::ALL {
+    for family in Family::SMALL {
         let count = if family == Family::Paper { 40 } else { 3 };
         for g in suite::generate_all(family, 1, count) {
             let map = &g.map;
@@ -280,4 +280,132 @@ fn without_a_warm_start_every_solver_starts_from_a_fewest_links_path() {
     // From an off-centre point (a drive's replanning) there is none.
     let off = evopath_engine::geometry::Point::new(start.x + 0.25, start.y);
     assert_eq!(links_start(&g.map, &g.segments, off), None);
+}
+
+/// `suite --family city --size 40x36 --maps 2 --seeds 1 --algo
+/// pso,astar,anyangle --json` with `extra`.
+fn city_suite(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "suite",
+        "--family",
+        "city",
+        "--size",
+        "40x36",
+        "--maps",
+        "2",
+        "--seeds",
+        "1",
+        "--algo",
+        "pso,astar,anyangle",
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    let o = evopath(&args);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn big_families_run_against_the_better_reference() {
+    let v = city_suite(&[]);
+    assert_eq!(v["family"], "city");
+    assert_eq!(
+        (v["maps"].as_u64(), v["reference_maps"].as_u64()),
+        (Some(2), Some(2))
+    );
+    let names: Vec<&str> = v["summaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["algorithm"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["pso", "astar", "anyangle"]);
+    for s in v["summaries"].as_array().unwrap() {
+        assert!(s["success_rate"].is_null(), "no ground truth: {s}");
+        assert!(s.get("gap_to_reference_median").is_some());
+    }
+    for c in v["cases"].as_array().unwrap() {
+        assert_eq!(
+            (c["width"].as_u64(), c["height"].as_u64()),
+            (Some(40), Some(36))
+        );
+        assert!(c["optimum"].is_null());
+        let refs: Vec<f64> = c["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| r["seed"].is_null())
+            .map(|r| r["objective"].as_f64().unwrap())
+            .collect();
+        assert_eq!(refs.len(), 2, "each reference once");
+        assert_eq!(
+            c["reference_objective"].as_f64(),
+            Some(refs[0].min(refs[1]))
+        );
+    }
+}
+
+#[test]
+fn big_families_load_back_from_their_files_and_run_the_same_again() {
+    let dir = scratch("suite-big");
+    let out = dir.join("maps");
+    let v = city_suite(&["--save", out.to_str().unwrap()]);
+    for i in 0..2 {
+        let file = out.join(format!("city-{i:03}.toml"));
+        let map = Map::from_toml(&std::fs::read_to_string(&file).unwrap(), None).unwrap();
+        assert_eq!(
+            map,
+            suite::generate_sized(Family::City, 1, i, Some((40, 36))).map
+        );
+    }
+    let objectives = |v: &serde_json::Value| -> Vec<serde_json::Value> {
+        v["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|c| c["runs"].as_array().unwrap().clone())
+            .map(|r| r["objective"].clone())
+            .collect()
+    };
+    assert_eq!(
+        objectives(&city_suite(&[])),
+        objectives(&v),
+        "the same runs"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_suite_of_big_maps_says_what_it_measures_against() {
+    let md = stdout(&evopath(&[
+        "suite",
+        "--family",
+        "doors",
+        "--size",
+        "40x32",
+        "--maps",
+        "1",
+        "--seeds",
+        "1",
+        "--algo",
+        "ps,anyangle",
+        "--markdown",
+    ]));
+    assert!(md.contains("out of the exact search's reach"), "{md}");
+}
+
+#[test]
+fn sizes_are_refused_with_one_line() {
+    assert_refused(
+        &evopath(&["suite", "--family", "caves", "--size", "16x16"]),
+        "the caves family takes sides of 32 to 1024 cells",
+    );
+    assert_refused(
+        &evopath(&["suite", "--family", "paper", "--size", "big"]),
+        "--size takes WxH",
+    );
+    assert_refused(
+        &evopath(&["suite", "--family", "blocks", "--size", "2000x64"]),
+        "not 2000x64",
+    );
 }

@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Point;
-use crate::map::{Cell, MAX_WAYPOINTS, Map, Mode};
+use crate::map::{Cell, LARGE_MAP_CELLS, MAX_WAYPOINTS, Map, Mode};
 use crate::objective::{Breakdown, Evaluator, Segments};
 use crate::reference::anyangle;
 use crate::solver::{
@@ -321,25 +321,19 @@ pub fn fewest_links_path(map: &Map, segments: &Arc<Segments>) -> Option<Vec<Cell
     Some(path.into_iter().map(|i| map.cell_at(i)).collect())
 }
 
-/// The largest map on which a run without a warm start searches for a
-/// fewest-links path to start from (`links_start`): the search looks up
-/// up to cells^2 segments. Larger maps start from the any-angle reference
-/// path instead ([`reference_path`]).
-pub const LINKS_START_MAX_CELLS: usize = 1024;
-
 /// A decision vector through the cells of a path to start from with the
 /// map's m waypoints: its inner cells, the last one repeated where m is
 /// larger (a repeated point adds nothing, so the path is the same); None
 /// when that path needs more than m waypoints, or when the paths do not
 /// start at the start cell's centre. The path is a fewest-links path (see
-/// [`fewest_links_path`]) on maps of at most [`LINKS_START_MAX_CELLS`]
-/// cells, and the any-angle reference path on larger ones (feasible, and
+/// [`fewest_links_path`]) on maps of at most [`LARGE_MAP_CELLS`] cells
+/// (the search looks up to cells^2 segments), and the any-angle reference path on larger ones (feasible, and
 /// with no safety term: docs/model.md, references).
 pub fn links_start(map: &Map, segments: &Arc<Segments>, start: Point) -> Option<Vec<f64>> {
     if start != map.center(map.start) {
         return None;
     }
-    let path = if map.cells() <= LINKS_START_MAX_CELLS {
+    let path = if map.cells() <= LARGE_MAP_CELLS {
         fewest_links_path(map, segments)?
     } else {
         reference_path(map, segments)?
