@@ -573,3 +573,66 @@ fn a_1024_by_1024_map_shows_at_once_and_plans_in_the_background() {
         frame.elapsed()
     );
 }
+
+/// Where the exact search cannot run, the readout has a row for A* and one
+/// for the any-angle reference, scored by the objective, and the solvers'
+/// gaps are to the better of them; the title gives the m that
+/// `waypoints = "auto"` chose; `R` hides and shows the reference path in
+/// the overlay view.
+#[test]
+fn the_references_stand_in_for_the_exact_optimum_on_a_large_map() {
+    let map = berlin();
+    assert!(
+        map.planner.waypoints_auto,
+        "an imported large map plans with auto"
+    );
+    let resolved = evopath_engine::planning::resolved(&map).planner.waypoints;
+    let mut s = session(map.clone());
+    let screen = s.screen();
+    assert!(screen.contains(&format!("m auto ({resolved})")), "{screen}");
+    assert!(
+        screen.contains("gap to the better reference: no exact search over 1024 cells"),
+        "{screen}"
+    );
+    let mut ev = evopath_engine::objective::Evaluator::new(&map);
+    let objectives: Vec<f64> = evopath_engine::reference::ReferencePlanner::ALL
+        .into_iter()
+        .map(|p| {
+            evopath_engine::reference::run(p, &map, &mut ev)
+                .breakdown
+                .objective
+        })
+        .collect();
+    let row = |name: &str| {
+        screen
+            .lines()
+            .find(|l| l.contains(&format!("│{name} ")))
+            .unwrap_or_else(|| panic!("no {name} row in\n{screen}"))
+            .to_string()
+    };
+    for (name, objective) in ["A*", "any\u{2220}"].into_iter().zip(&objectives) {
+        let line = row(name);
+        assert!(line.contains(&format!("{objective:.3}")), "{line}");
+        assert!(line.contains("reference"), "{line}");
+    }
+    // The better reference's own gap is +0.00%, the other's above it.
+    let best = objectives.iter().copied().fold(f64::INFINITY, f64::min);
+    let (better, worse) = if objectives[0] == best {
+        ("A*", "any\u{2220}")
+    } else {
+        ("any\u{2220}", "A*")
+    };
+    assert!(row(better).contains("+0.00%"), "{}", row(better));
+    assert!(!row(worse).contains("+0.00%") || objectives[0] == objectives[1]);
+    s.keys("v");
+    assert!(s.app.viewport().reference(), "shown by default");
+    s.keys("R");
+    assert!(!s.app.viewport().reference(), "{}", s.screen());
+    assert!(
+        s.status().is_some_and(|m| m.contains("hidden")),
+        "{:?}",
+        s.status()
+    );
+    s.keys("R");
+    assert!(s.app.viewport().reference());
+}

@@ -56,6 +56,8 @@ pub enum Action {
     Help,
     ToggleOverlay,
     ToggleNumbers,
+    /// Show or hide the better reference path in the overlay view.
+    ToggleReference,
     /// One zoom level closer at the cursor / farther.
     ZoomIn,
     ZoomOut,

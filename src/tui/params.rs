@@ -297,17 +297,32 @@ const OWN: &[Param] = &[
     },
     Param {
         key: "waypoints",
-        help: "intermediate points (the paper's n = m + 2)",
+        help: "intermediate points (n = m + 2), or auto below 1",
         access: Access::Own {
-            show: |m| m.planner.waypoints.to_string(),
+            show: |m| {
+                if m.planner.waypoints_auto {
+                    "auto".into()
+                } else {
+                    m.planner.waypoints.to_string()
+                }
+            },
             step: |m, d| {
-                let next = m
-                    .planner
+                let p = &mut m.planner;
+                if p.waypoints_auto {
+                    // Up from auto: a fixed m again.
+                    p.waypoints_auto = d < 0;
+                    return !p.waypoints_auto;
+                }
+                if p.waypoints == 1 && d < 0 {
+                    p.waypoints_auto = true;
+                    return true;
+                }
+                let next = p
                     .waypoints
                     .saturating_add_signed(d as isize)
                     .clamp(1, MAX_WAYPOINTS);
-                let changed = next != m.planner.waypoints;
-                m.planner.waypoints = next;
+                let changed = next != p.waypoints;
+                p.waypoints = next;
                 changed
             },
             check: fine,

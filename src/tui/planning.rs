@@ -1,5 +1,6 @@
 //! Planning: each solver lane's latest answer, the exact optimum the
-//! solvers are measured against, the generations that drop stale answers,
+//! solvers are measured against (on maps too large for it, the A* and
+//! any-angle references instead), the generations that drop stale answers,
 //! the seed, and the segment geometry every lane of one map version shares
 //! (made by the first lane that needs it, never on the UI thread: on a
 //! large map it looks at every cell). `r`, `[` and `]` change the seed.
@@ -11,6 +12,7 @@ use evopath_engine::map::{Map, Mode};
 use evopath_engine::objective::{Breakdown, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::Run;
+use evopath_engine::reference::ReferenceRun;
 use evopath_engine::solver::{Algorithm, RunConfig};
 
 use super::action::Action;
@@ -49,6 +51,38 @@ impl OptimumState {
             OptimumState::Ready(Some(b)) => Some(b.objective),
             _ => None,
         }
+    }
+}
+
+/// The references on a map too large for the exact search: each planner's
+/// path scored by the objective, once the lane has them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum References {
+    /// The map is small enough for the exact search: none.
+    #[default]
+    Off,
+    Pending,
+    Ready(Vec<ReferenceRun>),
+}
+
+impl References {
+    /// The better reference (lower objective, feasible first), once there
+    /// is one with a path.
+    pub fn best(&self) -> Option<&ReferenceRun> {
+        let References::Ready(runs) = self else {
+            return None;
+        };
+        runs.iter().filter(|r| r.path.is_some()).min_by(|a, b| {
+            (!a.breakdown.feasible, a.breakdown.objective)
+                .partial_cmp(&(!b.breakdown.feasible, b.breakdown.objective))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+    }
+
+    /// Whether the readout shows reference rows (the map is too large for
+    /// the exact search).
+    pub fn shown(&self) -> bool {
+        *self != References::Off
     }
 }
 
@@ -104,6 +138,7 @@ impl Geometry {
 pub struct Planning {
     answers: [SolverAnswer; 3],
     optimum: OptimumState,
+    references: References,
     seed: u64,
     /// The generation of the newest solver requests.
     generation: u64,
@@ -123,6 +158,7 @@ impl Planning {
         Planning {
             answers: Default::default(),
             optimum: OptimumState::Pending,
+            references: References::Off,
             seed,
             generation: 0,
             optimum_generation: 0,
@@ -142,6 +178,28 @@ impl Planning {
 
     pub fn optimum(&self) -> &OptimumState {
         &self.optimum
+    }
+
+    /// The waypoints of the solvers' latest runs (what `waypoints =
+    /// "auto"` chose), once one has answered.
+    pub fn planned_m(&self) -> Option<usize> {
+        self.answers
+            .iter()
+            .find_map(|a| a.run.as_ref())
+            .map(|r| r.best.len() / 2)
+    }
+
+    /// The references, on a map too large for the exact search.
+    pub fn references(&self) -> &References {
+        &self.references
+    }
+
+    /// What the solvers' gaps are measured against: the exact optimum's
+    /// objective, or the better reference's where there is no exact search.
+    pub fn measure(&self) -> Option<f64> {
+        self.optimum
+            .objective()
+            .or_else(|| self.references.best().map(|r| r.breakdown.objective))
     }
 
     pub fn seed(&self) -> u64 {
@@ -230,7 +288,7 @@ impl Planning {
             let warm_start = warm
                 .then(|| answer.run.as_ref().map(|r| r.best.clone()))
                 .flatten()
-                .filter(|b| b.len() == dim);
+                .filter(|b| map.planner.waypoints_auto || b.len() == dim);
             answer.planning = true;
             worker.request(Job {
                 generation: self.generation,
@@ -244,16 +302,14 @@ impl Planning {
                 }),
             });
         }
-        // Above the exact search's size nothing is asked (and the map is
-        // not compared, which would look at every cell).
-        if map.cells() > optimum::MAX_CELLS {
+        // Above the exact search's size the references are asked for
+        // instead, once a problem.
+        let too_large = map.cells() > optimum::MAX_CELLS;
+        if too_large {
             let why = optimum::OptimumError::TooLarge(map.cells()).to_string();
             self.optimum = OptimumState::NotDefined(why);
-            if self.optimum_map.take().is_some() {
-                // An answer for the map before is dropped.
-                self.optimum_generation += 1;
-            }
-            return;
+        } else {
+            self.references = References::Off;
         }
         let same = self
             .optimum_map
@@ -261,15 +317,22 @@ impl Planning {
             .is_some_and(|m| optimum::same_problem(m, &map));
         if !same {
             self.optimum_generation += 1;
-            self.optimum = OptimumState::Pending;
             self.optimum_map = Some(map.clone());
+            let geometry = self.geometry.clone();
+            let work = if too_large {
+                self.references = References::Pending;
+                Work::References { map, geometry }
+            } else {
+                self.optimum = OptimumState::Pending;
+                Work::Optimum {
+                    map,
+                    geometry,
+                    time_limit,
+                }
+            };
             worker.request(Job {
                 generation: self.optimum_generation,
-                work: Work::Optimum {
-                    map,
-                    geometry: self.geometry.clone(),
-                    time_limit,
-                },
+                work,
             });
         }
     }
@@ -308,6 +371,10 @@ impl Planning {
     /// The optimum lane's answer; stale ones are dropped.
     pub fn optimum_found(&mut self, generation: u64, result: Result<Computed, LanePanic>) {
         if generation != self.optimum_generation {
+            return;
+        }
+        if let Ok(Computed::References(runs)) = result {
+            self.references = References::Ready(runs);
             return;
         }
         self.optimum = match result {

@@ -23,6 +23,8 @@ pub struct Viewport {
     look: Look,
     /// The paper's cell numbers are shown.
     numbers: bool,
+    /// The better reference path is not drawn in the overlay view.
+    reference_hidden: bool,
     /// The robot the window follows during a drive.
     follow: Option<Algorithm>,
     /// Where a pan by dragging last had the pointer.
@@ -55,6 +57,12 @@ impl Viewport {
         self.numbers
     }
 
+    /// Whether the overlay view draws the better reference path (on maps
+    /// too large for the exact search, where there is one).
+    pub fn reference(&self) -> bool {
+        !self.reference_hidden
+    }
+
     pub fn follows(&self) -> Option<Algorithm> {
         self.follow
     }
@@ -80,6 +88,17 @@ impl Viewport {
                 };
             }
             Action::ToggleNumbers => self.toggle_numbers(map, screen, q),
+            Action::ToggleReference => {
+                self.reference_hidden = !self.reference_hidden;
+                let state = if self.reference_hidden {
+                    "hidden"
+                } else {
+                    "shown"
+                };
+                q.push(Request::Say(format!(
+                    "the reference path is {state} in the overlay view (v)"
+                )));
+            }
             Action::ZoomIn => self.zoom_by(-1, cursor, screen, q),
             Action::ZoomOut => self.zoom_by(1, cursor, screen, q),
             Action::ZoomAt(at, inward) => {

@@ -1,5 +1,6 @@
 //! All background work, off the UI thread: one lane per solver, one for
-//! the exact optimum (or in continuous mode the refined reference), one for
+//! the exact optimum (or in continuous mode the refined reference; on maps
+//! too large for the exact search, the A* and any-angle references), one for
 //! the ticks of the robots' drive and one for reading map files. Each lane
 //! is a single-slot job (gitui's `AsyncSingleJob`): a new request replaces
 //! the waiting one and cancels the running one through the engine's cancel
@@ -28,6 +29,7 @@ use evopath_engine::map::{self, Map};
 use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 use evopath_engine::planning::{self, Run};
+use evopath_engine::reference::{self, ReferencePlanner, ReferenceRun};
 use evopath_engine::solver::{Algorithm, Iteration, RunConfig};
 
 use super::document::Opening;
@@ -117,6 +119,12 @@ pub enum Work {
         geometry: Arc<Geometry>,
         time_limit: Option<std::time::Duration>,
     },
+    /// The references (A* and any-angle) where the exact search cannot
+    /// run; in the optimum's lane.
+    References {
+        map: Arc<Map>,
+        geometry: Arc<Geometry>,
+    },
     /// One tick of the robots' drives.
     Drive(Vec<Drive>),
     /// Read a map file.
@@ -127,7 +135,7 @@ impl Work {
     pub fn lane(&self) -> Lane {
         match self {
             Work::Solve(job) => Lane::Solver(job.algorithm),
-            Work::Optimum { .. } => Lane::Optimum,
+            Work::Optimum { .. } | Work::References { .. } => Lane::Optimum,
             Work::Drive(_) => Lane::Drive,
             Work::Load(_) => Lane::Load,
         }
@@ -153,6 +161,8 @@ pub enum Computed {
     /// The exact optimum: `Ok(None)` when no path is feasible, `Err` with the
     /// reason it is not defined (turn smoothness, size, time limit).
     Optimum(Result<Option<Box<Breakdown>>, String>),
+    /// Each reference planner's path, scored by the objective.
+    References(Vec<ReferenceRun>),
     /// The drives one tick on, and the obstacles of each one's world at
     /// every zoom (made here, off the UI thread).
     Drove(Vec<Drive>, Vec<Arc<Occupancy>>),
@@ -243,6 +253,14 @@ pub fn compute(job: Job, cancel: Option<Arc<AtomicBool>>, kept: &mut Kept) -> An
             }
             .within(time_limit);
             optimum_of(&map, &geometry.get(), &config)
+        }
+        Work::References { map, geometry } => {
+            let mut ev = Evaluator::with_segments(&map, geometry.get());
+            let runs = ReferencePlanner::ALL
+                .into_iter()
+                .map(|p| reference::run(p, &map, &mut ev))
+                .collect();
+            Computed::References(runs)
         }
         Work::Drive(mut drives) => {
             super::drive::step_all(&mut drives);

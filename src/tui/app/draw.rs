@@ -49,6 +49,7 @@ impl App {
         let title = title::TitleBar {
             document: &self.document,
             seed: self.planning.seed(),
+            planned_m: self.planning.planned_m(),
             theme,
         };
         f.render_widget(&title, screen.title);

@@ -208,6 +208,16 @@ pub const KEYS: &[Binding] = &[
     on(
         Part::Viewport,
         bind(
+            &[ch('R')],
+            "R",
+            Action::ToggleReference,
+            "show / hide the better reference path (A* or any-angle) in the overlay view, on maps too large for the exact search",
+            "",
+        ),
+    ),
+    on(
+        Part::Viewport,
+        bind(
             &[ch('z')],
             "z",
             Action::ZoomIn,

@@ -20,7 +20,7 @@ use evopath_engine::solver::Algorithm;
 use super::super::occupancy::Occupancy;
 use super::super::theme::Theme;
 use super::Scene;
-use super::layout::{Grid, Scale};
+use super::layout::{Grid, Scale, View};
 
 mod cells;
 
@@ -84,6 +84,21 @@ impl MapView<'_> {
             return (self.scene.frame_of(a)).map(|f| decode_path(self.scene.map, &f.best));
         }
         answer.run.as_ref().map(|r| r.breakdown.points.clone())
+    }
+
+    /// The better reference's path, under the solvers' in the overlay
+    /// view (on maps too large for the exact search; `R` hides it), not
+    /// during a drive or the animation.
+    fn reference(&self) -> Option<Vec<Point>> {
+        let scene = &self.scene;
+        let shown = scene.viewport.view() == View::Overlay
+            && scene.viewport.reference()
+            && scene.robots.is_none()
+            && !scene.animation.is_on();
+        shown
+            .then(|| scene.planning.references().best())
+            .flatten()
+            .map(|r| r.breakdown.points.clone())
     }
 
     /// Whether `a`'s path on screen is infeasible (its final result; the
@@ -156,11 +171,19 @@ impl MapView<'_> {
                 )
             })
             .collect();
+        let reference = self.reference();
         let (x_bounds, y_bounds) = self.grid.bounds();
         let canvas = Canvas::default()
             .x_bounds(x_bounds)
             .y_bounds(y_bounds)
             .paint(|ctx| {
+                if let Some(pts) = &reference {
+                    for w in pts.windows(2) {
+                        let c = theme.optimum_color();
+                        ctx.draw(&Line::new(w[0].x, w[0].y, w[1].x, w[1].y, c));
+                    }
+                    ctx.layer();
+                }
                 drive_lines(ctx, &drives, &theme);
                 path_lines(ctx, &paths, &theme);
             });

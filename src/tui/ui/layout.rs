@@ -64,8 +64,16 @@ impl Zooms {
     }
 }
 
-/// Height of the readout table: borders, header, three solvers, optimum.
-pub const READOUT_HEIGHT: u16 = 7;
+/// Height of the readout table on `map`: borders, header, three solvers
+/// and the optimum, or on a map too large for the exact search the two
+/// references.
+pub fn readout_height(map: &Map) -> u16 {
+    if map.cells() > evopath_engine::optimum::MAX_CELLS {
+        8
+    } else {
+        7
+    }
+}
 /// The chart is drawn only with at least this many rows.
 pub const CHART_MIN_HEIGHT: u16 = 6;
 /// Zoomed panes leave the chart its room only if they keep this many rows.
@@ -133,7 +141,7 @@ pub fn min_size_in(map: &Map, view: View) -> (u16, u16) {
         View::Overlay => 1,
     };
     let width = (grids * (2 * w + 2)).max(60);
-    let height = h + 2 + 1 + 1 + 1 + u32::from(READOUT_HEIGHT);
+    let height = h + 2 + 1 + 1 + 1 + u32::from(readout_height(map));
     (clamp16(width), clamp16(height))
 }
 
@@ -245,7 +253,7 @@ pub fn compute(area: Rect, map: &Map, look: Look) -> Screen {
 /// Three panes side by side over the readout, the chart under them.
 fn panes(body: Rect, map: &Map, look: Look, frame: Screen) -> Screen {
     let rows = side(map.height());
-    let spare_h = body.height.saturating_sub(READOUT_HEIGHT + 2);
+    let spare_h = body.height.saturating_sub(readout_height(map) + 2);
     let columns: [Rect; 3] = body.layout(&Layout::horizontal([Constraint::Fill(1); 3]));
     let inner_w = columns
         .iter()
@@ -282,7 +290,7 @@ fn panes(body: Rect, map: &Map, look: Look, frame: Screen) -> Screen {
     let pane_h = grid_h.saturating_add(2);
     let [panes_row, readout, chart] = body.layout(&Layout::vertical([
         Constraint::Length(pane_h),
-        Constraint::Length(READOUT_HEIGHT),
+        Constraint::Length(readout_height(map)),
         Constraint::Fill(1),
     ]));
     let panes: Vec<Rect> = columns
@@ -313,7 +321,7 @@ fn overlay(body: Rect, map: &Map, look: Look, frame: Screen) -> Screen {
     let rows = side(map.height());
     let [top, readout] = body.layout(&Layout::vertical([
         Constraint::Fill(1),
-        Constraint::Length(READOUT_HEIGHT),
+        Constraint::Length(readout_height(map)),
     ]));
     let mut max_w = top.width * 3 / 5;
     if u32::from(max_w.saturating_sub(2)) < 2 * side(map.width()) {

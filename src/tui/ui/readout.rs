@@ -1,6 +1,8 @@
 //! The readout table: one row a solver and one for the exact optimum (in
-//! continuous mode the refined reference), with the best objective and the
-//! fastest time marked. During the animation the rows are the frame's.
+//! continuous mode the refined reference; on a map too large for the exact
+//! search, one row each for the A* and any-angle references, the gaps
+//! measured against the better), with the best objective and the fastest
+//! time marked. During the animation the rows are the frame's.
 
 use std::time::Duration;
 
@@ -11,11 +13,13 @@ use ratatui::text::Text;
 use ratatui::widgets::{Block, Cell, Row, Table, Widget};
 
 use evopath_engine::objective::Breakdown;
+use evopath_engine::optimum;
 use evopath_engine::planning::Run;
+use evopath_engine::reference::{ReferencePlanner, ReferenceRun};
 use evopath_engine::solver::Algorithm;
 
 use super::super::animation::Animation;
-use super::super::planning::{OptimumState, Planning, SolverAnswer};
+use super::super::planning::{OptimumState, Planning, References, SolverAnswer};
 use super::super::theme::Theme;
 
 pub struct Readout<'a> {
@@ -78,16 +82,20 @@ pub fn signed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// The relative gap of an objective to `measure`, in percent (the
+/// difference where `measure` is not positive).
+fn gap_to(objective: f64, measure: f64) -> String {
+    if measure > 0.0 {
+        format!("{}%", signed((objective - measure) / measure * 100.0, 2))
+    } else {
+        signed(objective - measure, 3)
+    }
+}
+
 /// The relative gap of an objective to the optimum, in percent.
 pub fn gap(objective: f64, optimum: &OptimumState, pending: &str) -> String {
     match optimum {
-        OptimumState::Ready(Some(o)) if o.objective > 0.0 => {
-            format!(
-                "{}%",
-                signed((objective - o.objective) / o.objective * 100.0, 2)
-            )
-        }
-        OptimumState::Ready(Some(o)) => signed(objective - o.objective, 3),
+        OptimumState::Ready(Some(o)) => gap_to(objective, o.objective),
         OptimumState::Ready(None) => "-".into(),
         OptimumState::NotDefined(_) => "n/a".into(),
         OptimumState::Pending => pending.into(),
@@ -191,8 +199,57 @@ impl Readout<'_> {
         cells.push((iters.to_string(), plain));
         let shown = self.animation.iteration_of(self.planning, a);
         cells.push(self.stop(answer, run, shown));
-        cells.push((gap(b.objective, self.planning.optimum(), wait), plain));
+        cells.push((self.gap(b.objective), plain));
         cells
+    }
+
+    /// A row's gap: to the exact optimum, or where the map is too large for
+    /// it, to the better reference.
+    fn gap(&self, objective: f64) -> String {
+        let references = self.planning.references();
+        match references {
+            References::Off => gap(objective, self.planning.optimum(), self.theme.ellipsis()),
+            References::Pending => self.theme.ellipsis().to_string(),
+            References::Ready(_) => references
+                .best()
+                .map_or_else(|| "-".into(), |b| gap_to(objective, b.breakdown.objective)),
+        }
+    }
+
+    /// A reference's row (A* or any-angle): its path's terms, its search
+    /// time, and its gap to the better reference.
+    fn reference_row(&self, planner: ReferencePlanner) -> Cells {
+        let theme = &self.theme;
+        let style = theme.optimum();
+        // The row's name fits the solver column (6 wide).
+        let name = match planner {
+            ReferencePlanner::Astar => "A*",
+            ReferencePlanner::AnyAngle => "any∠",
+        };
+        let mut row: Cells = vec![(name.into(), style)];
+        let run: Option<&ReferenceRun> = match self.planning.references() {
+            References::Ready(runs) => runs.iter().find(|r| r.planner == planner),
+            _ => None,
+        };
+        match run {
+            Some(r) if r.path.is_some() => {
+                row.extend(terms(&r.breakdown).into_iter().map(|t| (t, style)));
+                row.push((millis(self.fixed_elapsed.unwrap_or(r.elapsed)), style));
+                row.extend(["-", "-"].map(|t| (t.to_string(), style)));
+                row.push(("reference".into(), style));
+                row.push((self.gap(r.breakdown.objective), style));
+            }
+            Some(_) => {
+                row.extend(std::iter::repeat_n(("-".to_string(), style), 8));
+                row.push(("no path".into(), style));
+                row.push(("-".into(), style));
+            }
+            None => row.extend(std::iter::repeat_n(
+                (theme.ellipsis().to_string(), theme.planning()),
+                10,
+            )),
+        }
+        row
     }
 
     /// The stop column: the animation's iteration, "planning", the
@@ -255,10 +312,15 @@ impl Readout<'_> {
                 (false, _) => "",
             },
             if on { "" } else { ", fastest time" },
-            if self.refined {
-                "refined cell optimum"
+            if self.planning.references().shown() {
+                format!(
+                    "better reference: no exact search over {} cells",
+                    optimum::MAX_CELLS
+                )
+            } else if self.refined {
+                "refined cell optimum".into()
             } else {
-                "exact optimum"
+                "exact optimum".into()
             }
         )
     }
@@ -269,6 +331,10 @@ impl Readout<'_> {
         let OptimumState::NotDefined(why) = self.planning.optimum() else {
             return;
         };
+        if self.planning.references().shown() {
+            // The references take the row; the title says why.
+            return;
+        }
         let y = area.y + 2 + 3;
         let x = area.x + 1 + COLUMNS[0].1 + 1;
         let right = area.right().saturating_sub(1);
@@ -289,7 +355,11 @@ impl Widget for &Readout<'_> {
             .into_iter()
             .map(|a| self.solver_row(a, bests))
             .collect();
-        rows.push(self.optimum_row());
+        if self.planning.references().shown() {
+            rows.extend(ReferencePlanner::ALL.map(|p| self.reference_row(p)));
+        } else {
+            rows.push(self.optimum_row());
+        }
         let pick = |cells: Cells| {
             Row::new(
                 keep.iter()

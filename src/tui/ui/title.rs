@@ -13,6 +13,9 @@ pub struct TitleBar<'a> {
     pub document: &'a Document,
     /// The solvers' seed.
     pub seed: u64,
+    /// The m the solvers' last runs had (the choice of `waypoints =
+    /// "auto"`).
+    pub planned_m: Option<usize>,
     pub theme: Theme,
 }
 
@@ -26,14 +29,14 @@ impl Widget for &TitleBar<'_> {
             0 => String::new(),
             last => format!(" | step {}/{last}", self.document.step()),
         };
+        let m = match (map.planner.waypoints_auto, self.planned_m) {
+            (false, _) => map.planner.waypoints.to_string(),
+            (true, Some(m)) => format!("auto ({m})"),
+            (true, None) => "auto".into(),
+        };
         let fields = format!(
-            "{}{dirty} | seed {} | m {} | {} | {}{}",
-            map.name,
-            self.seed,
-            map.planner.waypoints,
-            map.planner.mode,
-            map.objective.smoothness,
-            steps,
+            "{}{dirty} | seed {} | m {m} | {} | {}{}",
+            map.name, self.seed, map.planner.mode, map.objective.smoothness, steps,
         );
         // The program's name goes first when the fields need the room;
         // what still does not fit ends in an ellipsis.
