@@ -60,9 +60,13 @@ pub fn parse_map(text: &str, name: &str) -> Result<Map, ImportError> {
     map.target = map.cell_at(last);
     map.name = name.to_string();
     map.description = format!("Imported from the Moving AI benchmark map {name}.");
+    // m from the any-angle path on every benchmark map (three waypoints
+    // rarely reach through a maze or a room's doors), and the settings of
+    // large maps where the exact search cannot run.
     if map.cells() > LARGE_MAP_CELLS {
         map.planner = Planner::for_large_maps();
     }
+    map.planner.waypoints_auto = true;
     map.objective.penalty = large_map_penalty(&map);
     Ok(map)
 }
@@ -344,7 +348,18 @@ mod tests {
         assert_eq!(map.obstacle_numbers(), vec![5, 11]);
         assert_eq!(map.number(map.start), 1);
         assert_eq!(map.number(map.target), 12);
-        assert_eq!(map.objective.penalty, 1000.0);
+        // m from the any-angle path; the penalty above any path of up to
+        // the most waypoints.
+        assert!(map.planner.waypoints_auto);
+        assert_eq!(
+            map.planner.ps,
+            Planner::default().ps,
+            "small: default settings"
+        );
+        assert_eq!(
+            map.objective.penalty,
+            10.0 * 7.0 * (MAX_WAYPOINTS + 1) as f64
+        );
     }
 
     #[test]
