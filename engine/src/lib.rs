@@ -8,8 +8,9 @@
 //! so), and the folders of `src/` follow it: `base/` (1), `solver/` (2),
 //! `map/` (3), `objective/` (4), `plan/` (5 and 6), `study/` (7 to 9).
 //!
-//! 1. `geometry`: points, squares, inside / crosses / clearance; `text`:
-//!    file text made safe to print.
+//! 1. `geometry`: points, squares, inside / crosses / clearance; `number`:
+//!    numbers read from files; `text`: file text made safe to print;
+//!    `save`: atomic saving of every file the program writes.
 //! 2. `solver`: box-bounded minimisation with PS, GA and PSO, the driver
 //!    that runs them, costs and rankings; it knows nothing of maps.
 //! 3. `map`: the grid, the paper's cell numbers, TOML files, Moving AI import.
