@@ -31,6 +31,9 @@ pub fn import(args: &ImportArgs) -> CliResult {
         .map_err(Failure::input)?;
     match &args.out {
         Some(out) => {
+            // A FIFO, a device or a socket is refused with or without --force.
+            evopath_engine::save::check_replaceable(out)
+                .map_err(|e| Failure::input(format!("{}: cannot write: {e}", out.display())))?;
             if !args.force && std::fs::symlink_metadata(out).is_ok() {
                 return Err(Failure::input(format!(
                     "{} exists: pass --force to replace it, or choose another --out",

@@ -50,6 +50,9 @@ pub fn plot(args: &PlotArgs, limit: &Limit) -> CliResult {
             args.out.display()
         )));
     }
+    // A FIFO, a device or a socket is refused with or without --force.
+    evopath_engine::save::check_replaceable(&args.out)
+        .map_err(|e| Failure::input(format!("{}: cannot write: {e}", args.out.display())))?;
     if !args.force && std::fs::symlink_metadata(&args.out).is_ok() {
         return Err(Failure::input(format!(
             "{} exists: pass --force to replace it, or choose another --out",

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use evopath_engine::report::{self, ReportSpec};
-use evopath_engine::save::save_atomic;
+use evopath_engine::save::{self as save_set, SetError};
 
 use super::output::note;
 use super::progress::StatusBar;
@@ -54,12 +54,11 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
         )));
     }
     let readme = args.out.join("README.md");
-    if !args.force && std::fs::symlink_metadata(&readme).is_ok() {
-        return Err(Failure::input(format!(
-            "{} exists: pass --force to replace the report, or choose another --out",
-            readme.display()
-        )));
-    }
+    // Every file the report may write, before the experiments run; again
+    // when they are written.
+    let names = report::file_names();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    save_set::check_set(&args.out, &names, args.force).map_err(set_failure)?;
     let progress = StatusBar::start("report", Some(3 * (1 + 3 * args.seeds) + 3));
     let spec = ReportSpec {
         seeds: args.seeds,
@@ -80,19 +79,12 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
     })?;
     drop(spec);
     drop(progress);
-    std::fs::create_dir_all(&args.out).map_err(|e| {
-        Failure::input(format!(
-            "{}: cannot make the folder: {e}",
-            args.out.display()
-        ))
-    })?;
     // The figures first and the README last, so that a README never links
     // a figure that is not there.
-    for f in files.iter().skip(1).chain(files.first()) {
-        let path = args.out.join(&f.name);
-        save_atomic(&path, &f.contents)
-            .map_err(|e| Failure::input(format!("{}: cannot write: {e}", path.display())))?;
-    }
+    let set: Vec<(&str, &str)> = (files.iter().skip(1).chain(files.first()))
+        .map(|f| (f.name.as_str(), f.contents.as_str()))
+        .collect();
+    save_set::save_set(&args.out, &set, args.force).map_err(set_failure)?;
     note(&format!(
         "wrote {} and {} figures to {}",
         readme.display(),
@@ -100,4 +92,13 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
         args.out.display()
     ));
     Ok(())
+}
+
+/// A set of files not written: something in the way is the user's to
+/// resolve (exit 2), a failed write an I/O failure (exit 1).
+pub fn set_failure(e: SetError) -> Failure {
+    match e {
+        SetError::Refused(message) => Failure::input(message),
+        SetError::Io(message) => Failure { message, code: 1 },
+    }
 }

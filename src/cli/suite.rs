@@ -255,27 +255,16 @@ fn print_suite(result: &suite::Suite) -> CliResult {
     Ok(())
 }
 
-/// Every map as `DIR/<name>.toml`; refuses to replace a file without
-/// `force`, before writing any.
+/// Every map as `DIR/<name>.toml`, all or nothing; refuses to replace a
+/// file without `force` (checked before any write and again at write
+/// time), and a link or anything but a regular file even with it.
 fn save(dir: &std::path::Path, maps: &[Generated], force: bool) -> CliResult {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Failure::input(format!("{}: cannot make the folder: {e}", dir.display())))?;
-    let path = |g: &Generated| dir.join(format!("{}.toml", g.map.name));
-    if !force
-        && let Some(g) = maps
-            .iter()
-            .find(|g| std::fs::symlink_metadata(path(g)).is_ok())
-    {
-        return Err(Failure::input(format!(
-            "{} exists: pass --force to replace the suite's files, or choose another --save folder",
-            path(g).display()
-        )));
-    }
-    for g in maps {
-        g.map
-            .save(&path(g))
-            .map_err(|e| Failure::input(e.to_string()))?;
-    }
+    let texts: Vec<(String, String)> = maps
+        .iter()
+        .map(|g| (format!("{}.toml", g.map.name), g.map.to_toml()))
+        .collect();
+    let set: Vec<(&str, &str)> = texts.iter().map(|(n, t)| (n.as_str(), t.as_str())).collect();
+    evopath_engine::save::save_set(dir, &set, force).map_err(super::report::set_failure)?;
     note(&format!("saved {} maps to {}", maps.len(), dir.display()));
     Ok(())
 }

@@ -115,8 +115,13 @@ pub enum Action {
     Right,
     Select,
     Close,
+    /// Stop the program as the shell's job control does (Ctrl-z): the
+    /// terminal is the shell's until `fg`.
+    Suspend,
     /// In a yes/no question.
     Answer(bool),
+    /// In the question about a file changed on disk: read it again.
+    Reload,
     /// In a text field.
     Type(char),
     Backspace,

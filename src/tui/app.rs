@@ -99,6 +99,8 @@ struct Wants {
     signal: Option<i32>,
     /// The next frame drawn is to be written as SVG.
     export: bool,
+    /// Ctrl-z: stop until `fg`.
+    suspend: bool,
 }
 
 pub struct App {
@@ -211,6 +213,11 @@ impl App {
 
     pub fn signalled(&self) -> Option<i32> {
         self.wants.signal
+    }
+
+    /// True once after Ctrl-z: the loop is to stop until continued.
+    pub fn take_suspend(&mut self) -> bool {
+        std::mem::take(&mut self.wants.suspend)
     }
 
     /// True once after `x`: the frame just drawn is to be exported.
@@ -395,6 +402,7 @@ impl App {
                 }));
             }
             Action::Export => self.wants.export = true,
+            Action::Suspend => self.wants.suspend = true,
             _ => return EventState::NotConsumed,
         }
         EventState::Consumed
@@ -425,13 +433,9 @@ impl App {
             Request::Open(opening) => self.open(opening),
             Request::AskProblem(opening) => self.popups.ask_problem(opening),
             Request::Create(map) => self.create(*map),
-            Request::Save {
-                path,
-                replace,
-                drop_events,
-            } => {
+            Request::Save(saving) => {
                 let recent = self.options.recent.as_deref();
-                (self.document).save((path, replace, drop_events), recent, &mut q);
+                (self.document).save(saving, recent, &mut q);
             }
             Request::Recover(path) => self.document.recover(path, &mut q),
             Request::PauseDrive => self.drive.pause(),

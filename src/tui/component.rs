@@ -77,18 +77,38 @@ pub enum Request {
     AskProblem(Opening),
     /// Put this new map in place of the open one (likewise).
     Create(Box<Map>),
-    /// Save to `path`; `replace` a file that is not this map's own,
-    /// `drop_events` that no longer fit.
-    Save {
-        path: PathBuf,
-        replace: bool,
-        drop_events: bool,
-    },
+    /// Save, as [`Saving`] says.
+    Save(Saving),
     /// Open the edits of a recovery file.
     Recover(PathBuf),
     /// Stop the drive's clock (the animation starts).
     PauseDrive,
     Quit,
+}
+
+/// A save to `path`, and what the user already said yes to: `replace` a
+/// file that is not this map's own, `drop_events` that no longer fit,
+/// `confirmed` overwriting a file that changed on disk since it was opened
+/// or that belongs to another user.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Saving {
+    pub path: PathBuf,
+    pub replace: bool,
+    pub drop_events: bool,
+    pub confirmed: bool,
+}
+
+impl Saving {
+    /// A save to `path` that nothing was said yes to yet but (perhaps)
+    /// replacing it.
+    pub fn to(path: PathBuf, replace: bool) -> Self {
+        Saving {
+            path,
+            replace,
+            drop_events: false,
+            confirmed: false,
+        }
+    }
 }
 
 /// Requests in the order they were made.

@@ -13,7 +13,7 @@ use crate::benchmark;
 use evopath_engine::map::{Cell, Map, Source};
 
 use super::action::Action;
-use super::component::{EventState, Part, Queue, Request};
+use super::component::{EventState, Part, Queue, Request, Saving};
 use super::edit::{History, Snapshot};
 use super::keys::{self, Binding};
 use super::occupancy::Occupancy;
@@ -70,11 +70,47 @@ pub struct Document {
     dirty: bool,
     /// A new map never saved: unsaved however little it was edited.
     unsaved_new: bool,
+    /// The map's file as it was on disk when opened or last saved (a save
+    /// over a file changed since asks first).
+    on_disk: Option<Stamp>,
+}
+
+/// What tells one version of a file from another without reading it: its
+/// size, modification time and inode (a save by another program, atomic
+/// or not, changes at least one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Stamp {
+    len: u64,
+    modified: Option<std::time::SystemTime>,
+    inode: (u64, u64),
+}
+
+impl Stamp {
+    /// The stamp of the file at `path` (through links); `None` when there
+    /// is none.
+    fn of(path: &Path) -> Option<Stamp> {
+        use std::os::unix::fs::MetadataExt;
+        let m = std::fs::metadata(path).ok()?;
+        Some(Stamp {
+            len: m.len(),
+            modified: m.modified().ok(),
+            inode: (m.dev(), m.ino()),
+        })
+    }
+
+    /// The stamp of a map's file, if it came from one.
+    fn of_source(source: &Source) -> Option<Stamp> {
+        match source {
+            Source::File(path) => Stamp::of(path),
+            Source::Builtin(_) => None,
+        }
+    }
 }
 
 impl Document {
     pub fn new(map: Map, source: Source) -> Self {
         Document {
+            on_disk: Stamp::of_source(&source),
             imported: benchmark::is_benchmark_source(&source),
             saved: map.clone(),
             overview: Occupancy::of(&map),
@@ -163,11 +199,7 @@ impl Document {
                 q.push(Request::AskName(path.display().to_string()));
             }
             Action::Save => q.push(match &self.source {
-                Source::File(path) => Request::Save {
-                    path: path.clone(),
-                    replace: true,
-                    drop_events: false,
-                },
+                Source::File(path) => Request::Save(Saving::to(path.clone(), true)),
                 Source::Builtin(_) => Request::AskName(self.proposed_name(maps_dir)),
             }),
             Action::SaveAs => q.push(Request::AskName(match &self.source {
@@ -358,6 +390,7 @@ impl Document {
         self.saved = map.clone();
         self.map = map;
         self.imported = benchmark::is_benchmark_source(&source);
+        self.on_disk = Stamp::of_source(&source);
         self.source = source;
         self.history.clear();
         self.step = 0;
@@ -374,11 +407,16 @@ impl Document {
         self.unsaved_new = true;
     }
 
-    /// Ask whether to open the recovery file of this map, if there is one.
+    /// Ask whether to open each recovery file of this map (newest first),
+    /// if there are any.
     pub fn offer_recovery(&self, offer: bool, q: &mut Queue) {
-        let path = recovery::path_for(&self.source);
-        if offer && path.is_file() {
-            q.push(Request::Ask(Question::Recover(path)));
+        if !offer {
+            return;
+        }
+        let found = recovery::existing(&self.source);
+        if let Some((path, more)) = found.split_first() {
+            let (path, more) = (path.clone(), more.to_vec());
+            q.push(Request::Ask(Question::Recover { path, more }));
         }
     }
 
@@ -405,28 +443,44 @@ impl Document {
         }
     }
 
-    /// Save to `path`, asking first before replacing a file that is not
-    /// this map's own (unless `replace`) and before dropping events that no
-    /// longer fit (unless `drop_events`). A saved file joins the `recent`
-    /// files.
-    pub fn save(
-        &mut self,
-        (path, replace, drop_events): (PathBuf, bool, bool),
-        recent: Option<&Path>,
-        q: &mut Queue,
-    ) {
-        if !replace && path.exists() && (self.imported || !self.is_source(&path)) {
-            q.push(Request::Ask(Question::Overwrite(path)));
+    /// What to ask before saving as `saving` says, if anything: replacing
+    /// a file that is not this map's own (unless `replace`), a file that
+    /// changed on disk since it was opened or that belongs to another user
+    /// (unless `confirmed`), dropping events that no longer fit (unless
+    /// `drop_events`).
+    fn question_before(&self, saving: &Saving, map: &Map) -> Option<Question> {
+        let path = &saving.path;
+        if !saving.replace && path.exists() && (self.imported || !self.is_source(path)) {
+            return Some(Question::Overwrite(path.clone()));
+        }
+        if !saving.confirmed {
+            if self.is_source(path) && Stamp::of(path) != self.on_disk {
+                return Some(Question::Changed(saving.clone()));
+            }
+            if let Some(owner) = evopath_engine::save::foreign_owner(path) {
+                let saving = saving.clone();
+                return Some(Question::Foreign { saving, owner });
+            }
+        }
+        if !saving.drop_events && !map.events_apply() {
+            let what = events_named(map);
+            let saving = saving.clone();
+            return Some(Question::DropEvents { saving, what });
+        }
+        None
+    }
+
+    /// Save as `saving` says, asking first what [`Document::question_before`]
+    /// finds. A saved file joins the `recent` files.
+    pub fn save(&mut self, saving: Saving, recent: Option<&Path>, q: &mut Queue) {
+        let mut map = self.map.clone();
+        if let Some(question) = self.question_before(&saving, &map) {
+            q.push(Request::Ask(question));
             return;
         }
-        let mut map = self.map.clone();
+        let path = saving.path;
         let fits = map.events_apply();
         if !fits {
-            if !drop_events {
-                let what = events_named(&map);
-                q.push(Request::Ask(Question::DropEvents { path, what }));
-                return;
-            }
             map.events.clear();
         }
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -450,6 +504,7 @@ impl Document {
                     let _ = std::fs::remove_file(r);
                 }
                 self.saved = self.map.clone();
+                self.on_disk = Stamp::of(&path);
                 self.dirty = false;
                 self.unsaved_new = false;
                 remember(recent, &path);

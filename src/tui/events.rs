@@ -15,4 +15,9 @@ pub enum LoopEvent {
     Tick,
     /// SIGTERM, SIGINT, SIGHUP or SIGQUIT arrived.
     Signal(i32),
+    /// SIGTSTP arrived (`kill -TSTP`; Ctrl-z is a key in raw mode): stop
+    /// as job control does, the terminal given back first.
+    Suspend,
+    /// SIGCONT arrived: the terminal is set up again and redrawn.
+    Continued,
 }

@@ -80,6 +80,12 @@ pub trait EventSource<B: Backend> {
     }
     /// The terminal was resized (a real terminal needs nothing).
     fn resized(&mut self, _terminal: &mut Terminal<B>, _width: u16, _height: u16) {}
+    /// Stop until continued, the terminal the shell's meanwhile (Ctrl-z);
+    /// a script has no shell to go back to.
+    fn suspend(&mut self, _terminal: &mut Terminal<B>) {}
+    /// Set the terminal up again and make the next frame whole (after
+    /// SIGCONT).
+    fn continued(&mut self, _terminal: &mut Terminal<B>) {}
 }
 
 fn draw<B: Backend>(terminal: &mut Terminal<B>, app: &mut App) -> Result<(), B::Error> {
@@ -116,12 +122,23 @@ fn handle<B: Backend, S: EventSource<B>>(
             }
             let action = input::action(&e, app.screen(), app.focus());
             app.update(action);
+            if app.take_suspend() {
+                source.suspend(terminal);
+            }
             action != action::Action::Nothing
         }
         LoopEvent::Answer(answer) => app.answered(*answer),
         LoopEvent::Tick => app.on_tick(),
         LoopEvent::Signal(s) => {
             app.signal(s);
+            true
+        }
+        LoopEvent::Suspend => {
+            source.suspend(terminal);
+            true
+        }
+        LoopEvent::Continued => {
+            source.continued(terminal);
             true
         }
     }
@@ -174,6 +191,21 @@ impl<B: Backend> EventSource<B> for Live {
 
     fn try_next(&mut self) -> Option<LoopEvent> {
         self.rx.try_recv().ok()
+    }
+
+    fn suspend(&mut self, terminal: &mut Terminal<B>) {
+        restore_terminal();
+        // Stopped here (SIGSTOP, as SIGTSTP's default does) until `fg`.
+        let _ = signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGTSTP);
+        self.continued(terminal);
+    }
+
+    fn continued(&mut self, terminal: &mut Terminal<B>) {
+        use ratatui::crossterm::terminal::{EnterAlternateScreen, enable_raw_mode};
+        let _ = enable_raw_mode();
+        let _ = execute!(stdout(), EnterAlternateScreen, EnableMouseCapture);
+        // The screen the shell left is not the last frame: draw it whole.
+        let _ = terminal.clear();
     }
 }
 
@@ -234,30 +266,47 @@ const ENDING_SIGNALS: [i32; 4] = [
 
 const SIGNAL_GRACE: Duration = Duration::from_secs(3);
 
+/// The signals of job control: SIGTSTP stops the TUI as Ctrl-z does, and
+/// SIGCONT sets the terminal up again.
+const JOB_SIGNALS: [i32; 2] = [signal_hook::consts::SIGTSTP, signal_hook::consts::SIGCONT];
+
 fn spawn_signals(tx: Sender<LoopEvent>) -> io::Result<signal_hook::iterator::Handle> {
-    let mut signals = signal_hook::iterator::Signals::new(ENDING_SIGNALS)?;
+    let mut signals =
+        signal_hook::iterator::Signals::new(ENDING_SIGNALS.iter().chain(&JOB_SIGNALS))?;
     let handle = signals.handle();
     thread::Builder::new()
         .name("signals".into())
         .spawn(move || {
-            let Some(sig) = signals.forever().next() else {
-                return; // closed: the loop ended without a signal
-            };
-            if tx.send(LoopEvent::Signal(sig)).is_err() {
-                force_exit(sig);
-            }
-            // The loop restores the terminal and exits; should it not within
-            // the grace time, or should a second signal come, do it here.
-            let until = std::time::Instant::now() + SIGNAL_GRACE;
-            while std::time::Instant::now() < until {
-                if let Some(again) = signals.pending().next() {
-                    force_exit(again);
+            // Closed: the loop ended without a signal.
+            while let Some(sig) = signals.forever().next() {
+                let job = match sig {
+                    signal_hook::consts::SIGTSTP => LoopEvent::Suspend,
+                    signal_hook::consts::SIGCONT => LoopEvent::Continued,
+                    _ => ended_by(sig, &tx, &mut signals),
+                };
+                if tx.send(job).is_err() {
+                    return;
                 }
-                thread::sleep(Duration::from_millis(50));
             }
-            force_exit(sig)
         })?;
     Ok(handle)
+}
+
+/// An ending signal: passed to the loop, which restores the terminal and
+/// exits; should it not within the grace time, or should a second ending
+/// signal come, this restores the terminal and exits here.
+fn ended_by(sig: i32, tx: &Sender<LoopEvent>, signals: &mut signal_hook::iterator::Signals) -> ! {
+    if tx.send(LoopEvent::Signal(sig)).is_err() {
+        force_exit(sig);
+    }
+    let until = std::time::Instant::now() + SIGNAL_GRACE;
+    while std::time::Instant::now() < until {
+        if let Some(again) = signals.pending().find(|s| ENDING_SIGNALS.contains(s)) {
+            force_exit(again);
+        }
+        thread::sleep(Duration::from_millis(50));
+    }
+    force_exit(sig)
 }
 
 fn force_exit(sig: i32) -> ! {

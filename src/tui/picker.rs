@@ -30,7 +30,7 @@ fn is_map(path: &Path) -> bool {
     if path.extension().is_none_or(|e| e != "toml") {
         return false;
     }
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Some(text) = head(path, 1024 * 1024) else {
         return false;
     };
     let key = |k: &str| {
@@ -43,13 +43,19 @@ fn is_map(path: &Path) -> bool {
     key("width") && (key("height") || key("grid"))
 }
 
+/// The first `n` bytes of a regular file, as text; `None` for anything
+/// else (a FIFO or a device is never waited on).
+fn head(path: &Path, n: u64) -> Option<String> {
+    use std::io::Read;
+    let (file, _) = evopath_engine::save::open_regular(path).ok()?;
+    let mut bytes = Vec::new();
+    file.take(n).read_to_end(&mut bytes).ok()?;
+    Some(String::from_utf8_lossy(&bytes).into_owned())
+}
+
 /// The first line of a file (of at most 256 bytes), read no further.
 fn first_line(path: &Path) -> Option<String> {
-    use std::io::Read;
-    let mut head = [0u8; 256];
-    let n = std::fs::File::open(path).ok()?.read(&mut head).ok()?;
-    let text = String::from_utf8_lossy(&head[..n]);
-    text.lines().next().map(str::to_string)
+    head(path, 256).and_then(|t| t.lines().next().map(str::to_string))
 }
 
 /// The map files (`*.toml`, `*.map`) in `dir`, sorted by name.
@@ -59,7 +65,9 @@ fn files_in(dir: &Path) -> Vec<PathBuf> {
     };
     let mut files: Vec<PathBuf> = read
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| is_map(p))
+        // Only regular files (or links to one): a FIFO or a device is
+        // never opened.
+        .filter(|p| std::fs::metadata(p).is_ok_and(|m| m.is_file()) && is_map(p))
         .map(|p| p.strip_prefix("./").map(Path::to_path_buf).unwrap_or(p))
         .collect();
     files.sort();
@@ -153,8 +161,9 @@ pub fn complete(text: &str) -> (String, Vec<String>) {
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
             let folder = e.path().is_dir();
+            let regular = std::fs::metadata(e.path()).is_ok_and(|m| m.is_file());
             let fits = name.starts_with(stem)
-                && (folder || name.ends_with(".toml") || name.ends_with(".map"))
+                && (folder || (regular && (name.ends_with(".toml") || name.ends_with(".map"))))
                 && !(stem.is_empty() && name.starts_with('.'));
             fits.then_some((name, folder))
         })

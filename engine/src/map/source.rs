@@ -60,9 +60,11 @@ impl Map {
         file::parse(text).map_err(|(kind, span)| MapError::new(path, text, span, kind))
     }
 
-    /// Load a map from a TOML file.
+    /// Load a map from a TOML file: a regular file (or a link to one) of
+    /// at most [`MAX_MAP_FILE_BYTES`](super::MAX_MAP_FILE_BYTES); a FIFO or a
+    /// device is refused at once, without waiting on it.
     pub fn load(path: &Path) -> Result<Map, MapError> {
-        let text = std::fs::read_to_string(path).map_err(|e| MapError {
+        let text = read_map_text(path).map_err(|e| MapError {
             file: Some(path.to_path_buf()),
             position: None,
             kind: MapErrorKind::Io {
@@ -123,6 +125,11 @@ impl Map {
     }
 }
 
+/// The text of a map file, read as [`Map::load`] reads it.
+pub fn read_map_text(path: &Path) -> std::io::Result<String> {
+    crate::save::read_regular(path, super::MAX_MAP_FILE_BYTES)
+}
+
 /// Where a map came from, for titles and saving.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Source {
@@ -153,7 +160,7 @@ impl Source {
     pub fn text(&self) -> Option<String> {
         match self {
             Source::Builtin(name) => builtin_text(name).map(str::to_string),
-            Source::File(path) => std::fs::read_to_string(path).ok(),
+            Source::File(path) => read_map_text(path).ok(),
         }
     }
 }

@@ -223,6 +223,23 @@ fn path_figure<'a>(
     }
 }
 
+/// The names of every file a report may write, README.md first: what is
+/// checked in the folder before the experiments run.
+pub fn file_names() -> Vec<String> {
+    let mut names = vec!["README.md".to_string()];
+    for key in ["initial", "modified", "ztype"] {
+        names.extend(Algorithm::ALL.iter().map(|a| format!("paths-{key}-{a}.svg")));
+        names.push(format!("paths-{key}-all.svg"));
+        names.push(format!("convergence-{key}.svg"));
+        names.push(format!("success-{key}.svg"));
+    }
+    for a in Algorithm::ALL {
+        names.push(format!("dynamic-{a}.svg"));
+        names.push(format!("drive-{a}.svg"));
+    }
+    names
+}
+
 /// The report's files, README.md first.
 pub fn build(spec: &ReportSpec) -> Result<Vec<ReportFile>, ReportError> {
     let mut studies = Vec::new();

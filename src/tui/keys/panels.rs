@@ -217,6 +217,13 @@ pub const MESSAGES: &[Binding] = &[
 /// A yes/no question.
 pub const QUESTION: &[Binding] = &[
     bind(&[ch('y')], "y", Action::Answer(true), "yes", "yes"),
+    bind(
+        &[ch('r')],
+        "r",
+        Action::Reload,
+        "reload a file that changed on disk",
+        "reload",
+    ),
     other("any other key", Action::Answer(false), "no", "no"),
 ];
 

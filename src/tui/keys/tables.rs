@@ -68,6 +68,16 @@ pub const KEYS: &[Binding] = &[
     on(
         Part::Shell,
         bind(
+            &[ctrl('z')],
+            "Ctrl-z",
+            Action::Suspend,
+            "suspend to the shell (fg comes back)",
+            "",
+        ),
+    ),
+    on(
+        Part::Shell,
+        bind(
             &[code(KeyCode::Esc)],
             "Esc",
             Action::Cancel,

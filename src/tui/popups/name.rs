@@ -7,7 +7,7 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 
 use super::super::action::Action;
-use super::super::component::{Queue, Request};
+use super::super::component::{Queue, Request, Saving};
 use super::super::theme::Theme;
 use super::super::ui::{centred, dialog::Dialog};
 use super::PopupState;
@@ -50,11 +50,7 @@ impl NamePrompt {
                 if path.extension().is_none_or(|e| e != "toml") {
                     path.as_mut_os_string().push(".toml");
                 }
-                q.push(Request::Save {
-                    path,
-                    replace: false,
-                    drop_events: false,
-                });
+                q.push(Request::Save(Saving::to(path, false)));
                 return PopupState::Closed;
             }
             Action::Close => {

@@ -1,4 +1,5 @@
-//! The yes/no questions: `y` says yes, any other key no.
+//! The questions: `y` says yes, any other key no (and `r` reloads a file
+//! that changed on disk).
 
 use std::path::PathBuf;
 
@@ -6,10 +7,10 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 
 use super::super::document::Opening;
-use evopath_engine::map::Map;
+use evopath_engine::map::{Map, Source};
 
 use super::super::action::Action;
-use super::super::component::{Queue, Request};
+use super::super::component::{Queue, Request, Saving};
 use super::super::theme::Theme;
 use super::super::ui::{centred, dialog::Dialog};
 use super::PopupState;
@@ -25,38 +26,74 @@ pub enum Question {
     Overwrite(PathBuf),
     /// Save without the map's events, which no longer fit the edited map.
     DropEvents {
-        path: PathBuf,
+        saving: Saving,
         what: String,
     },
-    /// Open the edits that a signal saved to this recovery file.
-    Recover(PathBuf),
+    /// Open the edits that a signal saved to this recovery file; `more`
+    /// recovery files of the same map are offered after it.
+    Recover {
+        path: PathBuf,
+        more: Vec<PathBuf>,
+    },
+    /// The file changed on disk since it was opened (another program saved
+    /// it): overwrite, reload or cancel.
+    Changed(Saving),
+    /// The file belongs to another user: replace it (keeping its owner)?
+    Foreign {
+        saving: Saving,
+        owner: u32,
+    },
 }
 
 impl Question {
     /// Any key answers, and closes the question.
     pub fn event(&self, action: Action, q: &mut Queue) -> PopupState {
-        q.push(match (action, self.clone()) {
-            (Action::Answer(true), Question::Quit) => Request::Quit,
-            (Action::Answer(true), Question::Open(source)) => Request::Open(source),
-            (Action::Answer(true), Question::New(map)) => Request::Create(map),
-            (Action::Answer(true), Question::Overwrite(path)) => Request::Save {
-                path,
-                replace: true,
-                drop_events: false,
-            },
-            (Action::Answer(true), Question::DropEvents { path, .. }) => Request::Save {
-                path,
-                replace: true,
+        let yes = action == Action::Answer(true);
+        match self.clone() {
+            Question::Recover { path, more } => {
+                q.push(if yes {
+                    Request::Recover(path)
+                } else {
+                    Request::Say(format!(
+                        "kept {}; it is offered again until you delete it",
+                        path.display()
+                    ))
+                });
+                if let Some((next, rest)) = more.split_first() {
+                    q.push(Request::Ask(Question::Recover {
+                        path: next.clone(),
+                        more: rest.to_vec(),
+                    }));
+                }
+            }
+            Question::Changed(saving) if action == Action::Reload => {
+                q.push(Request::Open(Source::File(saving.path).into()));
+            }
+            _ if !yes => q.push(Request::Say("cancelled".into())),
+            Question::Quit => q.push(Request::Quit),
+            Question::Open(source) => q.push(Request::Open(source)),
+            Question::New(map) => q.push(Request::Create(map)),
+            Question::Overwrite(path) => q.push(Request::Save(Saving::to(path, true))),
+            Question::DropEvents { saving, .. } => q.push(Request::Save(Saving {
                 drop_events: true,
-            },
-            (Action::Answer(true), Question::Recover(path)) => Request::Recover(path),
-            (_, Question::Recover(path)) => Request::Say(format!(
-                "kept {}; it is offered again until you delete it",
-                path.display()
-            )),
-            _ => Request::Say("cancelled".into()),
-        });
+                ..saving
+            })),
+            Question::Changed(saving) | Question::Foreign { saving, .. } => {
+                q.push(Request::Save(Saving {
+                    confirmed: true,
+                    ..saving
+                }));
+            }
+        }
         PopupState::Closed
+    }
+
+    /// The keys that answer, as the question's last line says them.
+    fn keys(&self) -> &'static str {
+        match self {
+            Question::Changed(_) => "y: overwrite    r: reload    any other key: cancel",
+            _ => "y: yes    any other key: no",
+        }
     }
 
     /// The question's title and its line.
@@ -81,14 +118,28 @@ impl Question {
                     path.display()
                 ),
             ),
-            Question::DropEvents { path, what } => (
+            Question::DropEvents { saving, what } => (
                 "save without events?",
                 format!(
                     "The edited obstacles no longer fit the map's {what}. Save {} without them?",
-                    path.display()
+                    saving.path.display()
                 ),
             ),
-            Question::Recover(path) => (
+            Question::Changed(saving) => (
+                "changed on disk",
+                format!(
+                    "{} changed on disk since you opened it: overwrite it with your edits, reload it (your edits are dropped) or cancel?",
+                    saving.path.display()
+                ),
+            ),
+            Question::Foreign { saving, owner } => (
+                "another user's file",
+                format!(
+                    "{} belongs to another user (uid {owner}). Replace it? (its owner and permissions are kept)",
+                    saving.path.display()
+                ),
+            ),
+            Question::Recover { path, .. } => (
                 "recover?",
                 format!(
                     "Unsaved edits of this map were written to {} when evopath was stopped. Open them? (no keeps the file)",
@@ -105,7 +156,7 @@ impl Question {
             u16::try_from(line.chars().count().div_ceil(usize::from(width - 2))).unwrap_or(4);
         let dialog = Dialog {
             title,
-            lines: vec![line, String::new(), "y: yes    any other key: no".into()],
+            lines: vec![line, String::new(), self.keys().into()],
             theme,
         };
         f.render_widget(&dialog, centred(body, width, text_rows + 5));

@@ -20,6 +20,7 @@ mod write;
 pub(super) use merge::update;
 pub(super) use read::parse;
 pub(super) use settings::{setting, with_setting};
+pub use read::MAX_MAP_FILE_BYTES;
 pub use solvers::OLD_KEYS;
 pub(super) use write::write;
 

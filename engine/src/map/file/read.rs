@@ -15,6 +15,10 @@ use crate::map::{
 };
 use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
 
+/// The largest map file that is read (64 MB): a larger file, or a device
+/// that never ends, is refused before it is read.
+pub const MAX_MAP_FILE_BYTES: u64 = 64 * 1024 * 1024;
+
 /// A number that TOML may write as an integer or a float.
 #[derive(Clone, Copy, Debug)]
 struct Number(f64);
