@@ -197,3 +197,206 @@ fn sigint_restores_the_terminal() {
 fn sigquit_restores_the_terminal() {
     end_by("QUIT", 3, false);
 }
+
+/// Start `script` in a new tmux session of `tmux`, and wait for the TUI.
+fn start_tui(tmux: &Tmux, script: &str) {
+    let o = tmux.run(&[
+        "new-session",
+        "-d",
+        "-s",
+        "t",
+        "-x",
+        "120",
+        "-y",
+        "40",
+        script,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Wait for the TUI's screen, and edit the map (a click adds an obstacle).
+fn wait_and_edit(tmux: &Tmux) {
+    let screen = tmux.wait_for("evopath |", Duration::from_secs(20));
+    assert!(
+        screen.contains("evopath |"),
+        "the TUI did not start:\n{screen}"
+    );
+    let _ = tmux.run(&["send-keys", "-t", "t", "-l", "\x1b[<0;12;4M\x1b[<0;12;4m"]);
+    let s = tmux.wait_for("[+]", Duration::from_secs(10));
+    assert!(s.contains("[+]"), "the click made no edit:\n{s}");
+}
+
+#[test]
+fn ctrl_z_gives_the_terminal_back_and_fg_restores_it() {
+    if !tmux_found() {
+        return;
+    }
+    let scratch = common::tui::scratch();
+    let dir = scratch.path();
+    std::fs::write(dir.join("z.toml"), evopath_engine::map::BUILTIN[2].1).unwrap();
+    let tmux = Tmux::new("ctrl-z");
+    // An interactive shell, with job control, as a user has.
+    start_tui(&tmux, "env PS1='$ ' bash --norc --noprofile -i");
+    let command = format!(
+        "cd {} && {} --map z.toml",
+        dir.display(),
+        env!("CARGO_BIN_EXE_evopath")
+    );
+    let _ = tmux.run(&["send-keys", "-t", "t", "-l", &command]);
+    let _ = tmux.run(&["send-keys", "-t", "t", "Enter"]);
+    let screen = tmux.wait_for("evopath |", Duration::from_secs(20));
+    assert!(
+        screen.contains("evopath |"),
+        "the TUI did not start:\n{screen}"
+    );
+    assert_eq!(tmux.format("#{alternate_on}"), "1");
+    assert_eq!(tmux.format("#{mouse_any_flag}"), "1");
+    let _ = tmux.run(&["send-keys", "-t", "t", "C-z"]);
+    let screen = tmux.wait_for("Stopped", Duration::from_secs(10));
+    assert!(
+        screen.contains("Stopped"),
+        "the shell has the terminal:\n{screen}"
+    );
+    assert_eq!(tmux.format("#{alternate_on}"), "0", "main screen back");
+    assert_eq!(tmux.format("#{mouse_any_flag}"), "0", "mouse off");
+    assert_eq!(tmux.format("#{cursor_flag}"), "1", "cursor shown");
+    // The shell reads a line as usual (raw mode is off), and `fg` comes back.
+    let _ = tmux.run(&["send-keys", "-t", "t", "-l", "clear; fg"]);
+    let _ = tmux.run(&["send-keys", "-t", "t", "Enter"]);
+    let until = Instant::now() + Duration::from_secs(10);
+    while tmux.format("#{alternate_on}") != "1" && Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let screen = tmux.wait_for("evopath |", Duration::from_secs(10));
+    assert!(screen.contains("evopath |"), "redrawn after fg:\n{screen}");
+    assert!(
+        screen.contains("results"),
+        "the whole screen drawn:\n{screen}"
+    );
+    assert_eq!(
+        tmux.format("#{alternate_on}"),
+        "1",
+        "alternate screen again"
+    );
+    assert_eq!(
+        tmux.format("#{mouse_any_flag}"),
+        "1",
+        "mouse reporting again"
+    );
+    // Keys work again: q quits, and the shell is back.
+    let _ = tmux.run(&["send-keys", "-t", "t", "q"]);
+    let until = Instant::now() + Duration::from_secs(10);
+    while tmux.format("#{alternate_on}") != "0" && Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert_eq!(
+        tmux.format("#{alternate_on}"),
+        "0",
+        "q quit:\n{}",
+        tmux.screen()
+    );
+}
+
+#[test]
+fn a_signal_while_the_picker_lists_a_fifo_still_writes_the_recovery_file() {
+    if !tmux_found() {
+        return;
+    }
+    let scratch = common::tui::scratch();
+    let dir = scratch.path();
+    std::fs::write(dir.join("z.toml"), evopath_engine::map::BUILTIN[2].1).unwrap();
+    let fifo = dir.join("trap.toml");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let tmux = Tmux::new("fifo");
+    start_tui(
+        &tmux,
+        &format!(
+            "cd {} && {} --map z.toml; echo EXIT=$?; sleep 30",
+            dir.display(),
+            env!("CARGO_BIN_EXE_evopath")
+        ),
+    );
+    wait_and_edit(&tmux);
+    // The picker lists the folder, the FIFO in it too.
+    let _ = tmux.run(&["send-keys", "-t", "t", "o"]);
+    let screen = tmux.wait_for("(built-in)", Duration::from_secs(10));
+    assert!(
+        screen.contains("(built-in)"),
+        "the picker is open:\n{screen}"
+    );
+    assert!(
+        !screen.contains("trap.toml"),
+        "a FIFO is not listed:\n{screen}"
+    );
+    let pid = evopath_pid(&tmux);
+    assert!(
+        Command::new("kill")
+            .args(["-s", "TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let screen = tmux.wait_for("EXIT=", Duration::from_secs(20));
+    assert!(screen.contains("EXIT=143"), "{screen}");
+    assert!(
+        screen.contains("unsaved edits written to z.toml.recover"),
+        "{screen}"
+    );
+    assert!(dir.join("z.toml.recover").is_file());
+}
+
+#[test]
+fn recovery_goes_to_the_state_folder_when_the_maps_folder_is_gone() {
+    if !tmux_found() {
+        return;
+    }
+    let scratch = common::tui::scratch();
+    let dir = scratch.path();
+    let sub = dir.join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    std::fs::write(sub.join("z.toml"), evopath_engine::map::BUILTIN[2].1).unwrap();
+    let state = dir.join("state");
+    let tmux = Tmux::new("state");
+    start_tui(
+        &tmux,
+        &format!(
+            "cd {} && XDG_STATE_HOME={} {} --map sub/z.toml; echo EXIT=$?; sleep 30",
+            dir.display(),
+            state.display(),
+            env!("CARGO_BIN_EXE_evopath")
+        ),
+    );
+    wait_and_edit(&tmux);
+    std::fs::remove_dir_all(&sub).unwrap();
+    let pid = evopath_pid(&tmux);
+    assert!(
+        Command::new("kill")
+            .args(["-s", "TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let screen = tmux.wait_for("EXIT=", Duration::from_secs(20));
+    assert!(screen.contains("EXIT=143"), "{screen}");
+    let name = format!("{}/sub/z.toml.recover", dir.display()).replace('/', "%");
+    let recovery = state.join("evopath").join(name);
+    assert!(
+        recovery.is_file(),
+        "{} is there:\n{screen}",
+        recovery.display()
+    );
+    let flat = screen.replace('\n', "");
+    assert!(flat.contains("unsaved edits written to"), "{screen}");
+    assert!(
+        flat.contains("state/evopath/%"),
+        "the message says where:\n{screen}"
+    );
+    let recovered = evopath_engine::map::Map::load(&recovery).unwrap();
+    assert_ne!(Some(recovered), evopath_engine::map::Map::builtin("ztype"));
+}

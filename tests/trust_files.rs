@@ -188,7 +188,10 @@ fn a_full_disk_leaves_no_half_written_report() {
     let line = stderr.trim_end();
     assert!(line.starts_with(&format!("error: {rep}: ")), "{stderr}");
     assert!(line.contains("No space left on device"), "{stderr}");
-    assert!(!line.contains(".evopath-"), "the temporary folder is not named: {line}");
+    assert!(
+        !line.contains(".evopath-"),
+        "the temporary folder is not named: {line}"
+    );
     // Nothing left on the disk: not the folder, not a temporary file.
     let listed: Vec<&str> = stdout.lines().filter(|l| !l.starts_with("EXIT=")).collect();
     assert!(listed.is_empty(), "left on the full disk: {listed:?}");

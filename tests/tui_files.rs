@@ -81,7 +81,12 @@ fn a_file_changed_on_disk_is_not_overwritten_without_asking() {
     s.ch('w');
     s.run();
     let screen = s.screen();
-    assert!(screen.contains("changed on disk since you opened it"), "{screen}");
+    assert!(screen.contains("changed on disk since you"), "{screen}");
+    let asked = matches!(
+        s.app.popups().open(),
+        Some(Popup::Question(Question::Changed(saving))) if saving.path == file
+    );
+    assert!(asked, "{screen}");
     assert!(screen.contains("r: reload"), "{screen}");
     s.ch('n');
     s.run();
@@ -161,7 +166,10 @@ fn a_fifo_where_the_map_was_is_never_replaced() {
         s.run();
         (s.status().unwrap_or_default().to_string(), s.dirty())
     });
-    assert!(status.contains("a FIFO (named pipe), not a regular file"), "{status}");
+    assert!(
+        status.contains("a FIFO (named pipe), not a regular file"),
+        "{status}"
+    );
     assert!(dirty, "the edits are kept");
     assert!(is_fifo(&file));
 }
@@ -179,7 +187,10 @@ fn the_picker_lists_only_regular_files_and_never_waits_on_a_fifo() {
         let Some(Popup::Picker(p)) = s.app.popups().open() else {
             panic!("the picker is open: {}", s.screen())
         };
-        p.entries().iter().map(tui::picker::label).collect::<Vec<_>>()
+        p.entries()
+            .iter()
+            .map(tui::picker::label)
+            .collect::<Vec<_>>()
     });
     assert!(labels.iter().any(|l| l.ends_with("z.toml")), "{labels:?}");
     assert!(!labels.iter().any(|l| l.contains("trap")), "{labels:?}");
@@ -201,7 +212,10 @@ fn a_fifo_typed_in_the_picker_is_refused_at_once() {
         }
         s.key(KeyCode::Enter, KeyModifiers::NONE);
         s.run();
-        (s.status().unwrap_or_default().to_string(), s.map().name.clone())
+        (
+            s.status().unwrap_or_default().to_string(),
+            s.map().name.clone(),
+        )
     });
     assert!(status.contains("cannot open"), "{status}");
     assert!(status.contains("a FIFO (named pipe)"), "{status}");

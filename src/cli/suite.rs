@@ -263,7 +263,10 @@ fn save(dir: &std::path::Path, maps: &[Generated], force: bool) -> CliResult {
         .iter()
         .map(|g| (format!("{}.toml", g.map.name), g.map.to_toml()))
         .collect();
-    let set: Vec<(&str, &str)> = texts.iter().map(|(n, t)| (n.as_str(), t.as_str())).collect();
+    let set: Vec<(&str, &str)> = texts
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
     evopath_engine::save::save_set(dir, &set, force).map_err(super::report::set_failure)?;
     note(&format!("saved {} maps to {}", maps.len(), dir.display()));
     Ok(())

@@ -118,13 +118,8 @@ pub fn write(map: &Map, source: &Source) -> Result<PathBuf, String> {
     if let Some(dir) = state.parent() {
         let _ = std::fs::create_dir_all(dir);
     }
-    write_new(&state, &text).map_err(|e| {
-        format!(
-            "{}: {why}; {}: {e}",
-            beside.display(),
-            state.display()
-        )
-    })
+    write_new(&state, &text)
+        .map_err(|e| format!("{}: {why}; {}: {e}", beside.display(), state.display()))
 }
 
 #[cfg(test)]

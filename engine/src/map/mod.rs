@@ -17,7 +17,9 @@ pub mod movingai;
 mod source;
 
 pub use drive::{DriveSettings, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
-pub use file::{BadValue, MAX_MAP_FILE_BYTES, MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS, UnknownKey};
+pub use file::{
+    BadValue, MAX_MAP_FILE_BYTES, MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS, UnknownKey,
+};
 pub use source::{BUILTIN, Source, builtin_text, read_map_text};
 
 /// Smallest and largest width or height of a map.

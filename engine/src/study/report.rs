@@ -228,7 +228,11 @@ fn path_figure<'a>(
 pub fn file_names() -> Vec<String> {
     let mut names = vec!["README.md".to_string()];
     for key in ["initial", "modified", "ztype"] {
-        names.extend(Algorithm::ALL.iter().map(|a| format!("paths-{key}-{a}.svg")));
+        names.extend(
+            Algorithm::ALL
+                .iter()
+                .map(|a| format!("paths-{key}-{a}.svg")),
+        );
         names.push(format!("paths-{key}-all.svg"));
         names.push(format!("convergence-{key}.svg"));
         names.push(format!("success-{key}.svg"));

@@ -72,7 +72,10 @@ pub fn check_set(dir: &Path, names: &[&str], force: bool) -> Result<(), SetError
     }
     for name in names {
         let mut parts = Path::new(name).components();
-        if !matches!((parts.next(), parts.next()), (Some(Component::Normal(_)), None)) {
+        if !matches!(
+            (parts.next(), parts.next()),
+            (Some(Component::Normal(_)), None)
+        ) {
             return Err(SetError::Refused(format!(
                 "{name:?} is not a plain file name: it would be written outside {}",
                 dir.display()
@@ -163,13 +166,17 @@ pub(super) fn save_set_failing(
     let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
     check_set(dir, &names, force)?;
     let made = !dir.exists();
-    std::fs::create_dir_all(dir).map_err(|e| {
-        SetError::Io(format!("{}: cannot make the folder: {e}", dir.display()))
-    })?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| SetError::Io(format!("{}: cannot make the folder: {e}", dir.display())))?;
     let result = tempfile::Builder::new()
         .prefix(".evopath-")
         .tempdir_in(dir)
-        .map_err(|e| SetError::Io(format!("{}: cannot write in the folder: {e}", dir.display())))
+        .map_err(|e| {
+            SetError::Io(format!(
+                "{}: cannot write in the folder: {e}",
+                dir.display()
+            ))
+        })
         .and_then(|tmp| {
             write_all(tmp.path(), files, fail_after).map_err(|e| {
                 SetError::Io(format!(

@@ -37,7 +37,9 @@ fn a_fifo_is_never_replaced() {
 #[test]
 fn a_device_is_never_replaced() {
     // /dev/null itself is only looked at: the refusal comes before any write.
-    let e = check_replaceable(Path::new("/dev/null")).unwrap_err().to_string();
+    let e = check_replaceable(Path::new("/dev/null"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("a character device"), "{e}");
 }
 
@@ -67,8 +69,13 @@ fn reading_stops_at_the_cap() {
     std::fs::write(&big, vec![b'#'; 2 * 1024 * 1024 + 1]).unwrap();
     let e = read_regular(&big, 2 * 1024 * 1024).unwrap_err().to_string();
     assert!(e.contains("over 2 MB"), "{e}");
-    assert_eq!(read_regular(&big, 4 * 1024 * 1024).unwrap().len(), 2 * 1024 * 1024 + 1);
-    let e = read_regular(Path::new("/dev/zero"), 1024).unwrap_err().to_string();
+    assert_eq!(
+        read_regular(&big, 4 * 1024 * 1024).unwrap().len(),
+        2 * 1024 * 1024 + 1
+    );
+    let e = read_regular(Path::new("/dev/zero"), 1024)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("character device"), "{e}");
 }
 
@@ -156,7 +163,10 @@ fn a_file_that_appears_after_the_check_is_kept() {
     std::fs::write(out.join("README.md"), "mine").unwrap();
     let e = save_set(&out, &files, false).unwrap_err();
     assert!(e.to_string().contains("README.md exists"), "{e}");
-    assert_eq!(std::fs::read_to_string(out.join("README.md")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(out.join("README.md")).unwrap(),
+        "mine"
+    );
     assert!(!out.join("a.svg").exists());
 }
 
@@ -171,12 +181,18 @@ fn a_full_disk_leaves_nothing_half_written() {
     };
     assert!(m.starts_with(&out.display().to_string()), "{m}");
     assert!(m.contains("No space left on device"), "{m}");
-    assert!(!m.contains(".evopath-"), "the temporary folder is not named: {m}");
+    assert!(
+        !m.contains(".evopath-"),
+        "the temporary folder is not named: {m}"
+    );
     assert!(!out.exists(), "the folder made for the set is gone again");
     // Into a folder that was there: it is left as it was.
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("notes.txt"), "keep").unwrap();
     assert!(save_set_failing(&out, &files, false, Some(1)).is_err());
-    let left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(left, vec![std::ffi::OsString::from("notes.txt")]);
 }

@@ -18,9 +18,9 @@ mod solvers;
 mod write;
 
 pub(super) use merge::update;
+pub use read::MAX_MAP_FILE_BYTES;
 pub(super) use read::parse;
 pub(super) use settings::{setting, with_setting};
-pub use read::MAX_MAP_FILE_BYTES;
 pub use solvers::OLD_KEYS;
 pub(super) use write::write;
 
