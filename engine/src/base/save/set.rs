@@ -104,6 +104,13 @@ fn write_all(tmp: &Path, files: &[(&str, &str)], fail_after: Option<usize>) -> s
     Ok(())
 }
 
+/// Give the new file at `path` the permissions and owner of `existing`.
+fn keep_looks(path: &Path, existing: &std::fs::Metadata) -> std::io::Result<()> {
+    let file = std::fs::File::open(path)?;
+    super::keep_owner(&file, existing)?;
+    file.set_permissions(existing.permissions())
+}
+
 /// Move the written files from `tmp` to their names in `dir`, in order;
 /// on failure the files that were new are removed again (a file replaced
 /// with `force` stays replaced).
@@ -114,11 +121,12 @@ fn place_all(tmp: &Path, dir: &Path, files: &[(&str, &str)], force: bool) -> Res
         let from = tmp.join(name);
         let to = dir.join(name);
         let moved = check_one(&to, force).and_then(|()| {
-            let exists = std::fs::symlink_metadata(&to).is_ok();
-            let done = if exists {
-                std::fs::rename(&from, &to)
-            } else {
-                super::place_new(&from, &to)
+            let existing = std::fs::symlink_metadata(&to).ok();
+            let exists = existing.is_some();
+            let done = match existing {
+                // A replaced file keeps its permissions and owner.
+                Some(m) => keep_looks(&from, &m).and_then(|()| std::fs::rename(&from, &to)),
+                None => super::place_new(&from, &to),
             };
             done.map(|()| !exists).map_err(|e| match e.kind() {
                 std::io::ErrorKind::AlreadyExists => SetError::Refused(format!(
