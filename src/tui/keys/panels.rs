@@ -222,7 +222,7 @@ pub const QUESTION: &[Binding] = &[
         "r",
         Action::Reload,
         "reload a file that changed on disk",
-        "reload",
+        "",
     ),
     other("any other key", Action::Answer(false), "no", "no"),
 ];
