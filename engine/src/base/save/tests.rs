@@ -149,7 +149,10 @@ fn a_set_refuses_links_and_existing_files_before_any_write() {
     std::fs::set_permissions(out.join("a.svg"), std::fs::Permissions::from_mode(0o600)).unwrap();
     save_set(&out, &files, true).unwrap();
     assert_eq!(std::fs::read_to_string(out.join("a.svg")).unwrap(), "A");
-    let mode = std::fs::metadata(out.join("a.svg")).unwrap().permissions().mode();
+    let mode = std::fs::metadata(out.join("a.svg"))
+        .unwrap()
+        .permissions()
+        .mode();
     assert_eq!(mode & 0o7777, 0o600, "a replaced file keeps its mode");
     assert_eq!(std::fs::read_to_string(out.join("README.md")).unwrap(), "R");
     let e = check_set(&out, &["../b.svg"], true).unwrap_err();
