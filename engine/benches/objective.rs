@@ -126,7 +126,10 @@ fn segments_of(map: &Map, length: f64, n: usize, centres: bool) -> Vec<(Point, P
             let (dx, dy) = (length * angle.cos(), length * angle.sin());
             let x0 = rng.random::<f64>() * (side - dx.abs()) + dx.min(0.0).abs();
             let y0 = rng.random::<f64>() * (side - dy.abs()) + dy.min(0.0).abs();
-            let a = Point::new(snap(x0.clamp(0.0, side - 0.5)), snap(y0.clamp(0.0, side - 0.5)));
+            let a = Point::new(
+                snap(x0.clamp(0.0, side - 0.5)),
+                snap(y0.clamp(0.0, side - 0.5)),
+            );
             let b = Point::new(
                 snap((x0 + dx).clamp(0.0, side - 0.5)),
                 snap((y0 + dy).clamp(0.0, side - 0.5)),
