@@ -54,7 +54,8 @@ pub fn scenarios_beside(file: &Path) -> PathBuf {
 }
 
 fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
+    evopath_engine::map::read_capped(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))
 }
 
 fn at(path: &Path, e: movingai::ImportError) -> String {

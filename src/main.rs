@@ -8,13 +8,32 @@ use cli::output::{out, outln};
 use cli::{Cli, Command, Failure, Limit};
 
 fn main() {
-    let mut args = Cli::parse();
+    let mut args = Cli::try_parse().unwrap_or_else(|e| parse_failure(&e));
     let result = args.resolve().and_then(|()| dispatch(&args));
     if let Err(Failure { message, code }) = result {
         if !message.is_empty() {
             cli::output::note(&format!("error: {message}"));
         }
         std::process::exit(code);
+    }
+}
+
+/// clap's answer when it does not run a command: help and the version on
+/// stdout (status 0, or 1 with one line on stderr when stdout cannot take
+/// them: a full disk), a usage error on stderr (status 2).
+fn parse_failure(e: &clap::Error) -> ! {
+    use std::io::Write;
+    let printed = e.print().and_then(|()| std::io::stdout().flush());
+    let code = e.exit_code();
+    match printed {
+        Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => {
+            std::process::exit(cli::output::BROKEN_PIPE)
+        }
+        Err(err) => {
+            cli::output::note(&format!("error: cannot write the output: {err}"));
+            std::process::exit(if code == 0 { 1 } else { code })
+        }
+        Ok(()) => std::process::exit(code),
     }
 }
 

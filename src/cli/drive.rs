@@ -9,7 +9,7 @@ use evopath_engine::reference::ReferencePlanner;
 use evopath_engine::solver::Algorithm;
 
 use super::experiments::{SolverArgs, load};
-use super::output::{out, outln};
+use super::output::{escape_display, out, outln};
 use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, MapArg, Overrides, print_json};
 
@@ -87,37 +87,78 @@ pub fn drive(args: &DriveArgs, limit: &Limit) -> CliResult {
             .parse::<Replan>()
             .map_err(|e| Failure::input(format!("--replan: {e}")))?;
     }
-    let methods = methods(&args.algo);
+    let mut methods = methods(&args.algo);
+    // `all` drives the exact reference where it is defined; elsewhere the
+    // others drive and the output says why it is not there (as `compare`
+    // does). Asked for by name, it is refused with the reason.
+    let exact_absent = match evopath_engine::optimum::defined_for(&map) {
+        Err(e) if args.algo.contains(&DriveAlgoArg::All) => {
+            methods.retain(|m| *m != Method::Exact);
+            Some(e.to_string())
+        }
+        _ => None,
+    };
     let progress = StatusBar::start("driving", None);
-    progress.message(format!("{} planners on {}", methods.len(), map.name));
-    let drives = drive::run_all(&map, &methods, &limit.config(None).for_run(args.seed, None))
+    progress.message(format!(
+        "{} planners on {}",
+        methods.len(),
+        escape_display(&map.name)
+    ));
+    let mut drives = drive::run_all(&map, &methods, &limit.config(None).for_run(args.seed, None))
         .map_err(|e| Failure::input(e.to_string()))?;
     drop(progress);
-    if drives.reports.iter().any(|r| r.end == Some(End::TimeLimit)) {
-        return Err(Failure {
-            message: limit.reached("the drive"),
-            code: 1,
-        });
-    }
+    drives.exact_absent = exact_absent;
     if args.json {
-        return print_json(&drives);
-    }
-    if args.markdown {
+        print_json(&drives)?;
+    } else if args.markdown {
         out!("{}", drives.markdown());
-        return Ok(());
+    } else {
+        print_plain(&drives)?;
     }
-    print_plain(&drives)
+    warn_time_limit(&drives, &methods, limit);
+    Ok(())
+}
+
+/// A drive the time limit stopped keeps the ticks it ran (its end is
+/// `time-limit`); the warning says which, and which planners did not drive.
+fn warn_time_limit(drives: &Drives, methods: &[Method], limit: &Limit) {
+    let Some(cut) = drives
+        .reports
+        .iter()
+        .find(|r| r.end == Some(End::TimeLimit))
+    else {
+        return;
+    };
+    let left: Vec<&str> = methods
+        .iter()
+        .skip(drives.reports.len())
+        .map(|m| m.name())
+        .collect();
+    let not_driven = if left.is_empty() {
+        String::new()
+    } else {
+        format!("; not driven: {}", left.join(", "))
+    };
+    super::output::note(&format!(
+        "warning: the time limit of {} s stopped the {} drive after {} ticks{not_driven} (raise it with --time-limit)",
+        limit.seconds,
+        cut.method.name(),
+        cut.ticks
+    ));
 }
 
 fn print_plain(d: &Drives) -> CliResult {
     outln!(
         "{} (seed {}, speed {} cells per tick, replan {}, margin {})",
-        d.map,
+        escape_display(&d.map),
         d.seed,
         d.speed,
         d.replan,
         d.margin
     );
+    if let Some(why) = &d.exact_absent {
+        outln!("exact reference not driven: {why}");
+    }
     for r in &d.reports {
         let arrived = match r.arrived {
             Some(t) => format!("arrived at tick {t}"),

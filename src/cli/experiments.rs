@@ -13,7 +13,7 @@ use evopath_engine::reference::{self, ReferencePlanner};
 use evopath_engine::scenario;
 use evopath_engine::solver::{self, Algorithm};
 
-use super::output::{out, outln};
+use super::output::{escape_display, out, outln};
 use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with, map_label, print_json};
 
@@ -305,7 +305,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
             results: records,
         });
     }
-    outln!("{} (seed {})", map.name, args.seed);
+    outln!("{} (seed {})", escape_display(&map.name), args.seed);
     print_run(&records)
 }
 
@@ -381,7 +381,7 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         out!("{}", e.markdown());
         return Ok(());
     }
-    print_compare(&e, &map.name)
+    print_compare(&e, &escape_display(&map.name))
 }
 
 /// `compare` without `--json` or `--markdown`.
@@ -401,7 +401,10 @@ fn print_compare(e: &experiment::Experiment, name: &str) -> CliResult {
             "exact optimum out of reach on this map; best reference {} {f:.6} (gap to reference = objective over it)",
             m.name()
         ),
-        _ => "exact optimum n/a (continuous mode, no feasible path, or out of reach)".to_string(),
+        _ => format!(
+            "exact optimum n/a ({})",
+            e.exact_absent.as_deref().unwrap_or("no feasible path")
+        ),
     };
     outln!("{name}: seeds 1..={}, {opt}", e.seeds);
     let gap_header = if e.reference.is_some() {
@@ -491,7 +494,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     }
     outln!(
         "{} (seed {}{})",
-        map.name,
+        escape_display(&map.name),
         args.seed,
         if args.cold { ", cold" } else { "" }
     );

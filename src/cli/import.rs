@@ -40,7 +40,7 @@ pub fn import(args: &ImportArgs) -> CliResult {
             map.save(out).map_err(|e| Failure::input(e.to_string()))?;
             super::output::note(&format!(
                 "saved {} ({} x {}, {} obstacle cells, penalty {}) to {}",
-                map.name,
+                super::output::escape_display(&map.name),
                 map.width(),
                 map.height(),
                 map.obstacles().count(),

@@ -7,7 +7,7 @@ use evopath_engine::map::{MAX_WAYPOINTS, Map, Mode};
 use evopath_engine::objective::{Breakdown, Evaluator, Segments};
 use evopath_engine::optimum;
 
-use super::output::{out, outln};
+use super::output::{escape_display, out, outln};
 use super::{CliResult, Failure, Limit, MapArg, ModeArg, SmoothnessArg, load_map, print_json};
 
 #[derive(Args, Debug)]
@@ -146,7 +146,7 @@ pub fn optimum(args: &OptimumArgs, limit: &Limit) -> CliResult {
         (Some(opt), false) => {
             outln!(
                 "exact optimum of {} with m = {} waypoints:",
-                map.name,
+                escape_display(&map.name),
                 map.planner.waypoints
             );
             out!("{}", describe(&map, &opt.breakdown));
@@ -170,7 +170,7 @@ pub fn show(args: &ShowArgs) -> CliResult {
     let map = load_map(args.map.spec())?;
     outln!(
         "{} ({} x {}), start {}, target {}",
-        map.name,
+        escape_display(&map.name),
         map.width(),
         map.height(),
         map.number(map.start),
@@ -182,7 +182,7 @@ pub fn show(args: &ShowArgs) -> CliResult {
         out!("{}", map.picture());
     }
     if !map.description.is_empty() {
-        outln!("{}", map.description);
+        outln!("{}", escape_display(&map.description));
     }
     if !map.events.is_empty() || !map.movers.is_empty() {
         for line in evopath_engine::drive::describe(&map) {

@@ -354,7 +354,7 @@ pub fn apply_overrides(map: &mut Map, o: &Overrides) -> CliResult {
 pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult {
     let text = serde_json::to_string(value)
         .map_err(|e| Failure::input(format!("cannot write JSON: {e}")))?;
-    output::emit(&format!("{text}\n"))
+    output::emit_json(&format!("{text}\n"))
 }
 
 /// Where a map came from, for output.

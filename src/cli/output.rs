@@ -11,7 +11,7 @@ use super::Failure;
 /// SIGPIPE reports (128 + 13).
 pub const BROKEN_PIPE: i32 = 141;
 
-pub use evopath_engine::text::{escape_controls, one_line};
+pub use evopath_engine::text::{escape_controls, escape_display, escape_json, one_line};
 
 /// The failure for a write to stdout that did not go through.
 pub fn write_failure(e: &io::Error) -> Failure {
@@ -32,6 +32,15 @@ pub fn write_failure(e: &io::Error) -> Failure {
 pub fn emit(text: &str) -> Result<(), Failure> {
     let mut out = io::stdout().lock();
     out.write_all(escape_controls(text).as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| write_failure(&e))
+}
+
+/// Write JSON text to stdout, its unprintable characters as JSON escapes
+/// (the same value; serde escapes only those below U+0020).
+pub fn emit_json(json: &str) -> Result<(), Failure> {
+    let mut out = io::stdout().lock();
+    out.write_all(escape_json(json).as_bytes())
         .and_then(|()| out.flush())
         .map_err(|e| write_failure(&e))
 }

@@ -181,6 +181,9 @@ fn words(root: &Picture, buffer: &Buffer, y: u16) -> Result<(), String> {
             })
             .color(&colour(fg))
             .pos(Pos::new(HPos::Left, VPos::Center));
+        // What the screen shows is escaped already; anything unprintable
+        // left is dropped, so the SVG stays well-formed XML.
+        word.retain(|c| !evopath_engine::text::is_unprintable(c));
         root.draw(&Text::new(word, (x0, y0 + CELL.1 as i32 / 2), style))
             .map_err(|e| e.to_string())?;
     }

@@ -25,7 +25,10 @@ impl Status {
         self.message.as_deref()
     }
 
+    /// Say `message` (escaped: a name quoted in it cannot break the line
+    /// or reorder it).
     pub fn say(&mut self, message: String) {
+        let message = evopath_engine::text::escape_display(&message);
         // A message said again in a row (a tick's news) is logged once.
         if self.log.back() != Some(&message) {
             if self.log.len() >= LOG_KEPT {

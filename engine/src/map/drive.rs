@@ -32,18 +32,48 @@ impl fmt::Display for Replan {
     }
 }
 
+/// The most ticks between replans (`replan = N`, `--replan N`, `--set
+/// replan=N`): one range everywhere, 1..=this.
+pub const MAX_REPLAN: u32 = MAX_TICKS;
+
+impl Replan {
+    /// `replan = n`: every `n` ticks, if `n` is in 1..=[`MAX_REPLAN`].
+    pub fn every_ticks(n: i64) -> Option<Replan> {
+        (1..=i64::from(MAX_REPLAN))
+            .contains(&n)
+            .then(|| Replan::Ticks(n as u32))
+    }
+
+    /// What is wrong with a replan value that is none of the three; `got`
+    /// as the user wrote it (escaped and cut here).
+    pub fn refusal(got: &str) -> String {
+        format!(
+            "replan must be \"blocked\", \"every\" or a number of ticks 1..={MAX_REPLAN}, got {}",
+            crate::text::echo(got)
+        )
+    }
+}
+
 impl std::str::FromStr for Replan {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "blocked" => Ok(Replan::Blocked),
             "every" => Ok(Replan::Every),
-            n => match n.parse::<u32>() {
-                Ok(n) if n >= 1 => Ok(Replan::Ticks(n)),
-                _ => Err(format!(
-                    "replan must be \"blocked\", \"every\" or a number of ticks >= 1, got {s:?}"
-                )),
-            },
+            n => n
+                .parse::<i64>()
+                .ok()
+                .and_then(Replan::every_ticks)
+                .ok_or_else(|| {
+                    // A number as written, a word in quotes, as a map
+                    // file's message shows them.
+                    let shown = if s.parse::<f64>().is_ok() {
+                        s.to_string()
+                    } else {
+                        format!("{s:?}")
+                    };
+                    Replan::refusal(&shown)
+                }),
         }
     }
 }

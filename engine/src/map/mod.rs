@@ -16,8 +16,11 @@ mod file;
 pub mod movingai;
 mod source;
 
-pub use drive::{DriveSettings, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
-pub use file::{BadValue, MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS, UnknownKey};
+pub use drive::{DriveSettings, MAX_REPLAN, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
+pub use file::{
+    BadValue, MAX_MAP_FILE_BYTES, MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS, UnknownKey,
+    read_capped,
+};
 pub use source::{BUILTIN, Source, builtin_text};
 
 /// Smallest and largest width or height of a map.

@@ -60,9 +60,9 @@ impl Map {
         file::parse(text).map_err(|(kind, span)| MapError::new(path, text, span, kind))
     }
 
-    /// Load a map from a TOML file.
+    /// Load a map from a TOML file of at most [`super::MAX_MAP_FILE_BYTES`].
     pub fn load(path: &Path) -> Result<Map, MapError> {
-        let text = std::fs::read_to_string(path).map_err(|e| MapError {
+        let text = file::read_capped(path).map_err(|e| MapError {
             file: Some(path.to_path_buf()),
             position: None,
             kind: MapErrorKind::Io {
@@ -153,7 +153,7 @@ impl Source {
     pub fn text(&self) -> Option<String> {
         match self {
             Source::Builtin(name) => builtin_text(name).map(str::to_string),
-            Source::File(path) => std::fs::read_to_string(path).ok(),
+            Source::File(path) => file::read_capped(path).ok(),
         }
     }
 }

@@ -287,6 +287,30 @@ pub struct Experiment {
     pub reference_method: Option<Method>,
     /// Solvers first, then references.
     pub summaries: Vec<Summary>,
+    /// Why there is no exact optimum, in words (the text outputs say it;
+    /// the JSON has `optimum` null).
+    #[serde(skip)]
+    pub exact_absent: Option<String>,
+}
+
+/// Why `map` has no exact optimum when `found` is none: the map's size
+/// where the exact search cannot run (even in cell mode), its mode, or no
+/// feasible path.
+fn exact_absence(map: &Map, found: Option<f64>, reference: Option<&Reference>) -> Option<String> {
+    if found.is_some() {
+        return None;
+    }
+    let mut cells = map.clone();
+    cells.planner.mode = Mode::Cell;
+    Some(match optimum::defined_for(&cells) {
+        Err(e) => e.to_string(),
+        Ok(()) if map.planner.mode != Mode::Cell && reference.is_some() => {
+            optimum::defined_for(map)
+                .err()
+                .map_or_else(String::new, |e| e.to_string())
+        }
+        Ok(()) => "no feasible path from start to target".to_string(),
+    })
 }
 
 /// The exact optimum's objective, when it is defined for this map.
@@ -409,6 +433,7 @@ pub fn compare_with_references(
         reference_objective: best.map(|(_, f)| f),
         reference_method: best.map(|(r, _)| Method::Reference(r)),
         summaries,
+        exact_absent: exact_absence(map, optimum, reference.as_ref()),
     })
 }
 
@@ -467,8 +492,10 @@ impl Experiment {
                     "out of the exact search's reach (over 1024 cells, or over 256 with the turn smoothness); the best reference is {} at {f:.6}, and gaps are against it",
                     m.label()
                 ),
-                _ => "none (continuous mode, no feasible path, or out of the exact search's reach)"
-                    .to_string(),
+                _ => format!(
+                    "none ({})",
+                    self.exact_absent.as_deref().unwrap_or("no feasible path")
+                ),
             },
         };
         let once = if self
@@ -483,7 +510,8 @@ impl Experiment {
         let _ = writeln!(
             s,
             "Map: {}; seeds 1..={}{once}; objective and time are medians; exact optimum: {opt}.",
-            self.map, self.seeds
+            crate::text::escape_display(&self.map),
+            self.seeds
         );
         s
     }

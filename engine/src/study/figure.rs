@@ -15,6 +15,7 @@ use crate::geometry::Point;
 use crate::map::Map;
 use crate::objective::Breakdown;
 use crate::solver::Algorithm;
+use crate::text::escape_display;
 
 /// A solver's colour in figures, as (red, green, blue).
 pub fn solver_rgb(a: Algorithm) -> (u8, u8, u8) {
@@ -209,7 +210,7 @@ fn draw_grid(
     let map = f.map;
     let (w, h) = (map.width() as f64, map.height() as f64);
     let mut chart = ChartBuilder::on(area)
-        .caption(&f.title, ("sans-serif", 18))
+        .caption(escape_display(&f.title), ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(45)
@@ -363,7 +364,7 @@ fn draw_caption(
     let mut y = 4;
     for (text, c) in caption_lines(f, width) {
         area.draw(&Text::new(
-            text,
+            escape_display(&text),
             (16, y),
             ("sans-serif", 14).into_font().color(&c),
         ))
@@ -411,7 +412,7 @@ pub fn line_chart_svg(c: &LineChart<'_>) -> Result<String, FigureError> {
         let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();
         root.fill(&WHITE).map_err(fail)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(&c.title, ("sans-serif", 18))
+            .caption(escape_display(&c.title), ("sans-serif", 18))
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(64)

@@ -175,7 +175,7 @@ impl Scenario {
         let _ = writeln!(
             s,
             "\nMap: {}; seed {}; {}.",
-            self.map,
+            crate::text::escape_display(&self.map),
             self.seed,
             if self.cold {
                 "every step planned from scratch"

@@ -71,28 +71,28 @@ impl Question {
                 "new map?",
                 format!(
                     "There are unsaved changes. Make the new map ({}) anyway?",
-                    map.name
+                    evopath_engine::text::escape_display(&map.name)
                 ),
             ),
             Question::Overwrite(path) => (
                 "replace?",
                 format!(
                     "{} exists and is not the file this map came from. Replace it?",
-                    path.display()
+                    evopath_engine::text::escape_display(&path.display().to_string())
                 ),
             ),
             Question::DropEvents { path, what } => (
                 "save without events?",
                 format!(
                     "The edited obstacles no longer fit the map's {what}. Save {} without them?",
-                    path.display()
+                    evopath_engine::text::escape_display(&path.display().to_string())
                 ),
             ),
             Question::Recover(path) => (
                 "recover?",
                 format!(
                     "Unsaved edits of this map were written to {} when evopath was stopped. Open them? (no keeps the file)",
-                    path.display()
+                    evopath_engine::text::escape_display(&path.display().to_string())
                 ),
             ),
         }

@@ -47,7 +47,7 @@ pub fn has_drive(map: &Map) -> bool {
 pub fn map_lines(map: &Map) -> Vec<String> {
     let mut out = Vec::new();
     if !map.description.trim().is_empty() {
-        out.push(map.description.trim().to_string());
+        out.push(evopath_engine::text::escape_display(map.description.trim()));
     }
     if has_drive(map) {
         out.extend(evopath_engine::drive::describe(map));
@@ -74,7 +74,10 @@ pub fn lines(theme: &Theme, min_size: (u16, u16), map: &Map) -> Vec<Line<'static
     out.push(Line::from(legend));
     out.push(Line::raw(""));
     out.push(Line::styled(
-        format!("This map: {}", map.name),
+        format!(
+            "This map: {}",
+            evopath_engine::text::escape_display(&map.name)
+        ),
         theme.header(),
     ));
     let about = map_lines(map);

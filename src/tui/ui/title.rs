@@ -28,7 +28,7 @@ impl Widget for &TitleBar<'_> {
         };
         let fields = format!(
             "{}{dirty} | seed {} | m {} | {} | {}{}",
-            map.name,
+            evopath_engine::text::escape_display(&map.name),
             self.seed,
             map.planner.waypoints,
             map.planner.mode,

@@ -12,6 +12,7 @@ use super::{MAX_SIDE, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE};
 use crate::number::SettingError;
 
 mod merge;
+mod movers;
 mod read;
 mod settings;
 mod solvers;
@@ -19,6 +20,7 @@ mod write;
 
 pub(super) use merge::update;
 pub(super) use read::parse;
+pub use read::{MAX_MAP_FILE_BYTES, read_capped};
 pub(super) use settings::{setting, with_setting};
 pub use solvers::OLD_KEYS;
 pub(super) use write::write;

@@ -7,17 +7,52 @@ use serde::Deserialize;
 use serde::de::Deserializer;
 use toml::Spanned;
 
+use super::movers::{RawDrive, RawMover, parse_drive, parse_movers};
 use super::solvers::{self, Table};
 use super::{MAX_WEIGHT, MapErrorKind, Refusal};
-use crate::map::{
-    Cell, Change, DriveSettings, Event, MAX_SIDE, MAX_SPEED, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE,
-    Map, Mode, Mover, Repeat, Replan,
-};
+use crate::map::{Cell, Change, Event, MAX_SIDE, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE, Map, Mode};
 use crate::solver::{GaSettings, PsSettings, PsoSettings, Ranking};
+
+/// The largest map file read (64 MiB): a bigger file, or a device that
+/// never ends (`/dev/zero`), is refused before it fills the memory.
+pub const MAX_MAP_FILE_BYTES: u64 = 64 * 1024 * 1024;
+
+/// The text of a map file, refused if larger than [`MAX_MAP_FILE_BYTES`]
+/// (a regular file by its size, anything else after reading one byte
+/// more than the cap) or not UTF-8.
+pub fn read_capped(path: &std::path::Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let too_big = || {
+        std::io::Error::other(format!(
+            "larger than {} MB, the most a map file may be",
+            MAX_MAP_FILE_BYTES / (1024 * 1024)
+        ))
+    };
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if meta.is_file() && meta.len() > MAX_MAP_FILE_BYTES {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::with_capacity(if meta.is_file() {
+        meta.len() as usize
+    } else {
+        0
+    });
+    file.take(MAX_MAP_FILE_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_MAP_FILE_BYTES {
+        return Err(too_big());
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
+}
 
 /// A number that TOML may write as an integer or a float.
 #[derive(Clone, Copy, Debug)]
-struct Number(f64);
+pub(super) struct Number(pub(super) f64);
 
 impl<'de> Deserialize<'de> for Number {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -25,7 +60,7 @@ impl<'de> Deserialize<'de> for Number {
     }
 }
 
-type SNum = Option<Spanned<Number>>;
+pub(super) type SNum = Option<Spanned<Number>>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -46,33 +81,6 @@ struct RawMap {
     drive: Option<Spanned<RawDrive>>,
     #[serde(default)]
     movers: Vec<Spanned<RawMover>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawDrive {
-    speed: SNum,
-    replan: Option<Spanned<RawReplan>>,
-    margin: SNum,
-    max_ticks: Option<Spanned<i64>>,
-    event_ticks: Option<Spanned<i64>>,
-}
-
-#[derive(Deserialize)]
-#[serde(untagged)]
-enum RawReplan {
-    Ticks(i64),
-    Word(String),
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMover {
-    cells: Spanned<Vec<Spanned<i64>>>,
-    steps: Spanned<Vec<Spanned<Vec<i64>>>>,
-    every: Option<Spanned<i64>>,
-    first: Option<Spanned<i64>>,
-    repeat: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -116,7 +124,7 @@ struct RawMove {
     to: Vec<Spanned<i64>>,
 }
 
-fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
+pub(super) fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
     Some(s.span())
 }
 
@@ -138,14 +146,86 @@ fn plain_message(message: &str) -> String {
 /// The reader's "invalid type: string \"three\", expected f64" at a key
 /// as a plain sentence naming the key: `alpha must be a number, got
 /// "three"` (the key found before the value in `text`, with its table
-/// where that is not `[objective]` or `[planner]`: `drive.speed`).
+/// where that is not `[objective]` or `[planner]`: `drive.speed`). Where
+/// no key can be named, the same words without it.
 fn wrong_type(text: &str, message: &str, span: Option<&Range<usize>>) -> Option<MapErrorKind> {
     let rest = message.trim().strip_prefix("invalid type: ")?;
     let (got, want) = rest.split_once(", expected ")?;
-    let before = text.get(..span?.start)?;
+    let (expected, got) = type_words(got, want);
+    let Some(key) = span.and_then(|s| key_at(text, s.start)) else {
+        return Some(MapErrorKind::Syntax(format!(
+            "{expected} is expected here, got {got}"
+        )));
+    };
+    Some(MapErrorKind::Value(Box::new(super::BadValue {
+        key,
+        expected,
+        got,
+    })))
+}
+
+/// What the reader expected and what it got, in the user's words: `a
+/// number`, `a table`, the value itself (shortened and escaped).
+fn type_words(got: &str, want: &str) -> (String, String) {
+    let expected = match want.trim() {
+        "f64" | "f32" => "a number",
+        "u8" | "u16" | "u32" | "u64" | "usize" | "i8" | "i16" | "i32" | "i64" | "isize" => {
+            "a whole number"
+        }
+        "a boolean" | "bool" => "true or false",
+        "a string" => "a word in quotes",
+        "a sequence" => "a list",
+        w if w.starts_with("struct ") || w == "a map" => "a table",
+        w => w,
+    };
+    // `string "three"`, `integer `5``, `floating point `1.5``, `boolean
+    // `true``, `map`, `sequence`
+    let got = match got.split_once(' ') {
+        Some(("string", s)) => crate::text::echo(s),
+        Some(("floating", s)) => {
+            let s = s.trim_start_matches("point ").trim_matches('`');
+            s.parse::<f64>()
+                .map_or_else(|_| crate::text::echo(s), crate::text::number)
+        }
+        Some((_, s)) if s.starts_with('`') => crate::text::echo(s.trim_matches('`')),
+        _ => match got.trim() {
+            "map" => "a table".to_string(),
+            "sequence" => "a list".to_string(),
+            other => crate::text::echo(other),
+        },
+    };
+    (expected.to_string(), got)
+}
+
+/// The key whose value starts at byte `start`: `alpha` (for `alpha = ...`
+/// or a table `[objective.alpha]`), `drive.speed` outside `[objective]`
+/// and `[planner]`.
+fn key_at(text: &str, start: usize) -> Option<String> {
+    let before = text.get(..start)?;
     let line = before.rsplit('\n').next()?;
-    let key = line.split_once('=')?.0.trim().trim_matches('"');
-    if key.is_empty() || !key.chars().all(|c| c.is_alphanumeric() || c == '_') {
+    let header = |l: &str| {
+        l.trim()
+            .trim_matches(|c| c == '[' || c == ']')
+            .trim()
+            .to_string()
+    };
+    let plain = |k: &str| !k.is_empty() && k.chars().all(|c| c.is_alphanumeric() || c == '_');
+    let Some((key, _)) = line.split_once('=') else {
+        // A table where a value belongs: `[objective.alpha]`.
+        let rest = text.get(start..)?.lines().next()?;
+        let path = header(rest);
+        let key = path
+            .strip_prefix("objective.")
+            .or_else(|| path.strip_prefix("planner."))
+            .unwrap_or(&path);
+        return key
+            .split('.')
+            .all(plain)
+            .then(|| key.to_string())
+            .filter(|_| rest.trim_start().starts_with('['));
+    };
+    let key = key.trim().trim_matches('"');
+    if !plain(key) {
         return None;
     }
     let table = before
@@ -153,32 +233,11 @@ fn wrong_type(text: &str, message: &str, span: Option<&Range<usize>>) -> Option<
         .rev()
         .map(str::trim)
         .find(|l| l.starts_with('['))
-        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
-    let key = match table {
+        .map(header);
+    Some(match table {
         Some(t) if t != "objective" && t != "planner" => format!("{t}.{key}"),
         _ => key.to_string(),
-    };
-    let expected = match want.trim() {
-        "f64" | "f32" => "a number".to_string(),
-        "u8" | "u16" | "u32" | "u64" | "usize" | "i8" | "i16" | "i32" | "i64" | "isize" => {
-            "a whole number".to_string()
-        }
-        "a boolean" | "bool" => "true or false".to_string(),
-        "a string" => "a word in quotes".to_string(),
-        w => w.to_string(),
-    };
-    // `string "three"`, `integer `5``, `floating point `1.5``, `boolean `true``
-    let got = match got.split_once(' ') {
-        Some(("string", s)) => s.to_string(),
-        Some((_, s)) if s.starts_with('`') => s.trim_matches('`').to_string(),
-        Some(("floating", s)) => s.trim_start_matches("point ").trim_matches('`').to_string(),
-        _ => got.to_string(),
-    };
-    Some(MapErrorKind::Value(Box::new(super::BadValue {
-        key,
-        expected,
-        got: crate::text::one_line(&got),
-    })))
+    })
 }
 
 /// Parse and validate map text. On error, the kind and the byte span.
@@ -358,195 +417,8 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
     if let Some(d) = &raw.drive {
         map.drive = parse_drive(d)?;
     }
-    for m in &raw.movers {
-        let mover = parse_mover(&map, m)?;
-        map.movers.push(mover);
-    }
+    map.movers = parse_movers(&map, &raw.movers)?;
     Ok(map)
-}
-
-/// An integer setting in `range`, or the error `what` at its position.
-fn int_in(
-    v: &Spanned<i64>,
-    range: std::ops::RangeInclusive<i64>,
-    err: impl Fn(i64) -> MapErrorKind,
-) -> Result<u32, Refusal> {
-    let x = *v.get_ref();
-    if range.contains(&x) {
-        Ok(x as u32)
-    } else {
-        Err((err(x), at(v)))
-    }
-}
-
-/// The `[drive]` table, checked (docs/model.md, drives).
-fn parse_drive(d: &Spanned<RawDrive>) -> Result<DriveSettings, Refusal> {
-    let raw = d.get_ref();
-    let mut out = DriveSettings::default();
-    let bad = |msg: String| MapErrorKind::Drive(msg);
-    if let Some(v) = &raw.speed {
-        let x = v.get_ref().0;
-        if !(x > 0.0 && x <= MAX_SPEED) {
-            return Err((
-                bad(format!(
-                    "speed must be a number of cells per tick above 0 and at most {MAX_SPEED:e}, got {x}"
-                )),
-                at(v),
-            ));
-        }
-        out.speed = x;
-    }
-    if let Some(v) = &raw.margin {
-        let x = v.get_ref().0;
-        if !(x.is_finite() && x >= 0.0) {
-            return Err((
-                bad(format!(
-                    "margin must be a fraction >= 0 (0.05 is 5%), got {x}"
-                )),
-                at(v),
-            ));
-        }
-        out.margin = x;
-    }
-    if let Some(v) = &raw.replan {
-        let word = match v.get_ref() {
-            RawReplan::Ticks(n) => n.to_string(),
-            RawReplan::Word(w) => w.clone(),
-        };
-        let refused = || {
-            (
-                bad(format!(
-                    "replan must be \"blocked\", \"every\" or a number of ticks 1..={MAX_TICKS}, got {word:?}"
-                )),
-                at(v),
-            )
-        };
-        out.replan = match v.get_ref() {
-            RawReplan::Ticks(n) if (1..=i64::from(MAX_TICKS)).contains(n) => {
-                Replan::Ticks(*n as u32)
-            }
-            RawReplan::Ticks(_) => return Err(refused()),
-            RawReplan::Word(w) if w == "blocked" => Replan::Blocked,
-            RawReplan::Word(w) if w == "every" => Replan::Every,
-            RawReplan::Word(_) => return Err(refused()),
-        };
-    }
-    if let Some(v) = &raw.max_ticks {
-        out.max_ticks = int_in(v, 1..=i64::from(MAX_TICKS), |x| {
-            bad(format!("max_ticks must be 1..={MAX_TICKS}, got {x}"))
-        })?;
-    }
-    if let Some(v) = &raw.event_ticks {
-        out.event_ticks = int_in(v, 1..=i64::from(MAX_TICKS), |x| {
-            bad(format!("event_ticks must be 1..={MAX_TICKS}, got {x}"))
-        })?;
-    }
-    Ok(out)
-}
-
-/// One `[[movers]]` entry, checked against the map's obstacles and the
-/// movers before it (docs/model.md, drives).
-fn parse_mover(map: &Map, m: &Spanned<RawMover>) -> Result<Mover, Refusal> {
-    let raw = m.get_ref();
-    let bad = |msg: String| MapErrorKind::Mover(msg);
-    if raw.cells.get_ref().is_empty() {
-        return Err((
-            bad("cells must list at least one obstacle cell".into()),
-            at(&raw.cells),
-        ));
-    }
-    let mut cells = Vec::new();
-    for n in raw.cells.get_ref() {
-        let v = *n.get_ref();
-        let cell = usize::try_from(v).ok().and_then(|u| map.cell(u)).ok_or((
-            MapErrorKind::CellOutOfRange {
-                number: v,
-                cells: map.cells(),
-            },
-            at(n),
-        ))?;
-        if !map.is_obstacle(cell) {
-            return Err((
-                bad(format!("cell {v} is not an obstacle of the map")),
-                at(n),
-            ));
-        }
-        if cells.contains(&cell) {
-            return Err((bad(format!("cell {v} is listed twice")), at(n)));
-        }
-        if map.movers.iter().any(|o| o.cells.contains(&cell)) {
-            return Err((
-                bad(format!("cell {v} already belongs to an earlier mover")),
-                at(n),
-            ));
-        }
-        cells.push(cell);
-    }
-    if raw.steps.get_ref().is_empty() {
-        return Err((
-            bad("steps must list at least one offset [dx, dy]".into()),
-            at(&raw.steps),
-        ));
-    }
-    let limit = MAX_SIDE as i64;
-    let mut steps = Vec::new();
-    for s in raw.steps.get_ref() {
-        match s.get_ref().as_slice() {
-            [dx, dy] if dx.abs() <= limit && dy.abs() <= limit => {
-                steps.push((*dx as i32, *dy as i32))
-            }
-            [_, _] => {
-                return Err((
-                    bad(format!("an offset must be at most {limit} cells each way")),
-                    at(s),
-                ));
-            }
-            other => {
-                return Err((
-                    bad(format!(
-                        "an offset is a pair [dx, dy] of whole cells, got {} numbers",
-                        other.len()
-                    )),
-                    at(s),
-                ));
-            }
-        }
-    }
-    let every = match &raw.every {
-        Some(v) => int_in(v, 1..=i64::from(MAX_TICKS), |x| {
-            bad(format!("every must be 1..={MAX_TICKS} ticks, got {x}"))
-        })?,
-        None => 1,
-    };
-    let first = match &raw.first {
-        Some(v) => int_in(v, 1..=i64::from(MAX_TICKS), |x| {
-            bad(format!("first must be a tick 1..={MAX_TICKS}, got {x}"))
-        })?,
-        None => 1,
-    };
-    let repeat = match &raw.repeat {
-        None => Repeat::Once,
-        Some(r) => match r.get_ref().as_str() {
-            "once" => Repeat::Once,
-            "loop" => Repeat::Loop,
-            "bounce" => Repeat::Bounce,
-            other => {
-                return Err((
-                    bad(format!(
-                        "repeat must be \"once\", \"loop\" or \"bounce\", got {other:?}"
-                    )),
-                    at(r),
-                ));
-            }
-        },
-    };
-    Ok(Mover {
-        cells,
-        steps,
-        every,
-        first,
-        repeat,
-    })
 }
 
 /// Read the picture: top row first, `.` `#` `S` `T`, spaces optional.

@@ -180,14 +180,9 @@ pub(crate) fn shown(value: &toml::Value) -> String {
     }
 }
 
-/// A number in at most a dozen characters or so.
+/// A number in at most a dozen characters or so ([`crate::text::number`]).
 pub(crate) fn short_number(f: f64) -> String {
-    let plain = format!("{f}");
-    if plain.len() > 12 {
-        format!("{f:e}")
-    } else {
-        plain
-    }
+    crate::text::number(f)
 }
 
 /// The key a setting error names.

@@ -129,6 +129,10 @@ pub struct Drives {
     pub margin: f64,
     pub max_ticks: u32,
     pub reports: Vec<DriveReport>,
+    /// Why the exact reference is not among the drives, when it was asked
+    /// for with the others (`--algo all`) where it is not defined.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_absent: Option<String>,
 }
 
 /// Drive `map` with each method, one after another, with the same seed
@@ -153,6 +157,7 @@ pub fn run_all(map: &Map, methods: &[Method], config: &RunConfig) -> Result<Driv
         margin: map.drive.margin,
         max_ticks: map.drive.max_ticks,
         reports,
+        exact_absent: None,
     })
 }
 
@@ -253,8 +258,16 @@ impl Drives {
         let _ = writeln!(
             s,
             "\nMap: {}; seed {}; speed {} cells per tick; replan {}; margin {}; at most {} ticks.",
-            self.map, self.seed, self.speed, self.replan, self.margin, self.max_ticks
+            crate::text::escape_display(&self.map),
+            self.seed,
+            self.speed,
+            self.replan,
+            self.margin,
+            self.max_ticks
         );
+        if let Some(why) = &self.exact_absent {
+            let _ = writeln!(s, "Exact reference: not driven ({why}).");
+        }
         s
     }
 }

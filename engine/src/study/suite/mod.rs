@@ -154,6 +154,8 @@ pub struct SuiteRun<'a> {
 /// The exact optimum and every solver over seeds 1..=seeds on each map,
 /// in parallel over maps.
 pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> {
+    // Runs finished, in every map (a map the deadline cut counts those it
+    // did), as every experiment counts them.
     let done = AtomicUsize::new(0);
     let late = AtomicBool::new(false);
     let total = maps.len();
@@ -163,22 +165,18 @@ pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> 
             if late.load(Ordering::Relaxed) {
                 return None;
             }
-            let case = run_case(g, spec);
+            let case = run_case(g, spec, &done);
             match &case {
-                Some(_) => {
-                    done.fetch_add(1, Ordering::Relaxed);
-                    spec.config.ticked();
-                }
+                Some(_) => spec.config.ticked(),
                 None => late.store(true, Ordering::Relaxed),
             }
             case
         })
         .collect();
     let Some(cases) = cases.into_iter().collect::<Option<Vec<Case>>>() else {
-        // In runs, as every experiment counts them.
         let per_map = spec.algorithms.len() * spec.seeds as usize + spec.references.len();
         return Err(OutOfTime {
-            done: done.load(Ordering::Relaxed) * per_map,
+            done: done.load(Ordering::Relaxed),
             total: total * per_map,
         });
     };
@@ -186,8 +184,9 @@ pub fn run(maps: &[Generated], spec: &SuiteRun<'_>) -> Result<Suite, OutOfTime> 
     Ok(summarize(spec, mode, cases))
 }
 
-/// One map: None if the deadline cut it short.
-fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
+/// One map: None if the deadline cut it short. Each run finished (a
+/// solver's, or a reference's that is an entry) counts in `done`.
+fn run_case(g: &Generated, spec: &SuiteRun<'_>, done: &AtomicUsize) -> Option<Case> {
     let map = &g.map;
     let clock = Instant::now();
     // In continuous mode the ground truth is the optimum of the map in cell
@@ -215,6 +214,11 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
         .filter(|r| out_of_reach || spec.references.contains(r))
         .map(|r| reference::run(r, map, &mut ev))
         .collect();
+    let entries = references
+        .iter()
+        .filter(|r| spec.references.contains(&r.planner))
+        .count();
+    done.fetch_add(entries, Ordering::Relaxed);
     let truth = Truth {
         optimum,
         refined,
@@ -230,6 +234,7 @@ fn run_case(g: &Generated, spec: &SuiteRun<'_>) -> Option<Case> {
             if run.stop == Stop::TimeLimit {
                 return None;
             }
+            done.fetch_add(1, Ordering::Relaxed);
             let mut r = truth.case_run(algorithm.into(), &run.breakdown, run.elapsed);
             r.seed = Some(seed);
             r.evaluations = run.evaluations;
