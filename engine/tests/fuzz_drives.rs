@@ -16,9 +16,10 @@ use evopath_engine::objective::Evaluator;
 use evopath_engine::solver::{Algorithm, RunConfig};
 use evopath_engine::text::is_unprintable;
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng};
 
-const CASES: u32 = 96;
+const CASES: u32 = 192;
 
 fn config() -> ProptestConfig {
     ProptestConfig {
@@ -61,7 +62,7 @@ fn value(sane: Vec<&'static str>) -> impl Strategy<Value = String> {
         "true",
     ]);
     prop_oneof![
-        4 => prop::sample::select(sane).prop_map(str::to_string),
+        12 => prop::sample::select(sane).prop_map(str::to_string),
         1 => odd.prop_map(str::to_string),
     ]
 }
@@ -80,15 +81,16 @@ fn name() -> impl Strategy<Value = String> {
     ]
 }
 
-/// A mover's table: cells from the map's obstacles (or not), offsets.
-fn mover(cells: usize) -> impl Strategy<Value = String> {
+/// A mover's table: cells mostly from the map's obstacles, offsets.
+fn mover(obstacles: Vec<usize>, cells: usize) -> impl Strategy<Value = String> {
     let cell = prop_oneof![
-        8 => (0..cells).prop_map(|c| (c + 1).to_string()),
+        16 => prop::sample::select(obstacles).prop_map(|c| c.to_string()),
+        1 => (1..=cells).prop_map(|c| c.to_string()),
         1 => Just("0".to_string()),
         1 => Just("-9223372036854775808".to_string()),
     ];
     let offset = prop_oneof![
-        6 => (-2i64..=2, -2i64..=2).prop_map(|(x, y)| format!("[{x}, {y}]")),
+        20 => (-2i64..=2, -2i64..=2).prop_map(|(x, y)| format!("[{x}, {y}]")),
         1 => Just("[-9223372036854775808, 0]".to_string()),
         1 => Just("[1025, 0]".to_string()),
         1 => Just("[1]".to_string()),
@@ -111,17 +113,23 @@ fn mover(cells: usize) -> impl Strategy<Value = String> {
 
 /// A whole drive map's text.
 fn drive_map() -> impl Strategy<Value = String> {
-    (3usize..=8, 3usize..=8).prop_flat_map(|(w, h)| {
+    (3usize..=8, 3usize..=8)
+        .prop_flat_map(|(w, h)| {
+            let cells = w * h;
+            (Just((w, h)), prop::collection::btree_set(2..cells, 1..=cells / 4))
+        })
+        .prop_flat_map(|((w, h), obstacles)| {
         let cells = w * h;
+        let list: Vec<usize> = obstacles.into_iter().collect();
         (
             name(),
-            prop::collection::btree_set(2..cells, 0..cells / 4),
+            Just(list.clone()),
             value(vec!["0.5", "1", "0.3"]),
             value(vec!["\"blocked\"", "\"every\"", "3"]),
             value(vec!["0", "0.05"]),
             value(vec!["20", "40"]),
             prop::option::of(value(vec!["1", "5", "12"])),
-            prop::collection::vec(mover(cells), 0..3),
+            prop::collection::vec(mover(list, cells), 0..3),
         )
             .prop_map(
                 move |(name, obstacles, speed, replan, margin, ticks, event, movers)| {

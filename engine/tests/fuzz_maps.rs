@@ -1,7 +1,9 @@
 //! A bounded fuzz run of the map reader: arbitrary bytes and structured
 //! mutations of the three built-in maps go to `Map::from_toml`. It must never
-//! panic, every error is exactly one line, and every map it accepts writes
-//! out (`to_toml`) and reads back equal.
+//! panic, every error is exactly one line (nothing unprintable in it, no
+//! reader internals, at most 240 characters), and every map it accepts
+//! writes out (`to_toml`) and reads back equal. `fuzz_drives.rs` does the
+//! same for `[drive]`, `[[movers]]` and event ticks, and drives what loads.
 //!
 //! The case counts are fixed so the run takes a few seconds in CI; failures
 //! proptest finds are kept in `tests/fuzz_maps.proptest-regressions` and
@@ -10,6 +12,7 @@
 use std::path::Path;
 
 use evopath_engine::map::Map;
+use evopath_engine::text::is_unprintable;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
@@ -56,10 +59,18 @@ fn check(text: &str) -> Result<(), String> {
             }
             Err(e) => {
                 let message = e.to_string();
-                if message.chars().any(char::is_control) || message.trim().is_empty() {
+                if message.chars().any(is_unprintable) || message.trim().is_empty() {
                     return Err(format!(
-                        "not one line free of control characters: {message:?}"
+                        "not one line free of control and bidi characters: {message:?}"
                     ));
+                }
+                if message.chars().count() > 240 {
+                    return Err(format!("a message over 240 characters: {message:?}"));
+                }
+                for internal in ["untagged", "invalid type", "expected f64", "$__toml"] {
+                    if message.contains(internal) {
+                        return Err(format!("reader internals in {message:?}"));
+                    }
                 }
             }
         }

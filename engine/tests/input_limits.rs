@@ -37,7 +37,10 @@ fn a_cell_in_two_movers_is_still_refused_with_its_position() {
     let mut text = many_movers(3);
     text.push_str("\n[[movers]]\ncells = [3]\nsteps = [[1, 0]]\n");
     let e = Map::from_toml(&text, None).unwrap_err().to_string();
-    assert!(e.contains("cell 3 already belongs to an earlier mover"), "{e}");
+    assert!(
+        e.contains("cell 3 already belongs to an earlier mover"),
+        "{e}"
+    );
     assert!(e.starts_with("line 21, column 10: "), "{e}");
     let twice = "name = \"t\"\nwidth = 4\nheight = 4\nobstacles = [6, 7]\nstart = 1\ntarget = 16\n[[movers]]\ncells = [6, 7, 6]\nsteps = [[1, 0]]\n";
     let e = Map::from_toml(twice, None).unwrap_err().to_string();
