@@ -199,7 +199,7 @@ fn a_drive_cut_by_the_time_limit_keeps_its_ticks() {
     assert_one_line(
         &o,
         0,
-        &["time limit of 1 s", "PS drive after", "not driven: ga"],
+        &["time limit of 1 s", "ps drive after", "not driven: ga"],
     );
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let report = &v["reports"][0];
@@ -295,8 +295,16 @@ fn messages_use_the_users_words_short_numbers_and_bounded_length() {
             "[drive]\nspeed = [1]\n",
             "drive.speed must be a number, got a list",
         ),
-        ("[drive]\nspeed = 5e-324\n", "got 5e-324"),
-        ("[drive]\nmargin = -1e300\n", "got -1e300"),
+        ("[drive]\nspeed = 1e300\n", "got 1e300"),
+        ("[drive]\nmargin = -5e-324\n", "got -5e-324"),
+        (
+            "[drive]\nreplan = 99999999999999999999\n",
+            "number of ticks 1..=1000000, got 99999999999999999999",
+        ),
+        (
+            "[planner]\nwaypoints = 99999999999999999999\n",
+            "waypoints must be a whole number in 1..=2048",
+        ),
     ];
     for (extra, needle) in cases {
         let map = named_map(&dir, "w.toml", "w", extra);
@@ -325,6 +333,18 @@ fn messages_use_the_users_words_short_numbers_and_bounded_length() {
             "run".to_string(),
             "--set".into(),
             format!("alpha=\"{long}\""),
+        ],
+        vec!["run".to_string(), "--set".into(), format!("{long}=1")],
+        vec!["run".to_string(), "--waypoints".into(), long.clone()],
+        vec![
+            "run".to_string(),
+            "--time-limit".into(),
+            format!("1{}", "0".repeat(400)),
+        ],
+        vec![
+            "run".to_string(),
+            "--set".into(),
+            "ga.mutation_rate=-1e-320".into(),
         ],
     ] {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();

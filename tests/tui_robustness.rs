@@ -187,3 +187,43 @@ fn a_panicking_planner_says_what_and_where_in_its_pane() {
 fn a_panicking_planner_in_a_lane_thread_says_what_and_where() {
     a_panicking_planner_shows_its_message_and_place(Threading::Threads);
 }
+
+/// A map's name with a newline, bidi controls and an escape sequence: the
+/// title, the help page and the status line show them as visible escapes,
+/// never raw (issue 22).
+#[test]
+fn names_with_controls_and_bidi_characters_are_escaped_on_screen() {
+    let mut map = Map::initial();
+    map.name = "fake\nerror: planted\u{202e}txt\u{2066}\u{1b}[2J".into();
+    map.description = "line\u{2028}two\u{202b}".into();
+    let mut s = Session::start(
+        map,
+        Source::Builtin("initial".into()),
+        common::tui::options(),
+        (120, 40),
+    );
+    let check = |s: &Session, when: &str| {
+        for row in s.rows() {
+            for cell in row {
+                assert!(
+                    !cell.chars().any(evopath_engine::text::is_unprintable),
+                    "{when}: {cell:?} raw on screen:\n{}",
+                    s.screen()
+                );
+            }
+        }
+    };
+    check(&s, "the first frame");
+    assert!(
+        s.screen().contains("fake\\u{a}error: planted\\u{202e}"),
+        "{}",
+        s.screen()
+    );
+    s.ch('?');
+    check(&s, "the help page");
+    assert!(
+        s.screen().contains("line\\u{2028}two\\u{202b}"),
+        "{}",
+        s.screen()
+    );
+}

@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 
 use evopath_engine::experiment;
-use evopath_engine::map::Map;
+use evopath_engine::map::{Map, MapErrorKind};
 use evopath_engine::method::Method;
 use evopath_engine::objective::{Breakdown, Evaluator};
 use evopath_engine::planning;
@@ -121,14 +121,19 @@ impl SolverArgs {
             p.pso = solver::PsoSettings::plain();
         }
         for item in &self.set {
+            // What the message quotes of the item: escaped, and cut when
+            // long, so that the explanation after it is always there.
+            let shown = evopath_engine::text::echo(item);
             let Some((key, value)) = item.split_once('=') else {
                 return Err(Failure::input(format!(
-                    "--set {item}: give KEY=VALUE, for example --set ga.population=100"
+                    "--set {shown}: give KEY=VALUE, for example --set ga.population=100"
                 )));
             };
-            *map = map
-                .with_setting(key.trim(), value)
-                .map_err(|e| Failure::input(format!("--set {item}: {e}")))?;
+            *map = map.with_setting(key.trim(), value).map_err(|e| match e {
+                // It names the key already.
+                MapErrorKind::UnknownSetting(_) => Failure::input(format!("--set: {e}")),
+                e => Failure::input(format!("--set {shown}: {e}")),
+            })?;
         }
         Ok(())
     }

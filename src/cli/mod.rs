@@ -57,7 +57,8 @@ impl Cli {
         let t = self.time_limit;
         if !(t.is_finite() && (0.0..=MAX_TIME_LIMIT).contains(&t)) {
             return Err(Failure::input(format!(
-                "--time-limit must be a number of seconds in 0..={MAX_TIME_LIMIT} (0: no limit), got {t}"
+                "--time-limit must be a number of seconds in 0..={MAX_TIME_LIMIT} (0: no limit), got {}",
+                evopath_engine::text::number(t)
             )));
         }
         if self.problem.is_some() && !matches!(self.command, None | Some(Command::Tui(_))) {
@@ -231,7 +232,7 @@ fn parse_waypoints(s: &str) -> Result<Waypoints, Failure> {
         Ok(m) if (1..=max).contains(&m) => Ok(Waypoints::Count(m)),
         _ => Err(Failure::input(format!(
             "--waypoints must be a whole number in 1..={max} or auto, got {:?}",
-            evopath_engine::text::one_line(s)
+            evopath_engine::text::echo(s)
         ))),
     }
 }
@@ -354,7 +355,7 @@ pub fn apply_overrides(map: &mut Map, o: &Overrides) -> CliResult {
 pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult {
     let text = serde_json::to_string(value)
         .map_err(|e| Failure::input(format!("cannot write JSON: {e}")))?;
-    output::emit_json(&format!("{text}\n"))
+    output::emit_json(&text)
 }
 
 /// Where a map came from, for output.

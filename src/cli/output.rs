@@ -36,11 +36,11 @@ pub fn emit(text: &str) -> Result<(), Failure> {
         .map_err(|e| write_failure(&e))
 }
 
-/// Write JSON text to stdout, its unprintable characters as JSON escapes
-/// (the same value; serde escapes only those below U+0020).
+/// Write JSON text and a newline to stdout, its unprintable characters as
+/// JSON escapes (the same value; serde escapes only those below U+0020).
 pub fn emit_json(json: &str) -> Result<(), Failure> {
     let mut out = io::stdout().lock();
-    out.write_all(escape_json(json).as_bytes())
+    out.write_all(format!("{}\n", escape_json(json)).as_bytes())
         .and_then(|()| out.flush())
         .map_err(|e| write_failure(&e))
 }

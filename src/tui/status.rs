@@ -94,3 +94,21 @@ impl Status {
         due
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn what_is_said_is_one_line_with_nothing_raw() {
+        let mut s = Status::default();
+        s.say("opened fake\nerror: planted\u{202e}\u{1b}[2J".into());
+        let m = s.message().unwrap();
+        assert!(
+            !m.chars().any(evopath_engine::text::is_unprintable),
+            "{m:?}"
+        );
+        assert_eq!(m, "opened fake\\u{a}error: planted\\u{202e}\\u{1b}[2J");
+        assert_eq!(s.log(), vec![m.to_string()]);
+    }
+}

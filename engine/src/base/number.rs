@@ -4,7 +4,7 @@
 /// A setting out of its range.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SettingError {
-    #[error("{name} must be a number in {lo}..={hi}, got {got}")]
+    #[error("{name} must be a number in {}..={}, got {}", crate::text::number(*lo), crate::text::number(*hi), crate::text::number(*got))]
     Range {
         name: &'static str,
         lo: f64,
@@ -18,7 +18,7 @@ pub enum SettingError {
         hi: usize,
         got: usize,
     },
-    #[error("{name} must be a number {within}, got {got}")]
+    #[error("{name} must be a number {within}, got {}", crate::text::number(*got))]
     Within {
         name: &'static str,
         within: &'static str,

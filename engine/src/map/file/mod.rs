@@ -109,7 +109,7 @@ pub enum MapErrorKind {
     #[error("event tick must be 1..={MAX_TICKS}, got {0}")]
     EventTick(i64),
     #[error(
-        "unknown setting `{0}`: use an objective or planner key (alpha, waypoints, ...), ps.KEY, ga.KEY, pso.KEY, or a drive key (speed, replan, margin, max_ticks, event_ticks)"
+        "unknown setting `{0}`: use an objective or planner key (alpha, waypoints, ...), ps.KEY, ga.KEY, pso.KEY or a drive key (speed, replan, ...)"
     )]
     UnknownSetting(String),
 }

@@ -151,8 +151,30 @@ fn plain_message(message: &str) -> String {
 fn wrong_type(text: &str, message: &str, span: Option<&Range<usize>>) -> Option<MapErrorKind> {
     let rest = message.trim().strip_prefix("invalid type: ")?;
     let (got, want) = rest.split_once(", expected ")?;
-    let (expected, got) = type_words(got, want);
-    let Some(key) = span.and_then(|s| key_at(text, s.start)) else {
+    let (expected, mut got) = type_words(got, want);
+    // A date-time reads as a table with a private key: say what it is.
+    if got == "a table"
+        && span
+            .and_then(|s| text.get(s.clone()))
+            .is_some_and(|v| v.starts_with(|c: char| c.is_ascii_digit()))
+    {
+        got = "a date-time".to_string();
+    }
+    let key = span.and_then(|s| key_at(text, s.start));
+    // `replan` takes a word or a number: its own message says which.
+    match key.as_deref() {
+        Some("drive.replan") => {
+            return Some(MapErrorKind::Drive(crate::map::Replan::refusal(&got)));
+        }
+        Some("waypoints") => return Some(MapErrorKind::Waypoints(got)),
+        _ => {}
+    }
+    let expected = if want.trim() == "any valid TOML value" {
+        "a whole number from -9223372036854775808 to 9223372036854775807".to_string()
+    } else {
+        expected
+    };
+    let Some(key) = key else {
         return Some(MapErrorKind::Syntax(format!(
             "{expected} is expected here, got {got}"
         )));
@@ -187,7 +209,10 @@ fn type_words(got: &str, want: &str) -> (String, String) {
             s.parse::<f64>()
                 .map_or_else(|_| crate::text::echo(s), crate::text::number)
         }
-        Some((_, s)) if s.starts_with('`') => crate::text::echo(s.trim_matches('`')),
+        // `integer `99999999999999999999` as i128`: the number only.
+        Some((_, s)) if s.starts_with('`') => {
+            crate::text::echo(s.split('`').nth(1).unwrap_or_default())
+        }
         _ => match got.trim() {
             "map" => "a table".to_string(),
             "sequence" => "a list".to_string(),

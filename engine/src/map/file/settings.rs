@@ -19,7 +19,7 @@ fn setting_path<'k>(
     key: &'k str,
 ) -> Result<Vec<&'k str>, MapErrorKind> {
     use toml_edit::Item;
-    let unknown = || MapErrorKind::UnknownSetting(key.to_string());
+    let unknown = || MapErrorKind::UnknownSetting(crate::text::echo(key));
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
         return Err(unknown());
@@ -64,12 +64,12 @@ pub(in crate::map) fn with_setting(map: &Map, key: &str, value: &str) -> Result<
     let path = setting_path(&doc, key)?;
     let (last, tables) = path
         .split_last()
-        .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
+        .ok_or(MapErrorKind::UnknownSetting(crate::text::echo(key)))?;
     let table = tables
         .iter()
         .try_fold(doc.as_item_mut(), |item, name| item.get_mut(name))
         .and_then(toml_edit::Item::as_table_like_mut)
-        .ok_or(MapErrorKind::UnknownSetting(key.into()))?;
+        .ok_or(MapErrorKind::UnknownSetting(crate::text::echo(key)))?;
     // An old key stands for today's keys: they go, so that it decides.
     if let [_, solver, _] = path.as_slice()
         && let Some((_, _, today)) = OLD_KEYS.iter().find(|(s, k, _)| s == solver && k == last)
