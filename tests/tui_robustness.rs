@@ -200,7 +200,7 @@ fn names_with_controls_and_bidi_characters_are_escaped_on_screen() {
         map,
         Source::Builtin("initial".into()),
         common::tui::options(),
-        (120, 40),
+        (160, 100),
     );
     let check = |s: &Session, when: &str| {
         for row in s.rows() {
@@ -219,7 +219,7 @@ fn names_with_controls_and_bidi_characters_are_escaped_on_screen() {
         "{}",
         s.screen()
     );
-    s.ch('?');
+    s.ch('?').run();
     check(&s, "the help page");
     assert!(
         s.screen().contains("line\\u{2028}two\\u{202b}"),
