@@ -41,7 +41,7 @@ impl Replan {
     pub fn every_ticks(n: i64) -> Option<Replan> {
         (1..=i64::from(MAX_REPLAN))
             .contains(&n)
-            .then(|| Replan::Ticks(n as u32))
+            .then_some(Replan::Ticks(n as u32))
     }
 
     /// What is wrong with a replan value that is none of the three; `got`
