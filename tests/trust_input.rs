@@ -366,13 +366,13 @@ fn a_suite_cut_by_the_time_limit_counts_the_runs_it_did() {
         "--family",
         "paper",
         "--maps",
-        "4",
+        "2",
         "--seeds",
-        "400",
+        "5000",
         "--algo",
         "ps",
         "--time-limit",
-        "2",
+        "1",
     ]);
     assert_one_line(&o, 1, &["time limit", "runs"]);
     let err = stderr(&o);

@@ -1,15 +1,34 @@
 //! Reading the drive's tables of a map file: `[drive]` and `[[movers]]`
 //! (docs/model.md, drives), checked in time proportional to the file: a
 //! cell's owner is looked up in a table of the map's cells, not in the
-//! movers before it.
+//! movers before it. Also the spanned numbers `read.rs` shares.
+
+use std::ops::Range;
 
 use serde::Deserialize;
+use serde::de::Deserializer;
 use toml::Spanned;
 
-use super::read::{SNum, at};
 use super::{MapErrorKind, Refusal};
 use crate::map::{Cell, DriveSettings, MAX_SIDE, MAX_SPEED, MAX_TICKS, Map, Mover, Repeat, Replan};
 use crate::text;
+
+/// A number that TOML may write as an integer or a float.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Number(pub(super) f64);
+
+impl<'de> Deserialize<'de> for Number {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        f64::deserialize(d).map(Number)
+    }
+}
+
+pub(super) type SNum = Option<Spanned<Number>>;
+
+/// Where a value is in the text.
+pub(super) fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
+    Some(s.span())
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -4,10 +4,9 @@
 use std::ops::Range;
 
 use serde::Deserialize;
-use serde::de::Deserializer;
 use toml::Spanned;
 
-use super::movers::{RawDrive, RawMover, parse_drive, parse_movers};
+use super::movers::{RawDrive, RawMover, SNum, at, parse_drive, parse_movers};
 use super::solvers::{self, Table};
 use super::{MAX_WEIGHT, MapErrorKind, Refusal};
 use crate::map::{Cell, Change, Event, MAX_SIDE, MAX_TICKS, MAX_WAYPOINTS, MIN_SIDE, Map, Mode};
@@ -49,18 +48,6 @@ pub fn read_capped(path: &std::path::Path) -> std::io::Result<String> {
         )
     })
 }
-
-/// A number that TOML may write as an integer or a float.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Number(pub(super) f64);
-
-impl<'de> Deserialize<'de> for Number {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        f64::deserialize(d).map(Number)
-    }
-}
-
-pub(super) type SNum = Option<Spanned<Number>>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -122,10 +109,6 @@ struct RawEvent {
 struct RawMove {
     from: Vec<Spanned<i64>>,
     to: Vec<Spanned<i64>>,
-}
-
-pub(super) fn at<T>(s: &Spanned<T>) -> Option<Range<usize>> {
-    Some(s.span())
 }
 
 /// The TOML reader's message in the user's terms: a date-time where a map

@@ -262,7 +262,7 @@ impl BenchmarkReport {
         for m in &self.maps {
             let title = format!(
                 "{} ({} x {}, {} problem{}, {} with a path)",
-                m.map,
+                crate::text::escape_display(&m.map),
                 m.width,
                 m.height,
                 m.problems,
