@@ -384,3 +384,43 @@ fn a_suite_cut_by_the_time_limit_counts_the_runs_it_did() {
         .unwrap_or_else(|| panic!("{err}"));
     assert!(done > 0, "{err}");
 }
+
+#[test]
+fn loading_counts_against_the_time_limit() {
+    // 100,000 single-cell movers on a 400 x 400 map: loading takes about
+    // a second in this build, more than the whole limit, so the drive
+    // ends at once with what it did (nothing) and says so.
+    let dir = scratch("load-limit");
+    let cells: Vec<String> = (2..100_002).map(|c| c.to_string()).collect();
+    let mut text = format!(
+        "name = \"movers\"\nwidth = 400\nheight = 400\nobstacles = [{}]\nstart = 1\ntarget = 160000\n",
+        cells.join(",")
+    );
+    for c in &cells {
+        text.push_str(&format!("[[movers]]\ncells = [{c}]\nsteps = [[0, 1]]\n"));
+    }
+    let map = write(&dir, "movers.toml", &text);
+    let clock = Instant::now();
+    let o = evopath(&[
+        "drive",
+        "--map",
+        &map,
+        "--algo",
+        "astar",
+        "--time-limit",
+        "0.05",
+        "--json",
+    ]);
+    assert!(
+        clock.elapsed() < Duration::from_secs(20),
+        "{:?}",
+        clock.elapsed()
+    );
+    assert_one_line(
+        &o,
+        0,
+        &["time limit of 0.05 s", "astar drive after 0 ticks"],
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["reports"][0]["end"], "time-limit", "{v}");
+}
