@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 
 use evopath_engine::experiment;
-use evopath_engine::map::Map;
+use evopath_engine::map::{Map, MapErrorKind};
 use evopath_engine::method::Method;
 use evopath_engine::objective::{Breakdown, Evaluator};
 use evopath_engine::planning;
@@ -13,7 +13,7 @@ use evopath_engine::reference::{self, ReferencePlanner};
 use evopath_engine::scenario;
 use evopath_engine::solver::{self, Algorithm};
 
-use super::output::{out, outln};
+use super::output::{escape_display, out, outln};
 use super::progress::StatusBar;
 use super::{CliResult, Failure, Limit, MapArg, Overrides, load_map_with, map_label, print_json};
 
@@ -121,14 +121,19 @@ impl SolverArgs {
             p.pso = solver::PsoSettings::plain();
         }
         for item in &self.set {
+            // What the message quotes of the item: escaped, and cut when
+            // long, so that the explanation after it is always there.
+            let shown = evopath_engine::text::echo(item);
             let Some((key, value)) = item.split_once('=') else {
                 return Err(Failure::input(format!(
-                    "--set {item}: give KEY=VALUE, for example --set ga.population=100"
+                    "--set {shown}: give KEY=VALUE, for example --set ga.population=100"
                 )));
             };
-            *map = map
-                .with_setting(key.trim(), value)
-                .map_err(|e| Failure::input(format!("--set {item}: {e}")))?;
+            *map = map.with_setting(key.trim(), value).map_err(|e| match e {
+                // It names the key already.
+                MapErrorKind::UnknownSetting(_) => Failure::input(format!("--set: {e}")),
+                e => Failure::input(format!("--set {shown}: {e}")),
+            })?;
         }
         Ok(())
     }
@@ -305,7 +310,7 @@ pub fn run(args: &RunArgs, limit: &Limit) -> CliResult {
             results: records,
         });
     }
-    outln!("{} (seed {})", map.name, args.seed);
+    outln!("{} (seed {})", escape_display(&map.name), args.seed);
     print_run(&records)
 }
 
@@ -381,7 +386,7 @@ pub fn compare(args: &CompareArgs, limit: &Limit) -> CliResult {
         out!("{}", e.markdown());
         return Ok(());
     }
-    print_compare(&e, &map.name)
+    print_compare(&e, &escape_display(&map.name))
 }
 
 /// `compare` without `--json` or `--markdown`.
@@ -401,7 +406,10 @@ fn print_compare(e: &experiment::Experiment, name: &str) -> CliResult {
             "exact optimum out of reach on this map; best reference {} {f:.6} (gap to reference = objective over it)",
             m.name()
         ),
-        _ => "exact optimum n/a (continuous mode, no feasible path, or out of reach)".to_string(),
+        _ => format!(
+            "exact optimum n/a ({})",
+            e.exact_absent.as_deref().unwrap_or("no feasible path")
+        ),
     };
     outln!("{name}: seeds 1..={}, {opt}", e.seeds);
     let gap_header = if e.reference.is_some() {
@@ -491,7 +499,7 @@ pub fn scenario(args: &ScenarioArgs, limit: &Limit) -> CliResult {
     }
     outln!(
         "{} (seed {}{})",
-        map.name,
+        escape_display(&map.name),
         args.seed,
         if args.cold { ", cold" } else { "" }
     );

@@ -25,7 +25,10 @@ impl Status {
         self.message.as_deref()
     }
 
+    /// Say `message` (escaped: a name quoted in it cannot break the line
+    /// or reorder it).
     pub fn say(&mut self, message: String) {
+        let message = evopath_engine::text::escape_display(&message);
         // A message said again in a row (a tick's news) is logged once.
         if self.log.back() != Some(&message) {
             if self.log.len() >= LOG_KEPT {
@@ -89,5 +92,23 @@ impl Status {
             self.shown = None;
         }
         due
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn what_is_said_is_one_line_with_nothing_raw() {
+        let mut s = Status::default();
+        s.say("opened fake\nerror: planted\u{202e}\u{1b}[2J".into());
+        let m = s.message().unwrap();
+        assert!(
+            !m.chars().any(evopath_engine::text::is_unprintable),
+            "{m:?}"
+        );
+        assert_eq!(m, "opened fake\\u{a}error: planted\\u{202e}\\u{1b}[2J");
+        assert_eq!(s.log(), vec![m.to_string()]);
     }
 }

@@ -78,7 +78,7 @@ pub fn read_regular(path: &Path, max: u64) -> std::io::Result<String> {
     let (file, meta) = open_regular(path)?;
     let too_big = || {
         std::io::Error::other(format!(
-            "the file is over {} MB, the most a map file may have",
+            "larger than {} MB, the most a map file may be",
             max / (1024 * 1024)
         ))
     };

@@ -16,7 +16,7 @@ mod file;
 pub mod movingai;
 mod source;
 
-pub use drive::{DriveSettings, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
+pub use drive::{DriveSettings, MAX_REPLAN, MAX_SPEED, MAX_TICKS, Mover, Repeat, Replan};
 pub use file::{
     BadValue, MAX_MAP_FILE_BYTES, MAX_WEIGHT, MapError, MapErrorKind, OLD_KEYS, UnknownKey,
 };

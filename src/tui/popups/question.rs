@@ -108,42 +108,42 @@ impl Question {
                 "new map?",
                 format!(
                     "There are unsaved changes. Make the new map ({}) anyway?",
-                    map.name
+                    evopath_engine::text::escape_display(&map.name)
                 ),
             ),
             Question::Overwrite(path) => (
                 "replace?",
                 format!(
                     "{} exists and is not the file this map came from. Replace it?",
-                    path.display()
+                    evopath_engine::text::escape_display(&path.display().to_string())
                 ),
             ),
             Question::DropEvents { saving, what } => (
                 "save without events?",
                 format!(
                     "The edited obstacles no longer fit the map's {what}. Save {} without them?",
-                    saving.path.display()
+                    evopath_engine::text::escape_display(&saving.path.display().to_string())
                 ),
             ),
             Question::Changed(saving) => (
                 "changed on disk",
                 format!(
                     "{} changed on disk since you opened it: overwrite it with your edits, reload it (your edits are dropped) or cancel?",
-                    saving.path.display()
+                    evopath_engine::text::escape_display(&saving.path.display().to_string())
                 ),
             ),
             Question::Foreign { saving, owner } => (
                 "another user's file",
                 format!(
                     "{} belongs to another user (uid {owner}). Replace it? (its owner and permissions are kept)",
-                    saving.path.display()
+                    evopath_engine::text::escape_display(&saving.path.display().to_string())
                 ),
             ),
             Question::Recover { path, .. } => (
                 "recover?",
                 format!(
                     "Unsaved edits of this map were written to {} when evopath was stopped. Open them? (no keeps the file)",
-                    path.display()
+                    evopath_engine::text::escape_display(&path.display().to_string())
                 ),
             ),
         }

@@ -36,7 +36,11 @@ impl Widget for &TitleBar<'_> {
         };
         let fields = format!(
             "{}{dirty} | seed {} | m {m} | {} | {}{}",
-            map.name, self.seed, map.planner.mode, map.objective.smoothness, steps,
+            evopath_engine::text::escape_display(&map.name),
+            self.seed,
+            map.planner.mode,
+            map.objective.smoothness,
+            steps,
         );
         // The program's name goes first when the fields need the room;
         // what still does not fit ends in an ellipsis.

@@ -68,7 +68,7 @@ fn reading_stops_at_the_cap() {
     let big = dir.path().join("big.toml");
     std::fs::write(&big, vec![b'#'; 2 * 1024 * 1024 + 1]).unwrap();
     let e = read_regular(&big, 2 * 1024 * 1024).unwrap_err().to_string();
-    assert!(e.contains("over 2 MB"), "{e}");
+    assert!(e.contains("larger than 2 MB"), "{e}");
     assert_eq!(
         read_regular(&big, 4 * 1024 * 1024).unwrap().len(),
         2 * 1024 * 1024 + 1
