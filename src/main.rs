@@ -29,24 +29,59 @@ fn dispatch(args: &Cli) -> cli::CliResult {
         Some(Command::Scenario(a)) => cli::experiments::scenario(a, &limit),
         Some(Command::Drive(a)) => cli::drive::drive(a, &limit),
         Some(Command::Plot(a)) => cli::plot::plot(a, &limit),
+        Some(Command::Animate(a)) => cli::animate::animate(a, &limit),
         Some(Command::Report(a)) => cli::report::report(a, &limit),
         Some(Command::Suite(a)) => cli::suite::suite(a, &limit),
         Some(Command::Import(a)) => cli::import::import(a),
         Some(Command::Tui(a)) => {
-            let problem = a.problem.or(args.problem);
-            open(a.map.spec(), problem, a.ascii || args.ascii, &limit)
+            let view = View {
+                problem: a.problem.or(args.problem),
+                ascii: a.ascii || args.ascii,
+                record: a.record.as_deref().or(args.record.as_deref()),
+            };
+            open(a.map.spec(), &view, &limit)
         }
         None => {
             let spec = args.map.as_deref().unwrap_or("initial");
-            open(spec, args.problem, args.ascii, &limit)
+            let view = View {
+                problem: args.problem,
+                ascii: args.ascii,
+                record: args.record.as_deref(),
+            };
+            open(spec, &view, &limit)
         }
     }
+}
+
+/// How the interactive view opens.
+struct View<'a> {
+    problem: Option<usize>,
+    ascii: bool,
+    /// The asciicast file to record to.
+    record: Option<&'a std::path::Path>,
+}
+
+/// The recording asked for, begun (its file made beside its path), or why
+/// it cannot be.
+#[cfg(feature = "tui")]
+fn begin_recording(path: Option<&std::path::Path>) -> Result<Option<evopath::tui::record::Cast>, Failure> {
+    let Some(path) = path else { return Ok(None) };
+    if std::fs::symlink_metadata(path).is_ok() {
+        return Err(Failure::input(format!(
+            "{} exists: choose another --record file",
+            path.display()
+        )));
+    }
+    evopath::tui::record::Cast::begin(path)
+        .map(Some)
+        .map_err(|e| Failure::input(format!("{}: cannot record: {e}", path.display())))
 }
 
 /// The interactive view on a terminal; the printed map and its optimum
 /// when stdout is not a terminal or the TUI is not built in. A Moving AI
 /// `.map` opens with `problem` of the scenarios beside it.
-fn open(spec: &str, problem: Option<usize>, ascii: bool, limit: &Limit) -> cli::CliResult {
+fn open(spec: &str, view: &View<'_>, limit: &Limit) -> cli::CliResult {
+    let (problem, ascii) = (view.problem, view.ascii);
     let source = match evopath_engine::map::Map::builtin(spec) {
         Some(_) => evopath_engine::map::Source::Builtin(spec.to_string()),
         None => evopath_engine::map::Source::File(spec.into()),
@@ -60,6 +95,7 @@ fn open(spec: &str, problem: Option<usize>, ascii: bool, limit: &Limit) -> cli::
     {
         use std::io::IsTerminal;
         if std::io::stdout().is_terminal() {
+            let cast = begin_recording(view.record)?;
             let options = evopath::tui::Options {
                 ascii,
                 color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
@@ -67,9 +103,23 @@ fn open(spec: &str, problem: Option<usize>, ascii: bool, limit: &Limit) -> cli::
                     .then(|| std::time::Duration::from_secs_f64(limit.seconds)),
                 ..Default::default()
             };
-            return match evopath::tui::run(map, source, options) {
-                Ok(evopath::tui::Exit::Quit) => Ok(()),
-                Ok(evopath::tui::Exit::Signal { signal, recovery }) => {
+            let (exit, recorded) = match evopath::tui::run(map, source, options, cast) {
+                Ok(ended) => ended,
+                Err(e) => {
+                    return Err(Failure {
+                        message: format!("terminal: {e}"),
+                        code: 1,
+                    });
+                }
+            };
+            match recorded {
+                Some(Ok(path)) => cli::output::note(&format!("recorded {}", path.display())),
+                Some(Err(e)) => cli::output::note(&format!("error: the recording was not saved: {e}")),
+                None => {}
+            }
+            return match exit {
+                evopath::tui::Exit::Quit => Ok(()),
+                evopath::tui::Exit::Signal { signal, recovery } => {
                     match recovery {
                         Some(Ok(path)) => cli::output::note(&format!(
                             "unsaved edits written to {} (offered the next time this map is opened)",
@@ -85,12 +135,13 @@ fn open(spec: &str, problem: Option<usize>, ascii: bool, limit: &Limit) -> cli::
                         code: 128 + signal,
                     })
                 }
-                Err(e) => Err(Failure {
-                    message: format!("terminal: {e}"),
-                    code: 1,
-                }),
             };
         }
+    }
+    if view.record.is_some() {
+        return Err(Failure::input(
+            "--record needs a terminal: standard output is not one",
+        ));
     }
     let _ = (ascii, source);
     print_view(&map, limit)

@@ -254,6 +254,7 @@ fn report(seeds: u64) -> Vec<evopath_engine::report::ReportFile> {
         version: "test".into(),
         machine: "a test".into(),
         config: Default::default(),
+        animations: false,
     };
     evopath_engine::report::build(&spec).unwrap()
 }

@@ -6,7 +6,7 @@
 //! The engine has no terminal dependency. It is a stack: each module uses
 //! only the ones above it in this list (a test, `tests/layers.rs`, keeps it
 //! so), and the folders of `src/` follow it: `base/` (1), `solver/` (2),
-//! `map/` (3), `objective/` (4), `plan/` (5 and 6), `study/` (7 to 9).
+//! `map/` (3), `objective/` (4), `plan/` (5 and 6), `study/` (7 to 10).
 //!
 //! 1. `geometry`: points, squares, inside / crosses / clearance; `text`:
 //!    file text made safe to print.
@@ -25,7 +25,10 @@
 //! 8. `suite`: generated families of maps with their exact optima or
 //!    references, every solver over seeds on each, and the Moving AI
 //!    benchmark's problems; `figure`: maps and paths as SVG.
-//! 9. `report`: the paper's experiment section, its tables and figures.
+//! 9. `animation`: a drive or a search as an animated GIF, its frames
+//!    drawn by `figure`'s code on a bitmap with the shipped font.
+//! 10. `report`: the paper's experiment section, its tables and figures
+//!    (and with animations, the GIFs of a drive and of each search).
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.
@@ -41,4 +44,4 @@ mod study;
 pub use base::number;
 pub use base::{geometry, save, text};
 pub use plan::{method, optimum, planning, reference};
-pub use study::{drive, experiment, figure, report, scenario, suite};
+pub use study::{animation, drive, experiment, figure, report, scenario, suite};

@@ -36,7 +36,8 @@ const LAYERS: &[(u32, &[&str])] = &[
     (6, &["planning", "method"]),
     (7, &["experiment", "scenario", "drive"]),
     (8, &["suite", "figure"]),
-    (9, &["report"]),
+    (9, &["animation"]),
+    (10, &["report"]),
 ];
 
 /// Folders of `src` that group units of a layer and are not units

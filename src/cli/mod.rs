@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use evopath_engine::map::{Map, Mode, Smoothness};
 use evopath_engine::solver::Ranking;
 
+pub mod animate;
 pub mod drive;
 pub mod experiments;
 pub mod import;
@@ -38,6 +39,9 @@ pub struct Cli {
     /// file beside it that sets start and target [default: 1].
     #[arg(long, value_name = "N")]
     pub problem: Option<usize>,
+    /// Record the interactive view to an asciicast v2 file (asciinema).
+    #[arg(long, value_name = "FILE.cast")]
+    pub record: Option<PathBuf>,
     /// Most seconds a command may plan for (0: no limit). A solver run cut
     /// by it keeps its best so far and says `time-limit` as its stop reason.
     #[arg(long, global = true, value_name = "SECONDS", default_value_t = DEFAULT_TIME_LIMIT)]
@@ -60,6 +64,11 @@ impl Cli {
                 "--time-limit must be a number of seconds in 0..={MAX_TIME_LIMIT} (0: no limit), got {t}"
             )));
         }
+        if self.record.is_some() && !matches!(self.command, None | Some(Command::Tui(_))) {
+            return Err(Failure::input(
+                "--record applies only to the interactive view (evopath --record FILE.cast)",
+            ));
+        }
         if self.problem.is_some() && !matches!(self.command, None | Some(Command::Tui(_))) {
             return Err(Failure::input(
                 "--problem before a subcommand applies only to the interactive view (evopath --map X.map --problem N)",
@@ -78,6 +87,7 @@ impl Cli {
             Some(Command::Scenario(a)) => &mut a.map,
             Some(Command::Drive(a)) => &mut a.map,
             Some(Command::Plot(a)) => &mut a.map,
+            Some(Command::Animate(a)) => &mut a.map,
             Some(Command::Tui(a)) => &mut a.map,
             Some(Command::Report(_)) => {
                 return Err(Failure::input(
@@ -173,7 +183,11 @@ pub enum Command {
     /// Draw a map with its paths as an SVG figure.
     #[command(allow_negative_numbers = true)]
     Plot(plot::PlotArgs),
-    /// The paper's experiments as a README with its figures (SVG).
+    /// A drive or a search as an animated GIF, for slides.
+    #[command(allow_negative_numbers = true)]
+    Animate(animate::AnimateArgs),
+    /// The paper's experiments as a README with its figures (SVG, and GIF
+    /// animations with --animations).
     Report(report::ReportArgs),
     /// Generated maps with their exact optima (or references), every solver
     /// over seeds; or the Moving AI benchmark's problems (--movingai DIR).
@@ -197,6 +211,9 @@ pub struct TuiArgs {
     /// file beside it that sets start and target [default: 1].
     #[arg(long, value_name = "N")]
     pub problem: Option<usize>,
+    /// Record the session to an asciicast v2 file (asciinema).
+    #[arg(long, value_name = "FILE.cast")]
+    pub record: Option<PathBuf>,
 }
 
 /// The map argument shared by every subcommand.

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use evopath_engine::report::{self, ReportSpec};
-use evopath_engine::save::save_atomic;
+use evopath_engine::save::{save_atomic, save_bytes};
 
 use super::output::note;
 use super::progress::StatusBar;
@@ -25,6 +25,10 @@ pub struct ReportArgs {
     /// Replace the report's files if they exist.
     #[arg(long)]
     pub force: bool,
+    /// Add animated GIFs beside the figures, linked from the README: the
+    /// initial environment's drive and each solver's search on it.
+    #[arg(long)]
+    pub animations: bool,
 }
 
 /// This machine in a few words: CPU model, cores, system.
@@ -67,8 +71,9 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
         version: env!("CARGO_PKG_VERSION").into(),
         machine: machine(),
         config: limit.config(Some(&progress)),
+        animations: args.animations,
     };
-    let files = report::build(&spec).map_err(|e| match e {
+    let failed = |e: report::ReportError| match e {
         report::ReportError::OutOfTime(t) => Failure {
             message: format!("{}: {t}", limit.reached("report")),
             code: 1,
@@ -77,7 +82,14 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
             message: e.to_string(),
             code: 1,
         },
-    })?;
+    };
+    let files = report::build(&spec).map_err(failed)?;
+    let gifs = if args.animations {
+        progress.message("animations".into());
+        report::animations(&spec).map_err(failed)?
+    } else {
+        Vec::new()
+    };
     drop(spec);
     drop(progress);
     std::fs::create_dir_all(&args.out).map_err(|e| {
@@ -86,15 +98,24 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
             args.out.display()
         ))
     })?;
-    // The figures first and the README last, so that a README never links
-    // a figure that is not there.
+    // The animations and figures first and the README last, so that a
+    // README never links a file that is not there.
+    for g in &gifs {
+        let path = args.out.join(&g.name);
+        save_bytes(&path, &g.bytes)
+            .map_err(|e| Failure::input(format!("{}: cannot write: {e}", path.display())))?;
+    }
     for f in files.iter().skip(1).chain(files.first()) {
         let path = args.out.join(&f.name);
         save_atomic(&path, &f.contents)
             .map_err(|e| Failure::input(format!("{}: cannot write: {e}", path.display())))?;
     }
+    let animations = match gifs.len() {
+        0 => String::new(),
+        n => format!(" and {n} animations"),
+    };
     note(&format!(
-        "wrote {} and {} figures to {}",
+        "wrote {}, {} figures{animations} to {}",
         readme.display(),
         files.len() - 1,
         args.out.display()

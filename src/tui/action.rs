@@ -95,6 +95,8 @@ pub enum Action {
     Filter,
     /// Write the screen as an SVG picture.
     Export,
+    /// Write the drive or the search animation as a GIF.
+    ExportGif,
     Undo,
     Redo,
     Clear,

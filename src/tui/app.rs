@@ -14,6 +14,7 @@ use evopath_engine::map::{Map, Source};
 use evopath_engine::solver::{Algorithm, RunConfig};
 
 mod draw;
+mod gif_export;
 
 use super::action::{Action, Focus};
 use super::animation::Animation;
@@ -99,6 +100,8 @@ struct Wants {
     signal: Option<i32>,
     /// The next frame drawn is to be written as SVG.
     export: bool,
+    /// A GIF is being made (`X`).
+    exporting_gif: bool,
 }
 
 pub struct App {
@@ -115,6 +118,8 @@ pub struct App {
     /// The layout of the last frame, for input.
     screen: Screen,
     wants: Wants,
+    /// The loop's channel, for what a thread of the app itself sends back.
+    tx: Sender<LoopEvent>,
 }
 
 impl App {
@@ -124,6 +129,7 @@ impl App {
         if let (Some(recent), Source::File(path)) = (&options.recent, &source) {
             super::picker::remember(recent, path);
         }
+        let loop_tx = tx.clone();
         let notify = Arc::new(move |a| tx.send(LoopEvent::Answer(Box::new(a))).is_ok());
         let mut app = App {
             planning: Planning::new(&map, options.seed),
@@ -137,6 +143,7 @@ impl App {
             popups: Popups::default(),
             screen: Screen::default(),
             wants: Wants::default(),
+            tx: loop_tx,
             options,
         };
         app.replan(false);
@@ -395,6 +402,7 @@ impl App {
                 }));
             }
             Action::Export => self.wants.export = true,
+            Action::ExportGif => self.export_gif(q),
             _ => return EventState::NotConsumed,
         }
         EventState::Consumed

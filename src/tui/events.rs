@@ -15,4 +15,6 @@ pub enum LoopEvent {
     Tick,
     /// SIGTERM, SIGINT, SIGHUP or SIGQUIT arrived.
     Signal(i32),
+    /// A GIF export (`X`) ended: the status line's message.
+    Exported(String),
 }

@@ -102,6 +102,7 @@ fn at(area: ratatui::layout::Rect, x: u16, y: u16) -> (i32, i32) {
 
 /// The buffer as an SVG document, or the drawing error.
 pub fn buffer_svg(buffer: &Buffer) -> Result<String, String> {
+    evopath_engine::figure::register_fonts();
     let area = buffer.area;
     let (w, h) = (u32::from(area.width), u32::from(area.height));
     let mut svg = String::new();

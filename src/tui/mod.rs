@@ -22,7 +22,7 @@ use std::thread;
 use std::time::Duration;
 
 use ratatui::Terminal;
-use ratatui::backend::{Backend, TestBackend};
+use ratatui::backend::{Backend, CrosstermBackend, TestBackend};
 use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event};
 use ratatui::crossterm::execute;
 
@@ -39,6 +39,7 @@ pub mod edit;
 pub mod editor;
 pub mod events;
 pub mod export;
+pub mod gif;
 pub mod input;
 pub mod keys;
 pub mod occupancy;
@@ -46,6 +47,7 @@ pub mod params;
 pub mod picker;
 pub mod planning;
 pub mod popups;
+pub mod record;
 pub mod recovery;
 pub mod status;
 pub mod theme;
@@ -124,6 +126,10 @@ fn handle<B: Backend, S: EventSource<B>>(
             app.signal(s);
             true
         }
+        LoopEvent::Exported(message) => {
+            app.exported_gif(message);
+            true
+        }
     }
 }
 
@@ -158,9 +164,20 @@ pub fn run_loop<B: Backend, S: EventSource<B>>(
 /// Events from the terminal (an input thread) and the planner.
 struct Live {
     rx: Receiver<LoopEvent>,
+    resizes: Option<record::Resizes>,
 }
 
-impl<B: Backend> EventSource<B> for Live {
+/// The terminal of the TUI: crossterm on standard output, through the
+/// writer that records it (`--record`).
+type LiveBackend = CrosstermBackend<record::Screen<io::Stdout>>;
+
+impl EventSource<LiveBackend> for Live {
+    fn resized(&mut self, _terminal: &mut Terminal<LiveBackend>, width: u16, height: u16) {
+        if let Some(r) = &self.resizes {
+            r.resized(width, height);
+        }
+    }
+
     fn next(&mut self, tick: Option<Duration>) -> Option<LoopEvent> {
         match tick {
             Some(t) => match self.rx.recv_timeout(t) {
@@ -265,13 +282,38 @@ fn force_exit(sig: i32) -> ! {
     std::process::exit(128 + sig)
 }
 
-/// Open the TUI on a real terminal until the user quits or a signal ends it.
-pub fn run(map: Map, source: Source, mut options: Options) -> io::Result<Exit> {
+/// The terminal in raw mode on the alternate screen, written through the
+/// recording's writer.
+fn init_terminal(recording: Option<&record::Recording>) -> io::Result<Terminal<LiveBackend>> {
+    use ratatui::crossterm::terminal::{EnterAlternateScreen, enable_raw_mode};
+    enable_raw_mode()?;
+    let mut screen = record::Screen::new(stdout(), recording);
+    execute!(screen, EnterAlternateScreen)?;
+    Terminal::new(CrosstermBackend::new(screen))
+}
+
+/// Open the TUI on a real terminal until the user quits or a signal ends
+/// it, recording it to `cast` if given (what became of the recording is
+/// the second value: the file's path, or why it was not saved).
+pub fn run(
+    map: Map,
+    source: Source,
+    mut options: Options,
+    cast: Option<record::Cast>,
+) -> io::Result<(Exit, Option<io::Result<std::path::PathBuf>>)> {
     if options.recent.is_none() {
         options.recent = picker::recent_file();
     }
-    let mut terminal = ratatui::try_init()?;
+    let size = ratatui::crossterm::terminal::size()?;
+    let recording = cast.map(|c| c.start(size)).transpose()?;
     install_panic_hook();
+    let mut terminal = match init_terminal(recording.as_ref()) {
+        Ok(t) => t,
+        Err(e) => {
+            restore_terminal();
+            return Err(e);
+        }
+    };
     let result = (|| {
         execute!(stdout(), EnableMouseCapture)?;
         let (tx, rx) = mpsc::channel();
@@ -279,7 +321,12 @@ pub fn run(map: Map, source: Source, mut options: Options) -> io::Result<Exit> {
         spawn_input(tx.clone(), stop.clone())?;
         let signals = spawn_signals(tx.clone())?;
         let mut app = App::new(map, source, options, tx);
-        let result = run_loop(&mut terminal, &mut app, &mut Live { rx });
+        let mut live = Live {
+            rx,
+            resizes: recording.as_ref().map(record::Recording::resizes),
+        };
+        let result = run_loop(&mut terminal, &mut app, &mut live);
+        drop(live);
         stop.store(true, Ordering::Relaxed);
         if app.signalled().is_none() {
             signals.close();
@@ -288,15 +335,18 @@ pub fn run(map: Map, source: Source, mut options: Options) -> io::Result<Exit> {
     })();
     drop(terminal);
     restore_terminal();
+    // The terminal's writer is gone: the recording has all there is.
+    let recorded = recording.map(record::Recording::finish);
     let app = result?;
-    Ok(match app.signalled() {
+    let exit = match app.signalled() {
         None => Exit::Quit,
         Some(signal) => Exit::Signal {
             signal,
             recovery: (app.document().dirty())
                 .then(|| recovery::write(app.document().map(), app.document().source())),
         },
-    })
+    };
+    Ok((exit, recorded))
 }
 
 /// A scripted event source for tests: the worker's answers first, then

@@ -6,7 +6,10 @@
 //! cyan `o`, GA yellow `x`, PSO magenta `+`), in shades dark enough for
 //! white paper and apart in greyscale.
 
+use std::sync::Once;
+
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -35,12 +38,32 @@ pub fn solver_glyph(a: Algorithm) -> char {
     }
 }
 
-fn colour(a: Algorithm) -> RGBColor {
+pub(crate) fn colour(a: Algorithm) -> RGBColor {
     let (r, g, b) = solver_rgb(a);
     RGBColor(r, g, b)
 }
 
-const OBSTACLE: RGBColor = RGBColor(110, 110, 110);
+/// The font of every figure, shipped with the program (DejaVu Sans, under
+/// its free license: `assets/fonts/DejaVuSans-LICENSE`), so that bitmaps
+/// draw their text on a machine with no fonts installed.
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+
+/// Register the shipped font as plotters' `sans-serif` and `monospace`
+/// (once; every figure function calls it before it draws).
+pub fn register_fonts() {
+    static DONE: Once = Once::new();
+    DONE.call_once(|| {
+        for family in ["sans-serif", "monospace"] {
+            // The font is the one compiled in: it parses.
+            let _ = plotters::style::register_font(family, FontStyle::Normal, FONT);
+        }
+    });
+}
+
+/// The chart a map is drawn on: cells in map units, y up.
+pub(crate) type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+pub(crate) const OBSTACLE: RGBColor = RGBColor(110, 110, 110);
 const GRID: RGBColor = RGBColor(215, 215, 215);
 const NUMBER: RGBColor = RGBColor(150, 150, 150);
 
@@ -82,7 +105,7 @@ pub struct Trail {
 #[error("cannot draw the figure: {0}")]
 pub struct FigureError(String);
 
-fn fail<E: std::fmt::Display>(e: E) -> FigureError {
+pub(crate) fn fail<E: std::fmt::Display>(e: E) -> FigureError {
     FigureError(e.to_string())
 }
 
@@ -106,6 +129,7 @@ pub fn path_svg(f: &PathFigure<'_>) -> Result<String, FigureError> {
 /// Figures side by side in one SVG document (the initial and modified
 /// environments, say), each with its own caption.
 pub fn panels_svg(figures: &[PathFigure<'_>]) -> Result<String, FigureError> {
+    register_fonts();
     let sizes: Vec<((u32, u32), u32, u32)> = figures.iter().map(panel_size).collect();
     let width = sizes.iter().map(|s| s.0.0).sum::<u32>().max(1);
     let height = sizes.iter().map(|s| s.0.1).max().unwrap_or(1);
@@ -201,11 +225,23 @@ fn caption_lines(f: &PathFigure<'_>, width: u32) -> Vec<(String, RGBColor)> {
     out
 }
 
-fn draw_grid(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
+fn draw_grid<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     f: &PathFigure<'_>,
     cell: u32,
 ) -> Result<(), FigureError> {
+    let mut chart = map_chart(area, f, cell)?;
+    draw_paths(&mut chart, f, cell)
+}
+
+/// The map of `f` on `area` with `cell` pixels a cell: its title, axes,
+/// obstacles, grid, cell numbers, start and target; the chart to draw
+/// paths on. The SVG figures and the GIF frames share it.
+pub(crate) fn map_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    f: &PathFigure<'_>,
+    cell: u32,
+) -> Result<MapChart<'a, DB>, FigureError> {
     let map = f.map;
     let (w, h) = (map.width() as f64, map.height() as f64);
     let mut chart = ChartBuilder::on(area)
@@ -276,6 +312,15 @@ fn draw_grid(
             .draw_series(std::iter::once(Text::new(label, (p.x, p.y), ends.clone())))
             .map_err(fail)?;
     }
+    Ok(chart)
+}
+
+/// The paths, trails and optimum of `f` on its map's chart.
+fn draw_paths<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, DB>,
+    f: &PathFigure<'_>,
+    cell: u32,
+) -> Result<(), FigureError> {
     let xy = |p: &Point| (p.x, p.y);
     let mark = (cell as f64 * 0.16).clamp(3.0, 7.0) as i32;
     let count = f.paths.len();
@@ -355,8 +400,8 @@ fn draw_grid(
     Ok(())
 }
 
-fn draw_caption(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
+fn draw_caption<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     f: &PathFigure<'_>,
 ) -> Result<(), FigureError> {
     let width = area.dim_in_pixel().0;
@@ -406,6 +451,7 @@ pub fn line_chart_svg(c: &LineChart<'_>) -> Result<String, FigureError> {
         .fold(10.0_f64, f64::max);
     let (y0, y1) = c.y_range;
     let clamp = |y: f64| if y.is_nan() { y1 } else { y.clamp(y0, y1) };
+    register_fonts();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();

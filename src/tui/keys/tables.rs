@@ -380,6 +380,16 @@ pub const KEYS: &[Binding] = &[
         ),
     ),
     on(
+        Part::Shell,
+        bind(
+            &[ch('X')],
+            "X",
+            Action::ExportGif,
+            "export the drive (once started) or else the search animation as a GIF (MAP-drive-N.gif, MAP-search-N.gif, never over a file)",
+            "",
+        ),
+    ),
+    on(
         Part::Document,
         bind(
             &[ch('w')],
