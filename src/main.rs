@@ -64,7 +64,9 @@ struct View<'a> {
 /// The recording asked for, begun (its file made beside its path), or why
 /// it cannot be.
 #[cfg(feature = "tui")]
-fn begin_recording(path: Option<&std::path::Path>) -> Result<Option<evopath::tui::record::Cast>, Failure> {
+fn begin_recording(
+    path: Option<&std::path::Path>,
+) -> Result<Option<evopath::tui::record::Cast>, Failure> {
     let Some(path) = path else { return Ok(None) };
     if std::fs::symlink_metadata(path).is_ok() {
         return Err(Failure::input(format!(
@@ -114,7 +116,9 @@ fn open(spec: &str, view: &View<'_>, limit: &Limit) -> cli::CliResult {
             };
             match recorded {
                 Some(Ok(path)) => cli::output::note(&format!("recorded {}", path.display())),
-                Some(Err(e)) => cli::output::note(&format!("error: the recording was not saved: {e}")),
+                Some(Err(e)) => {
+                    cli::output::note(&format!("error: the recording was not saved: {e}"))
+                }
                 None => {}
             }
             return match exit {

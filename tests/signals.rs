@@ -197,3 +197,115 @@ fn sigint_restores_the_terminal() {
 fn sigquit_restores_the_terminal() {
     end_by("QUIT", 3, false);
 }
+
+/// The lines of a screen, each without trailing blanks, without the blank
+/// lines at the end.
+fn screen_lines(text: &str) -> Vec<String> {
+    let mut lines: Vec<String> = text.lines().map(|l| l.trim_end().to_string()).collect();
+    while lines.last().is_some_and(String::is_empty) {
+        lines.pop();
+    }
+    lines
+}
+
+/// `--record`: the cast parses (asciicast v2: a header with the terminal's
+/// size, then `[time, "o", text]` events in time order), and replayed on a
+/// terminal emulator of the same size (vt100) it ends on the screen the
+/// TUI showed; a SIGTERM ends the session and the cast is whole. tmux
+/// keeps the last frame on screen (no alternate screen), so that it can be
+/// read back after the TUI has gone.
+#[test]
+fn a_recorded_session_replays_to_the_screen_the_tui_showed() {
+    if !tmux_found() {
+        return;
+    }
+    let scratch = common::tui::scratch();
+    let dir = scratch.path();
+    let tmux = Tmux::new("record");
+    let script = format!(
+        "sleep 0.3; cd {} && {} --record s.cast 2>err.txt; sleep 30",
+        dir.display(),
+        env!("CARGO_BIN_EXE_evopath")
+    );
+    let o = tmux.run(&[
+        "new-session",
+        "-d",
+        "-s",
+        "t",
+        "-x",
+        "120",
+        "-y",
+        "40",
+        &script,
+        ";",
+        "set-option",
+        "-w",
+        "-t",
+        "t",
+        "alternate-screen",
+        "off",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let screen = tmux.wait_for("exact ", Duration::from_secs(30));
+    assert!(
+        screen.contains("evopath |"),
+        "the TUI did not start:\n{screen}"
+    );
+    // Some keys, so that the cast holds more than the first frame.
+    let _ = tmux.run(&["send-keys", "-t", "t", "?"]);
+    std::thread::sleep(Duration::from_millis(400));
+    let _ = tmux.run(&["send-keys", "-t", "t", "Escape"]);
+    std::thread::sleep(Duration::from_millis(400));
+    let pid = evopath_pid(&tmux);
+    assert!(
+        Command::new("kill")
+            .args(["-s", "TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let until = Instant::now() + Duration::from_secs(20);
+    while std::path::Path::new(&format!("/proc/{pid}")).exists() {
+        assert!(Instant::now() < until, "the TUI did not end");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let shown = screen_lines(&tmux.screen());
+    let cast = std::fs::read_to_string(dir.join("s.cast")).expect("the cast is written");
+    let mut lines = cast.lines();
+    let header: serde_json::Value = serde_json::from_str(lines.next().unwrap()).unwrap();
+    assert_eq!(header["version"], 2);
+    assert_eq!(
+        (header["width"].as_u64(), header["height"].as_u64()),
+        (Some(120), Some(40))
+    );
+    let size = |n: u16| std::num::NonZeroU16::new(n).unwrap();
+    let mut parser = vt100::Parser::new(size(40), size(120), 0);
+    let mut last = 0.0;
+    let mut events = 0;
+    for line in lines {
+        let e: (f64, String, String) = serde_json::from_str(line).expect("an event");
+        assert!(e.0 >= last, "times in order: {line}");
+        last = e.0;
+        if e.1 == "o" {
+            parser.process(e.2.as_bytes());
+            events += 1;
+        }
+    }
+    assert!(events > 2, "{events} frames");
+    let replayed = screen_lines(&parser.screen().contents());
+    assert!(
+        replayed.iter().any(|l| l.contains("evopath |")),
+        "{replayed:?}"
+    );
+    assert_eq!(
+        replayed, shown,
+        "the cast ends on the screen the TUI showed"
+    );
+    let left: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
+}

@@ -932,6 +932,65 @@ fn x_exports_the_screen_as_svg_and_never_over_a_file() {
     assert!(s.screen().contains("wrote"), "{}", s.screen());
 }
 
+/// The frames of a GIF and its size.
+fn gif_frames(path: &std::path::Path) -> (usize, (u16, u16)) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut d = gif::DecodeOptions::new()
+        .read_info(&bytes[..])
+        .expect("a GIF");
+    let size = (d.width(), d.height());
+    let mut n = 0;
+    while d.read_next_frame().expect("a frame").is_some() {
+        n += 1;
+    }
+    (n, size)
+}
+
+#[test]
+fn capital_x_exports_the_search_or_the_drive_as_a_gif_never_over_a_file() {
+    let mut s = session(Map::initial());
+    let dir = s.dir.path().join("export");
+    std::fs::create_dir_all(&dir).unwrap();
+    let first = dir.join("initial-environment-search-1.gif");
+    std::fs::write(&first, "mine").unwrap();
+    s.ch('X');
+    s.run();
+    let search = dir.join("initial-environment-search-2.gif");
+    let said = s.status().unwrap_or_default().to_string();
+    assert!(
+        said.starts_with(&format!("wrote {} (", search.display()))
+            && said.contains("of the search, seed 1"),
+        "{said}"
+    );
+    assert_eq!(std::fs::read_to_string(&first).unwrap(), "mine");
+    let (frames, size) = gif_frames(&search);
+    assert!(frames > 1, "{frames} frames");
+    assert_eq!(size, (1200, 500), "three panels");
+    // Once robots are started, X makes the drive.
+    s.ch('G');
+    s.run();
+    assert!(s.app.drive().robots().is_some());
+    s.ch('X');
+    s.run();
+    let drive = dir.join("initial-environment-drive-1.gif");
+    let said = s.status().unwrap_or_default().to_string();
+    assert!(said.contains("frames of the drive"), "{said}");
+    let (frames, _) = gif_frames(&drive);
+    // A frame a tick of the longest of the three drives, with the
+    // session's limits and seed.
+    let limits = s.app.options().limits.for_run(1, None);
+    let ticks = (evopath_engine::solver::Algorithm::ALL.iter())
+        .map(|&a| {
+            let method = evopath_engine::drive::Method::Solver(a);
+            let mut d =
+                evopath_engine::drive::Drive::new(&Map::initial(), method, limits.clone()).unwrap();
+            d.run();
+            d.report().ticks as usize
+        })
+        .max();
+    assert_eq!(Some(frames), ticks);
+}
+
 #[test]
 fn g_plays_and_pauses_the_drive_and_dot_runs_one_tick() {
     let mut s = session(Map::initial());

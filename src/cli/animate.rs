@@ -98,14 +98,10 @@ fn options(args: &AnimateArgs) -> Result<(Vec<Algorithm>, GifOptions), Failure> 
     let algorithms = algorithms(&args.algo)?;
     match (args.drive, args.search) {
         (true, true) => {
-            return Err(Failure::input(
-                "give one of --drive and --search, not both",
-            ));
+            return Err(Failure::input("give one of --drive and --search, not both"));
         }
         (false, false) => {
-            return Err(Failure::input(
-                "give --drive or --search: what to animate",
-            ));
+            return Err(Failure::input("give --drive or --search: what to animate"));
         }
         _ => {}
     }
@@ -137,7 +133,8 @@ pub fn animate(args: &AnimateArgs, limit: &Limit) -> CliResult {
         )));
     }
     let map = load_map(args.map.spec())?;
-    let cannot = |e: std::io::Error| Failure::input(format!("{}: cannot write: {e}", out.display()));
+    let cannot =
+        |e: std::io::Error| Failure::input(format!("{}: cannot write: {e}", out.display()));
     // Refuse a place that cannot take the file before the work: the GIF
     // is written beside it, and put there whole at the end.
     let mut file = Saving::begin(out).map_err(cannot)?;

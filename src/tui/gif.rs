@@ -66,13 +66,11 @@ pub fn make(r: &Request) -> String {
         Motion::Drive => animation::drive_gif(&r.map, &Algorithm::ALL, &config, &options),
         Motion::Search => animation::search_gif(&r.map, &Algorithm::ALL, &config, &options),
     };
-    let written = made
-        .map_err(|e| e.to_string())
-        .and_then(|gif| {
-            save_bytes(&r.path, &gif.bytes)
-                .map(|()| gif.frames)
-                .map_err(|e| e.to_string())
-        });
+    let written = made.map_err(|e| e.to_string()).and_then(|gif| {
+        save_bytes(&r.path, &gif.bytes)
+            .map(|()| gif.frames)
+            .map_err(|e| e.to_string())
+    });
     match written {
         Ok(frames) => format!(
             "wrote {} ({frames} frames of the {}, seed {})",
@@ -80,6 +78,10 @@ pub fn make(r: &Request) -> String {
             r.motion.word(),
             r.seed
         ),
-        Err(e) => format!("cannot export the {} to {}: {e}", r.motion.word(), r.path.display()),
+        Err(e) => format!(
+            "cannot export the {} to {}: {e}",
+            r.motion.word(),
+            r.path.display()
+        ),
     }
 }

@@ -193,7 +193,6 @@ impl<W: Write> Screen<W> {
             pending: Vec::new(),
         }
     }
-
 }
 
 /// Tells a recording of each new size of the terminal.
@@ -202,7 +201,9 @@ pub struct Resizes(Tap);
 impl Resizes {
     pub fn resized(&self, width: u16, height: u16) {
         let tap = &self.0;
-        let _ = tap.tx.send(Chunk::Resize(tap.began.elapsed(), width, height));
+        let _ = tap
+            .tx
+            .send(Chunk::Resize(tap.began.elapsed(), width, height));
     }
 }
 

@@ -124,6 +124,9 @@ pub enum AnimationError {
     Encode(String),
     #[error("{0}")]
     Size(String),
+    /// Nothing to animate.
+    #[error("nothing to animate: {0}")]
+    Empty(&'static str),
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
@@ -150,8 +153,8 @@ fn panels<'a>(root: &Area<'a>, n: usize) -> Vec<Area<'a>> {
     root.split_evenly((1, n.max(1)))
 }
 
-/// The part of `area` where `map`'s chart has square cells (centred); the
-/// size of a cell in pixels.
+/// The part of `area` where `map`'s chart has square cells (centred
+/// across, at the top) and the size of a cell in pixels.
 fn square<'a>(area: &Area<'a>, map: &Map) -> (Area<'a>, u32) {
     // The chart's margins (12), axis labels (45 left, 40 below) and title.
     let (aw, ah) = area.dim_in_pixel();
@@ -162,10 +165,9 @@ fn square<'a>(area: &Area<'a>, map: &Map) -> (Area<'a>, u32) {
         .max(1);
     let (cw, ch) = ((cell * w + extra_w).min(aw), (cell * h + extra_h).min(ah));
     let left = (aw - cw) / 2;
-    let top = (ah - ch) / 2;
-    let (right, bottom) = (aw - left - cw, ah - top - ch);
+    let (right, bottom) = (aw - left - cw, ah - ch);
     (
-        area.margin(top as i32, bottom as i32, left as i32, right as i32),
+        area.margin(0, bottom as i32, left as i32, right as i32),
         cell,
     )
 }
@@ -185,12 +187,23 @@ fn grid_of(chart: &MapChart<'_, BitMapBackend<'_>>, map: &Map) -> Grid {
     }
 }
 
-/// Lines of text from the top left of `area`, each in its colour.
+/// Lines of text from the top left of `area`, each in its colour, cut at
+/// the area's right edge.
 fn caption(area: &Area<'_>, lines: &[(String, RGBColor)]) -> Result<(), FigureError> {
     let mut y = 4;
+    // About 7 pixels a character of the 15-pixel font, on average.
+    let chars = (area.dim_in_pixel().0.saturating_sub(20) / 7).max(8) as usize;
     for (text, c) in lines {
+        let text: String = if text.chars().count() > chars {
+            text.chars()
+                .take(chars - 1)
+                .chain(std::iter::once('…'))
+                .collect()
+        } else {
+            text.clone()
+        };
         area.draw(&Text::new(
-            text.as_str(),
+            text,
             (14, y),
             ("sans-serif", 15).into_font().color(c),
         ))
@@ -198,6 +211,11 @@ fn caption(area: &Area<'_>, lines: &[(String, RGBColor)]) -> Result<(), FigureEr
         y += 19;
     }
     Ok(())
+}
+
+/// A solver's short name: PS, GA, PSO.
+fn short(a: crate::solver::Algorithm) -> String {
+    a.name().to_uppercase()
 }
 
 /// "1 replan", "3 replans".

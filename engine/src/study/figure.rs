@@ -61,7 +61,8 @@ pub fn register_fonts() {
 }
 
 /// The chart a map is drawn on: cells in map units, y up.
-pub(crate) type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(crate) type MapChart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 pub(crate) const OBSTACLE: RGBColor = RGBColor(110, 110, 110);
 const GRID: RGBColor = RGBColor(215, 215, 215);

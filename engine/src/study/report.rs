@@ -597,7 +597,12 @@ impl Report {
             "## Animations\n\nThe drive on the initial environment (seed 1), one frame a tick: the thick line is the path travelled, the thin one the rest of the plan, the dashed one the plan before; the obstacle moves at tick 10.\n\n![The three solvers driving]({DRIVE_GIF})\n\nEach solver's search on it (seed 1): the candidates of an iteration faint, the best path so far bold, its objective against iterations below with the exact optimum dashed.\n"
         );
         for a in Algorithm::ALL {
-            let _ = writeln!(self.md, "![{} searching]({})\n", a.label(), search_gif_name(a));
+            let _ = writeln!(
+                self.md,
+                "![{} searching]({})\n",
+                a.label(),
+                search_gif_name(a)
+            );
         }
     }
 

@@ -16,7 +16,7 @@ use crate::map::Map;
 use crate::solver::{Algorithm, RunConfig};
 
 /// The height of a drive panel's caption, in pixels.
-const CAPTION: u32 = 50;
+const CAPTION: u32 = 64;
 
 /// What one tick of a drive leaves to draw.
 struct Tick {
@@ -93,6 +93,9 @@ pub fn drive_gif(
         .map(|&a| drive_of(map, a, config))
         .collect::<Result<Vec<_>, _>>()?;
     let frames = drives.iter().map(|d| d.ticks.len()).max().unwrap_or(0);
+    if frames == 0 {
+        return Err(AnimationError::Empty("the drive ran no tick"));
+    }
     let mut gif = GifWriter::new(options.size, options.delay())?;
     let mut grids = Vec::new();
     for k in 0..frames {
@@ -123,12 +126,17 @@ pub fn drive_gif(
 fn draw_panel(area: &Area<'_>, d: &Driven, t: &Tick, seed: u64) -> Result<Grid, FigureError> {
     let a = d.algorithm;
     let c = figure::colour(a);
+    // The grid with its caption below, in the middle of the panel.
     let (_, h) = area.dim_in_pixel();
-    let (top, bottom) = area.split_vertically(h.saturating_sub(CAPTION));
-    let (top, cell) = super::square(&top, &t.world);
+    let (top, _) = area.split_vertically(h.saturating_sub(CAPTION));
+    let used = super::square(&top, &t.world).0.dim_in_pixel().1 + CAPTION;
+    let offset = (h.saturating_sub(used) / 2) as i32;
+    let area = area.margin(offset, 0, 0, 0);
+    let (top, cell) = super::square(&top.margin(offset, 0, 0, 0), &t.world);
+    let below = area.margin(top.dim_in_pixel().1 as i32, 0, 0, 0);
     let fig = PathFigure {
         map: &t.world,
-        title: format!("{} drive (seed {seed})", a.label()),
+        title: format!("{} drive, seed {seed}", super::short(a)),
         paths: Vec::new(),
         optimum: None,
         numbers: false,
@@ -169,24 +177,26 @@ fn draw_panel(area: &Area<'_>, d: &Driven, t: &Tick, seed: u64) -> Result<Grid, 
     let state = if t.arrived {
         format!("arrived at tick {}", t.tick)
     } else if t.waiting {
-        "waiting: the rest of the plan is blocked".to_string()
+        "waiting: the plan is blocked".to_string()
     } else {
-        "driving: thick travelled, thin plan, dashed the plan before".to_string()
+        "on its way".to_string()
     };
     let lines = [
         (
             format!(
-                "{} {}: tick {}, travelled {:.3}, {}",
+                "{} {}: tick {}",
                 figure::solver_glyph(a),
-                a.label(),
-                t.tick,
-                t.length,
-                plural(t.replans, "replan")
+                super::short(a),
+                t.tick
             ),
             c,
         ),
+        (
+            format!("travelled {:.3}, {}", t.length, plural(t.replans, "replan")),
+            BLACK,
+        ),
         (state, BLACK),
     ];
-    caption(&bottom, &lines)?;
+    caption(&below, &lines)?;
     Ok(grid)
 }

@@ -72,7 +72,7 @@ impl Quantizer {
     }
 
     fn index(&mut self, r: u8, g: u8, b: u8) -> u8 {
-        let key = u32::from(r) << 16 | u32::from(g) << 8 | u32::from(b);
+        let key = (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b);
         if let Some(&i) = self.seen.get(&key) {
             return i;
         }
@@ -106,7 +106,10 @@ impl Quantizer {
     }
 
     fn flat(&self) -> Vec<u8> {
-        self.palette.iter().flat_map(|&(r, g, b)| [r, g, b]).collect()
+        self.palette
+            .iter()
+            .flat_map(|&(r, g, b)| [r, g, b])
+            .collect()
     }
 }
 
@@ -133,7 +136,8 @@ impl GifWriter {
     pub(super) fn new(size: (u32, u32), delay: u16) -> Result<Self, AnimationError> {
         let (w, h) = (size.0 as u16, size.1 as u16);
         let quantizer = Quantizer::new();
-        let mut encoder = gif::Encoder::new(Vec::new(), w, h, &quantizer.flat()).map_err(encoding)?;
+        let mut encoder =
+            gif::Encoder::new(Vec::new(), w, h, &quantizer.flat()).map_err(encoding)?;
         encoder
             .set_repeat(gif::Repeat::Infinite)
             .map_err(encoding)?;

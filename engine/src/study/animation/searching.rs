@@ -24,6 +24,22 @@ const CHART_SHARE: f64 = 0.28;
 /// The height of a search panel's caption, in pixels.
 const CAPTION: u32 = 30;
 
+/// The objective range of a convergence chart: from the optimum (or the
+/// best value) to where the best so far stood a tenth into the run, so
+/// that the approach to the optimum fills the chart (the first values of
+/// a run are often far above it).
+fn y_range(feasible: &[(f64, f64)], optimum: Option<f64>) -> (f64, f64) {
+    let lo = (feasible.iter().map(|p| p.1))
+        .chain(optimum)
+        .fold(f64::INFINITY, f64::min);
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let early = feasible.get(feasible.len() / 10).map_or(lo, |p| p.1);
+    let span = (early - lo).max(lo.abs() * 0.02).max(1e-3);
+    (lo - span * 0.1, lo + span * 1.5)
+}
+
 /// One recorded iteration.
 struct Step {
     iteration: usize,
@@ -162,7 +178,7 @@ impl Panel<'_> {
         let (top, cell) = super::square(&top, self.map);
         let fig = PathFigure {
             map: self.map,
-            title: format!("{} search (seed {})", a.label(), self.seed),
+            title: format!("{} search, seed {}", super::short(a), self.seed),
             paths: Vec::new(),
             optimum: None,
             numbers: false,
@@ -174,8 +190,10 @@ impl Panel<'_> {
             let faint = c.mix(0.3).stroke_width(1);
             chart
                 .draw_series(st.candidates.iter().map(|z| {
-                    let pts: Vec<(f64, f64)> =
-                        decode_path(self.map, z).iter().map(|p| (p.x, p.y)).collect();
+                    let pts: Vec<(f64, f64)> = decode_path(self.map, z)
+                        .iter()
+                        .map(|p| (p.x, p.y))
+                        .collect();
                     PathElement::new(pts, faint)
                 }))
                 .map_err(figure::fail)?;
@@ -183,7 +201,11 @@ impl Panel<'_> {
                 .iter()
                 .map(|p| (p.x, p.y))
                 .collect();
-            let style = if st.feasible { c.stroke_width(4) } else { c.mix(0.7).stroke_width(2) };
+            let style = if st.feasible {
+                c.stroke_width(4)
+            } else {
+                c.mix(0.7).stroke_width(2)
+            };
             chart
                 .draw_series(std::iter::once(PathElement::new(best, style)))
                 .map_err(figure::fail)?;
@@ -193,12 +215,16 @@ impl Panel<'_> {
             Some(st) => format!(
                 "{} {}: iteration {}, best {:.4}{}",
                 figure::solver_glyph(a),
-                a.label(),
+                super::short(a),
                 st.iteration,
                 st.objective,
                 if st.feasible { "" } else { " (infeasible)" }
             ),
-            None => format!("{} {}: no iteration recorded", figure::solver_glyph(a), a.label()),
+            None => format!(
+                "{} {}: no iteration recorded",
+                figure::solver_glyph(a),
+                super::short(a)
+            ),
         };
         caption(&words, &[(text, c)])?;
         self.convergence(&plot)?;
@@ -213,18 +239,14 @@ impl Panel<'_> {
             .filter(|s| s.feasible && s.objective.is_finite())
             .map(|s| (s.iteration as f64, s.objective))
             .collect();
-        let values = feasible.iter().map(|p| p.1).chain(self.optimum);
-        let lo = values.clone().fold(f64::INFINITY, f64::min);
-        let hi = values.fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
-        let pad = ((hi - lo) * 0.08).max(1e-3);
+        let (lo, hi) = y_range(&feasible, self.optimum);
         let x_max = (self.last as f64).max(1.0);
         let mut chart = ChartBuilder::on(area)
             .margin(6)
             .margin_left(14)
-            .x_label_area_size(26)
+            .x_label_area_size(34)
             .y_label_area_size(54)
-            .build_cartesian_2d(0.0..x_max, (lo - pad)..(hi + pad))
+            .build_cartesian_2d(0.0..x_max, lo..hi)
             .map_err(figure::fail)?;
         chart
             .configure_mesh()
@@ -233,7 +255,7 @@ impl Panel<'_> {
             .x_labels(5)
             .y_labels(4)
             .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.2}"))
+            .y_label_formatter(&|v| format!("{v:.3}"))
             .label_style(("sans-serif", 12))
             .x_desc("iteration")
             .draw()
@@ -248,9 +270,11 @@ impl Panel<'_> {
                 )))
                 .map_err(figure::fail)?;
         }
+        // Values above the chart are drawn at its top edge.
         let shown: Vec<(f64, f64)> = feasible
             .into_iter()
             .filter(|p| p.0 <= self.clock as f64)
+            .map(|(x, y)| (x, y.min(hi)))
             .collect();
         // A step curve: the best so far holds until it improves.
         let mut curve = Vec::with_capacity(shown.len() * 2 + 1);
