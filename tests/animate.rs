@@ -13,11 +13,12 @@ use evopath_engine::map::{Cell, Map};
 use evopath_engine::solver::{Algorithm, RunConfig};
 
 /// A decoded GIF: its size, each frame's delay (hundredths of a second)
-/// and the first frame's RGBA pixels.
+/// and each frame's RGBA pixels as a viewer shows them (each frame is the
+/// part that changed, drawn over the one before).
 struct Decoded {
     size: (u16, u16),
     delays: Vec<u16>,
-    first: Vec<u8>,
+    shown: Vec<Vec<u8>>,
 }
 
 fn decode(bytes: &[u8]) -> Decoded {
@@ -25,26 +26,37 @@ fn decode(bytes: &[u8]) -> Decoded {
     options.set_color_output(gif::ColorOutput::RGBA);
     let mut d = options.read_info(bytes).expect("a GIF");
     let size = (d.width(), d.height());
+    let (w, _) = (usize::from(size.0), usize::from(size.1));
     let mut delays = Vec::new();
-    let mut first = Vec::new();
+    let mut shown: Vec<Vec<u8>> = Vec::new();
     while let Some(f) = d.read_next_frame().expect("a frame") {
-        if delays.is_empty() {
-            assert_eq!((f.left, f.top, f.width, f.height), (0, 0, size.0, size.1));
-            first = f.buffer.to_vec();
+        let mut canvas = match shown.last() {
+            Some(c) => c.clone(),
+            None => {
+                assert_eq!((f.left, f.top, f.width, f.height), (0, 0, size.0, size.1));
+                vec![0; w * usize::from(size.1) * 4]
+            }
+        };
+        let (fw, left, top) = (usize::from(f.width), usize::from(f.left), usize::from(f.top));
+        for (y, row) in f.buffer.chunks_exact(fw * 4).enumerate() {
+            let at = ((top + y) * w + left) * 4;
+            canvas[at..at + fw * 4].copy_from_slice(row);
         }
+        shown.push(canvas);
         delays.push(f.delay);
     }
     Decoded {
         size,
         delays,
-        first,
+        shown,
     }
 }
 
-/// The RGB of the first frame at a pixel.
-fn pixel(d: &Decoded, (x, y): (i32, i32)) -> (u8, u8, u8) {
+/// The RGB of frame `k` at a pixel.
+fn pixel(d: &Decoded, k: usize, (x, y): (i32, i32)) -> (u8, u8, u8) {
     let i = (y as usize * d.size.0 as usize + x as usize) * 4;
-    (d.first[i], d.first[i + 1], d.first[i + 2])
+    let f = &d.shown[k];
+    (f[i], f[i + 1], f[i + 2])
 }
 
 /// The pixels inside a cell of the grid, less its edges.
@@ -102,9 +114,43 @@ fn a_30_tick_drive_has_a_frame_a_tick_its_size_and_delay_and_holds_the_last() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Frame `k` of `d` shows `world`'s obstacles at their cells, S and T in
+/// black in theirs, and black in no other cell.
+fn check_frame(d: &Decoded, k: usize, g: &Grid, map: &Map, world: &Map) -> usize {
+    // Black text, anti-aliased: dark pixels (no colour of a path or an
+    // obstacle is this dark).
+    let black = |c: Cell| {
+        (cell_pixels(g, c).into_iter())
+            .filter(|&p| {
+                let (r, g, b) = pixel(d, k, p);
+                r.max(g).max(b) < 70
+            })
+            .count()
+    };
+    // An obstacle fills its cell in its grey (a plan may cross it: the
+    // plan before, or one that waits because it is blocked).
+    let grey = |c: Cell| {
+        let all = cell_pixels(g, c);
+        let n = all.iter().filter(|&&p| pixel(d, k, p) == (110, 110, 110)).count();
+        n * 2 > all.len()
+    };
+    let mut obstacles = 0;
+    for i in 0..map.cells() {
+        let c = map.cell_at(i);
+        assert_eq!(grey(c), world.is_obstacle(c), "frame {k}: obstacle at {c:?}?");
+        obstacles += usize::from(world.is_obstacle(c));
+        if c == map.start || c == map.target {
+            assert!(black(c) > 10, "frame {k}: the label in {c:?}");
+        } else {
+            assert_eq!(black(c), 0, "frame {k}: black in {c:?}");
+        }
+    }
+    obstacles
+}
+
 #[test]
 fn the_first_drive_frame_shows_start_target_and_the_obstacles_of_tick_0() {
-    // The patrol map's obstacles move from tick 0 on.
+    // The patrol map's block moves a cell a tick.
     let map = Map::builtin("patrol").unwrap();
     let config = RunConfig::default().for_run(3, None);
     let options = GifOptions {
@@ -112,45 +158,18 @@ fn the_first_drive_frame_shows_start_target_and_the_obstacles_of_tick_0() {
         fps: 4,
     };
     let gif = animation::drive_gif(&map, &[Algorithm::Ga], &config, &options).unwrap();
-    let mut drive = Drive::new(&map, Method::Solver(Algorithm::Ga), config).unwrap();
-    drive.step().expect("tick 0");
-    let world = drive.world();
     let d = decode(&gif.bytes);
     assert_eq!(d.delays.len(), gif.frames);
-    let g = gif.grids[0];
-    // Black text, anti-aliased: dark pixels (no colour of a path or an
-    // obstacle is this dark).
-    let black = |c: Cell| {
-        (cell_pixels(&g, c).into_iter())
-            .filter(|&p| {
-                let (r, g, b) = pixel(&d, p);
-                r.max(g).max(b) < 70
-            })
-            .count()
-    };
-    let mut obstacles = 0;
-    for i in 0..map.cells() {
-        let c = map.cell_at(i);
-        let centre = pixel(&d, g.pixel(map.center(c)));
-        if world.is_obstacle(c) {
-            obstacles += 1;
-            assert_eq!(centre, (110, 110, 110), "obstacle at {c:?}");
-        } else {
-            assert_ne!(centre, (110, 110, 110), "no obstacle at {c:?}");
-        }
-        // S and T in black in their cells, and black nowhere else.
-        if c == map.start || c == map.target {
-            assert!(black(c) > 10, "the label of {c:?}");
-        } else {
-            assert_eq!(black(c), 0, "black in {c:?}");
-        }
+    let mut drive = Drive::new(&map, Method::Solver(Algorithm::Ga), config).unwrap();
+    drive.step().expect("tick 0");
+    assert!(check_frame(&d, 0, &gif.grids[0], &map, drive.world()) > 0);
+    // Later frames follow the moving block.
+    let before: Vec<Cell> = drive.world().obstacles().collect();
+    for _ in 1..=5 {
+        drive.step().expect("ticks 1 to 5");
     }
-    assert!(obstacles > 0);
-    // The movers moved: the file's obstacles are not all where they were.
-    assert_ne!(
-        map.obstacles().collect::<Vec<_>>(),
-        world.obstacles().collect::<Vec<_>>()
-    );
+    assert_ne!(before, drive.world().obstacles().collect::<Vec<_>>(), "the block moved");
+    check_frame(&d, 5, &gif.grids[0], &map, drive.world());
 }
 
 #[test]

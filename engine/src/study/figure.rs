@@ -302,6 +302,17 @@ pub(crate) fn map_chart<'a, DB: DrawingBackend>(
             }))
             .map_err(fail)?;
     }
+    draw_ends(&mut chart, map, cell)?;
+    Ok(chart)
+}
+
+/// S and T at the centres of the start and target cells (the animations
+/// draw them again over the robot).
+pub(crate) fn draw_ends<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, DB>,
+    map: &Map,
+    cell: u32,
+) -> Result<(), FigureError> {
     let ends = ("sans-serif", (cell as f64 * 0.55).max(8.0))
         .into_font()
         .style(FontStyle::Bold)
@@ -313,7 +324,7 @@ pub(crate) fn map_chart<'a, DB: DrawingBackend>(
             .draw_series(std::iter::once(Text::new(label, (p.x, p.y), ends.clone())))
             .map_err(fail)?;
     }
-    Ok(chart)
+    Ok(())
 }
 
 /// The paths, trails and optimum of `f` on its map's chart.

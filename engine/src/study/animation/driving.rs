@@ -173,6 +173,8 @@ fn draw_panel(area: &Area<'_>, d: &Driven, t: &Tick, seed: u64) -> Result<Grid, 
             c.stroke_width(3),
         )))
         .map_err(figure::fail)?;
+    // S and T over the robot and the paths, in the cells they name.
+    figure::draw_ends(&mut chart, &t.world, cell.max(24))?;
     let grid = grid_of(&chart, &t.world);
     let state = if t.arrived {
         format!("arrived at tick {}", t.tick)

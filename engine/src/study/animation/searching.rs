@@ -210,6 +210,7 @@ impl Panel<'_> {
                 .draw_series(std::iter::once(PathElement::new(best, style)))
                 .map_err(figure::fail)?;
         }
+        figure::draw_ends(&mut chart, self.map, cell.max(24))?;
         let grid = grid_of(&chart, self.map);
         let text = match step {
             Some(st) => format!(
