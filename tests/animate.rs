@@ -37,7 +37,11 @@ fn decode(bytes: &[u8]) -> Decoded {
                 vec![0; w * usize::from(size.1) * 4]
             }
         };
-        let (fw, left, top) = (usize::from(f.width), usize::from(f.left), usize::from(f.top));
+        let (fw, left, top) = (
+            usize::from(f.width),
+            usize::from(f.left),
+            usize::from(f.top),
+        );
         for (y, row) in f.buffer.chunks_exact(fw * 4).enumerate() {
             let at = ((top + y) * w + left) * 4;
             canvas[at..at + fw * 4].copy_from_slice(row);
@@ -131,13 +135,20 @@ fn check_frame(d: &Decoded, k: usize, g: &Grid, map: &Map, world: &Map) -> usize
     // plan before, or one that waits because it is blocked).
     let grey = |c: Cell| {
         let all = cell_pixels(g, c);
-        let n = all.iter().filter(|&&p| pixel(d, k, p) == (110, 110, 110)).count();
+        let n = all
+            .iter()
+            .filter(|&&p| pixel(d, k, p) == (110, 110, 110))
+            .count();
         n * 2 > all.len()
     };
     let mut obstacles = 0;
     for i in 0..map.cells() {
         let c = map.cell_at(i);
-        assert_eq!(grey(c), world.is_obstacle(c), "frame {k}: obstacle at {c:?}?");
+        assert_eq!(
+            grey(c),
+            world.is_obstacle(c),
+            "frame {k}: obstacle at {c:?}?"
+        );
         obstacles += usize::from(world.is_obstacle(c));
         if c == map.start || c == map.target {
             assert!(black(c) > 10, "frame {k}: the label in {c:?}");
@@ -168,7 +179,11 @@ fn the_first_drive_frame_shows_start_target_and_the_obstacles_of_tick_0() {
     for _ in 1..=5 {
         drive.step().expect("ticks 1 to 5");
     }
-    assert_ne!(before, drive.world().obstacles().collect::<Vec<_>>(), "the block moved");
+    assert_ne!(
+        before,
+        drive.world().obstacles().collect::<Vec<_>>(),
+        "the block moved"
+    );
     check_frame(&d, 5, &gif.grids[0], &map, drive.world());
 }
 

@@ -410,3 +410,50 @@ fn the_readme_figure_is_not_stale() {
         "the README shows the figure"
     );
 }
+
+/// `report --animations`: the README links the drive and each solver's
+/// search, and `report::animations` makes exactly those files, as GIFs.
+#[test]
+fn a_report_with_animations_links_its_gifs() {
+    let spec = evopath_engine::report::ReportSpec {
+        seeds: 1,
+        command: "evopath report --out DIR --animations".into(),
+        version: "test".into(),
+        machine: "a test".into(),
+        config: Default::default(),
+        animations: true,
+    };
+    let files = evopath_engine::report::build(&spec).unwrap();
+    let readme = &files[0].contents;
+    let gifs = evopath_engine::report::animations(&spec).unwrap();
+    let names: Vec<&str> = gifs.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "drive-initial.gif",
+            "search-ps-initial.gif",
+            "search-ga-initial.gif",
+            "search-pso-initial.gif"
+        ]
+    );
+    for g in &gifs {
+        assert!(
+            readme.contains(&format!("]({})", g.name)),
+            "{} linked",
+            g.name
+        );
+        let mut d = gif::DecodeOptions::new()
+            .read_info(&g.bytes[..])
+            .unwrap_or_else(|e| panic!("{}: {e}", g.name));
+        let mut frames = 0;
+        while d.read_next_frame().unwrap().is_some() {
+            frames += 1;
+        }
+        assert!(frames > 1, "{}: {frames} frames", g.name);
+    }
+    let plain = report(1);
+    assert!(
+        !plain[0].contents.contains(".gif"),
+        "no GIF without animations"
+    );
+}
