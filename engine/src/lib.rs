@@ -28,7 +28,7 @@
 //! 9. `animation`: a drive or a search as an animated GIF, its frames
 //!    drawn by `figure`'s code on a bitmap with the shipped font.
 //! 10. `report`: the paper's experiment section, its tables and figures
-//!    (and with animations, the GIFs of a drive and of each search).
+//!     (and with animations, the GIFs of a drive and of each search).
 //!
 //! The TUI (`tui`, behind the `tui` feature) and the command line (the
 //! binary) sit on top.

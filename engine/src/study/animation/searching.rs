@@ -121,7 +121,7 @@ pub fn search_gif(
         .filter_map(|r| r.steps.last().map(|s| s.iteration))
         .max()
         .unwrap_or(0);
-    let frames = (last - first + 1).min(SEARCH_FRAMES).max(1);
+    let frames = (last - first + 1).clamp(1, SEARCH_FRAMES);
     let mut gif = GifWriter::new(options.size, options.delay())?;
     let mut grids = Vec::new();
     for j in 0..frames {
