@@ -31,6 +31,12 @@ fn app() -> (App, Receiver<LoopEvent>) {
         },
         offer_recovery: false,
         clock: Clock::Ticks,
+        // Routing `X` makes a GIF: into a folder that is not there, so that
+        // these tests write no file.
+        export_dir: std::env::temp_dir().join(format!(
+            "evopath-app-tests-{}-no-such-folder",
+            std::process::id()
+        )),
         ..Options::default()
     };
     let (tx, rx) = mpsc::channel();

@@ -385,7 +385,7 @@ pub const KEYS: &[Binding] = &[
             &[ch('X')],
             "X",
             Action::ExportGif,
-            "export the drive (once started) or else the search animation as a GIF (MAP-drive-N.gif, MAP-search-N.gif, never over a file)",
+            "export a GIF of the drive (once started) or the search, never over a file",
             "",
         ),
     ),
