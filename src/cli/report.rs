@@ -25,6 +25,10 @@ pub struct ReportArgs {
     /// Replace the report's files if they exist.
     #[arg(long)]
     pub force: bool,
+    /// Add animated GIFs beside the figures, linked from the README: the
+    /// initial environment's drive and each solver's search on it.
+    #[arg(long)]
+    pub animations: bool,
 }
 
 /// This machine in a few words: CPU model, cores, system.
@@ -56,7 +60,10 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
     let readme = args.out.join("README.md");
     // Every file the report may write, before the experiments run; again
     // when they are written.
-    let names = report::file_names();
+    let mut names = report::file_names();
+    if args.animations {
+        names.extend(report::animation_names());
+    }
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     save_set::check_set(&args.out, &names, args.force).map_err(set_failure)?;
     let progress = StatusBar::start("report", Some(3 * (1 + 3 * args.seeds) + 3));
@@ -66,8 +73,9 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
         version: env!("CARGO_PKG_VERSION").into(),
         machine: machine(),
         config: limit.config(Some(&progress)),
+        animations: args.animations,
     };
-    let files = report::build(&spec).map_err(|e| match e {
+    let failed = |e: report::ReportError| match e {
         report::ReportError::OutOfTime(t) => Failure {
             message: format!("{}: {t}", limit.reached("report")),
             code: 1,
@@ -76,17 +84,33 @@ pub fn report(args: &ReportArgs, limit: &Limit) -> CliResult {
             message: e.to_string(),
             code: 1,
         },
-    })?;
+    };
+    let files = report::build(&spec).map_err(failed)?;
+    let gifs = if args.animations {
+        progress.message("animations".into());
+        report::animations(&spec).map_err(failed)?
+    } else {
+        Vec::new()
+    };
     drop(spec);
     drop(progress);
-    // The figures first and the README last, so that a README never links
-    // a figure that is not there.
-    let set: Vec<(&str, &str)> = (files.iter().skip(1).chain(files.first()))
-        .map(|f| (f.name.as_str(), f.contents.as_str()))
+    // The animations, the figures and the README last, so that a README
+    // never links a file that is not there.
+    let set: Vec<(&str, &[u8])> = gifs
+        .iter()
+        .map(|g| (g.name.as_str(), g.bytes.as_slice()))
+        .chain(
+            (files.iter().skip(1).chain(files.first()))
+                .map(|f| (f.name.as_str(), f.contents.as_bytes())),
+        )
         .collect();
     save_set::save_set(&args.out, &set, args.force).map_err(set_failure)?;
+    let animations = match gifs.len() {
+        0 => String::new(),
+        n => format!(" and {n} animations"),
+    };
     note(&format!(
-        "wrote {} and {} figures to {}",
+        "wrote {}, {} figures{animations} to {}",
         readme.display(),
         files.len() - 1,
         args.out.display()

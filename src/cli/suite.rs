@@ -263,9 +263,9 @@ fn save(dir: &std::path::Path, maps: &[Generated], force: bool) -> CliResult {
         .iter()
         .map(|g| (format!("{}.toml", g.map.name), g.map.to_toml()))
         .collect();
-    let set: Vec<(&str, &str)> = texts
+    let set: Vec<(&str, &[u8])> = texts
         .iter()
-        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .map(|(n, t)| (n.as_str(), t.as_bytes()))
         .collect();
     evopath_engine::save::save_set(dir, &set, force).map_err(super::report::set_failure)?;
     note(&format!("saved {} maps to {}", maps.len(), dir.display()));

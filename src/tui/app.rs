@@ -14,6 +14,7 @@ use evopath_engine::map::{Map, Source};
 use evopath_engine::solver::{Algorithm, RunConfig};
 
 mod draw;
+mod gif_export;
 
 use super::action::{Action, Focus};
 use super::animation::Animation;
@@ -101,6 +102,8 @@ struct Wants {
     export: bool,
     /// Ctrl-z: stop until `fg`.
     suspend: bool,
+    /// A GIF is being made (`X`).
+    exporting_gif: bool,
 }
 
 pub struct App {
@@ -117,6 +120,8 @@ pub struct App {
     /// The layout of the last frame, for input.
     screen: Screen,
     wants: Wants,
+    /// The loop's channel, for what a thread of the app itself sends back.
+    tx: Sender<LoopEvent>,
 }
 
 impl App {
@@ -126,6 +131,7 @@ impl App {
         if let (Some(recent), Source::File(path)) = (&options.recent, &source) {
             super::picker::remember(recent, path);
         }
+        let loop_tx = tx.clone();
         let notify = Arc::new(move |a| tx.send(LoopEvent::Answer(Box::new(a))).is_ok());
         let mut app = App {
             planning: Planning::new(&map, options.seed),
@@ -139,6 +145,7 @@ impl App {
             popups: Popups::default(),
             screen: Screen::default(),
             wants: Wants::default(),
+            tx: loop_tx,
             options,
         };
         app.replan(false);
@@ -403,6 +410,7 @@ impl App {
             }
             Action::Export => self.wants.export = true,
             Action::Suspend => self.wants.suspend = true,
+            Action::ExportGif => self.export_gif(q),
             _ => return EventState::NotConsumed,
         }
         EventState::Consumed

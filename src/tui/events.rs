@@ -20,4 +20,6 @@ pub enum LoopEvent {
     Suspend,
     /// SIGCONT arrived: the terminal is set up again and redrawn.
     Continued,
+    /// A GIF export (`X`) ended: the status line's message.
+    Exported(String),
 }

@@ -171,6 +171,18 @@ fn temporary_in(
     contents: &[u8],
     existing: Option<&std::fs::Metadata>,
 ) -> std::io::Result<tempfile::NamedTempFile> {
+    let mut tmp = new_temporary(dir, existing)?;
+    tmp.write_all(contents)?;
+    seal(&tmp, existing)?;
+    Ok(tmp)
+}
+
+/// An empty temporary file in `dir` with the mode of `existing` (or the
+/// usual mode of a new file); the error names the folder.
+fn new_temporary(
+    dir: &Path,
+    existing: Option<&std::fs::Metadata>,
+) -> std::io::Result<tempfile::NamedTempFile> {
     let mut builder = tempfile::Builder::new();
     builder.prefix(".evopath-").suffix(".tmp");
     #[cfg(unix)]
@@ -179,7 +191,7 @@ fn temporary_in(
         let mode = existing.map_or(0o666, |m| m.permissions().mode() & 0o7777);
         builder.permissions(std::fs::Permissions::from_mode(mode));
     }
-    let mut tmp = builder.tempfile_in(dir).map_err(|e| {
+    builder.tempfile_in(dir).map_err(|e| {
         let why = match e.kind() {
             std::io::ErrorKind::NotFound => "it does not exist".to_string(),
             std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
@@ -192,14 +204,20 @@ fn temporary_in(
                 dir.display()
             ),
         )
-    })?;
-    tmp.write_all(contents)?;
+    })
+}
+
+/// A written temporary file made ready to take the place of `existing`:
+/// its owner and permissions, and flushed to disk.
+fn seal(
+    tmp: &tempfile::NamedTempFile,
+    existing: Option<&std::fs::Metadata>,
+) -> std::io::Result<()> {
     if let Some(m) = existing {
         keep_owner(tmp.as_file(), m)?;
         tmp.as_file().set_permissions(m.permissions())?;
     }
-    tmp.as_file().sync_all()?;
-    Ok(tmp)
+    tmp.as_file().sync_all()
 }
 
 /// Give `file` the owner and group of `existing`, when they differ from
@@ -247,19 +265,79 @@ fn sync_folder(dir: &Path) {
 /// all, is refused. On failure nothing at `path` changes and no temporary
 /// file is left.
 pub fn save_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
+    save_bytes(path, contents.as_bytes())
+}
+
+/// [`save_atomic`] for bytes (a GIF, say).
+pub fn save_bytes(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     let (target, existing) = target_of(path)?;
     let dir = folder_of(&target);
-    let tmp = temporary_in(&dir, contents.as_bytes(), existing.as_ref())?;
-    // Looked at again just before the rename: what appeared meanwhile at
-    // the target is refused as it would have been before.
-    if let Ok(m) = std::fs::metadata(&target)
+    let tmp = temporary_in(&dir, contents, existing.as_ref())?;
+    put_in_place(tmp, &target, &dir)
+}
+
+/// The sealed temporary file renamed over `target`, the folder flushed.
+/// The target is looked at again just before the rename: what appeared
+/// meanwhile is refused as it would have been before.
+fn put_in_place(tmp: tempfile::NamedTempFile, target: &Path, dir: &Path) -> std::io::Result<()> {
+    if let Ok(m) = std::fs::metadata(target)
         && let Some(what) = not_regular(m.file_type())
     {
         return Err(refusal(what));
     }
-    tmp.persist(&target).map_err(|e| e.error)?;
-    sync_folder(&dir);
+    tmp.persist(target).map_err(|e| e.error)?;
+    sync_folder(dir);
     Ok(())
+}
+
+/// A file being written so that a reader sees the old one or the new one,
+/// never a part, as [`save_atomic`] does, for contents that come bit by bit
+/// (a terminal recording): [`Saving::begin`] makes the temporary file
+/// beside `path` (and refuses what `save_atomic` refuses), writes go to it,
+/// and [`Saving::finish`] seals it and renames it over `path`. Dropped
+/// without `finish`, it leaves `path` as it was and no temporary file.
+pub struct Saving {
+    tmp: tempfile::NamedTempFile,
+    target: PathBuf,
+    dir: PathBuf,
+    existing: Option<std::fs::Metadata>,
+}
+
+impl Saving {
+    pub fn begin(path: &Path) -> std::io::Result<Saving> {
+        let (target, existing) = target_of(path)?;
+        let dir = folder_of(&target);
+        let tmp = new_temporary(&dir, existing.as_ref())?;
+        Ok(Saving {
+            tmp,
+            target,
+            dir,
+            existing,
+        })
+    }
+
+    /// Flush what was written and put it at the path.
+    pub fn finish(self) -> std::io::Result<()> {
+        let Saving {
+            mut tmp,
+            target,
+            dir,
+            existing,
+        } = self;
+        tmp.flush()?;
+        seal(&tmp, existing.as_ref())?;
+        put_in_place(tmp, &target, &dir)
+    }
+}
+
+impl Write for Saving {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.tmp.write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.tmp.flush()
+    }
 }
 
 /// Write `contents` to a new file at `path`: refused (`AlreadyExists`)

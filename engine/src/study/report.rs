@@ -6,6 +6,7 @@
 
 use std::fmt::Write as _;
 
+use crate::animation::AnimationError;
 use crate::drive::{Drive, End, Method};
 use crate::experiment::{SUCCESS_TOLERANCE, quantile};
 use crate::figure::{self, Band, Drawn, FigureError, LineChart, PathFigure};
@@ -15,6 +16,9 @@ use crate::optimum::{self, OptimumError};
 use crate::planning::{self, OutOfTime, Run};
 use crate::scenario::{self, ScenarioError};
 use crate::solver::{Algorithm, NoObserver, RunConfig, TracePoint};
+
+mod animations;
+pub use animations::{ReportGif, animation_names, animations};
 
 /// One file of a report.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,6 +38,8 @@ pub struct ReportSpec {
     pub machine: String,
     /// The deadline and the progress of the whole report.
     pub config: RunConfig,
+    /// Link the animations ([`animations`] makes them) from the README.
+    pub animations: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -46,6 +52,8 @@ pub enum ReportError {
     Map(&'static str),
     #[error(transparent)]
     Scenario(MapErrorKind),
+    #[error(transparent)]
+    Animation(#[from] AnimationError),
 }
 
 /// The paper's values (Table 1: initial and modified; Table 2: Z-type):
@@ -277,6 +285,9 @@ pub fn build(spec: &ReportSpec) -> Result<Vec<ReportFile>, ReportError> {
     report.table1(&moved, &sc);
     report.table2(&studies[2], spec.seeds);
     report.charts(&studies, spec.seeds)?;
+    if spec.animations {
+        report.animations();
+    }
     let mut files = report.files;
     files.insert(
         0,

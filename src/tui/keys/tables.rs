@@ -400,6 +400,16 @@ pub const KEYS: &[Binding] = &[
         ),
     ),
     on(
+        Part::Shell,
+        bind(
+            &[ch('X')],
+            "X",
+            Action::ExportGif,
+            "export a GIF of the drive (once started) or the search, never over a file",
+            "",
+        ),
+    ),
+    on(
         Part::Document,
         bind(
             &[ch('w')],

@@ -89,7 +89,11 @@ pub fn check_set(dir: &Path, names: &[&str], force: bool) -> Result<(), SetError
 /// Write every file into `tmp` (a fresh folder); the first failure. The
 /// tests' hook `fail_after` makes the write after that many files fail as
 /// on a full disk.
-fn write_all(tmp: &Path, files: &[(&str, &str)], fail_after: Option<usize>) -> std::io::Result<()> {
+fn write_all(
+    tmp: &Path,
+    files: &[(&str, &[u8])],
+    fail_after: Option<usize>,
+) -> std::io::Result<()> {
     for (written, (name, contents)) in files.iter().enumerate() {
         if fail_after.is_some_and(|n| written >= n) {
             return Err(std::io::Error::new(
@@ -98,7 +102,7 @@ fn write_all(tmp: &Path, files: &[(&str, &str)], fail_after: Option<usize>) -> s
             ));
         }
         let mut f = std::fs::File::create_new(tmp.join(name))?;
-        f.write_all(contents.as_bytes())?;
+        f.write_all(contents)?;
         f.sync_all()?;
     }
     Ok(())
@@ -114,7 +118,7 @@ fn keep_looks(path: &Path, existing: &std::fs::Metadata) -> std::io::Result<()> 
 /// Move the written files from `tmp` to their names in `dir`, in order;
 /// on failure the files that were new are removed again (a file replaced
 /// with `force` stays replaced).
-fn place_all(tmp: &Path, dir: &Path, files: &[(&str, &str)], force: bool) -> Result<(), SetError> {
+fn place_all(tmp: &Path, dir: &Path, files: &[(&str, &[u8])], force: bool) -> Result<(), SetError> {
     let mut placed: Vec<PathBuf> = Vec::new();
     let mut result = Ok(());
     for (name, _) in files {
@@ -160,14 +164,14 @@ fn place_all(tmp: &Path, dir: &Path, files: &[(&str, &str)], force: bool) -> Res
 /// that appeared since the check is not replaced without `force`. On a
 /// failure nothing new is left in `dir` (nor `dir`, if it was made here),
 /// and the message names `dir`, not the temporary folder.
-pub fn save_set(dir: &Path, files: &[(&str, &str)], force: bool) -> Result<(), SetError> {
+pub fn save_set(dir: &Path, files: &[(&str, &[u8])], force: bool) -> Result<(), SetError> {
     save_set_failing(dir, files, force, None)
 }
 
 /// [`save_set`], with the tests' hook of [`write_all`].
 pub(super) fn save_set_failing(
     dir: &Path,
-    files: &[(&str, &str)],
+    files: &[(&str, &[u8])],
     force: bool,
     fail_after: Option<usize>,
 ) -> Result<(), SetError> {

@@ -134,7 +134,7 @@ fn a_set_refuses_links_and_existing_files_before_any_write() {
     std::fs::create_dir(&out).unwrap();
     let outside = dir.path().join("outside.svg");
     std::os::unix::fs::symlink(&outside, out.join("a.svg")).unwrap();
-    let files = [("a.svg", "A"), ("README.md", "R")];
+    let files: [(&str, &[u8]); 2] = [("a.svg", b"A"), ("README.md", b"R")];
     for force in [false, true] {
         let e = save_set(&out, &files, force).unwrap_err();
         assert!(matches!(&e, SetError::Refused(m) if m.contains("a.svg is a symbolic link")));
@@ -163,7 +163,7 @@ fn a_set_refuses_links_and_existing_files_before_any_write() {
 fn a_file_that_appears_after_the_check_is_kept() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report");
-    let files = [("a.svg", "A"), ("README.md", "R")];
+    let files: [(&str, &[u8]); 2] = [("a.svg", b"A"), ("README.md", b"R")];
     check_set(&out, &["a.svg", "README.md"], false).unwrap();
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("README.md"), "mine").unwrap();
@@ -180,7 +180,7 @@ fn a_file_that_appears_after_the_check_is_kept() {
 fn a_full_disk_leaves_nothing_half_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report");
-    let files = [("a.svg", "A"), ("b.svg", "B"), ("README.md", "R")];
+    let files: [(&str, &[u8]); 3] = [("a.svg", b"A"), ("b.svg", b"B"), ("README.md", b"R")];
     let e = save_set_failing(&out, &files, false, Some(2)).unwrap_err();
     let SetError::Io(m) = &e else {
         panic!("an I/O failure: {e:?}")
