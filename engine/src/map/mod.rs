@@ -161,7 +161,7 @@ impl Planner {
     /// The planner of a large map (over [`LARGE_MAP_CELLS`] cells) as the
     /// importer and the generators give it (docs/solvers.md, large maps):
     /// `waypoints = "auto"`, and solver settings that spend their budget on
-    /// refining the reference path every solver starts from (one local
+    /// refining the reference path every solver starts from (one short
     /// search for PS, small populations without the memetic step for the
     /// GA and PSO, descents of one cell, PS's window move of one cell).
     pub fn for_large_maps() -> Planner {
@@ -170,6 +170,11 @@ impl Planner {
             ..Planner::default()
         };
         p.ps.restarts = 0;
+        // A poll costs 4m evaluations of O(m) segments: with the hundreds
+        // of waypoints a maze of doors needs, PS's usual budget takes
+        // seconds. It starts from the reference path, so a short search
+        // only improves on it.
+        p.ps.evaluations_per_variable = 20;
         p.ga.population = 10;
         p.ga.generations = 20;
         p.ga.stall = 3;
