@@ -222,7 +222,27 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
             .unwrap_or_else(|| MapErrorKind::Syntax(plain_message(e.message())));
         (kind, e.span())
     })?;
+    let (w, h) = checked_size(&raw)?;
+    let mut map = Map::new(w, h).map_err(|k| (k, at(&raw.width)))?;
+    map.name = raw.name.clone().into_inner();
+    map.description = raw.description.clone().unwrap_or_default();
+    read_obstacles(text, &raw, &mut map)?;
+    if let Some(o) = &raw.objective {
+        read_weights(o, &mut map)?;
+    }
+    if let Some(p) = &raw.planner {
+        read_planner(p, &mut map)?;
+    }
+    map.events = read_events(&raw.events, &map)?;
+    if let Some(d) = &raw.drive {
+        map.drive = parse_drive(d)?;
+    }
+    map.movers = parse_movers(&map, &raw.movers)?;
+    Ok(map)
+}
 
+/// The width and height, each within the map's limits.
+fn checked_size(raw: &RawMap) -> Result<(usize, usize), Refusal> {
     let (w, h) = (*raw.width.get_ref(), *raw.height.get_ref());
     let side_ok = |v: i64| (MIN_SIDE as i64..=MAX_SIDE as i64).contains(&v);
     if !side_ok(w) || !side_ok(h) {
@@ -240,21 +260,24 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
             span,
         ));
     }
-    let mut map = Map::new(w as usize, h as usize).map_err(|k| (k, at(&raw.width)))?;
-    map.name = raw.name.into_inner();
-    map.description = raw.description.unwrap_or_default();
+    Ok((w as usize, h as usize))
+}
 
-    let cell_of = |map: &Map, n: &Spanned<i64>| -> Result<Cell, Refusal> {
-        let v = *n.get_ref();
-        usize::try_from(v).ok().and_then(|u| map.cell(u)).ok_or((
-            MapErrorKind::CellOutOfRange {
-                number: v,
-                cells: map.cells(),
-            },
-            at(n),
-        ))
-    };
+/// The cell of the number `n` on `map`, or the refusal that names it.
+fn cell_of(map: &Map, n: &Spanned<i64>) -> Result<Cell, Refusal> {
+    let v = *n.get_ref();
+    usize::try_from(v).ok().and_then(|u| map.cell(u)).ok_or((
+        MapErrorKind::CellOutOfRange {
+            number: v,
+            cells: map.cells(),
+        },
+        at(n),
+    ))
+}
 
+/// The obstacles, start and target: a list with `start` and `target`, or
+/// the picture of `grid`.
+fn read_obstacles(text: &str, raw: &RawMap, map: &mut Map) -> Result<(), Refusal> {
     match (&raw.obstacles, &raw.grid) {
         (Some(_), Some(g)) => return Err((MapErrorKind::BothObstacleForms, at(g))),
         (None, None) => return Err((MapErrorKind::NoObstacleForm, None)),
@@ -268,10 +291,10 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
                 .as_ref()
                 .ok_or((MapErrorKind::Missing("target"), None))?;
             for n in list.get_ref() {
-                let c = cell_of(&map, n)?;
+                let c = cell_of(map, n)?;
                 map.obstacles[c.row * map.width + c.col] = true;
             }
-            let (s, t) = (cell_of(&map, start)?, cell_of(&map, target)?);
+            let (s, t) = (cell_of(map, start)?, cell_of(map, target)?);
             if map.is_obstacle(s) {
                 return Err((MapErrorKind::StartOnObstacle(map.number(s)), at(start)));
             }
@@ -291,69 +314,78 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
             if let Some(t) = &raw.target {
                 return Err((MapErrorKind::StartTargetWithGrid("target"), at(t)));
             }
-            parse_grid(text, grid, &mut map)?;
+            parse_grid(text, grid, map)?;
         }
     }
 
-    if let Some(o) = raw.objective {
-        let w = &mut map.objective;
-        let fields: [(&'static str, &SNum, &mut f64); 6] = [
-            ("alpha", &o.alpha, &mut w.alpha),
-            ("beta", &o.beta, &mut w.beta),
-            ("gamma", &o.gamma, &mut w.gamma),
-            ("c", &o.c, &mut w.c),
-            ("k", &o.k, &mut w.k),
-            ("penalty", &o.penalty, &mut w.penalty),
-        ];
-        for (name, raw_value, slot) in fields {
-            if let Some(v) = raw_value {
-                let value = v.get_ref().0;
-                if !(0.0..=MAX_WEIGHT).contains(&value) {
-                    return Err((MapErrorKind::Weight { name, value }, at(v)));
-                }
-                *slot = value;
+    Ok(())
+}
+
+/// The `[objective]` table over the defaults.
+fn read_weights(o: &RawWeights, map: &mut Map) -> Result<(), Refusal> {
+    let w = &mut map.objective;
+    let fields: [(&'static str, &SNum, &mut f64); 6] = [
+        ("alpha", &o.alpha, &mut w.alpha),
+        ("beta", &o.beta, &mut w.beta),
+        ("gamma", &o.gamma, &mut w.gamma),
+        ("c", &o.c, &mut w.c),
+        ("k", &o.k, &mut w.k),
+        ("penalty", &o.penalty, &mut w.penalty),
+    ];
+    for (name, raw_value, slot) in fields {
+        if let Some(v) = raw_value {
+            let value = v.get_ref().0;
+            if !(0.0..=MAX_WEIGHT).contains(&value) {
+                return Err((MapErrorKind::Weight { name, value }, at(v)));
+            }
+            *slot = value;
+        }
+    }
+    if let Some(s) = o.smoothness {
+        w.smoothness = s;
+    }
+    Ok(())
+}
+
+/// The `[planner]` table and its solver tables over the defaults.
+fn read_planner(p: &RawPlanner, map: &mut Map) -> Result<(), Refusal> {
+    let pl = &mut map.planner;
+    if let Some(m) = &p.waypoints {
+        match m.get_ref() {
+            toml::Value::Integer(v) if (1..=MAX_WAYPOINTS as i64).contains(v) => {
+                pl.waypoints = *v as usize;
+                pl.waypoints_auto = false;
+            }
+            toml::Value::String(s) if s == "auto" => pl.waypoints_auto = true,
+            other => {
+                return Err((MapErrorKind::Waypoints(solvers::shown(other)), at(m)));
             }
         }
-        if let Some(s) = o.smoothness {
-            w.smoothness = s;
-        }
     }
-
-    if let Some(p) = raw.planner {
-        let pl = &mut map.planner;
-        if let Some(m) = &p.waypoints {
-            match m.get_ref() {
-                toml::Value::Integer(v) if (1..=MAX_WAYPOINTS as i64).contains(v) => {
-                    pl.waypoints = *v as usize;
-                    pl.waypoints_auto = false;
-                }
-                toml::Value::String(s) if s == "auto" => pl.waypoints_auto = true,
-                other => {
-                    return Err((MapErrorKind::Waypoints(solvers::shown(other)), at(m)));
-                }
-            }
-        }
-        if let Some(mode) = p.mode {
-            pl.mode = mode;
-        }
-        if let Some(r) = p.ranking {
-            pl.ranking = r;
-        }
-        if let Some(t) = &p.ps {
-            pl.ps = solvers::read("ps", t, &pl.ps, PsSettings::validate)?;
-        }
-        if let Some(t) = &p.ga {
-            pl.ga = solvers::read("ga", t, &pl.ga, GaSettings::validate)?;
-        }
-        if let Some(t) = &p.pso {
-            pl.pso = solvers::read("pso", t, &pl.pso, PsoSettings::validate)?;
-        }
+    if let Some(mode) = p.mode {
+        pl.mode = mode;
     }
+    if let Some(r) = p.ranking {
+        pl.ranking = r;
+    }
+    if let Some(t) = &p.ps {
+        pl.ps = solvers::read("ps", t, &pl.ps, PsSettings::validate)?;
+    }
+    if let Some(t) = &p.ga {
+        pl.ga = solvers::read("ga", t, &pl.ga, GaSettings::validate)?;
+    }
+    if let Some(t) = &p.pso {
+        pl.pso = solvers::read("pso", t, &pl.pso, PsoSettings::validate)?;
+    }
+    Ok(())
+}
 
-    // Events: checked by applying them in order to a copy of the map.
+/// The events, checked by applying them in order to a copy of the map.
+fn read_events(events: &[Spanned<RawEvent>], map: &Map) -> Result<Vec<Event>, Refusal> {
     let mut sim = map.clone();
+    let mut out = Vec::with_capacity(events.len());
     let mut last_step = 1;
-    for ev in &raw.events {
+    for ev in events {
         let e = ev.get_ref();
         let step = *e.step.get_ref();
         if step < last_step || step > u32::MAX as i64 {
@@ -361,7 +393,7 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
         }
         last_step = step;
         let cells = |list: &[Spanned<i64>]| -> Result<Vec<Cell>, Refusal> {
-            list.iter().map(|n| cell_of(&map, n)).collect()
+            list.iter().map(|n| cell_of(map, n)).collect()
         };
         let change = match (&e.mv, &e.add, &e.remove) {
             (Some(m), None, None) => Change::Move {
@@ -383,17 +415,13 @@ pub(in crate::map) fn parse(text: &str) -> Result<Map, Refusal> {
             }
             None => None,
         };
-        map.events.push(Event {
+        out.push(Event {
             step: step as u32,
             tick,
             change,
         });
     }
-    if let Some(d) = &raw.drive {
-        map.drive = parse_drive(d)?;
-    }
-    map.movers = parse_movers(&map, &raw.movers)?;
-    Ok(map)
+    Ok(out)
 }
 
 /// Read the picture: top row first, `.` `#` `S` `T`, spaces optional.

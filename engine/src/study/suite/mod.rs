@@ -23,11 +23,10 @@ use serde::Serialize;
 mod families;
 mod generate;
 pub mod movingai;
+mod new_map;
 
-pub use generate::{
-    Family, Generated, Layout, NEW_MAP_SIDES, generate, generate_all, generate_all_sized,
-    generate_sized, new_map,
-};
+pub use generate::{Family, Generated, generate, generate_all, generate_all_sized, generate_sized};
+pub use new_map::{Layout, NEW_MAP_SIDES, new_map};
 
 use crate::experiment::{SUCCESS_TOLERANCE, exact_out_of_reach, quantile};
 use crate::map::Mode;
