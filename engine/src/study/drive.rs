@@ -3,6 +3,12 @@
 //! environment of the paper ("re-planning and updating are expected in a
 //! short time (such as every iteration)", section I), as a step-wise,
 //! deterministic simulation over any of the planners.
+//!
+//! The file is longer than most (about 650 lines) for a reason: the drive's
+//! state and its tick are one state machine (the robot's move, the world's
+//! events and movers, the rule for replanning and for taking a plan), and
+//! a tick reads in order from top to bottom here. Its report is in
+//! `drive/report.rs`, the references' replanning in `drive/reference.rs`.
 
 use std::sync::Arc;
 

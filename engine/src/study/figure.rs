@@ -455,7 +455,8 @@ pub struct LineChart<'a> {
 }
 
 /// The chart as an SVG document: each band shaded, its median a line in
-/// the solver's colour, the reference dashed beneath.
+/// the solver's colour, the reference dashed beneath. (Over 80 lines: the
+/// plotters calls of one chart in the order they draw, mesh to legend.)
 pub fn line_chart_svg(c: &LineChart<'_>) -> Result<String, FigureError> {
     let x_max = c
         .bands

@@ -3,6 +3,9 @@
 //!
 //! Every figure and number but the times is deterministic for a seed range:
 //! paths, convergence and success are drawn against evaluations.
+//!
+//! The README's sections are written here in the order they appear (about
+//! 600 lines); the animations are in `report/animations.rs`.
 
 use std::fmt::Write as _;
 

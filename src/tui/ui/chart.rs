@@ -2,6 +2,10 @@
 //! steps, against evaluations on a log axis, over the exact optimum (in
 //! continuous mode the refined reference).
 //!
+//! One widget in one file (about 620 lines): its scales, curves, legend and
+//! labels share the geometry `render` computes, and split apart they would
+//! pass it around whole.
+//!
 //! The y-range is the feasible phase near its end (earlier, higher values
 //! enter from the top), so that a gap of a few percent spans several rows.
 //! The infeasible phase has no place on that scale (its objective carries
