@@ -109,18 +109,7 @@ fn end_by(signal: &str, number: i32, edit: bool) {
         dir.display(),
         env!("CARGO_BIN_EXE_evopath")
     );
-    let o = tmux.run(&[
-        "new-session",
-        "-d",
-        "-s",
-        "t",
-        "-x",
-        "120",
-        "-y",
-        "40",
-        &script,
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    start_tui(&tmux, &script);
     let screen = tmux.wait_for("evopath |", Duration::from_secs(20));
     assert!(
         screen.contains("evopath |"),
@@ -200,7 +189,12 @@ fn sigquit_restores_the_terminal() {
 
 /// Start `script` in a new tmux session of `tmux`, and wait for the TUI.
 fn start_tui(tmux: &Tmux, script: &str) {
-    let o = tmux.run(&[
+    start_tui_with(tmux, script, &[]);
+}
+
+/// [`start_tui`], with more tmux commands after the session's (`;` first).
+fn start_tui_with(tmux: &Tmux, script: &str, then: &[&str]) {
+    let mut args = vec![
         "new-session",
         "-d",
         "-s",
@@ -210,7 +204,9 @@ fn start_tui(tmux: &Tmux, script: &str) {
         "-y",
         "40",
         script,
-    ]);
+    ];
+    args.extend_from_slice(then);
+    let o = tmux.run(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
@@ -430,25 +426,19 @@ fn a_recorded_session_replays_to_the_screen_the_tui_showed() {
         dir.display(),
         env!("CARGO_BIN_EXE_evopath")
     );
-    let o = tmux.run(&[
-        "new-session",
-        "-d",
-        "-s",
-        "t",
-        "-x",
-        "120",
-        "-y",
-        "40",
+    start_tui_with(
+        &tmux,
         &script,
-        ";",
-        "set-option",
-        "-w",
-        "-t",
-        "t",
-        "alternate-screen",
-        "off",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        &[
+            ";",
+            "set-option",
+            "-w",
+            "-t",
+            "t",
+            "alternate-screen",
+            "off",
+        ],
+    );
     let screen = tmux.wait_for("exact ", Duration::from_secs(30));
     assert!(
         screen.contains("evopath |"),

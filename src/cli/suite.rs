@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 
 use evopath_engine::suite::{self, Family, Generated, SuiteRun};
 
@@ -18,29 +18,12 @@ use super::{CliResult, Failure, Limit, print_json};
 const MAX_MAPS: usize = 100_000;
 const MAX_SEEDS: u64 = 10_000;
 
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FamilyArg {
-    Paper,
-    Mazes,
-    Rooms,
-    Caves,
-    City,
-    Doors,
-    Blocks,
-}
-
-impl From<FamilyArg> for Family {
-    fn from(f: FamilyArg) -> Family {
-        match f {
-            FamilyArg::Paper => Family::Paper,
-            FamilyArg::Mazes => Family::Mazes,
-            FamilyArg::Rooms => Family::Rooms,
-            FamilyArg::Caves => Family::Caves,
-            FamilyArg::City => Family::City,
-            FamilyArg::Doors => Family::Doors,
-            FamilyArg::Blocks => Family::Blocks,
-        }
-    }
+/// `--family`: one of the engine's family names ([`Family::name`]), listed
+/// by clap in the help and in its refusal.
+fn family_parser() -> impl clap::builder::TypedValueParser<Value = Family> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(Family::ALL.map(Family::name))
+        .try_map(|name| name.parse::<Family>())
 }
 
 /// The options that make maps, which the Moving AI runner and the merge
@@ -56,8 +39,8 @@ pub struct SuiteArgs {
     /// rooms (16-32 cells a side); for big maps (256x256 unless --size)
     /// caves, city (street blocks), doors (rooms joined by doors) or blocks
     /// (scattered rectangles).
-    #[arg(long, value_enum, default_value = "paper")]
-    pub family: FamilyArg,
+    #[arg(long, value_parser = family_parser(), default_value = "paper")]
+    pub family: Family,
     /// How many maps [default: 200 for paper, 20 for mazes and rooms, 10
     /// for the big families].
     #[arg(long)]
@@ -137,7 +120,7 @@ pub fn suite(args: &SuiteArgs, limit: &Limit) -> CliResult {
     if let Some(dir) = &args.movingai {
         return super::movingai::run(dir, args, limit);
     }
-    let family = Family::from(args.family);
+    let family = args.family;
     let count = args.maps.unwrap_or(family.default_maps());
     if !(1..=MAX_MAPS).contains(&count) {
         return Err(Failure::input(format!(
